@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.25)
+project(gaitlab VERSION 0.1.0 LANGUAGES CXX)
+
+# gaitlab: a headless plugin framework for legged-robot gait analysis.
+# The core links Eigen, yaml-cpp and spdlog only; every heavy dependency (Bullet, ODE,
+# PCL, OctoMap) lives in its own plugin so the core builds fast.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GAITLAB_BUILD_TESTS "Build the test suite" ON)
+option(GAITLAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GAITLAB_WERROR "Treat warnings in gaitlab's own code as errors" ON)
+set(GAITLAB_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+# PCL's CMake config on Debian 12 refers to MPI::MPI_C through VTK: the point-cloud plugin
+# must call find_package(MPI COMPONENTS C) before find_package(PCL). See PITFALLS.md.
+
+# Warnings for gaitlab's own targets; dependencies come in as SYSTEM includes.
+add_library(gaitlab_warnings INTERFACE)
+target_compile_options(gaitlab_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${GAITLAB_WERROR}>:-Werror>)
+
+if(GAITLAB_SANITIZE)
+  add_compile_options(-fsanitize=${GAITLAB_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${GAITLAB_SANITIZE})
+endif()
+
+# Where built modules go, so the build tree is a plugin search path of its own.
+set(GAITLAB_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/gaitlab/plugins)
+set(GAITLAB_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/gaitlab/plugins)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+include(cmake/GaitlabAddPlugin.cmake)
+
+add_subdirectory(core)
+add_subdirectory(tools/cli)
+add_subdirectory(plugins)
+
+if(GAITLAB_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(GAITLAB_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()
+
+# The CMake package: find_package(gaitlab) gives gaitlab::core, gaitlab::testing and
+# gaitlab_add_plugin().
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/gaitlabConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/gaitlabConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gaitlab
+  PATH_VARS GAITLAB_INSTALL_PLUGIN_DIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/gaitlabConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/gaitlabConfig.cmake
+  ${CMAKE_BINARY_DIR}/gaitlabConfigVersion.cmake cmake/GaitlabAddPlugin.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gaitlab)
+install(EXPORT gaitlabTargets NAMESPACE gaitlab::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gaitlab)
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab/configs)

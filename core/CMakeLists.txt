@@ -1,0 +1,20 @@
+# libgaitlab_core: plugin API and loader, config, robot model, terrain grid, pipeline.
+# Links Eigen, yaml-cpp and spdlog only.
+file(GLOB_RECURSE GAITLAB_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(gaitlab_core SHARED ${GAITLAB_CORE_SOURCES})
+add_library(gaitlab::core ALIAS gaitlab_core)
+set_target_properties(gaitlab_core PROPERTIES OUTPUT_NAME gaitlab_core EXPORT_NAME core
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_include_directories(gaitlab_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gaitlab_core
+  PUBLIC Eigen3::Eigen yaml-cpp
+  PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} gaitlab_warnings)
+target_compile_definitions(gaitlab_core PRIVATE
+  GAITLAB_VERSION="${PROJECT_VERSION}"
+  GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}"
+  GAITLAB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${GAITLAB_INSTALL_PLUGIN_DIR}")
+install(TARGETS gaitlab_core gaitlab_warnings EXPORT gaitlabTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/gaitlab DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,81 @@
+// The YAML pipeline config: stages as {type, params}, the task and the outputs.
+//
+//   robot: robots/hexapod.yaml
+//   terrain: {type: terrain.flat, params: {...}}
+//   physics: {type: physics.bullet, params: {...}}      (optional until a backend exists)
+//   gait: {type: gait.wave, params: {...}}
+//   controller: {type: controller.computed_torque}       (optional)
+//   analysers: [{type: analyser.slip}, ...]              (optional)
+//   task: {waypoints: [[0, 0], [2, 0]], duration: 20, seed: 1, control_rate: 200}
+//   output: {folder: runs, record_rate: 100}
+//   plugin_paths: [../my_plugins]                        (optional)
+//
+// Every error is reported at once with file:line:column and the key path; paths resolve
+// relative to the config file.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/plugin/loader.hpp"
+#include "gaitlab/plugin/params.hpp"
+
+namespace gaitlab {
+
+struct StageConfig {
+  std::string slot;  // "gait", "analysers[1]", ...
+  std::string type;  // "gait.wave"
+  Params params;
+  std::shared_ptr<const PluginModule> module;
+};
+
+struct TaskConfig {
+  std::vector<Eigen::Vector2d> waypoints;  // m, world x, y
+  double duration = 0;                     // s
+  std::uint64_t seed = 0;
+  double control_rate = 0;                 // Hz
+};
+
+struct OutputConfig {
+  std::string folder;        // absolute; run folders are made inside it
+  double record_rate = 0;    // Hz
+};
+
+struct PipelineConfig {
+  std::string file;        // the config file, as given
+  std::string robot_file;  // absolute
+  std::optional<StageConfig> terrain;
+  std::optional<StageConfig> physics;
+  StageConfig gait;
+  std::optional<StageConfig> controller;
+  std::vector<StageConfig> analysers;
+  TaskConfig task;
+  OutputConfig output;
+  std::vector<std::string> plugin_paths;  // absolute, from the config
+  YAML::Node resolved;  // the whole config with every default filled in
+};
+
+// One `--set key.path=value` override; value is YAML ("physics.ode", "0.5", "[1, 2]").
+struct Override {
+  std::string key_path;
+  std::string value;
+};
+// Parses "key.path=value"; throws InputError naming the argument when malformed.
+Override parse_override(const std::string& argument);
+
+// Loads, applies overrides to, and validates a pipeline config. Throws InputError with
+// every error found. Plugins are looked up in `extra_plugin_folders` (the default search
+// path), then in the config's plugin_paths.
+PipelineConfig load_pipeline_config(const std::string& path, const std::vector<Override>& overrides,
+                                    const std::vector<std::string>& plugin_folders);
+
+// Resolved config as YAML text.
+std::string to_yaml_text(const YAML::Node& node);
+
+}  // namespace gaitlab

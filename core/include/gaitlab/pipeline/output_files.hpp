@@ -1,0 +1,36 @@
+// Writing result files so that a run killed at any moment leaves no half-written file:
+// each file is written to a temporary name in the same folder, flushed, then renamed.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gaitlab/plugin/analyser.hpp"
+
+namespace gaitlab {
+
+// Writes `content` to `path` atomically; throws std::runtime_error naming the file.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+// Time series with named channels and units, in rows at the record rate.
+class TimeSeries {
+ public:
+  int declare(const std::string& name, const std::string& unit);
+  void set(int channel, double value) { row_.at(static_cast<std::size_t>(channel)) = value; }
+  void commit_row();  // appends the current values as one row; values carry over
+  std::size_t rows() const { return data_.size() / std::max<std::size_t>(1, names_.size()); }
+  std::size_t channels() const { return names_.size(); }
+  // CSV: a header of "name[unit]" cells, then one line per row, numbers round-trip exact.
+  std::string to_csv() const;
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<std::string> units_;
+  std::vector<double> row_;
+  std::vector<double> data_;
+};
+
+// events.csv: time, type, subject, detail.
+std::string events_to_csv(const std::vector<Event>& events);
+
+}  // namespace gaitlab

@@ -1,0 +1,53 @@
+// Observes each step of a run: records named channels with units, raises events and
+// contributes a section of summary.json.
+#pragma once
+
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "gaitlab/plugin/controller.hpp"
+#include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/robot/robot_state.hpp"
+
+namespace gaitlab {
+
+struct Event {
+  double time = 0;      // s
+  std::string type;     // e.g. "slip", "unreachable"
+  std::string subject;  // e.g. a leg name
+  std::string detail;
+};
+
+using SummaryValue = std::variant<double, std::int64_t, bool, std::string>;
+// One analyser's section of summary.json: "key" or "a.b.c" paths to values.
+using SummarySection = std::map<std::string, SummaryValue>;
+
+// What an analyser writes into; the core owns the storage.
+class AnalysisSink {
+ public:
+  virtual ~AnalysisSink() = default;
+  // Declares a channel before the first step; returns its id.
+  virtual int declare_channel(const std::string& name, const std::string& unit) = 0;
+  virtual void set(int channel, double value) = 0;  // this step's value
+  virtual void raise(Event event) = 0;
+};
+
+// Everything an analyser sees at one step.
+struct StepView {
+  const RobotState& state;
+  const JointTargets& desired;
+  const JointCommand& command;
+  std::size_t step = 0;
+};
+
+class Analyser {
+ public:
+  virtual ~Analyser() = default;
+  virtual void prepare(const RobotModel& robot, AnalysisSink& sink) = 0;
+  virtual void observe(const StepView& step, AnalysisSink& sink) = 0;
+  virtual SummarySection finish() = 0;
+};
+
+}  // namespace gaitlab

@@ -1,0 +1,27 @@
+// Turns desired joint motion and the measured state into joint commands.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "gaitlab/plugin/physics_backend.hpp"
+#include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/robot/robot_state.hpp"
+
+namespace gaitlab {
+
+struct JointTargets {
+  Eigen::VectorXd q;    // rad
+  Eigen::VectorXd qd;   // rad/s
+  Eigen::VectorXd qdd;  // rad/s^2
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual void prepare(const RobotModel& robot) = 0;
+  virtual JointCommand::Mode mode() const = 0;
+  virtual void compute(const RobotState& measured, const JointTargets& desired,
+                       JointCommand& out) = 0;
+};
+
+}  // namespace gaitlab

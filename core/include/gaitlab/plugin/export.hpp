@@ -1,0 +1,91 @@
+// What a plugin's source includes to declare its parameters and export its descriptor.
+//
+//   constexpr gaitlab::ParamSpec kParams[] = {
+//       gaitlab::real_param("duty_factor", "0.8333", 0.5, 1.0, "", "share of the cycle on the ground"),
+//   };
+//   GAITLAB_PLUGIN(gaitlab::PluginKind::Gait, MyGait, "gait.mine", "1.0.0", "one line", kParams)
+//
+// The descriptor is constant data: no static initialiser runs when the module is opened.
+#pragma once
+
+#include <limits>
+#include <span>
+
+#include "gaitlab/plugin/abi.hpp"
+#include "gaitlab/plugin/analyser.hpp"
+#include "gaitlab/plugin/controller.hpp"
+#include "gaitlab/plugin/gait.hpp"
+#include "gaitlab/plugin/params.hpp"
+#include "gaitlab/plugin/physics_backend.hpp"
+#include "gaitlab/plugin/terrain_source.hpp"
+
+namespace gaitlab {
+
+inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
+constexpr ParamSpec real_param(const char* name, const char* default_value, double min,
+                               double max, const char* unit, const char* doc) {
+  return {name, ParamType::Real, default_value, min, max, unit, doc, nullptr};
+}
+constexpr ParamSpec integer_param(const char* name, const char* default_value, double min,
+                                  double max, const char* doc) {
+  return {name, ParamType::Integer, default_value, min, max, "", doc, nullptr};
+}
+constexpr ParamSpec bool_param(const char* name, const char* default_value, const char* doc) {
+  return {name, ParamType::Boolean, default_value, 0, 0, "", doc, nullptr};
+}
+constexpr ParamSpec string_param(const char* name, const char* default_value, const char* doc) {
+  return {name, ParamType::String, default_value, 0, 0, "", doc, nullptr};
+}
+constexpr ParamSpec choice_param(const char* name, const char* default_value, const char* choices,
+                                 const char* doc) {
+  return {name, ParamType::Choice, default_value, 0, 0, "", doc, choices};
+}
+constexpr ParamSpec real_list_param(const char* name, const char* default_value, double min,
+                                    double max, const char* unit, const char* doc) {
+  return {name, ParamType::RealList, default_value, min, max, unit, doc, nullptr};
+}
+constexpr ParamSpec path_param(const char* name, const char* default_value, const char* doc) {
+  return {name, ParamType::Path, default_value, 0, 0, "", doc, nullptr};
+}
+
+namespace plugin_detail {
+
+template <PluginKind K> struct InterfaceOf;
+template <> struct InterfaceOf<PluginKind::Physics> { using type = PhysicsBackend; };
+template <> struct InterfaceOf<PluginKind::Terrain> { using type = TerrainSource; };
+template <> struct InterfaceOf<PluginKind::Gait> { using type = Gait; };
+template <> struct InterfaceOf<PluginKind::Controller> { using type = Controller; };
+template <> struct InterfaceOf<PluginKind::Analyser> { using type = Analyser; };
+
+template <class Interface, class Class>
+void* create(const Params& params) {
+  return static_cast<Interface*>(new Class(params));
+}
+template <class Interface>
+void destroy(void* object) {
+  delete static_cast<Interface*>(object);
+}
+
+}  // namespace plugin_detail
+}  // namespace gaitlab
+
+#define GAITLAB_PLUGIN(KIND, CLASS, TYPE_NAME, VERSION, SUMMARY, PARAMS)                        \
+  extern "C" __attribute__((visibility("default"))) const ::gaitlab::PluginDescriptor*           \
+  gaitlab_plugin_descriptor() {                                                                 \
+    using GaitlabInterface = ::gaitlab::plugin_detail::InterfaceOf<KIND>::type;                  \
+    static constexpr std::span<const ::gaitlab::ParamSpec> kGaitlabParams{PARAMS};              \
+    static constexpr ::gaitlab::PluginDescriptor kGaitlabDescriptor{                            \
+        ::gaitlab::kPluginMagic,                                                                \
+        ::gaitlab::kPluginAbiVersion,                                                           \
+        sizeof(::gaitlab::PluginDescriptor),                                                    \
+        KIND,                                                                                   \
+        TYPE_NAME,                                                                              \
+        VERSION,                                                                                \
+        SUMMARY,                                                                                \
+        kGaitlabParams.data(),                                                                  \
+        static_cast<std::uint32_t>(kGaitlabParams.size()),                                      \
+        &::gaitlab::plugin_detail::create<GaitlabInterface, CLASS>,                             \
+        &::gaitlab::plugin_detail::destroy<GaitlabInterface>};                                  \
+    return &kGaitlabDescriptor;                                                                 \
+  }

@@ -1,0 +1,55 @@
+// A physics engine behind one interface (Bullet, ODE, ...).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/robot/robot_state.hpp"
+#include "gaitlab/terrain/heightfield.hpp"
+
+namespace gaitlab {
+
+// What a backend can do, named so the validator can say which one a config needs.
+enum Capability : std::uint32_t {
+  kCapHeightfield = 1u << 0,         // collides feet with a Heightfield
+  kCapTorqueMode = 1u << 1,          // JointCommand::Mode::Torque
+  kCapPositionServo = 1u << 2,       // JointCommand::Mode::PositionServo
+  kCapContactForceSplit = 1u << 3,   // normal and friction force reported separately
+  kCapJointTorqueSensing = 1u << 4,  // RobotState::torque is what the joint transmits
+  kCapFixedBase = 1u << 5,           // WorldSetup::fixed_base
+};
+std::vector<std::string> capability_names(std::uint32_t capabilities);
+
+struct JointCommand {
+  enum class Mode { Torque, PositionServo };
+  Mode mode = Mode::Torque;
+  Eigen::VectorXd torque;           // N m, per joint (Torque mode)
+  Eigen::VectorXd target_position;  // rad (PositionServo mode)
+  Eigen::VectorXd target_velocity;  // rad/s (PositionServo mode)
+};
+
+struct WorldSetup {
+  Eigen::Vector3d gravity{0, 0, -9.80665};  // m/s^2, world
+  bool fixed_base = false;                  // body welded to the world (single-leg tests)
+  BodyState initial_body;                   // body pose and twist at t = 0
+  Eigen::VectorXd initial_q;                // rad, per joint; empty for the nominal stance
+  std::uint64_t seed = 0;                   // for engines with internal randomness
+};
+
+class PhysicsBackend {
+ public:
+  virtual ~PhysicsBackend() = default;
+  virtual std::uint32_t capabilities() const = 0;
+  // Builds a fresh world. May be called once per object.
+  virtual void build(const RobotModel& robot, const Heightfield& terrain,
+                     const WorldSetup& setup) = 0;
+  virtual double timestep() const = 0;  // s
+  virtual void apply(const JointCommand& command) = 0;  // holds until the next apply
+  virtual void step() = 0;                              // advances one timestep
+  virtual void read(RobotState& state) const = 0;       // fills every sensed field
+};
+
+}  // namespace gaitlab

@@ -1,0 +1,206 @@
+#include "gaitlab/plugin/loader.hpp"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+#include "gaitlab/plugin/schema.hpp"
+
+namespace gaitlab {
+namespace fs = std::filesystem;
+
+const char* to_string(PluginKind kind) {
+  switch (kind) {
+    case PluginKind::Physics: return "physics";
+    case PluginKind::Terrain: return "terrain";
+    case PluginKind::Gait: return "gait";
+    case PluginKind::Controller: return "controller";
+    case PluginKind::Analyser: return "analyser";
+  }
+  return "unknown";
+}
+
+namespace {
+
+bool valid_kind(std::uint32_t kind) { return kind >= 1 && kind <= 5; }
+
+// Checks everything in the descriptor beyond the handshake; returns "" or the reason.
+std::string check_descriptor(const PluginDescriptor& d) {
+  if (!valid_kind(static_cast<std::uint32_t>(d.kind))) {
+    return "descriptor has an unknown kind " + std::to_string(static_cast<std::uint32_t>(d.kind));
+  }
+  if (d.type_name == nullptr || d.version == nullptr || d.summary == nullptr) {
+    return "descriptor lacks a type name, version or summary";
+  }
+  const std::string prefix = std::string(to_string(d.kind)) + ".";
+  const std::string type = d.type_name;
+  if (type.rfind(prefix, 0) != 0 || type.size() == prefix.size()) {
+    return "type name '" + type + "' must start with '" + prefix + "' for a " +
+           to_string(d.kind) + " plugin";
+  }
+  if (d.create == nullptr || d.destroy == nullptr) return "descriptor lacks create or destroy";
+  if (d.param_count > 0 && d.params == nullptr) return "descriptor declares parameters but has none";
+  std::string schema_problem = check_schema(d);
+  if (!schema_problem.empty()) return schema_problem;
+  return "";
+}
+
+}  // namespace
+
+PluginModule::PluginModule(std::string path, void* handle, const PluginDescriptor* descriptor)
+    : path_(std::move(path)), handle_(handle), descriptor_(descriptor) {}
+
+PluginModule::~PluginModule() { dlclose(handle_); }
+
+std::shared_ptr<const PluginModule> PluginModule::open(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw PluginLoadError(path + ": file not found");
+  dlerror();
+  // RTLD_NOW: an unresolved symbol is found here, not as a crash in the middle of a run.
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    const char* err = dlerror();
+    std::string reason = err != nullptr ? err : "unknown dlopen error";
+    if (reason.find("undefined symbol") != std::string::npos) {
+      throw PluginLoadError(path + ": unresolved symbol: " + reason);
+    }
+    throw PluginLoadError(path + ": cannot be opened: " + reason);
+  }
+  auto fail = [&](const std::string& reason) {
+    dlclose(handle);
+    throw PluginLoadError(path + ": " + reason);
+  };
+  dlerror();
+  void* symbol = dlsym(handle, GAITLAB_PLUGIN_ENTRY_SYMBOL);
+  if (symbol == nullptr) {
+    fail("no entry point " GAITLAB_PLUGIN_ENTRY_SYMBOL "() (not a gaitlab plugin)");
+  }
+  using Entry = const PluginDescriptor* (*)();
+  const auto entry = reinterpret_cast<Entry>(symbol);
+  const PluginDescriptor* d = entry();
+  if (d == nullptr) fail("entry point returned no descriptor");
+  // The handshake: only these three fields are read before they match.
+  if (d->magic != kPluginMagic) fail("wrong magic number (not a gaitlab plugin descriptor)");
+  if (d->abi_version != kPluginAbiVersion) {
+    fail("built for plugin ABI version " + std::to_string(d->abi_version) +
+         ", this gaitlab needs version " + std::to_string(kPluginAbiVersion) + "; rebuild it");
+  }
+  if (d->descriptor_size != sizeof(PluginDescriptor)) {
+    fail("descriptor size " + std::to_string(d->descriptor_size) + " bytes, expected " +
+         std::to_string(sizeof(PluginDescriptor)));
+  }
+  const std::string problem = check_descriptor(*d);
+  if (!problem.empty()) fail(problem);
+  return std::shared_ptr<const PluginModule>(new PluginModule(path, handle, d));
+}
+
+void require_kind(const PluginModule& module, PluginKind kind) {
+  if (module.kind() != kind) {
+    throw PluginLoadError(module.path() + ": offers a " + to_string(module.kind()) +
+                          " plugin (" + module.type_name() + "), but a " + to_string(kind) +
+                          " plugin is needed here");
+  }
+}
+
+void* create_raw(const PluginModule& module, const Params& params) {
+  void* object = nullptr;
+  try {
+    object = module.descriptor().create(params);
+  } catch (const std::exception& e) {
+    throw PluginLoadError(module.path() + ": " + module.type_name() + ": " + e.what());
+  }
+  if (object == nullptr) {
+    throw PluginLoadError(module.path() + ": " + module.type_name() + ": create returned null");
+  }
+  return object;
+}
+
+PluginRegistry PluginRegistry::scan(const std::vector<std::string>& folders) {
+  PluginRegistry registry;
+  std::vector<std::string> seen_files;
+  std::map<std::string, std::vector<std::shared_ptr<const PluginModule>>> by_type;
+  for (const std::string& folder : folders) {
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec)) continue;
+    const std::string canonical_folder = fs::weakly_canonical(folder, ec).string();
+    if (std::find(registry.folders_.begin(), registry.folders_.end(), canonical_folder) !=
+        registry.folders_.end()) {
+      continue;
+    }
+    registry.folders_.push_back(canonical_folder);
+    std::vector<std::string> files;
+    for (const auto& entry : fs::directory_iterator(folder, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("gaitlab-", 0) == 0 && entry.path().extension() == ".so") {
+        files.push_back(fs::weakly_canonical(entry.path(), ec).string());
+      }
+    }
+    std::sort(files.begin(), files.end());  // a stable order, whatever the file system's
+    for (const std::string& file : files) {
+      if (std::find(seen_files.begin(), seen_files.end(), file) != seen_files.end()) continue;
+      seen_files.push_back(file);
+      try {
+        auto module = PluginModule::open(file);
+        by_type[module->type_name()].push_back(module);
+      } catch (const PluginLoadError& e) {
+        registry.problems_.push_back(e.what());
+      }
+    }
+  }
+  for (auto& [type, modules] : by_type) {
+    if (modules.size() == 1) {
+      registry.modules_.push_back(modules.front());
+      continue;
+    }
+    std::string message = "type name '" + type + "' is offered by more than one module:";
+    for (const auto& m : modules) message += " " + m->path();
+    registry.problems_.push_back(message);
+    registry.duplicates_.emplace_back(type, message);
+  }
+  return registry;
+}
+
+std::shared_ptr<const PluginModule> PluginRegistry::find(const std::string& type_name,
+                                                         std::string& why) const {
+  for (const auto& m : modules_) {
+    if (m->type_name() == type_name) return m;
+  }
+  for (const auto& [type, message] : duplicates_) {
+    if (type == type_name) {
+      why = message;
+      return nullptr;
+    }
+  }
+  why = "no plugin offers type '" + type_name + "' (searched:";
+  for (const std::string& f : folders_) why += " " + f;
+  why += "; `gaitlab plugins` lists what is found)";
+  return nullptr;
+}
+
+std::vector<std::string> default_plugin_folders() {
+  std::vector<std::string> folders;
+  // The folder beside the core library: build/lib/gaitlab/plugins in the build tree,
+  // <prefix>/<libdir>/gaitlab/plugins once installed. One rule for both, so an installed
+  // copy and a build tree never offer the same types twice.
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&default_plugin_folders), &info) != 0 &&
+      info.dli_fname != nullptr) {
+    folders.push_back((fs::path(info.dli_fname).parent_path() / "gaitlab" / "plugins").string());
+  }
+  if (const char* env = std::getenv("GAITLAB_PLUGIN_PATH")) {
+    std::string paths = env;
+    std::size_t start = 0;
+    while (start <= paths.size()) {
+      const std::size_t end = std::min(paths.find(':', start), paths.size());
+      if (end > start) folders.push_back(paths.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  return folders;
+}
+
+}  // namespace gaitlab

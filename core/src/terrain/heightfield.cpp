@@ -1,0 +1,102 @@
+#include "gaitlab/terrain/heightfield.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace gaitlab {
+
+Heightfield::Heightfield(int nx, int ny, double resolution, Eigen::Vector2d origin,
+                         std::vector<double> heights, double default_friction,
+                         std::vector<double> friction, std::vector<std::uint8_t> measured)
+    : nx_(nx), ny_(ny), resolution_(resolution), origin_(origin), heights_(std::move(heights)),
+      default_friction_(default_friction), friction_(std::move(friction)),
+      measured_(std::move(measured)) {
+  if (nx < 2 || ny < 2) throw std::invalid_argument("a heightfield needs at least 2 x 2 cells");
+  if (!(resolution > 0) || !std::isfinite(resolution)) {
+    throw std::invalid_argument("heightfield resolution must be a positive number");
+  }
+  if (!origin.allFinite()) throw std::invalid_argument("heightfield origin must be finite");
+  const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  if (heights_.size() != cells) throw std::invalid_argument("heightfield has the wrong number of heights");
+  if (!friction_.empty() && friction_.size() != cells) {
+    throw std::invalid_argument("heightfield has the wrong number of friction values");
+  }
+  if (!measured_.empty() && measured_.size() != cells) {
+    throw std::invalid_argument("heightfield mask has the wrong number of cells");
+  }
+  if (!(default_friction >= 0) || !std::isfinite(default_friction)) {
+    throw std::invalid_argument("friction must be a finite non-negative number");
+  }
+  for (double h : heights_) {
+    if (!std::isfinite(h)) throw std::invalid_argument("heightfield holds a non-finite height");
+  }
+  for (double f : friction_) {
+    if (!(f >= 0) || !std::isfinite(f)) throw std::invalid_argument("heightfield holds an invalid friction");
+  }
+  const auto [lo, hi] = std::minmax_element(heights_.begin(), heights_.end());
+  min_height_ = *lo;
+  max_height_ = *hi;
+}
+
+Heightfield Heightfield::flat(double size, double resolution, double height, double friction) {
+  const int n = std::max(2, static_cast<int>(std::ceil(size / resolution)) + 1);
+  const double half = 0.5 * (n - 1) * resolution;
+  return Heightfield(n, n, resolution, {-half, -half},
+                     std::vector<double>(static_cast<std::size_t>(n) * n, height), friction);
+}
+
+Eigen::Vector2d Heightfield::extent_max() const {
+  return origin_ + resolution_ * Eigen::Vector2d(nx_ - 1, ny_ - 1);
+}
+
+double Heightfield::friction_at(int ix, int iy) const {
+  return friction_.empty() ? default_friction_ : friction_[index(ix, iy)];
+}
+
+bool Heightfield::measured_at(int ix, int iy) const {
+  return measured_.empty() || measured_[index(ix, iy)] != 0;
+}
+
+void Heightfield::set_outside(OutsidePolicy policy, double flat_height) {
+  outside_ = policy;
+  outside_height_ = flat_height;
+}
+
+bool Heightfield::inside(double x, double y) const {
+  const Eigen::Vector2d hi = extent_max();
+  return x >= origin_.x() && x <= hi.x() && y >= origin_.y() && y <= hi.y();
+}
+
+double Heightfield::height(double x, double y) const {
+  if (!inside(x, y)) {
+    if (outside_ == OutsidePolicy::Flat) return outside_height_;
+    if (outside_ == OutsidePolicy::Error) {
+      throw std::out_of_range("point (" + std::to_string(x) + ", " + std::to_string(y) +
+                              ") is outside the terrain grid");
+    }
+  }
+  const double fx = std::clamp((x - origin_.x()) / resolution_, 0.0, nx_ - 1.0);
+  const double fy = std::clamp((y - origin_.y()) / resolution_, 0.0, ny_ - 1.0);
+  const int ix = std::min(static_cast<int>(fx), nx_ - 2);
+  const int iy = std::min(static_cast<int>(fy), ny_ - 2);
+  const double tx = fx - ix, ty = fy - iy;
+  return (1 - ty) * ((1 - tx) * at(ix, iy) + tx * at(ix + 1, iy)) +
+         ty * ((1 - tx) * at(ix, iy + 1) + tx * at(ix + 1, iy + 1));
+}
+
+Eigen::Vector3d Heightfield::normal(double x, double y) const {
+  // Central differences over one cell of the bilinear surface.
+  const double h = 0.5 * resolution_;
+  const double dzdx = (height(x + h, y) - height(x - h, y)) / (2 * h);
+  const double dzdy = (height(x, y + h) - height(x, y - h)) / (2 * h);
+  return Eigen::Vector3d(-dzdx, -dzdy, 1.0).normalized();
+}
+
+double Heightfield::friction(double x, double y) const {
+  const int ix = std::clamp(static_cast<int>(std::lround((x - origin_.x()) / resolution_)), 0, nx_ - 1);
+  const int iy = std::clamp(static_cast<int>(std::lround((y - origin_.y()) / resolution_)), 0, ny_ - 1);
+  return friction_at(ix, iy);
+}
+
+}  // namespace gaitlab

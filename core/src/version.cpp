@@ -1,0 +1,5 @@
+#include "gaitlab/version.hpp"
+
+namespace gaitlab {
+const char* version() { return GAITLAB_VERSION; }
+}  // namespace gaitlab

@@ -1,0 +1,11 @@
+# Built-in plugins: one module each, into the build tree's plugin folder.
+function(gaitlab_builtin_plugin name kind)
+  gaitlab_add_plugin(NAME ${name} KIND ${kind} SOURCES ${ARGN})
+  target_link_libraries(${GAITLAB_LAST_PLUGIN_TARGET} PRIVATE gaitlab_warnings)
+  install(TARGETS ${GAITLAB_LAST_PLUGIN_TARGET} LIBRARY DESTINATION ${GAITLAB_INSTALL_PLUGIN_DIR})
+endfunction()
+
+gaitlab_builtin_plugin(wave gait gait_wave/gait_wave.cpp)
+gaitlab_builtin_plugin(ripple gait gait_ripple/gait_ripple.cpp)
+gaitlab_builtin_plugin(tripod gait gait_tripod/gait_tripod.cpp)
+gaitlab_builtin_plugin(flat terrain terrain_flat/terrain_flat.cpp)

@@ -1,0 +1,108 @@
+// The robot file: the reference hexapod's numbers, and clear errors for broken files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/robot/robot_model.hpp"
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("gaitlab_test_" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+TEST(RobotFile, ReferenceHexapodHoldsModelMdNumbers) {
+  const RobotModel& r = test::reference_hexapod();
+  EXPECT_EQ(r.leg_count(), 6u);
+  EXPECT_NEAR(r.total_mass(), 2.64, 1e-12);
+  const char* names[] = {"L1", "L2", "L3", "R1", "R2", "R3"};
+  const double yaws[] = {45, 90, 135, -45, -90, -135};
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(r.leg(i).name, names[i]);
+    EXPECT_NEAR(r.leg(i).mount_yaw, yaws[i] * M_PI / 180, 1e-15);
+    EXPECT_NEAR(r.leg(i).foot_radius, 0.012, 1e-15);
+  }
+  // The file's inertias are those of solid rods and a uniform box: check them.
+  for (const LegModel& leg : r.legs()) {
+    for (const LinkModel& l : leg.links) {
+      EXPECT_NEAR(l.inertia.x(), l.mass * l.radius * l.radius / 2, 1e-12);
+      EXPECT_NEAR(l.inertia.y(), l.mass * (3 * l.radius * l.radius + l.length * l.length) / 12, 1e-12);
+      EXPECT_NEAR(l.com.x(), l.length / 2, 1e-15);
+    }
+  }
+  const BodyModel& b = r.body();
+  EXPECT_NEAR(b.inertia.x(), b.mass * (b.size.y() * b.size.y() + b.size.z() * b.size.z()) / 12, 1e-12);
+  EXPECT_NEAR(b.inertia.z(), b.mass * (b.size.x() * b.size.x() + b.size.y() * b.size.y()) / 12, 1e-12);
+  EXPECT_NEAR(r.leg(0).joints[2].lower, -160 * M_PI / 180, 1e-15);
+  EXPECT_NEAR(r.leg(0).joints[0].max_torque, 4.0, 0);
+}
+
+TEST(RobotFile, EveryErrorIsReportedWithItsPlace) {
+  const std::string path = write_temp("bad_robot.yaml", R"(name: broken
+body: {size: [0.2, 0.1], mass: -1, inertia: [1, 1, 5]}
+leg_defaults:
+  links:
+    coxa:  {length: 0.05, mass: 0.05, com: [0.025, 0, 0], radius: 0.01, inertia: [1e-6, 1e-5, 1e-5]}
+    femur: {length: 0.08, mass: 0.08, com: [0.04, 0, 0], radius: 0.01, inertia: [1e-6, 1e-5, 1e-5]}
+  joints:
+    coxa:  {lower_deg: 60, upper_deg: -60, max_torque: 4, max_speed: 6}
+    femur: {lower_deg: -90, upper_deg: 90, max_torque: 4, max_speed: 6}
+    tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4, max_speed: 6, damper: 1}
+  foot_radius: 0.012
+legs:
+  - {name: L1, mount: [0.1, 0.1, 0], yaw_deg: 45}
+  - {name: L1, mount: [0.1, -0.1, 0], yaw_deg: -45}
+nominal_stance: {coxa: 0, femur: 0.3, tibia: -1.7}
+)");
+  try {
+    load_robot_file(path);
+    FAIL() << "a broken robot file was accepted";
+  } catch (const InputError& e) {
+    const std::string all = e.what();
+    EXPECT_NE(all.find(path + ":2:14: body.size: expected a list of 3 numbers"), std::string::npos) << all;
+    EXPECT_NE(all.find(path + ":2:32: body.mass: -1 is below the minimum"), std::string::npos) << all;
+    EXPECT_NE(all.find("body.inertia: moments break the triangle inequality"), std::string::npos) << all;
+    EXPECT_NE(all.find("leg_defaults.links.tibia: is required but missing"), std::string::npos) << all;
+    EXPECT_NE(all.find("leg_defaults.joints.coxa.lower_deg: must be below upper_deg"), std::string::npos) << all;
+    EXPECT_NE(all.find(":9:75: leg_defaults.joints.tibia.damper: unknown key"), std::string::npos) << all;
+    EXPECT_NE(all.find("legs[1].name: leg name 'L1' is used twice"), std::string::npos) << all;
+    // Shared defaults are read once: each of their errors appears once, not once per leg.
+    EXPECT_EQ(e.diagnostics().size(), 8u) << all;
+    // The swapped coxa limits also leave the nominal coxa angle outside them.
+    EXPECT_NE(all.find(":15:24: nominal_stance.coxa: is outside leg L1's joint limits"), std::string::npos) << all;
+  }
+}
+
+TEST(RobotFile, MissingAndMalformedFilesNameTheFile) {
+  EXPECT_THROW(
+      {
+        try {
+          load_robot_file("/nonexistent/robot.yaml");
+        } catch (const InputError& e) {
+          EXPECT_STREQ(e.what(), "/nonexistent/robot.yaml: file not found");
+          throw;
+        }
+      },
+      InputError);
+  const std::string path = write_temp("syntax.yaml", "name: [unclosed\nbody: {");
+  try {
+    load_robot_file(path);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ":", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos) << e.what();
+  }
+  std::string deep;
+  for (int i = 0; i < 200; ++i) deep += "[";
+  const std::string deep_path = write_temp("deep.yaml", deep);
+  EXPECT_THROW(load_robot_file(deep_path), InputError);
+}
+
+}  // namespace
+}  // namespace gaitlab

@@ -1,0 +1,25 @@
+# Plugin modules for the loader tests, each in a folder of its own so a scan of one folder
+# sees exactly one case. None goes into the real plugin folder.
+set(GAITLAB_FIXTURE_DIR ${CMAKE_BINARY_DIR}/test_modules PARENT_SCOPE)
+set(fixture_dir ${CMAKE_BINARY_DIR}/test_modules)
+
+function(fixture name folder source)
+  add_library(fixture_${name} MODULE ${source})
+  target_link_libraries(fixture_${name} PRIVATE gaitlab_core)
+  target_compile_definitions(fixture_${name} PRIVATE ${ARGN})
+  set_target_properties(fixture_${name} PROPERTIES PREFIX "" OUTPUT_NAME gaitlab-gait-${name}
+    LIBRARY_OUTPUT_DIRECTORY ${fixture_dir}/${folder})
+  add_dependencies(gaitlab_test_fixtures fixture_${name})
+endfunction()
+
+add_custom_target(gaitlab_test_fixtures)
+fixture(good good fixture_gait.cpp)
+fixture(dup_a duplicate fixture_gait.cpp)
+fixture(dup_b duplicate fixture_gait.cpp)
+fixture(noentry noentry fixture_broken.cpp FIXTURE_NO_ENTRY)
+fixture(badmagic badmagic fixture_broken.cpp FIXTURE_MAGIC=0x12345678u)
+fixture(badabi badabi fixture_broken.cpp FIXTURE_ABI=999u)
+fixture(badsize badsize fixture_broken.cpp FIXTURE_SIZE=16u)
+fixture(badprefix badprefix fixture_broken.cpp FIXTURE_TYPE="terrain.pretender")
+fixture(baddefault baddefault fixture_broken.cpp FIXTURE_BAD_DEFAULT)
+fixture(unresolved unresolved fixture_broken.cpp FIXTURE_UNRESOLVED)

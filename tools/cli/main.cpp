@@ -1,0 +1,105 @@
+// The gaitlab command: plugins, validate, run.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+
+#include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/pipeline/run.hpp"
+#include "gaitlab/plugin/loader.hpp"
+#include "gaitlab/plugin/schema.hpp"
+#include "gaitlab/version.hpp"
+
+namespace {
+
+std::vector<gaitlab::Override> parse_overrides(const std::vector<std::string>& sets) {
+  std::vector<gaitlab::Override> out;
+  for (const std::string& s : sets) out.push_back(gaitlab::parse_override(s));
+  return out;
+}
+
+int list_plugins() {
+  const auto registry = gaitlab::PluginRegistry::scan(gaitlab::default_plugin_folders());
+  std::cout << "kind        type                      version  summary\n";
+  for (const auto& m : registry.modules()) {
+    const auto& d = m->descriptor();
+    std::printf("%-11s %-25s %-8s %s\n            %s\n", gaitlab::to_string(d.kind), d.type_name,
+                d.version, d.summary, m->path().c_str());
+  }
+  std::cout << "searched:";
+  for (const auto& f : registry.folders()) std::cout << " " << f;
+  std::cout << "\n";
+  for (const auto& p : registry.problems()) std::cerr << "error: " << p << "\n";
+  return registry.problems().empty() ? 0 : 1;
+}
+
+int describe_plugin(const std::string& type) {
+  const auto registry = gaitlab::PluginRegistry::scan(gaitlab::default_plugin_folders());
+  std::string why;
+  const auto module = registry.find(type, why);
+  if (!module) {
+    std::cerr << "error: " << why << "\n";
+    return 1;
+  }
+  const auto& d = module->descriptor();
+  std::cout << d.type_name << " " << d.version << " (" << gaitlab::to_string(d.kind) << ")\n  "
+            << d.summary << "\n  file: " << module->path() << "\nparameters:\n"
+            << gaitlab::describe_schema(gaitlab::schema_of(d));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gaitlab: legged-robot gait analysis, headless, from a config file"};
+  app.set_version_flag("--version", std::string(gaitlab::version()));
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.require_subcommand(1);
+
+  auto* plugins = app.add_subcommand("plugins", "list every plugin found in the search path");
+  auto* describe = plugins->add_subcommand("describe", "print a plugin's parameter schema");
+  std::string describe_type;
+  describe->add_option("TYPE", describe_type, "type name, e.g. gait.wave")->required();
+
+  std::string config_path;
+  std::vector<std::string> sets;
+  auto* validate = app.add_subcommand("validate", "check a config; print every error or the resolved config");
+  validate->add_option("CONFIG", config_path, "pipeline config (YAML)")->required();
+  validate->add_option("--set", sets, "override key.path=value (repeatable)");
+
+  std::string out_dir;
+  auto* run = app.add_subcommand("run", "run a pipeline config");
+  run->add_option("CONFIG", config_path, "pipeline config (YAML)")->required();
+  run->add_option("--set", sets, "override key.path=value (repeatable)");
+  run->add_option("--out", out_dir, "run folder (default: a new folder under output.folder)");
+
+  CLI11_PARSE(app, argc, argv);
+  auto logger = spdlog::stderr_color_mt("gaitlab");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("%^%l%$: %v");
+
+  try {
+    if (plugins->parsed()) return describe->parsed() ? describe_plugin(describe_type) : list_plugins();
+    const auto config = gaitlab::load_pipeline_config(config_path, parse_overrides(sets),
+                                                      gaitlab::default_plugin_folders());
+    if (validate->parsed()) {
+      std::cout << gaitlab::to_yaml_text(config.resolved);
+      return 0;
+    }
+    const auto result = gaitlab::run_pipeline(config, {out_dir});
+    std::cout << result.folder << "\n";
+    return result.completed ? 0 : 1;
+  } catch (const gaitlab::InputError& e) {
+    for (const auto& d : e.diagnostics().items()) std::cerr << d.str() << "\n";
+    std::cerr << e.diagnostics().size() << " error(s); nothing was run\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
