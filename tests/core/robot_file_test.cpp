@@ -70,7 +70,7 @@ nominal_stance: {coxa: 0, femur: 0.3, tibia: -1.7}
     EXPECT_NE(all.find("body.inertia: moments break the triangle inequality"), std::string::npos) << all;
     EXPECT_NE(all.find("leg_defaults.links.tibia: is required but missing"), std::string::npos) << all;
     EXPECT_NE(all.find("leg_defaults.joints.coxa.lower_deg: must be below upper_deg"), std::string::npos) << all;
-    EXPECT_NE(all.find(":9:75: leg_defaults.joints.tibia.damper: unknown key"), std::string::npos) << all;
+    EXPECT_NE(all.find(":10:73: leg_defaults.joints.tibia.damper: unknown key"), std::string::npos) << all;
     EXPECT_NE(all.find("legs[1].name: leg name 'L1' is used twice"), std::string::npos) << all;
     // Shared defaults are read once: each of their errors appears once, not once per leg.
     EXPECT_EQ(e.diagnostics().size(), 8u) << all;
