@@ -273,11 +273,12 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
     YAML::Node task = root["task"];
     if (task.IsDefined() && !task.IsNull() && !task.IsMap()) {
       d.error(location_of(path, task), "task", "expected a map of keys");
-      task = YAML::Node();
+      task = YAML::Node(YAML::NodeType::Undefined);
     }
     YAML::Node resolved_task(YAML::NodeType::Map);
     YAML::Node waypoints_out(YAML::NodeType::Sequence);
-    const YAML::Node waypoints = task.IsDefined() ? task["waypoints"] : YAML::Node();
+    const YAML::Node waypoints =
+        task.IsDefined() && task.IsMap() ? task["waypoints"] : YAML::Node(YAML::NodeType::Undefined);
     if (waypoints.IsDefined()) {
       if (!waypoints.IsSequence() || waypoints.size() == 0) {
         d.error(location_of(path, waypoints), "task.waypoints", "expected a non-empty list of [x, y]");

@@ -1,0 +1,133 @@
+// The pipeline config: every mistake at once with file:line:column, overrides, defaults.
+#include "gaitlab/config/pipeline_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+
+std::vector<std::string> folders() { return {GAITLAB_BUILD_PLUGIN_DIR}; }
+
+// Writes a config beside the real configs so `robot: robots/hexapod.yaml` resolves.
+struct TempConfig {
+  explicit TempConfig(const std::string& text)
+      : path(test::source_path("configs/.test_" + std::to_string(::getpid()) + "_" +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml")) {
+    std::ofstream(path) << text;
+  }
+  ~TempConfig() { std::filesystem::remove(path); }
+  std::string path;
+};
+
+std::vector<std::string> errors_of(const std::string& path, const std::vector<Override>& o = {}) {
+  try {
+    load_pipeline_config(path, o, folders());
+  } catch (const InputError& e) {
+    std::vector<std::string> out;
+    for (const auto& d : e.diagnostics().items()) out.push_back(d.str());
+    return out;
+  }
+  return {};
+}
+
+TEST(Config, ReportsEveryMistakeWithItsPlace) {
+  TempConfig c(R"(robot: robots/hexapod.yaml
+gait:
+  type: gait.wave
+  params:
+    duty_factor: 1.4
+    stride: 3
+terrain:
+  type: terrain.nope
+task:
+  duration: -1
+  waypoints: [[0, 0], [2]]
+outptu: {}
+)");
+  const auto errors = errors_of(c.path);
+  const std::vector<std::string> expected = {
+      c.path + ":5:18: gait.params.duty_factor: 1.4 is above the maximum 0.999",
+      c.path + ":6:5: gait.params.stride: unknown parameter (known: cycle_time, duty_factor, "
+               "step_height, stride_length, offsets)",
+      c.path + ":8:9: terrain.type: no plugin offers type 'terrain.nope' (searched: " +
+          std::filesystem::weakly_canonical(GAITLAB_BUILD_PLUGIN_DIR).string() +
+          "; `gaitlab plugins` lists what is found)",
+      c.path + ":10:13: task.duration: -1 is below the minimum 0.001",
+      c.path + ":11:23: task.waypoints[1]: expected [x, y] in metres",
+      c.path + ":12:1: outptu: unknown key",
+  };
+  EXPECT_EQ(errors, expected);
+}
+
+TEST(Config, FillsInEveryDefault) {
+  TempConfig c("robot: robots/hexapod.yaml\ngait: {type: gait.tripod}\n");
+  const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
+  EXPECT_DOUBLE_EQ(config.gait.params.real("duty_factor"), 0.5);
+  EXPECT_DOUBLE_EQ(config.task.duration, 20.0);
+  EXPECT_EQ(config.task.waypoints.size(), 2u);
+  const YAML::Node r = config.resolved;
+  EXPECT_EQ(r["gait"]["params"]["cycle_time"].as<double>(), 1.0);
+  EXPECT_EQ(r["task"]["control_rate"].as<double>(), 200.0);
+  EXPECT_EQ(r["robot"].as<std::string>(), test::source_path("configs/robots/hexapod.yaml"));
+  // The resolved form is itself a valid config that resolves to the same thing.
+  TempConfig again(to_yaml_text(r));
+  EXPECT_EQ(to_yaml_text(load_pipeline_config(again.path, {}, folders()).resolved), to_yaml_text(r));
+}
+
+TEST(Config, OverridesAreValidatedAndNamedInErrors) {
+  TempConfig c("robot: robots/hexapod.yaml\ngait: {type: gait.wave}\n");
+  const PipelineConfig config = load_pipeline_config(
+      c.path, {parse_override("gait.type=gait.ripple"), parse_override("task.seed=7")}, folders());
+  EXPECT_EQ(config.gait.type, "gait.ripple");
+  EXPECT_EQ(config.task.seed, 7u);
+  EXPECT_EQ(errors_of(c.path, {parse_override("gait.params.duty_factor=1.4")}),
+            std::vector<std::string>{"--set gait.params.duty_factor=1.4: gait.params.duty_factor: "
+                                     "1.4 is above the maximum 0.999"});
+  EXPECT_THROW(parse_override("no_equals_sign"), InputError);
+}
+
+TEST(Config, RefusesAPluginOfTheWrongKind) {
+  TempConfig c("robot: robots/hexapod.yaml\ngait: {type: terrain.flat}\n");
+  const auto errors = errors_of(c.path);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find(":2:14: gait.type: 'terrain.flat' is a terrain plugin"), std::string::npos)
+      << errors[0];
+}
+
+TEST(Config, ReportsRobotFileErrorsInTheirOwnFile) {
+  TempConfig c("robot: robots/missing.yaml\ngait: {type: gait.wave}\n");
+  const auto errors = errors_of(c.path);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find(":1:8: robot: robot file not found: "), std::string::npos) << errors[0];
+}
+
+TEST(Config, MalformedYamlGetsLineAndColumn) {
+  TempConfig c("robot: robots/hexapod.yaml\ngait: {type: gait.wave\n");
+  const auto errors = errors_of(c.path);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].rfind(c.path + ":3:1: YAML syntax error", 0), 0u) << errors[0];
+}
+
+TEST(Config, WrongTypesAreNamed) {
+  TempConfig c(R"(robot: robots/hexapod.yaml
+gait: {type: gait.wave, params: {cycle_time: fast, offsets: 3}}
+task: {seed: 1.5}
+analysers: {type: x}
+plugin_paths: [does/not/exist]
+)");
+  const auto errors = errors_of(c.path);
+  ASSERT_EQ(errors.size(), 5u);
+  EXPECT_NE(errors[0].find(":2:46: gait.params.cycle_time: expected a number"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find(":2:61: gait.params.offsets: expected a list of numbers"), std::string::npos) << errors[1];
+  EXPECT_NE(errors[2].find(":3:14: task.seed: expected a whole number"), std::string::npos) << errors[2];
+  EXPECT_NE(errors[3].find(":4:12: analysers: expected a list"), std::string::npos) << errors[3];
+  EXPECT_NE(errors[4].find(":5:16: plugin_paths[0]: folder not found"), std::string::npos) << errors[4];
+}
+
+}  // namespace
+}  // namespace gaitlab

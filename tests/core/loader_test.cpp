@@ -1,0 +1,131 @@
+// The plugin loader refuses every kind of broken module with one message naming the file.
+#include "gaitlab/plugin/loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include "gaitlab/plugin/gait.hpp"
+#include "gaitlab/plugin/schema.hpp"
+
+namespace gaitlab {
+namespace {
+
+std::string fixture(const std::string& folder, const std::string& name) {
+  return std::string(GAITLAB_FIXTURE_DIR) + "/" + folder + "/gaitlab-gait-" + name + ".so";
+}
+
+// Opening `path` must fail with a message that starts with the path and contains `reason`.
+void expect_refused(const std::string& path, const std::string& reason) {
+  try {
+    PluginModule::open(path);
+    ADD_FAILURE() << path << " was accepted";
+  } catch (const PluginLoadError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind(path + ": ", 0), 0u) << message;
+    EXPECT_NE(message.find(reason), std::string::npos) << message;
+  }
+}
+
+TEST(Loader, OpensAGoodModuleAndCreatesItsPlugin) {
+  auto module = PluginModule::open(fixture("good", "good"));
+  EXPECT_EQ(module->type_name(), "gait.fixture");
+  EXPECT_EQ(module->kind(), PluginKind::Gait);
+  Diagnostics d;
+  const Params params = validate_params(schema_of(module->descriptor()), YAML::Load("{cycle_time: 2.0}"),
+                                        {"test.yaml", "gait.params", ""}, d);
+  ASSERT_TRUE(d.empty()) << d.str();
+  auto gait = create_plugin<Gait>(module, params);
+  EXPECT_DOUBLE_EQ(gait->cycle_time(), 2.0);
+}
+
+TEST(Loader, RefusesAMissingFile) { expect_refused("/nonexistent/gaitlab-gait-x.so", "file not found"); }
+
+TEST(Loader, RefusesAModuleWithoutEntryPoint) {
+  expect_refused(fixture("noentry", "noentry"), "no entry point gaitlab_plugin_descriptor()");
+}
+
+TEST(Loader, RefusesWrongMagic) { expect_refused(fixture("badmagic", "badmagic"), "wrong magic number"); }
+
+TEST(Loader, RefusesAnotherAbiVersion) {
+  expect_refused(fixture("badabi", "badabi"), "built for plugin ABI version 999");
+}
+
+TEST(Loader, RefusesAWrongDescriptorSize) {
+  expect_refused(fixture("badsize", "badsize"), "descriptor size 16 bytes");
+}
+
+TEST(Loader, RefusesATypeNameOfAnotherKind) {
+  expect_refused(fixture("badprefix", "badprefix"), "must start with 'gait.'");
+}
+
+TEST(Loader, RefusesAnInvalidDefault) {
+  expect_refused(fixture("baddefault", "baddefault"), "parameter 'ratio' has an invalid default");
+}
+
+TEST(Loader, RefusesAnUnresolvedSymbol) {
+  expect_refused(fixture("unresolved", "unresolved"), "unresolved symbol");
+}
+
+TEST(Loader, RefusesAModuleInASlotOfAnotherKind) {
+  const std::string path = std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-terrain-flat.so";
+  auto module = PluginModule::open(path);
+  try {
+    create_plugin<Gait>(module, Params{});
+    FAIL() << "a terrain module made a gait";
+  } catch (const PluginLoadError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": offers a terrain plugin (terrain.flat), but a gait plugin is needed here");
+  }
+}
+
+TEST(Loader, NamesBothFilesOfADuplicateTypeName) {
+  const auto registry = PluginRegistry::scan({std::string(GAITLAB_FIXTURE_DIR) + "/duplicate"});
+  ASSERT_EQ(registry.problems().size(), 1u);
+  const std::string& p = registry.problems().front();
+  EXPECT_NE(p.find("'gait.fixture' is offered by more than one module"), std::string::npos) << p;
+  EXPECT_NE(p.find(fixture("duplicate", "dup_a")), std::string::npos) << p;
+  EXPECT_NE(p.find(fixture("duplicate", "dup_b")), std::string::npos) << p;
+  std::string why;
+  EXPECT_EQ(registry.find("gait.fixture", why), nullptr);
+  EXPECT_EQ(why, p);
+}
+
+TEST(Loader, AScanKeepsGoodModulesAndReportsBrokenOnes) {
+  const std::string dir = GAITLAB_FIXTURE_DIR;
+  const auto registry = PluginRegistry::scan({dir + "/good", dir + "/badmagic", dir + "/unresolved",
+                                              dir + "/good", "/nonexistent"});
+  ASSERT_EQ(registry.modules().size(), 1u);  // the second "good" is the same folder
+  EXPECT_EQ(registry.problems().size(), 2u);
+  std::string why;
+  EXPECT_NE(registry.find("gait.fixture", why), nullptr);
+  EXPECT_EQ(registry.find("gait.nothing", why), nullptr);
+  EXPECT_NE(why.find("no plugin offers type 'gait.nothing'"), std::string::npos);
+}
+
+TEST(Loader, AThrowingCreateBecomesALoadErrorNamingTheFile) {
+  auto module = PluginModule::open(fixture("good", "good"));
+  Params params;
+  params.set("cycle_time", 1.0);
+  params.set("fail", true);
+  try {
+    create_plugin<Gait>(module, params);
+    FAIL();
+  } catch (const PluginLoadError& e) {
+    EXPECT_EQ(std::string(e.what()), fixture("good", "good") + ": gait.fixture: asked to fail");
+  }
+}
+
+TEST(Loader, ObjectsKeepTheirModuleLoaded) {
+  PluginPtr<Gait> gait;
+  {
+    auto module = PluginModule::open(fixture("good", "good"));
+    Params params;
+    params.set("cycle_time", 1.0);
+    params.set("fail", false);
+    gait = create_plugin<Gait>(module, params);
+  }  // the last named handle is gone; the object's deleter still holds the module
+  EXPECT_DOUBLE_EQ(gait->cycle_time(), 1.0);
+  gait.reset();
+}
+
+}  // namespace
+}  // namespace gaitlab
