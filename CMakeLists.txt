@@ -53,9 +53,12 @@ add_subdirectory(core)
 add_subdirectory(tools/cli)
 add_subdirectory(plugins)
 
+# GoogleTest is needed by the installed test kit (gaitlab::testing) even without our tests.
+find_package(GTest REQUIRED)
+add_subdirectory(testing)
+
 if(GAITLAB_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
 

@@ -4,7 +4,7 @@ add_subdirectory(plugin_fixtures)
 # Core unit tests: one binary, run test by test so ctest spreads them over both cores.
 file(GLOB GAITLAB_CORE_TESTS CONFIGURE_DEPENDS core/*.cpp)
 add_executable(gaitlab_core_tests ${GAITLAB_CORE_TESTS})
-target_link_libraries(gaitlab_core_tests PRIVATE gaitlab_core GTest::gtest GTest::gtest_main
+target_link_libraries(gaitlab_core_tests PRIVATE gaitlab_core gaitlab_testing GTest::gtest GTest::gtest_main
   gaitlab_warnings)
 target_compile_definitions(gaitlab_core_tests PRIVATE
   GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

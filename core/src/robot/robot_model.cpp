@@ -82,6 +82,8 @@ LegParts read_leg_parts(YamlMap& map) {
 
 }  // namespace
 
+RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path);
+
 RobotModel::RobotModel(std::string name, BodyModel body, std::vector<LegModel> legs,
                        Eigen::Vector3d nominal_stance, std::string source_file)
     : name_(std::move(name)), body_(std::move(body)), legs_(std::move(legs)),
@@ -100,7 +102,14 @@ int RobotModel::leg_index(const std::string& name) const {
 }
 
 RobotModel load_robot_file(const std::string& path) {
-  const YAML::Node root = load_yaml_file(path);
+  return robot_from_yaml(load_yaml_file(path), path);
+}
+
+RobotModel load_robot_text(const std::string& text, const std::string& source_name) {
+  return robot_from_yaml(load_yaml_text(text, source_name), source_name);
+}
+
+RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path) {
   Diagnostics diagnostics;
   YamlMap top(root, path, "", diagnostics);
   if (!top.is_map()) {

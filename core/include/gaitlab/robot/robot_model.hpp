@@ -75,5 +75,7 @@ class RobotModel {
 // Reads a robot file (see configs/robots/hexapod.yaml). Throws InputError listing every
 // error with file:line:column and the key path.
 RobotModel load_robot_file(const std::string& path);
+// The same for robot YAML held in memory; `source_name` stands in for the file name.
+RobotModel load_robot_text(const std::string& text, const std::string& source_name);
 
 }  // namespace gaitlab

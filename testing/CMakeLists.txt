@@ -1,0 +1,15 @@
+# gaitlab::testing: the plugin test kit, installed for third parties' unit tests.
+# The reference hexapod's robot file is compiled in, so tests need no paths.
+file(READ ${PROJECT_SOURCE_DIR}/configs/robots/hexapod.yaml GAITLAB_REFERENCE_HEXAPOD_YAML)
+configure_file(src/reference_hexapod.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/reference_hexapod.cpp @ONLY)
+
+add_library(gaitlab_testing SHARED src/plugin_test_kit.cpp ${CMAKE_CURRENT_BINARY_DIR}/reference_hexapod.cpp)
+add_library(gaitlab::testing ALIAS gaitlab_testing)
+set_target_properties(gaitlab_testing PROPERTIES EXPORT_NAME testing VERSION ${PROJECT_VERSION})
+target_include_directories(gaitlab_testing PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gaitlab_testing PUBLIC gaitlab_core GTest::gtest PRIVATE gaitlab_warnings)
+install(TARGETS gaitlab_testing EXPORT gaitlabTestingTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/gaitlab DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT gaitlabTestingTargets NAMESPACE gaitlab:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gaitlab)

@@ -1,0 +1,82 @@
+// gaitlab::testing: unit-test a plugin the way gaitlab tests its own. Link gaitlab::testing
+// (it brings GoogleTest) and:
+//
+//   auto module = gaitlab::testing::load_module(PATH_TO_MY_PLUGIN);
+//   auto gait = gaitlab::testing::create<gaitlab::Gait>(module, "{cycle_time: 2.0}");
+//   gait->prepare(gaitlab::testing::reference_hexapod());
+//   EXPECT_TRUE(gaitlab::testing::check_gait_contract(*gait, gaitlab::testing::reference_hexapod()));
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gaitlab/plugin/analyser.hpp"
+#include "gaitlab/plugin/controller.hpp"
+#include "gaitlab/plugin/gait.hpp"
+#include "gaitlab/plugin/loader.hpp"
+#include "gaitlab/plugin/params.hpp"
+#include "gaitlab/robot/robot_model.hpp"
+
+namespace gaitlab::testing {
+
+// Opens and checks a module by path; throws PluginLoadError naming the file.
+std::shared_ptr<const PluginModule> load_module(const std::string& path);
+
+// Every error validating `params_yaml` (a YAML map) against the module's schema, formatted
+// as gaitlab prints them ("<params>:1:2: params.key: ..."); empty when valid.
+std::vector<std::string> validation_errors(const PluginModule& module, const std::string& params_yaml);
+
+// Validated params; throws InputError listing the errors.
+Params validated_params(const PluginModule& module, const std::string& params_yaml);
+
+// Creates a plugin of the module's kind from YAML params (defaults filled in).
+template <class Interface>
+PluginPtr<Interface> create(const std::shared_ptr<const PluginModule>& module,
+                            const std::string& params_yaml = "{}") {
+  return create_plugin<Interface>(module, validated_params(*module, params_yaml));
+}
+
+// The reference hexapod of MODEL.md (the same file as configs/robots/hexapod.yaml,
+// compiled into the kit).
+const RobotModel& reference_hexapod();
+
+// A state of `robot` standing in its nominal stance, body level at the origin, every foot
+// in contact, at time t.
+RobotState standing_state(const RobotModel& robot, double t = 0.0);
+
+// The phases of every leg at t.
+std::vector<LegPhase> phases_at(Gait& gait, const RobotModel& robot, double t,
+                                const RobotState* state = nullptr);
+
+// One controller step.
+JointCommand command_for(Controller& controller, const RobotState& measured,
+                         const JointTargets& desired);
+
+// An analyser driven over hand-made states: what it recorded, raised and summarised.
+struct AnalyserOutput {
+  std::vector<std::string> channels;             // "name[unit]"
+  std::vector<std::vector<double>> rows;         // one per observed step
+  std::vector<Event> events;
+  SummarySection summary;
+};
+AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
+                            const std::vector<RobotState>& states);
+
+struct GaitContractOptions {
+  int samples_per_cycle = 2000;  // time resolution of the checks
+  int cycles = 3;                // how many cycles are sampled
+};
+
+// The contract every gait keeps, for any gait plugin: phases and progress in [0, 1); each
+// leg's cycle phase advances continuously at 1 / cycle_time; swing exactly when the cycle
+// phase is below 1 - duty factor; the measured share of stance equals the declared duty
+// factor; the pattern repeats after cycle_time; and, for a gait that claims static
+// stability, the centre of mass stays inside the support polygon of the stance feet of
+// the nominal stance. `gait` must be prepared for `robot`.
+::testing::AssertionResult check_gait_contract(Gait& gait, const RobotModel& robot,
+                                               const GaitContractOptions& options = {});
+
+}  // namespace gaitlab::testing

@@ -1,0 +1,189 @@
+#include "gaitlab/testing/plugin_test_kit.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/plugin/schema.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+#include "gaitlab/robot/stability.hpp"
+
+namespace gaitlab::testing {
+
+extern const char* const kReferenceHexapodYaml;  // generated from configs/robots/hexapod.yaml
+
+namespace {
+
+Params validate(const PluginModule& module, const std::string& params_yaml, Diagnostics& d) {
+  const YAML::Node node = load_yaml_text(params_yaml, "<params>");
+  return validate_params(schema_of(module.descriptor()), node, {"<params>", "params", ""}, d);
+}
+
+// Distance between two phases on the unit circle.
+double circular_distance(double a, double b) {
+  const double d = std::abs(a - b);
+  return std::min(d, 1.0 - d);
+}
+
+class RecordingSink : public AnalysisSink {
+ public:
+  int declare_channel(const std::string& name, const std::string& unit) override {
+    channels.push_back(name + "[" + unit + "]");
+    row.push_back(0.0);
+    return static_cast<int>(channels.size() - 1);
+  }
+  void set(int channel, double value) override { row.at(static_cast<std::size_t>(channel)) = value; }
+  void raise(Event event) override { events.push_back(std::move(event)); }
+  std::vector<std::string> channels;
+  std::vector<double> row;
+  std::vector<Event> events;
+};
+
+}  // namespace
+
+std::shared_ptr<const PluginModule> load_module(const std::string& path) { return PluginModule::open(path); }
+
+std::vector<std::string> validation_errors(const PluginModule& module, const std::string& params_yaml) {
+  Diagnostics d;
+  validate(module, params_yaml, d);
+  std::vector<std::string> out;
+  for (const auto& item : d.items()) out.push_back(item.str());
+  return out;
+}
+
+Params validated_params(const PluginModule& module, const std::string& params_yaml) {
+  Diagnostics d;
+  Params p = validate(module, params_yaml, d);
+  if (!d.empty()) throw InputError(std::move(d));
+  return p;
+}
+
+const RobotModel& reference_hexapod() {
+  static const RobotModel model = load_robot_text(kReferenceHexapodYaml, "reference_hexapod.yaml");
+  return model;
+}
+
+RobotState standing_state(const RobotModel& robot, double t) {
+  RobotState s(robot);
+  s.time = t;
+  const Eigen::Vector3d foot = leg_forward_kinematics(robot.leg(0), robot.nominal_stance());
+  s.body.position = {0, 0, -foot.z() + robot.leg(0).foot_radius};
+  for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+    s.q.segment<3>(static_cast<Eigen::Index>(3 * leg)) = robot.nominal_stance();
+    const Eigen::Vector3d p = s.body.position + leg_to_body(robot.leg(leg), leg_forward_kinematics(robot.leg(leg), robot.nominal_stance()));
+    s.feet[leg].in_contact = true;
+    s.feet[leg].point = {p.x(), p.y(), 0.0};
+  }
+  return s;
+}
+
+std::vector<LegPhase> phases_at(Gait& gait, const RobotModel& robot, double t, const RobotState* state) {
+  std::vector<LegPhase> out(robot.leg_count());
+  gait.phases(t, state, out);
+  return out;
+}
+
+JointCommand command_for(Controller& controller, const RobotState& measured, const JointTargets& desired) {
+  JointCommand command;
+  controller.compute(measured, desired, command);
+  return command;
+}
+
+AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot, const std::vector<RobotState>& states) {
+  RecordingSink sink;
+  analyser.prepare(robot, sink);
+  AnalyserOutput out;
+  const JointTargets desired{Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count())),
+                             Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count())),
+                             Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count()))};
+  const JointCommand command;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    analyser.observe({states[i], desired, command, i}, sink);
+    out.rows.push_back(sink.row);
+  }
+  out.channels = sink.channels;
+  out.events = sink.events;
+  out.summary = analyser.finish();
+  return out;
+}
+
+::testing::AssertionResult check_gait_contract(Gait& gait, const RobotModel& robot,
+                                               const GaitContractOptions& options) {
+  const double period = gait.cycle_time();
+  const double duty = gait.duty_factor();
+  if (!(period > 0) || !(duty > 0 && duty < 1)) {
+    return ::testing::AssertionFailure() << "cycle_time " << period << " and duty_factor " << duty
+                                         << " must be positive, the duty below 1";
+  }
+  const std::size_t legs = robot.leg_count();
+  const double dt = period / options.samples_per_cycle;
+  const int samples = options.samples_per_cycle * options.cycles;
+  // Whole-robot centre of mass and the feet in the nominal stance, body frame.
+  Eigen::Vector3d com = robot.body().mass * robot.body().com;
+  std::vector<Eigen::Vector2d> feet;
+  for (const LegModel& leg : robot.legs()) {
+    const LegFrames f = leg_frames(leg, robot.nominal_stance());
+    for (int i = 0; i < 3; ++i) com += leg.links[i].mass * leg_to_body(leg, f.link_com[i]);
+    feet.push_back(leg_to_body(leg, f.foot).head<2>());
+  }
+  com /= robot.total_mass();
+
+  std::vector<int> stance_samples(legs, 0);
+  std::vector<LegPhase> previous;
+  double worst_margin = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < samples; ++k) {
+    const double t = k * dt;
+    const std::vector<LegPhase> now = phases_at(gait, robot, t);
+    const std::vector<LegPhase> later = phases_at(gait, robot, t + period);
+    std::vector<Eigen::Vector2d> support;
+    for (std::size_t i = 0; i < legs; ++i) {
+      const LegPhase& p = now[i];
+      const std::string where = "leg " + robot.leg(i).name + " at t = " + std::to_string(t) + " s: ";
+      if (!(p.cycle >= 0 && p.cycle < 1) || !(p.progress >= 0 && p.progress < 1)) {
+        return ::testing::AssertionFailure() << where << "cycle " << p.cycle << " or progress "
+                                             << p.progress << " is outside [0, 1)";
+      }
+      // Exactly at a switch a rounding may put the leg on either side: only judge away from it.
+      const double to_switch = std::min(circular_distance(p.cycle, 0.0), circular_distance(p.cycle, 1 - duty));
+      if (to_switch > 1e-9 && p.swing != (p.cycle < 1 - duty)) {
+        return ::testing::AssertionFailure() << where << "swing is " << p.swing << " at cycle phase "
+                                             << p.cycle << " with duty factor " << duty;
+      }
+      if (circular_distance(later[i].cycle, p.cycle) > 1e-9 ||
+          (to_switch > 1e-9 && later[i].swing != p.swing)) {
+        return ::testing::AssertionFailure() << where << "the pattern does not repeat after "
+                                             << period << " s";
+      }
+      if (!previous.empty() &&
+          std::abs(circular_distance(p.cycle, previous[i].cycle) - dt / period) > 1e-9) {
+        return ::testing::AssertionFailure() << where << "the cycle phase jumps from "
+                                             << previous[i].cycle << " to " << p.cycle;
+      }
+      if (!p.swing) {
+        ++stance_samples[i];
+        support.push_back(feet[i]);
+      }
+    }
+    if (gait.statically_stable()) {
+      const double margin = static_stability_margin(support, com.head<2>());
+      worst_margin = std::min(worst_margin, margin);
+      if (!(margin > 0)) {
+        return ::testing::AssertionFailure()
+               << "claims static stability, but at t = " << t << " s the centre of mass is "
+               << -margin << " m outside the support polygon of " << support.size() << " feet";
+      }
+    }
+    previous = now;
+  }
+  for (std::size_t i = 0; i < legs; ++i) {
+    const double measured = static_cast<double>(stance_samples[i]) / samples;
+    // Sampling resolves the share to one sample per cycle at each switch.
+    if (std::abs(measured - duty) > 2.0 / options.samples_per_cycle) {
+      return ::testing::AssertionFailure() << "leg " << robot.leg(i).name << " is on the ground "
+                                           << measured << " of the time; the gait declares " << duty;
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace gaitlab::testing
