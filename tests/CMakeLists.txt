@@ -16,3 +16,10 @@ add_dependencies(gaitlab_core_tests gaitlab_test_fixtures gaitlab
 gtest_discover_tests(gaitlab_core_tests DISCOVERY_TIMEOUT 60)
 # GCC 12 flags malloc/free inside replaced operator new/delete as mismatched: they are not.
 set_source_files_properties(core/alloc_counter.cpp PROPERTIES COMPILE_OPTIONS -Wno-mismatched-new-delete)
+
+# Packaging: install, build tests/external_plugin against the install, run its tests and its
+# plugin. Not under the sanitizers: it checks the package, and an ASan-built core cannot be
+# loaded by an uninstrumented downstream program.
+add_test(NAME downstream_external_plugin
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/external_plugin/downstream_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(downstream_external_plugin PROPERTIES LABELS no_asan TIMEOUT 600)

@@ -190,36 +190,42 @@ Params validate_params(Schema schema, const YAML::Node& node, const ParamSource&
     diagnostics.error(location_of(source.file, node), source.key_path, "expected a map of parameters");
     return params;
   }
+  // Given values in the order they are written, so errors come in document order.
   if (given) {
     for (const auto& kv : node) {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "<complex key>";
-      bool known = false;
-      for (const ParamSpec& spec : schema) known = known || key == spec.name;
-      for (const std::string& other : source.other_keys) known = known || key == other;
-      if (!known) {
-        std::string names;
-        for (const ParamSpec& spec : schema) names += (names.empty() ? "" : ", ") + std::string(spec.name);
-        diagnostics.error(location_of(source.file, kv.first), path_of(key),
-                          "unknown parameter" + (names.empty() ? std::string(" (this plugin takes none)")
-                                                               : " (known: " + names + ")"));
+      const ParamSpec* spec = nullptr;
+      for (const ParamSpec& s : schema) {
+        if (key == s.name) spec = &s;
       }
+      if (spec != nullptr) {
+        ParamValue value;
+        if (read_value(*spec, kv.second, source, path_of(key), diagnostics, value)) {
+          params.set(key, std::move(value));
+        }
+        continue;
+      }
+      if (std::find(source.other_keys.begin(), source.other_keys.end(), key) != source.other_keys.end()) {
+        continue;
+      }
+      std::string names;
+      for (const ParamSpec& s : schema) names += (names.empty() ? "" : ", ") + std::string(s.name);
+      diagnostics.error(location_of(source.file, kv.first), path_of(key),
+                        "unknown parameter" + (names.empty() ? std::string(" (this plugin takes none)")
+                                                             : " (known: " + names + ")"));
     }
   }
+  // Then the defaults of everything not given.
   for (const ParamSpec& spec : schema) {
+    if (given && node[spec.name].IsDefined()) continue;
     const std::string path = path_of(spec.name);
-    ParamValue value;
-    if (given && node[spec.name].IsDefined()) {
-      if (read_value(spec, node[spec.name], source, path, diagnostics, value)) {
-        params.set(spec.name, std::move(value));
-      }
-      continue;
-    }
     if (spec.default_value == nullptr) {
       diagnostics.error(location_of(source.file, given ? node : YAML::Node()), path,
                         "is required but missing");
       continue;
     }
     // Defaults were checked when the module was opened; a Path default resolves like a value.
+    ParamValue value;
     if (read_value(spec, YAML::Load(spec.default_value), source, path, diagnostics, value)) {
       params.set(spec.name, std::move(value));
     }

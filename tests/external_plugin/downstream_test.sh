@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The downstream test: install gaitlab into a temporary prefix, build this folder's plugin
+# project against the installed package only, run its unit tests with ctest, then find,
+# describe, validate and run the plugin from a config through GAITLAB_PLUGIN_PATH.
+# Usage: downstream_test.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1
+here=$2/tests/external_plugin
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S "$here" -B "$work/ext" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+  "${launcher[@]}" >/dev/null
+cmake --build "$work/ext" -j2 >/dev/null
+ctest --test-dir "$work/ext" --output-on-failure
+
+gaitlab=$work/prefix/bin/gaitlab
+export GAITLAB_PLUGIN_PATH=$work/ext/plugins
+listing=$("$gaitlab" plugins)
+echo "$listing"
+grep -q "gait.tetrapod" <<<"$listing"
+# The installed gaitlab finds its built-ins in the prefix, never in the build tree.
+grep -q "$work/prefix/lib/gaitlab/plugins/gaitlab-gait-wave.so" <<<"$listing"
+! grep -q "$build/lib" <<<"$listing"
+"$gaitlab" plugins describe gait.tetrapod | grep -q "cycle_time (real, s)  default: 1.5"
+
+sed "s|@ROBOT@|$work/prefix/share/gaitlab/configs/robots/hexapod.yaml|" \
+  "$here/walk_tetrapod.yaml.in" >"$work/walk_tetrapod.yaml"
+"$gaitlab" validate "$work/walk_tetrapod.yaml" | grep -q "type: gait.tetrapod"
+"$gaitlab" run "$work/walk_tetrapod.yaml" --out "$work/run"
+grep -q '"arrived": true' "$work/run/summary.json"
+grep -q '"type": "gait.tetrapod"' "$work/run/summary.json"
+echo "downstream test passed"
