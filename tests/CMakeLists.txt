@@ -5,6 +5,7 @@ add_subdirectory(plugin_fixtures)
 file(GLOB GAITLAB_CORE_TESTS CONFIGURE_DEPENDS core/*.cpp)
 add_executable(gaitlab_core_tests ${GAITLAB_CORE_TESTS})
 target_link_libraries(gaitlab_core_tests PRIVATE gaitlab_core gaitlab_testing GTest::gtest GTest::gtest_main
+  nlohmann_json::nlohmann_json
   gaitlab_warnings)
 target_compile_definitions(gaitlab_core_tests PRIVATE
   GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

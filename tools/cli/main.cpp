@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app.require_subcommand(1);
+  app.fallthrough();  // --log-level may come after the subcommand too
 
   auto* plugins = app.add_subcommand("plugins", "list every plugin found in the search path");
   auto* describe = plugins->add_subcommand("describe", "print a plugin's parameter schema");

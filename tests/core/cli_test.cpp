@@ -1,0 +1,109 @@
+// The gaitlab command, end to end: its output, exit codes and run folder.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string out;  // stdout and stderr together
+};
+
+Result gaitlab_cli(const std::string& args) {
+  const std::string command = std::string(GAITLAB_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Cli, ListsTheBuiltInPlugins) {
+  const Result r = gaitlab_cli("plugins");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  for (const char* type : {"gait.wave", "gait.ripple", "gait.tripod", "terrain.flat"}) {
+    EXPECT_NE(r.out.find(type), std::string::npos) << type << "\n" << r.out;
+  }
+}
+
+TEST(Cli, DescribesASchema) {
+  const Result r = gaitlab_cli("plugins describe terrain.flat");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("friction (real)  default: 0.8  [min 0.0, max 10.0]"), std::string::npos) << r.out;
+  EXPECT_EQ(gaitlab_cli("plugins describe gait.none").exit_code, 1);
+}
+
+TEST(Cli, ValidatePrintsEveryErrorAndFails) {
+  const auto path = test::source_path("configs/.cli_test_bad.yaml");
+  std::ofstream(path) << "robot: robots/hexapod.yaml\ngait: {type: gait.wave, params: {duty_factor: 2}}\n"
+                         "task: {control_rate: 0}\n";
+  const Result r = gaitlab_cli("validate " + path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find(path + ":2:47: gait.params.duty_factor: 2 is above the maximum 0.999"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(path + ":3:22: task.control_rate: 0 is below the minimum 1.0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 error(s); nothing was run"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ValidatePrintsTheResolvedConfig) {
+  const Result r = gaitlab_cli("validate " + test::source_path("configs/default.yaml") +
+                               " --set gait.type=gait.wave");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("type: gait.wave"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("duty_factor: 0.8333333333333334"), std::string::npos) << r.out;
+}
+
+TEST(Cli, RunWritesACompleteRunFolder) {
+  const auto out = std::filesystem::temp_directory_path() / ("gaitlab_cli_run_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  const Result r = gaitlab_cli("run " + test::source_path("configs/default.yaml") + " --out " + out.string() +
+                               " --set gait.type=gait.tripod --log-level warn");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* f : {"config.resolved.yaml", "timeseries.csv", "events.csv", "summary.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  }
+  const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+  EXPECT_EQ(summary["plugins"]["gait"]["type"], "gait.tripod");
+  EXPECT_EQ(summary["run"]["arrived"], true);
+  EXPECT_NEAR(summary["run"]["distance_travelled"].get<double>(), 2.0, 1e-12);
+  // Tripod: 0.06 m per 0.5 s of stance is 0.12 m/s, so 2 m take 16.67 s.
+  EXPECT_NEAR(summary["run"]["sim_time"].get<double>(), 2.0 / 0.12, 0.01);
+  const std::string csv = read(out / "timeseries.csv");
+  EXPECT_EQ(csv.rfind("time[s],body_x[m],body_y[m],body_z[m],L1_swing[bool],L1_q_coxa[rad]", 0), 0u);
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  // The same config and seed give the same bytes.
+  const auto again = out.string() + "_again";
+  ASSERT_EQ(gaitlab_cli("run " + test::source_path("configs/default.yaml") + " --out " + again +
+                        " --set gait.type=gait.tripod --log-level warn").exit_code, 0);
+  EXPECT_EQ(read(out / "timeseries.csv"), read(std::filesystem::path(again) / "timeseries.csv"));
+  std::filesystem::remove_all(out);
+  std::filesystem::remove_all(again);
+}
+
+TEST(Cli, BadArgumentsFailWithAMessage) {
+  EXPECT_NE(gaitlab_cli("run").exit_code, 0);
+  const Result r = gaitlab_cli("run /nonexistent.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("/nonexistent.yaml: file not found"), std::string::npos) << r.out;
+  EXPECT_NE(gaitlab_cli("validate " + test::source_path("configs/default.yaml") + " --set nokey").exit_code, 0);
+}
+
+}  // namespace
+}  // namespace gaitlab
