@@ -14,8 +14,8 @@
 
 namespace {
 
-using gaitlab::LegModel;
 using Eigen::Vector3d;
+using gaitlab::LegModel;
 
 constexpr int kPostures = 1024;  // cycled through so no result can be folded at compile time
 
@@ -28,7 +28,8 @@ const Inputs& inputs() {
   static const Inputs in = [] {
     Inputs i;
     std::mt19937_64 rng(1);
-    std::uniform_real_distribution<double> coxa(-0.8, 0.8), femur(-0.5, 0.8), tibia(-2.2, -1.0), rate(-3, 3);
+    std::uniform_real_distribution<double> coxa(-0.8, 0.8), femur(-0.5, 0.8), tibia(-2.2, -1.0),
+        rate(-3, 3);
     const LegModel& leg = gaitlab::testing::reference_hexapod().leg(0);
     for (int k = 0; k < kPostures; ++k) {
       i.q[k] = {coxa(rng), femur(rng), tibia(rng)};
@@ -57,25 +58,38 @@ void run_all_legs(benchmark::State& state, Kernel kernel) {
 }
 
 void BM_ForwardKinematics(benchmark::State& s) {
-  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) { return gaitlab::leg_forward_kinematics(l, i.q[k]); });
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return gaitlab::leg_forward_kinematics(l, i.q[k]);
+  });
 }
 void BM_InverseKinematics(benchmark::State& s) {
-  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) { return gaitlab::leg_inverse_kinematics(l, i.foot[k]); });
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return gaitlab::leg_inverse_kinematics(l, i.foot[k]);
+  });
 }
 void BM_Jacobian(benchmark::State& s) {
-  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) { return gaitlab::leg_jacobian(l, i.q[k]); });
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return gaitlab::leg_jacobian(l, i.q[k]);
+  });
 }
 void BM_JacobianDot(benchmark::State& s) {
-  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) { return gaitlab::leg_jacobian_dot(l, i.q[k], i.qd[k]); });
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return gaitlab::leg_jacobian_dot(l, i.q[k], i.qd[k]);
+  });
 }
 void BM_MassMatrix(benchmark::State& s) {
-  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) { return gaitlab::mass_matrix(l, i.q[k]); });
+  run_all_legs(
+      s, [](const LegModel& l, const Inputs& i, int k) { return gaitlab::mass_matrix(l, i.q[k]); });
 }
 void BM_Coriolis(benchmark::State& s) {
-  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) { return gaitlab::coriolis_torque(l, i.q[k], i.qd[k]); });
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return gaitlab::coriolis_torque(l, i.q[k], i.qd[k]);
+  });
 }
 void BM_Gravity(benchmark::State& s) {
-  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) { return gaitlab::gravity_torque(l, i.q[k], i.gravity); });
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return gaitlab::gravity_torque(l, i.q[k], i.gravity);
+  });
 }
 void BM_InverseDynamics(benchmark::State& s) {
   run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
@@ -109,10 +123,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::Finalize();
     const auto base = ns_per_leg_.find("BM_ForwardKinematics");
     if (base == ns_per_leg_.end()) return;
-    std::printf("\n%-24s %12s %12s %10s\n", "kernel (one leg)", "ns per call", "6 legs, ns", "x FK");
+    std::printf("\n%-24s %12s %12s %10s\n", "kernel (one leg)", "ns per call", "6 legs, ns",
+                "x FK");
     for (const std::string& name : order_) {
       const double ns = ns_per_leg_[name];
-      std::printf("%-24s %12.1f %12.1f %10.2f\n", name.substr(3).c_str(), ns, 6 * ns, ns / base->second);
+      std::printf("%-24s %12.1f %12.1f %10.2f\n", name.substr(3).c_str(), ns, 6 * ns,
+                  ns / base->second);
     }
   }
 

@@ -1,5 +1,7 @@
 #include "gaitlab/version.hpp"
 
 namespace gaitlab {
-const char* version() { return GAITLAB_VERSION; }
+const char* version() {
+  return GAITLAB_VERSION;
+}
 }  // namespace gaitlab

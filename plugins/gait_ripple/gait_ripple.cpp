@@ -9,8 +9,12 @@ class RippleGait : public gaitlab::PeriodicGait {
  public:
   explicit RippleGait(const gaitlab::Params& p)
       : PeriodicGait(p,
-                     {{"L3", 0.0}, {"L2", 1.0 / 3}, {"L1", 2.0 / 3},
-                      {"R3", 1.0 / 2}, {"R2", 5.0 / 6}, {"R1", 1.0 / 6}},
+                     {{"L3", 0.0},
+                      {"L2", 1.0 / 3},
+                      {"L1", 2.0 / 3},
+                      {"R3", 1.0 / 2},
+                      {"R2", 5.0 / 6},
+                      {"R1", 1.0 / 6}},
                      true) {}
 };
 

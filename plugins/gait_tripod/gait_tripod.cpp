@@ -9,12 +9,12 @@ class TripodGait : public gaitlab::PeriodicGait {
  public:
   explicit TripodGait(const gaitlab::Params& p)
       : PeriodicGait(p,
-                     {{"L1", 0.0}, {"R2", 0.0}, {"L3", 0.0},
-                      {"R1", 0.5}, {"L2", 0.5}, {"R3", 0.5}},
+                     {{"L1", 0.0}, {"R2", 0.0}, {"L3", 0.0}, {"R1", 0.5}, {"L2", 0.5}, {"R3", 0.5}},
                      true) {}
 };
 
-constexpr gaitlab::ParamSpec kParams[] = {GAITLAB_PERIODIC_GAIT_PARAMS("1.0", "0.5", "0.03", "0.06")};
+constexpr gaitlab::ParamSpec kParams[] = {
+    GAITLAB_PERIODIC_GAIT_PARAMS("1.0", "0.5", "0.03", "0.06")};
 
 }  // namespace
 

@@ -9,8 +9,12 @@ class WaveGait : public gaitlab::PeriodicGait {
  public:
   explicit WaveGait(const gaitlab::Params& p)
       : PeriodicGait(p,
-                     {{"L3", 0.0 / 6}, {"L2", 1.0 / 6}, {"L1", 2.0 / 6},
-                      {"R3", 3.0 / 6}, {"R2", 4.0 / 6}, {"R1", 5.0 / 6}},
+                     {{"L3", 0.0 / 6},
+                      {"L2", 1.0 / 6},
+                      {"L1", 2.0 / 6},
+                      {"R3", 3.0 / 6},
+                      {"R2", 4.0 / 6},
+                      {"R1", 5.0 / 6}},
                      true) {}
 };
 

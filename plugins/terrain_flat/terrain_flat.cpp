@@ -6,7 +6,9 @@ namespace {
 class FlatTerrain : public gaitlab::TerrainSource {
  public:
   explicit FlatTerrain(const gaitlab::Params& p)
-      : size_(p.real("size")), height_(p.real("height")), friction_(p.real("friction")),
+      : size_(p.real("size")),
+        height_(p.real("height")),
+        friction_(p.real("friction")),
         resolution_(p.real("resolution")) {}
 
   gaitlab::Heightfield produce(const gaitlab::TerrainRequest& /*request*/) override {
@@ -18,10 +20,12 @@ class FlatTerrain : public gaitlab::TerrainSource {
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {
-    gaitlab::real_param("size", "10.0", 0.1, 1e4, "m", "side of the square of ground, centred on the origin"),
+    gaitlab::real_param("size", "10.0", 0.1, 1e4, "m",
+                        "side of the square of ground, centred on the origin"),
     gaitlab::real_param("height", "0.0", -1e4, 1e4, "m", "ground height"),
     gaitlab::real_param("friction", "0.8", 0.0, 10.0, "", "Coulomb friction coefficient"),
-    gaitlab::real_param("resolution", "0.5", 0.001, 100.0, "m", "grid spacing (flat: only the grid's size)"),
+    gaitlab::real_param("resolution", "0.5", 0.001, 100.0, "m",
+                        "grid spacing (flat: only the grid's size)"),
 };
 
 }  // namespace

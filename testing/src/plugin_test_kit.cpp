@@ -32,7 +32,9 @@ class RecordingSink : public AnalysisSink {
     row.push_back(0.0);
     return static_cast<int>(channels.size() - 1);
   }
-  void set(int channel, double value) override { row.at(static_cast<std::size_t>(channel)) = value; }
+  void set(int channel, double value) override {
+    row.at(static_cast<std::size_t>(channel)) = value;
+  }
   void raise(Event event) override { events.push_back(std::move(event)); }
   std::vector<std::string> channels;
   std::vector<double> row;
@@ -41,9 +43,12 @@ class RecordingSink : public AnalysisSink {
 
 }  // namespace
 
-std::shared_ptr<const PluginModule> load_module(const std::string& path) { return PluginModule::open(path); }
+std::shared_ptr<const PluginModule> load_module(const std::string& path) {
+  return PluginModule::open(path);
+}
 
-std::vector<std::string> validation_errors(const PluginModule& module, const std::string& params_yaml) {
+std::vector<std::string> validation_errors(const PluginModule& module,
+                                           const std::string& params_yaml) {
   Diagnostics d;
   validate(module, params_yaml, d);
   std::vector<std::string> out;
@@ -70,26 +75,31 @@ RobotState standing_state(const RobotModel& robot, double t) {
   s.body.position = {0, 0, -foot.z() + robot.leg(0).foot_radius};
   for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
     s.q.segment<3>(static_cast<Eigen::Index>(3 * leg)) = robot.nominal_stance();
-    const Eigen::Vector3d p = s.body.position + leg_to_body(robot.leg(leg), leg_forward_kinematics(robot.leg(leg), robot.nominal_stance()));
+    const Eigen::Vector3d p =
+        s.body.position +
+        leg_to_body(robot.leg(leg), leg_forward_kinematics(robot.leg(leg), robot.nominal_stance()));
     s.feet[leg].in_contact = true;
     s.feet[leg].point = {p.x(), p.y(), 0.0};
   }
   return s;
 }
 
-std::vector<LegPhase> phases_at(Gait& gait, const RobotModel& robot, double t, const RobotState* state) {
+std::vector<LegPhase> phases_at(Gait& gait, const RobotModel& robot, double t,
+                                const RobotState* state) {
   std::vector<LegPhase> out(robot.leg_count());
   gait.phases(t, state, out);
   return out;
 }
 
-JointCommand command_for(Controller& controller, const RobotState& measured, const JointTargets& desired) {
+JointCommand command_for(Controller& controller, const RobotState& measured,
+                         const JointTargets& desired) {
   JointCommand command;
   controller.compute(measured, desired, command);
   return command;
 }
 
-AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot, const std::vector<RobotState>& states) {
+AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
+                            const std::vector<RobotState>& states) {
   RecordingSink sink;
   analyser.prepare(robot, sink);
   AnalyserOutput out;
@@ -138,26 +148,29 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot, const s
     std::vector<Eigen::Vector2d> support;
     for (std::size_t i = 0; i < legs; ++i) {
       const LegPhase& p = now[i];
-      const std::string where = "leg " + robot.leg(i).name + " at t = " + std::to_string(t) + " s: ";
+      const std::string where =
+          "leg " + robot.leg(i).name + " at t = " + std::to_string(t) + " s: ";
       if (!(p.cycle >= 0 && p.cycle < 1) || !(p.progress >= 0 && p.progress < 1)) {
         return ::testing::AssertionFailure() << where << "cycle " << p.cycle << " or progress "
                                              << p.progress << " is outside [0, 1)";
       }
       // Exactly at a switch a rounding may put the leg on either side: only judge away from it.
-      const double to_switch = std::min(circular_distance(p.cycle, 0.0), circular_distance(p.cycle, 1 - duty));
+      const double to_switch =
+          std::min(circular_distance(p.cycle, 0.0), circular_distance(p.cycle, 1 - duty));
       if (to_switch > 1e-9 && p.swing != (p.cycle < 1 - duty)) {
-        return ::testing::AssertionFailure() << where << "swing is " << p.swing << " at cycle phase "
-                                             << p.cycle << " with duty factor " << duty;
+        return ::testing::AssertionFailure()
+               << where << "swing is " << p.swing << " at cycle phase " << p.cycle
+               << " with duty factor " << duty;
       }
       if (circular_distance(later[i].cycle, p.cycle) > 1e-9 ||
           (to_switch > 1e-9 && later[i].swing != p.swing)) {
-        return ::testing::AssertionFailure() << where << "the pattern does not repeat after "
-                                             << period << " s";
+        return ::testing::AssertionFailure()
+               << where << "the pattern does not repeat after " << period << " s";
       }
       if (!previous.empty() &&
           std::abs(circular_distance(p.cycle, previous[i].cycle) - dt / period) > 1e-9) {
-        return ::testing::AssertionFailure() << where << "the cycle phase jumps from "
-                                             << previous[i].cycle << " to " << p.cycle;
+        return ::testing::AssertionFailure()
+               << where << "the cycle phase jumps from " << previous[i].cycle << " to " << p.cycle;
       }
       if (!p.swing) {
         ++stance_samples[i];
@@ -179,8 +192,9 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot, const s
     const double measured = static_cast<double>(stance_samples[i]) / samples;
     // Sampling resolves the share to one sample per cycle at each switch.
     if (std::abs(measured - duty) > 2.0 / options.samples_per_cycle) {
-      return ::testing::AssertionFailure() << "leg " << robot.leg(i).name << " is on the ground "
-                                           << measured << " of the time; the gait declares " << duty;
+      return ::testing::AssertionFailure()
+             << "leg " << robot.leg(i).name << " is on the ground " << measured
+             << " of the time; the gait declares " << duty;
     }
   }
   return ::testing::AssertionSuccess();

@@ -9,7 +9,9 @@ std::atomic<long> g_allocations{0};
 }
 
 namespace gaitlab::test {
-long allocation_count() { return g_allocations.load(std::memory_order_relaxed); }
+long allocation_count() {
+  return g_allocations.load(std::memory_order_relaxed);
+}
 }  // namespace gaitlab::test
 
 void* operator new(std::size_t n) {
@@ -17,5 +19,9 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}

@@ -46,19 +46,25 @@ TEST(Cli, ListsTheBuiltInPlugins) {
 TEST(Cli, DescribesASchema) {
   const Result r = gaitlab_cli("plugins describe terrain.flat");
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("friction (real)  default: 0.8  [min 0.0, max 10.0]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("friction (real)  default: 0.8  [min 0.0, max 10.0]"), std::string::npos)
+      << r.out;
   EXPECT_EQ(gaitlab_cli("plugins describe gait.none").exit_code, 1);
 }
 
 TEST(Cli, ValidatePrintsEveryErrorAndFails) {
   const auto path = test::source_path("configs/.cli_test_bad.yaml");
-  std::ofstream(path) << "robot: robots/hexapod.yaml\ngait: {type: gait.wave, params: {duty_factor: 2}}\n"
-                         "task: {control_rate: 0}\n";
+  std::ofstream(path)
+      << "robot: robots/hexapod.yaml\ngait: {type: gait.wave, params: {duty_factor: 2}}\n"
+         "task: {control_rate: 0}\n";
   const Result r = gaitlab_cli("validate " + path);
   std::filesystem::remove(path);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.out.find(path + ":2:47: gait.params.duty_factor: 2 is above the maximum 0.999"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find(path + ":3:22: task.control_rate: 0 is below the minimum 1.0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(path + ":2:47: gait.params.duty_factor: 2 is above the maximum 0.999"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(path + ":3:22: task.control_rate: 0 is below the minimum 1.0"),
+            std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("2 error(s); nothing was run"), std::string::npos) << r.out;
 }
 
@@ -71,10 +77,11 @@ TEST(Cli, ValidatePrintsTheResolvedConfig) {
 }
 
 TEST(Cli, RunWritesACompleteRunFolder) {
-  const auto out = std::filesystem::temp_directory_path() / ("gaitlab_cli_run_" + std::to_string(::getpid()));
+  const auto out =
+      std::filesystem::temp_directory_path() / ("gaitlab_cli_run_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  const Result r = gaitlab_cli("run " + test::source_path("configs/default.yaml") + " --out " + out.string() +
-                               " --set gait.type=gait.tripod --log-level warn");
+  const Result r = gaitlab_cli("run " + test::source_path("configs/default.yaml") + " --out " +
+                               out.string() + " --set gait.type=gait.tripod --log-level warn");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   for (const char* f : {"config.resolved.yaml", "timeseries.csv", "events.csv", "summary.json"}) {
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
@@ -86,12 +93,15 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   // Tripod: 0.06 m per 0.5 s of stance is 0.12 m/s, so 2 m take 16.67 s.
   EXPECT_NEAR(summary["run"]["sim_time"].get<double>(), 2.0 / 0.12, 0.01);
   const std::string csv = read(out / "timeseries.csv");
-  EXPECT_EQ(csv.rfind("time[s],body_x[m],body_y[m],body_z[m],L1_swing[bool],L1_q_coxa[rad]", 0), 0u);
+  EXPECT_EQ(csv.rfind("time[s],body_x[m],body_y[m],body_z[m],L1_swing[bool],L1_q_coxa[rad]", 0),
+            0u);
   EXPECT_EQ(csv.find("nan"), std::string::npos);
   // The same config and seed give the same bytes.
   const auto again = out.string() + "_again";
   ASSERT_EQ(gaitlab_cli("run " + test::source_path("configs/default.yaml") + " --out " + again +
-                        " --set gait.type=gait.tripod --log-level warn").exit_code, 0);
+                        " --set gait.type=gait.tripod --log-level warn")
+                .exit_code,
+            0);
   EXPECT_EQ(read(out / "timeseries.csv"), read(std::filesystem::path(again) / "timeseries.csv"));
   std::filesystem::remove_all(out);
   std::filesystem::remove_all(again);
@@ -102,7 +112,9 @@ TEST(Cli, BadArgumentsFailWithAMessage) {
   const Result r = gaitlab_cli("run /nonexistent.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("/nonexistent.yaml: file not found"), std::string::npos) << r.out;
-  EXPECT_NE(gaitlab_cli("validate " + test::source_path("configs/default.yaml") + " --set nokey").exit_code, 0);
+  EXPECT_NE(gaitlab_cli("validate " + test::source_path("configs/default.yaml") + " --set nokey")
+                .exit_code,
+            0);
 }
 
 }  // namespace

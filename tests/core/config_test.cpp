@@ -11,13 +11,16 @@
 namespace gaitlab {
 namespace {
 
-std::vector<std::string> folders() { return {GAITLAB_BUILD_PLUGIN_DIR}; }
+std::vector<std::string> folders() {
+  return {GAITLAB_BUILD_PLUGIN_DIR};
+}
 
 // Writes a config beside the real configs so `robot: robots/hexapod.yaml` resolves.
 struct TempConfig {
   explicit TempConfig(const std::string& text)
       : path(test::source_path("configs/.test_" + std::to_string(::getpid()) + "_" +
-                               ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml")) {
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                               ".yaml")) {
     std::ofstream(path) << text;
   }
   ~TempConfig() { std::filesystem::remove(path); }
@@ -52,8 +55,9 @@ outptu: {}
   const auto errors = errors_of(c.path);
   const std::vector<std::string> expected = {
       c.path + ":5:18: gait.params.duty_factor: 1.4 is above the maximum 0.999",
-      c.path + ":6:5: gait.params.stride: unknown parameter (known: cycle_time, duty_factor, "
-               "step_height, stride_length, offsets)",
+      c.path +
+          ":6:5: gait.params.stride: unknown parameter (known: cycle_time, duty_factor, "
+          "step_height, stride_length, offsets)",
       c.path + ":8:9: terrain.type: no plugin offers type 'terrain.nope' (searched: " +
           std::filesystem::weakly_canonical(GAITLAB_BUILD_PLUGIN_DIR).string() +
           "; `gaitlab plugins` lists what is found)",
@@ -76,7 +80,8 @@ TEST(Config, FillsInEveryDefault) {
   EXPECT_EQ(r["robot"].as<std::string>(), test::source_path("configs/robots/hexapod.yaml"));
   // The resolved form is itself a valid config that resolves to the same thing.
   TempConfig again(to_yaml_text(r));
-  EXPECT_EQ(to_yaml_text(load_pipeline_config(again.path, {}, folders()).resolved), to_yaml_text(r));
+  EXPECT_EQ(to_yaml_text(load_pipeline_config(again.path, {}, folders()).resolved),
+            to_yaml_text(r));
 }
 
 TEST(Config, OverridesAreValidatedAndNamedInErrors) {
@@ -95,7 +100,8 @@ TEST(Config, RefusesAPluginOfTheWrongKind) {
   TempConfig c("robot: robots/hexapod.yaml\ngait: {type: terrain.flat}\n");
   const auto errors = errors_of(c.path);
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_NE(errors[0].find(":2:14: gait.type: 'terrain.flat' is a terrain plugin"), std::string::npos)
+  EXPECT_NE(errors[0].find(":2:14: gait.type: 'terrain.flat' is a terrain plugin"),
+            std::string::npos)
       << errors[0];
 }
 
@@ -122,11 +128,16 @@ plugin_paths: [does/not/exist]
 )");
   const auto errors = errors_of(c.path);
   ASSERT_EQ(errors.size(), 5u);
-  EXPECT_NE(errors[0].find(":2:46: gait.params.cycle_time: expected a number"), std::string::npos) << errors[0];
-  EXPECT_NE(errors[1].find(":2:61: gait.params.offsets: expected a list of numbers"), std::string::npos) << errors[1];
-  EXPECT_NE(errors[2].find(":3:14: task.seed: expected a whole number"), std::string::npos) << errors[2];
+  EXPECT_NE(errors[0].find(":2:46: gait.params.cycle_time: expected a number"), std::string::npos)
+      << errors[0];
+  EXPECT_NE(errors[1].find(":2:61: gait.params.offsets: expected a list of numbers"),
+            std::string::npos)
+      << errors[1];
+  EXPECT_NE(errors[2].find(":3:14: task.seed: expected a whole number"), std::string::npos)
+      << errors[2];
   EXPECT_NE(errors[3].find(":4:12: analysers: expected a list"), std::string::npos) << errors[3];
-  EXPECT_NE(errors[4].find(":5:16: plugin_paths[0]: folder not found"), std::string::npos) << errors[4];
+  EXPECT_NE(errors[4].find(":5:16: plugin_paths[0]: folder not found"), std::string::npos)
+      << errors[4];
 }
 
 }  // namespace

@@ -10,20 +10,23 @@
 #include <Eigen/LU>
 #include <random>
 
-#include "gaitlab/robot/kinematics.hpp"
 #include "alloc_counter.hpp"
+#include "gaitlab/robot/kinematics.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
 namespace {
 
-const LegModel& leg0() { return test::reference_hexapod().leg(0); }
+const LegModel& leg0() {
+  return test::reference_hexapod().leg(0);
+}
 const Eigen::Vector3d kGravity(0, 0, -kStandardGravity);
 
 // Recursive Newton-Euler for the fixed-base leg, in the leg frame, from the joint points and
 // axes alone: gravity enters as an upward acceleration of the base; F acts on the foot.
 Eigen::Vector3d rnea(const LegModel& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd,
-                     const Eigen::Vector3d& qdd, const Eigen::Vector3d& g, const Eigen::Vector3d& f_foot) {
+                     const Eigen::Vector3d& qdd, const Eigen::Vector3d& g,
+                     const Eigen::Vector3d& f_foot) {
   const LegFrames fr = leg_frames(leg, q);
   std::array<Eigen::Vector3d, 3> w, dw, a_joint, a_com;
   Eigen::Vector3d w_prev = Eigen::Vector3d::Zero(), dw_prev = Eigen::Vector3d::Zero();
@@ -49,9 +52,10 @@ Eigen::Vector3d rnea(const LegModel& leg, const Eigen::Vector3d& q, const Eigen:
     const Eigen::Matrix3d inertia =
         fr.link_rotation[i] * leg.links[i].inertia.asDiagonal() * fr.link_rotation[i].transpose();
     const Eigen::Vector3d f = leg.links[i].mass * a_com[i] + f_next;
-    const Eigen::Vector3d n = inertia * dw[i] + w[i].cross(inertia * w[i]) +
-                              (fr.link_com[i] - fr.joint_position[i]).cross(leg.links[i].mass * a_com[i]) +
-                              n_next + (p_next - fr.joint_position[i]).cross(f_next);
+    const Eigen::Vector3d n =
+        inertia * dw[i] + w[i].cross(inertia * w[i]) +
+        (fr.link_com[i] - fr.joint_position[i]).cross(leg.links[i].mass * a_com[i]) + n_next +
+        (p_next - fr.joint_position[i]).cross(f_next);
     tau[i] = fr.joint_axis[i].dot(n);
     f_next = f;
     n_next = n;
@@ -102,7 +106,8 @@ TEST(Dynamics, CoriolisMatchesFiniteDifferencesOfTheMassMatrix) {
     Eigen::Vector3d expected = Eigen::Vector3d::Zero();
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        for (int k = 0; k < 3; ++k) expected[i] += (dm[k](i, j) - 0.5 * dm[i](j, k)) * qd[j] * qd[k];
+        for (int k = 0; k < 3; ++k)
+          expected[i] += (dm[k](i, j) - 0.5 * dm[i](j, k)) * qd[j] * qd[k];
     // M ~ 1e-3 kg m^2: rounding in the differences ~ 1e-16 / 1e-6 * 36 (rates^2) ~ 4e-9.
     EXPECT_LT((coriolis_torque(leg0(), q, qd) - expected).cwiseAbs().maxCoeff(), 1e-8);
   }
@@ -118,7 +123,8 @@ TEST(Dynamics, GravityTorqueIsTheGradientOfPotentialEnergy) {
       Eigen::Vector3d dq = Eigen::Vector3d::Zero();
       dq[k] = h;
       expected[k] = (leg_potential_energy(leg0(), q + dq, kGravity) -
-                     leg_potential_energy(leg0(), q - dq, kGravity)) / (2 * h);
+                     leg_potential_energy(leg0(), q - dq, kGravity)) /
+                    (2 * h);
     }
     EXPECT_LT((gravity_torque(leg0(), q, kGravity) - expected).cwiseAbs().maxCoeff(), 1e-8);
   }
@@ -128,17 +134,22 @@ TEST(Dynamics, UnactuatedLegConservesEnergy) {
   // Integrate M qdd = -H - G with RK4 at 0.1 ms for 2 s of free swinging from near-horizontal.
   const LegModel& leg = leg0();
   auto accel = [&](const Eigen::Vector3d& q, const Eigen::Vector3d& qd) -> Eigen::Vector3d {
-    return mass_matrix(leg, q).ldlt().solve(-coriolis_torque(leg, q, qd) - gravity_torque(leg, q, kGravity));
+    return mass_matrix(leg, q).ldlt().solve(-coriolis_torque(leg, q, qd) -
+                                            gravity_torque(leg, q, kGravity));
   };
   Eigen::Vector3d q(0.4, 0.2, -0.3), qd(1.0, 0.0, 0.0);
-  auto energy = [&] { return leg_kinetic_energy(leg, q, qd) + leg_potential_energy(leg, q, kGravity); };
+  auto energy = [&] {
+    return leg_kinetic_energy(leg, q, qd) + leg_potential_energy(leg, q, kGravity);
+  };
   const double e0 = energy();
   const double dt = 1e-4;
   double worst = 0;
   for (int step = 0; step < 20000; ++step) {
     const Eigen::Vector3d k1q = qd, k1v = accel(q, qd);
-    const Eigen::Vector3d k2q = qd + 0.5 * dt * k1v, k2v = accel(q + 0.5 * dt * k1q, qd + 0.5 * dt * k1v);
-    const Eigen::Vector3d k3q = qd + 0.5 * dt * k2v, k3v = accel(q + 0.5 * dt * k2q, qd + 0.5 * dt * k2v);
+    const Eigen::Vector3d k2q = qd + 0.5 * dt * k1v,
+                          k2v = accel(q + 0.5 * dt * k1q, qd + 0.5 * dt * k1v);
+    const Eigen::Vector3d k3q = qd + 0.5 * dt * k2v,
+                          k3v = accel(q + 0.5 * dt * k2q, qd + 0.5 * dt * k2v);
     const Eigen::Vector3d k4q = qd + dt * k3v, k4v = accel(q + dt * k3q, qd + dt * k3v);
     q += dt / 6 * (k1q + 2 * k2q + 2 * k3q + k4q);
     qd += dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
@@ -157,8 +168,9 @@ TEST(Dynamics, KernelsDoNotAllocate) {
   volatile double sink = 0;
   const long before = test::allocation_count();
   for (int i = 0; i < 10; ++i) {
-    sink = sink + leg_forward_kinematics(leg, q).sum() + leg_inverse_kinematics(leg, {0.15, 0, -0.09}).q.sum() +
-           leg_jacobian(leg, q).sum() + leg_jacobian_dot(leg, q, qd).sum() + mass_matrix(leg, q).sum() +
+    sink = sink + leg_forward_kinematics(leg, q).sum() +
+           leg_inverse_kinematics(leg, {0.15, 0, -0.09}).q.sum() + leg_jacobian(leg, q).sum() +
+           leg_jacobian_dot(leg, q, qd).sum() + mass_matrix(leg, q).sum() +
            coriolis_torque(leg, q, qd).sum() + gravity_torque(leg, q, kGravity).sum() +
            inverse_dynamics(leg, q, qd, qdd, kGravity, f).sum();
   }

@@ -10,7 +10,8 @@ namespace kit = gaitlab::testing;
 
 PluginPtr<Gait> make_gait(const std::string& name, const std::string& params = "{}") {
   auto gait = kit::create<Gait>(
-      kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-" + name + ".so"), params);
+      kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-" + name + ".so"),
+      params);
   gait->prepare(kit::reference_hexapod());
   return gait;
 }
@@ -73,7 +74,8 @@ TEST(Gaits, OffsetsMustCoverEveryLeg) {
   auto gait = kit::create<Gait>(module, "{offsets: [0, 0.5]}");
   EXPECT_THROW(gait->prepare(kit::reference_hexapod()), std::invalid_argument);
   EXPECT_EQ(kit::validation_errors(*module, "{duty_factor: 1.4}"),
-            std::vector<std::string>{"<params>:1:15: params.duty_factor: 1.4 is above the maximum 0.999"});
+            std::vector<std::string>{
+                "<params>:1:15: params.duty_factor: 1.4 is above the maximum 0.999"});
 }
 
 }  // namespace

@@ -12,7 +12,9 @@
 namespace gaitlab {
 namespace {
 
-const LegModel& leg0() { return test::reference_hexapod().leg(0); }
+const LegModel& leg0() {
+  return test::reference_hexapod().leg(0);
+}
 
 TEST(Kinematics, NominalStanceMatchesModelMd) {
   // MODEL.md: theta_f = 0.3, theta_t = -1.7 puts the foot 0.147 m out, 0.095 m below.
@@ -49,7 +51,8 @@ TEST(Kinematics, InverseOfForwardOverRandomReachablePostures) {
     // Postures with the foot behind the coxa axis (radius <= 0) are not reachable by the
     // knee-up branch with this coxa angle; skip them as MODEL.md defines reachability.
     if (leg.links[0].length + leg.links[1].length * std::cos(q[1]) +
-            leg.links[2].length * std::cos(q[1] + q[2]) <= 1e-3) {
+            leg.links[2].length * std::cos(q[1] + q[2]) <=
+        1e-3) {
       continue;
     }
     const IkResult ik = leg_inverse_kinematics(leg, foot);
@@ -95,7 +98,9 @@ TEST(Kinematics, JacobianMatchesFiniteDifferences) {
     for (int j = 0; j < 3; ++j) {
       Eigen::Vector3d dq = Eigen::Vector3d::Zero();
       dq[j] = h;
-      fd.col(j) = (leg_forward_kinematics(leg0(), q + dq) - leg_forward_kinematics(leg0(), q - dq)) / (2 * h);
+      fd.col(j) =
+          (leg_forward_kinematics(leg0(), q + dq) - leg_forward_kinematics(leg0(), q - dq)) /
+          (2 * h);
     }
     // Central differences: truncation ~ h^2 * |x'''| ~ 1e-13, rounding ~ eps / h ~ 1e-10.
     EXPECT_LT((leg_jacobian(leg0(), q) - fd).cwiseAbs().maxCoeff(), 1e-9);
@@ -109,7 +114,8 @@ TEST(Kinematics, JacobianDotMatchesFiniteDifferencesAlongTheMotion) {
   for (int n = 0; n < 200; ++n) {
     const Eigen::Vector3d q(u(rng), u(rng), u(rng));
     const Eigen::Vector3d qd(u(rng), u(rng), u(rng));
-    const Eigen::Matrix3d fd = (leg_jacobian(leg0(), q + h * qd) - leg_jacobian(leg0(), q - h * qd)) / (2 * h);
+    const Eigen::Matrix3d fd =
+        (leg_jacobian(leg0(), q + h * qd) - leg_jacobian(leg0(), q - h * qd)) / (2 * h);
     EXPECT_LT((leg_jacobian_dot(leg0(), q, qd) - fd).cwiseAbs().maxCoeff(), 1e-8);
   }
 }
@@ -132,11 +138,13 @@ TEST(Kinematics, RollPitchYawRoundTripAndConvention) {
 TEST(Kinematics, LegMountsPlaceFeetAroundTheBody) {
   const RobotModel& robot = test::reference_hexapod();
   for (const LegModel& leg : robot.legs()) {
-    const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, robot.nominal_stance()));
+    const Eigen::Vector3d foot =
+        leg_to_body(leg, leg_forward_kinematics(leg, robot.nominal_stance()));
     // The foot lies on the leg's neutral direction, outside the mount.
     const Eigen::Vector3d out = foot - leg.mount;
     EXPECT_NEAR(std::atan2(out.y(), out.x()), leg.mount_yaw, 1e-12) << leg.name;
-    EXPECT_LT((body_to_leg(leg, foot) - leg_forward_kinematics(leg, robot.nominal_stance())).norm(), 1e-15);
+    EXPECT_LT((body_to_leg(leg, foot) - leg_forward_kinematics(leg, robot.nominal_stance())).norm(),
+              1e-15);
   }
 }
 

@@ -30,20 +30,25 @@ TEST(Loader, OpensAGoodModuleAndCreatesItsPlugin) {
   EXPECT_EQ(module->type_name(), "gait.fixture");
   EXPECT_EQ(module->kind(), PluginKind::Gait);
   Diagnostics d;
-  const Params params = validate_params(schema_of(module->descriptor()), YAML::Load("{cycle_time: 2.0}"),
-                                        {"test.yaml", "gait.params", ""}, d);
+  const Params params =
+      validate_params(schema_of(module->descriptor()), YAML::Load("{cycle_time: 2.0}"),
+                      {"test.yaml", "gait.params", ""}, d);
   ASSERT_TRUE(d.empty()) << d.str();
   auto gait = create_plugin<Gait>(module, params);
   EXPECT_DOUBLE_EQ(gait->cycle_time(), 2.0);
 }
 
-TEST(Loader, RefusesAMissingFile) { expect_refused("/nonexistent/gaitlab-gait-x.so", "file not found"); }
+TEST(Loader, RefusesAMissingFile) {
+  expect_refused("/nonexistent/gaitlab-gait-x.so", "file not found");
+}
 
 TEST(Loader, RefusesAModuleWithoutEntryPoint) {
   expect_refused(fixture("noentry", "noentry"), "no entry point gaitlab_plugin_descriptor()");
 }
 
-TEST(Loader, RefusesWrongMagic) { expect_refused(fixture("badmagic", "badmagic"), "wrong magic number"); }
+TEST(Loader, RefusesWrongMagic) {
+  expect_refused(fixture("badmagic", "badmagic"), "wrong magic number");
+}
 
 TEST(Loader, RefusesAnotherAbiVersion) {
   expect_refused(fixture("badabi", "badabi"), "built for plugin ABI version 999");
@@ -91,8 +96,8 @@ TEST(Loader, NamesBothFilesOfADuplicateTypeName) {
 
 TEST(Loader, AScanKeepsGoodModulesAndReportsBrokenOnes) {
   const std::string dir = GAITLAB_FIXTURE_DIR;
-  const auto registry = PluginRegistry::scan({dir + "/good", dir + "/badmagic", dir + "/unresolved",
-                                              dir + "/good", "/nonexistent"});
+  const auto registry = PluginRegistry::scan(
+      {dir + "/good", dir + "/badmagic", dir + "/unresolved", dir + "/good", "/nonexistent"});
   ASSERT_EQ(registry.modules().size(), 1u);  // the second "good" is the same folder
   EXPECT_EQ(registry.problems().size(), 2u);
   std::string why;

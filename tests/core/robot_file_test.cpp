@@ -32,13 +32,16 @@ TEST(RobotFile, ReferenceHexapodHoldsModelMdNumbers) {
   for (const LegModel& leg : r.legs()) {
     for (const LinkModel& l : leg.links) {
       EXPECT_NEAR(l.inertia.x(), l.mass * l.radius * l.radius / 2, 1e-12);
-      EXPECT_NEAR(l.inertia.y(), l.mass * (3 * l.radius * l.radius + l.length * l.length) / 12, 1e-12);
+      EXPECT_NEAR(l.inertia.y(), l.mass * (3 * l.radius * l.radius + l.length * l.length) / 12,
+                  1e-12);
       EXPECT_NEAR(l.com.x(), l.length / 2, 1e-15);
     }
   }
   const BodyModel& b = r.body();
-  EXPECT_NEAR(b.inertia.x(), b.mass * (b.size.y() * b.size.y() + b.size.z() * b.size.z()) / 12, 1e-12);
-  EXPECT_NEAR(b.inertia.z(), b.mass * (b.size.x() * b.size.x() + b.size.y() * b.size.y()) / 12, 1e-12);
+  EXPECT_NEAR(b.inertia.x(), b.mass * (b.size.y() * b.size.y() + b.size.z() * b.size.z()) / 12,
+              1e-12);
+  EXPECT_NEAR(b.inertia.z(), b.mass * (b.size.x() * b.size.x() + b.size.y() * b.size.y()) / 12,
+              1e-12);
   EXPECT_NEAR(r.leg(0).joints[2].lower, -160 * M_PI / 180, 1e-15);
   EXPECT_NEAR(r.leg(0).joints[0].max_torque, 4.0, 0);
 }
@@ -65,17 +68,26 @@ nominal_stance: {coxa: 0, femur: 0.3, tibia: -1.7}
     FAIL() << "a broken robot file was accepted";
   } catch (const InputError& e) {
     const std::string all = e.what();
-    EXPECT_NE(all.find(path + ":2:14: body.size: expected a list of 3 numbers"), std::string::npos) << all;
-    EXPECT_NE(all.find(path + ":2:32: body.mass: -1 is below the minimum"), std::string::npos) << all;
-    EXPECT_NE(all.find("body.inertia: moments break the triangle inequality"), std::string::npos) << all;
-    EXPECT_NE(all.find("leg_defaults.links.tibia: is required but missing"), std::string::npos) << all;
-    EXPECT_NE(all.find("leg_defaults.joints.coxa.lower_deg: must be below upper_deg"), std::string::npos) << all;
-    EXPECT_NE(all.find(":10:73: leg_defaults.joints.tibia.damper: unknown key"), std::string::npos) << all;
+    EXPECT_NE(all.find(path + ":2:14: body.size: expected a list of 3 numbers"), std::string::npos)
+        << all;
+    EXPECT_NE(all.find(path + ":2:32: body.mass: -1 is below the minimum"), std::string::npos)
+        << all;
+    EXPECT_NE(all.find("body.inertia: moments break the triangle inequality"), std::string::npos)
+        << all;
+    EXPECT_NE(all.find("leg_defaults.links.tibia: is required but missing"), std::string::npos)
+        << all;
+    EXPECT_NE(all.find("leg_defaults.joints.coxa.lower_deg: must be below upper_deg"),
+              std::string::npos)
+        << all;
+    EXPECT_NE(all.find(":10:73: leg_defaults.joints.tibia.damper: unknown key"), std::string::npos)
+        << all;
     EXPECT_NE(all.find("legs[1].name: leg name 'L1' is used twice"), std::string::npos) << all;
     // Shared defaults are read once: each of their errors appears once, not once per leg.
     EXPECT_EQ(e.diagnostics().size(), 8u) << all;
     // The swapped coxa limits also leave the nominal coxa angle outside them.
-    EXPECT_NE(all.find(":15:24: nominal_stance.coxa: is outside leg L1's joint limits"), std::string::npos) << all;
+    EXPECT_NE(all.find(":15:24: nominal_stance.coxa: is outside leg L1's joint limits"),
+              std::string::npos)
+        << all;
   }
 }
 

@@ -16,12 +16,14 @@ class TetrapodGait : public gaitlab::Gait {
       : cycle_time_(p.real("cycle_time")), shape_{p.real("step_height"), p.real("stride_length")} {}
 
   void prepare(const gaitlab::RobotModel& robot) override {
-    static const std::map<std::string, double> kOffsets = {
-        {"L3", 0.0}, {"R2", 0.0}, {"L2", 1.0 / 3}, {"R1", 1.0 / 3}, {"L1", 2.0 / 3}, {"R3", 2.0 / 3}};
+    static const std::map<std::string, double> kOffsets = {{"L3", 0.0},     {"R2", 0.0},
+                                                           {"L2", 1.0 / 3}, {"R1", 1.0 / 3},
+                                                           {"L1", 2.0 / 3}, {"R3", 2.0 / 3}};
     offsets_.clear();
     for (const auto& leg : robot.legs()) {
       const auto it = kOffsets.find(leg.name);
-      if (it == kOffsets.end()) throw std::invalid_argument("no tetrapod phase for leg " + leg.name);
+      if (it == kOffsets.end())
+        throw std::invalid_argument("no tetrapod phase for leg " + leg.name);
       offsets_.push_back(it->second);
     }
   }

@@ -4,7 +4,9 @@
 #include "gaitlab/plugin/abi.hpp"
 
 namespace {
-void* create(const gaitlab::Params&) { return nullptr; }
+void* create(const gaitlab::Params&) {
+  return nullptr;
+}
 void destroy(void*) {}
 
 #if defined(FIXTURE_BAD_DEFAULT)
@@ -30,16 +32,18 @@ constexpr std::uint32_t kParamCount = 0;
 #define FIXTURE_TYPE "gait.broken"
 #endif
 
-constexpr gaitlab::PluginDescriptor kDescriptor{FIXTURE_MAGIC, FIXTURE_ABI, FIXTURE_SIZE,
-                                                gaitlab::PluginKind::Gait, FIXTURE_TYPE, "0.0.1",
-                                                "broken fixture", kParamsPtr, kParamCount,
-                                                &create, &destroy};
+constexpr gaitlab::PluginDescriptor kDescriptor{
+    FIXTURE_MAGIC, FIXTURE_ABI, FIXTURE_SIZE,     gaitlab::PluginKind::Gait,
+    FIXTURE_TYPE,  "0.0.1",     "broken fixture", kParamsPtr,
+    kParamCount,   &create,     &destroy};
 }  // namespace
 
 #if defined(FIXTURE_UNRESOLVED)
 // Declared, never defined anywhere: opening the module with RTLD_NOW must fail.
 extern "C" int gaitlab_fixture_function_that_does_not_exist();
-extern "C" int gaitlab_fixture_use() { return gaitlab_fixture_function_that_does_not_exist(); }
+extern "C" int gaitlab_fixture_use() {
+  return gaitlab_fixture_function_that_does_not_exist();
+}
 #endif
 
 #if !defined(FIXTURE_NO_ENTRY)
@@ -48,5 +52,7 @@ gaitlab_plugin_descriptor() {
   return &kDescriptor;
 }
 #else
-extern "C" __attribute__((visibility("default"))) int gaitlab_not_the_entry_point() { return 1; }
+extern "C" __attribute__((visibility("default"))) int gaitlab_not_the_entry_point() {
+  return 1;
+}
 #endif

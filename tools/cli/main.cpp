@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
 
   std::string config_path;
   std::vector<std::string> sets;
-  auto* validate = app.add_subcommand("validate", "check a config; print every error or the resolved config");
+  auto* validate =
+      app.add_subcommand("validate", "check a config; print every error or the resolved config");
   validate->add_option("CONFIG", config_path, "pipeline config (YAML)")->required();
   validate->add_option("--set", sets, "override key.path=value (repeatable)");
 
@@ -85,7 +86,8 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("%^%l%$: %v");
 
   try {
-    if (plugins->parsed()) return describe->parsed() ? describe_plugin(describe_type) : list_plugins();
+    if (plugins->parsed())
+      return describe->parsed() ? describe_plugin(describe_type) : list_plugins();
     const auto config = gaitlab::load_pipeline_config(config_path, parse_overrides(sets),
                                                       gaitlab::default_plugin_folders());
     if (validate->parsed()) {

@@ -14,18 +14,20 @@ namespace {
 
 constexpr ParamSpec kTaskSchema[] = {
     real_param("duration", "20.0", 1e-3, 1e6, "s", "simulated time of the run"),
-    integer_param("seed", "1", 0, 9.0e15, "seed for every random choice of the run (terrain, engines)"),
+    integer_param("seed", "1", 0, 9.0e15,
+                  "seed for every random choice of the run (terrain, engines)"),
     real_param("control_rate", "200.0", 1, 1e5, "Hz", "rate of planner and controller updates"),
 };
 
 constexpr ParamSpec kOutputSchema[] = {
-    string_param("folder", "runs", "folder the run folders are made in, relative to the config file"),
+    string_param("folder", "runs",
+                 "folder the run folders are made in, relative to the config file"),
     real_param("record_rate", "100.0", 1e-3, 1e5, "Hz", "rate of rows in timeseries.csv"),
 };
 
-constexpr const char* kTopLevelKeys[] = {"robot",    "terrain",   "physics", "gait",
-                                         "controller", "analysers", "task",    "output",
-                                         "plugin_paths"};
+constexpr const char* kTopLevelKeys[] = {"robot", "terrain",    "physics",
+                                         "gait",  "controller", "analysers",
+                                         "task",  "output",     "plugin_paths"};
 
 std::vector<std::string> split_path(const std::string& key_path) {
   std::vector<std::string> parts;
@@ -94,8 +96,8 @@ class ConfigReader {
   }
 
   // Reads {type, params} for `slot`, expecting a plugin of `kind`.
-  std::optional<StageConfig> stage(const YAML::Node& node, const std::string& slot,
-                                   PluginKind kind, YAML::Node& resolved_out) {
+  std::optional<StageConfig> stage(const YAML::Node& node, const std::string& slot, PluginKind kind,
+                                   YAML::Node& resolved_out) {
     if (!node.IsMap()) {
       d_.error(location_of(file_, node), slot, "expected a map with 'type' and 'params'");
       return std::nullopt;
@@ -145,8 +147,7 @@ class ConfigReader {
 Override parse_override(const std::string& argument) {
   const std::size_t eq = argument.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw InputError({"--set", 0, 0}, "",
-                     "'" + argument + "' is not of the form key.path=value");
+    throw InputError({"--set", 0, 0}, "", "'" + argument + "' is not of the form key.path=value");
   }
   return {argument.substr(0, eq), argument.substr(eq + 1)};
 }
@@ -160,7 +161,8 @@ std::string to_yaml_text(const YAML::Node& node) {
 PipelineConfig load_pipeline_config(const std::string& path, const std::vector<Override>& overrides,
                                     const std::vector<std::string>& plugin_folders) {
   YAML::Node root = load_yaml_file(path);
-  if (!root.IsMap()) throw InputError(location_of(path, root), "", "a config must be a map of keys");
+  if (!root.IsMap())
+    throw InputError(location_of(path, root), "", "a config must be a map of keys");
   for (const Override& o : overrides) apply_override(root, o);
 
   Diagnostics d;
@@ -171,7 +173,8 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
 
   for (const auto& kv : root) {
     const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "<complex key>";
-    if (std::find(std::begin(kTopLevelKeys), std::end(kTopLevelKeys), key) == std::end(kTopLevelKeys)) {
+    if (std::find(std::begin(kTopLevelKeys), std::end(kTopLevelKeys), key) ==
+        std::end(kTopLevelKeys)) {
       d.error(location_of(path, kv.first), key, "unknown key");
     }
   }
@@ -185,7 +188,8 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
       YAML::Node resolved_paths(YAML::NodeType::Sequence);
       for (std::size_t i = 0; i < pp.size(); ++i) {
         std::string folder;
-        if (!read_string(pp[i], path, "plugin_paths[" + std::to_string(i) + "]", d, folder)) continue;
+        if (!read_string(pp[i], path, "plugin_paths[" + std::to_string(i) + "]", d, folder))
+          continue;
         fs::path p(folder);
         if (p.is_relative()) p = fs::path(base_dir) / p;
         p = p.lexically_normal();
@@ -232,10 +236,9 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
     PluginKind kind;
     bool required;
   };
-  for (const Slot& slot : {Slot{"terrain", PluginKind::Terrain, false},
-                           Slot{"physics", PluginKind::Physics, false},
-                           Slot{"gait", PluginKind::Gait, true},
-                           Slot{"controller", PluginKind::Controller, false}}) {
+  for (const Slot& slot :
+       {Slot{"terrain", PluginKind::Terrain, false}, Slot{"physics", PluginKind::Physics, false},
+        Slot{"gait", PluginKind::Gait, true}, Slot{"controller", PluginKind::Controller, false}}) {
     const YAML::Node node = root[slot.name];
     if (!node.IsDefined() || node.IsNull()) {
       if (slot.required) d.error(location_of(path, root), slot.name, "is required but missing");
@@ -277,11 +280,13 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
     }
     YAML::Node resolved_task(YAML::NodeType::Map);
     YAML::Node waypoints_out(YAML::NodeType::Sequence);
-    const YAML::Node waypoints =
-        task.IsDefined() && task.IsMap() ? task["waypoints"] : YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node waypoints = task.IsDefined() && task.IsMap()
+                                     ? task["waypoints"]
+                                     : YAML::Node(YAML::NodeType::Undefined);
     if (waypoints.IsDefined()) {
       if (!waypoints.IsSequence() || waypoints.size() == 0) {
-        d.error(location_of(path, waypoints), "task.waypoints", "expected a non-empty list of [x, y]");
+        d.error(location_of(path, waypoints), "task.waypoints",
+                "expected a non-empty list of [x, y]");
       } else {
         for (std::size_t i = 0; i < waypoints.size(); ++i) {
           const std::string wp_path = "task.waypoints[" + std::to_string(i) + "]";

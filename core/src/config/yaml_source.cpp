@@ -53,9 +53,9 @@ YAML::Node load_yaml_text(const std::string& text, const std::string& source_nam
 YAML::Node load_yaml_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError({path, 0, 0}, "", std::filesystem::exists(path, ec)
-                                           ? "is not a regular file"
-                                           : "file not found");
+    throw InputError(
+        {path, 0, 0}, "",
+        std::filesystem::exists(path, ec) ? "is not a regular file" : "file not found");
   }
   if (std::filesystem::file_size(path, ec) > kMaxYamlFileBytes) {
     throw InputError({path, 0, 0}, "", "file is larger than 16 MiB");
@@ -100,10 +100,15 @@ bool read_string(const YAML::Node& node, const std::string& file, const std::str
 
 YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string key_path,
                  Diagnostics& diagnostics)
-    : node_(node), file_(std::move(file)), key_path_(std::move(key_path)),
-      diagnostics_(diagnostics), is_map_(node.IsDefined() && node.IsMap()) {}
+    : node_(node),
+      file_(std::move(file)),
+      key_path_(std::move(key_path)),
+      diagnostics_(diagnostics),
+      is_map_(node.IsDefined() && node.IsMap()) {}
 
-bool YamlMap::has(const std::string& key) const { return is_map_ && node_[key].IsDefined(); }
+bool YamlMap::has(const std::string& key) const {
+  return is_map_ && node_[key].IsDefined();
+}
 
 YAML::Node YamlMap::node(const std::string& key) const {
   return is_map_ ? node_[key] : YAML::Node(YAML::NodeType::Undefined);
@@ -182,7 +187,8 @@ std::optional<Eigen::Vector3d> YamlMap::vector3(const std::string& key,
 
 YamlMap YamlMap::map(const std::string& key, bool required) {
   used_.insert(key);
-  if (!is_map_) return YamlMap(YAML::Node(YAML::NodeType::Undefined), file_, path_of(key), diagnostics_);
+  if (!is_map_)
+    return YamlMap(YAML::Node(YAML::NodeType::Undefined), file_, path_of(key), diagnostics_);
   if (!has(key)) {
     if (required) missing(key);
     return YamlMap(YAML::Node(YAML::NodeType::Undefined), file_, path_of(key), diagnostics_);

@@ -7,9 +7,11 @@ namespace gaitlab {
 
 PeriodicGait::PeriodicGait(const Params& params, std::map<std::string, double> default_offsets,
                            bool statically_stable)
-    : cycle_time_(params.real("cycle_time")), duty_factor_(params.real("duty_factor")),
+    : cycle_time_(params.real("cycle_time")),
+      duty_factor_(params.real("duty_factor")),
       shape_{params.real("step_height"), params.real("stride_length")},
-      statically_stable_(statically_stable), default_offsets_(std::move(default_offsets)),
+      statically_stable_(statically_stable),
+      default_offsets_(std::move(default_offsets)),
       override_offsets_(params.reals("offsets")) {}
 
 void PeriodicGait::prepare(const RobotModel& robot) {

@@ -50,7 +50,9 @@ int TimeSeries::declare(const std::string& name, const std::string& unit) {
   return static_cast<int>(names_.size() - 1);
 }
 
-void TimeSeries::commit_row() { data_.insert(data_.end(), row_.begin(), row_.end()); }
+void TimeSeries::commit_row() {
+  data_.insert(data_.end(), row_.begin(), row_.end());
+}
 
 std::string TimeSeries::to_csv() const {
   std::string out;

@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/plugin/analyser.hpp"
 #include "gaitlab/plugin/controller.hpp"
 #include "gaitlab/plugin/gait.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
-#include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/version.hpp"
 
@@ -30,8 +30,9 @@ std::string new_run_folder(const PipelineConfig& config, const RunOptions& optio
   localtime_r(&now, &tm);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  const std::string base = (fs::path(config.output.folder) /
-                            (fs::path(config.file).stem().string() + "_" + stamp)).string();
+  const std::string base =
+      (fs::path(config.output.folder) / (fs::path(config.file).stem().string() + "_" + stamp))
+          .string();
   std::string folder = base;
   for (int n = 2; fs::exists(folder); ++n) folder = base + "-" + std::to_string(n);
   fs::create_directories(folder);
@@ -84,9 +85,13 @@ class RunSink : public AnalysisSink {
 
 // Swing foot height profile: zero height, velocity and acceleration at lift-off and
 // touchdown, peak 1 at mid-swing.
-double lift_profile(double p) { return 64.0 * p * p * p * (1 - p) * (1 - p) * (1 - p); }
+double lift_profile(double p) {
+  return 64.0 * p * p * p * (1 - p) * (1 - p) * (1 - p);
+}
 // Smooth 0 -> 1 with zero velocity and acceleration at both ends (quintic).
-double smooth_step(double p) { return p * p * p * (10 + p * (-15 + 6 * p)); }
+double smooth_step(double p) {
+  return p * p * p * (10 + p * (-15 + 6 * p));
+}
 
 // A polyline through the waypoints, walked at constant speed.
 struct Path {
@@ -122,7 +127,8 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   write_file_atomically((folder / "config.resolved.yaml").string(), to_yaml_text(config.resolved));
 
   if (config.physics) {
-    throw std::runtime_error(config.file + ": physics: the physics step loop is not part of this "
+    throw std::runtime_error(config.file +
+                             ": physics: the physics step loop is not part of this "
                              "build yet; omit `physics:` for a kinematics-only run");
   }
 
@@ -130,7 +136,8 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   try {
     gait->prepare(robot);
   } catch (const std::exception& e) {
-    throw std::runtime_error(config.gait.module->path() + ": " + config.gait.type + ": " + e.what());
+    throw std::runtime_error(config.gait.module->path() + ": " + config.gait.type + ": " +
+                             e.what());
   }
   std::optional<Heightfield> terrain;
   if (config.terrain) {
@@ -166,7 +173,8 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   const double dt = 1.0 / config.task.control_rate;
   const auto steps = static_cast<std::size_t>(std::floor(config.task.duration / dt + 1e-9));
   const auto record_every = std::max<std::size_t>(
-      1, static_cast<std::size_t>(std::lround(config.task.control_rate / config.output.record_rate)));
+      1,
+      static_cast<std::size_t>(std::lround(config.task.control_rate / config.output.record_rate)));
 
   RobotState state(robot);
   RobotState previous(robot);
@@ -192,7 +200,8 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
       const LegModel& model = robot.leg(leg);
       const LegPhase& ph = phases[leg];
       const double along = ph.swing ? -0.5 + smooth_step(ph.progress) : 0.5 - ph.progress;
-      Eigen::Vector3d foot_body = leg_to_body(model, leg_forward_kinematics(model, robot.nominal_stance()));
+      Eigen::Vector3d foot_body =
+          leg_to_body(model, leg_forward_kinematics(model, robot.nominal_stance()));
       foot_body.head<2>() += shape.stride_length * along * dir;
       const Eigen::Vector3d foot_world = state.body.position + foot_body;
       const double lift = ph.swing ? shape.step_height * lift_profile(ph.progress) : 0.0;
@@ -225,7 +234,8 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
       series.set(ch_body_z, state.body.position.z());
       for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
         series.set(ch_swing[leg], phases[leg].swing ? 1.0 : 0.0);
-        for (int j = 0; j < 3; ++j) series.set(ch_q[3 * leg + j], state.q[static_cast<Eigen::Index>(3 * leg + j)]);
+        for (int j = 0; j < 3; ++j)
+          series.set(ch_q[3 * leg + j], state.q[static_cast<Eigen::Index>(3 * leg + j)]);
       }
       series.commit_row();
     }
@@ -240,13 +250,15 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   summary["seed"] = config.task.seed;
   summary["plugins"]["gait"] = plugin_json(config.gait);
   if (config.terrain) summary["plugins"]["terrain"] = plugin_json(*config.terrain);
-  for (const StageConfig& s : config.analysers) summary["plugins"]["analysers"].push_back(plugin_json(s));
+  for (const StageConfig& s : config.analysers)
+    summary["plugins"]["analysers"].push_back(plugin_json(s));
   for (std::size_t i = 0; i < analysers.size(); ++i) {
     nlohmann::json section = nlohmann::json::object();
     for (const auto& [key, value] : analysers[i]->finish()) set_path(section, key, to_json(value));
     summary[config.analysers[i].type] = section;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const double sim_time = static_cast<double>(step > 0 ? step - 1 : 0) * dt;
   summary["run"] = {{"mode", "kinematic"},
                     {"gait", config.gait.type},

@@ -26,7 +26,9 @@ const char* to_string(PluginKind kind) {
 
 namespace {
 
-bool valid_kind(std::uint32_t kind) { return kind >= 1 && kind <= 5; }
+bool valid_kind(std::uint32_t kind) {
+  return kind >= 1 && kind <= 5;
+}
 
 // Checks everything in the descriptor beyond the handshake; returns "" or the reason.
 std::string check_descriptor(const PluginDescriptor& d) {
@@ -39,11 +41,12 @@ std::string check_descriptor(const PluginDescriptor& d) {
   const std::string prefix = std::string(to_string(d.kind)) + ".";
   const std::string type = d.type_name;
   if (type.rfind(prefix, 0) != 0 || type.size() == prefix.size()) {
-    return "type name '" + type + "' must start with '" + prefix + "' for a " +
-           to_string(d.kind) + " plugin";
+    return "type name '" + type + "' must start with '" + prefix + "' for a " + to_string(d.kind) +
+           " plugin";
   }
   if (d.create == nullptr || d.destroy == nullptr) return "descriptor lacks create or destroy";
-  if (d.param_count > 0 && d.params == nullptr) return "descriptor declares parameters but has none";
+  if (d.param_count > 0 && d.params == nullptr)
+    return "descriptor declares parameters but has none";
   std::string schema_problem = check_schema(d);
   if (!schema_problem.empty()) return schema_problem;
   return "";
@@ -54,7 +57,9 @@ std::string check_descriptor(const PluginDescriptor& d) {
 PluginModule::PluginModule(std::string path, void* handle, const PluginDescriptor* descriptor)
     : path_(std::move(path)), handle_(handle), descriptor_(descriptor) {}
 
-PluginModule::~PluginModule() { dlclose(handle_); }
+PluginModule::~PluginModule() {
+  dlclose(handle_);
+}
 
 std::shared_ptr<const PluginModule> PluginModule::open(const std::string& path) {
   std::error_code ec;
@@ -100,8 +105,8 @@ std::shared_ptr<const PluginModule> PluginModule::open(const std::string& path) 
 
 void require_kind(const PluginModule& module, PluginKind kind) {
   if (module.kind() != kind) {
-    throw PluginLoadError(module.path() + ": offers a " + to_string(module.kind()) +
-                          " plugin (" + module.type_name() + "), but a " + to_string(kind) +
+    throw PluginLoadError(module.path() + ": offers a " + to_string(module.kind()) + " plugin (" +
+                          module.type_name() + "), but a " + to_string(kind) +
                           " plugin is needed here");
   }
 }

@@ -27,7 +27,8 @@ std::vector<std::string> split_choices(const char* choices) {
 std::string range_text(const ParamSpec& spec) {
   std::string out;
   if (std::isfinite(spec.min)) out += "min " + format_number(spec.min);
-  if (std::isfinite(spec.max)) out += std::string(out.empty() ? "" : ", ") + "max " + format_number(spec.max);
+  if (std::isfinite(spec.max))
+    out += std::string(out.empty() ? "" : ", ") + "max " + format_number(spec.max);
   return out;
 }
 
@@ -103,7 +104,8 @@ bool read_value(const ParamSpec& spec, const YAML::Node& node, const ParamSource
         const std::string item_path = path + "[" + std::to_string(i) + "]";
         double v = 0;
         if (!read_real(node[i], source.file, item_path, d, v) ||
-            !check_range(spec, v, node[i].Scalar(), location_of(source.file, node[i]), item_path, d)) {
+            !check_range(spec, v, node[i].Scalar(), location_of(source.file, node[i]), item_path,
+                         d)) {
           ok = false;
           continue;
         }
@@ -121,7 +123,8 @@ bool read_value(const ParamSpec& spec, const YAML::Node& node, const ParamSource
         return false;
       }
       std::filesystem::path p(v);
-      if (p.is_relative() && !source.base_dir.empty()) p = std::filesystem::path(source.base_dir) / p;
+      if (p.is_relative() && !source.base_dir.empty())
+        p = std::filesystem::path(source.base_dir) / p;
       p = p.lexically_normal();
       std::error_code ec;
       if (!std::filesystem::exists(p, ec)) {
@@ -187,7 +190,8 @@ Params validate_params(Schema schema, const YAML::Node& node, const ParamSource&
   };
   const bool given = node.IsDefined() && !node.IsNull();
   if (given && !node.IsMap()) {
-    diagnostics.error(location_of(source.file, node), source.key_path, "expected a map of parameters");
+    diagnostics.error(location_of(source.file, node), source.key_path,
+                      "expected a map of parameters");
     return params;
   }
   // Given values in the order they are written, so errors come in document order.
@@ -205,14 +209,16 @@ Params validate_params(Schema schema, const YAML::Node& node, const ParamSource&
         }
         continue;
       }
-      if (std::find(source.other_keys.begin(), source.other_keys.end(), key) != source.other_keys.end()) {
+      if (std::find(source.other_keys.begin(), source.other_keys.end(), key) !=
+          source.other_keys.end()) {
         continue;
       }
       std::string names;
       for (const ParamSpec& s : schema) names += (names.empty() ? "" : ", ") + std::string(s.name);
-      diagnostics.error(location_of(source.file, kv.first), path_of(key),
-                        "unknown parameter" + (names.empty() ? std::string(" (this plugin takes none)")
-                                                             : " (known: " + names + ")"));
+      diagnostics.error(
+          location_of(source.file, kv.first), path_of(key),
+          "unknown parameter" + (names.empty() ? std::string(" (this plugin takes none)")
+                                               : " (known: " + names + ")"));
     }
   }
   // Then the defaults of everything not given.

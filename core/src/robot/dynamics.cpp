@@ -30,8 +30,8 @@ LinkJacobians link_jacobians(const LegModel& leg, const LegFrames& f) {
       lj.linear[i].col(j) = f.joint_axis[j].cross(f.link_com[i] - f.joint_position[j]);
       lj.angular[i].col(j) = f.joint_axis[j];
     }
-    lj.inertia[i] = f.link_rotation[i] * leg.links[i].inertia.asDiagonal() *
-                    f.link_rotation[i].transpose();
+    lj.inertia[i] =
+        f.link_rotation[i] * leg.links[i].inertia.asDiagonal() * f.link_rotation[i].transpose();
   }
   return lj;
 }
@@ -127,8 +127,7 @@ Eigen::Vector3d inverse_dynamics(const LegModel& leg, const Eigen::Vector3d& q,
                                  const Eigen::Vector3d& foot_force_leg) {
   const LegFrames f = leg_frames(leg, q);
   const LinkJacobians lj = link_jacobians(leg, f);
-  return mass_matrix_from(leg, lj) * qdd +
-         coriolis_from(mass_matrix_derivatives(leg, f, lj), qd) +
+  return mass_matrix_from(leg, lj) * qdd + coriolis_from(mass_matrix_derivatives(leg, f, lj), qd) +
          gravity_from(leg, lj, gravity_leg) - leg_jacobian(leg, q).transpose() * foot_force_leg;
 }
 

@@ -56,11 +56,12 @@ Eigen::Vector3d leg_forward_kinematics(const LegModel& leg, const Eigen::Vector3
   const double lf = leg.links[kFemur].length;
   const double lt = leg.links[kTibia].length;
   const double r = lc + lf * std::cos(q[1]) + lt * std::cos(q[1] + q[2]);
-  return {std::cos(q[0]) * r, std::sin(q[0]) * r,
-          lf * std::sin(q[1]) + lt * std::sin(q[1] + q[2])};
+  return {std::cos(q[0]) * r, std::sin(q[0]) * r, lf * std::sin(q[1]) + lt * std::sin(q[1] + q[2])};
 }
 
-Eigen::Matrix3d leg_rotation(const LegModel& leg) { return rot_z(leg.mount_yaw); }
+Eigen::Matrix3d leg_rotation(const LegModel& leg) {
+  return rot_z(leg.mount_yaw);
+}
 
 Eigen::Vector3d leg_to_body(const LegModel& leg, const Eigen::Vector3d& p_leg) {
   return leg.mount + leg_rotation(leg) * p_leg;
@@ -171,8 +172,8 @@ Eigen::Matrix3d leg_jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
   const double w_dot = -u * rate12;
   Eigen::Matrix3d jd;
   jd << -cc * qd[0] * r - sc * r_dot, sc * qd[0] * s - cc * s_dot, sc * qd[0] * u - cc * u_dot,
-      -sc * qd[0] * r + cc * r_dot, -cc * qd[0] * s - sc * s_dot, -cc * qd[0] * u - sc * u_dot,
-      0.0, r_dot, w_dot;
+      -sc * qd[0] * r + cc * r_dot, -cc * qd[0] * s - sc * s_dot, -cc * qd[0] * u - sc * u_dot, 0.0,
+      r_dot, w_dot;
   return jd;
 }
 
@@ -187,9 +188,11 @@ LegFrames leg_frames(const LegModel& leg, const Eigen::Vector3d& q) {
   const Eigen::Vector3d pitch_axis = f.link_rotation[kCoxa] * -Eigen::Vector3d::UnitY();
   f.joint_axis[kFemur] = pitch_axis;
   f.joint_axis[kTibia] = pitch_axis;
-  f.joint_position[kFemur] = f.link_rotation[kCoxa] * Eigen::Vector3d(leg.links[kCoxa].length, 0, 0);
+  f.joint_position[kFemur] =
+      f.link_rotation[kCoxa] * Eigen::Vector3d(leg.links[kCoxa].length, 0, 0);
   f.joint_position[kTibia] =
-      f.joint_position[kFemur] + f.link_rotation[kFemur] * Eigen::Vector3d(leg.links[kFemur].length, 0, 0);
+      f.joint_position[kFemur] +
+      f.link_rotation[kFemur] * Eigen::Vector3d(leg.links[kFemur].length, 0, 0);
   f.foot = f.joint_position[kTibia] +
            f.link_rotation[kTibia] * Eigen::Vector3d(leg.links[kTibia].length, 0, 0);
   for (int i = 0; i < 3; ++i) {

@@ -86,8 +86,11 @@ RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path);
 
 RobotModel::RobotModel(std::string name, BodyModel body, std::vector<LegModel> legs,
                        Eigen::Vector3d nominal_stance, std::string source_file)
-    : name_(std::move(name)), body_(std::move(body)), legs_(std::move(legs)),
-      nominal_stance_(nominal_stance), source_file_(std::move(source_file)) {
+    : name_(std::move(name)),
+      body_(std::move(body)),
+      legs_(std::move(legs)),
+      nominal_stance_(nominal_stance),
+      source_file_(std::move(source_file)) {
   total_mass_ = body_.mass;
   for (const LegModel& leg : legs_) {
     for (const LinkModel& link : leg.links) total_mass_ += link.mass;
@@ -184,8 +187,8 @@ RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path) {
   {
     YamlMap s = top.map("nominal_stance", true);
     for (int j = 0; j < 3; ++j) {
-      stance[j] = s.real(kPartNames[j], std::nullopt, -2 * std::numbers::pi,
-                         2 * std::numbers::pi).value_or(0);
+      stance[j] = s.real(kPartNames[j], std::nullopt, -2 * std::numbers::pi, 2 * std::numbers::pi)
+                      .value_or(0);
       for (const LegModel& leg : legs) {
         if (s.has(kPartNames[j]) &&
             (stance[j] < leg.joints[j].lower || stance[j] > leg.joints[j].upper)) {

@@ -10,7 +10,8 @@ double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
   return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
 }
 
-double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                           const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
@@ -41,7 +42,8 @@ std::vector<Eigen::Vector2d> convex_hull(std::span<const Eigen::Vector2d> points
   return hull;
 }
 
-double static_stability_margin(std::span<const Eigen::Vector2d> support, const Eigen::Vector2d& com) {
+double static_stability_margin(std::span<const Eigen::Vector2d> support,
+                               const Eigen::Vector2d& com) {
   const std::vector<Eigen::Vector2d> hull = convex_hull(support);
   if (hull.empty()) return -std::numeric_limits<double>::infinity();
   if (hull.size() == 1) return -(hull[0] - com).norm();

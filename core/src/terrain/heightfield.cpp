@@ -9,8 +9,13 @@ namespace gaitlab {
 Heightfield::Heightfield(int nx, int ny, double resolution, Eigen::Vector2d origin,
                          std::vector<double> heights, double default_friction,
                          std::vector<double> friction, std::vector<std::uint8_t> measured)
-    : nx_(nx), ny_(ny), resolution_(resolution), origin_(origin), heights_(std::move(heights)),
-      default_friction_(default_friction), friction_(std::move(friction)),
+    : nx_(nx),
+      ny_(ny),
+      resolution_(resolution),
+      origin_(origin),
+      heights_(std::move(heights)),
+      default_friction_(default_friction),
+      friction_(std::move(friction)),
       measured_(std::move(measured)) {
   if (nx < 2 || ny < 2) throw std::invalid_argument("a heightfield needs at least 2 x 2 cells");
   if (!(resolution > 0) || !std::isfinite(resolution)) {
@@ -18,7 +23,8 @@ Heightfield::Heightfield(int nx, int ny, double resolution, Eigen::Vector2d orig
   }
   if (!origin.allFinite()) throw std::invalid_argument("heightfield origin must be finite");
   const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
-  if (heights_.size() != cells) throw std::invalid_argument("heightfield has the wrong number of heights");
+  if (heights_.size() != cells)
+    throw std::invalid_argument("heightfield has the wrong number of heights");
   if (!friction_.empty() && friction_.size() != cells) {
     throw std::invalid_argument("heightfield has the wrong number of friction values");
   }
@@ -32,7 +38,8 @@ Heightfield::Heightfield(int nx, int ny, double resolution, Eigen::Vector2d orig
     if (!std::isfinite(h)) throw std::invalid_argument("heightfield holds a non-finite height");
   }
   for (double f : friction_) {
-    if (!(f >= 0) || !std::isfinite(f)) throw std::invalid_argument("heightfield holds an invalid friction");
+    if (!(f >= 0) || !std::isfinite(f))
+      throw std::invalid_argument("heightfield holds an invalid friction");
   }
   const auto [lo, hi] = std::minmax_element(heights_.begin(), heights_.end());
   min_height_ = *lo;
@@ -94,8 +101,10 @@ Eigen::Vector3d Heightfield::normal(double x, double y) const {
 }
 
 double Heightfield::friction(double x, double y) const {
-  const int ix = std::clamp(static_cast<int>(std::lround((x - origin_.x()) / resolution_)), 0, nx_ - 1);
-  const int iy = std::clamp(static_cast<int>(std::lround((y - origin_.y()) / resolution_)), 0, ny_ - 1);
+  const int ix =
+      std::clamp(static_cast<int>(std::lround((x - origin_.x()) / resolution_)), 0, nx_ - 1);
+  const int iy =
+      std::clamp(static_cast<int>(std::lround((y - origin_.y()) / resolution_)), 0, ny_ - 1);
   return friction_at(ix, iy);
 }
 

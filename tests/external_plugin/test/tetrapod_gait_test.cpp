@@ -29,6 +29,7 @@ TEST(TetrapodGait, RejectsBadParams) {
   auto module = kit::load_module(TETRAPOD_MODULE);
   const auto errors = kit::validation_errors(*module, "{cycle_time: 0, stride: 1}");
   ASSERT_EQ(errors.size(), 2u);
-  EXPECT_NE(errors[0].find("params.cycle_time: 0 is below the minimum 0.1"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[0].find("params.cycle_time: 0 is below the minimum 0.1"), std::string::npos)
+      << errors[0];
   EXPECT_NE(errors[1].find("params.stride: unknown parameter"), std::string::npos) << errors[1];
 }

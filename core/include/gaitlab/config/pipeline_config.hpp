@@ -39,12 +39,12 @@ struct TaskConfig {
   std::vector<Eigen::Vector2d> waypoints;  // m, world x, y
   double duration = 0;                     // s
   std::uint64_t seed = 0;
-  double control_rate = 0;                 // Hz
+  double control_rate = 0;  // Hz
 };
 
 struct OutputConfig {
-  std::string folder;        // absolute; run folders are made inside it
-  double record_rate = 0;    // Hz
+  std::string folder;      // absolute; run folders are made inside it
+  double record_rate = 0;  // Hz
 };
 
 struct PipelineConfig {
@@ -58,7 +58,7 @@ struct PipelineConfig {
   TaskConfig task;
   OutputConfig output;
   std::vector<std::string> plugin_paths;  // absolute, from the config
-  YAML::Node resolved;  // the whole config with every default filled in
+  YAML::Node resolved;                    // the whole config with every default filled in
 };
 
 // One `--set key.path=value` override; value is YAML ("physics.ode", "0.5", "[1, 2]").

@@ -40,15 +40,15 @@ class PeriodicGait : public Gait {
 
 // The four parameters every periodic gait plugin declares, with a pattern's defaults, and
 // the offsets override. Use inside a plugin's ParamSpec array.
-#define GAITLAB_PERIODIC_GAIT_PARAMS(CYCLE, DUTY, HEIGHT, STRIDE)                                 \
-  ::gaitlab::real_param("cycle_time", CYCLE, 0.05, 100.0, "s", "duration of one gait cycle"),   \
-      ::gaitlab::real_param("duty_factor", DUTY, 0.05, 0.999, "",                               \
-                            "share of the cycle each leg is on the ground"),                    \
-      ::gaitlab::real_param("step_height", HEIGHT, 0.0, 1.0, "m", "swing foot clearance"),      \
-      ::gaitlab::real_param("stride_length", STRIDE, 0.0, 2.0, "m",                             \
-                            "foot travel relative to the body per cycle"),                      \
-      ::gaitlab::real_list_param("offsets", "[]", 0.0, 0.999999, "cycles",                      \
-                                 "per-leg phase offsets in the robot file's leg order; "        \
+#define GAITLAB_PERIODIC_GAIT_PARAMS(CYCLE, DUTY, HEIGHT, STRIDE)                             \
+  ::gaitlab::real_param("cycle_time", CYCLE, 0.05, 100.0, "s", "duration of one gait cycle"), \
+      ::gaitlab::real_param("duty_factor", DUTY, 0.05, 0.999, "",                             \
+                            "share of the cycle each leg is on the ground"),                  \
+      ::gaitlab::real_param("step_height", HEIGHT, 0.0, 1.0, "m", "swing foot clearance"),    \
+      ::gaitlab::real_param("stride_length", STRIDE, 0.0, 2.0, "m",                           \
+                            "foot travel relative to the body per cycle"),                    \
+      ::gaitlab::real_list_param("offsets", "[]", 0.0, 0.999999, "cycles",                    \
+                                 "per-leg phase offsets in the robot file's leg order; "      \
                                  "empty for the pattern's own")
 
 }  // namespace gaitlab

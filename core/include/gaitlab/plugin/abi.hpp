@@ -25,8 +25,8 @@ enum class PluginKind : std::uint32_t {
 };
 
 enum class ParamType : std::uint32_t {
-  Real = 1,      // double; min/max apply
-  Integer = 2,   // 64-bit signed; min/max apply
+  Real = 1,     // double; min/max apply
+  Integer = 2,  // 64-bit signed; min/max apply
   Boolean = 3,
   String = 4,
   Choice = 5,    // one of `choices`, a '|'-separated list

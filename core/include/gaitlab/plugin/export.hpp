@@ -1,7 +1,8 @@
 // What a plugin's source includes to declare its parameters and export its descriptor.
 //
 //   constexpr gaitlab::ParamSpec kParams[] = {
-//       gaitlab::real_param("duty_factor", "0.8333", 0.5, 1.0, "", "share of the cycle on the ground"),
+//       gaitlab::real_param("duty_factor", "0.8333", 0.5, 1.0, "", "share of the cycle on the
+//       ground"),
 //   };
 //   GAITLAB_PLUGIN(gaitlab::PluginKind::Gait, MyGait, "gait.mine", "1.0.0", "one line", kParams)
 //
@@ -23,8 +24,8 @@ namespace gaitlab {
 
 inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
-constexpr ParamSpec real_param(const char* name, const char* default_value, double min,
-                               double max, const char* unit, const char* doc) {
+constexpr ParamSpec real_param(const char* name, const char* default_value, double min, double max,
+                               const char* unit, const char* doc) {
   return {name, ParamType::Real, default_value, min, max, unit, doc, nullptr};
 }
 constexpr ParamSpec integer_param(const char* name, const char* default_value, double min,
@@ -51,12 +52,28 @@ constexpr ParamSpec path_param(const char* name, const char* default_value, cons
 
 namespace plugin_detail {
 
-template <PluginKind K> struct InterfaceOf;
-template <> struct InterfaceOf<PluginKind::Physics> { using type = PhysicsBackend; };
-template <> struct InterfaceOf<PluginKind::Terrain> { using type = TerrainSource; };
-template <> struct InterfaceOf<PluginKind::Gait> { using type = Gait; };
-template <> struct InterfaceOf<PluginKind::Controller> { using type = Controller; };
-template <> struct InterfaceOf<PluginKind::Analyser> { using type = Analyser; };
+template <PluginKind K>
+struct InterfaceOf;
+template <>
+struct InterfaceOf<PluginKind::Physics> {
+  using type = PhysicsBackend;
+};
+template <>
+struct InterfaceOf<PluginKind::Terrain> {
+  using type = TerrainSource;
+};
+template <>
+struct InterfaceOf<PluginKind::Gait> {
+  using type = Gait;
+};
+template <>
+struct InterfaceOf<PluginKind::Controller> {
+  using type = Controller;
+};
+template <>
+struct InterfaceOf<PluginKind::Analyser> {
+  using type = Analyser;
+};
 
 template <class Interface, class Class>
 void* create(const Params& params) {
@@ -70,22 +87,22 @@ void destroy(void* object) {
 }  // namespace plugin_detail
 }  // namespace gaitlab
 
-#define GAITLAB_PLUGIN(KIND, CLASS, TYPE_NAME, VERSION, SUMMARY, PARAMS)                        \
-  extern "C" __attribute__((visibility("default"))) const ::gaitlab::PluginDescriptor*           \
-  gaitlab_plugin_descriptor() {                                                                 \
-    using GaitlabInterface = ::gaitlab::plugin_detail::InterfaceOf<KIND>::type;                  \
-    static constexpr std::span<const ::gaitlab::ParamSpec> kGaitlabParams{PARAMS};              \
-    static constexpr ::gaitlab::PluginDescriptor kGaitlabDescriptor{                            \
-        ::gaitlab::kPluginMagic,                                                                \
-        ::gaitlab::kPluginAbiVersion,                                                           \
-        sizeof(::gaitlab::PluginDescriptor),                                                    \
-        KIND,                                                                                   \
-        TYPE_NAME,                                                                              \
-        VERSION,                                                                                \
-        SUMMARY,                                                                                \
-        kGaitlabParams.data(),                                                                  \
-        static_cast<std::uint32_t>(kGaitlabParams.size()),                                      \
-        &::gaitlab::plugin_detail::create<GaitlabInterface, CLASS>,                             \
-        &::gaitlab::plugin_detail::destroy<GaitlabInterface>};                                  \
-    return &kGaitlabDescriptor;                                                                 \
+#define GAITLAB_PLUGIN(KIND, CLASS, TYPE_NAME, VERSION, SUMMARY, PARAMS)               \
+  extern "C" __attribute__((visibility("default"))) const ::gaitlab::PluginDescriptor* \
+  gaitlab_plugin_descriptor() {                                                        \
+    using GaitlabInterface = ::gaitlab::plugin_detail::InterfaceOf<KIND>::type;        \
+    static constexpr std::span<const ::gaitlab::ParamSpec> kGaitlabParams{PARAMS};     \
+    static constexpr ::gaitlab::PluginDescriptor kGaitlabDescriptor{                   \
+        ::gaitlab::kPluginMagic,                                                       \
+        ::gaitlab::kPluginAbiVersion,                                                  \
+        sizeof(::gaitlab::PluginDescriptor),                                           \
+        KIND,                                                                          \
+        TYPE_NAME,                                                                     \
+        VERSION,                                                                       \
+        SUMMARY,                                                                       \
+        kGaitlabParams.data(),                                                         \
+        static_cast<std::uint32_t>(kGaitlabParams.size()),                             \
+        &::gaitlab::plugin_detail::create<GaitlabInterface, CLASS>,                    \
+        &::gaitlab::plugin_detail::destroy<GaitlabInterface>};                         \
+    return &kGaitlabDescriptor;                                                        \
   }

@@ -46,7 +46,7 @@ class PhysicsBackend {
   // Builds a fresh world. May be called once per object.
   virtual void build(const RobotModel& robot, const Heightfield& terrain,
                      const WorldSetup& setup) = 0;
-  virtual double timestep() const = 0;  // s
+  virtual double timestep() const = 0;                  // s
   virtual void apply(const JointCommand& command) = 0;  // holds until the next apply
   virtual void step() = 0;                              // advances one timestep
   virtual void read(RobotState& state) const = 0;       // fills every sensed field

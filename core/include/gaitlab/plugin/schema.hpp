@@ -15,15 +15,17 @@
 namespace gaitlab {
 
 using Schema = std::span<const ParamSpec>;
-inline Schema schema_of(const PluginDescriptor& d) { return {d.params, d.param_count}; }
+inline Schema schema_of(const PluginDescriptor& d) {
+  return {d.params, d.param_count};
+}
 
 // "" if the schema is well formed (names unique, types known, defaults valid), else the reason.
 std::string check_schema(const PluginDescriptor& descriptor);
 
 struct ParamSource {
-  std::string file;      // for locations
-  std::string key_path;  // e.g. "gait.params"
-  std::string base_dir;  // Path parameters resolve against this folder
+  std::string file;                          // for locations
+  std::string key_path;                      // e.g. "gait.params"
+  std::string base_dir;                      // Path parameters resolve against this folder
   std::vector<std::string> other_keys = {};  // keys of the map read elsewhere, not unknown
 };
 

@@ -31,8 +31,7 @@ Eigen::Vector3d inverse_dynamics(const LegModel& leg, const Eigen::Vector3d& q,
                                  const Eigen::Vector3d& foot_force_leg);
 
 // Potential and kinetic energy of the leg (for energy checks), J.
-double leg_kinetic_energy(const LegModel& leg, const Eigen::Vector3d& q,
-                          const Eigen::Vector3d& qd);
+double leg_kinetic_energy(const LegModel& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd);
 double leg_potential_energy(const LegModel& leg, const Eigen::Vector3d& q,
                             const Eigen::Vector3d& gravity_leg);
 

@@ -31,10 +31,10 @@ Eigen::Matrix3d leg_rotation(const LegModel& leg);
 
 enum class IkStatus {
   Ok,
-  NotFinite,     // the target holds a NaN or an infinity
-  OnCoxaAxis,    // the target lies on the coxa axis: the coxa angle is undefined
-  OutOfReach,    // femur and tibia cannot span the distance
-  JointLimit,    // a solution exists but joint `joint` is outside its limits
+  NotFinite,   // the target holds a NaN or an infinity
+  OnCoxaAxis,  // the target lies on the coxa axis: the coxa angle is undefined
+  OutOfReach,  // femur and tibia cannot span the distance
+  JointLimit,  // a solution exists but joint `joint` is outside its limits
 };
 
 struct IkResult {

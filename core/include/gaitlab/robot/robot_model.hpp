@@ -12,11 +12,11 @@ namespace gaitlab {
 
 // One rigid link of a leg. Its frame has x along the link from its proximal joint.
 struct LinkModel {
-  double length = 0;              // m, joint to next joint (tibia: joint to foot centre)
-  double mass = 0;                // kg
-  Eigen::Vector3d com{0, 0, 0};   // m, centre of mass in the link frame
+  double length = 0;                 // m, joint to next joint (tibia: joint to foot centre)
+  double mass = 0;                   // kg
+  Eigen::Vector3d com{0, 0, 0};      // m, centre of mass in the link frame
   Eigen::Vector3d inertia{0, 0, 0};  // kg m^2, principal moments about the com, link axes
-  double radius = 0;              // m, of the rod that stands for the link in collisions
+  double radius = 0;                 // m, of the rod that stands for the link in collisions
 };
 
 struct JointModel {
@@ -30,12 +30,12 @@ struct JointModel {
 enum LegJoint : int { kCoxa = 0, kFemur = 1, kTibia = 2 };
 
 struct LegModel {
-  std::string name;                          // "L1", "R3", ...
-  Eigen::Vector3d mount{0, 0, 0};            // m, BodyCoxa joint in the body frame
-  double mount_yaw = 0;                      // rad, leg's neutral direction about body z
-  std::array<LinkModel, 3> links;            // coxa, femur, tibia
-  std::array<JointModel, 3> joints;          // BodyCoxa, CoxaFemur, FemurTibia
-  double foot_radius = 0;                    // m, contact sphere centred at the tibia tip
+  std::string name;                  // "L1", "R3", ...
+  Eigen::Vector3d mount{0, 0, 0};    // m, BodyCoxa joint in the body frame
+  double mount_yaw = 0;              // rad, leg's neutral direction about body z
+  std::array<LinkModel, 3> links;    // coxa, femur, tibia
+  std::array<JointModel, 3> joints;  // BodyCoxa, CoxaFemur, FemurTibia
+  double foot_radius = 0;            // m, contact sphere centred at the tibia tip
 };
 
 struct BodyModel {

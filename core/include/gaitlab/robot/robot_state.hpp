@@ -20,12 +20,12 @@ struct FootContact {
 };
 
 struct BodyState {
-  Eigen::Vector3d position{0, 0, 0};                          // m, world, body frame origin
+  Eigen::Vector3d position{0, 0, 0};                                // m, world, body frame origin
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to world
-  Eigen::Vector3d linear_velocity{0, 0, 0};                   // m/s, world
-  Eigen::Vector3d angular_velocity{0, 0, 0};                  // rad/s, world
-  Eigen::Vector3d linear_acceleration{0, 0, 0};               // m/s^2, world (IMU)
-  Eigen::Vector3d angular_acceleration{0, 0, 0};              // rad/s^2, world
+  Eigen::Vector3d linear_velocity{0, 0, 0};                         // m/s, world
+  Eigen::Vector3d angular_velocity{0, 0, 0};                        // rad/s, world
+  Eigen::Vector3d linear_acceleration{0, 0, 0};                     // m/s^2, world (IMU)
+  Eigen::Vector3d angular_acceleration{0, 0, 0};                    // rad/s^2, world
 };
 
 struct RobotState {

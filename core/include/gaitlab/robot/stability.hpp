@@ -14,6 +14,7 @@ std::vector<Eigen::Vector2d> convex_hull(std::span<const Eigen::Vector2d> points
 // of `support` (the stance feet, projected on the ground plane); negative outside the hull.
 // With fewer than 3 support points (no polygon) it is minus the distance to the nearest
 // support point or segment.
-double static_stability_margin(std::span<const Eigen::Vector2d> support, const Eigen::Vector2d& com);
+double static_stability_margin(std::span<const Eigen::Vector2d> support,
+                               const Eigen::Vector2d& com);
 
 }  // namespace gaitlab

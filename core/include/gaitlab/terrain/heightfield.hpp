@@ -28,7 +28,7 @@ class Heightfield {
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }
-  double resolution() const { return resolution_; }  // m per cell
+  double resolution() const { return resolution_; }          // m per cell
   const Eigen::Vector2d& origin() const { return origin_; }  // centre of cell (0, 0)
   double at(int ix, int iy) const { return heights_[index(ix, iy)]; }
   double friction_at(int ix, int iy) const;

@@ -4,7 +4,8 @@
 //   auto module = gaitlab::testing::load_module(PATH_TO_MY_PLUGIN);
 //   auto gait = gaitlab::testing::create<gaitlab::Gait>(module, "{cycle_time: 2.0}");
 //   gait->prepare(gaitlab::testing::reference_hexapod());
-//   EXPECT_TRUE(gaitlab::testing::check_gait_contract(*gait, gaitlab::testing::reference_hexapod()));
+//   EXPECT_TRUE(gaitlab::testing::check_gait_contract(*gait,
+//   gaitlab::testing::reference_hexapod()));
 #pragma once
 
 #include <gtest/gtest.h>
@@ -27,7 +28,8 @@ std::shared_ptr<const PluginModule> load_module(const std::string& path);
 
 // Every error validating `params_yaml` (a YAML map) against the module's schema, formatted
 // as gaitlab prints them ("<params>:1:2: params.key: ..."); empty when valid.
-std::vector<std::string> validation_errors(const PluginModule& module, const std::string& params_yaml);
+std::vector<std::string> validation_errors(const PluginModule& module,
+                                           const std::string& params_yaml);
 
 // Validated params; throws InputError listing the errors.
 Params validated_params(const PluginModule& module, const std::string& params_yaml);
@@ -57,8 +59,8 @@ JointCommand command_for(Controller& controller, const RobotState& measured,
 
 // An analyser driven over hand-made states: what it recorded, raised and summarised.
 struct AnalyserOutput {
-  std::vector<std::string> channels;             // "name[unit]"
-  std::vector<std::vector<double>> rows;         // one per observed step
+  std::vector<std::string> channels;      // "name[unit]"
+  std::vector<std::vector<double>> rows;  // one per observed step
   std::vector<Event> events;
   SummarySection summary;
 };
