@@ -1,0 +1,2 @@
+robot: robots/hexapod.yaml
+gait: {type: terrain.flat}

@@ -1,0 +1,2 @@
+robot: robots/missing.yaml
+gait: {type: gait.wave}
