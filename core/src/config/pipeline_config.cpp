@@ -45,7 +45,7 @@ bool is_index(const std::string& s) {
 }
 
 // Sets root[a][b][c] = value for "a.b.c", making maps on the way; a number picks a list item.
-void apply_override(YAML::Node root, const Override& o) {
+void apply_override(YAML::Node& root, const Override& o) {
   const std::vector<std::string> parts = split_path(o.key_path);
   YAML::Node value = load_yaml_text(o.value, "--set " + o.key_path);
   std::vector<YAML::Node> chain{root};
@@ -231,29 +231,27 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
   }
 
   // stages
+  std::optional<StageConfig> gait;
   struct Slot {
     const char* name;
     PluginKind kind;
     bool required;
+    std::optional<StageConfig>* target;
   };
-  for (const Slot& slot :
-       {Slot{"terrain", PluginKind::Terrain, false}, Slot{"physics", PluginKind::Physics, false},
-        Slot{"gait", PluginKind::Gait, true}, Slot{"controller", PluginKind::Controller, false}}) {
+  for (const Slot& slot : {Slot{"terrain", PluginKind::Terrain, false, &config.terrain},
+                           Slot{"physics", PluginKind::Physics, false, &config.physics},
+                           Slot{"gait", PluginKind::Gait, true, &gait},
+                           Slot{"controller", PluginKind::Controller, false, &config.controller}}) {
     const YAML::Node node = root[slot.name];
     if (!node.IsDefined() || node.IsNull()) {
       if (slot.required) d.error(location_of(path, root), slot.name, "is required but missing");
       continue;
     }
     YAML::Node resolved_stage;
-    auto stage = reader.stage(node, slot.name, slot.kind, resolved_stage);
-    if (!stage) continue;
-    resolved[slot.name] = resolved_stage;
-    const std::string name = slot.name;
-    if (name == "terrain") config.terrain = std::move(stage);
-    if (name == "physics") config.physics = std::move(stage);
-    if (name == "gait") config.gait = std::move(*stage);
-    if (name == "controller") config.controller = std::move(stage);
+    *slot.target = reader.stage(node, slot.name, slot.kind, resolved_stage);
+    if (*slot.target) resolved[slot.name] = resolved_stage;
   }
+  if (gait) config.gait = std::move(*gait);
   if (const YAML::Node list = root["analysers"]; list.IsDefined() && !list.IsNull()) {
     if (!list.IsSequence()) {
       d.error(location_of(path, list), "analysers", "expected a list of {type, params}");

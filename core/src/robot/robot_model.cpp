@@ -85,7 +85,7 @@ LegParts read_leg_parts(YamlMap& map) {
 RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path);
 
 RobotModel::RobotModel(std::string name, BodyModel body, std::vector<LegModel> legs,
-                       Eigen::Vector3d nominal_stance, std::string source_file)
+                       const Eigen::Vector3d& nominal_stance, std::string source_file)
     : name_(std::move(name)),
       body_(std::move(body)),
       legs_(std::move(legs)),

@@ -6,7 +6,7 @@
 
 namespace gaitlab {
 
-Heightfield::Heightfield(int nx, int ny, double resolution, Eigen::Vector2d origin,
+Heightfield::Heightfield(int nx, int ny, double resolution, const Eigen::Vector2d& origin,
                          std::vector<double> heights, double default_friction,
                          std::vector<double> friction, std::vector<std::uint8_t> measured)
     : nx_(nx),

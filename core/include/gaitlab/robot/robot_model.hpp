@@ -48,7 +48,7 @@ struct BodyModel {
 class RobotModel {
  public:
   RobotModel(std::string name, BodyModel body, std::vector<LegModel> legs,
-             Eigen::Vector3d nominal_stance, std::string source_file);
+             const Eigen::Vector3d& nominal_stance, std::string source_file);
 
   const std::string& name() const { return name_; }
   const BodyModel& body() const { return body_; }

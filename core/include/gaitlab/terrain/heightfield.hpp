@@ -19,7 +19,7 @@ class Heightfield {
   // `default_friction` everywhere; `measured` is 1 for measured cells, 0 for filled ones,
   // or empty when every cell was measured. Throws std::invalid_argument on bad sizes or
   // non-finite values.
-  Heightfield(int nx, int ny, double resolution, Eigen::Vector2d origin,
+  Heightfield(int nx, int ny, double resolution, const Eigen::Vector2d& origin,
               std::vector<double> heights, double default_friction,
               std::vector<double> friction = {}, std::vector<std::uint8_t> measured = {});
 
