@@ -52,10 +52,12 @@ TEST(Cli, DescribesASchema) {
 }
 
 TEST(Cli, ValidatePrintsEveryErrorAndFails) {
-  const auto path = test::source_path("configs/.cli_test_bad.yaml");
-  std::ofstream(path)
-      << "robot: robots/hexapod.yaml\ngait: {type: gait.wave, params: {duty_factor: 2}}\n"
-         "task: {control_rate: 0}\n";
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("gaitlab_cli_bad_" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
+  std::ofstream(path) << "robot: " << test::source_path("configs/robots/hexapod.yaml")
+                      << "\ngait: {type: gait.wave, params: {duty_factor: 2}}\n"
+                         "task: {control_rate: 0}\n";
   const Result r = gaitlab_cli("validate " + path);
   std::filesystem::remove(path);
   EXPECT_EQ(r.exit_code, 2);

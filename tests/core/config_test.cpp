@@ -15,15 +15,21 @@ std::vector<std::string> folders() {
   return {GAITLAB_BUILD_PLUGIN_DIR};
 }
 
-// Writes a config beside the real configs so `robot: robots/hexapod.yaml` resolves.
+// Writes a config into a fresh temporary folder that links robots/ to the real configs'
+// robots, so `robot: robots/hexapod.yaml` resolves and nothing is left in the source tree.
 struct TempConfig {
-  explicit TempConfig(const std::string& text)
-      : path(test::source_path("configs/.test_" + std::to_string(::getpid()) + "_" +
-                               ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-                               ".yaml")) {
+  explicit TempConfig(const std::string& text) {
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir = std::filesystem::temp_directory_path() /
+          ("gaitlab_config_test_" + std::to_string(::getpid()) + "_" + name);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::filesystem::create_directory_symlink(test::source_path("configs/robots"), dir / "robots");
+    path = (dir / "config.yaml").string();
     std::ofstream(path) << text;
   }
-  ~TempConfig() { std::filesystem::remove(path); }
+  ~TempConfig() { std::filesystem::remove_all(dir); }
+  std::filesystem::path dir;
   std::string path;
 };
 
@@ -77,7 +83,7 @@ TEST(Config, FillsInEveryDefault) {
   const YAML::Node r = config.resolved;
   EXPECT_EQ(r["gait"]["params"]["cycle_time"].as<double>(), 1.0);
   EXPECT_EQ(r["task"]["control_rate"].as<double>(), 200.0);
-  EXPECT_EQ(r["robot"].as<std::string>(), test::source_path("configs/robots/hexapod.yaml"));
+  EXPECT_EQ(r["robot"].as<std::string>(), (c.dir / "robots/hexapod.yaml").string());
   // The resolved form is itself a valid config that resolves to the same thing.
   TempConfig again(to_yaml_text(r));
   EXPECT_EQ(to_yaml_text(load_pipeline_config(again.path, {}, folders()).resolved),

@@ -1,2 +1,0 @@
-robot: robots/missing.yaml
-gait: {type: gait.wave}

@@ -1,2 +1,0 @@
-robot: robots/hexapod.yaml
-gait: {type: terrain.flat}
