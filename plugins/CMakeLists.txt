@@ -9,3 +9,9 @@ gaitlab_builtin_plugin(wave gait gait_wave/gait_wave.cpp)
 gaitlab_builtin_plugin(ripple gait gait_ripple/gait_ripple.cpp)
 gaitlab_builtin_plugin(tripod gait gait_tripod/gait_tripod.cpp)
 gaitlab_builtin_plugin(flat terrain terrain_flat/terrain_flat.cpp)
+
+# Physics backends: the engines' headers and libraries stay inside their own modules.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+gaitlab_builtin_plugin(ode physics physics_ode/physics_ode.cpp)
+target_link_libraries(gaitlab_physics_ode PRIVATE PkgConfig::ODE)

@@ -90,8 +90,8 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   }
   const auto summary = nlohmann::json::parse(read(out / "summary.json"));
   EXPECT_EQ(summary["plugins"]["gait"]["type"], "gait.tripod");
-  EXPECT_EQ(summary["run"]["arrived"], true);
-  EXPECT_NEAR(summary["run"]["distance_travelled"].get<double>(), 2.0, 1e-12);
+  EXPECT_EQ(summary["run"]["planned_arrival"], true);
+  EXPECT_NEAR(summary["run"]["planned_distance"].get<double>(), 2.0, 1e-12);
   // Tripod: 0.06 m per 0.5 s of stance is 0.12 m/s, so 2 m take 16.67 s.
   EXPECT_NEAR(summary["run"]["sim_time"].get<double>(), 2.0 / 0.12, 0.01);
   const std::string csv = read(out / "timeseries.csv");

@@ -77,7 +77,7 @@ outptu: {}
 TEST(Config, FillsInEveryDefault) {
   TempConfig c("robot: robots/hexapod.yaml\ngait: {type: gait.tripod}\n");
   const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
-  EXPECT_DOUBLE_EQ(config.gait.params.real("duty_factor"), 0.5);
+  EXPECT_DOUBLE_EQ(config.gait->params.real("duty_factor"), 0.5);
   EXPECT_DOUBLE_EQ(config.task.duration, 20.0);
   EXPECT_EQ(config.task.waypoints.size(), 2u);
   const YAML::Node r = config.resolved;
@@ -94,7 +94,7 @@ TEST(Config, OverridesAreValidatedAndNamedInErrors) {
   TempConfig c("robot: robots/hexapod.yaml\ngait: {type: gait.wave}\n");
   const PipelineConfig config = load_pipeline_config(
       c.path, {parse_override("gait.type=gait.ripple"), parse_override("task.seed=7")}, folders());
-  EXPECT_EQ(config.gait.type, "gait.ripple");
+  EXPECT_EQ(config.gait->type, "gait.ripple");
   EXPECT_EQ(config.task.seed, 7u);
   EXPECT_EQ(errors_of(c.path, {parse_override("gait.params.duty_factor=1.4")}),
             std::vector<std::string>{"--set gait.params.duty_factor=1.4: gait.params.duty_factor: "

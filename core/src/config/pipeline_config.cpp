@@ -5,6 +5,7 @@
 #include "gaitlab/config/format.hpp"
 #include "gaitlab/config/yaml_source.hpp"
 #include "gaitlab/plugin/export.hpp"
+#include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 
@@ -142,6 +143,36 @@ class ConfigReader {
   const PluginRegistry& registry_;
 };
 
+// The backend must be able to do what the config asks of it (gz-physics' named features):
+// collide with a heightfield, and take the command mode the controller produces.
+void check_capabilities(const PipelineConfig& config, const YAML::Node& root,
+                        const std::string& path, Diagnostics& d) {
+  if (!config.physics) return;
+  std::uint32_t needed = kCapHeightfield;
+  std::string why_mode = "no controller: the joints follow the plan by position servo";
+  JointCommand::Mode mode = JointCommand::Mode::PositionServo;
+  try {
+    if (config.controller) {
+      const auto controller =
+          create_plugin<Controller>(config.controller->module, config.controller->params);
+      mode = controller->mode();
+      why_mode = "controller " + config.controller->type + " commands " +
+                 (mode == JointCommand::Mode::Torque ? "torques" : "position-servo targets");
+    }
+    needed |= mode == JointCommand::Mode::Torque ? kCapTorqueMode : kCapPositionServo;
+    const auto backend =
+        create_plugin<PhysicsBackend>(config.physics->module, config.physics->params);
+    const std::uint32_t missing = needed & ~backend->capabilities();
+    for (const std::string& name : capability_names(missing)) {
+      d.error(location_of(path, root["physics"]["type"]), "physics.type",
+              config.physics->type + " lacks the capability '" + name + "' this config needs" +
+                  (name == "heightfield" ? std::string(" (terrain)") : " (" + why_mode + ")"));
+    }
+  } catch (const PluginLoadError& e) {
+    d.error(location_of(path, root["physics"]), "physics", e.what());
+  }
+}
+
 }  // namespace
 
 Override parse_override(const std::string& argument) {
@@ -231,7 +262,6 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
   }
 
   // stages
-  std::optional<StageConfig> gait;
   struct Slot {
     const char* name;
     PluginKind kind;
@@ -240,7 +270,7 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
   };
   for (const Slot& slot : {Slot{"terrain", PluginKind::Terrain, false, &config.terrain},
                            Slot{"physics", PluginKind::Physics, false, &config.physics},
-                           Slot{"gait", PluginKind::Gait, true, &gait},
+                           Slot{"gait", PluginKind::Gait, false, &config.gait},
                            Slot{"controller", PluginKind::Controller, false, &config.controller}}) {
     const YAML::Node node = root[slot.name];
     if (!node.IsDefined() || node.IsNull()) {
@@ -251,7 +281,7 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
     *slot.target = reader.stage(node, slot.name, slot.kind, resolved_stage);
     if (*slot.target) resolved[slot.name] = resolved_stage;
   }
-  if (gait) config.gait = std::move(*gait);
+  check_capabilities(config, root, path, d);
   if (const YAML::Node list = root["analysers"]; list.IsDefined() && !list.IsNull()) {
     if (!list.IsSequence()) {
       d.error(location_of(path, list), "analysers", "expected a list of {type, params}");

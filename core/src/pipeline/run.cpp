@@ -8,10 +8,13 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "gaitlab/pipeline/divergence.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
+#include "gaitlab/plan/open_loop_planner.hpp"
 #include "gaitlab/plugin/analyser.hpp"
 #include "gaitlab/plugin/controller.hpp"
 #include "gaitlab/plugin/gait.hpp"
+#include "gaitlab/plugin/physics_backend.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/version.hpp"
@@ -19,6 +22,8 @@
 namespace gaitlab {
 namespace fs = std::filesystem;
 namespace {
+
+constexpr const char* kJointNames[3] = {"coxa", "femur", "tibia"};
 
 std::string new_run_folder(const PipelineConfig& config, const RunOptions& options) {
   if (!options.out_dir.empty()) {
@@ -54,10 +59,6 @@ void set_path(nlohmann::json& root, const std::string& path, const nlohmann::jso
   }
 }
 
-nlohmann::json to_json(const SummaryValue& v) {
-  return std::visit([](const auto& x) { return nlohmann::json(x); }, v);
-}
-
 nlohmann::json plugin_json(const StageConfig& stage) {
   return {{"type", stage.type},
           {"version", stage.module->descriptor().version},
@@ -83,37 +84,82 @@ class RunSink : public AnalysisSink {
   TimeSeries& series_;
 };
 
-// Swing foot height profile: zero height, velocity and acceleration at lift-off and
-// touchdown, peak 1 at mid-swing.
-double lift_profile(double p) {
-  return 64.0 * p * p * p * (1 - p) * (1 - p) * (1 - p);
-}
-// Smooth 0 -> 1 with zero velocity and acceleration at both ends (quintic).
-double smooth_step(double p) {
-  return p * p * p * (10 + p * (-15 + 6 * p));
-}
-
-// A polyline through the waypoints, walked at constant speed.
-struct Path {
-  std::vector<Eigen::Vector2d> points;
-  double length() const {
-    double l = 0;
-    for (std::size_t i = 1; i < points.size(); ++i) l += (points[i] - points[i - 1]).norm();
-    return l;
-  }
-  // Position and unit direction at arc length s.
-  std::pair<Eigen::Vector2d, Eigen::Vector2d> at(double s) const {
-    Eigen::Vector2d dir(1, 0);
-    for (std::size_t i = 1; i < points.size(); ++i) {
-      const Eigen::Vector2d seg = points[i] - points[i - 1];
-      const double l = seg.norm();
-      if (l <= 0) continue;
-      dir = seg / l;
-      if (s <= l) return {points[i - 1] + s * dir, dir};
-      s -= l;
+// The core's own channels: the plan, and with physics everything the backend senses.
+class StateChannels {
+ public:
+  StateChannels(const RobotModel& robot, TimeSeries& s, bool sensed) : sensed_(sensed) {
+    time_ = s.declare("time", "s");
+    for (const char* a : {"x", "y", "z"}) body_.push_back(s.declare(std::string("body_") + a, "m"));
+    if (sensed) {
+      for (const char* a : {"roll", "pitch", "yaw"}) body_.push_back(s.declare(a, "rad"));
+      for (const char* a : {"vx", "vy", "vz"})
+        body_.push_back(s.declare(std::string("body_") + a, "m/s"));
+      for (const char* a : {"roll_rate", "pitch_rate", "yaw_rate"}) {
+        body_.push_back(s.declare(a, "rad/s"));
+      }
     }
-    return {points.back(), dir};
+    for (const LegModel& leg : robot.legs()) {
+      swing_.push_back(s.declare(leg.name + "_swing", "bool"));
+      for (const char* j : kJointNames) {
+        const std::string n = leg.name + "_" + j;
+        joints_.push_back(s.declare(n + "_q_desired", "rad"));
+        if (sensed) {
+          joints_.push_back(s.declare(n + "_q", "rad"));
+          joints_.push_back(s.declare(n + "_qd", "rad/s"));
+          joints_.push_back(s.declare(n + "_torque", "N m"));
+        }
+      }
+      if (sensed) {
+        feet_.push_back(s.declare(leg.name + "_contact", "bool"));
+        feet_.push_back(s.declare(leg.name + "_normal_force", "N"));
+        feet_.push_back(s.declare(leg.name + "_friction_force", "N"));
+        feet_.push_back(s.declare(leg.name + "_slip_speed", "m/s"));
+      }
+    }
   }
+
+  void record(TimeSeries& s, const RobotState& state, const MotionPlan& plan) const {
+    s.set(time_, state.time);
+    for (int i = 0; i < 3; ++i) s.set(body_[i], state.body.position[i]);
+    if (sensed_) {
+      const Eigen::Vector3d rpy = matrix_to_rpy(state.body.orientation.toRotationMatrix());
+      // Rates about the body's own axes, as a gyro measures them.
+      const Eigen::Vector3d rates =
+          state.body.orientation.conjugate() * state.body.angular_velocity;
+      for (int i = 0; i < 3; ++i) {
+        s.set(body_[3 + i], rpy[i]);
+        s.set(body_[6 + i], state.body.linear_velocity[i]);
+        s.set(body_[9 + i], rates[i]);
+      }
+    }
+    const std::size_t per_joint = sensed_ ? 4 : 1;
+    for (std::size_t leg = 0; leg < plan.phases.size(); ++leg) {
+      s.set(swing_[leg], plan.phases[leg].swing ? 1.0 : 0.0);
+      for (std::size_t j = 0; j < 3; ++j) {
+        const auto index = static_cast<Eigen::Index>(3 * leg + j);
+        const std::size_t c = (3 * leg + j) * per_joint;
+        s.set(joints_[c], plan.targets.q[index]);
+        if (sensed_) {
+          s.set(joints_[c + 1], state.q[index]);
+          s.set(joints_[c + 2], state.qd[index]);
+          s.set(joints_[c + 3], state.torque[index]);
+        }
+      }
+      if (sensed_) {
+        const FootContact& f = state.feet[leg];
+        s.set(feet_[4 * leg], f.in_contact ? 1.0 : 0.0);
+        s.set(feet_[4 * leg + 1], f.normal_force.norm());
+        s.set(feet_[4 * leg + 2], f.friction_force.norm());
+        s.set(feet_[4 * leg + 3], f.slip_velocity.norm());
+      }
+    }
+    s.commit_row();
+  }
+
+ private:
+  bool sensed_;
+  int time_ = 0;
+  std::vector<int> body_, swing_, joints_, feet_;
 };
 
 }  // namespace
@@ -126,154 +172,166 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   const fs::path folder(result.folder);
   write_file_atomically((folder / "config.resolved.yaml").string(), to_yaml_text(config.resolved));
 
-  if (config.physics) {
-    throw std::runtime_error(config.file +
-                             ": physics: the physics step loop is not part of this "
-                             "build yet; omit `physics:` for a kinematics-only run");
+  PluginPtr<Gait> gait;
+  if (config.gait) {
+    gait = create_plugin<Gait>(config.gait->module, config.gait->params);
+    try {
+      gait->prepare(robot);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(config.gait->module->path() + ": " + config.gait->type + ": " +
+                               e.what());
+    }
   }
-
-  auto gait = create_plugin<Gait>(config.gait.module, config.gait.params);
-  try {
-    gait->prepare(robot);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(config.gait.module->path() + ": " + config.gait.type + ": " +
-                             e.what());
-  }
-  std::optional<Heightfield> terrain;
+  // Without a terrain stage the robot stands on flat ground (MODEL.md's friction).
+  Heightfield terrain = Heightfield::flat(20.0, 0.5, 0.0, 0.8);
   if (config.terrain) {
-    auto source = create_plugin<TerrainSource>(config.terrain->module, config.terrain->params);
-    terrain = source->produce({config.task.seed});
+    terrain = create_plugin<TerrainSource>(config.terrain->module, config.terrain->params)
+                  ->produce({config.task.seed});
+  }
+  PluginPtr<PhysicsBackend> physics;
+  if (config.physics)
+    physics = create_plugin<PhysicsBackend>(config.physics->module, config.physics->params);
+  PluginPtr<Controller> controller;
+  if (config.controller) {
+    controller = create_plugin<Controller>(config.controller->module, config.controller->params);
+    controller->prepare(robot);
   }
   std::vector<PluginPtr<Analyser>> analysers;
   for (const StageConfig& stage : config.analysers) {
     analysers.push_back(create_plugin<Analyser>(stage.module, stage.params));
   }
 
+  OpenLoopPlanner planner(robot, gait.get(), config.task.waypoints, &terrain);
+  MotionPlan plan;
+  RobotState state(robot);
+  if (physics) {
+    WorldSetup setup;
+    setup.seed = config.task.seed;
+    const Eigen::Vector2d start = config.task.waypoints.front();
+    setup.initial_body.position = {
+        start.x(), start.y(), terrain.height(start.x(), start.y()) + planner.nominal_body_height()};
+    physics->build(robot, terrain, setup);
+  }
+
   TimeSeries series;
   RunSink sink(series);
-  const int ch_time = series.declare("time", "s");
-  const int ch_body_x = series.declare("body_x", "m");
-  const int ch_body_y = series.declare("body_y", "m");
-  const int ch_body_z = series.declare("body_z", "m");
-  std::vector<int> ch_swing, ch_q;
-  static constexpr const char* kJointNames[3] = {"coxa", "femur", "tibia"};
-  for (const LegModel& leg : robot.legs()) {
-    ch_swing.push_back(series.declare(leg.name + "_swing", "bool"));
-    for (const char* j : kJointNames) ch_q.push_back(series.declare(leg.name + "_q_" + j, "rad"));
-  }
+  const StateChannels channels(robot, series, physics != nullptr);
   for (auto& a : analysers) a->prepare(robot, sink);
 
-  const StepShape shape = gait->step_shape();
-  const double speed = shape.stride_length / (gait->duty_factor() * gait->cycle_time());
-  const Path path{config.task.waypoints};
-  const double path_length = path.length();
-  const Eigen::Vector3d foot_nominal = leg_forward_kinematics(robot.leg(0), robot.nominal_stance());
-  const auto ground = [&](double x, double y) { return terrain ? terrain->height(x, y) : 0.0; };
-
-  const double dt = 1.0 / config.task.control_rate;
+  // Without physics the clock is the controller's; with it, the backend's step.
+  const double dt = physics ? physics->timestep() : 1.0 / config.task.control_rate;
   const auto steps = static_cast<std::size_t>(std::floor(config.task.duration / dt + 1e-9));
-  const auto record_every = std::max<std::size_t>(
-      1,
-      static_cast<std::size_t>(std::lround(config.task.control_rate / config.output.record_rate)));
+  const auto every = [&](double rate) {
+    return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(1.0 / (rate * dt))));
+  };
+  const std::size_t control_every = every(config.task.control_rate);
+  const std::size_t record_every = every(config.output.record_rate);
 
-  RobotState state(robot);
-  RobotState previous(robot);
-  JointTargets desired{Eigen::VectorXd::Zero(state.q.size()), Eigen::VectorXd::Zero(state.q.size()),
-                       Eigen::VectorXd::Zero(state.q.size())};
   JointCommand command;
   command.mode = JointCommand::Mode::PositionServo;
-  std::vector<LegPhase> phases(robot.leg_count());
   std::vector<bool> leg_unreachable(robot.leg_count(), false);
-  bool arrived = path_length <= 0.0;
   std::size_t step = 0;
-  double travelled = 0;
-
-  for (; step <= steps && !arrived; ++step) {
+  bool stopped_at_goal = false;
+  for (; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;
-    travelled = std::min(speed * t, path_length);
-    const auto [xy, dir] = path.at(travelled);
-    gait->phases(t, nullptr, phases);
-    const double body_z = ground(xy.x(), xy.y()) - foot_nominal.z() + robot.leg(0).foot_radius;
-    state.time = t;
-    state.body.position = {xy.x(), xy.y(), body_z};
-    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
-      const LegModel& model = robot.leg(leg);
-      const LegPhase& ph = phases[leg];
-      const double along = ph.swing ? -0.5 + smooth_step(ph.progress) : 0.5 - ph.progress;
-      Eigen::Vector3d foot_body =
-          leg_to_body(model, leg_forward_kinematics(model, robot.nominal_stance()));
-      foot_body.head<2>() += shape.stride_length * along * dir;
-      const Eigen::Vector3d foot_world = state.body.position + foot_body;
-      const double lift = ph.swing ? shape.step_height * lift_profile(ph.progress) : 0.0;
-      foot_body.z() = ground(foot_world.x(), foot_world.y()) + model.foot_radius + lift - body_z;
-      const IkResult ik = leg_inverse_kinematics(model, body_to_leg(model, foot_body));
-      if (!ik.ok() && !leg_unreachable[leg]) {
-        std::string detail = to_string(ik.status);
-        if (ik.joint >= 0) detail += std::string(" (") + kJointNames[ik.joint] + ")";
-        sink.raise({t, "unreachable", model.name, detail});
-      }
-      leg_unreachable[leg] = !ik.ok();
-      state.q.segment<3>(static_cast<Eigen::Index>(3 * leg)) = ik.q;
-      state.feet[leg].in_contact = !ph.swing;
-      state.feet[leg].point = foot_world;
-    }
-    if (step > 0) {
-      state.qd = (state.q - previous.q) / dt;
-      state.qdd = (state.qd - previous.qd) / dt;
-    }
-    desired.q = state.q;
-    desired.qd = state.qd;
-    desired.qdd = state.qdd;
-    command.target_position = state.q;
-    command.target_velocity = state.qd;
-    for (auto& a : analysers) a->observe({state, desired, command, step}, sink);
-    if (step % record_every == 0) {
-      series.set(ch_time, t);
-      series.set(ch_body_x, state.body.position.x());
-      series.set(ch_body_y, state.body.position.y());
-      series.set(ch_body_z, state.body.position.z());
+    if (step % control_every == 0) {
+      planner.plan(t, plan);
       for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
-        series.set(ch_swing[leg], phases[leg].swing ? 1.0 : 0.0);
-        for (int j = 0; j < 3; ++j)
-          series.set(ch_q[3 * leg + j], state.q[static_cast<Eigen::Index>(3 * leg + j)]);
+        const IkResult& ik = plan.ik[leg];
+        if (!ik.ok() && !leg_unreachable[leg]) {
+          std::string detail = to_string(ik.status);
+          if (ik.joint >= 0) detail += std::string(" (") + kJointNames[ik.joint] + ")";
+          sink.raise({t, "unreachable", robot.leg(leg).name, detail});
+        }
+        leg_unreachable[leg] = !ik.ok();
       }
-      series.commit_row();
     }
-    previous = state;
-    arrived = path_length > 0.0 && travelled >= path_length;
+    if (physics) {
+      physics->read(state);
+      if (const auto what = find_divergence(robot, state)) {
+        result.error = "the simulation diverged at step " + std::to_string(step) +
+                       " (t = " + std::to_string(t) + " s): " + *what;
+        sink.raise({t, "divergence", "", *what});
+        break;
+      }
+    } else {
+      // Kinematics only: the robot is where the plan puts it.
+      state.time = t;
+      state.body.position = plan.body_position;
+      state.q = plan.targets.q;
+      state.qd = plan.targets.qd;
+      state.qdd = plan.targets.qdd;
+      for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+        state.feet[leg].in_contact = !plan.phases[leg].swing;
+        state.feet[leg].point = plan.feet[leg];
+      }
+    }
+    if (step % control_every == 0) {
+      if (controller) {
+        controller->compute(state, plan.targets, command);
+      } else {
+        command.mode = JointCommand::Mode::PositionServo;
+        command.target_position = plan.targets.q;
+        command.target_velocity = plan.targets.qd;
+      }
+      if (physics) physics->apply(command);
+    }
+    for (auto& a : analysers) a->observe({state, plan.targets, command, step}, sink);
+    if (step % record_every == 0) channels.record(series, state, plan);
+    // A kinematic run ends on arrival; a simulated one runs its whole duration.
+    if (!physics && plan.arrived) {
+      stopped_at_goal = true;
+      break;
+    }
+    if (physics && step < steps) physics->step();
   }
-  result.completed = true;
+  result.completed = result.error.empty();
+  const std::size_t last_step = std::min(step, steps);
 
   nlohmann::json summary;
   summary["gaitlab_version"] = version();
   summary["config"] = fs::absolute(config.file).lexically_normal().string();
   summary["seed"] = config.task.seed;
-  summary["plugins"]["gait"] = plugin_json(config.gait);
+  if (config.gait) summary["plugins"]["gait"] = plugin_json(*config.gait);
   if (config.terrain) summary["plugins"]["terrain"] = plugin_json(*config.terrain);
-  for (const StageConfig& s : config.analysers)
+  if (config.physics) summary["plugins"]["physics"] = plugin_json(*config.physics);
+  if (config.controller) summary["plugins"]["controller"] = plugin_json(*config.controller);
+  for (const StageConfig& s : config.analysers) {
     summary["plugins"]["analysers"].push_back(plugin_json(s));
+  }
   for (std::size_t i = 0; i < analysers.size(); ++i) {
     nlohmann::json section = nlohmann::json::object();
-    for (const auto& [key, value] : analysers[i]->finish()) set_path(section, key, to_json(value));
+    for (const auto& [key, value] : analysers[i]->finish()) {
+      set_path(section, key, std::visit([](const auto& x) { return nlohmann::json(x); }, value));
+    }
     summary[config.analysers[i].type] = section;
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  const double sim_time = static_cast<double>(step > 0 ? step - 1 : 0) * dt;
-  summary["run"] = {{"mode", "kinematic"},
-                    {"gait", config.gait.type},
-                    {"sim_time", sim_time},
-                    {"wall_time", wall},
-                    {"real_time_factor", wall > 0 ? sim_time / wall : 0.0},
-                    {"completed", result.completed},
-                    {"arrived", arrived},
-                    {"distance_travelled", travelled},
-                    {"events", sink.events.size()}};
+  const double sim_time = static_cast<double>(last_step) * dt;
+  summary["run"] = {
+      {"mode", physics ? "simulated" : "kinematic"},
+      {"backend", config.physics ? config.physics->type : "none"},
+      {"gait", config.gait ? config.gait->type : "none (standing)"},
+      {"controller", config.controller ? config.controller->type : "none (position servo)"},
+      {"timestep", dt},
+      {"sim_time", sim_time},
+      {"wall_time", wall},
+      {"real_time_factor", wall > 0 ? sim_time / wall : 0.0},
+      {"completed", result.completed},
+      {"planned_arrival", stopped_at_goal || plan.arrived},
+      {"planned_distance", plan.travelled},
+      {"events", sink.events.size()}};
+  if (!result.completed) summary["run"]["error"] = result.error;
   write_file_atomically((folder / "timeseries.csv").string(), series.to_csv());
   write_file_atomically((folder / "events.csv").string(), events_to_csv(sink.events));
   // summary.json last: its presence says the run folder is complete.
   write_file_atomically((folder / "summary.json").string(), summary.dump(2) + "\n");
-  spdlog::info("run written to {}", result.folder);
+  if (result.completed) {
+    spdlog::info("run written to {}", result.folder);
+  } else {
+    spdlog::error("{}; what was recorded until then is in {}", result.error, result.folder);
+  }
   return result;
 }
 

@@ -3,7 +3,7 @@
 //   robot: robots/hexapod.yaml
 //   terrain: {type: terrain.flat, params: {...}}
 //   physics: {type: physics.bullet, params: {...}}      (optional until a backend exists)
-//   gait: {type: gait.wave, params: {...}}
+//   gait: {type: gait.wave, params: {...}}               (optional: none stands still)
 //   controller: {type: controller.computed_torque}       (optional)
 //   analysers: [{type: analyser.slip}, ...]              (optional)
 //   task: {waypoints: [[0, 0], [2, 0]], duration: 20, seed: 1, control_rate: 200}
@@ -52,7 +52,7 @@ struct PipelineConfig {
   std::string robot_file;  // absolute
   std::optional<StageConfig> terrain;
   std::optional<StageConfig> physics;
-  StageConfig gait;
+  std::optional<StageConfig> gait;  // none: the robot stands in its nominal stance
   std::optional<StageConfig> controller;
   std::vector<StageConfig> analysers;
   TaskConfig task;

@@ -1,0 +1,52 @@
+#include "gaitlab/pipeline/divergence.hpp"
+
+#include <cmath>
+
+#include "gaitlab/config/format.hpp"
+
+namespace gaitlab {
+namespace {
+
+bool bad(double v, double limit) {
+  return !std::isfinite(v) || std::abs(v) > limit;
+}
+
+std::optional<std::string> check(const std::string& name, const Eigen::Vector3d& v, double limit) {
+  static constexpr const char* kAxes[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    if (bad(v[i], limit)) return name + "." + kAxes[i] + " = " + format_number(v[i]);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<std::string> find_divergence(const RobotModel& robot, const RobotState& state,
+                                           const DivergenceLimits& limits) {
+  if (auto d = check("body position", state.body.position, limits.position)) return d;
+  if (!state.body.orientation.coeffs().allFinite()) return std::string("body orientation = nan");
+  if (auto d = check("body velocity", state.body.linear_velocity, limits.linear_velocity)) return d;
+  if (auto d =
+          check("body angular velocity", state.body.angular_velocity, limits.angular_velocity)) {
+    return d;
+  }
+  static constexpr const char* kJoints[3] = {"coxa", "femur", "tibia"};
+  for (Eigen::Index j = 0; j < state.q.size(); ++j) {
+    const std::string joint =
+        robot.leg(static_cast<std::size_t>(j / 3)).name + " " + kJoints[j % 3];
+    if (bad(state.q[j], 1e6)) return joint + " angle = " + format_number(state.q[j]);
+    if (bad(state.qd[j], limits.joint_rate)) return joint + " rate = " + format_number(state.qd[j]);
+    if (bad(state.torque[j], limits.torque)) {
+      return joint + " torque = " + format_number(state.torque[j]);
+    }
+  }
+  for (std::size_t f = 0; f < state.feet.size(); ++f) {
+    const std::string foot = robot.leg(f).name + " foot";
+    if (auto d = check(foot + " normal force", state.feet[f].normal_force, limits.force)) return d;
+    if (auto d = check(foot + " friction force", state.feet[f].friction_force, limits.force))
+      return d;
+  }
+  return std::nullopt;
+}
+
+}  // namespace gaitlab

@@ -1,0 +1,440 @@
+// physics.ode: the reference robot in ODE 0.16 (double precision, Debian's libode-dev).
+//
+// Bodies sit at their centres of mass (ODE requires it), built directly in the initial
+// posture so each hinge's zero angle is that posture: q = q0 + hinge angle. Each hinge is
+// attached (child, parent) so its angle, rate and dJointAddHingeTorque are positive about
+// the joint axis for the child, as gaitlab's joints are.
+//
+// Position servo: a PD at the physics rate (kp, kd parameters), clamped to the actuator's
+// peak torque and applied with dJointAddHingeTorque, the same law as physics.bullet, so the
+// two backends differ only in their engines. The sensed joint torque is the actuator torque
+// applied plus the joint-limit constraint torque about the axis (from dJointFeedback):
+// what the joint transmits about its axis. Viscous joint damping is applied as a torque.
+#include <ode/ode.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <vector>
+
+#include "gaitlab/plugin/export.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+Vector3d to_eigen(const dReal* v) {
+  return {v[0], v[1], v[2]};
+}
+
+void set_rotation(dBodyID body, const Matrix3d& r) {
+  dMatrix3 m;  // 3 x 4, row major, the fourth column unused
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m[4 * i + j] = r(i, j);
+    m[4 * i + 3] = 0;
+  }
+  dBodySetRotation(body, m);
+}
+
+Matrix3d rotation_of(dBodyID body) {
+  const dReal* q = dBodyGetQuaternion(body);  // w, x, y, z
+  return Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+}
+
+// Geom tags, stored as geom data: which part of the robot touched the ground.
+constexpr std::intptr_t kTerrainTag = -2;
+constexpr std::intptr_t kBodyTag = -1;
+
+class OdeBackend : public gaitlab::PhysicsBackend {
+ public:
+  explicit OdeBackend(const gaitlab::Params& p)
+      : timestep_(p.real("timestep")),
+        quickstep_(p.text("solver") == "quickstep"),
+        iterations_(static_cast<int>(p.integer("quickstep_iterations"))),
+        erp_(p.real("erp")),
+        cfm_(p.real("cfm")),
+        contact_erp_(p.real("contact_erp")),
+        contact_cfm_(p.real("contact_cfm")),
+        pyramid_(p.text("friction_model") == "pyramid"),
+        max_contacts_(static_cast<int>(p.integer("max_contacts"))),
+        kp_(p.real("servo_kp")),
+        kd_(p.real("servo_kd")) {
+    static std::once_flag init;
+    std::call_once(init, [] { dInitODE2(0); });
+  }
+
+  ~OdeBackend() override {
+    if (contacts_ != nullptr) dJointGroupDestroy(contacts_);
+    if (space_ != nullptr) dSpaceDestroy(space_);  // destroys its geoms
+    if (heightfield_data_ != nullptr) dGeomHeightfieldDataDestroy(heightfield_data_);
+    if (world_ != nullptr) dWorldDestroy(world_);  // destroys bodies and joints
+  }
+
+  std::uint32_t capabilities() const override {
+    return gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo |
+           gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing |
+           gaitlab::kCapFixedBase;
+  }
+  double timestep() const override { return timestep_; }
+
+  void build(const gaitlab::RobotModel& robot, const gaitlab::Heightfield& terrain,
+             const gaitlab::WorldSetup& setup) override {
+    if (world_ != nullptr) throw std::logic_error("physics.ode: build() called twice");
+    robot_ = &robot;
+    terrain_ = &terrain;
+    // QuickStep reorders constraints with ODE's one process-wide generator: reseed it.
+    dRandSetSeed(static_cast<unsigned long>(setup.seed));
+    world_ = dWorldCreate();
+    dWorldSetGravity(world_, setup.gravity.x(), setup.gravity.y(), setup.gravity.z());
+    dWorldSetERP(world_, erp_);
+    dWorldSetCFM(world_, cfm_);
+    dWorldSetQuickStepNumIterations(world_, iterations_);
+    // No allowed penetration: feet rest at the surface, not a layer inside it.
+    dWorldSetContactSurfaceLayer(world_, 0.0);
+    dWorldSetAutoDisableFlag(world_, 0);
+    space_ = dSimpleSpaceCreate(nullptr);
+    contacts_ = dJointGroupCreate(0);
+    build_terrain(terrain);
+    build_robot(robot, setup);
+  }
+
+  void apply(const gaitlab::JointCommand& command) override { command_ = command; }
+
+  void step() override {
+    apply_joint_torques();
+    dJointGroupEmpty(contacts_);
+    contact_count_ = 0;
+    dSpaceCollide(space_, this, &OdeBackend::near_callback);
+    if (quickstep_) {
+      dWorldQuickStep(world_, timestep_);
+    } else {
+      dWorldStep(world_, timestep_);
+    }
+    time_ += timestep_;
+    collect_contact_forces();
+    update_finite_differences();
+  }
+
+  void read(gaitlab::RobotState& state) const override {
+    state.time = time_;
+    state.body = body_state();
+    state.body.linear_acceleration = body_acceleration_;
+    state.body.angular_acceleration = body_angular_acceleration_;
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      const auto i = static_cast<Eigen::Index>(j);
+      state.q[i] = joint_angle(j);
+      state.qd[i] = dJointGetHingeAngleRate(joints_[j].hinge);
+      state.qdd[i] = joint_acceleration_[j];
+      state.torque[i] = joints_[j].applied + limit_torque(j);
+    }
+    for (std::size_t leg = 0; leg < feet_.size(); ++leg) state.feet[leg] = feet_[leg];
+  }
+
+ private:
+  struct Joint {
+    dJointID hinge = nullptr;
+    dBodyID child = nullptr;
+    double q0 = 0;  // rad, the posture it was built in
+    double lower = 0, upper = 0, max_torque = 0, damping = 0;
+    double applied = 0;  // N m, actuator torque of the last step
+    dJointFeedback feedback{};
+  };
+  struct Contact {
+    int leg = -1;
+    dJointID joint = nullptr;
+    Vector3d position, normal;  // world; normal out of the ground
+  };
+
+  void build_terrain(const gaitlab::Heightfield& t) {
+    // ODE's heightfield is y-up, centred on its geom, indexed [x + z * width]. Rotated +90
+    // degrees about x its y is world z and its z is world -y, so rows go in reverse.
+    const int nx = t.nx(), ny = t.ny();
+    heights_.resize(static_cast<std::size_t>(nx) * ny);
+    for (int iz = 0; iz < ny; ++iz) {
+      for (int ix = 0; ix < nx; ++ix)
+        heights_[static_cast<std::size_t>(iz) * nx + ix] = t.at(ix, ny - 1 - iz);
+    }
+    const double width = (nx - 1) * t.resolution(), depth = (ny - 1) * t.resolution();
+    heightfield_data_ = dGeomHeightfieldDataCreate();
+    // Thickness: solid ground 1 m below the lowest point, so nothing tunnels under it.
+    dGeomHeightfieldDataBuildDouble(heightfield_data_, heights_.data(), 0, width, depth, nx, ny,
+                                    1.0, 0.0, 1.0, 0);
+    dGeomHeightfieldDataSetBounds(heightfield_data_, t.min_height(), t.max_height());
+    dGeomID hf = dCreateHeightfield(space_, heightfield_data_, 1);
+    dMatrix3 r;
+    dRFromAxisAndAngle(r, 1, 0, 0, M_PI / 2);
+    dGeomSetRotation(hf, r);
+    const Eigen::Vector2d centre = 0.5 * (t.extent_min() + t.extent_max());
+    dGeomSetPosition(hf, centre.x(), centre.y(), 0.0);
+    dGeomSetData(hf, reinterpret_cast<void*>(kTerrainTag));
+  }
+
+  dBodyID make_body(double mass, const Vector3d& inertia, const Vector3d& com_world,
+                    const Matrix3d& r) {
+    dBodyID b = dBodyCreate(world_);
+    dMass m;
+    dMassSetParameters(&m, mass, 0, 0, 0, inertia.x(), inertia.y(), inertia.z(), 0, 0, 0);
+    dBodySetMass(b, &m);
+    dBodySetPosition(b, com_world.x(), com_world.y(), com_world.z());
+    set_rotation(b, r);
+    return b;
+  }
+
+  void build_robot(const gaitlab::RobotModel& robot, const gaitlab::WorldSetup& setup) {
+    const gaitlab::BodyModel& bm = robot.body();
+    body_rotation0_ = setup.initial_body.orientation.toRotationMatrix();
+    const Matrix3d& rb = body_rotation0_;
+    const Vector3d origin = setup.initial_body.position;
+    body_ = make_body(bm.mass, bm.inertia, origin + rb * bm.com, rb);
+    dBodySetLinearVel(body_, setup.initial_body.linear_velocity.x(),
+                      setup.initial_body.linear_velocity.y(),
+                      setup.initial_body.linear_velocity.z());
+    dBodySetAngularVel(body_, setup.initial_body.angular_velocity.x(),
+                       setup.initial_body.angular_velocity.y(),
+                       setup.initial_body.angular_velocity.z());
+    dGeomID box = dCreateBox(space_, bm.size.x(), bm.size.y(), bm.size.z());
+    dGeomSetBody(box, body_);
+    dGeomSetOffsetPosition(box, -bm.com.x(), -bm.com.y(), -bm.com.z());
+    dGeomSetData(box, reinterpret_cast<void*>(kBodyTag));
+    if (setup.fixed_base) {
+      dJointID fix = dJointCreateFixed(world_, nullptr);
+      dJointAttach(fix, body_, nullptr);
+      dJointSetFixed(fix);
+    }
+    feet_.assign(robot.leg_count(), gaitlab::FootContact{});
+    tibias_.clear();
+    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+      const gaitlab::LegModel& lm = robot.leg(leg);
+      const Vector3d q0 =
+          setup.initial_q.size() == static_cast<Eigen::Index>(robot.joint_count())
+              ? Vector3d(setup.initial_q.segment<3>(static_cast<Eigen::Index>(3 * leg)))
+              : robot.nominal_stance();
+      const gaitlab::LegFrames f = gaitlab::leg_frames(lm, q0);
+      const Matrix3d to_world = rb * gaitlab::leg_rotation(lm);
+      const auto world_point = [&](const Vector3d& p_leg) {
+        return origin + rb * lm.mount + to_world * p_leg;
+      };
+      dBodyID parent = body_;
+      for (int i = 0; i < 3; ++i) {
+        const gaitlab::LinkModel& link = lm.links[i];
+        dBodyID b = make_body(link.mass, link.inertia, world_point(f.link_com[i]),
+                              to_world * f.link_rotation[i]);
+        Joint joint;
+        joint.hinge = dJointCreateHinge(world_, nullptr);
+        dJointAttach(joint.hinge, b, parent);
+        const Vector3d anchor = world_point(f.joint_position[i]);
+        const Vector3d axis = to_world * f.joint_axis[i];
+        dJointSetHingeAnchor(joint.hinge, anchor.x(), anchor.y(), anchor.z());
+        dJointSetHingeAxis(joint.hinge, axis.x(), axis.y(), axis.z());
+        joint.child = b;
+        joint.q0 = q0[i];
+        joint.lower = lm.joints[i].lower;
+        joint.upper = lm.joints[i].upper;
+        joint.max_torque = lm.joints[i].max_torque;
+        joint.damping = lm.joints[i].damping;
+        dJointSetHingeParam(joint.hinge, dParamLoStop, joint.lower - joint.q0);
+        dJointSetHingeParam(joint.hinge, dParamHiStop, joint.upper - joint.q0);
+        joints_.push_back(joint);
+        parent = b;
+      }
+      // The foot: a sphere at the tibia's tip.
+      const gaitlab::LinkModel& tibia = lm.links[gaitlab::kTibia];
+      dGeomID foot = dCreateSphere(space_, lm.foot_radius);
+      dGeomSetBody(foot, parent);
+      dGeomSetOffsetPosition(foot, tibia.length - tibia.com.x(), -tibia.com.y(), -tibia.com.z());
+      dGeomSetData(foot, reinterpret_cast<void*>(static_cast<std::intptr_t>(leg)));
+      tibias_.push_back(parent);
+    }
+    // At most max_contacts per robot geom (feet and body) against the one terrain geom.
+    // Sized once: ODE keeps pointers into these buffers through each step.
+    contact_feedback_.resize((robot.leg_count() + 1) * static_cast<std::size_t>(max_contacts_));
+    contacts_info_.resize(contact_feedback_.size());
+    // Feedback pointers must stay put: set them once the vector no longer grows.
+    for (Joint& j : joints_) dJointSetFeedback(j.hinge, &j.feedback);
+    joint_acceleration_.assign(joints_.size(), 0.0);
+    previous_rates_.assign(joints_.size(), 0.0);
+    previous_body_ = body_state();
+  }
+
+  static void near_callback(void* data, dGeomID a, dGeomID b) {
+    static_cast<OdeBackend*>(data)->collide(a, b);
+  }
+
+  void collide(dGeomID a, dGeomID b) {
+    auto tag = [](dGeomID g) { return reinterpret_cast<std::intptr_t>(dGeomGetData(g)); };
+    // Only the robot against the terrain: the robot's own parts never collide.
+    if (tag(a) != kTerrainTag && tag(b) != kTerrainTag) return;
+    if (tag(a) == kTerrainTag) std::swap(a, b);  // a: robot part, b: terrain
+    std::vector<dContactGeom> geoms(static_cast<std::size_t>(max_contacts_));
+    const int n = dCollide(a, b, max_contacts_, geoms.data(), sizeof(dContactGeom));
+    for (int i = 0; i < n; ++i) {
+      dContact c{};
+      c.geom = geoms[static_cast<std::size_t>(i)];
+      Vector3d normal = to_eigen(c.geom.normal);
+      const Vector3d position = to_eigen(c.geom.pos);
+      c.surface.mode = dContactSoftERP | dContactSoftCFM | (pyramid_ ? dContactApprox1 : 0);
+      c.surface.mu = terrain_->friction(position.x(), position.y());
+      c.surface.soft_erp = contact_erp_;
+      c.surface.soft_cfm = contact_cfm_;
+      if (contact_count_ >= contact_feedback_.size()) return;  // cannot happen: sized in build
+      dJointID joint = dJointCreateContact(world_, contacts_, &c);
+      dJointAttach(joint, dGeomGetBody(a), nullptr);
+      dJointSetFeedback(joint, &contact_feedback_[contact_count_]);
+      // ODE's normal points out of the terrain when it is the second geom; make sure.
+      if (normal.z() < 0) normal = -normal;
+      contacts_info_[contact_count_] = {static_cast<int>(tag(a)), joint, position, normal};
+      ++contact_count_;
+    }
+  }
+
+  void collect_contact_forces() {
+    for (gaitlab::FootContact& f : feet_) f = gaitlab::FootContact{};
+    std::vector<double> weight(feet_.size(), 0.0);
+    for (std::size_t k = 0; k < contact_count_; ++k) {
+      const Contact& c = contacts_info_[k];
+      if (c.leg < 0) continue;  // the body box touching the ground is not a foot contact
+      gaitlab::FootContact& foot = feet_[static_cast<std::size_t>(c.leg)];
+      const Vector3d force = to_eigen(contact_feedback_[k].f1);  // ground on the foot
+      const Vector3d normal_force = force.dot(c.normal) * c.normal;
+      foot.in_contact = true;
+      foot.normal_force += normal_force;
+      foot.friction_force += force - normal_force;
+      const double w = std::max(normal_force.norm(), 1e-12);
+      foot.point += w * c.position;
+      foot.normal += w * c.normal;
+      weight[static_cast<std::size_t>(c.leg)] += w;
+    }
+    for (std::size_t leg = 0; leg < feet_.size(); ++leg) {
+      gaitlab::FootContact& foot = feet_[leg];
+      if (!foot.in_contact) {
+        foot.normal = Vector3d::UnitZ();
+        continue;
+      }
+      foot.point /= weight[leg];
+      foot.normal.normalize();
+      dVector3 v;
+      dBodyGetPointVel(tibias_[leg], foot.point.x(), foot.point.y(), foot.point.z(), v);
+      const Vector3d velocity = to_eigen(v);
+      foot.slip_velocity = velocity - velocity.dot(foot.normal) * foot.normal;
+    }
+  }
+
+  double joint_angle(std::size_t j) const {
+    return joints_[j].q0 + dJointGetHingeAngle(joints_[j].hinge);
+  }
+
+  // The limit constraint's torque about the joint axis, from the hinge's feedback.
+  double limit_torque(std::size_t j) const {
+    const Joint& joint = joints_[j];
+    dVector3 anchor, axis;
+    dJointGetHingeAnchor(joint.hinge, anchor);
+    dJointGetHingeAxis(joint.hinge, axis);
+    const Vector3d com = to_eigen(dBodyGetPosition(joint.child));
+    const Vector3d moment =
+        to_eigen(joint.feedback.t1) + (com - to_eigen(anchor)).cross(to_eigen(joint.feedback.f1));
+    return moment.dot(to_eigen(axis));
+  }
+
+  void apply_joint_torques() {
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      Joint& joint = joints_[j];
+      const auto i = static_cast<Eigen::Index>(j);
+      const double q = joint_angle(j);
+      const double rate = dJointGetHingeAngleRate(joint.hinge);
+      double tau = 0;
+      if (command_.mode == gaitlab::JointCommand::Mode::Torque) {
+        tau = command_.torque.size() > i ? command_.torque[i] : 0.0;
+      } else if (command_.target_position.size() > i) {
+        const double target_rate =
+            command_.target_velocity.size() > i ? command_.target_velocity[i] : 0.0;
+        tau = kp_ * (command_.target_position[i] - q) + kd_ * (target_rate - rate);
+      }
+      joint.applied = std::clamp(tau, -joint.max_torque, joint.max_torque);
+      dJointAddHingeTorque(joint.hinge, joint.applied - joint.damping * rate);
+    }
+  }
+
+  gaitlab::BodyState body_state() const {
+    gaitlab::BodyState s;
+    const Matrix3d r = rotation_of(body_);
+    const Vector3d com = to_eigen(dBodyGetPosition(body_));
+    s.orientation = Quaterniond(r);
+    s.position = com - r * robot_->body().com;
+    s.angular_velocity = to_eigen(dBodyGetAngularVel(body_));
+    s.linear_velocity =
+        to_eigen(dBodyGetLinearVel(body_)) + s.angular_velocity.cross(s.position - com);
+    return s;
+  }
+
+  void update_finite_differences() {
+    const gaitlab::BodyState now = body_state();
+    body_acceleration_ = (now.linear_velocity - previous_body_.linear_velocity) / timestep_;
+    body_angular_acceleration_ =
+        (now.angular_velocity - previous_body_.angular_velocity) / timestep_;
+    previous_body_ = now;
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      const double rate = dJointGetHingeAngleRate(joints_[j].hinge);
+      joint_acceleration_[j] = (rate - previous_rates_[j]) / timestep_;
+      previous_rates_[j] = rate;
+    }
+  }
+
+  // parameters
+  double timestep_;
+  bool quickstep_;
+  int iterations_;
+  double erp_, cfm_, contact_erp_, contact_cfm_;
+  bool pyramid_;
+  int max_contacts_;
+  double kp_, kd_;
+  // world
+  const gaitlab::RobotModel* robot_ = nullptr;
+  const gaitlab::Heightfield* terrain_ = nullptr;
+  dWorldID world_ = nullptr;
+  dSpaceID space_ = nullptr;
+  dJointGroupID contacts_ = nullptr;
+  dHeightfieldDataID heightfield_data_ = nullptr;
+  std::vector<double> heights_;
+  dBodyID body_ = nullptr;
+  Matrix3d body_rotation0_ = Matrix3d::Identity();
+  std::vector<Joint> joints_;
+  std::vector<dBodyID> tibias_;
+  std::vector<dJointFeedback> contact_feedback_;
+  std::vector<Contact> contacts_info_;
+  std::size_t contact_count_ = 0;
+  std::vector<gaitlab::FootContact> feet_;
+  gaitlab::JointCommand command_;
+  double time_ = 0;
+  gaitlab::BodyState previous_body_;
+  Vector3d body_acceleration_{0, 0, 0}, body_angular_acceleration_{0, 0, 0};
+  std::vector<double> joint_acceleration_, previous_rates_;
+};
+
+constexpr gaitlab::ParamSpec kParams[] = {
+    gaitlab::real_param("timestep", "0.001", 1e-5, 0.05, "s", "physics step"),
+    gaitlab::choice_param(
+        "solver", "step", "step|quickstep",
+        "dWorldStep (exact LCP, accurate contact forces) or dWorldQuickStep (iterative, faster)"),
+    gaitlab::integer_param("quickstep_iterations", "50", 1, 10000, "iterations of dWorldQuickStep"),
+    gaitlab::real_param("erp", "0.2", 0.0, 1.0, "", "joint error reduction per step"),
+    gaitlab::real_param("cfm", "1e-9", 0.0, 1.0, "", "joint constraint force mixing (softness)"),
+    gaitlab::real_param("contact_erp", "0.2", 0.0, 1.0, "", "contact error reduction per step"),
+    gaitlab::real_param("contact_cfm", "1e-6", 0.0, 1.0, "",
+                        "contact softness (constraint force mixing)"),
+    gaitlab::choice_param(
+        "friction_model", "pyramid", "pyramid|box",
+        "pyramid: Coulomb, limit mu * normal force per direction (dContactApprox1); "
+        "box: a fixed limit mu in newtons"),
+    gaitlab::integer_param("max_contacts", "4", 1, 64, "contact points per geom pair"),
+    gaitlab::real_param("servo_kp", "40.0", 0.0, 1e5, "N m/rad", "position servo stiffness"),
+    gaitlab::real_param("servo_kd", "0.2", 0.0, 1e4, "N m s/rad", "position servo damping"),
+};
+
+}  // namespace
+
+GAITLAB_PLUGIN(gaitlab::PluginKind::Physics, OdeBackend, "physics.ode", "1.0.0",
+               "ODE 0.16 (double): floating base, hinge legs, heightfield contact", kParams)
