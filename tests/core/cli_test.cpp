@@ -95,8 +95,9 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   // Tripod: 0.06 m per 0.5 s of stance is 0.12 m/s, so 2 m take 16.67 s.
   EXPECT_NEAR(summary["run"]["sim_time"].get<double>(), 2.0 / 0.12, 0.01);
   const std::string csv = read(out / "timeseries.csv");
-  EXPECT_EQ(csv.rfind("time[s],body_x[m],body_y[m],body_z[m],L1_swing[bool],L1_q_coxa[rad]", 0),
-            0u);
+  EXPECT_EQ(
+      csv.rfind("time[s],body_x[m],body_y[m],body_z[m],L1_swing[bool],L1_coxa_q_desired[rad]", 0),
+      0u);
   EXPECT_EQ(csv.find("nan"), std::string::npos);
   // The same config and seed give the same bytes.
   const auto again = out.string() + "_again";
