@@ -15,3 +15,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 gaitlab_builtin_plugin(ode physics physics_ode/physics_ode.cpp)
 target_link_libraries(gaitlab_physics_ode PRIVATE PkgConfig::ODE)
+# Bullet in double precision (Debian ships both; the -float64 libraries match BT_USE_DOUBLE_PRECISION).
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+gaitlab_builtin_plugin(bullet physics physics_bullet/physics_bullet.cpp)
+target_link_libraries(gaitlab_physics_bullet PRIVATE PkgConfig::BULLET)

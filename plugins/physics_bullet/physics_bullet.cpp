@@ -1,0 +1,459 @@
+// physics.bullet: the reference robot as a Bullet 3.24 btMultiBody (Featherstone), double
+// precision (Debian's bullet-float64 libraries).
+//
+// One multibody: the body is its base, each leg three revolute links. The zero
+// configuration of each link is gaitlab's q = 0, so Bullet's joint positions are gaitlab's
+// angles. Position servo: a PD at the physics rate, clamped to the actuator's peak torque and
+// applied with addJointTorque (not btMultiBodyJointMotor, whose femur impulses were seen to
+// stay zero on a hexapod: PITFALLS.md), the same law as physics.ode. The sensed joint torque
+// is that actuator torque plus the joint-limit constraint's impulse over the step. Viscous
+// joint damping is applied as a torque; Bullet's own default link damping is switched off.
+#include <btBulletDynamicsCommon.h>
+
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <Eigen/Geometry>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "gaitlab/plugin/export.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+btVector3 bt(const Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+Vector3d eig(const btVector3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+btQuaternion bt(const Quaterniond& q) {
+  return {q.x(), q.y(), q.z(), q.w()};
+}
+Quaterniond eig(const btQuaternion& q) {
+  return {q.w(), q.x(), q.y(), q.z()};
+}
+
+// Collision groups: the robot's parts collide with the terrain only.
+constexpr int kTerrainGroup = 1;
+constexpr int kRobotGroup = 2;
+
+// Per-contact friction from the terrain's per-cell friction: Bullet calls this for every new
+// contact point with the terrain, whose user pointer is its Heightfield.
+bool terrain_friction_callback(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                               const btCollisionObjectWrapper* b, int, int) {
+  for (const btCollisionObjectWrapper* w : {a, b}) {
+    const auto* terrain =
+        static_cast<const gaitlab::Heightfield*>(w->getCollisionObject()->getUserPointer());
+    if (terrain != nullptr && w->getCollisionObject()->getUserIndex() == kTerrainGroup) {
+      const btVector3 p = w == a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
+      cp.m_combinedFriction = terrain->friction(p.x(), p.y());
+      cp.m_combinedRestitution = 0;
+    }
+  }
+  return true;
+}
+
+class BulletBackend : public gaitlab::PhysicsBackend {
+ public:
+  explicit BulletBackend(const gaitlab::Params& p)
+      : timestep_(p.real("timestep")),
+        iterations_(static_cast<int>(p.integer("solver_iterations"))),
+        erp_(p.real("erp")),
+        contact_erp_(p.real("contact_erp")),
+        cfm_(p.real("cfm")),
+        two_directions_(p.text("friction_model") == "pyramid"),
+        kp_(p.real("servo_kp")),
+        kd_(p.real("servo_kd")) {}
+
+  ~BulletBackend() override {
+    if (world_) {
+      for (auto& c : limits_) world_->removeMultiBodyConstraint(c.get());
+      if (multibody_ != nullptr) world_->removeMultiBody(multibody_.get());
+      for (auto& c : colliders_) world_->removeCollisionObject(c.get());
+      if (terrain_object_) world_->removeCollisionObject(terrain_object_.get());
+    }
+  }
+
+  std::uint32_t capabilities() const override {
+    return gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo |
+           gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing |
+           gaitlab::kCapFixedBase;
+  }
+  double timestep() const override { return timestep_; }
+
+  void build(const gaitlab::RobotModel& robot, const gaitlab::Heightfield& terrain,
+             const gaitlab::WorldSetup& setup) override {
+    if (world_) throw std::logic_error("physics.bullet: build() called twice");
+    robot_ = &robot;
+    terrain_ = &terrain;
+    config_ = std::make_unique<btDefaultCollisionConfiguration>();
+    dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
+    broadphase_ = std::make_unique<btDbvtBroadphase>();
+    solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+    world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                        solver_.get(), config_.get());
+    world_->setGravity(bt(setup.gravity));
+    btContactSolverInfo& info = world_->getSolverInfo();
+    info.m_numIterations = iterations_;
+    info.m_erp = erp_;
+    info.m_erp2 = contact_erp_;
+    info.m_globalCfm = cfm_;
+    info.m_restitution = 0;
+    // Two friction directions make the lateral impulses a pyramid and report both.
+    info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD |
+                        (two_directions_ ? SOLVER_USE_2_FRICTION_DIRECTIONS : 0);
+    gContactAddedCallback = &terrain_friction_callback;
+    build_terrain(terrain);
+    build_robot(robot, setup);
+  }
+
+  void apply(const gaitlab::JointCommand& command) override { command_ = command; }
+
+  void step() override {
+    multibody_->clearForcesAndTorques();
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      Joint& joint = joints_[j];
+      const auto i = static_cast<Eigen::Index>(j);
+      const int link = static_cast<int>(j);
+      const double q = multibody_->getJointPos(link);
+      const double rate = multibody_->getJointVel(link);
+      double tau = 0;
+      if (command_.mode == gaitlab::JointCommand::Mode::Torque) {
+        tau = command_.torque.size() > i ? command_.torque[i] : 0.0;
+      } else if (command_.target_position.size() > i) {
+        const double target_rate =
+            command_.target_velocity.size() > i ? command_.target_velocity[i] : 0.0;
+        tau = kp_ * (command_.target_position[i] - q) + kd_ * (target_rate - rate);
+      }
+      joint.applied = std::clamp(tau, -joint.max_torque, joint.max_torque);
+      multibody_->addJointTorque(link, joint.applied - joint.damping * rate);
+    }
+    // maxSubSteps 0: exactly one step of `timestep_`, no interpolation.
+    world_->stepSimulation(timestep_, 0, timestep_);
+    time_ += timestep_;
+    // The limits' rows exist once the solver has run. Row 0 pushes the joint up from its lower
+    // limit, row 1 down from its upper.
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      auto& limit = limits_[j];
+      joints_[j].limit_torque =
+          (limit->getAppliedImpulse(0) - limit->getAppliedImpulse(1)) / timestep_;
+    }
+    collect_contacts();
+    update_finite_differences();
+  }
+
+  void read(gaitlab::RobotState& state) const override {
+    state.time = time_;
+    state.body = body_state();
+    state.body.linear_acceleration = body_acceleration_;
+    state.body.angular_acceleration = body_angular_acceleration_;
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      const auto i = static_cast<Eigen::Index>(j);
+      state.q[i] = multibody_->getJointPos(static_cast<int>(j));
+      state.qd[i] = multibody_->getJointVel(static_cast<int>(j));
+      state.qdd[i] = joint_acceleration_[j];
+      state.torque[i] = joints_[j].applied + joints_[j].limit_torque;
+    }
+    for (std::size_t leg = 0; leg < feet_.size(); ++leg) state.feet[leg] = feet_[leg];
+  }
+
+ private:
+  struct Joint {
+    double max_torque = 0, damping = 0;
+    double applied = 0;       // N m, actuator torque of the last step
+    double limit_torque = 0;  // N m, the limit constraint's torque in the last step
+  };
+
+  void build_terrain(const gaitlab::Heightfield& t) {
+    heights_ = t.heights();  // row-major, x fastest: Bullet's layout for up axis z
+    auto shape = std::make_unique<btHeightfieldTerrainShape>(
+        t.nx(), t.ny(), heights_.data(), t.min_height(), t.max_height(), 2, false);
+    shape->setLocalScaling(btVector3(t.resolution(), t.resolution(), 1.0));
+    terrain_object_ = std::make_unique<btCollisionObject>();
+    terrain_object_->setCollisionShape(shape.get());
+    // The shape is centred on its bounding box, heights included: move it to the grid.
+    const Eigen::Vector2d centre = 0.5 * (t.extent_min() + t.extent_max());
+    btTransform tr;
+    tr.setIdentity();
+    tr.setOrigin(btVector3(centre.x(), centre.y(), 0.5 * (t.min_height() + t.max_height())));
+    terrain_object_->setWorldTransform(tr);
+    terrain_object_->setFriction(1.0);
+    terrain_object_->setRestitution(0.0);
+    terrain_object_->setUserPointer(const_cast<gaitlab::Heightfield*>(&t));
+    terrain_object_->setUserIndex(kTerrainGroup);
+    terrain_object_->setCollisionFlags(terrain_object_->getCollisionFlags() |
+                                       btCollisionObject::CF_STATIC_OBJECT |
+                                       btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+    world_->addCollisionObject(terrain_object_.get(), kTerrainGroup, kRobotGroup);
+    shapes_.push_back(std::move(shape));
+  }
+
+  void add_collider(int link, std::unique_ptr<btCollisionShape> shape, const btTransform& world) {
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(multibody_.get(), link);
+    collider->setCollisionShape(shape.get());
+    collider->setWorldTransform(world);
+    collider->setFriction(1.0);  // the terrain's friction decides (terrain_friction_callback)
+    collider->setRestitution(0.0);
+    collider->setUserIndex(kRobotGroup);
+    collider->setCollisionFlags(collider->getCollisionFlags() |
+                                btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+    world_->addCollisionObject(collider.get(), kRobotGroup, kTerrainGroup);
+    if (link < 0) {
+      multibody_->setBaseCollider(collider.get());
+    } else {
+      multibody_->getLink(link).m_collider = collider.get();
+    }
+    shapes_.push_back(std::move(shape));
+    colliders_.push_back(std::move(collider));
+  }
+
+  void build_robot(const gaitlab::RobotModel& robot, const gaitlab::WorldSetup& setup) {
+    const gaitlab::BodyModel& bm = robot.body();
+    const int links = static_cast<int>(robot.joint_count());
+    multibody_ =
+        std::make_unique<btMultiBody>(links, bm.mass, bt(bm.inertia), setup.fixed_base, false);
+    multibody_->setLinearDamping(0);
+    multibody_->setAngularDamping(0);
+    multibody_->setHasSelfCollision(false);
+    multibody_->setUseGyroTerm(true);
+    const Quaterniond body_q = setup.initial_body.orientation;
+    btTransform base;
+    base.setIdentity();
+    base.setOrigin(bt(Vector3d(setup.initial_body.position + body_q * bm.com)));
+    base.setRotation(bt(body_q));
+    multibody_->setBaseWorldTransform(base);
+
+    joints_.clear();
+    tibia_links_.clear();
+    foot_offsets_.clear();
+    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+      const gaitlab::LegModel& lm = robot.leg(leg);
+      for (int i = 0; i < 3; ++i) {
+        const int link = static_cast<int>(3 * leg) + i;
+        const gaitlab::LinkModel& l = lm.links[i];
+        Quaterniond parent_to_this = Quaterniond::Identity();
+        Vector3d parent_com_to_pivot;
+        Vector3d axis = -Vector3d::UnitY();  // femur and tibia: lift the distal link
+        int parent = link - 1;
+        if (i == 0) {
+          // Bullet wants the rotation taking parent-frame vectors into this frame.
+          parent_to_this = Quaterniond(gaitlab::leg_rotation(lm)).conjugate();
+          parent_com_to_pivot = lm.mount - bm.com;
+          axis = Vector3d::UnitZ();
+          parent = -1;
+        } else {
+          const gaitlab::LinkModel& p = lm.links[i - 1];
+          parent_com_to_pivot = Vector3d(p.length, 0, 0) - p.com;
+        }
+        multibody_->setupRevolute(link, l.mass, bt(l.inertia), parent, bt(parent_to_this), bt(axis),
+                                  bt(parent_com_to_pivot), bt(l.com), true);
+        joints_.push_back({lm.joints[i].max_torque, lm.joints[i].damping, 0.0, 0.0});
+      }
+      tibia_links_.push_back(static_cast<int>(3 * leg + 2));
+      const gaitlab::LinkModel& tibia = lm.links[gaitlab::kTibia];
+      foot_offsets_.push_back(Vector3d(tibia.length, 0, 0) - tibia.com);
+    }
+    multibody_->finalizeMultiDof();  // sizes the state: velocities and positions only after it
+    multibody_->setBaseVel(bt(setup.initial_body.linear_velocity));
+    multibody_->setBaseOmega(bt(setup.initial_body.angular_velocity));
+    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+      const Vector3d q0 =
+          setup.initial_q.size() == static_cast<Eigen::Index>(robot.joint_count())
+              ? Vector3d(setup.initial_q.segment<3>(static_cast<Eigen::Index>(3 * leg)))
+              : robot.nominal_stance();
+      for (int i = 0; i < 3; ++i) multibody_->setJointPos(static_cast<int>(3 * leg) + i, q0[i]);
+    }
+    world_->addMultiBody(multibody_.get());
+    btAlignedObjectArray<btQuaternion> world_to_local;
+    btAlignedObjectArray<btVector3> local_origin;
+    world_to_local.resize(links + 1);  // Bullet indexes these, it does not size them
+    local_origin.resize(links + 1);
+    multibody_->forwardKinematics(world_to_local, local_origin);
+
+    // Colliders: the body's box and a sphere at each tibia's tip.
+    btTransform body_shape_tr = base;
+    body_shape_tr.setOrigin(base.getOrigin() + base.getBasis() * bt(Vector3d(-bm.com)));
+    auto box = std::make_unique<btCompoundShape>();
+    btTransform offset;
+    offset.setIdentity();
+    offset.setOrigin(bt(Vector3d(-bm.com)));
+    box_shapes_.push_back(std::make_unique<btBoxShape>(bt(Vector3d(0.5 * bm.size))));
+    box->addChildShape(offset, box_shapes_.back().get());
+    add_collider(-1, std::move(box), base);
+    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+      auto compound = std::make_unique<btCompoundShape>();
+      btTransform at_tip;
+      at_tip.setIdentity();
+      at_tip.setOrigin(bt(foot_offsets_[leg]));
+      box_shapes_.push_back(std::make_unique<btSphereShape>(robot.leg(leg).foot_radius));
+      compound->addChildShape(at_tip, box_shapes_.back().get());
+      const int link = tibia_links_[leg];
+      btTransform tr;
+      tr.setIdentity();
+      tr.setOrigin(multibody_->localPosToWorld(link, btVector3(0, 0, 0)));
+      tr.setRotation(multibody_->getLink(link).m_cachedWorldTransform.getRotation());
+      add_collider(link, std::move(compound), tr);
+    }
+    multibody_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+
+    for (int link = 0; link < links; ++link) {
+      const gaitlab::JointModel& jm =
+          robot.leg(static_cast<std::size_t>(link / 3)).joints[link % 3];
+      limits_.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(multibody_.get(), link,
+                                                                          jm.lower, jm.upper));
+      limits_.back()
+          ->finalizeMultiDof();  // allocates its rows now: their impulses are read each step
+      world_->addMultiBodyConstraint(limits_.back().get());
+    }
+    feet_.assign(robot.leg_count(), gaitlab::FootContact{});
+    joint_acceleration_.assign(joints_.size(), 0.0);
+    previous_rates_.assign(joints_.size(), 0.0);
+    previous_body_ = body_state();
+  }
+
+  // Velocity of a point fixed to `link`, world frame.
+  Vector3d point_velocity(int link, const Vector3d& point_world) const {
+    std::vector<btVector3> omega(static_cast<std::size_t>(multibody_->getNumLinks() + 1));
+    std::vector<btVector3> vel(omega.size());
+    // Spatial velocities of every link, each in its own frame at its centre of mass.
+    multibody_->compTreeLinkVelocities(omega.data(), vel.data());
+    const auto k = static_cast<std::size_t>(link + 1);
+    const btTransform& tr = multibody_->getLink(link).m_cachedWorldTransform;
+    const Matrix3d r = eig(tr.getRotation()).toRotationMatrix();
+    const Vector3d w = r * eig(omega[k]);
+    const Vector3d v = r * eig(vel[k]);
+    return v + w.cross(point_world - eig(tr.getOrigin()));
+  }
+
+  void collect_contacts() {
+    for (gaitlab::FootContact& f : feet_) f = gaitlab::FootContact{};
+    std::vector<double> weight(feet_.size(), 0.0);
+    for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
+      const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+      const auto* a = btMultiBodyLinkCollider::upcast(manifold->getBody0());
+      const auto* b = btMultiBodyLinkCollider::upcast(manifold->getBody1());
+      const btMultiBodyLinkCollider* foot_collider = a != nullptr ? a : b;
+      if (foot_collider == nullptr || (a != nullptr && b != nullptr)) continue;
+      const double sign = a != nullptr ? 1.0 : -1.0;  // impulses act on body 0 along +normal
+      const int link = foot_collider->m_link;
+      const auto it = std::find(tibia_links_.begin(), tibia_links_.end(), link);
+      if (it == tibia_links_.end()) continue;  // the body box touching the ground: no foot
+      const std::size_t leg = static_cast<std::size_t>(it - tibia_links_.begin());
+      for (int c = 0; c < manifold->getNumContacts(); ++c) {
+        const btManifoldPoint& pt = manifold->getContactPoint(c);
+        if (pt.getAppliedImpulse() <= 0 && pt.getDistance() > 0) continue;  // near, not touching
+        const Vector3d impulse = eig(pt.m_normalWorldOnB) * pt.getAppliedImpulse() +
+                                 eig(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
+                                 eig(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2;
+        const Vector3d force = sign * impulse / timestep_;
+        Vector3d up = sign * eig(pt.m_normalWorldOnB);  // out of the ground, into the foot
+        const Vector3d position =
+            eig(a != nullptr ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA());
+        gaitlab::FootContact& foot = feet_[leg];
+        const Vector3d normal_force = force.dot(up) * up;
+        foot.in_contact = true;
+        foot.normal_force += normal_force;
+        foot.friction_force += force - normal_force;
+        const double w = std::max(normal_force.norm(), 1e-12);
+        foot.point += w * position;
+        foot.normal += w * up;
+        weight[leg] += w;
+      }
+    }
+    for (std::size_t leg = 0; leg < feet_.size(); ++leg) {
+      gaitlab::FootContact& foot = feet_[leg];
+      if (!foot.in_contact) {
+        foot.normal = Vector3d::UnitZ();
+        continue;
+      }
+      foot.point /= weight[leg];
+      foot.normal.normalize();
+      const Vector3d v = point_velocity(tibia_links_[leg], foot.point);
+      foot.slip_velocity = v - v.dot(foot.normal) * foot.normal;
+    }
+  }
+
+  gaitlab::BodyState body_state() const {
+    gaitlab::BodyState s;
+    const Quaterniond q = eig(multibody_->getWorldToBaseRot()).conjugate();  // base to world
+    const Vector3d com = eig(multibody_->getBasePos());
+    s.orientation = q;
+    s.position = com - q * robot_->body().com;
+    s.angular_velocity = eig(multibody_->getBaseOmega());
+    s.linear_velocity = eig(multibody_->getBaseVel()) + s.angular_velocity.cross(s.position - com);
+    return s;
+  }
+
+  void update_finite_differences() {
+    const gaitlab::BodyState now = body_state();
+    body_acceleration_ = (now.linear_velocity - previous_body_.linear_velocity) / timestep_;
+    body_angular_acceleration_ =
+        (now.angular_velocity - previous_body_.angular_velocity) / timestep_;
+    previous_body_ = now;
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      const double rate = multibody_->getJointVel(static_cast<int>(j));
+      joint_acceleration_[j] = (rate - previous_rates_[j]) / timestep_;
+      previous_rates_[j] = rate;
+    }
+  }
+
+  double timestep_;
+  int iterations_;
+  double erp_, contact_erp_, cfm_;
+  bool two_directions_;
+  double kp_, kd_;
+  const gaitlab::RobotModel* robot_ = nullptr;
+  const gaitlab::Heightfield* terrain_ = nullptr;
+  // Declared in construction order; destroyed in reverse, the world before what it uses.
+  std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btDbvtBroadphase> broadphase_;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_, box_shapes_;
+  std::vector<double> heights_;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  std::unique_ptr<btCollisionObject> terrain_object_;
+  std::unique_ptr<btMultiBody> multibody_;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits_;
+  std::vector<Joint> joints_;
+  std::vector<int> tibia_links_;
+  std::vector<Vector3d> foot_offsets_;
+  std::vector<gaitlab::FootContact> feet_;
+  gaitlab::JointCommand command_;
+  double time_ = 0;
+  gaitlab::BodyState previous_body_;
+  Vector3d body_acceleration_{0, 0, 0}, body_angular_acceleration_{0, 0, 0};
+  std::vector<double> joint_acceleration_, previous_rates_;
+};
+
+constexpr gaitlab::ParamSpec kParams[] = {
+    gaitlab::real_param("timestep", "0.001", 1e-5, 0.05, "s", "physics step"),
+    gaitlab::integer_param("solver_iterations", "100", 1, 10000,
+                           "iterations of the sequential-impulse solver per step"),
+    gaitlab::real_param("erp", "0.2", 0.0, 1.0, "", "error reduction of joint constraints"),
+    gaitlab::real_param("contact_erp", "0.2", 0.0, 1.0, "", "error reduction of contacts"),
+    gaitlab::real_param("cfm", "0.0", 0.0, 1.0, "",
+                        "constraint force mixing (softness) of all constraints"),
+    gaitlab::choice_param("friction_model", "pyramid", "pyramid|sliding_direction",
+                          "pyramid: two friction directions, each limited to mu * normal; "
+                          "sliding_direction: one, along the relative velocity"),
+    gaitlab::real_param("servo_kp", "40.0", 0.0, 1e5, "N m/rad", "position servo stiffness"),
+    gaitlab::real_param("servo_kd", "0.2", 0.0, 1e4, "N m s/rad", "position servo damping"),
+};
+
+}  // namespace
+
+GAITLAB_PLUGIN(gaitlab::PluginKind::Physics, BulletBackend, "physics.bullet", "1.0.0",
+               "Bullet 3.24 btMultiBody (double): Featherstone legs, heightfield contact", kParams)
