@@ -24,3 +24,14 @@ set_source_files_properties(core/alloc_counter.cpp PROPERTIES COMPILE_OPTIONS -W
 add_test(NAME downstream_external_plugin
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/external_plugin/downstream_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(downstream_external_plugin PROPERTIES LABELS no_asan TIMEOUT 600)
+
+# The physics conformance suite: a program, installed, run here against every backend.
+add_executable(gaitlab-conformance conformance/conformance.cpp)
+target_link_libraries(gaitlab-conformance PRIVATE gaitlab_testing gaitlab_core gaitlab_warnings)
+install(TARGETS gaitlab-conformance RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set_target_properties(gaitlab-conformance PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+foreach(backend ode bullet)
+  add_test(NAME conformance_${backend}
+    COMMAND gaitlab-conformance $<TARGET_FILE:gaitlab_physics_${backend}>)
+  set_tests_properties(conformance_${backend} PROPERTIES TIMEOUT 900)
+endforeach()

@@ -444,8 +444,12 @@ constexpr gaitlab::ParamSpec kParams[] = {
                            "iterations of the sequential-impulse solver per step"),
     gaitlab::real_param("erp", "0.2", 0.0, 1.0, "", "error reduction of joint constraints"),
     gaitlab::real_param("contact_erp", "0.2", 0.0, 1.0, "", "error reduction of contacts"),
-    gaitlab::real_param("cfm", "0.0", 0.0, 1.0, "",
-                        "constraint force mixing (softness) of all constraints"),
+    // With cfm 0 the six feet's contact problem is singular (statically indeterminate) and
+    // the iterative solver wanders between its solutions: the body oscillates slowly and each
+    // standing foot stores 7-14% of its load as friction. A little compliance makes the
+    // solution unique (measured: body height within 0.1 um of ODE's, friction 2%).
+    gaitlab::real_param("cfm", "1e-5", 0.0, 1.0, "",
+                        "constraint force mixing (softness) of contacts and limits"),
     gaitlab::choice_param("friction_model", "pyramid", "pyramid|sliding_direction",
                           "pyramid: two friction directions, each limited to mu * normal; "
                           "sliding_direction: one, along the relative velocity"),

@@ -62,7 +62,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         pyramid_(p.text("friction_model") == "pyramid"),
         max_contacts_(static_cast<int>(p.integer("max_contacts"))),
         kp_(p.real("servo_kp")),
-        kd_(p.real("servo_kd")) {
+        kd_(p.real("servo_kd")),
+        trimesh_(p.text("terrain_geom") == "trimesh") {
     static std::once_flag init;
     std::call_once(init, [] { dInitODE2(0); });
   }
@@ -71,6 +72,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     if (contacts_ != nullptr) dJointGroupDestroy(contacts_);
     if (space_ != nullptr) dSpaceDestroy(space_);  // destroys its geoms
     if (heightfield_data_ != nullptr) dGeomHeightfieldDataDestroy(heightfield_data_);
+    if (trimesh_data_ != nullptr) dGeomTriMeshDataDestroy(trimesh_data_);
     if (world_ != nullptr) dWorldDestroy(world_);  // destroys bodies and joints
   }
 
@@ -150,6 +152,43 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   };
 
   void build_terrain(const gaitlab::Heightfield& t) {
+    if (trimesh_) {
+      build_terrain_mesh(t);
+    } else {
+      build_terrain_heightfield(t);
+    }
+  }
+
+  // The grid as a triangle mesh: two triangles per cell, wound counter-clockwise from above.
+  void build_terrain_mesh(const gaitlab::Heightfield& t) {
+    const int nx = t.nx(), ny = t.ny();
+    vertices_.clear();
+    triangles_.clear();
+    for (int iy = 0; iy < ny; ++iy) {
+      for (int ix = 0; ix < nx; ++ix) {
+        vertices_.push_back(t.origin().x() + ix * t.resolution());
+        vertices_.push_back(t.origin().y() + iy * t.resolution());
+        vertices_.push_back(t.at(ix, iy));
+      }
+    }
+    const auto v = [nx](int ix, int iy) { return static_cast<dTriIndex>(iy * nx + ix); };
+    for (int iy = 0; iy + 1 < ny; ++iy) {
+      for (int ix = 0; ix + 1 < nx; ++ix) {
+        for (dTriIndex i : {v(ix, iy), v(ix + 1, iy), v(ix + 1, iy + 1), v(ix, iy),
+                            v(ix + 1, iy + 1), v(ix, iy + 1)}) {
+          triangles_.push_back(i);
+        }
+      }
+    }
+    trimesh_data_ = dGeomTriMeshDataCreate();
+    dGeomTriMeshDataBuildDouble(trimesh_data_, vertices_.data(), 3 * sizeof(double),
+                                static_cast<int>(vertices_.size() / 3), triangles_.data(),
+                                static_cast<int>(triangles_.size()), 3 * sizeof(dTriIndex));
+    dGeomID mesh = dCreateTriMesh(space_, trimesh_data_, nullptr, nullptr, nullptr);
+    dGeomSetData(mesh, reinterpret_cast<void*>(kTerrainTag));
+  }
+
+  void build_terrain_heightfield(const gaitlab::Heightfield& t) {
     // ODE's heightfield is y-up, centred on its geom, indexed [x + z * width]. Rotated +90
     // degrees about x its y is world z and its z is world -y, so rows go in reverse.
     const int nx = t.nx(), ny = t.ny();
@@ -391,6 +430,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   bool pyramid_;
   int max_contacts_;
   double kp_, kd_;
+  bool trimesh_;
   // world
   const gaitlab::RobotModel* robot_ = nullptr;
   const gaitlab::Heightfield* terrain_ = nullptr;
@@ -398,6 +438,9 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   dSpaceID space_ = nullptr;
   dJointGroupID contacts_ = nullptr;
   dHeightfieldDataID heightfield_data_ = nullptr;
+  dTriMeshDataID trimesh_data_ = nullptr;
+  std::vector<double> vertices_;
+  std::vector<dTriIndex> triangles_;
   std::vector<double> heights_;
   dBodyID body_ = nullptr;
   Matrix3d body_rotation0_ = Matrix3d::Identity();
@@ -432,6 +475,11 @@ constexpr gaitlab::ParamSpec kParams[] = {
     gaitlab::integer_param("max_contacts", "4", 1, 64, "contact points per geom pair"),
     gaitlab::real_param("servo_kp", "40.0", 0.0, 1e5, "N m/rad", "position servo stiffness"),
     gaitlab::real_param("servo_kd", "0.2", 0.0, 1e4, "N m s/rad", "position servo damping"),
+    gaitlab::choice_param(
+        "terrain_geom", "trimesh", "trimesh|heightfield",
+        "the terrain as a triangle mesh of the grid (default), or as dGeomHeightfield, "
+        "whose sphere collider was seen to miss contacts at cell edges "
+        "(a foot sank 11 mm in the conformance suite's drop test)"),
 };
 
 }  // namespace
