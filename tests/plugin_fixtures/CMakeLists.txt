@@ -4,10 +4,14 @@ set(GAITLAB_FIXTURE_DIR ${CMAKE_BINARY_DIR}/test_modules PARENT_SCOPE)
 set(fixture_dir ${CMAKE_BINARY_DIR}/test_modules)
 
 function(fixture name folder source)
+  fixture_of_kind(gait ${name} ${folder} ${source} ${ARGN})
+endfunction()
+
+function(fixture_of_kind kind name folder source)
   add_library(fixture_${name} MODULE ${source})
   target_link_libraries(fixture_${name} PRIVATE gaitlab_core)
   target_compile_definitions(fixture_${name} PRIVATE ${ARGN})
-  set_target_properties(fixture_${name} PROPERTIES PREFIX "" OUTPUT_NAME gaitlab-gait-${name}
+  set_target_properties(fixture_${name} PROPERTIES PREFIX "" OUTPUT_NAME gaitlab-${kind}-${name}
     LIBRARY_OUTPUT_DIRECTORY ${fixture_dir}/${folder})
   add_dependencies(gaitlab_test_fixtures fixture_${name})
 endfunction()
@@ -23,3 +27,4 @@ fixture(badsize badsize fixture_broken.cpp FIXTURE_SIZE=16u)
 fixture(badprefix badprefix fixture_broken.cpp FIXTURE_TYPE="terrain.pretender")
 fixture(baddefault baddefault fixture_broken.cpp FIXTURE_BAD_DEFAULT)
 fixture(unresolved unresolved fixture_broken.cpp FIXTURE_UNRESOLVED)
+fixture_of_kind(physics limited limited fixture_limited_physics.cpp)

@@ -1,0 +1,159 @@
+// Simulated runs end to end: one line switches the backend, the sensor streams are recorded,
+// a run is reproducible, a diverging simulation stops cleanly, and a backend lacking a
+// capability the config needs is refused before anything runs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+int run_cli(const std::string& args, std::string* output = nullptr) {
+  const std::string command = std::string(GAITLAB_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  const int status = pclose(pipe);
+  if (output != nullptr) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A scratch folder per test, removed at the end.
+struct Scratch {
+  Scratch() {
+    dir = fs::temp_directory_path() /
+          ("gaitlab_physics_run_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+  fs::path dir;
+};
+
+const std::string kStand = test::source_path("configs/examples/stand_ode.yaml");
+
+// The last row of a time series as name -> value.
+std::map<std::string, double> last_row(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string header, line, last;
+  std::getline(in, header);
+  while (std::getline(in, line)) last = line;
+  std::map<std::string, double> row;
+  std::istringstream h(header), v(last);
+  std::string name, value;
+  while (std::getline(h, name, ',') && std::getline(v, value, ',')) row[name] = std::stod(value);
+  return row;
+}
+
+TEST(PhysicsRun, OneLineSwitchesTheBackendAndEveryStreamIsRecorded) {
+  Scratch s;
+  for (const char* backend : {"physics.ode", "physics.bullet"}) {
+    const fs::path out = s.dir / backend;
+    std::string log;
+    ASSERT_EQ(run_cli("run " + kStand + " --set physics.type=" + backend +
+                          " --set task.duration=1.5 --out " + out.string(),
+                      &log),
+              0)
+        << log;
+    const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+    EXPECT_EQ(summary["run"]["backend"], backend);
+    EXPECT_EQ(summary["run"]["completed"], true);
+    EXPECT_EQ(summary["plugins"]["physics"]["type"], backend);
+    const std::string csv = read(out / "timeseries.csv");
+    EXPECT_EQ(csv.find("nan"), std::string::npos);
+    const auto row = last_row(csv);
+    double normal = 0;
+    for (const char* leg : {"L1", "L2", "L3", "R1", "R2", "R3"}) {
+      normal += row.at(std::string(leg) + "_normal_force[N]");
+      EXPECT_EQ(row.at(std::string(leg) + "_contact[bool]"), 1.0) << backend << " " << leg;
+      EXPECT_TRUE(row.count(std::string(leg) + "_femur_torque[N m]")) << backend;
+      EXPECT_TRUE(row.count(std::string(leg) + "_slip_speed[m/s]")) << backend;
+    }
+    // One instant of a standing robot: the weight, 2.64 kg * g, within the settling noise.
+    EXPECT_NEAR(normal, 2.64 * 9.80665, 0.05 * 2.64 * 9.80665) << backend;
+    EXPECT_NEAR(row.at("roll[rad]"), 0.0, 1e-3) << backend;
+  }
+}
+
+TEST(PhysicsRun, TheSameConfigAndSeedGiveTheSameBytes) {
+  Scratch s;
+  for (const char* backend : {"physics.ode", "physics.bullet"}) {
+    const std::string args =
+        "run " + kStand + " --set physics.type=" + backend + " --set task.duration=0.5 --out ";
+    ASSERT_EQ(run_cli(args + (s.dir / "a").string()), 0);
+    ASSERT_EQ(run_cli(args + (s.dir / "b").string()), 0);
+    EXPECT_EQ(read(s.dir / "a" / "timeseries.csv"), read(s.dir / "b" / "timeseries.csv"))
+        << backend;
+    EXPECT_EQ(read(s.dir / "a" / "config.resolved.yaml"),
+              read(s.dir / "b" / "config.resolved.yaml"));
+  }
+}
+
+TEST(PhysicsRun, ADivergingRunStopsWithTheStepTimeAndQuantityAndKeepsItsRecord) {
+  Scratch s;
+  // Unlimited actuators and an absurd servo gain at a coarse step: the explicit PD blows up.
+  std::string robot = read(test::source_path("configs/robots/hexapod.yaml"));
+  for (std::size_t at = robot.find("max_torque: 4.0"); at != std::string::npos;
+       at = robot.find("max_torque: 4.0")) {
+    robot.replace(at, 15, "max_torque: 1e12");
+  }
+  std::ofstream(s.dir / "unlimited.yaml") << robot;
+  std::ofstream(s.dir / "unstable.yaml")
+      << "robot: unlimited.yaml\n"
+         "physics: {type: physics.ode, params: {servo_kp: 100000, timestep: 0.01}}\n"
+         "task: {duration: 5, control_rate: 100}\n";
+  std::string log;
+  EXPECT_EQ(
+      run_cli("run " + (s.dir / "unstable.yaml").string() + " --out " + (s.dir / "run").string(),
+              &log),
+      1);
+  EXPECT_NE(log.find("the simulation diverged at step "), std::string::npos) << log;
+  const auto summary = nlohmann::json::parse(read(s.dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["run"]["completed"], false);
+  const std::string error = summary["run"]["error"];
+  EXPECT_NE(error.find("(t = "), std::string::npos) << error;
+  EXPECT_LT(summary["run"]["sim_time"].get<double>(), 5.0);
+  const std::string csv = read(s.dir / "run" / "timeseries.csv");
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  EXPECT_EQ(csv.find("inf"), std::string::npos);
+  EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 1)
+      << "the rows before the divergence are kept";
+  EXPECT_NE(read(s.dir / "run" / "events.csv").find("divergence"), std::string::npos);
+}
+
+TEST(PhysicsRun, ABackendWithoutACapabilityTheConfigNeedsIsRefused) {
+  Scratch s;
+  std::ofstream(s.dir / "limited.yaml")
+      << "robot: " << test::source_path("configs/robots/hexapod.yaml") << "\n"
+      << "plugin_paths: [" << GAITLAB_FIXTURE_DIR << "/limited]\n"
+      << "physics: {type: physics.limited}\n";
+  std::string log;
+  EXPECT_EQ(run_cli("validate " + (s.dir / "limited.yaml").string(), &log), 2);
+  EXPECT_NE(
+      log.find(
+          ":3:17: physics.type: physics.limited lacks the capability 'position_servo' this config "
+          "needs (no controller: the joints follow the plan by position servo)"),
+      std::string::npos)
+      << log;
+}
+
+}  // namespace
+}  // namespace gaitlab
