@@ -14,7 +14,6 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -64,8 +63,13 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         kp_(p.real("servo_kp")),
         kd_(p.real("servo_kd")),
         trimesh_(p.text("terrain_geom") == "trimesh") {
-    static std::once_flag init;
-    std::call_once(init, [] { dInitODE2(0); });
+    // ODE's process-wide data: made on first use (not when the module is opened) and freed
+    // by dCloseODE when the module is unloaded.
+    struct OdeLibrary {
+      OdeLibrary() { dInitODE2(0); }
+      ~OdeLibrary() { dCloseODE(); }
+    };
+    static const OdeLibrary library;
   }
 
   ~OdeBackend() override {
