@@ -82,8 +82,9 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   const auto out =
       std::filesystem::temp_directory_path() / ("gaitlab_cli_run_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  const Result r = gaitlab_cli("run " + test::source_path("configs/default.yaml") + " --out " +
-                               out.string() + " --set gait.type=gait.tripod --log-level warn");
+  const Result r =
+      gaitlab_cli("run " + test::source_path("configs/examples/walk_kinematic.yaml") + " --out " +
+                  out.string() + " --set gait.type=gait.tripod --log-level warn");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   for (const char* f : {"config.resolved.yaml", "timeseries.csv", "events.csv", "summary.json"}) {
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
@@ -101,8 +102,8 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   EXPECT_EQ(csv.find("nan"), std::string::npos);
   // The same config and seed give the same bytes.
   const auto again = out.string() + "_again";
-  ASSERT_EQ(gaitlab_cli("run " + test::source_path("configs/default.yaml") + " --out " + again +
-                        " --set gait.type=gait.tripod --log-level warn")
+  ASSERT_EQ(gaitlab_cli("run " + test::source_path("configs/examples/walk_kinematic.yaml") +
+                        " --out " + again + " --set gait.type=gait.tripod --log-level warn")
                 .exit_code,
             0);
   EXPECT_EQ(read(out / "timeseries.csv"), read(std::filesystem::path(again) / "timeseries.csv"));
