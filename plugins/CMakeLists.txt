@@ -19,3 +19,10 @@ target_link_libraries(gaitlab_physics_ode PRIVATE PkgConfig::ODE)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 gaitlab_builtin_plugin(bullet physics physics_bullet/physics_bullet.cpp)
 target_link_libraries(gaitlab_physics_bullet PRIVATE PkgConfig::BULLET)
+
+# Terrain sources.
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+gaitlab_builtin_plugin(heightmap terrain terrain_heightmap/terrain_heightmap.cpp
+  terrain_heightmap/heightmap_reader.cpp)
+target_link_libraries(gaitlab_terrain_heightmap PRIVATE PkgConfig::STB)
+gaitlab_builtin_plugin(rough terrain terrain_rough/terrain_rough.cpp)

@@ -1,21 +1,27 @@
 // terrain.flat: level ground of a given size, height and friction.
 #include "gaitlab/plugin/export.hpp"
+#include "gaitlab/terrain/terrain_tools.hpp"
 
 namespace {
 
 class FlatTerrain : public gaitlab::TerrainSource {
  public:
   explicit FlatTerrain(const gaitlab::Params& p)
-      : size_(p.real("size")),
+      : params_(p),
+        size_(p.real("size")),
         height_(p.real("height")),
         friction_(p.real("friction")),
         resolution_(p.real("resolution")) {}
 
   gaitlab::Heightfield produce(const gaitlab::TerrainRequest& /*request*/) override {
-    return gaitlab::Heightfield::flat(size_, resolution_, height_, friction_);
+    gaitlab::Heightfield terrain =
+        gaitlab::Heightfield::flat(size_, resolution_, height_, friction_);
+    gaitlab::apply_outside_policy(terrain, params_);
+    return terrain;
   }
 
  private:
+  gaitlab::Params params_;
   double size_, height_, friction_, resolution_;
 };
 
@@ -24,6 +30,7 @@ constexpr gaitlab::ParamSpec kParams[] = {
                         "side of the square of ground, centred on the origin"),
     gaitlab::real_param("height", "0.0", -1e4, 1e4, "m", "ground height"),
     gaitlab::real_param("friction", "0.8", 0.0, 10.0, "", "Coulomb friction coefficient"),
+    GAITLAB_TERRAIN_OUTSIDE_PARAMS("clamp"),
     gaitlab::real_param("resolution", "0.5", 0.001, 100.0, "m",
                         "grid spacing (flat: only the grid's size)"),
 };

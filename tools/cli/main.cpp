@@ -3,13 +3,17 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
 #include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/config/yaml_source.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
+#include "gaitlab/plugin/terrain_source.hpp"
+#include "gaitlab/terrain/terrain_tools.hpp"
 #include "gaitlab/version.hpp"
 
 namespace {
@@ -50,6 +54,49 @@ int describe_plugin(const std::string& type) {
   return 0;
 }
 
+// The terrain a SOURCE names: a pipeline config's terrain stage, or a terrain file read by
+// the plugin its extension picks, with `--param key=value` for that plugin's params.
+gaitlab::Heightfield load_terrain(const std::string& source,
+                                  const std::vector<std::string>& param_args,
+                                  const std::vector<gaitlab::Override>& overrides) {
+  std::string ext = std::filesystem::path(source).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".yaml" || ext == ".yml") {
+    const auto config =
+        gaitlab::load_pipeline_config(source, overrides, gaitlab::default_plugin_folders());
+    if (!config.terrain)
+      throw gaitlab::InputError({source, 0, 0}, "terrain", "the config has no terrain stage");
+    return gaitlab::create_plugin<gaitlab::TerrainSource>(config.terrain->module,
+                                                          config.terrain->params)
+        ->produce({config.task.seed});
+  }
+  const std::string type = (ext == ".png" || ext == ".pgm" || ext == ".asc" || ext == ".csv")
+                               ? "terrain.heightmap"
+                           : (ext == ".pcd" || ext == ".ply") ? "terrain.pointcloud"
+                           : (ext == ".bt" || ext == ".ot")   ? "terrain.octomap"
+                                                              : "";
+  if (type.empty()) {
+    throw gaitlab::InputError({source, 0, 0}, "",
+                              "unknown terrain file type '" + ext + "'; give a config instead");
+  }
+  const auto registry = gaitlab::PluginRegistry::scan(gaitlab::default_plugin_folders());
+  std::string why;
+  const auto module = registry.find(type, why);
+  if (!module) throw gaitlab::InputError({source, 0, 0}, "", why);
+  YAML::Node params(YAML::NodeType::Map);
+  params["file"] = std::filesystem::absolute(source).string();
+  for (const std::string& arg : param_args) {
+    const gaitlab::Override o = gaitlab::parse_override(arg);
+    params[o.key_path] = gaitlab::load_yaml_text(o.value, "--param " + o.key_path);
+  }
+  gaitlab::Diagnostics d;
+  const gaitlab::Params p = gaitlab::validate_params(gaitlab::schema_of(module->descriptor()),
+                                                     params, {"--param", "params", ""}, d);
+  if (!d.empty()) throw gaitlab::InputError(d);
+  return gaitlab::create_plugin<gaitlab::TerrainSource>(module, p)->produce({0});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,6 +126,19 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "override key.path=value (repeatable)");
   run->add_option("--out", out_dir, "run folder (default: a new folder under output.folder)");
 
+  auto* terrain = app.add_subcommand("terrain", "terrain tools");
+  terrain->require_subcommand(1);
+  auto* terrain_info =
+      terrain->add_subcommand("info", "size, resolution, heights, roughness, filled share");
+  std::string terrain_source;
+  std::vector<std::string> terrain_params;
+  terrain_info
+      ->add_option("SOURCE", terrain_source, "a terrain file, or a config with a terrain stage")
+      ->required();
+  terrain_info->add_option("--param", terrain_params,
+                           "a terrain file's plugin param key=value (repeatable)");
+  terrain_info->add_option("--set", sets, "for a config: override key.path=value (repeatable)");
+
   CLI11_PARSE(app, argc, argv);
   auto logger = spdlog::stderr_color_mt("gaitlab");
   spdlog::set_default_logger(logger);
@@ -86,6 +146,13 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("%^%l%$: %v");
 
   try {
+    if (terrain_info->parsed()) {
+      const auto overrides = parse_overrides(sets);
+      std::cout << terrain_source << "\n"
+                << gaitlab::to_text(gaitlab::terrain_statistics(
+                       load_terrain(terrain_source, terrain_params, overrides)));
+      return 0;
+    }
     if (plugins->parsed())
       return describe->parsed() ? describe_plugin(describe_type) : list_plugins();
     const auto config = gaitlab::load_pipeline_config(config_path, parse_overrides(sets),

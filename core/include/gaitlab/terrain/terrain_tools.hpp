@@ -1,0 +1,43 @@
+// Shared terrain helpers: filling unmeasured cells, statistics, the outside policy params.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gaitlab/plugin/params.hpp"
+#include "gaitlab/terrain/heightfield.hpp"
+
+namespace gaitlab {
+
+// Fills every cell whose mask is 0 with the mean of its already-known 4-neighbours, in order
+// of distance (breadth first) from the measured cells: the nearest measured heights spread
+// smoothly into holes. `heights` is row-major nx * ny. Throws std::invalid_argument when no
+// cell is measured.
+void fill_unmeasured(int nx, int ny, std::vector<double>& heights,
+                     const std::vector<std::uint8_t>& measured);
+
+struct TerrainStatistics {
+  int nx = 0, ny = 0;
+  double resolution = 0;                                   // m
+  double size_x = 0, size_y = 0;                           // m
+  double min_height = 0, max_height = 0, mean_height = 0;  // m
+  double rms_height = 0;                                   // m, about the mean
+  double slope_median = 0, slope_p90 = 0, slope_max = 0;   // degrees
+  double filled_share = 0;  // share of cells that were filled, not measured
+};
+TerrainStatistics terrain_statistics(const Heightfield& terrain);
+std::string to_text(const TerrainStatistics& s);
+
+// Applies a terrain plugin's "outside" and "outside_height" params (see the macro below).
+void apply_outside_policy(Heightfield& terrain, const Params& params);
+
+}  // namespace gaitlab
+
+// The two params every terrain plugin declares for what height(x, y) answers outside the grid.
+#define GAITLAB_TERRAIN_OUTSIDE_PARAMS(DEFAULT)                                                \
+  ::gaitlab::choice_param("outside", DEFAULT, "clamp|flat|error",                              \
+                          "outside the grid: the nearest edge cell's height, a flat plane at " \
+                          "outside_height, or an error"),                                      \
+      ::gaitlab::real_param("outside_height", "0.0", -1e4, 1e4, "m",                           \
+                            "height of the plane outside the grid (outside: flat)")
