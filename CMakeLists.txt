@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(gaitlab VERSION 0.1.0 LANGUAGES CXX)
+project(gaitlab VERSION 0.1.0 LANGUAGES C CXX)  # C: for find_package(MPI COMPONENTS C), see plugins/
 
 # gaitlab: a headless plugin framework for legged-robot gait analysis.
 # The core links Eigen, yaml-cpp and spdlog only; every heavy dependency (Bullet, ODE,

@@ -26,3 +26,12 @@ gaitlab_builtin_plugin(heightmap terrain terrain_heightmap/terrain_heightmap.cpp
   terrain_heightmap/heightmap_reader.cpp)
 target_link_libraries(gaitlab_terrain_heightmap PRIVATE PkgConfig::STB)
 gaitlab_builtin_plugin(rough terrain terrain_rough/terrain_rough.cpp)
+
+# The point-cloud terrain: PCL's headers stay in this module. Debian 12's PCL config refers to
+# MPI::MPI_C through VTK, so MPI is found first (PITFALLS.md).
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io filters segmentation search kdtree)
+gaitlab_builtin_plugin(pointcloud terrain terrain_pointcloud/terrain_pointcloud.cpp
+  terrain_pointcloud/cloud_header.cpp)
+target_include_directories(gaitlab_terrain_pointcloud SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(gaitlab_terrain_pointcloud PRIVATE ${PCL_LIBRARIES})

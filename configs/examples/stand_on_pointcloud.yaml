@@ -1,0 +1,17 @@
+# The reference hexapod standing on a terrain made from a point cloud: the synthetic survey
+# of a rubble field in terrains/ (UTM-like coordinates, recentred), outliers removed and
+# vegetation taken off by ground extraction. Swap the backend with
+# --set physics.type=physics.bullet.
+robot: ../robots/hexapod.yaml
+terrain:
+  type: terrain.pointcloud
+  params:
+    file: ../../terrains/rubble_field.pcd
+    resolution: 0.02
+    statistic: percentile
+    percentile: 90
+    outlier_neighbours: 16
+    ground_only: true
+physics: {type: physics.ode}
+task: {duration: 3, seed: 1}
+output: {record_rate: 100}

@@ -1,0 +1,112 @@
+#include "gaitlab/terrain/rasterise.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "gaitlab/terrain/terrain_tools.hpp"
+
+namespace gaitlab {
+
+CellStatistic parse_cell_statistic(const std::string& name) {
+  if (name == "max") return CellStatistic::Max;
+  if (name == "min") return CellStatistic::Min;
+  if (name == "mean") return CellStatistic::Mean;
+  if (name == "median") return CellStatistic::Median;
+  if (name == "percentile") return CellStatistic::Percentile;
+  throw std::invalid_argument("unknown cell statistic '" + name + "'");
+}
+
+Heightfield rasterise(std::span<const CloudPoint> points, const RasteriseOptions& o) {
+  if (!(o.resolution > 0)) throw std::invalid_argument("resolution must be positive");
+  float lo_x = std::numeric_limits<float>::infinity(), lo_y = lo_x, hi_x = -lo_x, hi_y = -lo_x;
+  std::size_t finite = 0;
+  for (const CloudPoint& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    ++finite;
+    lo_x = std::min(lo_x, p.x);
+    hi_x = std::max(hi_x, p.x);
+    lo_y = std::min(lo_y, p.y);
+    hi_y = std::max(hi_y, p.y);
+  }
+  if (finite == 0) throw std::invalid_argument("the cloud holds no finite point");
+  const double res = o.resolution;
+  const double nxd = std::floor((hi_x - lo_x) / res + 0.5) + 1,
+               nyd = std::floor((hi_y - lo_y) / res + 0.5) + 1;
+  if (nxd < 2 || nyd < 2) {
+    throw std::invalid_argument("all points fall within one cell row or column at resolution " +
+                                std::to_string(res) + " m: no terrain to make");
+  }
+  if (nxd * nyd > 64.0 * 1024 * 1024) {
+    throw std::invalid_argument("the cloud spans more than 64 Mi cells at resolution " +
+                                std::to_string(res) + " m");
+  }
+  const int nx = static_cast<int>(nxd), ny = static_cast<int>(nyd);
+  const std::size_t cells = static_cast<std::size_t>(nx) * ny;
+  const double inv = 1.0 / res;
+  const auto cell_of = [&](const CloudPoint& p) {
+    const int ix = std::min(nx - 1, static_cast<int>((p.x - lo_x) * inv + 0.5));
+    const int iy = std::min(ny - 1, static_cast<int>((p.y - lo_y) * inv + 0.5));
+    return static_cast<std::size_t>(iy) * nx + ix;
+  };
+  std::vector<double> heights(cells, 0.0);
+  std::vector<std::uint8_t> measured(cells, 0);
+  if (o.statistic == CellStatistic::Max || o.statistic == CellStatistic::Min ||
+      o.statistic == CellStatistic::Mean) {
+    // One pass, an accumulator per cell.
+    std::vector<std::uint32_t> count(cells, 0);
+    for (const CloudPoint& p : points) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      const std::size_t c = cell_of(p);
+      const double z = p.z;
+      if (count[c] == 0) {
+        heights[c] = z;
+      } else if (o.statistic == CellStatistic::Max) {
+        heights[c] = std::max(heights[c], z);
+      } else if (o.statistic == CellStatistic::Min) {
+        heights[c] = std::min(heights[c], z);
+      } else {
+        heights[c] += z;
+      }
+      ++count[c];
+    }
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (count[c] == 0) continue;
+      measured[c] = 1;
+      if (o.statistic == CellStatistic::Mean) heights[c] /= count[c];
+    }
+  } else {
+    // Counting sort of the heights by cell, then a selection within each cell.
+    std::vector<std::uint32_t> start(cells + 1, 0);
+    for (const CloudPoint& p : points) {
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) ++start[cell_of(p) + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+    std::vector<float> z(finite);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const CloudPoint& p : points) {
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
+        z[fill[cell_of(p)]++] = p.z;
+    }
+    const double q =
+        o.statistic == CellStatistic::Median ? 0.5 : std::clamp(o.percentile, 0.0, 100.0) / 100.0;
+    for (std::size_t c = 0; c < cells; ++c) {
+      const std::uint32_t n = start[c + 1] - start[c];
+      if (n == 0) continue;
+      auto* first = z.data() + start[c];
+      const auto k = static_cast<std::uint32_t>(std::lround(q * (n - 1)));
+      std::nth_element(first, first + k, first + n);
+      heights[c] = first[k];
+      measured[c] = 1;
+    }
+  }
+  const bool all_measured =
+      std::all_of(measured.begin(), measured.end(), [](std::uint8_t m) { return m != 0; });
+  if (!all_measured) fill_unmeasured(nx, ny, heights, measured);
+  return Heightfield(nx, ny, res, {lo_x, lo_y}, std::move(heights), o.friction, {},
+                     all_measured ? std::vector<std::uint8_t>{} : std::move(measured));
+}
+
+}  // namespace gaitlab

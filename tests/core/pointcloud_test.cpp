@@ -1,0 +1,221 @@
+// terrain.pointcloud and the core rasteriser: statistics per cell, recentring without loss,
+// the filters, bad files; and the hexapod standing on a terrain made from a cloud.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gaitlab/plugin/terrain_source.hpp"
+#include "gaitlab/terrain/rasterise.hpp"
+#include "gaitlab/testing/plugin_test_kit.hpp"
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+
+namespace kit = gaitlab::testing;
+namespace fs = std::filesystem;
+
+std::string temp_path(const std::string& name) {
+  return (fs::temp_directory_path() / ("gaitlab_cloud_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+std::string write(const std::string& name, const std::string& bytes) {
+  const std::string p = temp_path(name);
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p;
+}
+
+// A binary PCD of doubles.
+std::string pcd_doubles(const std::vector<std::array<double, 3>>& pts) {
+  std::string s = "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " +
+                  std::to_string(pts.size()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+                  std::to_string(pts.size()) + "\nDATA binary\n";
+  for (const auto& p : pts) s.append(reinterpret_cast<const char*>(p.data()), 24);
+  return s;
+}
+
+Heightfield from_cloud(const std::string& path, const std::string& extra = "") {
+  auto module =
+      kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-terrain-pointcloud.so");
+  return kit::create<TerrainSource>(module, "{file: " + path + extra + "}")->produce({0});
+}
+
+std::string error_of(const std::string& name, const std::string& bytes,
+                     const std::string& extra = "") {
+  const std::string path = write(name, bytes);
+  try {
+    from_cloud(path, extra);
+  } catch (const std::exception& e) {
+    fs::remove(path);
+    return e.what();
+  }
+  fs::remove(path);
+  return "";
+}
+
+TEST(Rasterise, EachStatisticOfACellsHeights) {
+  // Cell (0, 0) holds heights 1..5 at its centre; the other three corners one point each.
+  std::vector<CloudPoint> pts = {{0, 0, 1}, {0, 0, 5}, {0, 0, 3}, {0, 0, 2},
+                                 {0, 0, 4}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  const auto at = [&](const std::string& s, double pct = 90) {
+    RasteriseOptions o;
+    o.resolution = 1;
+    o.statistic = parse_cell_statistic(s);
+    o.percentile = pct;
+    return rasterise(pts, o).at(0, 0);
+  };
+  EXPECT_EQ(at("max"), 5);
+  EXPECT_EQ(at("min"), 1);
+  EXPECT_EQ(at("mean"), 3);
+  EXPECT_EQ(at("median"), 3);
+  EXPECT_EQ(at("percentile", 75), 4);
+  EXPECT_EQ(at("percentile", 0), 1);
+  pts.push_back({NAN, 0, 0});  // non-finite points are skipped
+  EXPECT_EQ(at("max"), 5);
+  RasteriseOptions o;
+  o.resolution = 1;
+  EXPECT_THROW(rasterise(std::vector<CloudPoint>{{0, 0, 1}, {0.1f, 0.2f, 3}}, o),
+               std::invalid_argument);
+  EXPECT_THROW(rasterise(std::vector<CloudPoint>{{NAN, 0, 1}}, o), std::invalid_argument);
+}
+
+TEST(TerrainPointcloud, RecentresSurveyCoordinatesWithoutLosingMillimetres) {
+  // A 1 m square at UTM coordinates, heights 300 m + 1 mm steps: in float the coordinates
+  // alone would be 3-50 cm apart.
+  std::vector<std::array<double, 3>> pts;
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 0; j <= 10; ++j)
+      pts.push_back({512000.1 + 0.1 * i, 5400000.2 + 0.1 * j, 300.0 + 0.001 * i});
+  const Heightfield t =
+      from_cloud(write("utm.pcd", pcd_doubles(pts)), ", resolution: 0.1, statistic: max");
+  ASSERT_EQ(t.nx(), 11);
+  ASSERT_EQ(t.ny(), 11);
+  for (int i = 0; i <= 10; ++i) EXPECT_NEAR(t.at(i, 3), 0.001 * i, 1e-6) << i;
+  EXPECT_NEAR(t.extent_min().x(), -0.5, 1e-6);  // centred on the origin
+  const Heightfield scaled =
+      from_cloud(write("utm2.pcd", pcd_doubles(pts)), ", resolution: 1, scale: 10, statistic: max");
+  EXPECT_NEAR(scaled.at(10, 0), 0.1, 1e-5);  // 10 x larger: 1 m spacing, 1 cm steps
+}
+
+TEST(TerrainPointcloud, CropsAndRemovesOutliersAndKeepsTheGround) {
+  const std::string sample = test::source_path("terrains/rubble_field.pcd");
+  const Heightfield raw = from_cloud(sample, ", statistic: max");
+  const Heightfield clean =
+      from_cloud(sample, ", statistic: max, outlier_neighbours: 16, ground_only: true");
+  // The sample's vegetation reaches 40 cm and its outliers 50 cm; its rubble is under 8 cm.
+  EXPECT_GT(raw.max_height() - raw.min_height(), 0.5);
+  EXPECT_LT(clean.max_height() - clean.min_height(), 0.2);
+  const Heightfield cropped = from_cloud(sample, ", crop_box: [-0.5, -0.5, -10, 0.5, 0.5, 10]");
+  EXPECT_NEAR((cropped.nx() - 1) * cropped.resolution(), 1.0, 0.03);
+}
+
+TEST(TerrainPointcloud, BadFilesGetOneClearMessage) {
+  EXPECT_NE(error_of("empty.pcd", "").find("the file is empty"), std::string::npos);
+  EXPECT_NE(error_of("junk.pcd", "hello\nworld\n").find("unknown PCD header line 'hello'"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(
+          "noxyz.pcd",
+          "FIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n")
+          .find("no 'x' field"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of("zero.pcd",
+               "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n")
+          .find("zero points"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of("absurd.pcd",
+               "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 999999999999\nHEIGHT 1\nDATA binary\n")
+          .find("more than gaitlab reads"),
+      std::string::npos);
+  std::string truncated = pcd_doubles({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}});
+  truncated.resize(truncated.size() - 30);
+  EXPECT_NE(error_of("short.pcd", truncated)
+                .find("truncated: 42 bytes of binary data, the header declares 72"),
+            std::string::npos);
+  EXPECT_NE(error_of("onecell.pcd", pcd_doubles({{0, 0, 0}, {0.001, 0.001, 1}}))
+                .find("all points fall within one cell"),
+            std::string::npos);
+  EXPECT_NE(error_of("nan.pcd", pcd_doubles({{NAN, 0, 0}, {0, NAN, 1}})).find("no finite point"),
+            std::string::npos);
+  EXPECT_NE(error_of("bad.ply",
+                     "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float "
+                     "y\nend_header\n1 2\n3 4\n")
+                .find("no 'z' property"),
+            std::string::npos);
+  EXPECT_NE(error_of("short.ply",
+                     "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
+                     "property float y\nproperty float z\nend_header\nabc")
+                .find("truncated: 3 bytes of vertex data, the header declares 1200"),
+            std::string::npos);
+  EXPECT_NE(error_of("magic.ply", "plx\n").find("not a PLY file"), std::string::npos);
+}
+
+TEST(TerrainPointcloud, ReadsAsciiPly) {
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float "
+      "z\nend_header\n";
+  ply += "0 0 0.1\n1 0 0.2\n0 1 0.3\n1 1 0.4\n";
+  const Heightfield t =
+      from_cloud(write("ok.ply", ply), ", resolution: 1, statistic: max, recentre: false");
+  EXPECT_NEAR(t.at(1, 1), 0.4, 1e-6);
+}
+
+int run_cli(const std::string& args, std::string* out) {
+  FILE* pipe = popen((std::string(GAITLAB_CLI) + " " + args + " 2>&1").c_str(), "r");
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out->append(buffer, n);
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(TerrainPointcloud, TheHexapodStandsOnACloudTerrainWithEitherBackend) {
+  for (const char* backend : {"physics.ode", "physics.bullet"}) {
+    const std::string dir = temp_path(std::string("stand_") + backend);
+    std::string log;
+    ASSERT_EQ(run_cli("run " + test::source_path("configs/examples/stand_on_pointcloud.yaml") +
+                          " --set physics.type=" + backend + " --set task.duration=2 --out " + dir,
+                      &log),
+              0)
+        << log;
+    std::ifstream in(dir + "/summary.json");
+    const auto summary = nlohmann::json::parse(in);
+    EXPECT_EQ(summary["run"]["completed"], true) << backend;
+    EXPECT_EQ(summary["plugins"]["terrain"]["type"], "terrain.pointcloud");
+    // Standing: over the last second the body holds its height (within 5 mm of where it
+    // started, the nominal stance's height above the ground at the start) and stays level.
+    // Rigid feet on the cloud's 2 mm roughness chatter (two or three feet touch at a time,
+    // with impulsive forces), so the contact state of one instant is not the test.
+    std::ifstream csv(dir + "/timeseries.csv");
+    std::string header, line;
+    std::getline(csv, header);
+    std::vector<std::map<std::string, double>> rows;
+    while (std::getline(csv, line)) {
+      std::map<std::string, double> row;
+      std::istringstream h(header), v(line);
+      for (std::string name, value; std::getline(h, name, ',') && std::getline(v, value, ',');)
+        row[name] = std::stod(value);
+      rows.push_back(std::move(row));
+    }
+    ASSERT_GT(rows.size(), 150u);
+    const double z0 = rows.front().at("body_z[m]");
+    for (std::size_t k = rows.size() - 100; k < rows.size(); ++k) {
+      EXPECT_NEAR(rows[k].at("body_z[m]"), z0, 0.005)
+          << backend << " t = " << rows[k].at("time[s]");
+      EXPECT_LT(std::abs(rows[k].at("roll[rad]")), 0.05) << backend;
+      EXPECT_LT(std::abs(rows[k].at("pitch[rad]")), 0.05) << backend;
+    }
+    fs::remove_all(dir);
+  }
+}
+
+}  // namespace
+}  // namespace gaitlab
