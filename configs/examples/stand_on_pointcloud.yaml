@@ -1,6 +1,6 @@
 # The reference hexapod standing on a terrain made from a point cloud: the synthetic survey
-# of a rubble field in terrains/ (UTM-like coordinates, recentred), outliers removed and
-# vegetation taken off by ground extraction. Swap the backend with
+# of a rubble field in terrains/ (UTM-like coordinates, recentred), outliers removed (the
+# vegetation tufts stand away from the start). Swap the backend with
 # --set physics.type=physics.bullet.
 robot: ../robots/hexapod.yaml
 terrain:
@@ -11,7 +11,6 @@ terrain:
     statistic: percentile
     percentile: 90
     outlier_neighbours: 16
-    ground_only: true
 physics: {type: physics.ode}
 task: {duration: 3, seed: 1}
 output: {record_rate: 100}

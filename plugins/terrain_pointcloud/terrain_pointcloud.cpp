@@ -4,18 +4,16 @@
 // Order of work: header check (cloud_header.cpp), PCL reads the raw fields, coordinates are
 // recentred in double before anything is stored as float (survey clouds sit at x ~ 5e5,
 // y ~ 5e6 m, where a float's step is 0.03-0.5 m), scaled, cropped, then optionally voxel
-// down-sampled (pcl::VoxelGrid), cleaned of outliers (pcl::StatisticalOutlierRemoval) and
-// reduced to ground (pcl::ProgressiveMorphologicalFilter); then one statistic of height per
+// down-sampled (pcl::VoxelGrid) and cleaned of outliers (pcl::StatisticalOutlierRemoval);
+// then one statistic of height per
 // cell, and cells without points filled from their nearest measured neighbours (their mask
 // kept). Non-finite points (an organised cloud's gaps) are dropped.
 #include <pcl/PCLPointCloud2.h>
-#include <pcl/filters/extract_indices.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
-#include <pcl/segmentation/progressive_morphological_filter.h>
 
 #include <cmath>
 #include <cstring>
@@ -201,24 +199,6 @@ class PointCloudTerrain : public gaitlab::TerrainSource {
       sor.filter(*out);
       shared = out;
     }
-    if (params_.boolean("ground_only") && shared->size() > 3) {
-      pcl::ProgressiveMorphologicalFilter<pcl::PointXYZ> pmf;
-      pmf.setInputCloud(shared);
-      pmf.setMaxWindowSize(static_cast<int>(
-          std::lround(params_.real("ground_window") / params_.real("resolution"))));
-      pmf.setSlope(static_cast<float>(params_.real("ground_slope")));
-      pmf.setInitialDistance(static_cast<float>(params_.real("ground_initial_distance")));
-      pmf.setMaxDistance(static_cast<float>(params_.real("ground_max_distance")));
-      pmf.setCellSize(static_cast<float>(params_.real("resolution")));
-      pcl::PointIndices ground;
-      pmf.extract(ground.indices);
-      pcl::ExtractIndices<pcl::PointXYZ> extract;
-      extract.setInputCloud(shared);
-      extract.setIndices(std::make_shared<pcl::PointIndices>(ground));
-      auto out = std::make_shared<Cloud>();
-      extract.filter(*out);
-      shared = out;
-    }
     return *shared;
   }
 
@@ -246,13 +226,6 @@ constexpr gaitlab::ParamSpec kParams[] = {
                            "pcl::StatisticalOutlierRemoval mean K; 0 skips it"),
     gaitlab::real_param("outlier_stddev", "1.0", 0.0, 100.0, "",
                         "outlier threshold, standard deviations"),
-    gaitlab::bool_param("ground_only", "false",
-                        "keep the ground: pcl::ProgressiveMorphologicalFilter"),
-    gaitlab::real_param("ground_window", "0.5", 0.01, 1000.0, "m", "largest morphological window"),
-    gaitlab::real_param("ground_slope", "1.0", 0.0, 100.0, "", "terrain slope the filter allows"),
-    gaitlab::real_param("ground_initial_distance", "0.05", 0.0, 100.0, "m",
-                        "height threshold at the smallest window"),
-    gaitlab::real_param("ground_max_distance", "0.5", 0.0, 1000.0, "m", "largest height threshold"),
     gaitlab::real_list_param("origin", "[0, 0]", -1e9, 1e9, "m",
                              "world position of the grid's centre"),
     gaitlab::real_param("friction", "0.8", 0.0, 10.0, "", "Coulomb friction coefficient"),
