@@ -47,8 +47,8 @@ Heightfield rasterise(std::span<const CloudPoint> points, const RasteriseOptions
   const std::size_t cells = static_cast<std::size_t>(nx) * ny;
   const double inv = 1.0 / res;
   const auto cell_of = [&](const CloudPoint& p) {
-    const int ix = std::min(nx - 1, static_cast<int>((p.x - lo_x) * inv + 0.5));
-    const int iy = std::min(ny - 1, static_cast<int>((p.y - lo_y) * inv + 0.5));
+    const int ix = std::min(nx - 1, static_cast<int>(std::lround((p.x - lo_x) * inv)));
+    const int iy = std::min(ny - 1, static_cast<int>(std::lround((p.y - lo_y) * inv)));
     return static_cast<std::size_t>(iy) * nx + ix;
   };
   std::vector<double> heights(cells, 0.0);
