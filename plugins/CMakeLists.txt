@@ -35,3 +35,9 @@ gaitlab_builtin_plugin(pointcloud terrain terrain_pointcloud/terrain_pointcloud.
   terrain_pointcloud/cloud_header.cpp)
 target_include_directories(gaitlab_terrain_pointcloud SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(gaitlab_terrain_pointcloud PRIVATE ${PCL_LIBRARIES})
+# Debian's libpcl allocates its clouds' Eigen-aligned buffers with plain malloc (glibc's
+# 16-byte alignment is enough), while this module, left alone, frees them with Eigen's
+# hand-made aligned free, which reads an offset stored before the block: AddressSanitizer
+# reported a heap-buffer-overflow in the cloud's destructor. Telling Eigen that malloc is
+# already aligned makes both sides agree.
+target_compile_definitions(gaitlab_terrain_pointcloud PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
