@@ -128,15 +128,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
       const int link = static_cast<int>(j);
       const double q = multibody_->getJointPos(link);
       const double rate = multibody_->getJointVel(link);
-      double tau = 0;
-      if (command_.mode == gaitlab::JointCommand::Mode::Torque) {
-        tau = command_.torque.size() > i ? command_.torque[i] : 0.0;
-      } else if (command_.target_position.size() > i) {
-        const double target_rate =
-            command_.target_velocity.size() > i ? command_.target_velocity[i] : 0.0;
-        tau = kp_ * (command_.target_position[i] - q) + kd_ * (target_rate - rate);
-      }
-      joint.applied = std::clamp(tau, -joint.max_torque, joint.max_torque);
+      joint.applied = gaitlab::actuator_torque(command_, i, q, rate, kp_, kd_, joint.max_torque);
       multibody_->addJointTorque(link, joint.applied - joint.damping * rate);
     }
     // maxSubSteps 0: exactly one step of `timestep_`, no interpolation.

@@ -31,6 +31,23 @@ struct JointCommand {
   Eigen::VectorXd target_velocity;  // rad/s (PositionServo mode)
 };
 
+// The actuator torque joint `i` exerts for `command`: the commanded torque, or the position
+// servo's PD at the physics rate (kp, kd) on the joint's angle q and rate; clamped to the
+// actuator's peak torque. Missing entries count as zero. Shared by the backends so they
+// differ only in their physics.
+inline double actuator_torque(const JointCommand& command, Eigen::Index i, double q, double rate,
+                              double kp, double kd, double max_torque) {
+  double tau = 0;
+  if (command.mode == JointCommand::Mode::Torque) {
+    tau = command.torque.size() > i ? command.torque[i] : 0.0;
+  } else if (command.target_position.size() > i) {
+    const double target_rate =
+        command.target_velocity.size() > i ? command.target_velocity[i] : 0.0;
+    tau = kp * (command.target_position[i] - q) + kd * (target_rate - rate);
+  }
+  return tau < -max_torque ? -max_torque : (tau > max_torque ? max_torque : tau);
+}
+
 struct WorldSetup {
   Eigen::Vector3d gravity{0, 0, -9.80665};  // m/s^2, world
   bool fixed_base = false;                  // body welded to the world (single-leg tests)
