@@ -41,3 +41,14 @@ target_link_libraries(gaitlab_terrain_pointcloud PRIVATE ${PCL_LIBRARIES})
 # reported a heap-buffer-overflow in the cloud's destructor. Telling Eigen that malloc is
 # already aligned makes both sides agree.
 target_compile_definitions(gaitlab_terrain_pointcloud PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+
+# The OctoMap terrain: OctoMap's headers stay in this module.
+find_package(octomap REQUIRED)
+gaitlab_builtin_plugin(octomap terrain terrain_octomap/terrain_octomap.cpp
+  terrain_octomap/octree_check.cpp)
+target_include_directories(gaitlab_terrain_octomap SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(gaitlab_terrain_octomap PRIVATE ${OCTOMAP_LIBRARIES})
+# Makes the sample terrains/steps_room.bt (not installed).
+add_executable(gaitlab_make_sample_octomap ${PROJECT_SOURCE_DIR}/tools/make_sample_octomap.cpp)
+target_include_directories(gaitlab_make_sample_octomap SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(gaitlab_make_sample_octomap PRIVATE ${OCTOMAP_LIBRARIES} gaitlab_warnings)

@@ -7,6 +7,10 @@ add_executable(gaitlab_core_tests ${GAITLAB_CORE_TESTS})
 target_link_libraries(gaitlab_core_tests PRIVATE gaitlab_core gaitlab_testing GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json
   gaitlab_warnings)
+# The OctoMap terrain's tests write their maps with OctoMap itself.
+find_package(octomap REQUIRED)
+target_include_directories(gaitlab_core_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(gaitlab_core_tests PRIVATE ${OCTOMAP_LIBRARIES})
 target_compile_definitions(gaitlab_core_tests PRIVATE
   GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GAITLAB_FIXTURE_DIR="${GAITLAB_FIXTURE_DIR}"

@@ -1,11 +1,13 @@
 // The gaitlab command, end to end: its output, exit codes and run folder.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 #include "test_util.hpp"
@@ -119,6 +121,59 @@ TEST(Cli, BadArgumentsFailWithAMessage) {
   EXPECT_NE(gaitlab_cli("validate " + test::source_path("configs/default.yaml") + " --set nokey")
                 .exit_code,
             0);
+}
+
+// Every sample terrain loads through `terrain info`, alone and through a config.
+TEST(Cli, TerrainInfoOnEverySampleAndItsConfig) {
+  for (const char* source :
+       {"terrains/rough_16bit.png --param resolution=0.02", "terrains/steps.asc",
+        "terrains/rubble_field.pcd", "terrains/steps_room.bt",
+        "configs/examples/stand_on_heightmap.yaml", "configs/examples/stand_on_pointcloud.yaml",
+        "configs/examples/stand_on_octomap.yaml"}) {
+    const Result r = gaitlab_cli("terrain info " + test::source_path(source));
+    EXPECT_EQ(r.exit_code, 0) << source << "\n" << r.out;
+    EXPECT_NE(r.out.find("roughness:   RMS height"), std::string::npos) << source << r.out;
+  }
+}
+
+// `terrain convert` writes a heightmap and a sidecar stage that loads back to the same
+// terrain: exactly (to 9 digits) through .asc, mask included; within one gray level through
+// a 16-bit .png.
+TEST(Cli, TerrainConvertRoundTrips) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("gaitlab_convert_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string room = test::source_path("terrains/steps_room.bt");
+  const std::string before = gaitlab_cli("terrain info " + room).out;
+  for (const char* name : {"room.asc", "room.png"}) {
+    const std::string out = (dir / name).string();
+    const Result r = gaitlab_cli("terrain convert " + room + " " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const std::string sidecar = read(out + ".yaml");
+    EXPECT_NE(sidecar.find("type: terrain.heightmap"), std::string::npos) << sidecar;
+    // The sidecar is a terrain stage: wrap it in a config and read the terrain back.
+    const std::string config = (dir / (std::string(name) + ".config.yaml")).string();
+    std::ofstream(config) << "robot: " << test::source_path("configs/robots/hexapod.yaml")
+                          << "\nterrain:\n"
+                          << std::regex_replace(sidecar, std::regex("(^|\n)(.)"), "$1  $2");
+    const std::string after = gaitlab_cli("terrain info " + config).out;
+    const auto line = [](const std::string& text, const std::string& key) {
+      const auto at = text.find(key);
+      return at == std::string::npos ? std::string("missing ") + key
+                                     : text.substr(at, text.find('\n', at) - at);
+    };
+    for (const char* key : {"size:", "resolution:", "height:", "roughness:"})
+      EXPECT_EQ(line(after, key), line(before, key)) << name << "\n" << after;
+    if (std::string(name) == "room.asc") {
+      EXPECT_EQ(line(after, "filled:"), line(before, "filled:"));
+    }
+  }
+  const Result bad = gaitlab_cli("terrain convert " + room + " " + (dir / "room.tif").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("room.tif: the output must be a .png or an .asc file"), std::string::npos)
+      << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "room.tif"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

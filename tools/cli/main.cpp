@@ -15,6 +15,7 @@
 #include "gaitlab/plugin/terrain_source.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 #include "gaitlab/version.hpp"
+#include "terrain_convert.hpp"
 
 namespace {
 
@@ -138,6 +139,17 @@ int main(int argc, char** argv) {
   terrain_info->add_option("--param", terrain_params,
                            "a terrain file's plugin param key=value (repeatable)");
   terrain_info->add_option("--set", sets, "for a config: override key.path=value (repeatable)");
+  auto* terrain_convert = terrain->add_subcommand(
+      "convert", "write a terrain as a heightmap (.png or .asc) and a sidecar OUTPUT.yaml");
+  std::string terrain_output;
+  terrain_convert
+      ->add_option("SOURCE", terrain_source, "a terrain file, or a config with a terrain stage")
+      ->required();
+  terrain_convert->add_option("OUTPUT", terrain_output, "OUTPUT.png (16-bit) or OUTPUT.asc")
+      ->required();
+  terrain_convert->add_option("--param", terrain_params,
+                              "a terrain file's plugin param key=value (repeatable)");
+  terrain_convert->add_option("--set", sets, "for a config: override key.path=value (repeatable)");
 
   CLI11_PARSE(app, argc, argv);
   auto logger = spdlog::stderr_color_mt("gaitlab");
@@ -151,6 +163,13 @@ int main(int argc, char** argv) {
       std::cout << terrain_source << "\n"
                 << gaitlab::to_text(gaitlab::terrain_statistics(
                        load_terrain(terrain_source, terrain_params, overrides)));
+      return 0;
+    }
+    if (terrain_convert->parsed()) {
+      const auto overrides = parse_overrides(sets);
+      const std::string sidecar = gaitlab::cli::convert_terrain(
+          load_terrain(terrain_source, terrain_params, overrides), terrain_source, terrain_output);
+      std::cout << terrain_output << "\n" << sidecar << "\n";
       return 0;
     }
     if (plugins->parsed())

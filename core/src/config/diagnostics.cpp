@@ -46,4 +46,6 @@ Diagnostics single(SourceLocation where, std::string key_path, std::string messa
 InputError::InputError(SourceLocation where, std::string key_path, std::string message)
     : InputError(single(std::move(where), std::move(key_path), std::move(message))) {}
 
+InputError::~InputError() = default;
+
 }  // namespace gaitlab

@@ -36,10 +36,16 @@ class Diagnostics {
 };
 
 // Thrown when a file (config, robot, terrain) is invalid; what() lists every error.
+// Plugins throw it too: its destructor is defined in the core on purpose, so an exception
+// thrown by a module that is unloaded while the exception unwinds is still destroyed by code
+// that remains mapped (an inline destructor would be the module's own hidden copy).
 class InputError : public std::runtime_error {
  public:
   explicit InputError(Diagnostics diagnostics);
   InputError(SourceLocation where, std::string key_path, std::string message);
+  InputError(const InputError&) = default;
+  InputError& operator=(const InputError&) = default;
+  ~InputError() override;
   const Diagnostics& diagnostics() const { return diagnostics_; }
 
  private:
