@@ -35,6 +35,14 @@ add_library(gaitlab_warnings INTERFACE)
 target_compile_options(gaitlab_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${GAITLAB_WERROR}>:-Werror>)
 
+option(GAITLAB_FUZZ "Build the libFuzzer targets (clang only; see tests/fuzz)" OFF)
+if(GAITLAB_FUZZ)
+  # Every target gets libFuzzer's coverage instrumentation; only the fuzz programs link its main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  # clang links the sanitizer runtimes into executables only: modules find them at load time.
+  set(GAITLAB_PLUGIN_ALLOW_UNDEFINED ON)
+endif()
+
 if(GAITLAB_SANITIZE)
   add_compile_options(-fsanitize=${GAITLAB_SANITIZE} -fno-sanitize-recover=all
     -fno-omit-frame-pointer)

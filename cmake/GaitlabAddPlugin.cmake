@@ -28,7 +28,10 @@ function(gaitlab_add_plugin)
     PREFIX "" OUTPUT_NAME gaitlab-${ARG_KIND}-${ARG_NAME}
     LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY}
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-  # Unresolved symbols are caught when the module is linked, not when it is loaded.
-  target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  # Unresolved symbols are caught when the module is linked, not when it is loaded (except
+  # where the sanitizer runtime lives only in the executable: clang's, GAITLAB_FUZZ).
+  if(NOT GAITLAB_PLUGIN_ALLOW_UNDEFINED)
+    target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  endif()
   set(GAITLAB_LAST_PLUGIN_TARGET ${target} PARENT_SCOPE)
 endfunction()

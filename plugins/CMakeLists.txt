@@ -48,6 +48,10 @@ gaitlab_builtin_plugin(octomap terrain terrain_octomap/terrain_octomap.cpp
   terrain_octomap/octree_check.cpp)
 target_include_directories(gaitlab_terrain_octomap SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(gaitlab_terrain_octomap PRIVATE ${OCTOMAP_LIBRARIES})
+# liboctomap registers a prototype of each tree type at load time, on the heap behind a
+# static pointer, and never frees it: unloading the library orphans those objects
+# (LeakSanitizer reported them in the fuzz run). This module is therefore never unloaded.
+target_link_options(gaitlab_terrain_octomap PRIVATE -Wl,-z,nodelete)
 # Makes the sample terrains/steps_room.bt (not installed).
 add_executable(gaitlab_make_sample_octomap ${PROJECT_SOURCE_DIR}/tools/make_sample_octomap.cpp)
 target_include_directories(gaitlab_make_sample_octomap SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})

@@ -158,7 +158,7 @@ TEST(OctomapTerrain, BadFilesGetAClearErrorAndNeverReachOctoMapsReader) {
             std::string::npos);
   // A one-byte body: OctoMap would build nodes past the end of the file.
   EXPECT_NE(error_of("short.bt", bt_header("3") + "\x05").find("truncated"), std::string::npos);
-  // Root with two occupied leaves, declared as three nodes: counts must agree.
+  // Root with two free leaves, declared as four nodes: counts must agree.
   EXPECT_NE(error_of("count.bt", bt_header("4") + std::string("\x05\x00", 2))
                 .find("declares 4 nodes, the data holds 3"),
             std::string::npos);

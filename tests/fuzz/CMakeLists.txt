@@ -1,0 +1,32 @@
+# Fuzz targets (fuzz_targets.cpp): one per loader. Every build replays the kept inputs
+# (corpus/ seeds and regressions/, where each input that ever made a target fail is kept);
+# the fuzz build (tools/build fuzz, clang) also makes the libFuzzer programs that
+# tools/fuzz runs.
+set(GAITLAB_FUZZ_TARGET_NAMES heightmap cloud octomap config)
+set(GAITLAB_FUZZ_PLUGINS gaitlab_terrain_heightmap gaitlab_terrain_pointcloud
+  gaitlab_terrain_octomap)
+
+add_library(gaitlab_fuzz_target_lib STATIC fuzz_targets.cpp)
+target_link_libraries(gaitlab_fuzz_target_lib PUBLIC gaitlab_core PRIVATE gaitlab_warnings)
+target_compile_definitions(gaitlab_fuzz_target_lib PRIVATE
+  GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}")
+
+add_executable(gaitlab_fuzz_replay replay.cpp)
+target_link_libraries(gaitlab_fuzz_replay PRIVATE gaitlab_fuzz_target_lib gaitlab_warnings)
+add_dependencies(gaitlab_fuzz_replay ${GAITLAB_FUZZ_PLUGINS})
+foreach(t ${GAITLAB_FUZZ_TARGET_NAMES})
+  add_test(NAME fuzz_replay_${t} COMMAND gaitlab_fuzz_replay ${t}
+    ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
+endforeach()
+
+if(GAITLAB_FUZZ)
+  add_custom_target(gaitlab_fuzz_targets)
+  foreach(t ${GAITLAB_FUZZ_TARGET_NAMES})
+    add_executable(gaitlab_fuzz_${t} fuzz_main.cpp)
+    target_compile_definitions(gaitlab_fuzz_${t} PRIVATE GAITLAB_FUZZ_TARGET=${t})
+    target_link_libraries(gaitlab_fuzz_${t} PRIVATE gaitlab_fuzz_target_lib)
+    target_link_options(gaitlab_fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(gaitlab_fuzz_targets gaitlab_fuzz_${t})
+  endforeach()
+  add_dependencies(gaitlab_fuzz_targets gaitlab_fuzz_replay ${GAITLAB_FUZZ_PLUGINS})
+endif()

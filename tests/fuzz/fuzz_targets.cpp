@@ -1,0 +1,106 @@
+#include "fuzz_targets.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/plugin/loader.hpp"
+#include "gaitlab/plugin/schema.hpp"
+#include "gaitlab/plugin/terrain_source.hpp"
+#include "gaitlab/robot/robot_model.hpp"
+
+namespace gaitlab::fuzz {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One scratch file per process and extension, rewritten for every input.
+std::string scratch(const std::string& extension, const std::uint8_t* data, std::size_t size) {
+  const fs::path folder = fs::exists("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
+  const std::string path =
+      (folder / ("gaitlab_fuzz_" + std::to_string(::getpid()) + extension)).string();
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return path;
+}
+
+// Modules stay open for the whole run: opening them once keeps the fuzzer fast and their
+// coverage counters registered.
+std::shared_ptr<const PluginModule> module_for(const std::string& name) {
+  static std::map<std::string, std::shared_ptr<const PluginModule>> modules;
+  auto& m = modules[name];
+  if (!m) m = PluginModule::open(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/" + name);
+  return m;
+}
+
+// Loads `bytes` as a file of `extension` through a terrain plugin with default params.
+void terrain(const char* module, const std::string& extension, const std::uint8_t* data,
+             std::size_t size, const char* extra_yaml = "{}") {
+  const std::string path = scratch(extension, data, size);
+  const auto m = module_for(module);
+  YAML::Node params = load_yaml_text(extra_yaml, "fuzz");
+  params["file"] = path;
+  Diagnostics d;
+  const Params p = validate_params(schema_of(m->descriptor()), params, {"fuzz", "params", ""}, d);
+  if (!d.empty()) std::abort();  // the target's own params are wrong: not a finding
+  try {
+    const Heightfield h = create_plugin<TerrainSource>(m, p)->produce({0});
+    // A terrain that loads has finite heights everywhere: the physics and planner trust it.
+    if (!std::isfinite(h.min_height()) || !std::isfinite(h.max_height()) || h.nx() < 1 ||
+        h.ny() < 1) {
+      std::abort();
+    }
+  } catch (const std::exception&) {
+    // Rejected with a message: what a bad file should get.
+  }
+}
+
+}  // namespace
+
+void heightmap(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return;
+  static const char* const kTypes[] = {".png", ".pgm", ".asc", ".csv"};
+  terrain("gaitlab-terrain-heightmap.so", kTypes[data[0] % 4], data + 1, size - 1,
+          "{resolution: 0.05}");
+}
+
+void cloud(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return;
+  terrain("gaitlab-terrain-pointcloud.so", data[0] % 2 ? ".ply" : ".pcd", data + 1, size - 1);
+}
+
+void octomap(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return;
+  terrain("gaitlab-terrain-octomap.so", data[0] % 2 ? ".ot" : ".bt", data + 1, size - 1,
+          "{clearance: 0.1}");
+}
+
+void config(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    load_robot_text(text, "fuzz-robot");
+  } catch (const std::exception&) {
+  }
+  const std::string path = scratch(".yaml", data, size);
+  try {
+    load_pipeline_config(path, {}, {});
+  } catch (const std::exception&) {
+  }
+}
+
+Target target_named(const std::string& name) {
+  if (name == "heightmap") return heightmap;
+  if (name == "cloud") return cloud;
+  if (name == "octomap") return octomap;
+  if (name == "config") return config;
+  return nullptr;
+}
+
+}  // namespace gaitlab::fuzz

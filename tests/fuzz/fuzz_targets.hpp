@@ -1,0 +1,26 @@
+// The fuzz targets: each feeds one input through a real loader, the way a user's file would
+// reach it. An input may be rejected (any std::exception); a crash, a sanitizer report, a
+// hang, or a terrain with non-finite heights is a finding. The same functions run under
+// libFuzzer (fuzz_main.cpp) and, in every test build, over the kept inputs (replay.cpp).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace gaitlab::fuzz {
+
+// The first byte picks the file type (.png, .pgm, .asc, .csv); the rest is the file.
+void heightmap(const std::uint8_t* data, std::size_t size);
+// The first byte picks .pcd or .ply; the rest is the file.
+void cloud(const std::uint8_t* data, std::size_t size);
+// The first byte picks .bt or .ot; the rest is the file.
+void octomap(const std::uint8_t* data, std::size_t size);
+// The input is a pipeline config (with no plugins in the search path) and a robot file.
+void config(const std::uint8_t* data, std::size_t size);
+
+using Target = void (*)(const std::uint8_t*, std::size_t);
+// The target of that name, or nullptr.
+Target target_named(const std::string& name);
+
+}  // namespace gaitlab::fuzz
