@@ -43,6 +43,12 @@ void check_size(const std::string& file, long long nx, long long ny) {
 RawGrid read_image(const std::string& bytes, const std::string& file) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     fail(file, 0, 0, "file too large");
+  // stb_image decodes whatever format it recognises, whatever the file is called: a
+  // truncated PGM named .png decoded as a 4345 x 3456 image of zeros (found by fuzzing).
+  // Only a PNG is read here.
+  static constexpr char kSignature[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.compare(0, 8, kSignature, 8) != 0)
+    fail(file, 0, 0, "not a readable PNG image: no PNG signature");
   const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
   const int length = static_cast<int>(bytes.size());
   int w = 0, h = 0, channels = 0;

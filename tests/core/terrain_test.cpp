@@ -127,6 +127,8 @@ TEST(TerrainHeightmap, BadFilesGetOneClearMessage) {
   const std::string png =
       std::string("\x89PNG\r\n\x1a\n", 8) + std::string("\x00\x00\x00\x0dIHDR\x00\x00\x01", 11);
   EXPECT_NE(error_of("truncated.png", png).find("not a readable PNG image"), std::string::npos);
+  // Found by fuzzing: a truncated PGM named .png was decoded by stb as a large blank image.
+  EXPECT_NE(error_of("pgm.png", "P5\n4345 \n3456l").find("no PNG signature"), std::string::npos);
   EXPECT_NE(error_of("huge.pgm", "P5\n100000 100000\n255\n").find("more than the 16384 per side"),
             std::string::npos);
   EXPECT_NE(error_of("short.pgm", std::string("P5\n3 2\n255\n\x01\x02", 13))

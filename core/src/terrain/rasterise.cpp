@@ -78,17 +78,25 @@ Heightfield rasterise(std::span<const CloudPoint> points, const RasteriseOptions
       if (o.statistic == CellStatistic::Mean) heights[c] /= count[c];
     }
   } else {
-    // Counting sort of the heights by cell, then a selection within each cell.
+    // Counting sort of the heights by cell, then a selection within each cell. Each point's
+    // cell is computed once and kept for the scatter pass (the rounding is most of the cost).
+    constexpr std::uint32_t kSkip = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> cell_index(points.size());
     std::vector<std::uint32_t> start(cells + 1, 0);
-    for (const CloudPoint& p : points) {
-      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) ++start[cell_of(p) + 1];
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const CloudPoint& p = points[i];
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) {
+        cell_index[i] = static_cast<std::uint32_t>(cell_of(p));
+        ++start[cell_index[i] + 1];
+      } else {
+        cell_index[i] = kSkip;
+      }
     }
     for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
     std::vector<float> z(finite);
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (const CloudPoint& p : points) {
-      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
-        z[fill[cell_of(p)]++] = p.z;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (cell_index[i] != kSkip) z[fill[cell_index[i]]++] = points[i].z;
     }
     const double q =
         o.statistic == CellStatistic::Median ? 0.5 : std::clamp(o.percentile, 0.0, 100.0) / 100.0;
