@@ -5,15 +5,16 @@
 // recentred in double before anything is stored as float (survey clouds sit at x ~ 5e5,
 // y ~ 5e6 m, where a float's step is 0.03-0.5 m), scaled, cropped, then optionally voxel
 // down-sampled (pcl::VoxelGrid) and cleaned of outliers (pcl::StatisticalOutlierRemoval);
-// then one statistic of height per
-// cell, and cells without points filled from their nearest measured neighbours (their mask
-// kept). Non-finite points (an organised cloud's gaps) are dropped.
+// then optionally keeps only ground returns; then one statistic of height per cell, and cells
+// without points filled from their nearest measured neighbours (their mask kept). Non-finite points
+// (an organised cloud's gaps) are dropped.
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
+#include <pcl/segmentation/approximate_progressive_morphological_filter.h>
 
 #include <cmath>
 #include <cstring>
@@ -199,7 +200,32 @@ class PointCloudTerrain : public gaitlab::TerrainSource {
       sor.filter(*out);
       shared = out;
     }
+    if (params_.text("ground") == "morphological" && shared->size() > 2) shared = ground_of(shared);
     return *shared;
+  }
+
+  // Keeps the ground returns: PCL's approximate progressive morphological filter (Zhang et
+  // al. 2003 on a grid of cells): openings with growing windows, points that stand above
+  // the opened surface by more than a threshold growing with the window (capped at
+  // ground_max_distance) are vegetation or buildings. The approximate filter works on the
+  // grid; the exact pcl::ProgressiveMorphologicalFilter took minutes on the 45,000-point
+  // sample.
+  std::shared_ptr<Cloud> ground_of(const std::shared_ptr<Cloud>& cloud) const {
+    pcl::ApproximateProgressiveMorphologicalFilter<pcl::PointXYZ> filter;
+    filter.setInputCloud(cloud);
+    const double cell = params_.real("ground_cell");
+    filter.setCellSize(static_cast<float>(cell));
+    filter.setMaxWindowSize(static_cast<int>(std::ceil(params_.real("ground_window") / cell)));
+    filter.setSlope(static_cast<float>(params_.real("ground_slope")));
+    filter.setInitialDistance(static_cast<float>(params_.real("ground_initial_distance")));
+    filter.setMaxDistance(static_cast<float>(params_.real("ground_max_distance")));
+    filter.setNumberOfThreads(1);  // the same result on every machine
+    pcl::Indices ground;
+    filter.extract(ground);
+    auto out = std::make_shared<Cloud>();
+    out->reserve(ground.size());
+    for (const auto i : ground) out->push_back((*cloud)[static_cast<std::size_t>(i)]);
+    return out;
   }
 
   gaitlab::Params params_;
@@ -226,6 +252,18 @@ constexpr gaitlab::ParamSpec kParams[] = {
                            "pcl::StatisticalOutlierRemoval mean K; 0 skips it"),
     gaitlab::real_param("outlier_stddev", "1.0", 0.0, 100.0, "",
                         "outlier threshold, standard deviations"),
+    gaitlab::choice_param("ground", "all", "all|morphological",
+                          "keep all points, or only ground returns (PCL's approximate "
+                          "progressive morphological filter, after the other filters)"),
+    gaitlab::real_param("ground_cell", "0.05", 0.001, 100.0, "m", "ground: the filter's cell"),
+    gaitlab::real_param("ground_window", "1.0", 0.001, 1000.0, "m",
+                        "ground: the largest opening window (wider than any building)"),
+    gaitlab::real_param("ground_slope", "0.5", 0.0, 100.0, "",
+                        "ground: terrain slope the threshold allows for"),
+    gaitlab::real_param("ground_initial_distance", "0.03", 0.0, 100.0, "m",
+                        "ground: height above the opened surface still ground, first window"),
+    gaitlab::real_param("ground_max_distance", "0.1", 0.0, 100.0, "m",
+                        "ground: the cap on that height (rubble lower than this stays)"),
     gaitlab::real_list_param("origin", "[0, 0]", -1e9, 1e9, "m",
                              "world position of the grid's centre"),
     gaitlab::real_param("friction", "0.8", 0.0, 10.0, "", "Coulomb friction coefficient"),

@@ -12,6 +12,7 @@
 
 #include "gaitlab/plugin/terrain_source.hpp"
 #include "gaitlab/terrain/rasterise.hpp"
+#include "gaitlab/terrain/terrain_tools.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
 #include "test_util.hpp"
 
@@ -115,6 +116,34 @@ TEST(TerrainPointcloud, CropsAndRemovesOutliers) {
   EXPECT_GT(clean.min_height(), raw.min_height() + 0.3);
   const Heightfield cropped = from_cloud(sample, ", crop_box: [-0.5, -0.5, -10, 0.5, 0.5, 10]");
   EXPECT_NEAR((cropped.nx() - 1) * cropped.resolution(), 1.0, 0.03);
+}
+
+// The sample's vegetation tufts (tools/make_sample_cloud.py: 5-40 cm above the ground at
+// three spots) are gone with ground extraction; the rubble (2-8 cm blocks) stays.
+TEST(TerrainPointcloud, GroundExtractionRemovesVegetationAndKeepsRubble) {
+  const std::string sample = test::source_path("terrains/rubble_field.pcd");
+  // Low outliers go first: a morphological filter takes the lowest returns for ground.
+  const std::string base = ", statistic: max, outlier_neighbours: 16";
+  const Heightfield all = from_cloud(sample, base);
+  const Heightfield ground = from_cloud(sample, base + ", ground: morphological");
+  // Relief within 10 cm around the tuft at (0.5, 2.4) of the survey, (-1.0, 0.9) here
+  // (recentred about the 3 x 3 m patch's centre).
+  const auto relief = [](const Heightfield& h, double cx, double cy) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (double x = cx - 0.1; x <= cx + 0.1; x += 0.02)
+      for (double y = cy - 0.1; y <= cy + 0.1; y += 0.02) {
+        lo = std::min(lo, h.height(x, y));
+        hi = std::max(hi, h.height(x, y));
+      }
+    return hi - lo;
+  };
+  for (const auto& [x, y] : {std::pair{-1.0, 0.9}, {1.0, -0.9}, {0.7, 1.0}}) {
+    EXPECT_GT(relief(all, x, y), 0.25) << x << ", " << y;
+    EXPECT_LT(relief(ground, x, y), 0.1) << x << ", " << y;
+  }
+  // The rubble stays: the ground terrain still stands 2-8 cm blocks on the slope.
+  EXPECT_GT(terrain_statistics(ground).slope_p90, 5.0);
+  EXPECT_LT(ground.max_height() - ground.min_height(), 0.1 + 0.09 + 0.02);
 }
 
 TEST(TerrainPointcloud, BadFilesGetOneClearMessage) {
