@@ -93,10 +93,12 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   }
   const auto summary = nlohmann::json::parse(read(out / "summary.json"));
   EXPECT_EQ(summary["plugins"]["gait"]["type"], "gait.tripod");
-  EXPECT_EQ(summary["run"]["planned_arrival"], true);
-  EXPECT_NEAR(summary["run"]["planned_distance"].get<double>(), 2.0, 1e-12);
-  // Tripod: 0.06 m per 0.5 s of stance is 0.12 m/s, so 2 m take 16.67 s.
-  EXPECT_NEAR(summary["run"]["sim_time"].get<double>(), 2.0 / 0.12, 0.01);
+  EXPECT_EQ(summary["run"]["arrived"], true);
+  EXPECT_LT(summary["run"]["distance_to_goal"].get<double>(), 0.05);
+  // Tripod: 0.06 m per 0.5 s of stance is 0.12 m/s, so the 1.95 m to within the arrival
+  // tolerance take 16.25 s, plus up to a second to speed up and to slow down at the end.
+  EXPECT_GT(summary["run"]["sim_time"].get<double>(), 1.95 / 0.12);
+  EXPECT_LT(summary["run"]["sim_time"].get<double>(), 2.0 / 0.12 + 1.0);
   const std::string csv = read(out / "timeseries.csv");
   EXPECT_EQ(
       csv.rfind("time[s],body_x[m],body_y[m],body_z[m],L1_swing[bool],L1_coxa_q_desired[rad]", 0),

@@ -31,6 +31,6 @@ sed "s|@ROBOT@|$work/prefix/share/gaitlab/configs/robots/hexapod.yaml|" \
   "$here/walk_tetrapod.yaml.in" >"$work/walk_tetrapod.yaml"
 "$gaitlab" validate "$work/walk_tetrapod.yaml" | grep -q "type: gait.tetrapod"
 "$gaitlab" run "$work/walk_tetrapod.yaml" --out "$work/run"
-grep -q '"planned_arrival": true' "$work/run/summary.json"
+grep -q '"arrived": true' "$work/run/summary.json"
 grep -q '"type": "gait.tetrapod"' "$work/run/summary.json"
 echo "downstream test passed"

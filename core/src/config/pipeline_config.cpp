@@ -4,6 +4,7 @@
 
 #include "gaitlab/config/format.hpp"
 #include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/plan/walking_planner.hpp"
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
@@ -26,9 +27,9 @@ constexpr ParamSpec kOutputSchema[] = {
     real_param("record_rate", "100.0", 1e-3, 1e5, "Hz", "rate of rows in timeseries.csv"),
 };
 
-constexpr const char* kTopLevelKeys[] = {"robot", "terrain",    "physics",
-                                         "gait",  "controller", "analysers",
-                                         "task",  "output",     "plugin_paths"};
+constexpr const char* kTopLevelKeys[] = {"robot",      "terrain",     "physics", "gait",
+                                         "controller", "analysers",   "task",    "planner",
+                                         "output",     "plugin_paths"};
 
 std::vector<std::string> split_path(const std::string& key_path) {
   std::vector<std::string> parts;
@@ -347,6 +348,14 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
     resolved_task["waypoints"] = waypoints_out;
     for (const auto& kv : params_to_yaml(kTaskSchema, p)) resolved_task[kv.first] = kv.second;
     resolved["task"] = resolved_task;
+  }
+
+  // planner
+  {
+    const std::span<const ParamSpec> schema = planner_schema();
+    const Params p = validate_params(schema, root["planner"], {path, "planner", base_dir}, d);
+    config.planner = p;
+    resolved["planner"] = params_to_yaml(schema, p);
   }
 
   // output

@@ -7,10 +7,12 @@
 #include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "gaitlab/pipeline/divergence.hpp"
+#include "gaitlab/pipeline/fall.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
-#include "gaitlab/plan/open_loop_planner.hpp"
+#include "gaitlab/plan/walking_planner.hpp"
 #include "gaitlab/plugin/analyser.hpp"
 #include "gaitlab/plugin/controller.hpp"
 #include "gaitlab/plugin/gait.hpp"
@@ -201,15 +203,18 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
     analysers.push_back(create_plugin<Analyser>(stage.module, stage.params));
   }
 
-  OpenLoopPlanner planner(robot, gait.get(), config.task.waypoints, &terrain);
+  WalkingPlanner planner(robot, gait.get(), config.task.waypoints, terrain,
+                         planner_settings(config.planner));
   MotionPlan plan;
   RobotState state(robot);
   if (physics) {
     WorldSetup setup;
     setup.seed = config.task.seed;
     const Eigen::Vector2d start = config.task.waypoints.front();
-    setup.initial_body.position = {
-        start.x(), start.y(), terrain.height(start.x(), start.y()) + planner.nominal_body_height()};
+    setup.initial_body.position = {start.x(), start.y(),
+                                   terrain.height(start.x(), start.y()) + planner.body_height()};
+    setup.initial_body.orientation =
+        Eigen::AngleAxisd(planner.initial_yaw(), Eigen::Vector3d::UnitZ());
     physics->build(robot, terrain, setup);
   }
 
@@ -232,10 +237,26 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   std::vector<bool> leg_unreachable(robot.leg_count(), false);
   std::size_t step = 0;
   bool stopped_at_goal = false;
+  std::optional<FallReport> fell;
+  double last_plan_time = 0;
   for (; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;
+    if (physics) {
+      physics->read(state);
+      if (const auto what = find_divergence(robot, state)) {
+        result.error = "the simulation diverged at step " + std::to_string(step) +
+                       " (t = " + std::to_string(t) + " s): " + *what;
+        sink.raise({t, "divergence", "", *what});
+        break;
+      }
+      if (!fell) {
+        fell = find_fall(robot, state, terrain);
+        if (fell) sink.raise({t, "fell", "", fell->what});
+      }
+    }
     if (step % control_every == 0) {
-      planner.plan(t, plan);
+      planner.plan(t, step == 0 ? 0.0 : t - last_plan_time, physics ? &state : nullptr, plan);
+      last_plan_time = t;
       for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
         const IkResult& ik = plan.ik[leg];
         if (!ik.ok() && !leg_unreachable[leg]) {
@@ -246,18 +267,11 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
         leg_unreachable[leg] = !ik.ok();
       }
     }
-    if (physics) {
-      physics->read(state);
-      if (const auto what = find_divergence(robot, state)) {
-        result.error = "the simulation diverged at step " + std::to_string(step) +
-                       " (t = " + std::to_string(t) + " s): " + *what;
-        sink.raise({t, "divergence", "", *what});
-        break;
-      }
-    } else {
+    if (!physics) {
       // Kinematics only: the robot is where the plan puts it.
       state.time = t;
       state.body.position = plan.body_position;
+      state.body.orientation = Eigen::AngleAxisd(plan.body_yaw, Eigen::Vector3d::UnitZ());
       state.q = plan.targets.q;
       state.qd = plan.targets.qd;
       state.qdd = plan.targets.qdd;
@@ -319,8 +333,10 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
       {"wall_time", wall},
       {"real_time_factor", wall > 0 ? sim_time / wall : 0.0},
       {"completed", result.completed},
-      {"planned_arrival", stopped_at_goal || plan.arrived},
-      {"planned_distance", plan.travelled},
+      {"fell", fell.has_value()},
+      {"arrived", stopped_at_goal || plan.arrived},
+      {"distance_to_goal", plan.distance_to_goal},
+      {"speed_command", planner.speed()},
       {"events", sink.events.size()}};
   if (!result.completed) summary["run"]["error"] = result.error;
   write_file_atomically((folder / "timeseries.csv").string(), series.to_csv());

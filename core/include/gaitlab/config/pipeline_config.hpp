@@ -7,6 +7,7 @@
 //   controller: {type: controller.computed_torque}       (optional)
 //   analysers: [{type: analyser.slip}, ...]              (optional)
 //   task: {waypoints: [[0, 0], [2, 0]], duration: 20, seed: 1, control_rate: 200}
+//   planner: {speed: 0.05, terrain_known: false, ...}   (optional; plan/walking_planner.hpp)
 //   output: {folder: runs, record_rate: 100}
 //   plugin_paths: [../my_plugins]                        (optional)
 //
@@ -56,6 +57,7 @@ struct PipelineConfig {
   std::optional<StageConfig> controller;
   std::vector<StageConfig> analysers;
   TaskConfig task;
+  Params planner;  // the `planner:` section, every default filled in (planner_schema())
   OutputConfig output;
   std::vector<std::string> plugin_paths;  // absolute, from the config
   YAML::Node resolved;                    // the whole config with every default filled in

@@ -1,0 +1,114 @@
+// The walking planner: from the task's waypoints, the gait's phases and the measured state
+// to every joint's q_d, q̇_d and q̈_d.
+//
+//  - A waypoint follower turns the measured position and yaw into a body velocity and turn
+//    rate (rate-limited); a reference body pose integrates them.
+//  - Stance feet stay where they touched down. A swing foot goes from its lift-off point to
+//    its foothold (the nominal stance point plus half the stance's travel along the
+//    commanded motion, at the body pose predicted for touchdown) on a quintic blend with a
+//    64 p³(1-p)³ lift: zero velocity and acceleration at both ends, continuous acceleration.
+//  - Foothold heights come from the terrain map when it is known; otherwise from touchdown
+//    detection: a descending swing foot stops where its normal force passes a threshold, and
+//    a foot that finds no ground by the end of its swing keeps descending (to a limit).
+//  - The body is kept at a set height above the ground under its feet, and level: the
+//    measured roll, pitch and height feed integral corrections of the planned body pose.
+//  - Inverse kinematics per leg gives q_d; q̇_d and q̈_d come analytically from the foot's
+//    and body's planned velocities and accelerations through the leg Jacobian, so sensor
+//    noise is never differentiated. An unreachable target is clamped to the nearest posture
+//    within limits (its IkResult says so) and its rates set to zero, never NaN.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "gaitlab/plan/waypoint_follower.hpp"
+#include "gaitlab/plugin/abi.hpp"
+#include "gaitlab/plugin/controller.hpp"
+#include "gaitlab/plugin/gait.hpp"
+#include "gaitlab/plugin/params.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+#include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/robot/robot_state.hpp"
+#include "gaitlab/terrain/heightfield.hpp"
+
+namespace gaitlab {
+
+struct PlannerSettings {
+  FollowerSettings follower;          // speed 0: the gait's own, stride / (duty * cycle)
+  bool terrain_known = true;          // footholds from the map, or found by touchdown detection
+  double touchdown_force = 3.0;       // N, normal force that says a foot has landed
+  double search_depth = 0.06;         // m below the expected ground a foot searches at most
+  double search_speed = 0.1;          // m/s, descent while searching
+  double body_height = 0;             // m above the ground; 0: the nominal stance's
+  double level_gain = 2.0;            // 1/s, integral gain on measured roll and pitch
+  double height_gain = 2.0;           // 1/s, integral gain on measured body height
+  double max_acceleration = 0.2;      // m/s^2, rate limit of the velocity command
+  double max_yaw_acceleration = 0.5;  // rad/s^2
+};
+
+// The `planner:` section of a pipeline config: its schema and its reading.
+std::span<const ParamSpec> planner_schema();
+PlannerSettings planner_settings(const Params& params);
+
+struct MotionPlan {
+  Eigen::Vector3d body_position{0, 0, 0};  // m, world, the planned (reference) body
+  double body_yaw = 0;                     // rad
+  VelocityCommand command;                 // what the follower asked for, rate-limited
+  std::vector<LegPhase> phases;            // per leg, as planned (a held leg is in stance)
+  std::vector<Eigen::Vector3d> feet;       // m, world, foot centres
+  std::vector<IkResult> ik;                // per leg
+  JointTargets targets;                    // q, qd, qdd of every joint
+  double lateral_error = 0;                // m, measured body off the current line
+  double distance_to_goal = 0;             // m, measured
+  bool arrived = false;
+};
+
+class WalkingPlanner {
+ public:
+  // `gait` may be null (stand still); `terrain` may not. The robot starts at the first
+  // waypoint facing the first segment.
+  WalkingPlanner(const RobotModel& robot, Gait* gait, std::vector<Eigen::Vector2d> waypoints,
+                 const Heightfield& terrain, PlannerSettings settings);
+
+  // The plan at time t, dt after the previous call (0 on the first). `measured` is null
+  // when there is no sensing (a kinematic run): the reference is then taken as reached.
+  void plan(double t, double dt, const RobotState* measured, MotionPlan& out);
+
+  double body_height() const { return body_height_; }  // m above the ground
+  double initial_yaw() const;                          // rad
+  double speed() const { return settings_.follower.speed; }
+  const WaypointFollower& follower() const { return follower_; }
+
+ private:
+  struct Leg {
+    bool swinging = false;
+    bool landed = false;     // unknown terrain: touched down before its swing ended
+    bool searching = false;  // unknown terrain: in stance, still looking for the ground
+    bool was_swing = false;  // the gait's phase at the previous call
+    double swing_start = 0;  // s
+    Eigen::Vector3d liftoff{0, 0, 0};
+    Eigen::Vector3d stance{0, 0, 0};  // where the foot is (stance) or will land (swing)
+    Eigen::Vector2d nominal{0, 0};    // body frame, m
+  };
+
+  double ground(double x, double y) const { return terrain_.height(x, y); }
+  Eigen::Vector3d foothold(std::size_t leg, double t_touchdown, double t) const;
+
+  const RobotModel& robot_;
+  Gait* gait_;
+  const Heightfield& terrain_;
+  PlannerSettings settings_;
+  WaypointFollower follower_;
+  std::vector<Leg> legs_;
+  double body_height_ = 0;
+  bool started_ = false;
+  // The reference body: position, yaw, height above the ground, and the corrections.
+  Eigen::Vector2d ref_xy_{0, 0};
+  double ref_yaw_ = 0;
+  double ref_z_ = 0;
+  double roll_correction_ = 0, pitch_correction_ = 0, height_correction_ = 0;
+  VelocityCommand command_;
+};
+
+}  // namespace gaitlab

@@ -1,0 +1,315 @@
+#include "gaitlab/plan/walking_planner.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "gaitlab/plugin/export.hpp"
+
+namespace gaitlab {
+namespace {
+
+constexpr ParamSpec kPlannerSchema[] = {
+    real_param("speed", "0", 0.0, 10.0, "m/s",
+               "walking speed; 0: the gait's own, stride_length / (duty_factor * cycle_time)"),
+    real_param("arrival_tolerance", "0.05", 0.001, 10.0, "m",
+               "closer than this to the last waypoint is arrived"),
+    real_param("lateral_gain", "1.0", 0.0, 100.0, "1/s", "sideways speed per metre off the line"),
+    real_param("heading_gain", "1.5", 0.0, 100.0, "1/s", "turn rate per radian of heading error"),
+    real_param("max_yaw_rate", "0.3", 0.0, 10.0, "rad/s", "turn rate limit"),
+    real_param("slow_down_distance", "0.1", 0.0, 100.0, "m",
+               "the speed falls over this last stretch before the goal"),
+    bool_param("terrain_known", "true",
+               "foothold heights from the terrain map; false: found by touchdown detection"),
+    real_param("touchdown_force", "3.0", 0.01, 1e4, "N", "normal force that says a foot landed"),
+    real_param("search_depth", "0.06", 0.0, 1.0, "m",
+               "unknown terrain: how far below the expected ground a foot searches"),
+    real_param("search_speed", "0.1", 0.001, 10.0, "m/s",
+               "unknown terrain: descent while searching"),
+    real_param("body_height", "0", 0.0, 10.0, "m",
+               "body frame above the ground under the feet; 0: the nominal stance's"),
+    real_param("level_gain", "2.0", 0.0, 100.0, "1/s",
+               "integral gain keeping the measured roll and pitch at zero"),
+    real_param("height_gain", "2.0", 0.0, 100.0, "1/s",
+               "integral gain keeping the measured body height at its set value"),
+    real_param("max_acceleration", "0.2", 1e-3, 100.0, "m/s^2", "velocity command rate limit"),
+    real_param("max_yaw_acceleration", "0.5", 1e-3, 100.0, "rad/s^2", "turn rate command limit"),
+};
+
+// Swing blend 0 -> 1 and its first two derivatives in p: zero rate and acceleration at
+// both ends (quintic).
+double blend(double p) {
+  return p * p * p * (10 + p * (-15 + 6 * p));
+}
+double blend_d(double p) {
+  return 30 * p * p * (1 - p) * (1 - p);
+}
+double blend_dd(double p) {
+  return 60 * p * (1 - p) * (1 - 2 * p);
+}
+// Lift profile, peak 1 at p = 1/2, zero height, rate and acceleration at both ends.
+double lift(double p) {
+  return 64 * std::pow(p * (1 - p), 3);
+}
+double lift_d(double p) {
+  return 192 * p * p * (1 - p) * (1 - p) * (1 - 2 * p);
+}
+double lift_dd(double p) {
+  return 384 * p * (1 - p) * ((1 - 2 * p) * (1 - 2 * p) - p * (1 - p));
+}
+
+// Moves `value` toward `target` by at most `step`.
+double approach(double value, double target, double step) {
+  return value + std::clamp(target - value, -step, step);
+}
+
+Eigen::Matrix2d rot2(double a) {
+  return (Eigen::Matrix2d() << std::cos(a), -std::sin(a), std::sin(a), std::cos(a)).finished();
+}
+
+}  // namespace
+
+std::span<const ParamSpec> planner_schema() {
+  return kPlannerSchema;
+}
+
+PlannerSettings planner_settings(const Params& p) {
+  PlannerSettings s;
+  s.follower.speed = p.real("speed");
+  s.follower.arrival_tolerance = p.real("arrival_tolerance");
+  s.follower.lateral_gain = p.real("lateral_gain");
+  s.follower.heading_gain = p.real("heading_gain");
+  s.follower.max_yaw_rate = p.real("max_yaw_rate");
+  s.follower.slow_down_distance = p.real("slow_down_distance");
+  s.terrain_known = p.boolean("terrain_known");
+  s.touchdown_force = p.real("touchdown_force");
+  s.search_depth = p.real("search_depth");
+  s.search_speed = p.real("search_speed");
+  s.body_height = p.real("body_height");
+  s.level_gain = p.real("level_gain");
+  s.height_gain = p.real("height_gain");
+  s.max_acceleration = p.real("max_acceleration");
+  s.max_yaw_acceleration = p.real("max_yaw_acceleration");
+  return s;
+}
+
+namespace {
+PlannerSettings with_gait_speed(PlannerSettings s, const Gait* gait) {
+  if (s.follower.speed <= 0 && gait != nullptr) {
+    s.follower.speed =
+        gait->step_shape().stride_length / (gait->duty_factor() * gait->cycle_time());
+  }
+  if (gait == nullptr) s.follower.speed = 0;  // standing
+  return s;
+}
+}  // namespace
+
+WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
+                               std::vector<Eigen::Vector2d> waypoints, const Heightfield& terrain,
+                               PlannerSettings settings)
+    : robot_(robot),
+      gait_(gait),
+      terrain_(terrain),
+      settings_(with_gait_speed(settings, gait)),
+      follower_(waypoints, settings_.follower),
+      legs_(robot.leg_count()) {
+  const Eigen::Vector3d foot = leg_forward_kinematics(robot_.leg(0), robot_.nominal_stance());
+  body_height_ =
+      settings_.body_height > 0 ? settings_.body_height : -foot.z() + robot_.leg(0).foot_radius;
+  for (std::size_t i = 0; i < legs_.size(); ++i) {
+    legs_[i].nominal =
+        leg_to_body(robot_.leg(i), leg_forward_kinematics(robot_.leg(i), robot_.nominal_stance()))
+            .head<2>();
+  }
+  ref_xy_ = waypoints.empty() ? Eigen::Vector2d::Zero() : waypoints.front();
+  ref_yaw_ = follower_.segment_heading();
+}
+
+double WalkingPlanner::initial_yaw() const {
+  return follower_.segment_heading();
+}
+
+// Where leg `leg` should land at t_touchdown: its nominal stance point, shifted by half the
+// travel of the coming stance along the commanded motion, at the reference pose predicted
+// for touchdown.
+Eigen::Vector3d WalkingPlanner::foothold(std::size_t leg, double t_touchdown, double t) const {
+  const double ahead = std::max(0.0, t_touchdown - t);
+  const Eigen::Vector2d body_xy = ref_xy_ + command_.velocity * ahead;
+  const double yaw = ref_yaw_ + command_.yaw_rate * ahead;
+  const double stance_time = gait_ ? gait_->duty_factor() * gait_->cycle_time() : 0.0;
+  const Eigen::Vector2d v_body = rot2(-yaw) * command_.velocity;
+  const Eigen::Vector2d offset =
+      rot2(0.5 * command_.yaw_rate * stance_time) * legs_[leg].nominal + 0.5 * stance_time * v_body;
+  const Eigen::Vector2d xy = body_xy + rot2(yaw) * offset;
+  const double z = settings_.terrain_known ? ground(xy.x(), xy.y()) + robot_.leg(leg).foot_radius
+                                           : legs_[leg].liftoff.z();
+  return {xy.x(), xy.y(), z};
+}
+
+void WalkingPlanner::plan(double t, double dt, const RobotState* measured, MotionPlan& out) {
+  const std::size_t n = robot_.leg_count();
+  if (out.phases.size() != n) {
+    out.phases.resize(n);
+    out.feet.resize(n);
+    out.ik.resize(n);
+  }
+  out.targets.q.resize(static_cast<Eigen::Index>(robot_.joint_count()));
+  out.targets.qd.resize(out.targets.q.size());
+  out.targets.qdd.resize(out.targets.q.size());
+
+  if (!started_) {
+    // Every foot at its nominal point around the start pose, on the ground.
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d xy = ref_xy_ + rot2(ref_yaw_) * legs_[i].nominal;
+      legs_[i].stance = {xy.x(), xy.y(), ground(xy.x(), xy.y()) + robot_.leg(i).foot_radius};
+    }
+    ref_z_ = ground(ref_xy_.x(), ref_xy_.y()) + body_height_;
+    started_ = true;
+  }
+
+  // Measured pose ("GPS and compass"), or the reference itself without sensing.
+  Eigen::Vector3d position(ref_xy_.x(), ref_xy_.y(), ref_z_ + height_correction_);
+  Eigen::Vector3d rpy(0, 0, ref_yaw_);
+  if (measured != nullptr) {
+    position = measured->body.position;
+    rpy = matrix_to_rpy(measured->body.orientation.toRotationMatrix());
+  }
+  const VelocityCommand wanted =
+      gait_ != nullptr ? follower_.update(position.head<2>(), rpy.z()) : VelocityCommand{};
+  command_.velocity.x() =
+      approach(command_.velocity.x(), wanted.velocity.x(), settings_.max_acceleration * dt);
+  command_.velocity.y() =
+      approach(command_.velocity.y(), wanted.velocity.y(), settings_.max_acceleration * dt);
+  command_.yaw_rate =
+      approach(command_.yaw_rate, wanted.yaw_rate, settings_.max_yaw_acceleration * dt);
+  command_.arrived = follower_.arrived();
+  ref_xy_ += command_.velocity * dt;
+  ref_yaw_ += command_.yaw_rate * dt;
+  if (measured != nullptr) {
+    roll_correction_ =
+        std::clamp(roll_correction_ - settings_.level_gain * rpy.x() * dt, -0.2, 0.2);
+    pitch_correction_ =
+        std::clamp(pitch_correction_ - settings_.level_gain * rpy.y() * dt, -0.2, 0.2);
+    height_correction_ = std::clamp(
+        height_correction_ + settings_.height_gain * (ref_z_ - position.z()) * dt, -0.03, 0.03);
+  }
+
+  // Gait phases and each leg's swing / stance bookkeeping.
+  if (gait_ != nullptr) {
+    gait_->phases(t, measured, out.phases);
+  } else {
+    std::fill(out.phases.begin(), out.phases.end(), LegPhase{false, 0.5, 0.5});
+  }
+  const double swing_time = gait_ ? (1 - gait_->duty_factor()) * gait_->cycle_time() : 0.0;
+  const bool sensing = measured != nullptr && !settings_.terrain_known;
+  double ground_sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Leg& leg = legs_[i];
+    LegPhase& phase = out.phases[i];
+    const bool lifting = phase.swing && !leg.was_swing;
+    leg.was_swing = phase.swing;
+    const bool loaded =
+        sensing && measured->feet[i].normal_force.norm() >= settings_.touchdown_force;
+    if (lifting && !follower_.arrived() && gait_ != nullptr) {
+      leg.swinging = true;
+      leg.landed = false;
+      leg.searching = false;
+      leg.liftoff = leg.stance;
+      leg.swing_start = t - phase.progress * swing_time;
+    } else if (leg.swinging && !phase.swing) {
+      leg.swinging = false;  // the swing's end: touchdown, or a search for the ground
+      if (!leg.landed) {
+        leg.stance = foothold(i, t, t);
+        leg.searching = sensing && !loaded;
+      }
+    }
+    Eigen::Vector3d foot = leg.stance, foot_v = Eigen::Vector3d::Zero(),
+                    foot_a = Eigen::Vector3d::Zero();
+    if (leg.swinging && !leg.landed) {
+      const double p = std::clamp((t - leg.swing_start) / swing_time, 0.0, 1.0);
+      const Eigen::Vector3d target = foothold(i, leg.swing_start + swing_time, t);
+      const double height = gait_->step_shape().step_height;
+      const Eigen::Vector3d span = target - leg.liftoff;
+      foot = leg.liftoff + blend(p) * span + Eigen::Vector3d(0, 0, height * lift(p));
+      foot_v = (blend_d(p) * span + Eigen::Vector3d(0, 0, height * lift_d(p))) / swing_time;
+      foot_a = (blend_dd(p) * span + Eigen::Vector3d(0, 0, height * lift_dd(p))) /
+               (swing_time * swing_time);
+      leg.stance = target;
+      if (sensing && p > 0.5 && loaded) {
+        leg.landed = true;  // touched down early: stay here
+        leg.stance = foot;
+        foot_v.setZero();
+        foot_a.setZero();
+      }
+    } else if (leg.searching) {
+      if (loaded) {
+        leg.searching = false;
+      } else {
+        const double floor = foothold(i, t, t).z() - settings_.search_depth;
+        leg.stance.z() = std::max(floor, leg.stance.z() - settings_.search_speed * dt);
+        if (leg.stance.z() <= floor) leg.searching = false;
+        foot = leg.stance;
+        if (leg.searching) foot_v.z() = -settings_.search_speed;
+      }
+    }
+    phase.swing = leg.swinging && !leg.landed;
+    out.feet[i] = foot;
+    ground_sum += leg.stance.z() - robot_.leg(i).foot_radius;
+
+    // Store the foot's planned motion for the joint targets below.
+    out.targets.qd.segment<3>(static_cast<Eigen::Index>(3 * i)) = foot_v;
+    out.targets.qdd.segment<3>(static_cast<Eigen::Index>(3 * i)) = foot_a;
+  }
+
+  // The body: its height follows the ground under the feet (smoothly), with corrections.
+  const double ground_under_feet = ground_sum / static_cast<double>(n);
+  ref_z_ += (ground_under_feet + body_height_ - ref_z_) * std::min(1.0, dt / 0.5);
+  const Eigen::Matrix3d R = rpy_to_matrix(roll_correction_, pitch_correction_, ref_yaw_);
+  const Eigen::Vector3d body(ref_xy_.x(), ref_xy_.y(), ref_z_ + height_correction_);
+  const Eigen::Vector3d body_v(command_.velocity.x(), command_.velocity.y(), 0);
+  const Eigen::Vector3d omega_b = R.transpose() * Eigen::Vector3d(0, 0, command_.yaw_rate);
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const LegModel& model = robot_.leg(i);
+    const auto seg = static_cast<Eigen::Index>(3 * i);
+    const Eigen::Vector3d foot_v = out.targets.qd.segment<3>(seg);
+    const Eigen::Vector3d foot_a = out.targets.qdd.segment<3>(seg);
+    // The foot relative to the body, in the body frame, with its rate and acceleration
+    // (the body's own acceleration is bounded by the command's rate limit and left out).
+    const Eigen::Vector3d r = R.transpose() * (out.feet[i] - body);
+    const Eigen::Vector3d r_v = R.transpose() * (foot_v - body_v) - omega_b.cross(r);
+    const Eigen::Vector3d r_a =
+        R.transpose() * foot_a - 2 * omega_b.cross(r_v) - omega_b.cross(omega_b.cross(r));
+    const IkResult ik = leg_inverse_kinematics(model, body_to_leg(model, r));
+    out.ik[i] = ik;
+    out.targets.q.segment<3>(seg) = ik.q;
+    Eigen::Vector3d qd = Eigen::Vector3d::Zero(), qdd = Eigen::Vector3d::Zero();
+    if (ik.ok()) {
+      const Eigen::Matrix3d Rl = leg_rotation(model);
+      const Eigen::Matrix3d J = leg_jacobian(model, ik.q);
+      const Eigen::FullPivLU<Eigen::Matrix3d> lu(J);
+      if (lu.rank() == 3) {
+        qd = lu.solve(Rl.transpose() * r_v);
+        qdd = lu.solve(Rl.transpose() * r_a - leg_jacobian_dot(model, ik.q, qd) * qd);
+      }
+      // Near a singular posture the rates are bounded by what the actuators can do.
+      for (int j = 0; j < 3; ++j) {
+        const double max_speed = model.joints[j].max_speed;
+        if (max_speed > 0) qd[j] = std::clamp(qd[j], -max_speed, max_speed);
+        qdd[j] = std::clamp(qdd[j], -500.0, 500.0);
+      }
+    }
+    out.targets.qd.segment<3>(seg) = qd;
+    out.targets.qdd.segment<3>(seg) = qdd;
+  }
+
+  out.body_position = body;
+  out.body_yaw = ref_yaw_;
+  out.command = command_;
+  out.arrived = follower_.arrived();
+  out.lateral_error = follower_.lateral_error(position.head<2>());
+  out.distance_to_goal = follower_.distance_to_goal(position.head<2>());
+}
+
+}  // namespace gaitlab

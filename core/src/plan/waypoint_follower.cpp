@@ -1,0 +1,77 @@
+#include "gaitlab/plan/waypoint_follower.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace gaitlab {
+
+double wrap_angle(double a) {
+  a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
+  if (a <= 0) a += 2 * std::numbers::pi;
+  return a - std::numbers::pi;
+}
+
+WaypointFollower::WaypointFollower(std::vector<Eigen::Vector2d> waypoints,
+                                   const FollowerSettings& settings)
+    : settings_(settings) {
+  for (const Eigen::Vector2d& p : waypoints)
+    if (waypoints_.empty() || (p - waypoints_.back()).norm() > 1e-9) waypoints_.push_back(p);
+  if (waypoints_.size() < 2) arrived_ = true;
+}
+
+double WaypointFollower::segment_heading() const {
+  if (waypoints_.size() < 2) return 0;
+  const Eigen::Vector2d d = waypoints_[segment_ + 1] - waypoints_[segment_];
+  return std::atan2(d.y(), d.x());
+}
+
+double WaypointFollower::lateral_error(const Eigen::Vector2d& position) const {
+  if (waypoints_.size() < 2) return 0;
+  const Eigen::Vector2d a = waypoints_[segment_];
+  const Eigen::Vector2d dir = (waypoints_[segment_ + 1] - a).normalized();
+  const Eigen::Vector2d r = position - a;
+  return dir.x() * r.y() - dir.y() * r.x();
+}
+
+double WaypointFollower::distance_to_goal(const Eigen::Vector2d& position) const {
+  return waypoints_.empty() ? 0 : (waypoints_.back() - position).norm();
+}
+
+VelocityCommand WaypointFollower::update(const Eigen::Vector2d& position, double yaw) {
+  VelocityCommand out;
+  if (!arrived_ && distance_to_goal(position) < settings_.arrival_tolerance) arrived_ = true;
+  if (arrived_) {
+    out.arrived = true;
+    return out;
+  }
+  // Past the end of an inner segment (by projection): on to the next one.
+  while (segment_ + 2 < waypoints_.size()) {
+    const Eigen::Vector2d a = waypoints_[segment_], b = waypoints_[segment_ + 1];
+    if ((position - a).dot(b - a) < (b - a).squaredNorm()) break;
+    ++segment_;
+  }
+  const Eigen::Vector2d a = waypoints_[segment_], b = waypoints_[segment_ + 1];
+  const Eigen::Vector2d dir = (b - a).normalized();
+  const Eigen::Vector2d left(-dir.y(), dir.x());
+  const bool last = segment_ + 2 == waypoints_.size();
+  const double remaining = (b - position).dot(dir);  // along the line
+  Eigen::Vector2d v;
+  if (last && remaining < 0) {
+    v = settings_.lateral_gain * (b - position);  // past the goal: straight back to it
+  } else {
+    // Full speed, slowing over the last stretch (to a fifth, so it still gets there).
+    double along = settings_.speed;
+    if (last) {
+      along *= std::clamp(remaining / std::max(settings_.slow_down_distance, 1e-6), 0.2, 1.0);
+    }
+    v = along * dir - settings_.lateral_gain * lateral_error(position) * left;
+  }
+  if (v.norm() > settings_.speed) v *= settings_.speed / v.norm();
+  out.velocity = v;
+  out.yaw_rate = std::clamp(settings_.heading_gain * wrap_angle(segment_heading() - yaw),
+                            -settings_.max_yaw_rate, settings_.max_yaw_rate);
+  return out;
+}
+
+}  // namespace gaitlab
