@@ -29,6 +29,33 @@ long long whole(const std::string& text, const std::string& file, int line, cons
   return std::stoll(text);
 }
 
+// An ascii body: the first `rows` non-empty lines after the header, from byte `at` (file
+// line `line` + 1 on), each of `values` numbers. PCL's readers only warn about a short or
+// long row and go on with whatever it makes of it.
+void check_ascii_rows(const std::string& bytes, std::size_t at, int line, long long rows,
+                      long long values, const std::string& file) {
+  long long seen = 0;
+  while (seen < rows) {
+    if (at >= bytes.size()) {
+      fail(file, line,
+           "truncated: " + std::to_string(seen) + " rows of ascii data, the header declares " +
+               std::to_string(rows));
+    }
+    const std::size_t end = std::min(bytes.find('\n', at), bytes.size());
+    const std::string text = bytes.substr(at, end - at);
+    at = end + 1;
+    ++line;
+    const auto w = words(text);
+    if (w.empty()) continue;
+    if (static_cast<long long>(w.size()) != values) {
+      fail(file, line,
+           "a point has " + std::to_string(w.size()) + " values, the header declares " +
+               std::to_string(values));
+    }
+    ++seen;
+  }
+}
+
 long long check_pcd(const std::string& bytes, const std::string& file) {
   std::vector<std::string> fields, sizes, types, counts;
   long long width = -1, height = -1, points = -1;
@@ -69,7 +96,7 @@ long long check_pcd(const std::string& bytes, const std::string& file) {
       (!counts.empty() && counts.size() != fields.size())) {
     fail(file, 0, "PCD header: FIELDS, SIZE, TYPE and COUNT do not list the same number of fields");
   }
-  long long point_size = 0;
+  long long point_size = 0, values_per_point = 0;
   for (std::size_t i = 0; i < fields.size(); ++i) {
     const long long size = whole(sizes[i], file, 0, "SIZE");
     const long long count = counts.empty() ? 1 : whole(counts[i], file, 0, "COUNT");
@@ -85,6 +112,7 @@ long long check_pcd(const std::string& bytes, const std::string& file) {
       fail(file, 0, "PCD header: coordinate '" + fields[i] + "' must be one float of 4 or 8 bytes");
     }
     point_size += size * count;
+    values_per_point += count;
   }
   for (const char* axis : {"x", "y", "z"}) {
     if (std::find(fields.begin(), fields.end(), axis) == fields.end()) {
@@ -121,6 +149,8 @@ long long check_pcd(const std::string& bytes, const std::string& file) {
     fail(file, line, "PCD DATA '" + data + "' is not ascii, binary or binary_compressed");
   } else if (body == 0) {
     fail(file, line, "the cloud declares points but holds no data");
+  } else {
+    check_ascii_rows(bytes, at, line, points, values_per_point, file);
   }
   return points;
 }
@@ -195,6 +225,8 @@ long long check_ply(const std::string& bytes, const std::string& file) {
              std::to_string(vertices * vertex_size));
   }
   if (format == "ascii" && body == 0) fail(file, 0, "the cloud declares points but holds no data");
+  if (format == "ascii")
+    check_ascii_rows(bytes, at, line, vertices, static_cast<long long>(properties.size()), file);
   return vertices;
 }
 

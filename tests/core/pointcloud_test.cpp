@@ -187,6 +187,18 @@ TEST(TerrainPointcloud, BadFilesGetOneClearMessage) {
                 .find("truncated: 3 bytes of vertex data, the header declares 1200"),
             std::string::npos);
   EXPECT_NE(error_of("magic.ply", "plx\n").find("not a PLY file"), std::string::npos);
+  // Found by fuzzing: PCL only warns about ascii rows with too few or too many values.
+  const std::string rows =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+      "WIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n1 1\n2 2 2\n";
+  EXPECT_NE(error_of("rows.pcd", rows).find(":11: a point has 2 values, the header declares 3"),
+            std::string::npos);
+  EXPECT_NE(error_of("short.pcd", rows.substr(0, rows.size() - 10)).find("truncated: 1 rows"),
+            std::string::npos);
+  // ... and a handful of points kilometres apart made a 40-million-cell grid.
+  std::vector<std::array<double, 3>> far = {{0, 0, 0}, {0.1, 0, 0}, {0, 8000, 0}};
+  EXPECT_NE(error_of("spread.pcd", pcd_doubles(far)).find("fewer than one point per 100 cells"),
+            std::string::npos);
 }
 
 TEST(TerrainPointcloud, ReadsAsciiPly) {

@@ -43,6 +43,15 @@ Heightfield rasterise(std::span<const CloudPoint> points, const RasteriseOptions
     throw std::invalid_argument("the cloud spans more than 64 Mi cells at resolution " +
                                 std::to_string(res) + " m");
   }
+  // A grid mostly invented by hole filling is no measurement of the terrain (and costs
+  // time): a few points kilometres apart made a 40-million-cell grid (found by fuzzing).
+  if (nxd * nyd > 100.0 * static_cast<double>(finite) + 1e4) {
+    throw std::invalid_argument(std::to_string(finite) + " points spread over " +
+                                std::to_string(static_cast<long long>(nxd * nyd)) +
+                                " cells at resolution " + std::to_string(res) +
+                                " m, fewer than one point per 100 cells: crop the cloud or "
+                                "choose a coarser resolution");
+  }
   const int nx = static_cast<int>(nxd), ny = static_cast<int>(nyd);
   const std::size_t cells = static_cast<std::size_t>(nx) * ny;
   const double inv = 1.0 / res;

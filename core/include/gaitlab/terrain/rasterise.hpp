@@ -27,7 +27,7 @@ struct RasteriseOptions {
 // The grid spans the points' bounding box (cells centred on multiples of the resolution from
 // its lower corner). Non-finite points are skipped. Throws std::invalid_argument when no
 // finite point remains, when the points span fewer than 2 x 2 cells, or when the grid would
-// exceed 64 Mi cells.
+// exceed 64 Mi cells, or when it would hold more than 100 cells per point (plus 10,000).
 Heightfield rasterise(std::span<const CloudPoint> points, const RasteriseOptions& options);
 
 }  // namespace gaitlab
