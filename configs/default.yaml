@@ -15,6 +15,6 @@ task:
   waypoints: [[0, 0], [2, 0]]
   duration: 30
   seed: 1
-  control_rate: 200
+  control_rate: 1000
 output:
   record_rate: 50

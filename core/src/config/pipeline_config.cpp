@@ -18,7 +18,8 @@ constexpr ParamSpec kTaskSchema[] = {
     real_param("duration", "20.0", 1e-3, 1e6, "s", "simulated time of the run"),
     integer_param("seed", "1", 0, 9.0e15,
                   "seed for every random choice of the run (terrain, engines)"),
-    real_param("control_rate", "200.0", 1, 1e5, "Hz", "rate of planner and controller updates"),
+    real_param("control_rate", "1000.0", 1, 1e5, "Hz",
+               "rate of planner and controller updates (computed torque wants 1 kHz)"),
 };
 
 constexpr ParamSpec kOutputSchema[] = {

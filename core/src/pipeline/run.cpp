@@ -320,6 +320,13 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
     }
     summary[config.analysers[i].type] = section;
   }
+  if (controller) {
+    nlohmann::json section = nlohmann::json::object();
+    for (const auto& [key, value] : controller->summary()) {
+      set_path(section, key, std::visit([](const auto& x) { return nlohmann::json(x); }, value));
+    }
+    summary[config.controller->type] = section;
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const double sim_time = static_cast<double>(last_step) * dt;

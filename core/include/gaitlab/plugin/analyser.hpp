@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gaitlab/plugin/controller.hpp"
+#include "gaitlab/plugin/summary.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_state.hpp"
 
@@ -19,10 +20,6 @@ struct Event {
   std::string subject;  // e.g. a leg name
   std::string detail;
 };
-
-using SummaryValue = std::variant<double, std::int64_t, bool, std::string>;
-// One analyser's section of summary.json: "key" or "a.b.c" paths to values.
-using SummarySection = std::map<std::string, SummaryValue>;
 
 // What an analyser writes into; the core owns the storage.
 class AnalysisSink {

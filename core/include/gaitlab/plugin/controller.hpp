@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include "gaitlab/plugin/physics_backend.hpp"
+#include "gaitlab/plugin/summary.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_state.hpp"
 
@@ -22,6 +23,8 @@ class Controller {
   virtual JointCommand::Mode mode() const = 0;
   virtual void compute(const RobotState& measured, const JointTargets& desired,
                        JointCommand& out) = 0;
+  // The controller's section of summary.json at the end of a run (e.g. clamping counts).
+  virtual SummarySection summary() const { return {}; }
 };
 
 }  // namespace gaitlab
