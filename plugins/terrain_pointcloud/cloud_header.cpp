@@ -92,6 +92,28 @@ long long check_pcd(const std::string& bytes, const std::string& file) {
       fail(file, line, "unknown PCD header line '" + key + "'");
   }
   if (data.empty()) fail(file, line, "PCD header ends without a DATA line");
+  // PCL's header reader does not stop at DATA: it reads on while lines start with a header
+  // key, and a second FIELDS or COUNT after DATA crashed its binary reader (fuzzing).
+  {
+    std::size_t next = at;
+    int next_line = line;
+    while (next < bytes.size()) {
+      const std::size_t end = std::min(bytes.find('\n', next), bytes.size());
+      const auto w = words(bytes.substr(next, std::min<std::size_t>(end - next, 64)));
+      ++next_line;
+      next = end + 1;
+      if (!w.empty() && w[0][0] == '#') continue;
+      static const char* const kKeys[] = {"VERSION",   "FIELDS", "COLUMNS", "SIZE",
+                                          "TYPE",      "COUNT",  "WIDTH",   "HEIGHT",
+                                          "VIEWPOINT", "POINTS", "DATA"};
+      for (const char* key : kKeys) {
+        if (!w.empty() && w[0] == key)
+          fail(file, next_line,
+               "header line '" + w[0] + "' after DATA (PCL would read it as header)");
+      }
+      break;
+    }
+  }
   if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
       (!counts.empty() && counts.size() != fields.size())) {
     fail(file, 0, "PCD header: FIELDS, SIZE, TYPE and COUNT do not list the same number of fields");

@@ -82,7 +82,7 @@ TEST(Config, FillsInEveryDefault) {
   EXPECT_EQ(config.task.waypoints.size(), 2u);
   const YAML::Node r = config.resolved;
   EXPECT_EQ(r["gait"]["params"]["cycle_time"].as<double>(), 1.0);
-  EXPECT_EQ(r["task"]["control_rate"].as<double>(), 200.0);
+  EXPECT_EQ(r["task"]["control_rate"].as<double>(), 1000.0);
   EXPECT_EQ(r["robot"].as<std::string>(), (c.dir / "robots/hexapod.yaml").string());
   // The resolved form is itself a valid config that resolves to the same thing.
   TempConfig again(to_yaml_text(r));

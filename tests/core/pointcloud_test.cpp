@@ -195,6 +195,12 @@ TEST(TerrainPointcloud, BadFilesGetOneClearMessage) {
             std::string::npos);
   EXPECT_NE(error_of("short.pcd", rows.substr(0, rows.size() - 10)).find("truncated: 1 rows"),
             std::string::npos);
+  // ... and a second header after DATA crashed PCL's binary reader.
+  EXPECT_NE(error_of("twice.pcd", pcd_doubles({{0, 0, 0}, {1, 1, 1}})
+                                      .insert(pcd_doubles({{0, 0, 0}}).find("DATA binary\n") + 12,
+                                              "FIELDS x y z\n"))
+                .find(":11: header line 'FIELDS' after DATA"),
+            std::string::npos);
   // ... and a handful of points kilometres apart made a 40-million-cell grid.
   std::vector<std::array<double, 3>> far = {{0, 0, 0}, {0.1, 0, 0}, {0, 8000, 0}};
   EXPECT_NE(error_of("spread.pcd", pcd_doubles(far)).find("fewer than one point per 100 cells"),
