@@ -446,7 +446,10 @@ constexpr gaitlab::ParamSpec kParams[] = {
                           "pyramid: two friction directions, each limited to mu * normal; "
                           "sliding_direction: one, along the relative velocity"),
     gaitlab::real_param("servo_kp", "40.0", 0.0, 1e5, "N m/rad", "position servo stiffness"),
-    gaitlab::real_param("servo_kd", "0.2", 0.0, 1e4, "N m s/rad", "position servo damping"),
+    // 0.2 made both engines chatter with six feet held on uneven ground (the explicit D
+    // term on a light tibia in contact): feet loaded in 1 ms impulses of 70-80 N, the robot
+    // hopping and sliding. 0.1 holds all six steadily (tools: a stance on terrain.rough).
+    gaitlab::real_param("servo_kd", "0.1", 0.0, 1e4, "N m s/rad", "position servo damping"),
 };
 
 }  // namespace

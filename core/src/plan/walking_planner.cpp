@@ -130,6 +130,19 @@ double WalkingPlanner::initial_yaw() const {
   return follower_.segment_heading();
 }
 
+// The foot centre's height where the sensed contact is: the contact point lifted by the
+// foot's radius along the contact normal. Not the planned height: the body sags under its
+// weight, so a swing foot touches down while its plan is still a few mm above the ground,
+// and taking the plan would ratchet the stance up step by step (it did: 2.7 cm in 25 s).
+double WalkingPlanner::contact_height(const FootContact& foot, std::size_t leg) const {
+  return foot.point.z() + robot_.leg(leg).foot_radius * foot.normal.z();
+}
+
+double WalkingPlanner::foot_height(const Eigen::Vector2d& plan_xy, double radius) const {
+  const Eigen::Vector2d world = map_rotation_ * plan_xy + map_offset_;
+  return terrain_.sphere_rest_height(world.x(), world.y(), radius);
+}
+
 // Where leg `leg` should land at t_touchdown: its nominal stance point, shifted by half the
 // travel of the coming stance along the commanded motion, at the reference pose predicted
 // for touchdown.
@@ -142,7 +155,7 @@ Eigen::Vector3d WalkingPlanner::foothold(std::size_t leg, double t_touchdown, do
   const Eigen::Vector2d offset =
       rot2(0.5 * command_.yaw_rate * stance_time) * legs_[leg].nominal + 0.5 * stance_time * v_body;
   const Eigen::Vector2d xy = body_xy + rot2(yaw) * offset;
-  const double z = settings_.terrain_known ? ground(xy.x(), xy.y()) + robot_.leg(leg).foot_radius
+  const double z = settings_.terrain_known ? foot_height(xy, robot_.leg(leg).foot_radius)
                                            : legs_[leg].liftoff.z();
   return {xy.x(), xy.y(), z};
 }
@@ -162,9 +175,9 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
     // Every foot at its nominal point around the start pose, on the ground.
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector2d xy = ref_xy_ + rot2(ref_yaw_) * legs_[i].nominal;
-      legs_[i].stance = {xy.x(), xy.y(), ground(xy.x(), xy.y()) + robot_.leg(i).foot_radius};
+      legs_[i].stance = {xy.x(), xy.y(), foot_height(xy, robot_.leg(i).foot_radius)};
     }
-    ref_z_ = ground(ref_xy_.x(), ref_xy_.y()) + body_height_;
+    ref_z_ = foot_height(ref_xy_, 0.0) + body_height_;
     started_ = true;
   }
 
@@ -187,6 +200,8 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   ref_xy_ += command_.velocity * dt;
   ref_yaw_ += command_.yaw_rate * dt;
   if (measured != nullptr) {
+    map_rotation_ = rot2(wrap_angle(rpy.z() - ref_yaw_));
+    map_offset_ = position.head<2>() - map_rotation_ * ref_xy_;
     roll_correction_ =
         std::clamp(roll_correction_ - settings_.level_gain * rpy.x() * dt, -0.2, 0.2);
     pitch_correction_ =
@@ -237,14 +252,17 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
                (swing_time * swing_time);
       leg.stance = target;
       if (sensing && p > 0.5 && loaded) {
-        leg.landed = true;  // touched down early: stay here
-        leg.stance = foot;
+        leg.landed = true;  // touched down early: stay here, at the height it touched
+        leg.stance = {foot.x(), foot.y(), contact_height(measured->feet[i], i)};
+        foot = leg.stance;
         foot_v.setZero();
         foot_a.setZero();
       }
     } else if (leg.searching) {
       if (loaded) {
         leg.searching = false;
+        leg.stance.z() = contact_height(measured->feet[i], i);
+        foot = leg.stance;
       } else {
         const double floor = foothold(i, t, t).z() - settings_.search_depth;
         leg.stance.z() = std::max(floor, leg.stance.z() - settings_.search_speed * dt);

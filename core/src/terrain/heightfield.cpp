@@ -108,4 +108,18 @@ double Heightfield::friction(double x, double y) const {
   return friction_at(ix, iy);
 }
 
+double Heightfield::sphere_rest_height(double x, double y, double radius) const {
+  double best = height(x, y) + radius;
+  constexpr int kSteps = 4;
+  for (int i = -kSteps; i <= kSteps; ++i) {
+    for (int j = -kSteps; j <= kSteps; ++j) {
+      const double dx = radius * i / kSteps, dy = radius * j / kSteps;
+      const double d2 = dx * dx + dy * dy;
+      if (d2 > radius * radius) continue;
+      best = std::max(best, height(x + dx, y + dy) + std::sqrt(radius * radius - d2));
+    }
+  }
+  return best;
+}
+
 }  // namespace gaitlab

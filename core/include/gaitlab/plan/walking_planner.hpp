@@ -2,7 +2,10 @@
 // to every joint's q_d, q̇_d and q̈_d.
 //
 //  - A waypoint follower turns the measured position and yaw into a body velocity and turn
-//    rate (rate-limited); a reference body pose integrates them.
+//    rate (rate-limited); a reference body pose integrates them. The plan lives in that
+//    reference's frame; where the robot has slipped away from it (measured pose vs
+//    reference), map lookups go through the measured drift, so footholds get the height of
+//    the ground the foot will really land on.
 //  - Stance feet stay where they touched down. A swing foot goes from its lift-off point to
 //    its foothold (the nominal stance point plus half the stance's travel along the
 //    commanded motion, at the body pose predicted for touchdown) on a quintic blend with a
@@ -92,7 +95,11 @@ class WalkingPlanner {
     Eigen::Vector2d nominal{0, 0};    // body frame, m
   };
 
-  double ground(double x, double y) const { return terrain_.height(x, y); }
+  // The ground under a point of the plan: the plan's frame is the reference body's, which
+  // slips away from the world as the robot does; map_from_plan_ is that drift, measured.
+  // The height of a foot sphere of `radius` resting on the ground under a point of the plan.
+  double foot_height(const Eigen::Vector2d& plan_xy, double radius) const;
+  double contact_height(const FootContact& foot, std::size_t leg) const;
   Eigen::Vector3d foothold(std::size_t leg, double t_touchdown, double t) const;
 
   const RobotModel& robot_;
@@ -108,6 +115,9 @@ class WalkingPlanner {
   double ref_yaw_ = 0;
   double ref_z_ = 0;
   double roll_correction_ = 0, pitch_correction_ = 0, height_correction_ = 0;
+  // World from plan frame (2D rigid transform): measured pose times reference pose inverse.
+  Eigen::Matrix2d map_rotation_ = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d map_offset_{0, 0};
   VelocityCommand command_;
 };
 

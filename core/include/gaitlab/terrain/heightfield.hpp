@@ -47,6 +47,10 @@ class Heightfield {
   Eigen::Vector3d normal(double x, double y) const;
   // Friction coefficient of the nearest cell.
   double friction(double x, double y) const;
+  // Height of the centre of a sphere of `radius` resting on the surface with its centre
+  // above (x, y), m: the highest point of the surface under it lifts it, not the one at its
+  // centre (a foot in a dip rests on the dip's sides). Sampled every radius / 4.
+  double sphere_rest_height(double x, double y, double radius) const;
 
  private:
   std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx_ + ix; }
