@@ -25,7 +25,7 @@
 namespace {
 
 // The dense voxel grid the columns are scanned in is capped (one byte per voxel).
-constexpr std::uint64_t kMaxVoxels = 256ull * 1024 * 1024;
+constexpr std::uint64_t kMaxVoxels = 64ull * 1024 * 1024;
 
 enum Voxel : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
 
@@ -149,6 +149,12 @@ class OctomapTerrain : public gaitlab::TerrainSource {
       throw std::invalid_argument("no column has an occupied voxel with " +
                                   std::to_string(params_.real("clearance")) +
                                   " m of free space above it under the ceiling");
+    // A surface mostly invented by hole filling is no scan of the ground: a few coarse nodes
+    // made a 512 x 512 grid of which 50 columns were seen (found by fuzzing).
+    if (static_cast<double>(found) * 100 + 1e4 < static_cast<double>(heights.size()))
+      throw std::invalid_argument("only " + std::to_string(found) + " of " +
+                                  std::to_string(heights.size()) +
+                                  " columns have a walkable surface: fewer than one in 100");
     gaitlab::fill_unmeasured(n[0], n[1], heights, measured);
     if (found == heights.size()) measured.clear();
     const auto& origin = params_.reals("origin");

@@ -113,6 +113,21 @@ TEST(OctomapTerrain, OccupancyThresholdDecidesWhatIsSolid) {
   fs::remove(path);
 }
 
+// A map whose known space is mostly unseen columns is refused, not filled in.
+TEST(OctomapTerrain, RefusesAMapWithFewerThanOneSurfaceColumnIn100) {
+  auto tree = room_with_table();
+  tree.updateNode(octomap::point3d(20.05, 20.05, 0.05), false);  // one free voxel far away
+  const std::string path = write_tree(tree, "sparse.bt", true);
+  try {
+    from_octomap(path);
+    ADD_FAILURE() << "a 201 x 201 column map with 100 columns seen was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("only 100 of 40401 columns"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(path);
+}
+
 TEST(OctomapTerrain, BinaryAndFullFormatsGiveTheSameSurface) {
   const auto tree = room_with_table();
   const std::string bt = write_tree(tree, "same.bt", true), ot = write_tree(tree, "same.ot", false);
@@ -177,6 +192,13 @@ TEST(OctomapTerrain, BadFilesGetAClearErrorAndNeverReachOctoMapsReader) {
     deep.push_back('\xff');
   }
   EXPECT_NE(error_of("deep.ot", deep).find("nests deeper"), std::string::npos);
+  // Found by fuzzing: a few coarse nodes made a 512 x 512 x 1024 voxel grid.
+  const std::string coarse =
+      test::source_path("tests/fuzz/regressions/octomap/coarse_nodes_sparse_columns_timeout");
+  std::ifstream in(coarse, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(error_of("coarse.bt", bytes.substr(1)).find("crop or coarsen the map first"),
+            std::string::npos);
   // Every message names the file.
   EXPECT_NE(error_of("named.bt", "x").find("named.bt"), std::string::npos);
 }
