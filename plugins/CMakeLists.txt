@@ -12,6 +12,7 @@ gaitlab_builtin_plugin(flat terrain terrain_flat/terrain_flat.cpp)
 gaitlab_builtin_plugin(computed_torque controller
   controller_computed_torque/controller_computed_torque.cpp)
 gaitlab_builtin_plugin(joint_servo controller controller_joint_servo/controller_joint_servo.cpp)
+gaitlab_builtin_plugin(trajectory analyser analyser_trajectory/analyser_trajectory.cpp)
 
 # Physics backends: the engines' headers and libraries stay inside their own modules.
 find_package(PkgConfig REQUIRED)

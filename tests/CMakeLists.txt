@@ -40,3 +40,13 @@ foreach(backend ode bullet)
   set_tests_properties(conformance_${backend} PROPERTIES TIMEOUT 900)
 endforeach()
 add_subdirectory(fuzz)
+
+# The walking outcomes on full-length runs: Release only (a minute of simulated walking per
+# case is ten under the sanitizers); tests/core/walking_smoke_test.cpp walks a short way in
+# every build.
+add_executable(gaitlab_walking_tests walking/walking_test.cpp)
+target_link_libraries(gaitlab_walking_tests PRIVATE gaitlab_core GTest::gtest GTest::gtest_main
+  nlohmann_json::nlohmann_json gaitlab_warnings)
+target_compile_definitions(gaitlab_walking_tests PRIVATE GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(gaitlab_walking_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "walking;no_asan" TIMEOUT 600)

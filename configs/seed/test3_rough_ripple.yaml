@@ -1,7 +1,8 @@
 # The chapter's test 3 with the fast ripple gait: rough terrain of random depressions and
-# elevations, straight between two waypoints 2 m apart with heading control (measured
-# position and yaw), joints on the servo (forward dynamics mode). Compare with
-# test3_rough_wave.yaml; swap the backend with --set physics.type=physics.bullet.
+# elevations (up to 3 cm, features of 25 cm), straight between two waypoints 2 m apart with
+# heading control (measured position and yaw), joints on the servo. Compare with
+# test3_rough_wave.yaml; swap the backend with --set physics.type=physics.bullet, or walk
+# it blind (footholds found by touchdown detection) with --set planner.terrain_known=false.
 robot: ../robots/hexapod.yaml
 terrain:
   type: terrain.rough
@@ -9,8 +10,10 @@ terrain:
 physics: {type: physics.ode}
 gait: {type: gait.ripple}
 controller: {type: controller.joint_servo}
+analysers:
+  - {type: analyser.trajectory}
 task:
   waypoints: [[0, 0], [2, 0]]
-  duration: 45
+  duration: 35
   seed: 1
 output: {record_rate: 100}

@@ -99,9 +99,11 @@ JointCommand command_for(Controller& controller, const RobotState& measured,
 }
 
 AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
-                            const std::vector<RobotState>& states) {
+                            const std::vector<RobotState>& states,
+                            const std::vector<Eigen::Vector2d>& waypoints,
+                            const Heightfield* terrain) {
   RecordingSink sink;
-  analyser.prepare(robot, sink);
+  analyser.prepare({robot, waypoints, terrain}, sink);
   AnalyserOutput out;
   const JointTargets desired{Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count())),
                              Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count())),

@@ -31,6 +31,8 @@ sed "s|@ROBOT@|$work/prefix/share/gaitlab/configs/robots/hexapod.yaml|" \
   "$here/walk_tetrapod.yaml.in" >"$work/walk_tetrapod.yaml"
 "$gaitlab" validate "$work/walk_tetrapod.yaml" | grep -q "type: gait.tetrapod"
 "$gaitlab" run "$work/walk_tetrapod.yaml" --out "$work/run"
-grep -q '"arrived": true' "$work/run/summary.json"
+# It walked the 2 m: the trajectory analyser saw the centre of gravity arrive, upright.
+grep -A3 '"analyser.trajectory"' "$work/run/summary.json" | grep -q '"arrived": true'
+grep -q '"fell": false' "$work/run/summary.json"
 grep -q '"type": "gait.tetrapod"' "$work/run/summary.json"
 echo "downstream test passed"

@@ -11,7 +11,8 @@ namespace {
 class FixtureAnalyser : public gaitlab::Analyser {
  public:
   explicit FixtureAnalyser(const gaitlab::Params&) {}
-  void prepare(const gaitlab::RobotModel& robot, gaitlab::AnalysisSink& sink) override {
+  void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
+    const gaitlab::RobotModel& robot = context.robot;
     robot_ = &robot;
     channel_ = sink.declare_channel("max_normal_force", "N");
     was_in_contact_.assign(robot.leg_count(), true);

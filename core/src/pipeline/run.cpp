@@ -221,7 +221,8 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   TimeSeries series;
   RunSink sink(series);
   const StateChannels channels(robot, series, physics != nullptr);
-  for (auto& a : analysers) a->prepare(robot, sink);
+  const AnalysisContext context{robot, config.task.waypoints, &terrain};
+  for (auto& a : analysers) a->prepare(context, sink);
 
   // Without physics the clock is the controller's; with it, the backend's step.
   const double dt = physics ? physics->timestep() : 1.0 / config.task.control_rate;

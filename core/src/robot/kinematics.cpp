@@ -201,4 +201,18 @@ LegFrames leg_frames(const LegModel& leg, const Eigen::Vector3d& q) {
   return f;
 }
 
+Eigen::Vector3d robot_centre_of_mass(const RobotModel& robot, const Eigen::Vector3d& body_position,
+                                     const Eigen::Matrix3d& body_to_world,
+                                     const Eigen::VectorXd& q) {
+  Eigen::Vector3d weighted = robot.body().mass * robot.body().com;  // body frame
+  for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+    const LegModel& model = robot.leg(leg);
+    const LegFrames frames = leg_frames(model, q.segment<3>(static_cast<Eigen::Index>(3 * leg)));
+    for (int i = 0; i < 3; ++i) {
+      weighted += model.links[i].mass * leg_to_body(model, frames.link_com[i]);
+    }
+  }
+  return body_position + body_to_world * (weighted / robot.total_mass());
+}
+
 }  // namespace gaitlab

@@ -11,6 +11,7 @@
 #include "gaitlab/plugin/summary.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_state.hpp"
+#include "gaitlab/terrain/heightfield.hpp"
 
 namespace gaitlab {
 
@@ -39,10 +40,17 @@ struct StepView {
   std::size_t step = 0;
 };
 
+// What an analyser knows of the run before its first step.
+struct AnalysisContext {
+  const RobotModel& robot;
+  std::vector<Eigen::Vector2d> waypoints;  // m, world: the task's path
+  const Heightfield* terrain = nullptr;    // the ground, when there is one
+};
+
 class Analyser {
  public:
   virtual ~Analyser() = default;
-  virtual void prepare(const RobotModel& robot, AnalysisSink& sink) = 0;
+  virtual void prepare(const AnalysisContext& context, AnalysisSink& sink) = 0;
   virtual void observe(const StepView& step, AnalysisSink& sink) = 0;
   virtual SummarySection finish() = 0;
 };

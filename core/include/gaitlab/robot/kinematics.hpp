@@ -65,4 +65,9 @@ struct LegFrames {
 };
 LegFrames leg_frames(const LegModel& leg, const Eigen::Vector3d& q);
 
+// The whole robot's centre of mass (body and every link) in the world, m.
+Eigen::Vector3d robot_centre_of_mass(const RobotModel& robot, const Eigen::Vector3d& body_position,
+                                     const Eigen::Matrix3d& body_to_world,
+                                     const Eigen::VectorXd& q);
+
 }  // namespace gaitlab

@@ -65,7 +65,9 @@ struct AnalyserOutput {
   SummarySection summary;
 };
 AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
-                            const std::vector<RobotState>& states);
+                            const std::vector<RobotState>& states,
+                            const std::vector<Eigen::Vector2d>& waypoints = {{0, 0}, {2, 0}},
+                            const Heightfield* terrain = nullptr);
 
 struct GaitContractOptions {
   int samples_per_cycle = 2000;  // time resolution of the checks

@@ -1,0 +1,19 @@
+# The chapter's test 3 with the slow wave gait: rough terrain of random depressions and
+# elevations (up to 3 cm, features of 25 cm), straight between two waypoints 2 m apart with
+# heading control (measured position and yaw), joints on the servo. Compare with
+# test3_rough_ripple.yaml; swap the backend with --set physics.type=physics.bullet, or walk
+# it blind (footholds found by touchdown detection) with --set planner.terrain_known=false.
+robot: ../robots/hexapod.yaml
+terrain:
+  type: terrain.rough
+  params: {size: 6, resolution: 0.02, amplitude: 0.03, feature_size: 0.25, coverage: 0.6}
+physics: {type: physics.ode}
+gait: {type: gait.wave}
+controller: {type: controller.joint_servo}
+analysers:
+  - {type: analyser.trajectory}
+task:
+  waypoints: [[0, 0], [2, 0]]
+  duration: 75
+  seed: 1
+output: {record_rate: 100}

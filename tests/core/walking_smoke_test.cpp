@@ -1,0 +1,119 @@
+// The walking planner and follower on short runs (every build, sanitizers included): the
+// follower steers back to the line, the planner's analytic joint rates agree with the
+// differences of its joint angles, an unreachable foothold is clamped and raised, and a
+// short simulated walk arrives.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/pipeline/run.hpp"
+#include "gaitlab/plan/walking_planner.hpp"
+#include "gaitlab/testing/plugin_test_kit.hpp"
+
+namespace gaitlab {
+namespace {
+
+namespace kit = gaitlab::testing;
+namespace fs = std::filesystem;
+
+TEST(WaypointFollower, SteersBackToTheLineAndTurnsToFaceIt) {
+  FollowerSettings s;
+  s.speed = 0.1;
+  WaypointFollower f({{0, 0}, {2, 0}}, s);
+  // 5 cm left of the line, facing 0.2 rad to the left: sideways to the right, turn right.
+  const VelocityCommand c = f.update({0.5, 0.05}, 0.2);
+  EXPECT_GT(c.velocity.x(), 0);
+  EXPECT_LT(c.velocity.y(), 0);
+  EXPECT_LT(c.yaw_rate, 0);
+  EXPECT_LE(c.velocity.norm(), s.speed + 1e-12);
+  EXPECT_NEAR(f.lateral_error({0.5, 0.05}), 0.05, 1e-12);
+  // Within the arrival tolerance of the goal: stop, and stay stopped.
+  EXPECT_TRUE(f.update({1.97, 0.0}, 0).arrived);
+  EXPECT_EQ(f.update({1.5, 0.0}, 0).velocity.norm(), 0.0);
+}
+
+TEST(WaypointFollower, TurnsTheCornerOfAPolyline) {
+  WaypointFollower f({{0, 0}, {1, 0}, {1, 1}}, {});
+  f.update({0.5, 0}, 0);
+  EXPECT_EQ(f.segment(), 0u);
+  f.update({1.01, 0}, 0);  // past the first segment's end
+  EXPECT_EQ(f.segment(), 1u);
+  EXPECT_NEAR(f.segment_heading(), M_PI / 2, 1e-12);
+}
+
+// Kinematic planning (no sensing): q̇_d from the Jacobian matches the central difference of
+// q_d between calls 1 ms apart, in swing and stance, while walking at a steady speed.
+TEST(WalkingPlanner, AnalyticJointRatesMatchTheDifferencesOfTheAngles) {
+  const RobotModel& robot = kit::reference_hexapod();
+  auto module = kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-tripod.so");
+  auto gait = kit::create<Gait>(module);
+  gait->prepare(robot);
+  const Heightfield flat = Heightfield::flat(10, 0.1, 0, 0.8);
+  WalkingPlanner planner(robot, gait.get(), {{0, 0}, {3, 0}}, flat, {});
+  const double dt = 1e-3;
+  std::vector<MotionPlan> plans(3);
+  double worst = 0, largest = 0;
+  for (int i = 0; i <= 4000; ++i) {
+    MotionPlan& p = plans[i % 3];
+    planner.plan(i * dt, i == 0 ? 0.0 : dt, nullptr, p);
+    ASSERT_TRUE(p.targets.q.allFinite() && p.targets.qd.allFinite() && p.targets.qdd.allFinite());
+    if (i < 2002) continue;  // past the speed ramp
+    const MotionPlan& before = plans[(i - 2) % 3];
+    const MotionPlan& middle = plans[(i - 1) % 3];
+    const Eigen::VectorXd difference = (p.targets.q - before.targets.q) / (2 * dt);
+    worst = std::max(worst, (difference - middle.targets.qd).cwiseAbs().maxCoeff());
+    largest = std::max(largest, middle.targets.qd.cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(largest, 0.5);  // the legs do move (rad/s)
+  EXPECT_LT(worst, 1e-3 * largest) << "largest rate " << largest;
+}
+
+// A foothold the leg cannot reach (a 40 cm pit under the body's path) is clamped, not NaN.
+TEST(WalkingPlanner, AnUnreachableFootholdIsClampedAndReported) {
+  const RobotModel& robot = kit::reference_hexapod();
+  auto module = kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-tripod.so");
+  auto gait = kit::create<Gait>(module);
+  gait->prepare(robot);
+  const int n = 101;
+  std::vector<double> h(static_cast<std::size_t>(n) * n, 0.0);
+  for (int iy = 0; iy < n; ++iy)
+    for (int ix = 60; ix < n; ++ix) h[static_cast<std::size_t>(iy) * n + ix] = -0.4;
+  const Heightfield pit(n, n, 0.02, {-1, -1}, h, 0.8);
+  WalkingPlanner planner(robot, gait.get(), {{0, 0}, {0.9, 0}}, pit, {});
+  MotionPlan p;
+  bool unreachable = false;
+  for (int i = 0; i <= 8000; ++i) {
+    planner.plan(i * 1e-3, i == 0 ? 0.0 : 1e-3, nullptr, p);
+    ASSERT_TRUE(p.targets.q.allFinite() && p.targets.qd.allFinite() && p.targets.qdd.allFinite());
+    for (const IkResult& ik : p.ik) unreachable |= !ik.ok();
+  }
+  EXPECT_TRUE(unreachable);
+}
+
+TEST(Walking, AShortSimulatedWalkArrives) {
+  const fs::path out =
+      fs::temp_directory_path() / ("gaitlab_smoke_walk_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const PipelineConfig c = load_pipeline_config(
+      std::string(GAITLAB_SOURCE_DIR) + "/configs/seed/test1_flat_motion.yaml",
+      {parse_override("gait.type=gait.tripod"), parse_override("task.waypoints=[[0, 0], [0.3, 0]]"),
+       parse_override("task.duration=4")},
+      default_plugin_folders());
+  ASSERT_TRUE(run_pipeline(c, {out.string()}).completed);
+  std::ifstream in(out / "summary.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto s = nlohmann::json::parse(text.str());
+  EXPECT_TRUE(s["analyser.trajectory"]["arrived"].get<bool>()) << s.dump(2);
+  EXPECT_FALSE(s["run"]["fell"].get<bool>());
+  EXPECT_LT(s["analyser.trajectory"]["max_lateral_deviation"].get<double>(), 0.02);
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace gaitlab
