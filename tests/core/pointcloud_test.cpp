@@ -267,11 +267,9 @@ TEST(TerrainPointcloud, TheHexapodStandsOnACloudTerrainWithEitherBackend) {
       EXPECT_LT(std::abs(rows[k].at("pitch[rad]")), 0.05) << backend;
     }
     std::cout << backend << ": body height range over the last second " << hi - lo << " m\n";
-    if (std::string(backend) == "physics.ode") {
-      EXPECT_LT(hi - lo, 0.003) << backend << ": body height range over the last second, m";
-    }
-    // physics.bullet keeps bouncing here (a 6.7 mm range was measured): its sequential-impulse
-    // contacts on this 2 cm grid of noisy cells do not settle. Known and open (issue 4).
+    // Both settle (0.02 mm measured). Bullet kept bouncing over a 6.7 mm range while the
+    // servo's damping was 0.2 N m s/rad: the chatter of six feet held on uneven ground.
+    EXPECT_LT(hi - lo, 0.003) << backend << ": body height range over the last second, m";
     fs::remove_all(dir);
   }
 }

@@ -12,7 +12,7 @@ double wrap_angle(double a) {
   return a - std::numbers::pi;
 }
 
-WaypointFollower::WaypointFollower(std::vector<Eigen::Vector2d> waypoints,
+WaypointFollower::WaypointFollower(const std::vector<Eigen::Vector2d>& waypoints,
                                    const FollowerSettings& settings)
     : settings_(settings) {
   for (const Eigen::Vector2d& p : waypoints)

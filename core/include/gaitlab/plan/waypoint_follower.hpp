@@ -27,7 +27,7 @@ struct VelocityCommand {
 class WaypointFollower {
  public:
   // Repeated waypoints are dropped; with fewer than two left the robot has arrived.
-  WaypointFollower(std::vector<Eigen::Vector2d> waypoints, const FollowerSettings& settings);
+  WaypointFollower(const std::vector<Eigen::Vector2d>& waypoints, const FollowerSettings& settings);
 
   VelocityCommand update(const Eigen::Vector2d& position, double yaw);
 
