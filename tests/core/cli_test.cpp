@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 
 #include "test_util.hpp"
@@ -138,6 +137,18 @@ TEST(Cli, TerrainInfoOnEverySampleAndItsConfig) {
   }
 }
 
+// Every line of `text` indented by two spaces (a YAML block nested one level).
+std::string indented(const std::string& text) {
+  std::string out;
+  bool line_start = true;
+  for (char c : text) {
+    if (line_start && c != '\n') out += "  ";
+    out += c;
+    line_start = c == '\n';
+  }
+  return out;
+}
+
 // `terrain convert` writes a heightmap and a sidecar stage that loads back to the same
 // terrain: exactly (to 9 digits) through .asc, mask included; within one gray level through
 // a 16-bit .png.
@@ -157,7 +168,7 @@ TEST(Cli, TerrainConvertRoundTrips) {
     const std::string config = (dir / (std::string(name) + ".config.yaml")).string();
     std::ofstream(config) << "robot: " << test::source_path("configs/robots/hexapod.yaml")
                           << "\nterrain:\n"
-                          << std::regex_replace(sidecar, std::regex("(^|\n)(.)"), "$1  $2");
+                          << indented(sidecar);
     const std::string after = gaitlab_cli("terrain info " + config).out;
     const auto line = [](const std::string& text, const std::string& key) {
       const auto at = text.find(key);
