@@ -49,4 +49,4 @@ target_link_libraries(gaitlab_walking_tests PRIVATE gaitlab_core GTest::gtest GT
   nlohmann_json::nlohmann_json gaitlab_warnings)
 target_compile_definitions(gaitlab_walking_tests PRIVATE GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(gaitlab_walking_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "walking;no_asan" TIMEOUT 600)
+  PROPERTIES LABELS no_asan TIMEOUT 600)
