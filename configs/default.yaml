@@ -13,7 +13,12 @@ gait:
 controller:
   type: controller.joint_servo
 analysers:
-  - type: analyser.trajectory
+  - {type: analyser.trajectory}
+  - {type: analyser.slip}
+  - {type: analyser.attitude}
+  - {type: analyser.stability}
+  - {type: analyser.tracking}
+  - {type: analyser.reaction_torques}
 task:
   waypoints: [[0, 0], [2, 0]]
   duration: 30

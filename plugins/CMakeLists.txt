@@ -60,3 +60,8 @@ target_link_options(gaitlab_terrain_octomap PRIVATE -Wl,-z,nodelete)
 add_executable(gaitlab_make_sample_octomap ${PROJECT_SOURCE_DIR}/tools/make_sample_octomap.cpp)
 target_include_directories(gaitlab_make_sample_octomap SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(gaitlab_make_sample_octomap PRIVATE ${OCTOMAP_LIBRARIES} gaitlab_warnings)
+
+# Analysers.
+foreach(analyser attitude stability slip tracking reaction_torques)
+  gaitlab_builtin_plugin(${analyser} analyser analyser_${analyser}/analyser_${analyser}.cpp)
+endforeach()

@@ -8,6 +8,11 @@ gait: {type: gait.ripple}
 controller: {type: controller.computed_torque}
 analysers:
   - {type: analyser.trajectory}
+  - {type: analyser.slip}
+  - {type: analyser.attitude}
+  - {type: analyser.stability}
+  - {type: analyser.tracking}
+  - {type: analyser.reaction_torques}
 task:
   waypoints: [[0, 0], [2, 0]]
   duration: 35

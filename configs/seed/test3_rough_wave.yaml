@@ -12,6 +12,11 @@ gait: {type: gait.wave}
 controller: {type: controller.joint_servo}
 analysers:
   - {type: analyser.trajectory}
+  - {type: analyser.slip}
+  - {type: analyser.attitude}
+  - {type: analyser.stability}
+  - {type: analyser.tracking}
+  - {type: analyser.reaction_torques}
 task:
   waypoints: [[0, 0], [2, 0]]
   duration: 75

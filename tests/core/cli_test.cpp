@@ -90,6 +90,10 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   for (const char* f : {"config.resolved.yaml", "timeseries.csv", "events.csv", "summary.json"}) {
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
   }
+  // A kinematic run has no sensed channels: its plots are the track and the gait diagram.
+  EXPECT_TRUE(std::filesystem::exists(out / "plots" / "trajectory.png")) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out / "plots" / "gait.png")) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out / "plots" / "joints.png"));
   const auto summary = nlohmann::json::parse(read(out / "summary.json"));
   EXPECT_EQ(summary["plugins"]["gait"]["type"], "gait.tripod");
   EXPECT_EQ(summary["run"]["arrived"], true);
@@ -105,10 +109,11 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   EXPECT_EQ(csv.find("nan"), std::string::npos);
   // The same config and seed give the same bytes.
   const auto again = out.string() + "_again";
-  ASSERT_EQ(gaitlab_cli("run " + test::source_path("configs/examples/walk_kinematic.yaml") +
-                        " --out " + again + " --set gait.type=gait.tripod --log-level warn")
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      gaitlab_cli("run " + test::source_path("configs/examples/walk_kinematic.yaml") + " --out " +
+                  again + " --set gait.type=gait.tripod --no-plots --log-level warn")
+          .exit_code,
+      0);
   EXPECT_EQ(read(out / "timeseries.csv"), read(std::filesystem::path(again) / "timeseries.csv"));
   std::filesystem::remove_all(out);
   std::filesystem::remove_all(again);

@@ -4,3 +4,6 @@ target_link_libraries(gaitlab PRIVATE gaitlab_core CLI11::CLI11 spdlog::spdlog P
 # Find libgaitlab_core (and through it the built-in plugins) next to the binary once installed.
 set_target_properties(gaitlab PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS gaitlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_compile_definitions(gaitlab PRIVATE
+  GAITLAB_SOURCE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_run.py")
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab)

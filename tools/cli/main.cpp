@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -18,6 +19,7 @@
 #include "terrain_convert.hpp"
 
 namespace {
+namespace fs = std::filesystem;
 
 std::vector<gaitlab::Override> parse_overrides(const std::vector<std::string>& sets) {
   std::vector<gaitlab::Override> out;
@@ -98,6 +100,38 @@ gaitlab::Heightfield load_terrain(const std::string& source,
   return gaitlab::create_plugin<gaitlab::TerrainSource>(module, p)->produce({0});
 }
 
+// The plotting script: installed beside the share/gaitlab configs, or in the source tree.
+std::string plot_script() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed =
+        exe.parent_path().parent_path() / "share" / "gaitlab" / "plot_run.py";
+    if (fs::exists(installed, ec)) return installed.string();
+  }
+  return GAITLAB_SOURCE_PLOT_SCRIPT;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// Plots are a convenience on top of the run's files: a missing matplotlib is a warning.
+void plot_run(const std::string& folder) {
+  // Debian's interpreter first: python3-matplotlib is installed for it, not for whatever
+  // other python3 may come first on PATH.
+  std::error_code ec;
+  const std::string python = fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
+  const std::string command =
+      python + " " + shell_quote(plot_script()) + " " + shell_quote(folder) + " > /dev/null";
+  if (std::system(command.c_str()) != 0) {
+    spdlog::warn("no plots for {}: tools/plot_run.py failed (is python3-matplotlib installed?)",
+                 folder);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -126,6 +160,8 @@ int main(int argc, char** argv) {
   run->add_option("CONFIG", config_path, "pipeline config (YAML)")->required();
   run->add_option("--set", sets, "override key.path=value (repeatable)");
   run->add_option("--out", out_dir, "run folder (default: a new folder under output.folder)");
+  bool no_plots = false;
+  run->add_flag("--no-plots", no_plots, "skip plots/*.png (tools/plot_run.py, matplotlib)");
 
   auto* terrain = app.add_subcommand("terrain", "terrain tools");
   terrain->require_subcommand(1);
@@ -181,6 +217,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     const auto result = gaitlab::run_pipeline(config, {out_dir});
+    if (!no_plots) plot_run(result.folder);
     std::cout << result.folder << "\n";
     return result.completed ? 0 : 1;
   } catch (const gaitlab::InputError& e) {

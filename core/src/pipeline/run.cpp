@@ -2,8 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -239,6 +242,8 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   std::size_t step = 0;
   bool stopped_at_goal = false;
   std::optional<FallReport> fell;
+  const bool show_progress = options.progress && isatty(fileno(stderr)) != 0;
+  double next_progress = 0;
   double last_plan_time = 0;
   for (; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;
@@ -299,7 +304,18 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
       break;
     }
     if (physics && step < steps) physics->step();
+    if (show_progress && step % 500 == 0) {
+      const double wall_now =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      if (wall_now >= next_progress) {
+        next_progress = wall_now + 1.0;
+        const double rtf = wall_now > 0 ? t / wall_now : 0.0;
+        std::fprintf(stderr, "\r  t = %.1f / %.1f s   real-time factor %.1f   ETA %.0f s   ", t,
+                     config.task.duration, rtf, rtf > 0 ? (config.task.duration - t) / rtf : 0.0);
+      }
+    }
   }
+  if (show_progress && next_progress > 0) std::fprintf(stderr, "\r%70s\r", "");
   result.completed = result.error.empty();
   const std::size_t last_step = std::min(step, steps);
 
@@ -319,7 +335,11 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
     for (const auto& [key, value] : analysers[i]->finish()) {
       set_path(section, key, std::visit([](const auto& x) { return nlohmann::json(x); }, value));
     }
-    summary[config.analysers[i].type] = section;
+    // A type given twice (e.g. with other params) gets "type#2", "type#3", ...
+    std::string key = config.analysers[i].type;
+    for (int n = 2; summary.contains(key); ++n)
+      key = config.analysers[i].type + "#" + std::to_string(n);
+    summary[key] = section;
   }
   if (controller) {
     nlohmann::json section = nlohmann::json::object();

@@ -9,6 +9,9 @@ namespace gaitlab {
 
 struct RunOptions {
   std::string out_dir;  // the run folder; empty: a new folder under config.output.folder
+  // A progress line (sim time, real-time factor, ETA) on stderr, about once a second, when
+  // stderr is a terminal.
+  bool progress = true;
 };
 
 struct RunResult {

@@ -1,0 +1,153 @@
+// analyser.reaction_torques: the torque at every joint from the sensed foot forces and the
+// link weights (MODEL.md eq. 52-60), compared with the torque the joint's sensor reads and
+// with the dynamic model's inverse-dynamics torque (the chapter's Fig. 8D, 12A, 16A):
+//
+//   tau_j = -n_j . [ (p_foot - p_j) x (F_N + F_R) + sum_{links i distal to j} (c_i - p_j) x W_i ]
+//
+// the torque the actuator must supply to hold the leg against them (static balance; the
+// sign of the sensors' torque). `form: chapter` keeps only the joint's own link weight, as
+// the chapter's equations do. The model torque is M(q) q̈ + H(q, q̇) + G(q) - Jᵀ F with the
+// sensed motion and force, the force's moment taken about the contact point. Per joint the RMS and
+// peak of (reaction - sensed) and (model - sensed), apart in stance and in swing.
+#include <cmath>
+
+#include "gaitlab/plugin/export.hpp"
+#include "gaitlab/robot/dynamics.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+
+namespace {
+
+constexpr const char* kJoint[3] = {"coxa", "femur", "tibia"};
+
+struct ErrorStats {
+  double sum2 = 0, peak = 0;
+  std::size_t n = 0;
+  void add(double e) {
+    sum2 += e * e;
+    peak = std::max(peak, std::abs(e));
+    ++n;
+  }
+  double rms() const { return n ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0; }
+};
+
+class ReactionTorques : public gaitlab::Analyser {
+ public:
+  explicit ReactionTorques(const gaitlab::Params& p)
+      : chapter_form_(p.text("form") == "chapter"), skip_(p.real("skip")) {}
+
+  void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
+    robot_ = &context.robot;
+    const std::size_t n = robot_->joint_count();
+    stats_.assign(n, {});
+    for (std::size_t j = 0; j < n; ++j) {
+      // The chapter's form gets its own channel names, so both can be recorded in one run.
+      reaction_channels_.push_back(sink.declare_channel(
+          name(j) + (chapter_form_ ? "_reaction_torque_chapter" : "_reaction_torque"), "N m"));
+      if (!chapter_form_)
+        model_channels_.push_back(sink.declare_channel(name(j) + "_model_torque", "N m"));
+    }
+  }
+
+  void observe(const gaitlab::StepView& step, gaitlab::AnalysisSink& sink) override {
+    const gaitlab::RobotState& s = step.state;
+    const Eigen::Matrix3d R = s.body.orientation.toRotationMatrix();
+    const Eigen::Vector3d gravity(0, 0, -gaitlab::kStandardGravity);
+    for (std::size_t leg = 0; leg < robot_->leg_count(); ++leg) {
+      const gaitlab::LegModel& model = robot_->leg(leg);
+      const auto seg = static_cast<Eigen::Index>(3 * leg);
+      const Eigen::Vector3d q = s.q.segment<3>(seg);
+      const gaitlab::LegFrames frames = gaitlab::leg_frames(model, q);
+      const auto world = [&](const Eigen::Vector3d& p_leg) {
+        return Eigen::Vector3d(s.body.position + R * gaitlab::leg_to_body(model, p_leg));
+      };
+      const Eigen::Matrix3d leg_to_world = R * gaitlab::leg_rotation(model);
+      const gaitlab::FootContact& foot = s.feet[leg];
+      const Eigen::Vector3d force = foot.in_contact
+                                        ? Eigen::Vector3d(foot.normal_force + foot.friction_force)
+                                        : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d foot_point = foot.in_contact ? foot.point : world(frames.foot);
+      Eigen::Vector3d reaction, contact_term;
+      for (int j = 0; j < 3; ++j) {
+        const Eigen::Vector3d p_j = world(frames.joint_position[j]);
+        const Eigen::Vector3d n_j = leg_to_world * frames.joint_axis[j];
+        Eigen::Vector3d moment = (foot_point - p_j).cross(force);
+        for (int i = j; i < (chapter_form_ ? j + 1 : 3); ++i) {
+          moment += (world(frames.link_com[i]) - p_j).cross(model.links[i].mass * gravity);
+        }
+        reaction[j] = -n_j.dot(moment);
+        contact_term[j] = -n_j.dot((foot_point - p_j).cross(force));
+      }
+      // M q̈ + H + G, and the contact force's moment taken at the contact point, where the
+      // engine applies it: J at the foot centre misses r x F_R, 0.02 N m per joint in a
+      // plain static stance (the feet push outward against friction).
+      const Eigen::Vector3d model_torque =
+          gaitlab::inverse_dynamics(model, q, s.qd.segment<3>(seg), s.qdd.segment<3>(seg),
+                                    gaitlab::gravity_in_leg_frame(model, R, gravity),
+                                    Eigen::Vector3d::Zero()) +
+          contact_term;
+      const bool stance = foot.in_contact;
+      for (int j = 0; j < 3; ++j) {
+        const std::size_t k = 3 * leg + static_cast<std::size_t>(j);
+        sink.set(reaction_channels_[k], reaction[j]);
+        if (!chapter_form_) sink.set(model_channels_[k], model_torque[j]);
+        if (s.time < skip_) continue;
+        const double sensed = s.torque[seg + j];
+        Stats& st = stats_[k];
+        (stance ? st.reaction_stance : st.reaction_swing).add(reaction[j] - sensed);
+        (stance ? st.model_stance : st.model_swing).add(model_torque[j] - sensed);
+      }
+    }
+  }
+
+  gaitlab::SummarySection finish() override {
+    gaitlab::SummarySection out;
+    out["form"] = std::string(chapter_form_ ? "chapter" : "full");
+    ErrorStats all[4];
+    for (std::size_t k = 0; k < stats_.size(); ++k) {
+      const Stats& st = stats_[k];
+      const ErrorStats* each[4] = {&st.reaction_stance, &st.reaction_swing, &st.model_stance,
+                                   &st.model_swing};
+      static const char* const kNames[4] = {"reaction_vs_sensed.stance", "reaction_vs_sensed.swing",
+                                            "model_vs_sensed.stance", "model_vs_sensed.swing"};
+      for (int m = 0; m < 4; ++m) {
+        out[std::string(kNames[m]) + ".rms." + name(k)] = each[m]->rms();
+        out[std::string(kNames[m]) + ".peak." + name(k)] = each[m]->peak;
+        all[m].sum2 += each[m]->sum2;
+        all[m].n += each[m]->n;
+        all[m].peak = std::max(all[m].peak, each[m]->peak);
+      }
+    }
+    static const char* const kAll[4] = {"reaction_vs_sensed.stance", "reaction_vs_sensed.swing",
+                                        "model_vs_sensed.stance", "model_vs_sensed.swing"};
+    for (int m = 0; m < 4; ++m) {
+      out[std::string(kAll[m]) + ".rms_all"] = all[m].rms();
+      out[std::string(kAll[m]) + ".peak_all"] = all[m].peak;
+    }
+    return out;
+  }
+
+ private:
+  struct Stats {
+    ErrorStats reaction_stance, reaction_swing, model_stance, model_swing;
+  };
+  std::string name(std::size_t j) const { return robot_->leg(j / 3).name + "_" + kJoint[j % 3]; }
+
+  bool chapter_form_;
+  double skip_;
+  const gaitlab::RobotModel* robot_ = nullptr;
+  std::vector<int> reaction_channels_, model_channels_;
+  std::vector<Stats> stats_;
+};
+
+constexpr gaitlab::ParamSpec kParams[] = {
+    gaitlab::choice_param("form", "full", "full|chapter",
+                          "full: every distal link's weight; chapter: the joint's own link only"),
+    gaitlab::real_param("skip", "0.5", 0.0, 1e6, "s",
+                        "the statistics leave out this first settling time"),
+};
+
+}  // namespace
+
+GAITLAB_PLUGIN(gaitlab::PluginKind::Analyser, ReactionTorques, "analyser.reaction_torques", "1.0.0",
+               "joint torques from sensed foot forces and link weights vs sensed and model",
+               kParams)

@@ -1,0 +1,130 @@
+// analyser.slip: per foot the friction ratio |F_R| / (mu |F_N|) (1 is the edge of the
+// Coulomb cone, MODEL.md "Slip") and the tangential slip speed while in contact. A slip
+// event runs while a loaded foot's ratio is at least `ratio_threshold` or it creeps faster
+// than `speed_threshold` (engines let feet creep inside the cone, so force alone is not
+// enough); it is raised when it ends, with its duration, peak ratio and distance slipped.
+// Summarises count, slip time and distance per leg and in all (the chapter's Fig. 12B, 16B).
+#include <cmath>
+#include <cstdio>
+
+#include "gaitlab/plugin/export.hpp"
+
+namespace {
+
+class SlipAnalyser : public gaitlab::Analyser {
+ public:
+  explicit SlipAnalyser(const gaitlab::Params& p)
+      : ratio_threshold_(p.real("ratio_threshold")),
+        speed_threshold_(p.real("speed_threshold")),
+        min_force_(p.real("min_normal_force")),
+        friction_(p.real("friction")) {}
+
+  void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
+    robot_ = &context.robot;
+    terrain_ = context.terrain;
+    legs_.assign(robot_->leg_count(), Leg{});
+    for (std::size_t i = 0; i < legs_.size(); ++i) {
+      const std::string& name = robot_->leg(i).name;
+      legs_[i].ratio_channel = sink.declare_channel(name + "_friction_ratio", "");
+      legs_[i].slipping_channel = sink.declare_channel(name + "_slipping", "bool");
+    }
+  }
+
+  void observe(const gaitlab::StepView& step, gaitlab::AnalysisSink& sink) override {
+    const gaitlab::RobotState& s = step.state;
+    const double dt = started_ ? s.time - last_time_ : 0.0;
+    started_ = true;
+    last_time_ = s.time;
+    for (std::size_t i = 0; i < legs_.size(); ++i) {
+      Leg& leg = legs_[i];
+      const gaitlab::FootContact& f = s.feet[i];
+      const double normal = f.normal_force.norm();
+      const bool loaded = f.in_contact && normal >= min_force_;
+      const double mu = friction_ > 0 ? friction_
+                        : terrain_    ? terrain_->friction(f.point.x(), f.point.y())
+                                      : 0.8;
+      const double ratio = loaded ? f.friction_force.norm() / (mu * normal) : 0.0;
+      const double speed = loaded ? f.slip_velocity.norm() : 0.0;
+      const bool slipping = loaded && (ratio >= ratio_threshold_ || speed > speed_threshold_);
+      sink.set(leg.ratio_channel, ratio);
+      sink.set(leg.slipping_channel, slipping ? 1.0 : 0.0);
+      if (slipping) {
+        if (!leg.slipping) {
+          leg.start = s.time;
+          leg.peak = 0;
+          leg.distance = 0;
+        }
+        leg.peak = std::max(leg.peak, ratio);
+        leg.distance += speed * dt;
+        leg.total_time += dt;
+      }
+      if (leg.slipping && !slipping) close(leg, i, s.time, sink);
+      leg.slipping = slipping;
+    }
+  }
+
+  gaitlab::SummarySection finish() override {
+    gaitlab::SummarySection out;
+    std::int64_t count = 0;
+    double time = 0, distance = 0;
+    for (std::size_t i = 0; i < legs_.size(); ++i) {
+      const Leg& leg = legs_[i];
+      const std::string& name = robot_->leg(i).name;
+      // A slip still running at the end counts, with what it had so far.
+      const std::int64_t n = leg.events + (leg.slipping ? 1 : 0);
+      const double d = leg.total_distance + (leg.slipping ? leg.distance : 0.0);
+      out["legs." + name + ".slips"] = n;
+      out["legs." + name + ".slip_time"] = leg.total_time;
+      out["legs." + name + ".slip_distance"] = d;
+      count += n;
+      time += leg.total_time;
+      distance += d;
+    }
+    out["slips"] = count;
+    out["slip_time"] = time;
+    out["slip_distance"] = distance;
+    return out;
+  }
+
+ private:
+  struct Leg {
+    int ratio_channel = -1, slipping_channel = -1;
+    bool slipping = false;
+    double start = 0, peak = 0, distance = 0;
+    std::int64_t events = 0;
+    double total_time = 0, total_distance = 0;
+  };
+
+  void close(Leg& leg, std::size_t i, double now, gaitlab::AnalysisSink& sink) {
+    char detail[128];
+    std::snprintf(detail, sizeof detail, "from %.3f s for %.3f s, peak ratio %.3f, slipped %.4f m",
+                  leg.start, now - leg.start, leg.peak, leg.distance);
+    sink.raise({now, "slip", robot_->leg(i).name, detail});
+    ++leg.events;
+    leg.total_distance += leg.distance;
+  }
+
+  double ratio_threshold_, speed_threshold_, min_force_, friction_;
+  const gaitlab::RobotModel* robot_ = nullptr;
+  const gaitlab::Heightfield* terrain_ = nullptr;
+  std::vector<Leg> legs_;
+  double last_time_ = 0;
+  bool started_ = false;
+};
+
+constexpr gaitlab::ParamSpec kParams[] = {
+    gaitlab::real_param("ratio_threshold", "0.99", 0.0, 10.0, "",
+                        "friction ratio at which a loaded foot counts as slipping"),
+    gaitlab::real_param("speed_threshold", "0.005", 0.0, 10.0, "m/s",
+                        "tangential speed above which a loaded foot counts as slipping"),
+    gaitlab::real_param("min_normal_force", "0.5", 0.0, 1e4, "N",
+                        "a foot carrying less is not judged (touchdown and lift-off)"),
+    gaitlab::real_param("friction", "0", 0.0, 10.0, "",
+                        "mu for the ratio; 0: the terrain's friction under the foot"),
+};
+
+}  // namespace
+
+GAITLAB_PLUGIN(gaitlab::PluginKind::Analyser, SlipAnalyser, "analyser.slip", "1.0.0",
+               "friction ratio and slip speed per foot; slip events, counts, time, distance",
+               kParams)

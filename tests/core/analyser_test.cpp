@@ -1,0 +1,202 @@
+// The analysers on cases with a known answer: a static stance (reaction torques equal the
+// sensed ones), a forced slide (a slip event of the right length), a body held tilted (the
+// attitude it was held at), a centre of mass over and off its support (the margin), a joint
+// held off its target (the tracking error); and the Butterworth filter against its analytic
+// frequency response.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "gaitlab/analysis/butterworth.hpp"
+#include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/pipeline/run.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+#include "gaitlab/robot/stability.hpp"
+#include "gaitlab/testing/plugin_test_kit.hpp"
+
+namespace gaitlab {
+namespace {
+
+namespace kit = gaitlab::testing;
+namespace fs = std::filesystem;
+
+PluginPtr<Analyser> analyser(const std::string& name, const std::string& params = "{}") {
+  static std::map<std::string, std::shared_ptr<const PluginModule>> modules;
+  auto& m = modules[name];
+  if (!m)
+    m = kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-analyser-" + name +
+                         ".so");
+  return kit::create<Analyser>(m, params);
+}
+
+double number(const SummarySection& s, const std::string& key) {
+  const auto it = s.find(key);
+  if (it == s.end()) throw std::runtime_error("no summary key " + key);
+  if (const auto* d = std::get_if<double>(&it->second)) return *d;
+  return static_cast<double>(std::get<std::int64_t>(it->second));
+}
+
+// 1 s at 1 kHz of the robot standing, every foot in contact under its nominal point.
+std::vector<RobotState> standing(int steps = 1000) {
+  std::vector<RobotState> states;
+  for (int i = 0; i < steps; ++i)
+    states.push_back(kit::standing_state(kit::reference_hexapod(), i * 1e-3));
+  return states;
+}
+
+TEST(AttitudeAnalyser, ReportsTheAttitudeTheBodyIsHeldAt) {
+  auto states = standing(200);
+  for (auto& s : states) {
+    s.body.orientation = Eigen::Quaterniond(rpy_to_matrix(0.1, -0.05, 0.3));
+  }
+  auto a = analyser("attitude", "{tilt_event: 0.08}");
+  const auto out = kit::run_analyser(*a, kit::reference_hexapod(), states);
+  EXPECT_NEAR(number(out.summary, "roll_rms"), 0.1, 1e-12);
+  EXPECT_NEAR(number(out.summary, "pitch_peak"), 0.05, 1e-12);
+  EXPECT_NEAR(number(out.summary, "roll_rate_rms"), 0.0, 1e-12);
+  ASSERT_EQ(out.events.size(), 1u);  // one tilt past 0.08 rad, held: one event
+  EXPECT_EQ(out.events[0].type, "tilt");
+}
+
+TEST(SlipAnalyser, AForcedSlideIsOneSlipEventOfTheDistanceSlid) {
+  auto states = standing(1000);
+  // L1 slides at 0.05 m/s with its friction at the cone's edge from 0.3 s to 0.5 s.
+  for (auto& s : states) {
+    FootContact& f = s.feet[0];
+    f.normal_force = {0, 0, 5};
+    if (s.time >= 0.3 - 1e-9 && s.time < 0.5 - 1e-9) {
+      f.friction_force = {0.8 * 5, 0, 0};
+      f.slip_velocity = {0.05, 0, 0};
+    }
+  }
+  auto a = analyser("slip", "{friction: 0.8}");
+  const auto out = kit::run_analyser(*a, kit::reference_hexapod(), states);
+  ASSERT_EQ(out.events.size(), 1u);
+  EXPECT_EQ(out.events[0].subject, "L1");
+  EXPECT_NEAR(out.events[0].time, 0.5, 1e-6);
+  EXPECT_NEAR(number(out.summary, "legs.L1.slip_distance"), 0.05 * 0.2, 2e-4);
+  EXPECT_NEAR(number(out.summary, "legs.L1.slip_time"), 0.2, 2e-3);
+  EXPECT_EQ(number(out.summary, "legs.R1.slips"), 0);
+}
+
+TEST(StabilityAnalyser, MarginOverAndOffTheSupport) {
+  const RobotModel& robot = kit::reference_hexapod();
+  auto states = standing(10);
+  // Three feet (L1, L3, R2: a tripod) and the body shifted until its centre of mass leaves it.
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    for (int leg : {1, 3, 5}) states[i].feet[static_cast<std::size_t>(leg)].in_contact = false;
+    states[i].body.position.x() = i < 5 ? 0.0 : 0.3;
+  }
+  auto a = analyser("stability");
+  const auto out = kit::run_analyser(*a, robot, states);
+  std::vector<Eigen::Vector2d> support;
+  for (int leg : {0, 2, 4})
+    support.push_back(states[0].feet[static_cast<std::size_t>(leg)].point.head<2>());
+  const Eigen::Vector3d com = robot_centre_of_mass(robot, states[0].body.position,
+                                                   Eigen::Matrix3d::Identity(), states[0].q);
+  EXPECT_NEAR(out.rows[0][0], static_stability_margin(support, com.head<2>()), 1e-12);
+  EXPECT_GT(out.rows[0][0], 0.02);
+  EXPECT_LT(out.rows[9][0], 0);
+  ASSERT_EQ(out.events.size(), 1u);
+  EXPECT_EQ(out.events[0].type, "unstable");
+  EXPECT_LT(number(out.summary, "min_margin"), 0);
+}
+
+TEST(TrackingAnalyser, ReportsAJointHeldOffItsTarget) {
+  auto states = standing(1000);
+  for (auto& s : states) {
+    s.q.setZero();
+    s.q[4] = 0.02;  // L2 femur 0.02 rad off (the kit's desired motion is all zero)
+  }
+  auto a = analyser("tracking", "{skip: 0}");
+  const auto out = kit::run_analyser(*a, kit::reference_hexapod(), states);
+  EXPECT_NEAR(number(out.summary, "rms_angle_error.L2_femur"), 0.02, 1e-12);
+  EXPECT_NEAR(number(out.summary, "rms_angle_error.L1_coxa"), 0.0, 1e-12);
+  EXPECT_NEAR(number(out.summary, "peak_angle_error_all"), 0.02, 1e-12);
+}
+
+// A static stance simulated in ODE: the joints' sensed torques are the static balance of
+// the sensed foot forces and link weights, so the two agree closely (the model's torque,
+// with the finite-differenced joint accelerations, less so).
+TEST(ReactionTorques, EqualTheSensedTorquesInAStaticStance) {
+  const fs::path out =
+      fs::temp_directory_path() / ("gaitlab_reaction_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const PipelineConfig c =
+      load_pipeline_config(std::string(GAITLAB_SOURCE_DIR) + "/configs/examples/stand_ode.yaml",
+                           {parse_override("analysers=[{type: analyser.reaction_torques}, {type: "
+                                           "analyser.reaction_torques, params: {form: chapter}}]"),
+                            parse_override("task.duration=2")},
+                           default_plugin_folders());
+  ASSERT_TRUE(run_pipeline(c, {out.string()}).completed);
+  std::ifstream in(out / "summary.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto s = nlohmann::json::parse(text.str());
+  const auto& full = s["analyser.reaction_torques"];
+  EXPECT_LT(full["reaction_vs_sensed"]["stance"]["rms_all"].get<double>(), 1e-4);
+  // The model adds M q̈ + H with the engine's finite-differenced accelerations.
+  EXPECT_LT(full["model_vs_sensed"]["stance"]["rms_all"].get<double>(), 0.01);
+  // The chapter's form leaves out the weight of the links beyond each joint's own.
+  const auto& chapter = s["analyser.reaction_torques#2"];
+  EXPECT_EQ(chapter["form"], "chapter");
+  EXPECT_GT(chapter["reaction_vs_sensed"]["stance"]["rms"]["L1_femur"].get<double>(), 0.02);
+  EXPECT_LT(chapter["reaction_vs_sensed"]["stance"]["rms"]["L1_tibia"].get<double>(), 1e-4);
+  fs::remove_all(out);
+}
+
+// Steady-state gain of a sinusoid through the filter vs |H| from the analytic response.
+double measured_gain(const Butterworth& f, double frequency, double fs, bool zero_phase) {
+  const int n = static_cast<int>(20 * fs);
+  std::vector<double> x(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    x[static_cast<std::size_t>(i)] = std::sin(2 * std::numbers::pi * frequency * i / fs);
+  const std::vector<double> y = zero_phase ? f.filter_zero_phase(x) : f.filter(x);
+  // Least-squares fit of a sin + b cos over the middle half (transients gone).
+  double ss = 0, sc = 0, cc = 0, ys = 0, yc = 0;
+  for (int i = n / 4; i < 3 * n / 4; ++i) {
+    const double a = 2 * std::numbers::pi * frequency * i / fs;
+    const double si = std::sin(a), co = std::cos(a), v = y[static_cast<std::size_t>(i)];
+    ss += si * si;
+    sc += si * co;
+    cc += co * co;
+    ys += v * si;
+    yc += v * co;
+  }
+  const double det = ss * cc - sc * sc;
+  const double a = (ys * cc - yc * sc) / det, b = (yc * ss - ys * sc) / det;
+  if (zero_phase) {
+    EXPECT_NEAR(b, 0.0, 1e-6) << "a zero-phase filter shifts no phase";
+  }
+  return std::hypot(a, b);
+}
+
+TEST(Butterworth, MatchesItsAnalyticFrequencyResponse) {
+  const double fs = 200;
+  for (const ButterworthSpec spec : {ButterworthSpec{6, FilterBand::LowPass, 10, 0, fs},
+                                     ButterworthSpec{3, FilterBand::LowPass, 25, 0, fs},
+                                     ButterworthSpec{6, FilterBand::HighPass, 5, 0, fs},
+                                     ButterworthSpec{4, FilterBand::BandPass, 5, 20, fs}}) {
+    const Butterworth f(spec);
+    for (double frequency : {1.0, 4.0, 8.0, 10.0, 12.0, 20.0, 40.0}) {
+      const double expected = f.magnitude(frequency);
+      EXPECT_NEAR(measured_gain(f, frequency, fs, false), expected, 1e-4 + 1e-3 * expected)
+          << "order " << spec.order << " at " << frequency << " Hz";
+      EXPECT_NEAR(measured_gain(f, frequency, fs, true), expected * expected,
+                  1e-4 + 1e-3 * expected)
+          << "zero phase, order " << spec.order << " at " << frequency << " Hz";
+    }
+  }
+  // The -3 dB point of a low-pass is its cutoff, whatever the order.
+  EXPECT_NEAR(Butterworth({6, FilterBand::LowPass, 10, 0, fs}).magnitude(10), std::sqrt(0.5),
+              1e-12);
+  EXPECT_THROW(Butterworth({6, FilterBand::LowPass, 120, 0, fs}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gaitlab

@@ -1,0 +1,198 @@
+#!/usr/bin/env python3
+"""Plots one gaitlab run folder: the chapter's figures for that run, into RUN/plots/*.png.
+
+  tools/plot_run.py RUN_FOLDER
+
+Reads timeseries.csv (header cells name[unit]), events.csv and summary.json; draws what the
+recorded channels allow (a figure whose channels are missing is skipped):
+  joints.png        desired vs actual joint angles (Fig. 8A-C)
+  torques.png       sensed vs model vs reaction torques (Fig. 8D, 12A, 16A)
+  foot_forces.png   normal vs friction force per foot, slip events marked (Fig. 12B, 16B)
+  attitude.png      roll, pitch, yaw and their rates (Fig. 16C-D)
+  trajectory.png    centre-of-gravity track and speed profile (Fig. 14-15)
+  gait.png          the gait diagram: each leg's swings over time
+Every file is written to a temporary name and renamed, so a killed run leaves no half file.
+`gaitlab run` calls this after a run unless given --no-plots.
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+LEGS = ["L1", "L2", "L3", "R1", "R2", "R3"]
+JOINTS = ["coxa", "femur", "tibia"]
+
+
+def load(folder):
+    with open(os.path.join(folder, "timeseries.csv"), newline="") as f:
+        rows = list(csv.reader(f))
+    names = [h.split("[")[0] for h in rows[0]]
+    data = {n: [float(r[i]) for r in rows[1:]] for i, n in enumerate(names)}
+    events = []
+    path = os.path.join(folder, "events.csv")
+    if os.path.exists(path):
+        with open(path, newline="") as f:
+            events = list(csv.DictReader(f))
+    summary = {}
+    path = os.path.join(folder, "summary.json")
+    if os.path.exists(path):
+        with open(path) as f:
+            summary = json.load(f)
+    return data, events, summary
+
+
+def save(fig, folder, name):
+    os.makedirs(os.path.join(folder, "plots"), exist_ok=True)
+    final = os.path.join(folder, "plots", name)
+    tmp = final + ".tmp.png"
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, final)
+    return final
+
+
+def title(summary, what):
+    run = summary.get("run", {})
+    return "%s: %s, %s, %s" % (what, run.get("gait", "?"), run.get("controller", "?"), run.get("backend", "?"))
+
+
+def joints(d, s, folder):
+    if "L1_coxa_q" not in d:
+        return None
+    fig, axes = plt.subplots(6, 3, figsize=(13, 12), sharex=True)
+    for i, leg in enumerate(LEGS):
+        for j, joint in enumerate(JOINTS):
+            ax = axes[i][j]
+            n = "%s_%s" % (leg, joint)
+            ax.plot(d["time"], d[n + "_q_desired"], label="desired", lw=1)
+            ax.plot(d["time"], d[n + "_q"], label="actual", lw=1, ls="--")
+            ax.set_ylabel(n + " [rad]", fontsize=7)
+    axes[0][0].legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(title(s, "joint motion, desired vs actual"))
+    fig.tight_layout()
+    return save(fig, folder, "joints.png")
+
+
+def torques(d, s, folder):
+    if "L1_coxa_torque" not in d:
+        return None
+    fig, axes = plt.subplots(6, 3, figsize=(13, 12), sharex=True)
+    for i, leg in enumerate(LEGS):
+        for j, joint in enumerate(JOINTS):
+            ax = axes[i][j]
+            n = "%s_%s" % (leg, joint)
+            ax.plot(d["time"], d[n + "_torque"], label="sensed", lw=1)
+            if n + "_model_torque" in d:
+                ax.plot(d["time"], d[n + "_model_torque"], label="model", lw=1, ls="--")
+            if n + "_reaction_torque" in d:
+                ax.plot(d["time"], d[n + "_reaction_torque"], label="reaction", lw=1, ls=":")
+            ax.set_ylabel(n + " [N m]", fontsize=7)
+    axes[0][0].legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(title(s, "joint torques, sensed vs model"))
+    fig.tight_layout()
+    return save(fig, folder, "torques.png")
+
+
+def foot_forces(d, events, s, folder):
+    if "L1_normal_force" not in d:
+        return None
+    fig, axes = plt.subplots(6, 1, figsize=(12, 12), sharex=True)
+    for i, leg in enumerate(LEGS):
+        ax = axes[i]
+        ax.plot(d["time"], d[leg + "_normal_force"], label="normal", lw=1)
+        ax.plot(d["time"], d[leg + "_friction_force"], label="friction", lw=1)
+        for e in events:
+            if e.get("type") == "slip" and e.get("subject") == leg:
+                ax.axvline(float(e["time[s]"]), color="red", lw=0.8, alpha=0.6)
+        ax.set_ylabel(leg + " [N]")
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("time [s] (red: end of a slip)")
+    fig.suptitle(title(s, "foot forces"))
+    fig.tight_layout()
+    return save(fig, folder, "foot_forces.png")
+
+
+def attitude(d, s, folder):
+    if "roll" not in d:
+        return None
+    fig, axes = plt.subplots(2, 1, figsize=(11, 7), sharex=True)
+    for n in ["roll", "pitch", "yaw"]:
+        axes[0].plot(d["time"], d[n], label=n, lw=1)
+    for n in ["roll_rate", "pitch_rate", "yaw_rate"]:
+        axes[1].plot(d["time"], d[n], label=n, lw=1)
+    axes[0].set_ylabel("[rad]")
+    axes[1].set_ylabel("[rad/s]")
+    axes[1].set_xlabel("time [s]")
+    axes[0].legend(fontsize=8)
+    axes[1].legend(fontsize=8)
+    fig.suptitle(title(s, "body attitude and rates"))
+    fig.tight_layout()
+    return save(fig, folder, "attitude.png")
+
+
+def trajectory(d, s, folder):
+    x, y = ("cog_x", "cog_y") if "cog_x" in d else ("body_x", "body_y")
+    fig, axes = plt.subplots(2, 1, figsize=(11, 7))
+    axes[0].plot(d[x], d[y], lw=1)
+    axes[0].set_xlabel("x [m]")
+    axes[0].set_ylabel("y [m]")
+    axes[0].set_title("centre-of-gravity track" if x == "cog_x" else "body track")
+    if "cog_speed" in d:
+        axes[1].plot(d["time"], d["cog_speed"], lw=1)
+        axes[1].set_ylabel("speed [m/s]")
+    axes[1].set_xlabel("time [s]")
+    fig.suptitle(title(s, "trajectory"))
+    fig.tight_layout()
+    return save(fig, folder, "trajectory.png")
+
+
+def gait(d, s, folder):
+    if "L1_swing" not in d:
+        return None
+    fig, ax = plt.subplots(figsize=(12, 3.5))
+    t = d["time"]
+    for i, leg in enumerate(LEGS):
+        sw = d[leg + "_swing"]
+        start = None
+        for k in range(len(t)):
+            if sw[k] > 0.5 and start is None:
+                start = t[k]
+            if (sw[k] <= 0.5 or k == len(t) - 1) and start is not None:
+                ax.broken_barh([(start, t[k] - start)], (i - 0.4, 0.8), color="black")
+                start = None
+    ax.set_yticks(range(len(LEGS)))
+    ax.set_yticklabels(LEGS)
+    ax.set_xlabel("time [s] (black: in the air)")
+    ax.set_title(title(s, "gait diagram"))
+    fig.tight_layout()
+    return save(fig, folder, "gait.png")
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__.strip().splitlines()[2].strip(), file=sys.stderr)
+        return 2
+    folder = sys.argv[1]
+    try:
+        d, events, s = load(folder)
+    except (OSError, ValueError, IndexError) as e:
+        print("plot_run: %s: cannot read the run: %s" % (folder, e), file=sys.stderr)
+        return 1
+    made = [p for p in [joints(d, s, folder), torques(d, s, folder), foot_forces(d, events, s, folder),
+                        attitude(d, s, folder), trajectory(d, s, folder), gait(d, s, folder)] if p]
+    for p in made:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
