@@ -12,7 +12,7 @@ namespace {
 
 class StabilityAnalyser : public gaitlab::Analyser {
  public:
-  explicit StabilityAnalyser(const gaitlab::Params& p) : min_feet_(p.integer("min_feet")) {}
+  explicit StabilityAnalyser(const gaitlab::Params& p) : skip_(p.real("skip")) {}
 
   void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
     robot_ = &context.robot;
@@ -35,9 +35,9 @@ class StabilityAnalyser : public gaitlab::Analyser {
     const double dt = samples_ > 0 ? s.time - last_time_ : 0.0;
     last_time_ = s.time;
     ++samples_;
-    // Before enough feet are down (the first steps of a run) the margin says nothing.
-    if (static_cast<std::int64_t>(support_.size()) < min_feet_ && !seen_support_) return;
-    seen_support_ = true;
+    // While the robot settles onto its feet at the start the margin says nothing: it lands
+    // on one side first (-0.18 m at 0.02 s on the default walk).
+    if (s.time < skip_) return;
     min_margin_ = std::min(min_margin_, margin);
     sum_ += margin;
     ++counted_;
@@ -60,19 +60,19 @@ class StabilityAnalyser : public gaitlab::Analyser {
   }
 
  private:
-  std::int64_t min_feet_;
+  double skip_;
   const gaitlab::RobotModel* robot_ = nullptr;
   int margin_channel_ = -1, support_channel_ = -1;
   std::vector<Eigen::Vector2d> support_;
   double min_margin_ = 1e9, sum_ = 0, negative_time_ = 0, last_time_ = 0;
   std::size_t samples_ = 0, counted_ = 0;
   std::int64_t events_ = 0;
-  bool unstable_ = false, seen_support_ = false;
+  bool unstable_ = false;
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {
-    gaitlab::integer_param("min_feet", "3", 0, 64,
-                           "the statistics start once this many feet have first touched down"),
+    gaitlab::real_param("skip", "0.5", 0.0, 1e6, "s",
+                        "the statistics leave out this first settling time"),
 };
 
 }  // namespace

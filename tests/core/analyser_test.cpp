@@ -92,7 +92,7 @@ TEST(StabilityAnalyser, MarginOverAndOffTheSupport) {
     for (int leg : {1, 3, 5}) states[i].feet[static_cast<std::size_t>(leg)].in_contact = false;
     states[i].body.position.x() = i < 5 ? 0.0 : 0.3;
   }
-  auto a = analyser("stability");
+  auto a = analyser("stability", "{skip: 0}");
   const auto out = kit::run_analyser(*a, robot, states);
   std::vector<Eigen::Vector2d> support;
   for (int leg : {0, 2, 4})

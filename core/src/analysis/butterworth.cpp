@@ -18,15 +18,17 @@ Butterworth::Butterworth(const ButterworthSpec& spec) : spec_(spec) {
   if (spec.order < 1 || spec.order > 16) throw std::invalid_argument("filter order must be 1..16");
   const double nyquist = 0.5 * spec.sample_rate;
   const auto check = [&](double f) {
-    if (!(f > 0 && f < nyquist))
+    if (!(f > 0 && f < nyquist)) {
       throw std::invalid_argument("filter cutoff " + std::to_string(f) + " Hz is not in (0, " +
                                   std::to_string(nyquist) + ") Hz");
+    }
   };
   check(spec.cutoff);
   if (spec.band == FilterBand::BandPass) {
     check(spec.upper_cutoff);
-    if (!(spec.upper_cutoff > spec.cutoff))
+    if (!(spec.upper_cutoff > spec.cutoff)) {
       throw std::invalid_argument("band-pass: the upper cutoff must be above the lower");
+    }
     design(FilterBand::HighPass, spec.cutoff);
     design(FilterBand::LowPass, spec.upper_cutoff);
   } else {
