@@ -61,45 +61,38 @@ def title(summary, what):
     return "%s: %s, %s, %s" % (what, run.get("gait", "?"), run.get("controller", "?"), run.get("backend", "?"))
 
 
-def joints(d, s, folder):
-    if "L1_coxa_q" not in d:
-        return None
+def joint_grid(d, s, folder, name, what, unit, curves):
+    """One panel per joint (legs down, joints across); curves: (channel suffix, label, style)."""
     fig, axes = plt.subplots(6, 3, figsize=(13, 12), sharex=True)
     for i, leg in enumerate(LEGS):
         for j, joint in enumerate(JOINTS):
             ax = axes[i][j]
             n = "%s_%s" % (leg, joint)
-            ax.plot(d["time"], d[n + "_q_desired"], label="desired", lw=1)
-            ax.plot(d["time"], d[n + "_q"], label="actual", lw=1, ls="--")
-            ax.set_ylabel(n + " [rad]", fontsize=7)
+            for suffix, label, style in curves:
+                if n + suffix in d:
+                    ax.plot(d["time"], d[n + suffix], label=label, lw=1, ls=style)
+            ax.set_ylabel("%s [%s]" % (n, unit), fontsize=7)
     axes[0][0].legend(fontsize=7)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
-    fig.suptitle(title(s, "joint motion, desired vs actual"))
+    fig.suptitle(title(s, what))
     fig.tight_layout()
-    return save(fig, folder, "joints.png")
+    return save(fig, folder, name)
+
+
+def joints(d, s, folder):
+    if "L1_coxa_q" not in d:
+        return None
+    return joint_grid(d, s, folder, "joints.png", "joint motion, desired vs actual", "rad",
+                      [("_q_desired", "desired", "-"), ("_q", "actual", "--")])
 
 
 def torques(d, s, folder):
     if "L1_coxa_torque" not in d:
         return None
-    fig, axes = plt.subplots(6, 3, figsize=(13, 12), sharex=True)
-    for i, leg in enumerate(LEGS):
-        for j, joint in enumerate(JOINTS):
-            ax = axes[i][j]
-            n = "%s_%s" % (leg, joint)
-            ax.plot(d["time"], d[n + "_torque"], label="sensed", lw=1)
-            if n + "_model_torque" in d:
-                ax.plot(d["time"], d[n + "_model_torque"], label="model", lw=1, ls="--")
-            if n + "_reaction_torque" in d:
-                ax.plot(d["time"], d[n + "_reaction_torque"], label="reaction", lw=1, ls=":")
-            ax.set_ylabel(n + " [N m]", fontsize=7)
-    axes[0][0].legend(fontsize=7)
-    for ax in axes[-1]:
-        ax.set_xlabel("time [s]")
-    fig.suptitle(title(s, "joint torques, sensed vs model"))
-    fig.tight_layout()
-    return save(fig, folder, "torques.png")
+    return joint_grid(d, s, folder, "torques.png", "joint torques, sensed vs model", "N m",
+                      [("_torque", "sensed", "-"), ("_model_torque", "model", "--"),
+                       ("_reaction_torque", "reaction", ":")])
 
 
 def foot_forces(d, events, s, folder):

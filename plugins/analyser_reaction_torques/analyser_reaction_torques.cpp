@@ -18,6 +18,9 @@
 namespace {
 
 constexpr const char* kJoint[3] = {"coxa", "femur", "tibia"};
+// The four comparisons of the summary, in the order of Stats' members.
+constexpr const char* kComparisons[4] = {"reaction_vs_sensed.stance", "reaction_vs_sensed.swing",
+                                         "model_vs_sensed.stance", "model_vs_sensed.swing"};
 
 struct ErrorStats {
   double sum2 = 0, peak = 0;
@@ -107,21 +110,19 @@ class ReactionTorques : public gaitlab::Analyser {
       const Stats& st = stats_[k];
       const ErrorStats* each[4] = {&st.reaction_stance, &st.reaction_swing, &st.model_stance,
                                    &st.model_swing};
-      static const char* const kNames[4] = {"reaction_vs_sensed.stance", "reaction_vs_sensed.swing",
-                                            "model_vs_sensed.stance", "model_vs_sensed.swing"};
+
       for (int m = 0; m < 4; ++m) {
-        out[std::string(kNames[m]) + ".rms." + name(k)] = each[m]->rms();
-        out[std::string(kNames[m]) + ".peak." + name(k)] = each[m]->peak;
+        out[std::string(kComparisons[m]) + ".rms." + name(k)] = each[m]->rms();
+        out[std::string(kComparisons[m]) + ".peak." + name(k)] = each[m]->peak;
         all[m].sum2 += each[m]->sum2;
         all[m].n += each[m]->n;
         all[m].peak = std::max(all[m].peak, each[m]->peak);
       }
     }
-    static const char* const kAll[4] = {"reaction_vs_sensed.stance", "reaction_vs_sensed.swing",
-                                        "model_vs_sensed.stance", "model_vs_sensed.swing"};
+
     for (int m = 0; m < 4; ++m) {
-      out[std::string(kAll[m]) + ".rms_all"] = all[m].rms();
-      out[std::string(kAll[m]) + ".peak_all"] = all[m].peak;
+      out[std::string(kComparisons[m]) + ".rms_all"] = all[m].rms();
+      out[std::string(kComparisons[m]) + ".peak_all"] = all[m].peak;
     }
     return out;
   }

@@ -321,16 +321,4 @@ RawGrid read_heightmap(const std::string& bytes, const std::string& name) {
   fail(name, 0, 0, "unknown heightmap format '" + ext + "' (known: .png, .pgm, .asc, .csv)");
 }
 
-std::string read_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) fail(path, 0, 0, "file not found");
-  const auto size = std::filesystem::file_size(path, ec);
-  if (size > (1ull << 31)) fail(path, 0, 0, "file is larger than 2 GiB");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, 0, 0, "cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace gaitlab::heightmap

@@ -29,7 +29,4 @@ inline constexpr int kMaxSide = 16384;
 // naming the file, and the line:column for text formats, on anything malformed.
 RawGrid read_heightmap(const std::string& bytes, const std::string& name);
 
-// The whole file, or an InputError naming it.
-std::string read_file(const std::string& path);
-
 }  // namespace gaitlab::heightmap

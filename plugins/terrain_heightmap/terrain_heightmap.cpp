@@ -12,6 +12,8 @@
 
 namespace {
 
+constexpr std::uintmax_t kMaxFileBytes = 1ull << 31;  // 2 GiB
+
 class HeightmapTerrain : public gaitlab::TerrainSource {
  public:
   explicit HeightmapTerrain(const gaitlab::Params& p) : params_(p) {
@@ -25,7 +27,7 @@ class HeightmapTerrain : public gaitlab::TerrainSource {
   gaitlab::Heightfield produce(const gaitlab::TerrainRequest&) override {
     const std::string& file = params_.text("file");
     const gaitlab::heightmap::RawGrid g =
-        gaitlab::heightmap::read_heightmap(gaitlab::heightmap::read_file(file), file);
+        gaitlab::heightmap::read_heightmap(gaitlab::read_terrain_file(file, kMaxFileBytes), file);
     double resolution = params_.real("resolution");
     if (resolution == 0) {
       if (!g.cell_size) {

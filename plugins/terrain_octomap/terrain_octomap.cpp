@@ -29,16 +29,6 @@ constexpr std::uint64_t kMaxVoxels = 64ull * 1024 * 1024;
 
 enum Voxel : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
 
-std::string read_bytes(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw gaitlab::InputError({path, 0, 0}, "", "file not found");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::unique_ptr<octomap::OcTree> read_tree(const std::string& bytes, const std::string& file) {
   const auto checked = gaitlab::octree::check_octree_file(bytes, file);
   std::istringstream stream(bytes);
@@ -72,7 +62,7 @@ class OctomapTerrain : public gaitlab::TerrainSource {
 
   gaitlab::Heightfield produce(const gaitlab::TerrainRequest&) override {
     const std::string& file = params_.text("file");
-    const auto tree = read_tree(read_bytes(file), file);
+    const auto tree = read_tree(gaitlab::read_terrain_file(file), file);
     try {
       return surface_of(*tree);
     } catch (const std::invalid_argument& e) {

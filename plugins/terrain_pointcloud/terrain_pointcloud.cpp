@@ -32,16 +32,6 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-std::string read_bytes(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw gaitlab::InputError({path, 0, 0}, "", "file not found");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // One coordinate of point i from PCL's raw blob, as double.
 double coordinate(const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& f, std::size_t i) {
   const std::uint8_t* p = blob.data.data() + i * blob.point_step + f.offset;
@@ -67,7 +57,7 @@ class PointCloudTerrain : public gaitlab::TerrainSource {
 
   gaitlab::Heightfield produce(const gaitlab::TerrainRequest&) override {
     const std::string& file = params_.text("file");
-    gaitlab::cloud::check_cloud_header(read_bytes(file), file);
+    gaitlab::cloud::check_cloud_header(gaitlab::read_terrain_file(file), file);
     pcl::PCLPointCloud2 blob;
     int status = -1;
     try {

@@ -3,13 +3,31 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 
+#include "gaitlab/config/diagnostics.hpp"
 #include "gaitlab/config/format.hpp"
 
 namespace gaitlab {
+
+std::string read_terrain_file(const std::string& path, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError({path, 0, 0}, "", "file not found");
+  if (std::filesystem::file_size(path, ec) > max_bytes) {
+    throw InputError({path, 0, 0}, "",
+                     "file is larger than " + std::to_string(max_bytes) + " bytes");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, 0, 0}, "", "cannot be read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 void fill_unmeasured(int nx, int ny, std::vector<double>& heights,
                      const std::vector<std::uint8_t>& measured) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,11 @@ struct TerrainStatistics {
 };
 TerrainStatistics terrain_statistics(const Heightfield& terrain);
 std::string to_text(const TerrainStatistics& s);
+
+// A terrain file's bytes, or an InputError naming it (not found, larger than `max_bytes`,
+// unreadable). Every file-reading terrain plugin reads through this.
+std::string read_terrain_file(
+    const std::string& path, std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max());
 
 // Applies a terrain plugin's "outside" and "outside_height" params (see the macro below).
 void apply_outside_policy(Heightfield& terrain, const Params& params);
