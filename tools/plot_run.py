@@ -11,7 +11,8 @@ recorded channels allow (a figure whose channels are missing is skipped):
   attitude.png      roll, pitch, yaw and their rates (Fig. 16C-D)
   trajectory.png    centre-of-gravity track and speed profile (Fig. 14-15)
   gait.png          the gait diagram: each leg's swings over time
-Every file is written to a temporary name and renamed, so a killed run leaves no half file.
+Every file is written unnamed and named when complete (plotkit.py): a killed run leaves no
+half file.
 `gaitlab run` calls this after a run unless given --no-plots.
 """
 import csv
@@ -19,9 +20,8 @@ import json
 import os
 import sys
 
-import matplotlib
+from plotkit import save  # first: it selects matplotlib's headless backend
 
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 LEGS = ["L1", "L2", "L3", "R1", "R2", "R3"]
@@ -44,16 +44,6 @@ def load(folder):
         with open(path) as f:
             summary = json.load(f)
     return data, events, summary
-
-
-def save(fig, folder, name):
-    os.makedirs(os.path.join(folder, "plots"), exist_ok=True)
-    final = os.path.join(folder, "plots", name)
-    tmp = final + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    os.replace(tmp, final)
-    return final
 
 
 def title(summary, what):

@@ -1,9 +1,11 @@
 find_package(PNG REQUIRED)
-add_executable(gaitlab main.cpp terrain_convert.cpp)
+add_executable(gaitlab main.cpp study.cpp terrain_convert.cpp)
 target_link_libraries(gaitlab PRIVATE gaitlab_core CLI11::CLI11 spdlog::spdlog PNG::PNG gaitlab_warnings)
 # Find libgaitlab_core (and through it the built-in plugins) next to the binary once installed.
 set_target_properties(gaitlab PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS gaitlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-target_compile_definitions(gaitlab PRIVATE
-  GAITLAB_SOURCE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_run.py")
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab)
+# The plotting scripts: found in share/gaitlab once installed, else in the source tree.
+target_compile_definitions(gaitlab PRIVATE GAITLAB_SOURCE_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_run.py ${PROJECT_SOURCE_DIR}/tools/plot_study.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab)
+install(FILES ${PROJECT_SOURCE_DIR}/tools/plotkit.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab)

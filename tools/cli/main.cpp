@@ -1,4 +1,4 @@
-// The gaitlab command: plugins, validate, run.
+// The gaitlab command: plugins, validate, run, study, terrain.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -16,6 +16,7 @@
 #include "gaitlab/plugin/terrain_source.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 #include "gaitlab/version.hpp"
+#include "study.hpp"
 #include "terrain_convert.hpp"
 
 namespace {
@@ -100,16 +101,22 @@ gaitlab::Heightfield load_terrain(const std::string& source,
   return gaitlab::create_plugin<gaitlab::TerrainSource>(module, p)->produce({0});
 }
 
-// The plotting script: installed beside the share/gaitlab configs, or in the source tree.
-std::string plot_script() {
+// The plotting scripts' folder: share/gaitlab once installed, else the source tree's tools/.
+std::string tools_dir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path installed =
-        exe.parent_path().parent_path() / "share" / "gaitlab" / "plot_run.py";
-    if (fs::exists(installed, ec)) return installed.string();
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "gaitlab";
+    if (fs::exists(installed / "plot_run.py", ec)) return installed.string();
   }
-  return GAITLAB_SOURCE_PLOT_SCRIPT;
+  return GAITLAB_SOURCE_TOOLS_DIR;
+}
+
+// Debian's interpreter first: python3-matplotlib is installed for it, not for whatever
+// other python3 may come first on PATH.
+std::string plot_python() {
+  std::error_code ec;
+  return fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
 }
 
 std::string shell_quote(const std::string& s) {
@@ -120,12 +127,9 @@ std::string shell_quote(const std::string& s) {
 
 // Plots are a convenience on top of the run's files: a missing matplotlib is a warning.
 void plot_run(const std::string& folder) {
-  // Debian's interpreter first: python3-matplotlib is installed for it, not for whatever
-  // other python3 may come first on PATH.
-  std::error_code ec;
-  const std::string python = fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
-  const std::string command =
-      python + " " + shell_quote(plot_script()) + " " + shell_quote(folder) + " > /dev/null";
+  const std::string command = plot_python() + " " +
+                              shell_quote((fs::path(tools_dir()) / "plot_run.py").string()) + " " +
+                              shell_quote(folder) + " > /dev/null";
   if (std::system(command.c_str()) != 0) {
     spdlog::warn("no plots for {}: tools/plot_run.py failed (is python3-matplotlib installed?)",
                  folder);
@@ -162,6 +166,17 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "run folder (default: a new folder under output.folder)");
   bool no_plots = false;
   run->add_flag("--no-plots", no_plots, "skip plots/*.png (tools/plot_run.py, matplotlib)");
+
+  gaitlab::cli::StudyOptions study_options;
+  auto* study = app.add_subcommand(
+      "study", "run a grid of variations of a config in parallel; compare them in one table");
+  study->add_option("STUDY", study_options.study_file, "study file (YAML)")->required();
+  study->add_option("--set", sets, "override key.path=value in every run (repeatable)");
+  study->add_option("--out", study_options.out_dir,
+                    "study folder (default: a new folder under the study's output.folder)");
+  study->add_option("-j,--jobs", study_options.jobs, "runs at a time (default: one per core)");
+  bool no_study_plots = false;
+  study->add_flag("--no-plots", no_study_plots, "skip the runs' and the study's plots");
 
   auto* terrain = app.add_subcommand("terrain", "terrain tools");
   terrain->require_subcommand(1);
@@ -207,6 +222,13 @@ int main(int argc, char** argv) {
           load_terrain(terrain_source, terrain_params, overrides), terrain_source, terrain_output);
       std::cout << terrain_output << "\n" << sidecar << "\n";
       return 0;
+    }
+    if (study->parsed()) {
+      study_options.overrides = parse_overrides(sets);
+      study_options.plots = !no_study_plots;
+      study_options.plot_python = plot_python();
+      study_options.tools_dir = tools_dir();
+      return gaitlab::cli::run_study(study_options);
     }
     if (plugins->parsed())
       return describe->parsed() ? describe_plugin(describe_type) : list_plugins();

@@ -10,33 +10,83 @@
 
 #include "gaitlab/config/format.hpp"
 
+namespace fs = std::filesystem;
+
 namespace gaitlab {
 
-void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string temp = path + ".partial";
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(path + ": cannot be written: " + std::strerror(errno));
+namespace {
+std::runtime_error file_error(const std::string& path, const std::string& what) {
+  return std::runtime_error(path + ": " + what + ": " + std::strerror(errno));
+}
+// ".NAME<suffix>" (appended piece by piece: GCC 12 warns falsely on "." + string).
+std::string hidden_name(const std::string& path, const std::string& suffix) {
+  std::string name(1, '.');
+  name += fs::path(path).filename().string();
+  name += suffix;
+  return name;
+}
+}  // namespace
+
+UnnamedFile::UnnamedFile(std::string path) : path_(std::move(path)) {
+  fs::path folder = fs::path(path_).parent_path();
+  if (folder.empty()) folder = ".";
+  fd_ = ::open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
+  if (fd_ < 0 && (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL)) {
+    fallback_ = (folder / hidden_name(path_, ".partial")).string();
+    fd_ = ::open(fallback_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  }
+  if (fd_ < 0) throw file_error(path_, "cannot be written");
+}
+
+UnnamedFile::~UnnamedFile() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!fallback_.empty()) ::unlink(fallback_.c_str());
+}
+
+void UnnamedFile::write(std::string_view content) {
   std::size_t done = 0;
   while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    const ssize_t n = ::write(fd_, content.data() + done, content.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(temp.c_str());
-      throw std::runtime_error(path + ": write failed: " + why);
+      throw file_error(path_, "write failed");
     }
     done += static_cast<std::size_t>(n);
   }
-  // fsync before rename: otherwise a crash can leave the new name pointing at empty data.
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    ::unlink(temp.c_str());
-    throw std::runtime_error(path + ": cannot be flushed: " + std::strerror(errno));
+}
+
+void UnnamedFile::publish() {
+  // fsync before naming: otherwise a crash can leave the name pointing at empty data.
+  if (::fsync(fd_) != 0) throw file_error(path_, "cannot be flushed");
+  if (!fallback_.empty()) {
+    if (::rename(fallback_.c_str(), path_.c_str()) != 0)
+      throw file_error(path_, "cannot be renamed into place");
+    fallback_.clear();
+    return;
   }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    ::unlink(temp.c_str());
-    throw std::runtime_error(path + ": cannot be renamed into place: " + std::strerror(errno));
+  // An O_TMPFILE file is named through /proc (linkat with AT_EMPTY_PATH needs a
+  // capability). linkat does not replace, so an existing name is replaced by a rename of a
+  // second, hidden link: the file is complete under either name at every moment.
+  const std::string self = "/proc/self/fd/" + std::to_string(fd_);
+  if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, path_.c_str(), AT_SYMLINK_FOLLOW) == 0) return;
+  if (errno != EEXIST) throw file_error(path_, "cannot be named");
+  const std::string hidden =
+      (fs::path(path_).parent_path() /
+       hidden_name(path_, std::string(1, '.').append(std::to_string(::getpid())).append(".new")))
+          .string();
+  ::unlink(hidden.c_str());
+  if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, hidden.c_str(), AT_SYMLINK_FOLLOW) != 0)
+    throw file_error(path_, "cannot be named");
+  if (::rename(hidden.c_str(), path_.c_str()) != 0) {
+    ::unlink(hidden.c_str());
+    throw file_error(path_, "cannot be renamed into place");
   }
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  UnnamedFile file(path);
+  file.write(content);
+  file.publish();
 }
 
 int TimeSeries::declare(const std::string& name, const std::string& unit) {

@@ -3,11 +3,35 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gaitlab/plugin/analyser.hpp"
 
 namespace gaitlab {
+
+// A file that has no name until it is complete. It is opened unnamed in its folder
+// (O_TMPFILE), so a process killed while writing it leaves nothing behind; publish() flushes
+// it and gives it its name, replacing any file of that name. On a file system without
+// O_TMPFILE it falls back to a hidden ".NAME.partial" renamed into place (a kill then can
+// leave that hidden name behind, never a half file under the real one).
+class UnnamedFile {
+ public:
+  // `path` is the name the file will get; throws std::runtime_error naming it.
+  explicit UnnamedFile(std::string path);
+  ~UnnamedFile();
+  UnnamedFile(const UnnamedFile&) = delete;
+  UnnamedFile& operator=(const UnnamedFile&) = delete;
+
+  int fd() const { return fd_; }
+  void write(std::string_view content);
+  void publish();
+
+ private:
+  std::string path_;
+  std::string fallback_;  // the named temporary, when O_TMPFILE is not available
+  int fd_ = -1;
+};
 
 // Writes `content` to `path` atomically; throws std::runtime_error naming the file.
 void write_file_atomically(const std::string& path, const std::string& content);

@@ -1,0 +1,98 @@
+// A study: a grid of variations of one base pipeline config, each run in its own folder,
+// compared in one table. The study file:
+//
+//   name: wave_vs_ripple                      (optional; default: the file's stem)
+//   base: ../seed/test3_rough_wave.yaml       (relative to the study file)
+//   set: {task.duration: 90}                  (optional: overrides for every run)
+//   vary:                                     (the grid, first key slowest)
+//     gait.type: [gait.wave, gait.ripple]     (a list of values: each labelled by its text)
+//     task.seed: [1, 2, 3]
+//     terrain:                                (or a map label -> value)
+//       rubble: {type: terrain.pointcloud, params: {file: ../../terrains/rubble_field.pcd}}
+//   repeat_over: task.seed                    (optional: the axis averaged over, mean ± sd)
+//   metrics:                                  (optional: study.md's columns and the plots)
+//     - {key: analyser.trajectory.mean_speed, label: speed, unit: m/s}
+//   output: {folder: ../../runs/studies}      (optional; relative to the study file)
+//
+// Keys of `set` and `vary` are `--set` key paths and their values are applied exactly as
+// `gaitlab run BASE --set key=value` would, so paths inside them resolve against the base
+// config's folder.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/config/pipeline_config.hpp"
+
+namespace gaitlab {
+
+struct StudyAxis {
+  std::string key;                  // "gait.type"
+  std::vector<std::string> labels;  // "gait.wave"; a label of a map entry as given
+  std::vector<std::string> values;  // YAML text of each value
+  std::vector<SourceLocation> places;
+};
+
+struct StudyMetric {
+  std::string key;  // a summary.json path, objects joined by '.'
+  std::string label;
+  std::string unit;
+};
+
+struct StudyConfig {
+  std::string file;  // the study file, as given
+  std::string name;
+  std::string base;  // absolute
+  std::vector<Override> fixed;
+  std::vector<SourceLocation> fixed_places;
+  std::vector<StudyAxis> axes;
+  std::string repeat_over;  // an axis key, or empty
+  std::vector<StudyMetric> metrics;
+  std::string output_folder;  // absolute
+};
+
+// One point of the grid.
+struct StudyRun {
+  std::string name;                 // folder name: "03_gait.wave_physics.ode_2"
+  std::vector<std::string> labels;  // one per axis
+  std::vector<Override> overrides;  // the study's `set`, then this point's values
+};
+
+// Reads and checks a study file; throws InputError with every error, at its line:column.
+StudyConfig load_study_config(const std::string& path);
+
+// The grid, first axis slowest, each run after the study's and the command line's
+// overrides (`extra`, applied last).
+std::vector<StudyRun> expand_study(const StudyConfig& study, const std::vector<Override>& extra);
+
+// Loads every run's pipeline config, so that no run starts before all are known good.
+// Errors in a value the study gave point at that value in the study file.
+void validate_study(const StudyConfig& study, const std::vector<StudyRun>& runs,
+                    const std::vector<std::string>& plugin_folders);
+
+// Every number and boolean leaf of a summary.json's text, keyed by its path ("run.fell",
+// "analyser.slip.legs.L1.slips"), in the file's order; throws std::runtime_error when the
+// text is not JSON.
+std::vector<std::pair<std::string, double>> flatten_summary(const std::string& json_text);
+
+// How one run ended, for the table.
+struct StudyOutcome {
+  StudyRun run;
+  std::string folder;
+  std::string status;  // "completed", "failed (exit N)", "no summary"
+  std::vector<std::pair<std::string, double>> values;  // flatten_summary of its summary.json
+};
+
+// study.csv: a row per run: name, one column per axis, status, then every flattened value
+// any run has (empty where a run lacks it).
+std::string study_csv(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes);
+// study.md: the metrics per run, and with repeat_over their mean ± sd per other point.
+std::string study_markdown(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes,
+                           const std::string& command);
+// study.json: what tools/plot_study.py needs (axes, metrics, runs and their folders).
+std::string study_json(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes);
+
+}  // namespace gaitlab

@@ -1,0 +1,436 @@
+#include "gaitlab/study/study.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "gaitlab/config/format.hpp"
+#include "gaitlab/config/yaml_source.hpp"
+
+namespace gaitlab {
+namespace fs = std::filesystem;
+namespace {
+
+// More runs than this is a typo in a grid, not a study for one machine.
+constexpr std::size_t kMaxRuns = 10000;
+
+std::string flow_text(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+// A folder name made of the labels: letters, digits, '.', '-' kept; anything else is '-'.
+std::string folder_safe(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '.' || c == '-';
+    out += keep ? c : '-';
+  }
+  return out.substr(0, 60);
+}
+
+// The metrics a study shows when it names none: one or two per analyser.
+std::vector<StudyMetric> default_metrics() {
+  return {
+      {"analyser.trajectory.mean_speed", "speed", "m/s"},
+      {"analyser.trajectory.max_lateral_deviation", "max lateral", "m"},
+      {"run.arrived", "arrived", ""},
+      {"run.fell", "fell", ""},
+      {"analyser.slip.slips", "slips", ""},
+      {"analyser.slip.slip_distance", "slip distance", "m"},
+      {"analyser.attitude.roll_rms", "roll RMS", "rad"},
+      {"analyser.attitude.pitch_rms", "pitch RMS", "rad"},
+      {"analyser.stability.min_margin", "min margin", "m"},
+      {"analyser.tracking.rms_angle_error_all", "angle error RMS", "rad"},
+      {"analyser.reaction_torques.model_vs_sensed.stance.rms_all", "model-sensed stance", "N m"},
+      {"analyser.reaction_torques.reaction_vs_sensed.stance.rms_all", "reaction-sensed stance",
+       "N m"}};
+}
+
+void flatten(const nlohmann::json& node, const std::string& prefix,
+             std::vector<std::pair<std::string, double>>& out) {
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    const nlohmann::json& v = it.value();
+    if (v.is_object()) {
+      flatten(v, key, out);
+    } else if (v.is_boolean()) {
+      out.emplace_back(key, v.get<bool>() ? 1.0 : 0.0);
+    } else if (v.is_number()) {
+      out.emplace_back(key, v.get<double>());
+    }
+  }
+}
+
+const double* find_value(const StudyOutcome& o, const std::string& key) {
+  for (const auto& [k, v] : o.values) {
+    if (k == key) return &v;
+  }
+  return nullptr;
+}
+
+std::string short_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+std::string header_of(const StudyMetric& m) {
+  return m.unit.empty() ? m.label : m.label + " [" + m.unit + "]";
+}
+
+// Appends " text |", a markdown table cell (piece by piece: GCC 12 warns falsely on
+// "literal" + string).
+void cell(std::string& out, const std::string& text) {
+  out += ' ';
+  out += text;
+  out += " |";
+}
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+StudyConfig load_study_config(const std::string& path) {
+  const YAML::Node root = load_yaml_file(path);
+  if (!root.IsMap()) throw InputError(location_of(path, root), "", "a study must be a map of keys");
+  Diagnostics d;
+  StudyConfig study;
+  study.file = path;
+  const fs::path folder = fs::absolute(path).parent_path();
+  const std::set<std::string> known = {"name",        "base",    "set",   "vary",
+                                       "repeat_over", "metrics", "output"};
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    if (known.count(key) == 0) {
+      d.error(location_of(path, it->first), key,
+              "unknown key (known: name, base, set, vary, repeat_over, metrics, output)");
+    }
+  }
+  study.name = fs::path(path).stem().string();
+  if (root["name"]) read_string(root["name"], path, "name", d, study.name);
+  std::string base;
+  if (!root["base"]) {
+    d.error(location_of(path, root), "base", "is missing: the pipeline config the study varies");
+  } else if (read_string(root["base"], path, "base", d, base)) {
+    study.base = (folder / base).lexically_normal().string();
+    if (!fs::is_regular_file(study.base)) {
+      d.error(location_of(path, root["base"]), "base", "'" + study.base + "' is not a file");
+    }
+  }
+  if (const YAML::Node set = root["set"]) {
+    if (!set.IsMap()) {
+      d.error(location_of(path, set), "set", "must be a map of key.path: value");
+    } else {
+      for (auto it = set.begin(); it != set.end(); ++it) {
+        study.fixed.push_back({it->first.as<std::string>(), flow_text(it->second)});
+        study.fixed_places.push_back(location_of(path, it->second));
+      }
+    }
+  }
+  const YAML::Node vary = root["vary"];
+  if (!vary || !vary.IsMap() || vary.size() == 0) {
+    d.error(location_of(path, vary ? vary : root), "vary",
+            "must be a map of key.path: [values] (or key.path: {label: value})");
+  } else {
+    for (auto it = vary.begin(); it != vary.end(); ++it) {
+      StudyAxis axis;
+      axis.key = it->first.as<std::string>();
+      const YAML::Node values = it->second;
+      const std::string where = "vary." + axis.key;
+      if (values.IsSequence()) {
+        for (const YAML::Node& v : values) {
+          axis.values.push_back(flow_text(v));
+          axis.labels.push_back(v.IsScalar() ? v.Scalar() : flow_text(v));
+          axis.places.push_back(location_of(path, v));
+        }
+      } else if (values.IsMap()) {
+        for (auto v = values.begin(); v != values.end(); ++v) {
+          axis.labels.push_back(v->first.as<std::string>());
+          axis.values.push_back(flow_text(v->second));
+          axis.places.push_back(location_of(path, v->second));
+        }
+      }
+      if (axis.values.empty()) {
+        d.error(location_of(path, values), where, "must be a non-empty list or map of values");
+      }
+      const std::set<std::string> distinct(axis.labels.begin(), axis.labels.end());
+      if (distinct.size() != axis.labels.size()) {
+        d.error(location_of(path, values), where, "has a value twice");
+      }
+      study.axes.push_back(std::move(axis));
+    }
+  }
+  if (const YAML::Node repeat = root["repeat_over"]) {
+    if (read_string(repeat, path, "repeat_over", d, study.repeat_over)) {
+      const bool found = std::any_of(study.axes.begin(), study.axes.end(), [&](const StudyAxis& a) {
+        return a.key == study.repeat_over;
+      });
+      if (!found) {
+        d.error(location_of(path, repeat), "repeat_over",
+                "'" + study.repeat_over + "' is not one of the keys under vary");
+      }
+    }
+  }
+  if (const YAML::Node metrics = root["metrics"]) {
+    if (!metrics.IsSequence()) d.error(location_of(path, metrics), "metrics", "must be a list");
+    for (std::size_t i = 0; metrics.IsSequence() && i < metrics.size(); ++i) {
+      const YAML::Node m = metrics[i];
+      const std::string where = "metrics[" + std::to_string(i) + "]";
+      StudyMetric metric;
+      if (m.IsScalar()) {
+        metric.key = m.Scalar();
+      } else if (m.IsMap() && m["key"]) {
+        read_string(m["key"], path, where + ".key", d, metric.key);
+        if (m["label"]) read_string(m["label"], path, where + ".label", d, metric.label);
+        if (m["unit"]) read_string(m["unit"], path, where + ".unit", d, metric.unit);
+      } else {
+        d.error(location_of(path, m), where, "must be a summary path or {key, label, unit}");
+        continue;
+      }
+      if (metric.label.empty()) metric.label = metric.key;
+      study.metrics.push_back(metric);
+    }
+  } else {
+    study.metrics = default_metrics();
+  }
+  std::string output = "../../runs/studies";
+  if (const YAML::Node out = root["output"]) {
+    if (!out.IsMap() || !out["folder"] || out.size() != 1) {
+      d.error(location_of(path, out), "output", "must be {folder: PATH}");
+    } else {
+      read_string(out["folder"], path, "output.folder", d, output);
+    }
+  }
+  study.output_folder = (folder / output).lexically_normal().string();
+  std::size_t runs = 1;
+  for (const StudyAxis& a : study.axes) runs *= std::max<std::size_t>(1, a.values.size());
+  if (runs > kMaxRuns) {
+    d.error(location_of(path, vary), "vary",
+            "makes " + std::to_string(runs) + " runs; at most " + std::to_string(kMaxRuns));
+  }
+  if (!d.empty()) throw InputError(d);
+  return study;
+}
+
+std::vector<StudyRun> expand_study(const StudyConfig& study, const std::vector<Override>& extra) {
+  std::size_t total = 1;
+  for (const StudyAxis& a : study.axes) total *= a.values.size();
+  const std::size_t width = std::to_string(total).size();
+  std::vector<StudyRun> runs;
+  std::vector<std::size_t> index(study.axes.size(), 0);
+  for (std::size_t n = 0; n < total; ++n) {
+    StudyRun run;
+    run.overrides = study.fixed;
+    std::string name = std::to_string(n + 1);
+    name.insert(0, width - name.size(), '0');
+    for (std::size_t a = 0; a < study.axes.size(); ++a) {
+      const StudyAxis& axis = study.axes[a];
+      run.labels.push_back(axis.labels[index[a]]);
+      run.overrides.push_back({axis.key, axis.values[index[a]]});
+      name += '_';
+      name += folder_safe(axis.labels[index[a]]);
+    }
+    run.overrides.insert(run.overrides.end(), extra.begin(), extra.end());
+    run.name = name;
+    runs.push_back(std::move(run));
+    // The last axis changes fastest.
+    for (std::size_t a = study.axes.size(); a-- > 0;) {
+      if (++index[a] < study.axes[a].values.size()) break;
+      index[a] = 0;
+    }
+  }
+  return runs;
+}
+
+void validate_study(const StudyConfig& study, const std::vector<StudyRun>& runs,
+                    const std::vector<std::string>& plugin_folders) {
+  // Where each value the study gave stands in the study file, by its --set spelling.
+  std::map<std::string, SourceLocation> places;
+  for (std::size_t i = 0; i < study.fixed.size(); ++i) {
+    places["--set " + study.fixed[i].key_path + "=" + study.fixed[i].value] = study.fixed_places[i];
+  }
+  for (const StudyAxis& axis : study.axes) {
+    for (std::size_t i = 0; i < axis.values.size(); ++i) {
+      places["--set " + axis.key + "=" + axis.values[i]] = axis.places[i];
+    }
+  }
+  Diagnostics all;
+  std::set<std::string> seen;
+  for (const StudyRun& run : runs) {
+    try {
+      load_pipeline_config(study.base, run.overrides, plugin_folders);
+    } catch (const InputError& e) {
+      for (Diagnostic diag : e.diagnostics().items()) {
+        const auto place = places.find(diag.where.file);
+        if (place != places.end()) diag.where = place->second;
+        if (seen.insert(diag.str()).second) all.error(diag.where, diag.key_path, diag.message);
+      }
+    }
+  }
+  if (!all.empty()) throw InputError(all);
+}
+
+std::vector<std::pair<std::string, double>> flatten_summary(const std::string& json_text) {
+  const nlohmann::json summary = nlohmann::json::parse(json_text, nullptr, false);
+  if (summary.is_discarded() || !summary.is_object()) {
+    throw std::runtime_error("summary.json is not a JSON object");
+  }
+  nlohmann::json kept = summary;
+  kept.erase("plugins");  // file paths and version texts: in each run's own summary
+  std::vector<std::pair<std::string, double>> out;
+  flatten(kept, "", out);
+  return out;
+}
+
+std::string study_csv(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes) {
+  std::vector<std::string> keys;
+  std::set<std::string> known;
+  for (const StudyOutcome& o : outcomes) {
+    for (const auto& [k, v] : o.values) {
+      if (known.insert(k).second) keys.push_back(k);
+    }
+  }
+  std::string out = "run";
+  for (const StudyAxis& a : study.axes) {
+    out += ',';
+    out += csv_cell(a.key);
+  }
+  out += ",status";
+  for (const std::string& k : keys) {
+    out += ',';
+    out += csv_cell(k);
+  }
+  out += "\n";
+  for (const StudyOutcome& o : outcomes) {
+    out += csv_cell(o.run.name);
+    for (const std::string& label : o.run.labels) {
+      out += ',';
+      out += csv_cell(label);
+    }
+    out += ',';
+    out += csv_cell(o.status);
+    for (const std::string& k : keys) {
+      const double* v = find_value(o, k);
+      out += ",";
+      if (v) out += format_number(*v);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string study_markdown(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes,
+                           const std::string& command) {
+  std::string out = "# Study " + study.name + "\n\n";
+  out += "Base config `" + study.base + "`; ";
+  std::string grid;
+  for (const StudyAxis& a : study.axes) {
+    grid += (grid.empty() ? "" : " × ") + a.key + " (" + std::to_string(a.values.size()) + ")";
+  }
+  out += "grid " + grid + " = " + std::to_string(outcomes.size()) + " runs.\n";
+  out += "Made by `" + command + "`.\n\n## Runs\n\n| run |";
+  for (const StudyAxis& a : study.axes) cell(out, a.key);
+  out += " status |";
+  for (const StudyMetric& m : study.metrics) cell(out, header_of(m));
+  out += "\n|---|";
+  for (std::size_t i = 0; i < study.axes.size() + 1 + study.metrics.size(); ++i) out += "---|";
+  out += "\n";
+  for (const StudyOutcome& o : outcomes) {
+    out += "| " + o.run.name + " |";
+    for (const std::string& label : o.run.labels) cell(out, label);
+    cell(out, o.status);
+    for (const StudyMetric& m : study.metrics) {
+      const double* v = find_value(o, m.key);
+      cell(out, v ? short_number(*v) : "–");
+    }
+    out += "\n";
+  }
+  if (study.repeat_over.empty()) return out;
+
+  // Mean ± sample standard deviation over the repeated axis, per point of the others.
+  std::size_t repeat_axis = 0;
+  while (study.axes[repeat_axis].key != study.repeat_over) ++repeat_axis;
+  std::vector<std::vector<std::string>> groups;
+  std::map<std::vector<std::string>, std::vector<const StudyOutcome*>> members;
+  for (const StudyOutcome& o : outcomes) {
+    std::vector<std::string> group = o.run.labels;
+    group.erase(group.begin() + static_cast<std::ptrdiff_t>(repeat_axis));
+    if (members.count(group) == 0) groups.push_back(group);
+    if (o.status == "completed") members[group].push_back(&o);
+  }
+  out += "\n## Mean ± sd over " + study.repeat_over + " (completed runs)\n\n|";
+  for (std::size_t a = 0; a < study.axes.size(); ++a) {
+    if (a != repeat_axis) cell(out, study.axes[a].key);
+  }
+  out += " n |";
+  for (const StudyMetric& m : study.metrics) cell(out, header_of(m));
+  out += "\n|";
+  for (std::size_t i = 0; i < study.axes.size() + study.metrics.size(); ++i) out += "---|";
+  out += "\n";
+  for (const auto& group : groups) {
+    const auto& runs = members[group];
+    out += "|";
+    for (const std::string& label : group) cell(out, label);
+    cell(out, std::to_string(runs.size()));
+    for (const StudyMetric& m : study.metrics) {
+      std::vector<double> xs;
+      for (const StudyOutcome* o : runs) {
+        if (const double* v = find_value(*o, m.key)) xs.push_back(*v);
+      }
+      if (xs.empty()) {
+        out += " – |";
+        continue;
+      }
+      double mean = 0;
+      for (const double x : xs) mean += x;
+      mean /= static_cast<double>(xs.size());
+      std::string text = short_number(mean);
+      if (xs.size() > 1) {
+        double ss = 0;
+        for (const double x : xs) ss += (x - mean) * (x - mean);
+        text += " ± ";
+        text += short_number(std::sqrt(ss / static_cast<double>(xs.size() - 1)));
+      }
+      cell(out, text);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string study_json(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes) {
+  nlohmann::json j;
+  j["name"] = study.name;
+  j["base"] = study.base;
+  j["repeat_over"] = study.repeat_over;
+  j["axes"] = nlohmann::json::array();
+  for (const StudyAxis& a : study.axes) j["axes"].push_back({{"key", a.key}, {"labels", a.labels}});
+  j["metrics"] = nlohmann::json::array();
+  for (const StudyMetric& m : study.metrics) {
+    j["metrics"].push_back({{"key", m.key}, {"label", m.label}, {"unit", m.unit}});
+  }
+  j["runs"] = nlohmann::json::array();
+  for (const StudyOutcome& o : outcomes) {
+    j["runs"].push_back({{"name", o.run.name},
+                         {"folder", o.folder},
+                         {"labels", o.run.labels},
+                         {"status", o.status}});
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace gaitlab

@@ -1,0 +1,26 @@
+// `gaitlab study STUDY.yaml`: every run of a study's grid as its own `gaitlab run` process,
+// up to `jobs` at a time, then the comparison table and plots (gaitlab/study/study.hpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gaitlab/config/pipeline_config.hpp"
+
+namespace gaitlab::cli {
+
+struct StudyOptions {
+  std::string study_file;
+  std::vector<Override> overrides;  // --set: applied to every run, after the study's
+  std::string out_dir;              // empty: a new folder under the study's output.folder
+  unsigned jobs = 0;                // 0: one per core
+  bool plots = true;
+  std::string plot_python;  // interpreter for tools/plot_*.py
+  std::string tools_dir;    // where plot_run.py and plot_study.py are
+};
+
+// Returns the exit status: 0 when every run completed, 1 otherwise. Throws InputError when
+// the study or any run's config is invalid, before anything runs.
+int run_study(const StudyOptions& options);
+
+}  // namespace gaitlab::cli
