@@ -26,3 +26,8 @@ task:
   control_rate: 1000
 output:
   record_rate: 50
+# The chapter cleans its sensor signals with a 6th-order Butterworth filter: the sensed
+# torques and foot forces get filtered copies (NAME_filtered) next to the raw ones.
+filters:
+  - {channels: "*_coxa_torque *_femur_torque *_tibia_torque *_normal_force *_friction_force",
+     band: low, order: 6, cutoff: 5}

@@ -82,7 +82,8 @@ def torques(d, s, folder):
         return None
     return joint_grid(d, s, folder, "torques.png", "joint torques, sensed vs model", "N m",
                       [("_torque", "sensed", "-"), ("_model_torque", "model", "--"),
-                       ("_reaction_torque", "reaction", ":")])
+                       ("_reaction_torque", "reaction", ":"),
+                       ("_torque_filtered", "sensed, filtered", "-")])
 
 
 def foot_forces(d, events, s, folder):

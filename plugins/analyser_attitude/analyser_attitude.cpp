@@ -43,7 +43,7 @@ class AttitudeAnalyser : public gaitlab::Analyser {
     tilted_ = tilted;
   }
 
-  gaitlab::SummarySection finish() override {
+  gaitlab::SummarySection finish(gaitlab::AnalysisSink& /*sink*/) override {
     const auto rms = [this](double s) { return samples_ ? std::sqrt(s / samples_) : 0.0; };
     return {{"roll_rms", rms(sum2_[0])},
             {"pitch_rms", rms(sum2_[1])},

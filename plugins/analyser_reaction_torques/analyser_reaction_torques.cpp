@@ -102,7 +102,7 @@ class ReactionTorques : public gaitlab::Analyser {
     }
   }
 
-  gaitlab::SummarySection finish() override {
+  gaitlab::SummarySection finish(gaitlab::AnalysisSink& /*sink*/) override {
     gaitlab::SummarySection out;
     out["form"] = std::string(chapter_form_ ? "chapter" : "full");
     ErrorStats all[4];

@@ -2,8 +2,11 @@
 // Coulomb cone, MODEL.md "Slip") and the tangential slip speed while in contact. A slip
 // event runs while a loaded foot's ratio is at least `ratio_threshold` or it creeps faster
 // than `speed_threshold` (engines let feet creep inside the cone, so force alone is not
-// enough); it is raised when it ends, with its duration, peak ratio and distance slipped.
-// Summarises count, slip time and distance per leg and in all (the chapter's Fig. 12B, 16B).
+// enough); slips less than `merge_gap` apart are one event (a creeping foot grips and lets
+// go from one physics step to the next: without this a 2 m walk counts a thousand "slips").
+// An event is raised when it ends, with its duration, peak ratio and distance slipped.
+// Summarises count, slip time, distance and the share of loaded time slipping, per leg and
+// in all (the chapter's Fig. 12B, 16B).
 #include <cmath>
 #include <cstdio>
 
@@ -17,7 +20,8 @@ class SlipAnalyser : public gaitlab::Analyser {
       : ratio_threshold_(p.real("ratio_threshold")),
         speed_threshold_(p.real("speed_threshold")),
         min_force_(p.real("min_normal_force")),
-        friction_(p.real("friction")) {}
+        friction_(p.real("friction")),
+        merge_gap_(p.real("merge_gap")) {}
 
   void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
     robot_ = &context.robot;
@@ -48,8 +52,10 @@ class SlipAnalyser : public gaitlab::Analyser {
       const bool slipping = loaded && (ratio >= ratio_threshold_ || speed > speed_threshold_);
       sink.set(leg.ratio_channel, ratio);
       sink.set(leg.slipping_channel, slipping ? 1.0 : 0.0);
+      if (loaded) leg.loaded_time += dt;
       if (slipping) {
-        if (!leg.slipping) {
+        if (!leg.open) {
+          leg.open = true;
           leg.start = s.time;
           leg.peak = 0;
           leg.distance = 0;
@@ -57,54 +63,67 @@ class SlipAnalyser : public gaitlab::Analyser {
         leg.peak = std::max(leg.peak, ratio);
         leg.distance += speed * dt;
         leg.total_time += dt;
+      } else if (leg.slipping) {
+        leg.stopped = s.time;
       }
-      if (leg.slipping && !slipping) close(leg, i, s.time, sink);
+      if (leg.open && !slipping && s.time - leg.stopped >= merge_gap_) close(leg, i, sink);
       leg.slipping = slipping;
     }
   }
 
-  gaitlab::SummarySection finish() override {
+  gaitlab::SummarySection finish(gaitlab::AnalysisSink& sink) override {
     gaitlab::SummarySection out;
     std::int64_t count = 0;
-    double time = 0, distance = 0;
+    double time = 0, distance = 0, loaded = 0;
     for (std::size_t i = 0; i < legs_.size(); ++i) {
-      const Leg& leg = legs_[i];
+      Leg& leg = legs_[i];
       const std::string& name = robot_->leg(i).name;
-      // A slip still running at the end counts, with what it had so far.
-      const std::int64_t n = leg.events + (leg.slipping ? 1 : 0);
-      const double d = leg.total_distance + (leg.slipping ? leg.distance : 0.0);
+      // A slip still running at the end ends there.
+      if (leg.open) {
+        if (leg.slipping) leg.stopped = last_time_;
+        close(leg, i, sink);
+      }
+      const std::int64_t n = leg.events;
+      const double d = leg.total_distance;
       out["legs." + name + ".slips"] = n;
       out["legs." + name + ".slip_time"] = leg.total_time;
       out["legs." + name + ".slip_distance"] = d;
+      out["legs." + name + ".slip_share"] =
+          leg.loaded_time > 0 ? leg.total_time / leg.loaded_time : 0.0;
       count += n;
       time += leg.total_time;
       distance += d;
+      loaded += leg.loaded_time;
     }
     out["slips"] = count;
     out["slip_time"] = time;
     out["slip_distance"] = distance;
+    out["slip_share"] = loaded > 0 ? time / loaded : 0.0;
     return out;
   }
 
  private:
   struct Leg {
     int ratio_channel = -1, slipping_channel = -1;
-    bool slipping = false;
-    double start = 0, peak = 0, distance = 0;
+    bool slipping = false;  // at the last step
+    bool open = false;      // an event runs (slipping, or stopped less than merge_gap ago)
+    double start = 0, stopped = 0, peak = 0, distance = 0;
     std::int64_t events = 0;
-    double total_time = 0, total_distance = 0;
+    double total_time = 0, total_distance = 0, loaded_time = 0;
   };
 
-  void close(Leg& leg, std::size_t i, double now, gaitlab::AnalysisSink& sink) {
+  // Raises the open event, timed at its end (when the foot last stopped slipping).
+  void close(Leg& leg, std::size_t i, gaitlab::AnalysisSink& sink) {
     char detail[128];
     std::snprintf(detail, sizeof detail, "from %.3f s for %.3f s, peak ratio %.3f, slipped %.4f m",
-                  leg.start, now - leg.start, leg.peak, leg.distance);
-    sink.raise({now, "slip", robot_->leg(i).name, detail});
+                  leg.start, leg.stopped - leg.start, leg.peak, leg.distance);
+    sink.raise({leg.stopped, "slip", robot_->leg(i).name, detail});
     ++leg.events;
     leg.total_distance += leg.distance;
+    leg.open = false;
   }
 
-  double ratio_threshold_, speed_threshold_, min_force_, friction_;
+  double ratio_threshold_, speed_threshold_, min_force_, friction_, merge_gap_;
   const gaitlab::RobotModel* robot_ = nullptr;
   const gaitlab::Heightfield* terrain_ = nullptr;
   std::vector<Leg> legs_;
@@ -121,10 +140,12 @@ constexpr gaitlab::ParamSpec kParams[] = {
                         "a foot carrying less is not judged (touchdown and lift-off)"),
     gaitlab::real_param("friction", "0", 0.0, 10.0, "",
                         "mu for the ratio; 0: the terrain's friction under the foot"),
+    gaitlab::real_param("merge_gap", "0.05", 0.0, 1e3, "s",
+                        "slips of one foot less than this apart are one event"),
 };
 
 }  // namespace
 
-GAITLAB_PLUGIN(gaitlab::PluginKind::Analyser, SlipAnalyser, "analyser.slip", "1.0.0",
+GAITLAB_PLUGIN(gaitlab::PluginKind::Analyser, SlipAnalyser, "analyser.slip", "1.1.0",
                "friction ratio and slip speed per foot; slip events, counts, time, distance",
                kParams)

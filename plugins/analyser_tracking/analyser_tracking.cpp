@@ -38,7 +38,7 @@ class TrackingAnalyser : public gaitlab::Analyser {
     if (s.time >= skip_) ++samples_;
   }
 
-  gaitlab::SummarySection finish() override {
+  gaitlab::SummarySection finish(gaitlab::AnalysisSink& /*sink*/) override {
     gaitlab::SummarySection out;
     double worst = 0, all2 = 0;
     for (std::size_t j = 0; j < channels_.size(); ++j) {

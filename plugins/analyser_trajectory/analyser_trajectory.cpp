@@ -56,7 +56,7 @@ class TrajectoryAnalyser : public gaitlab::Analyser {
     sink.set(channels_[4], lateral);
   }
 
-  gaitlab::SummarySection finish() override {
+  gaitlab::SummarySection finish(gaitlab::AnalysisSink& /*sink*/) override {
     const double duration = (arrived_ ? arrival_time_ : end_time_) - start_time_;
     gaitlab::SummarySection s;
     s["distance_travelled"] = distance_;

@@ -114,8 +114,8 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
     out.rows.push_back(sink.row);
   }
   out.channels = sink.channels;
+  out.summary = analyser.finish(sink);
   out.events = sink.events;
-  out.summary = analyser.finish();
   return out;
 }
 

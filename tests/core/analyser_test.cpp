@@ -92,7 +92,7 @@ TEST(StabilityAnalyser, MarginOverAndOffTheSupport) {
     for (int leg : {1, 3, 5}) states[i].feet[static_cast<std::size_t>(leg)].in_contact = false;
     states[i].body.position.x() = i < 5 ? 0.0 : 0.3;
   }
-  auto a = analyser("stability", "{skip: 0}");
+  auto a = analyser("stability", "{skip: 0, min_duration: 0}");
   const auto out = kit::run_analyser(*a, robot, states);
   std::vector<Eigen::Vector2d> support;
   for (int leg : {0, 2, 4})
@@ -105,6 +105,51 @@ TEST(StabilityAnalyser, MarginOverAndOffTheSupport) {
   ASSERT_EQ(out.events.size(), 1u);
   EXPECT_EQ(out.events[0].type, "unstable");
   EXPECT_LT(number(out.summary, "min_margin"), 0);
+}
+
+// Spells below zero shorter than min_duration (a foot landing a step late) raise no event,
+// but their time counts.
+TEST(StabilityAnalyser, ShortSpellsOffTheSupportRaiseNoEvent) {
+  auto states = standing(200);
+  // From 0.05 s: 5 ms off a tripod's support, then 40 ms off it.
+  for (auto& s : states) {
+    const bool off = (s.time >= 0.05 - 1e-9 && s.time < 0.055 - 1e-9) ||
+                     (s.time >= 0.1 - 1e-9 && s.time < 0.14 - 1e-9);
+    if (!off) continue;
+    for (int leg : {1, 3, 5}) s.feet[static_cast<std::size_t>(leg)].in_contact = false;
+    s.body.position.x() = 0.3;
+  }
+  auto a = analyser("stability", "{skip: 0}");
+  const auto out = kit::run_analyser(*a, kit::reference_hexapod(), states);
+  ASSERT_EQ(out.events.size(), 1u);
+  EXPECT_NEAR(out.events[0].time, 0.14, 1e-9);
+  EXPECT_EQ(number(out.summary, "unstable_events"), 1);
+  EXPECT_NEAR(number(out.summary, "time_unstable"), 0.045, 1.5e-3);
+}
+
+// Creep that grips and lets go from step to step is one slip, not one per step.
+TEST(SlipAnalyser, SlipsCloserThanTheMergeGapAreOneEvent) {
+  auto states = standing(1000);
+  // L1 creeps at 0.01 m/s on every other step from 0.2 s to 0.4 s, then once more at 0.7 s.
+  for (auto& s : states) {
+    FootContact& f = s.feet[0];
+    f.normal_force = {0, 0, 5};
+    const auto step = static_cast<int>(std::lround(s.time * 1000));
+    if ((step >= 200 && step < 400 && step % 2 == 0) || (step >= 700 && step < 710)) {
+      f.slip_velocity = {0.01, 0, 0};
+    }
+  }
+  auto a = analyser("slip", "{friction: 0.8}");
+  const auto out = kit::run_analyser(*a, kit::reference_hexapod(), states);
+  ASSERT_EQ(out.events.size(), 2u);
+  EXPECT_NEAR(out.events[0].time, 0.399, 1e-6);
+  EXPECT_NEAR(out.events[1].time, 0.71, 1e-6);
+  EXPECT_EQ(number(out.summary, "legs.L1.slips"), 2);
+  EXPECT_NEAR(number(out.summary, "legs.L1.slip_time"), 0.11, 2e-3);
+  EXPECT_NEAR(number(out.summary, "legs.L1.slip_share"), 0.11 / 0.999, 3e-3);
+
+  auto unmerged = analyser("slip", "{friction: 0.8, merge_gap: 0}");
+  EXPECT_EQ(kit::run_analyser(*unmerged, kit::reference_hexapod(), states).events.size(), 101u);
 }
 
 TEST(TrackingAnalyser, ReportsAJointHeldOffItsTarget) {

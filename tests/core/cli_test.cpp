@@ -20,20 +20,13 @@ struct Result {
 };
 
 Result gaitlab_cli(const std::string& args) {
-  const std::string command = std::string(GAITLAB_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  Result r{};
+  r.exit_code = test::run_cli(args, &r.out);
+  return r;
 }
 
 std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test::read_file(p);
 }
 
 TEST(Cli, ListsTheBuiltInPlugins) {

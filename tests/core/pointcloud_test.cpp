@@ -217,13 +217,7 @@ TEST(TerrainPointcloud, ReadsAsciiPly) {
   EXPECT_NEAR(t.at(1, 1), 0.4, 1e-6);
 }
 
-int run_cli(const std::string& args, std::string* out) {
-  FILE* pipe = popen((std::string(GAITLAB_CLI) + " " + args + " 2>&1").c_str(), "r");
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out->append(buffer, n);
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using test::run_cli;
 
 TEST(TerrainPointcloud, TheHexapodStandsOnACloudTerrainWithEitherBackend) {
   for (const char* backend : {"physics.ode", "physics.bullet"}) {

@@ -1,6 +1,12 @@
 // Helpers shared by the core tests.
 #pragma once
 
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "gaitlab/robot/robot_model.hpp"
@@ -14,6 +20,26 @@ inline std::string source_path(const std::string& relative) {
 inline const RobotModel& reference_hexapod() {
   static const RobotModel model = load_robot_file(source_path("configs/robots/hexapod.yaml"));
   return model;
+}
+
+// Runs the gaitlab command with `args` (shell words); returns its exit code and, when asked,
+// its stdout and stderr together.
+inline int run_cli(const std::string& args, std::string* output = nullptr) {
+  const std::string command = std::string(GAITLAB_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  const int status = pclose(pipe);
+  if (output != nullptr) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+inline std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace gaitlab::test

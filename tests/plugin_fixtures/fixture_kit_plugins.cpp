@@ -30,7 +30,9 @@ class FixtureAnalyser : public gaitlab::Analyser {
     sink.set(channel_, largest);
     ++steps_;
   }
-  gaitlab::SummarySection finish() override { return {{"steps", steps_}}; }
+  gaitlab::SummarySection finish(gaitlab::AnalysisSink& /*sink*/) override {
+    return {{"steps", steps_}};
+  }
 
  private:
   const gaitlab::RobotModel* robot_ = nullptr;

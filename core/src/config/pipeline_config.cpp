@@ -1,6 +1,7 @@
 #include "gaitlab/config/pipeline_config.hpp"
 
 #include <filesystem>
+#include <sstream>
 
 #include "gaitlab/config/format.hpp"
 #include "gaitlab/config/yaml_source.hpp"
@@ -28,9 +29,21 @@ constexpr ParamSpec kOutputSchema[] = {
     real_param("record_rate", "100.0", 1e-3, 1e5, "Hz", "rate of rows in timeseries.csv"),
 };
 
-constexpr const char* kTopLevelKeys[] = {"robot",      "terrain",     "physics", "gait",
-                                         "controller", "analysers",   "task",    "planner",
-                                         "output",     "plugin_paths"};
+// One entry of `filters:` (pipeline_config.hpp).
+constexpr ParamSpec kFilterSchema[] = {
+    string_param("channels", nullptr,
+                 "recorded channels to filter: names or shell patterns, space-separated"),
+    choice_param("band", "low", "low|high|band", "low-, high- or band-pass"),
+    integer_param("order", "6", 1, 16, "filter order (each edge of a band-pass)"),
+    real_param("cutoff", nullptr, 1e-9, 1e6, "Hz", "cutoff; a band-pass's lower edge"),
+    real_param("upper_cutoff", "0.0", 0.0, 1e6, "Hz", "a band-pass's upper edge"),
+    bool_param("zero_phase", "true", "forward and backward (no lag; the run is offline)"),
+    string_param("suffix", "_filtered", "the filtered channel is NAME + suffix"),
+};
+
+constexpr const char* kTopLevelKeys[] = {"robot",      "terrain",   "physics",     "gait",
+                                         "controller", "analysers", "task",        "planner",
+                                         "output",     "filters",   "plugin_paths"};
 
 std::vector<std::string> split_path(const std::string& key_path) {
   std::vector<std::string> parts;
@@ -374,6 +387,47 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
     YAML::Node resolved_output = params_to_yaml(kOutputSchema, p);
     resolved_output["folder"] = config.output.folder;
     resolved["output"] = resolved_output;
+  }
+  // filters (after output: their cutoffs must lie below half the record rate)
+  if (const YAML::Node filters = root["filters"]; filters.IsDefined() && !filters.IsNull()) {
+    if (!filters.IsSequence()) {
+      d.error(location_of(path, filters), "filters", "expected a list of filters");
+    } else {
+      YAML::Node resolved_filters(YAML::NodeType::Sequence);
+      for (std::size_t i = 0; i < filters.size(); ++i) {
+        const std::string key = "filters[" + std::to_string(i) + "]";
+        const Params p = validate_params(kFilterSchema, filters[i], {path, key, base_dir}, d);
+        if (!p.has("channels") || !p.has("cutoff")) continue;
+        FilterConfig f;
+        f.where = location_of(path, filters[i]);
+        f.key_path = key;
+        std::istringstream patterns(p.text("channels"));
+        for (std::string pattern; patterns >> pattern;) f.channels.push_back(pattern);
+        f.spec.band = parse_filter_band(p.text("band"));
+        f.spec.order = static_cast<int>(p.integer("order"));
+        f.spec.cutoff = p.real("cutoff");
+        f.spec.upper_cutoff = p.real("upper_cutoff");
+        f.zero_phase = p.boolean("zero_phase");
+        f.suffix = p.text("suffix");
+        const double nyquist = config.output.record_rate / 2;
+        const double top =
+            f.spec.band == FilterBand::BandPass ? f.spec.upper_cutoff : f.spec.cutoff;
+        if (f.channels.empty()) {
+          d.error(f.where, key + ".channels", "names no channel");
+        } else if (f.spec.band == FilterBand::BandPass && f.spec.upper_cutoff <= f.spec.cutoff) {
+          d.error(f.where, key + ".upper_cutoff", "must be above cutoff for a band-pass");
+        } else if (nyquist > 0 && top >= nyquist) {
+          d.error(f.where, key,
+                  "a cutoff of " + format_number(top) +
+                      " Hz is not below half of output.record_rate (" + format_number(nyquist) +
+                      " Hz)");
+        } else {
+          config.filters.push_back(f);
+        }
+        resolved_filters.push_back(params_to_yaml(kFilterSchema, p));
+      }
+      resolved["filters"] = resolved_filters;
+    }
   }
   if (config.output.record_rate > config.task.control_rate && config.task.control_rate > 0) {
     const YAML::Node output = root["output"];

@@ -104,6 +104,34 @@ void TimeSeries::commit_row() {
   data_.insert(data_.end(), row_.begin(), row_.end());
 }
 
+std::vector<double> TimeSeries::column(std::size_t channel) const {
+  const std::size_t n = names_.size();
+  std::vector<double> out;
+  out.reserve(rows());
+  for (std::size_t r = 0; r < rows(); ++r) out.push_back(data_[r * n + channel]);
+  return out;
+}
+
+void TimeSeries::append_column(const std::string& name, const std::string& unit,
+                               const std::vector<double>& values) {
+  if (values.size() != rows()) throw std::invalid_argument("channel '" + name + "': wrong length");
+  for (const std::string& n : names_) {
+    if (n == name) throw std::invalid_argument("channel '" + name + "' is declared twice");
+  }
+  const std::size_t n = names_.size();
+  std::vector<double> data;
+  data.reserve(data_.size() + values.size());
+  for (std::size_t r = 0; r < values.size(); ++r) {
+    data.insert(data.end(), data_.begin() + static_cast<std::ptrdiff_t>(r * n),
+                data_.begin() + static_cast<std::ptrdiff_t>((r + 1) * n));
+    data.push_back(values[r]);
+  }
+  data_ = std::move(data);
+  names_.push_back(name);
+  units_.push_back(unit);
+  row_.push_back(0.0);
+}
+
 std::string TimeSeries::to_csv() const {
   std::string out;
   for (std::size_t c = 0; c < names_.size(); ++c) {

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "gaitlab/pipeline/channel_filters.hpp"
 #include "gaitlab/pipeline/divergence.hpp"
 #include "gaitlab/pipeline/fall.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
@@ -235,6 +237,8 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   };
   const std::size_t control_every = every(config.task.control_rate);
   const std::size_t record_every = every(config.output.record_rate);
+  // Every channel is declared by now: a filter naming none is an error before the run.
+  const auto filtered = match_filter_channels(config.filters, series);
 
   JointCommand command;
   command.mode = JointCommand::Mode::PositionServo;
@@ -332,7 +336,7 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   }
   for (std::size_t i = 0; i < analysers.size(); ++i) {
     nlohmann::json section = nlohmann::json::object();
-    for (const auto& [key, value] : analysers[i]->finish()) {
+    for (const auto& [key, value] : analysers[i]->finish(sink)) {
       set_path(section, key, std::visit([](const auto& x) { return nlohmann::json(x); }, value));
     }
     // A type given twice (e.g. with other params) gets "type#2", "type#3", ...
@@ -367,7 +371,12 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
       {"speed_command", planner.speed()},
       {"events", sink.events.size()}};
   if (!result.completed) summary["run"]["error"] = result.error;
+  add_filtered_channels(config.filters, filtered, 1.0 / (static_cast<double>(record_every) * dt),
+                        series);
   write_file_atomically((folder / "timeseries.csv").string(), series.to_csv());
+  // In time order: an analyser raises some events when they end (a slip, an unstable spell).
+  std::stable_sort(sink.events.begin(), sink.events.end(),
+                   [](const Event& a, const Event& b) { return a.time < b.time; });
   write_file_atomically((folder / "events.csv").string(), events_to_csv(sink.events));
   // summary.json last: its presence says the run folder is complete.
   write_file_atomically((folder / "summary.json").string(), summary.dump(2) + "\n");

@@ -9,6 +9,8 @@
 //   task: {waypoints: [[0, 0], [2, 0]], duration: 20, seed: 1, control_rate: 200}
 //   planner: {speed: 0.05, terrain_known: false, ...}   (optional; plan/walking_planner.hpp)
 //   output: {folder: runs, record_rate: 100}
+//   filters:                                             (optional: filtered copies of channels)
+//     - {channels: "*_torque *_normal_force", band: low, order: 6, cutoff: 5}
 //   plugin_paths: [../my_plugins]                        (optional)
 //
 // Every error is reported at once with file:line:column and the key path; paths resolve
@@ -23,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "gaitlab/analysis/butterworth.hpp"
 #include "gaitlab/config/diagnostics.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/params.hpp"
@@ -48,6 +51,17 @@ struct OutputConfig {
   double record_rate = 0;  // Hz
 };
 
+// A Butterworth filter through which recorded channels are passed after the run; the
+// filtered copy of channel NAME is recorded as NAME + suffix, in the same unit.
+struct FilterConfig {
+  SourceLocation where;               // the entry in the config, for errors found at run time
+  std::string key_path;               // "filters[0]"
+  std::vector<std::string> channels;  // names or shell patterns ("*_torque")
+  ButterworthSpec spec;               // sample_rate: the run's record rate, set at run time
+  bool zero_phase = true;
+  std::string suffix;
+};
+
 struct PipelineConfig {
   std::string file;        // the config file, as given
   std::string robot_file;  // absolute
@@ -59,6 +73,7 @@ struct PipelineConfig {
   TaskConfig task;
   Params planner;  // the `planner:` section, every default filled in (planner_schema())
   OutputConfig output;
+  std::vector<FilterConfig> filters;
   std::vector<std::string> plugin_paths;  // absolute, from the config
   YAML::Node resolved;                    // the whole config with every default filled in
 };

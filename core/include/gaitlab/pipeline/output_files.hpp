@@ -44,6 +44,12 @@ class TimeSeries {
   void commit_row();  // appends the current values as one row; values carry over
   std::size_t rows() const { return data_.size() / std::max<std::size_t>(1, names_.size()); }
   std::size_t channels() const { return names_.size(); }
+  const std::vector<std::string>& names() const { return names_; }
+  const std::string& unit(std::size_t channel) const { return units_.at(channel); }
+  std::vector<double> column(std::size_t channel) const;
+  // Adds a channel computed from the finished rows (a filtered copy): one value per row.
+  void append_column(const std::string& name, const std::string& unit,
+                     const std::vector<double>& values);
   // CSV: a header of "name[unit]" cells, then one line per row, numbers round-trip exact.
   std::string to_csv() const;
 

@@ -14,7 +14,8 @@ class Params;
 
 inline constexpr std::uint32_t kPluginMagic = 0x4C544147u;  // "GATL" in memory order
 // Bump on any change to the descriptor, ParamSpec or a plugin interface's virtual table.
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+// 2: Analyser::finish takes the sink (events still open at the end are raised).
+inline constexpr std::uint32_t kPluginAbiVersion = 2;
 
 enum class PluginKind : std::uint32_t {
   Physics = 1,

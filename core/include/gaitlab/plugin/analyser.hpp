@@ -52,7 +52,9 @@ class Analyser {
   virtual ~Analyser() = default;
   virtual void prepare(const AnalysisContext& context, AnalysisSink& sink) = 0;
   virtual void observe(const StepView& step, AnalysisSink& sink) = 0;
-  virtual SummarySection finish() = 0;
+  // After the last step: raises what is still open (a slip running at the end) and
+  // returns the analyser's section of summary.json.
+  virtual SummarySection finish(AnalysisSink& sink) = 0;
 };
 
 }  // namespace gaitlab

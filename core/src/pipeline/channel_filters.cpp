@@ -1,0 +1,57 @@
+#include "gaitlab/pipeline/channel_filters.hpp"
+
+#include <fnmatch.h>
+
+#include <algorithm>
+
+namespace gaitlab {
+
+std::vector<std::vector<std::size_t>> match_filter_channels(
+    const std::vector<FilterConfig>& filters, const TimeSeries& series) {
+  Diagnostics d;
+  std::vector<std::string> taken = series.names();
+  std::vector<std::vector<std::size_t>> matches;
+  for (const FilterConfig& f : filters) {
+    std::vector<std::size_t> channels;
+    for (const std::string& pattern : f.channels) {
+      bool any = false;
+      for (std::size_t c = 0; c < series.names().size(); ++c) {
+        if (fnmatch(pattern.c_str(), series.names()[c].c_str(), 0) != 0) continue;
+        any = true;
+        if (std::find(channels.begin(), channels.end(), c) == channels.end()) channels.push_back(c);
+      }
+      if (!any) {
+        d.error(
+            f.where, f.key_path + ".channels",
+            "'" + pattern + "' matches no recorded channel (e.g. " + series.names().back() + ")");
+      }
+    }
+    for (const std::size_t c : channels) {
+      const std::string name = series.names()[c] + f.suffix;
+      if (std::find(taken.begin(), taken.end(), name) != taken.end()) {
+        d.error(f.where, f.key_path, "the filtered channel '" + name + "' exists already");
+      }
+      taken.push_back(name);
+    }
+    matches.push_back(std::move(channels));
+  }
+  if (!d.empty()) throw InputError(d);
+  return matches;
+}
+
+void add_filtered_channels(const std::vector<FilterConfig>& filters,
+                           const std::vector<std::vector<std::size_t>>& matches, double sample_rate,
+                           TimeSeries& series) {
+  for (std::size_t i = 0; i < filters.size(); ++i) {
+    ButterworthSpec spec = filters[i].spec;
+    spec.sample_rate = sample_rate;
+    const Butterworth filter(spec);
+    for (const std::size_t c : matches[i]) {
+      const std::vector<double> x = series.column(c);
+      series.append_column(series.names()[c] + filters[i].suffix, series.unit(c),
+                           filters[i].zero_phase ? filter.filter_zero_phase(x) : filter.filter(x));
+    }
+  }
+}
+
+}  // namespace gaitlab

@@ -1,0 +1,227 @@
+// What a run leaves in its folder: filtered channels next to the raw ones, and only
+// complete files, whenever the run is killed.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "gaitlab/analysis/butterworth.hpp"
+#include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/pipeline/run.hpp"
+#include "gaitlab/plugin/loader.hpp"
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path temp_folder(const std::string& tag) {
+  const fs::path p =
+      fs::temp_directory_path() / ("gaitlab_outputs_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+// The robot walking in ODE for `duration` s, with every analyser.
+std::string write_walk(const fs::path& folder, double duration, const std::string& extra = "") {
+  const fs::path path = folder / "walk.yaml";
+  std::ofstream(path) << "robot: " << test::source_path("configs/robots/hexapod.yaml") << "\n"
+                      << "physics: {type: physics.ode}\n"
+                      << "gait: {type: gait.ripple}\n"
+                      << "analysers: [{type: analyser.trajectory}, {type: analyser.slip},"
+                         " {type: analyser.reaction_torques}]\n"
+                      << "task: {duration: " << duration << ", seed: 1, control_rate: 1000}\n"
+                      << "output: {record_rate: 100}\n"
+                      << extra;
+  return path.string();
+}
+
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+};
+
+Table read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  Table t;
+  std::string line;
+  std::getline(in, line);
+  std::stringstream header(line);
+  for (std::string cell; std::getline(header, cell, ',');) t.names.push_back(cell);
+  t.columns.resize(t.names.size());
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::size_t c = 0;
+    for (std::string cell; std::getline(row, cell, ','); ++c)
+      t.columns.at(c).push_back(std::stod(cell));
+  }
+  return t;
+}
+
+const std::vector<double>& column(const Table& t, const std::string& name) {
+  const auto it = std::find(t.names.begin(), t.names.end(), name);
+  if (it == t.names.end()) throw std::runtime_error("no column " + name);
+  return t.columns[static_cast<std::size_t>(it - t.names.begin())];
+}
+
+TEST(RunOutputs, AFilteredChannelIsTheButterworthFilterOfTheRecordedOne) {
+  const fs::path folder = temp_folder("filter");
+  const std::string config = write_walk(
+      folder, 3,
+      "filters:\n"
+      "  - {channels: \"L1_femur_torque *_normal_force\", order: 6, cutoff: 4}\n"
+      "  - {channels: L2_femur_torque, band: band, cutoff: 1, upper_cutoff: 8, zero_phase: false,"
+      " suffix: _band}\n");
+  const auto c = load_pipeline_config(config, {}, default_plugin_folders());
+  const RunResult r = run_pipeline(c, {(folder / "run").string(), false});
+  ASSERT_TRUE(r.completed) << r.error;
+  const Table t = read_csv(folder / "run" / "timeseries.csv");
+  const Butterworth low({6, FilterBand::LowPass, 4, 0, 100});
+  const Butterworth band({6, FilterBand::BandPass, 1, 8, 100});
+  const std::vector<double> expected_low = low.filter_zero_phase(column(t, "L1_femur_torque[N m]"));
+  const std::vector<double> expected_band = band.filter(column(t, "L2_femur_torque[N m]"));
+  const auto& got_low = column(t, "L1_femur_torque_filtered[N m]");
+  const auto& got_band = column(t, "L2_femur_torque_band[N m]");
+  ASSERT_EQ(got_low.size(), expected_low.size());
+  for (std::size_t i = 0; i < got_low.size(); ++i) {
+    ASSERT_EQ(got_low[i], expected_low[i]) << i;  // the CSV keeps doubles exactly
+    ASSERT_EQ(got_band[i], expected_band[i]) << i;
+  }
+  EXPECT_NO_THROW(column(t, "R3_normal_force_filtered[N]"));
+  // The filter smooths: the filtered torque's step-to-step changes are smaller.
+  double raw = 0, smooth = 0;
+  const auto& x = column(t, "L1_femur_torque[N m]");
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    raw += std::abs(x[i] - x[i - 1]);
+    smooth += std::abs(got_low[i] - got_low[i - 1]);
+  }
+  EXPECT_LT(smooth, 0.5 * raw);
+}
+
+TEST(RunOutputs, AFilterNamingNoChannelIsAnErrorAtItsPlace) {
+  const fs::path folder = temp_folder("filter_bad");
+  const std::string config =
+      write_walk(folder, 1, "filters:\n  - {channels: \"L1_femur_torque L9_*\", cutoff: 4}\n");
+  const auto c = load_pipeline_config(config, {}, default_plugin_folders());
+  try {
+    run_pipeline(c, {(folder / "run").string(), false});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.diagnostics().str().find(config + ":8:5: filters[0].channels: 'L9_*' matches no "
+                                                  "recorded channel"),
+              0u)
+        << e.diagnostics().str();
+  }
+  const std::string high =
+      write_walk(folder, 1, "filters:\n  - {channels: L1_femur_torque, cutoff: 60}\n");
+  std::string errors;
+  try {
+    load_pipeline_config(high, {}, default_plugin_folders());
+  } catch (const InputError& e) {
+    errors = e.diagnostics().str();
+  }
+  EXPECT_NE(errors.find(":8:5: filters[0]: a cutoff of 60.0 Hz is not below half of "
+                        "output.record_rate (50.0 Hz)"),
+            std::string::npos)
+      << errors;
+}
+
+// Whether `path` holds a whole file of its kind.
+::testing::AssertionResult complete(const fs::path& path) {
+  const std::string name = path.filename().string();
+  const std::string text = test::read_file(path);
+  if (name == "summary.json") {
+    if (nlohmann::json::parse(text, nullptr, false).is_discarded())
+      return ::testing::AssertionFailure() << path << " is not whole JSON";
+  } else if (name == "config.resolved.yaml") {
+    try {
+      if (!YAML::Load(text).IsMap()) return ::testing::AssertionFailure() << path << " not a map";
+    } catch (const YAML::Exception& e) {
+      return ::testing::AssertionFailure() << path << ": " << e.what();
+    }
+  } else if (name == "timeseries.csv" || name == "events.csv") {
+    if (text.empty() || text.back() != '\n')
+      return ::testing::AssertionFailure() << path << " does not end a line";
+    std::stringstream lines(text);
+    std::string line;
+    std::getline(lines, line);
+    const auto commas = std::count(line.begin(), line.end(), ',');
+    for (int n = 2; std::getline(lines, line); ++n) {
+      if (name == "timeseries.csv" && std::count(line.begin(), line.end(), ',') != commas)
+        return ::testing::AssertionFailure() << path << ":" << n << " is a short row";
+    }
+  } else if (path.extension() == ".png") {
+    static const std::string kEnd("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+    if (text.size() < 20 || text.substr(1, 3) != "PNG" || text.substr(text.size() - 12) != kEnd)
+      return ::testing::AssertionFailure() << path << " is not a whole PNG";
+  } else {
+    return ::testing::AssertionFailure() << path << " is no file a run writes";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+pid_t start_run(const std::string& config, const fs::path& out) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);  // its own group, so the kill takes the plotting script with it
+    const int null = ::open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execl(GAITLAB_CLI, GAITLAB_CLI, "run", config.c_str(), "--out", out.c_str(), nullptr);
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  return pid;
+}
+
+// A run (and its plots) killed with SIGKILL at moments spread over its whole length leaves
+// only complete files: every file of the run folder is written unnamed and named when whole.
+TEST(RunOutputs, ARunKilledAtAnyMomentLeavesOnlyCompleteFiles) {
+  const fs::path folder = temp_folder("kill");
+  const std::string config = write_walk(folder, 4);
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t whole = start_run(config, folder / "whole");
+  int status = 0;
+  waitpid(whole, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const double length =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& entry : fs::recursive_directory_iterator(folder / "whole")) {
+    if (entry.is_regular_file()) {
+      EXPECT_TRUE(complete(entry.path()));
+    }
+  }
+
+  constexpr int kKills = 10;
+  int incomplete_folders = 0;
+  for (int k = 0; k < kKills; ++k) {
+    const fs::path out = folder / ("killed_" + std::to_string(k));
+    const pid_t pid = start_run(config, out);
+    std::this_thread::sleep_for(std::chrono::duration<double>(length * (k + 0.5) / kKills));
+    killpg(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    if (!fs::exists(out)) continue;
+    if (!fs::exists(out / "plots" / "gait.png")) ++incomplete_folders;
+    for (const auto& entry : fs::recursive_directory_iterator(out)) {
+      if (entry.is_regular_file()) {
+        EXPECT_TRUE(complete(entry.path())) << "killed at " << k;
+      }
+    }
+  }
+  // The kills did land inside runs (not all after them).
+  EXPECT_GE(incomplete_folders, kKills / 2);
+}
+
+}  // namespace
+}  // namespace gaitlab

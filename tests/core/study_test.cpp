@@ -1,0 +1,166 @@
+// Studies: the study file's errors at their place, the grid's order, the comparison table,
+// and `gaitlab study` end to end (runs in parallel, each the same as a run made alone).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gaitlab/plugin/loader.hpp"
+#include "gaitlab/study/study.hpp"
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path temp_folder(const std::string& tag) {
+  const fs::path p =
+      fs::temp_directory_path() / ("gaitlab_study_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+// A study file in a temporary folder whose base is the source tree's kinematic walk.
+std::string write_study(const std::string& tag, const std::string& body) {
+  const fs::path folder = temp_folder(tag);
+  const fs::path path = folder / "study.yaml";
+  std::ofstream(path) << "base: " << test::source_path("configs/examples/walk_kinematic.yaml")
+                      << "\n"
+                      << body;
+  return path.string();
+}
+
+std::string errors_of(const std::string& path) {
+  try {
+    load_study_config(path);
+  } catch (const InputError& e) {
+    return e.diagnostics().str();
+  }
+  return "";
+}
+
+TEST(StudyConfig, EveryErrorNamesItsPlace) {
+  const std::string path = write_study("bad",
+                                       "vary:\n"
+                                       "  gait.type: []\n"
+                                       "  task.seed: [1, 1]\n"
+                                       "repeat_over: task.duration\n"
+                                       "colour: blue\n");
+  const std::string errors = errors_of(path);
+  EXPECT_NE(errors.find(path + ":3:14: vary.gait.type: must be a non-empty list"),
+            std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find(path + ":4:14: vary.task.seed: has a value twice"), std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find(path + ":5:14: repeat_over: 'task.duration' is not one of the keys"),
+            std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find(path + ":6:1: colour: unknown key"), std::string::npos) << errors;
+}
+
+TEST(StudyConfig, TheGridHasTheLastAxisFastest) {
+  const StudyConfig study =
+      load_study_config(write_study("grid",
+                                    "set: {task.duration: 5}\n"
+                                    "vary:\n"
+                                    "  gait.type: [gait.wave, gait.ripple]\n"
+                                    "  task.seed: [1, 2, 3]\n"
+                                    "  terrain:\n"
+                                    "    bumpy: {type: terrain.flat, params: {friction: 0.5}}\n"));
+  const auto runs = expand_study(study, {{"task.control_rate", "100"}});
+  ASSERT_EQ(runs.size(), 6u);
+  EXPECT_EQ(runs[0].name, "1_gait.wave_1_bumpy");
+  EXPECT_EQ(runs[1].name, "2_gait.wave_2_bumpy");
+  EXPECT_EQ(runs[3].name, "4_gait.ripple_1_bumpy");
+  ASSERT_EQ(runs[3].overrides.size(), 5u);  // set, three axes, the command line's
+  EXPECT_EQ(runs[3].overrides[0].key_path, "task.duration");
+  EXPECT_EQ(runs[3].overrides[1].value, "gait.ripple");
+  EXPECT_EQ(runs[3].overrides[3].key_path, "terrain");
+  EXPECT_EQ(runs[3].overrides[3].value, "{type: terrain.flat, params: {friction: 0.5}}");
+  EXPECT_EQ(runs[3].overrides[4].key_path, "task.control_rate");
+  EXPECT_EQ(study.metrics.size(), 12u);  // the default metrics
+}
+
+TEST(StudyConfig, AValueTheBaseConfigRefusesIsReportedAtItsPlaceInTheStudy) {
+  const std::string path = write_study("refused",
+                                       "vary:\n"
+                                       "  gait.type: [gait.wave, gait.none]\n"
+                                       "  gait.params.duty_factor: [0.9, 1.5]\n");
+  const StudyConfig study = load_study_config(path);
+  std::string errors;
+  try {
+    validate_study(study, expand_study(study, {}), default_plugin_folders());
+  } catch (const InputError& e) {
+    errors = e.diagnostics().str();
+  }
+  EXPECT_NE(errors.find(path + ":3:26: gait.type: "), std::string::npos) << errors;
+  EXPECT_NE(errors.find(path + ":4:34: gait.params.duty_factor: 1.5 is above the maximum"),
+            std::string::npos)
+      << errors;
+}
+
+TEST(StudyTable, MeanAndSpreadOverTheRepeatedAxis) {
+  const StudyConfig study = load_study_config(write_study(
+      "table",
+      "vary:\n  gait.type: [gait.wave]\n  task.seed: [1, 2]\nrepeat_over: task.seed\n"
+      "metrics: [{key: analyser.trajectory.mean_speed, label: speed, unit: m/s}, run.fell]\n"));
+  const auto runs = expand_study(study, {});
+  std::vector<StudyOutcome> outcomes;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    StudyOutcome o{runs[i], "/x", "completed", {}};
+    o.values = flatten_summary(R"({"analyser.trajectory": {"mean_speed": )" +
+                               std::to_string(1.0 + 2.0 * static_cast<double>(i)) +
+                               R"(}, "run": {"fell": false}, "plugins": {"gait": {"type": "g"}}})");
+    outcomes.push_back(o);
+  }
+  const std::string csv = study_csv(study, outcomes);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "run,gait.type,task.seed,status,analyser.trajectory.mean_speed,run.fell");
+  EXPECT_NE(csv.find("\n2_gait.wave_2,gait.wave,2,completed,3.0,0.0\n"), std::string::npos) << csv;
+  const std::string md = study_markdown(study, outcomes, "gaitlab study x");
+  // Speeds 1 and 3: mean 2, sample standard deviation sqrt(2).
+  EXPECT_NE(md.find("| gait.wave | 2 | 2 ± 1.414 | 0 ± 0 |"), std::string::npos) << md;
+  EXPECT_THROW(flatten_summary("{\"run\": "), std::runtime_error);
+}
+
+// Two gaits by two seeds of the kinematic walk, two at a time: every run's folder is
+// complete, the table has its four rows, and a run is bit for bit the run made alone.
+TEST(StudyCommand, RunsTheGridInParallelAndEachRunIsTheRunMadeAlone) {
+  const std::string path = write_study("cli",
+                                       "set: {task.duration: 4}\n"
+                                       "vary:\n"
+                                       "  gait.type: [gait.wave, gait.tripod]\n"
+                                       "  task.seed: [1, 2]\n"
+                                       "repeat_over: task.seed\n");
+  const fs::path out = fs::path(path).parent_path() / "out";
+  std::string log;
+  ASSERT_EQ(test::run_cli("study " + path + " -j 2 --no-plots --out " + out.string(), &log), 0)
+      << log;
+  EXPECT_NE(log.find("[4/4]"), std::string::npos) << log;
+  for (const char* file : {"study.csv", "study.md", "study.json", "study.yaml"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  const std::string csv = test::read_file(out / "study.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;
+  EXPECT_NE(csv.find("\n3_gait.tripod_1,gait.tripod,1,completed,"), std::string::npos) << csv;
+  const fs::path run = out / "runs" / "3_gait.tripod_1";
+  for (const char* file : {"summary.json", "timeseries.csv", "events.csv", "run.log"}) {
+    EXPECT_TRUE(fs::exists(run / file)) << file;
+  }
+  const fs::path alone = fs::path(path).parent_path() / "alone";
+  ASSERT_EQ(test::run_cli("run " + test::source_path("configs/examples/walk_kinematic.yaml") +
+                              " --no-plots --set task.duration=4 --set gait.type=gait.tripod"
+                              " --set task.seed=1 --out " +
+                              alone.string(),
+                          &log),
+            0)
+      << log;
+  EXPECT_EQ(test::read_file(run / "timeseries.csv"), test::read_file(alone / "timeseries.csv"));
+  const std::string md = test::read_file(out / "study.md");
+  EXPECT_NE(md.find("| gait.tripod | 2 |"), std::string::npos) << md;
+}
+
+}  // namespace
+}  // namespace gaitlab
