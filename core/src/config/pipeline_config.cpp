@@ -21,6 +21,9 @@ constexpr ParamSpec kTaskSchema[] = {
                   "seed for every random choice of the run (terrain, engines)"),
     real_param("control_rate", "1000.0", 1, 1e5, "Hz",
                "rate of planner and controller updates (computed torque wants 1 kHz)"),
+    bool_param("stop_on_arrival", "false",
+               "a simulated run ends when the robot arrives, so its statistics are of the walk "
+               "only (a kinematic run always does)"),
 };
 
 constexpr ParamSpec kOutputSchema[] = {
@@ -359,6 +362,7 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
     if (p.has("duration")) config.task.duration = p.real("duration");
     if (p.has("seed")) config.task.seed = static_cast<std::uint64_t>(p.integer("seed"));
     if (p.has("control_rate")) config.task.control_rate = p.real("control_rate");
+    if (p.has("stop_on_arrival")) config.task.stop_on_arrival = p.boolean("stop_on_arrival");
     resolved_task["waypoints"] = waypoints_out;
     for (const auto& kv : params_to_yaml(kTaskSchema, p)) resolved_task[kv.first] = kv.second;
     resolved["task"] = resolved_task;

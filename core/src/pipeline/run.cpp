@@ -302,8 +302,8 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
     }
     for (auto& a : analysers) a->observe({state, plan.targets, command, step}, sink);
     if (step % record_every == 0) channels.record(series, state, plan);
-    // A kinematic run ends on arrival; a simulated one runs its whole duration.
-    if (!physics && plan.arrived) {
+    // A kinematic run ends on arrival; a simulated one runs its whole duration unless told.
+    if (plan.arrived && (!physics || config.task.stop_on_arrival)) {
       stopped_at_goal = true;
       break;
     }

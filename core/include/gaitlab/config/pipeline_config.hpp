@@ -43,7 +43,8 @@ struct TaskConfig {
   std::vector<Eigen::Vector2d> waypoints;  // m, world x, y
   double duration = 0;                     // s
   std::uint64_t seed = 0;
-  double control_rate = 0;  // Hz
+  double control_rate = 0;       // Hz
+  bool stop_on_arrival = false;  // simulated runs; a kinematic run always stops there
 };
 
 struct OutputConfig {
