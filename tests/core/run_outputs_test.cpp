@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "file_checks.hpp"
 #include "gaitlab/analysis/butterworth.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
@@ -24,14 +25,6 @@
 namespace gaitlab {
 namespace {
 namespace fs = std::filesystem;
-
-fs::path temp_folder(const std::string& tag) {
-  const fs::path p =
-      fs::temp_directory_path() / ("gaitlab_outputs_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 // The robot walking in ODE for `duration` s, with every analyser.
 std::string write_walk(const fs::path& folder, double duration, const std::string& extra = "") {
@@ -76,7 +69,7 @@ const std::vector<double>& column(const Table& t, const std::string& name) {
 }
 
 TEST(RunOutputs, AFilteredChannelIsTheButterworthFilterOfTheRecordedOne) {
-  const fs::path folder = temp_folder("filter");
+  const fs::path folder = test::fresh_temp_folder("outputs_filter");
   const std::string config = write_walk(
       folder, 3,
       "filters:\n"
@@ -110,7 +103,7 @@ TEST(RunOutputs, AFilteredChannelIsTheButterworthFilterOfTheRecordedOne) {
 }
 
 TEST(RunOutputs, AFilterNamingNoChannelIsAnErrorAtItsPlace) {
-  const fs::path folder = temp_folder("filter_bad");
+  const fs::path folder = test::fresh_temp_folder("outputs_filter_bad");
   const std::string config =
       write_walk(folder, 1, "filters:\n  - {channels: \"L1_femur_torque L9_*\", cutoff: 4}\n");
   const auto c = load_pipeline_config(config, {}, default_plugin_folders());
@@ -137,61 +130,14 @@ TEST(RunOutputs, AFilterNamingNoChannelIsAnErrorAtItsPlace) {
       << errors;
 }
 
-// Whether `path` holds a whole file of its kind.
-::testing::AssertionResult complete(const fs::path& path) {
-  const std::string name = path.filename().string();
-  const std::string text = test::read_file(path);
-  if (name == "summary.json") {
-    if (nlohmann::json::parse(text, nullptr, false).is_discarded())
-      return ::testing::AssertionFailure() << path << " is not whole JSON";
-  } else if (name == "config.resolved.yaml") {
-    try {
-      if (!YAML::Load(text).IsMap()) return ::testing::AssertionFailure() << path << " not a map";
-    } catch (const YAML::Exception& e) {
-      return ::testing::AssertionFailure() << path << ": " << e.what();
-    }
-  } else if (name == "timeseries.csv" || name == "events.csv") {
-    if (text.empty() || text.back() != '\n')
-      return ::testing::AssertionFailure() << path << " does not end a line";
-    std::stringstream lines(text);
-    std::string line;
-    std::getline(lines, line);
-    const auto commas = std::count(line.begin(), line.end(), ',');
-    for (int n = 2; std::getline(lines, line); ++n) {
-      if (name == "timeseries.csv" && std::count(line.begin(), line.end(), ',') != commas)
-        return ::testing::AssertionFailure() << path << ":" << n << " is a short row";
-    }
-  } else if (path.extension() == ".png") {
-    static const std::string kEnd("\0\0\0\0IEND\xae\x42\x60\x82", 12);
-    if (text.size() < 20 || text.substr(1, 3) != "PNG" || text.substr(text.size() - 12) != kEnd)
-      return ::testing::AssertionFailure() << path << " is not a whole PNG";
-  } else {
-    return ::testing::AssertionFailure() << path << " is no file a run writes";
-  }
-  return ::testing::AssertionSuccess();
-}
-
-pid_t start_run(const std::string& config, const fs::path& out) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);  // its own group, so the kill takes the plotting script with it
-    const int null = ::open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    execl(GAITLAB_CLI, GAITLAB_CLI, "run", config.c_str(), "--out", out.c_str(), nullptr);
-    _exit(127);
-  }
-  setpgid(pid, pid);
-  return pid;
-}
-
 // A run (and its plots) killed with SIGKILL at moments spread over its whole length leaves
 // only complete files: every file of the run folder is written unnamed and named when whole.
 TEST(RunOutputs, ARunKilledAtAnyMomentLeavesOnlyCompleteFiles) {
-  const fs::path folder = temp_folder("kill");
+  const fs::path folder = test::fresh_temp_folder("outputs_kill");
   const std::string config = write_walk(folder, 4);
   const auto start = std::chrono::steady_clock::now();
-  const pid_t whole = start_run(config, folder / "whole");
+  const pid_t whole =
+      test::start_in_own_group({"run", config, "--out", (folder / "whole").string()});
   int status = 0;
   waitpid(whole, &status, 0);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
@@ -199,7 +145,7 @@ TEST(RunOutputs, ARunKilledAtAnyMomentLeavesOnlyCompleteFiles) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const auto& entry : fs::recursive_directory_iterator(folder / "whole")) {
     if (entry.is_regular_file()) {
-      EXPECT_TRUE(complete(entry.path()));
+      EXPECT_TRUE(test::complete(entry.path()));
     }
   }
 
@@ -207,7 +153,7 @@ TEST(RunOutputs, ARunKilledAtAnyMomentLeavesOnlyCompleteFiles) {
   int incomplete_folders = 0;
   for (int k = 0; k < kKills; ++k) {
     const fs::path out = folder / ("killed_" + std::to_string(k));
-    const pid_t pid = start_run(config, out);
+    const pid_t pid = test::start_in_own_group({"run", config, "--out", out.string()});
     std::this_thread::sleep_for(std::chrono::duration<double>(length * (k + 0.5) / kKills));
     killpg(pid, SIGKILL);
     waitpid(pid, &status, 0);
@@ -215,7 +161,7 @@ TEST(RunOutputs, ARunKilledAtAnyMomentLeavesOnlyCompleteFiles) {
     if (!fs::exists(out / "plots" / "gait.png")) ++incomplete_folders;
     for (const auto& entry : fs::recursive_directory_iterator(out)) {
       if (entry.is_regular_file()) {
-        EXPECT_TRUE(complete(entry.path())) << "killed at " << k;
+        EXPECT_TRUE(test::complete(entry.path())) << "killed at " << k;
       }
     }
   }

@@ -1,11 +1,16 @@
 // Studies: the study file's errors at their place, the grid's order, the comparison table,
 // and `gaitlab study` end to end (runs in parallel, each the same as a run made alone).
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
+#include "file_checks.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/study/study.hpp"
 #include "test_util.hpp"
@@ -14,17 +19,9 @@ namespace gaitlab {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path temp_folder(const std::string& tag) {
-  const fs::path p =
-      fs::temp_directory_path() / ("gaitlab_study_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
 // A study file in a temporary folder whose base is the source tree's kinematic walk.
 std::string write_study(const std::string& tag, const std::string& body) {
-  const fs::path folder = temp_folder(tag);
+  const fs::path folder = test::fresh_temp_folder("study_" + tag);
   const fs::path path = folder / "study.yaml";
   std::ofstream(path) << "base: " << test::source_path("configs/examples/walk_kinematic.yaml")
                       << "\n"
@@ -160,6 +157,42 @@ TEST(StudyCommand, RunsTheGridInParallelAndEachRunIsTheRunMadeAlone) {
   EXPECT_EQ(test::read_file(run / "timeseries.csv"), test::read_file(alone / "timeseries.csv"));
   const std::string md = test::read_file(out / "study.md");
   EXPECT_NE(md.find("| gait.tripod | 2 |"), std::string::npos) << md;
+}
+
+// A study killed with SIGKILL (with its runs and their plotting) at moments spread over its
+// length leaves only complete files: its own, its runs', and no half run.log.
+TEST(StudyCommand, AStudyKilledAtAnyMomentLeavesOnlyCompleteFiles) {
+  const std::string path = write_study("kill",
+                                       "set: {task.duration: 3}\n"
+                                       "vary:\n"
+                                       "  gait.type: [gait.wave, gait.tripod]\n"
+                                       "  task.seed: [1, 2]\n");
+  const fs::path folder = fs::path(path).parent_path();
+  const auto start = std::chrono::steady_clock::now();
+  int status = 0;
+  waitpid(
+      test::start_in_own_group({"study", path, "-j", "2", "--out", (folder / "whole").string()}),
+      &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const double length =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  constexpr int kKills = 6;
+  int unfinished = 0;
+  for (int k = 0; k < kKills; ++k) {
+    const fs::path out = folder / ("killed_" + std::to_string(k));
+    const pid_t pid = test::start_in_own_group({"study", path, "-j", "2", "--out", out.string()});
+    std::this_thread::sleep_for(std::chrono::duration<double>(length * (k + 0.5) / kKills));
+    killpg(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    if (!fs::exists(out / "plots" / "tracks.png")) ++unfinished;
+    if (!fs::exists(out)) continue;
+    for (const auto& entry : fs::recursive_directory_iterator(out)) {
+      if (entry.is_regular_file()) {
+        EXPECT_TRUE(test::complete(entry.path())) << "killed at " << k;
+      }
+    }
+  }
+  EXPECT_GE(unfinished, kKills / 2);
 }
 
 }  // namespace

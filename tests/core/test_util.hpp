@@ -2,6 +2,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -33,6 +34,15 @@ inline int run_cli(const std::string& args, std::string* output = nullptr) {
   const int status = pclose(pipe);
   if (output != nullptr) *output = out;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// An empty folder in the temporary directory, unique to this test process.
+inline std::filesystem::path fresh_temp_folder(const std::string& tag) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("gaitlab_" + tag + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
 }
 
 inline std::string read_file(const std::filesystem::path& p) {

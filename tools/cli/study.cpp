@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -26,23 +25,6 @@ extern char** environ;
 namespace gaitlab::cli {
 namespace fs = std::filesystem;
 namespace {
-
-std::string study_folder(const StudyConfig& study, const StudyOptions& options) {
-  if (!options.out_dir.empty()) {
-    fs::create_directories(options.out_dir);
-    return fs::absolute(options.out_dir).lexically_normal().string();
-  }
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  const std::string base = (fs::path(study.output_folder) / (study.name + "_" + stamp)).string();
-  std::string folder = base;
-  for (int n = 2; fs::exists(folder); ++n) folder = base + "-" + std::to_string(n);
-  fs::create_directories(folder);
-  return folder;
-}
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -116,7 +98,7 @@ int run_study(const StudyOptions& options) {
   const std::vector<StudyRun> runs = expand_study(study, options.overrides);
   validate_study(study, runs, default_plugin_folders());
 
-  const std::string folder = study_folder(study, options);
+  const std::string folder = result_folder(options.out_dir, study.output_folder, study.name);
   write_file_atomically((fs::path(folder) / "study.yaml").string(), read_text(options.study_file));
   const std::string exe = fs::read_symlink("/proc/self/exe").string();
   const unsigned jobs =

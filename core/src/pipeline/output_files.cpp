@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <stdexcept>
 
@@ -81,6 +82,32 @@ void UnnamedFile::publish() {
     ::unlink(hidden.c_str());
     throw file_error(path_, "cannot be renamed into place");
   }
+}
+
+std::string result_folder(const std::string& out_dir, const std::string& parent,
+                          const std::string& stem) {
+  if (!out_dir.empty()) {
+    fs::create_directories(out_dir);
+    return fs::absolute(out_dir).lexically_normal().string();
+  }
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  fs::create_directories(parent);
+  std::string name = stem;  // appended piece by piece: GCC 12 warns falsely on "-" + string
+  name += '_';
+  name += stamp;
+  const fs::path base = fs::absolute(fs::path(parent) / name).lexically_normal();
+  fs::path folder = base;
+  // create_directory is false when the folder exists: whoever made it first owns it.
+  for (int n = 2; !fs::create_directory(folder); ++n) {
+    folder = base;
+    folder += '-';
+    folder += std::to_string(n);
+  }
+  return folder.string();
 }
 
 void write_file_atomically(const std::string& path, const std::string& content) {

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -31,25 +30,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kJointNames[3] = {"coxa", "femur", "tibia"};
-
-std::string new_run_folder(const PipelineConfig& config, const RunOptions& options) {
-  if (!options.out_dir.empty()) {
-    fs::create_directories(options.out_dir);
-    return fs::absolute(options.out_dir).lexically_normal().string();
-  }
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  const std::string base =
-      (fs::path(config.output.folder) / (fs::path(config.file).stem().string() + "_" + stamp))
-          .string();
-  std::string folder = base;
-  for (int n = 2; fs::exists(folder); ++n) folder = base + "-" + std::to_string(n);
-  fs::create_directories(folder);
-  return folder;
-}
 
 // Sets "a.b.c" inside `root`, making objects on the way.
 void set_path(nlohmann::json& root, const std::string& path, const nlohmann::json& value) {
@@ -175,7 +155,8 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   const auto wall_start = std::chrono::steady_clock::now();
   RunResult result;
   const RobotModel robot = load_robot_file(config.robot_file);
-  result.folder = new_run_folder(config, options);
+  result.folder =
+      result_folder(options.out_dir, config.output.folder, fs::path(config.file).stem().string());
   const fs::path folder(result.folder);
   write_file_atomically((folder / "config.resolved.yaml").string(), to_yaml_text(config.resolved));
 

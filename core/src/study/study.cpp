@@ -24,11 +24,12 @@ std::string flow_text(const YAML::Node& node) {
   return out.c_str();
 }
 
-// A folder name made of the labels: letters, digits, '.', '-' kept; anything else is '-'.
+// A folder name made of the labels: letters, digits, '.', '-', '_' kept; anything else is '-'.
 std::string folder_safe(const std::string& s) {
   std::string out;
   for (const char c : s) {
-    const bool keep = std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '.' || c == '-';
+    const bool keep =
+        std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '.' || c == '-' || c == '_';
     out += keep ? c : '-';
   }
   return out.substr(0, 60);

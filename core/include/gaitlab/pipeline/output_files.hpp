@@ -33,6 +33,12 @@ class UnnamedFile {
   int fd_ = -1;
 };
 
+// The folder a run or a study writes into, absolute: `out_dir` when given (made if missing),
+// else a new folder parent/STEM_YYYYmmdd-HHMMSS (then -2, -3, ...), claimed atomically so two
+// processes started in the same second never share one.
+std::string result_folder(const std::string& out_dir, const std::string& parent,
+                          const std::string& stem);
+
 // Writes `content` to `path` atomically; throws std::runtime_error naming the file.
 void write_file_atomically(const std::string& path, const std::string& content);
 

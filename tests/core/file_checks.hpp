@@ -1,0 +1,85 @@
+// Checks on the files a run or a study leaves, for the tests that kill them.
+#pragma once
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_util.hpp"
+
+namespace gaitlab::test {
+
+namespace fs = std::filesystem;
+
+// Whether `path` holds a whole file of its kind.
+inline ::testing::AssertionResult complete(const fs::path& path) {
+  const std::string name = path.filename().string();
+  const std::string text = read_file(path);
+  if (name == "summary.json") {
+    if (nlohmann::json::parse(text, nullptr, false).is_discarded())
+      return ::testing::AssertionFailure() << path << " is not whole JSON";
+  } else if (name == "config.resolved.yaml") {
+    try {
+      if (!YAML::Load(text).IsMap()) return ::testing::AssertionFailure() << path << " not a map";
+    } catch (const YAML::Exception& e) {
+      return ::testing::AssertionFailure() << path << ": " << e.what();
+    }
+  } else if (name == "timeseries.csv" || name == "events.csv") {
+    if (text.empty() || text.back() != '\n')
+      return ::testing::AssertionFailure() << path << " does not end a line";
+    std::stringstream lines(text);
+    std::string line;
+    std::getline(lines, line);
+    const auto commas = std::count(line.begin(), line.end(), ',');
+    for (int n = 2; std::getline(lines, line); ++n) {
+      if (name == "timeseries.csv" && std::count(line.begin(), line.end(), ',') != commas)
+        return ::testing::AssertionFailure() << path << ":" << n << " is a short row";
+    }
+  } else if (name == "run.log" || name == "study.md" || name == "study.csv") {
+    if (!text.empty() && text.back() != '\n')
+      return ::testing::AssertionFailure() << path << " does not end a line";
+  } else if (name == "study.json") {
+    if (nlohmann::json::parse(text, nullptr, false).is_discarded())
+      return ::testing::AssertionFailure() << path << " is not whole JSON";
+  } else if (name == "study.yaml") {
+    if (text.empty()) return ::testing::AssertionFailure() << path << " is empty";
+  } else if (path.extension() == ".png") {
+    static const std::string kEnd("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+    if (text.size() < 20 || text.substr(1, 3) != "PNG" || text.substr(text.size() - 12) != kEnd)
+      return ::testing::AssertionFailure() << path << " is not a whole PNG";
+  } else {
+    return ::testing::AssertionFailure() << path << " is no file a run writes";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// Starts the gaitlab command with `args` in a process group of its own (so that a kill of
+// the group takes its children, the plotting script and a study's runs, with it), its
+// output thrown away; returns its pid, which is also the group's id.
+inline pid_t start_in_own_group(std::vector<std::string> args) {
+  args.insert(args.begin(), GAITLAB_CLI);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    const int null = ::open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execv(GAITLAB_CLI, argv.data());
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  return pid;
+}
+
+}  // namespace gaitlab::test
