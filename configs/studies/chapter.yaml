@@ -17,7 +17,10 @@ metrics:
   - {key: analyser.trajectory.mean_speed, label: speed, unit: m/s}
   - {key: analyser.trajectory.arrival_time, label: arrival, unit: s}
   - {key: analyser.trajectory.max_lateral_deviation, label: max lateral, unit: m}
-  - {key: analyser.slip.slip_share, label: slip share of stance}
+  - {key: analyser.slip.slip_share, label: slip share of loaded time}
+  - {key: analyser.slip.stance_slip_share, label: slip share of planned stance}
+  - {key: analyser.slip.drag_time, label: dragged in planned swing, unit: s}
+  - {key: analyser.slip.cone_edge_time, label: at the cone's edge, unit: s}
   - {key: analyser.slip.slip_distance, label: slip distance, unit: m}
   - {key: analyser.slip.slips, label: slips}
   - {key: analyser.attitude.roll_rms, label: roll RMS, unit: rad}

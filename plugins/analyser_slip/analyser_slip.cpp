@@ -6,7 +6,11 @@
 // go from one physics step to the next: without this a 2 m walk counts a thousand "slips").
 // An event is raised when it ends, with its duration, peak ratio and distance slipped.
 // Summarises count, slip time, distance and the share of loaded time slipping, per leg and
-// in all (the chapter's Fig. 12B, 16B).
+// in all (the chapter's Fig. 12B, 16B). With the plan's leg phases it tells the two kinds of
+// slip apart: a foot creeping in its planned stance, and a foot still loaded while its plan
+// has it in swing, dragged at lift-off or touchdown (`drag_time`; `stance_slip_share` is the
+// share of the planned stance's loaded time slipping). `cone_edge_time` is the time by force
+// alone (the ratio at its threshold), the way the chapter reads slip off its plots.
 #include <cmath>
 #include <cstdio>
 
@@ -52,7 +56,11 @@ class SlipAnalyser : public gaitlab::Analyser {
       const bool slipping = loaded && (ratio >= ratio_threshold_ || speed > speed_threshold_);
       sink.set(leg.ratio_channel, ratio);
       sink.set(leg.slipping_channel, slipping ? 1.0 : 0.0);
+      const bool planned_swing = i < step.phases.size() && step.phases[i].swing;
       if (loaded) leg.loaded_time += dt;
+      if (loaded && !planned_swing) leg.stance_loaded_time += dt;
+      if (slipping && planned_swing) leg.drag_time += dt;
+      if (loaded && ratio >= ratio_threshold_) leg.cone_edge_time += dt;
       if (slipping) {
         if (!leg.open) {
           leg.open = true;
@@ -74,7 +82,7 @@ class SlipAnalyser : public gaitlab::Analyser {
   gaitlab::SummarySection finish(gaitlab::AnalysisSink& sink) override {
     gaitlab::SummarySection out;
     std::int64_t count = 0;
-    double time = 0, distance = 0, loaded = 0;
+    double time = 0, distance = 0, loaded = 0, drag = 0, stance_loaded = 0, cone_edge = 0;
     for (std::size_t i = 0; i < legs_.size(); ++i) {
       Leg& leg = legs_[i];
       const std::string& name = robot_->leg(i).name;
@@ -90,6 +98,14 @@ class SlipAnalyser : public gaitlab::Analyser {
       out["legs." + name + ".slip_distance"] = d;
       out["legs." + name + ".slip_share"] =
           leg.loaded_time > 0 ? leg.total_time / leg.loaded_time : 0.0;
+      out["legs." + name + ".drag_time"] = leg.drag_time;
+      out["legs." + name + ".cone_edge_time"] = leg.cone_edge_time;
+      cone_edge += leg.cone_edge_time;
+      out["legs." + name + ".stance_slip_share"] =
+          leg.stance_loaded_time > 0 ? (leg.total_time - leg.drag_time) / leg.stance_loaded_time
+                                     : 0.0;
+      drag += leg.drag_time;
+      stance_loaded += leg.stance_loaded_time;
       count += n;
       time += leg.total_time;
       distance += d;
@@ -99,6 +115,9 @@ class SlipAnalyser : public gaitlab::Analyser {
     out["slip_time"] = time;
     out["slip_distance"] = distance;
     out["slip_share"] = loaded > 0 ? time / loaded : 0.0;
+    out["drag_time"] = drag;
+    out["cone_edge_time"] = cone_edge;
+    out["stance_slip_share"] = stance_loaded > 0 ? (time - drag) / stance_loaded : 0.0;
     return out;
   }
 
@@ -110,6 +129,8 @@ class SlipAnalyser : public gaitlab::Analyser {
     double start = 0, stopped = 0, peak = 0, distance = 0;
     std::int64_t events = 0;
     double total_time = 0, total_distance = 0, loaded_time = 0;
+    double stance_loaded_time = 0, drag_time = 0;  // loaded in planned stance; slipping in swing
+    double cone_edge_time = 0;  // loaded at the friction cone's edge (by force alone)
   };
 
   // Raises the open event, timed at its end (when the foot last stopped slipping).

@@ -101,7 +101,8 @@ JointCommand command_for(Controller& controller, const RobotState& measured,
 AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
                             const std::vector<RobotState>& states,
                             const std::vector<Eigen::Vector2d>& waypoints,
-                            const Heightfield* terrain) {
+                            const Heightfield* terrain,
+                            const std::vector<std::vector<LegPhase>>& phases) {
   RecordingSink sink;
   analyser.prepare({robot, waypoints, terrain}, sink);
   AnalyserOutput out;
@@ -110,7 +111,9 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
                              Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count()))};
   const JointCommand command;
   for (std::size_t i = 0; i < states.size(); ++i) {
-    analyser.observe({states[i], desired, command, i}, sink);
+    const std::span<const LegPhase> planned =
+        i < phases.size() ? std::span<const LegPhase>(phases[i]) : std::span<const LegPhase>();
+    analyser.observe({states[i], desired, command, i, planned}, sink);
     out.rows.push_back(sink.row);
   }
   out.channels = sink.channels;

@@ -81,7 +81,31 @@ TEST(SlipAnalyser, AForcedSlideIsOneSlipEventOfTheDistanceSlid) {
   EXPECT_NEAR(out.events[0].time, 0.5, 1e-6);
   EXPECT_NEAR(number(out.summary, "legs.L1.slip_distance"), 0.05 * 0.2, 2e-4);
   EXPECT_NEAR(number(out.summary, "legs.L1.slip_time"), 0.2, 2e-3);
+  EXPECT_NEAR(number(out.summary, "legs.L1.cone_edge_time"), 0.2, 2e-3);  // at the edge throughout
   EXPECT_EQ(number(out.summary, "legs.R1.slips"), 0);
+}
+
+// A foot still loaded and sliding while its plan has it in swing is dragged, not slipping
+// in stance: the two are told apart.
+TEST(SlipAnalyser, AFootDraggedInItsPlannedSwingIsNotAStanceSlip) {
+  auto states = standing(1000);
+  std::vector<std::vector<LegPhase>> phases(states.size(), std::vector<LegPhase>(6));
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    FootContact& f = states[i].feet[0];
+    f.normal_force = {0, 0, 5};
+    // L1 planned in swing from 0.5 s; it slides from 0.4 s to 0.6 s: 0.1 s of each kind.
+    phases[i][0].swing = states[i].time >= 0.5 - 1e-9;
+    if (states[i].time >= 0.4 - 1e-9 && states[i].time < 0.6 - 1e-9) f.slip_velocity = {0.02, 0, 0};
+  }
+  auto a = analyser("slip", "{friction: 0.8}");
+  const auto out =
+      kit::run_analyser(*a, kit::reference_hexapod(), states, {{0, 0}, {2, 0}}, nullptr, phases);
+  EXPECT_NEAR(number(out.summary, "legs.L1.slip_time"), 0.2, 2e-3);
+  EXPECT_NEAR(number(out.summary, "legs.L1.drag_time"), 0.1, 2e-3);
+  EXPECT_NEAR(number(out.summary, "legs.L1.cone_edge_time"), 0.0, 1e-12);  // slid, no force
+  // Planned stance 0 to 0.5 s, loaded throughout: 0.1 s of 0.5 s slipping.
+  EXPECT_NEAR(number(out.summary, "legs.L1.stance_slip_share"), 0.1 / 0.5, 5e-3);
+  EXPECT_NEAR(number(out.summary, "legs.R1.stance_slip_share"), 0.0, 1e-12);
 }
 
 TEST(StabilityAnalyser, MarginOverAndOffTheSupport) {

@@ -281,7 +281,7 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
       }
       if (physics) physics->apply(command);
     }
-    for (auto& a : analysers) a->observe({state, plan.targets, command, step}, sink);
+    for (auto& a : analysers) a->observe({state, plan.targets, command, step, plan.phases}, sink);
     if (step % record_every == 0) channels.record(series, state, plan);
     // A kinematic run ends on arrival; a simulated one runs its whole duration unless told.
     if (plan.arrived && (!physics || config.task.stop_on_arrival)) {

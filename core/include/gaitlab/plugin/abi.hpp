@@ -14,7 +14,8 @@ class Params;
 
 inline constexpr std::uint32_t kPluginMagic = 0x4C544147u;  // "GATL" in memory order
 // Bump on any change to the descriptor, ParamSpec or a plugin interface's virtual table.
-// 2: Analyser::finish takes the sink (events still open at the end are raised).
+// 2: Analyser::finish takes the sink (events still open at the end are raised); StepView
+// carries the planned leg phases.
 inline constexpr std::uint32_t kPluginAbiVersion = 2;
 
 enum class PluginKind : std::uint32_t {

@@ -3,11 +3,13 @@
 #pragma once
 
 #include <map>
+#include <span>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "gaitlab/plugin/controller.hpp"
+#include "gaitlab/plugin/gait.hpp"
 #include "gaitlab/plugin/summary.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_state.hpp"
@@ -38,6 +40,7 @@ struct StepView {
   const JointTargets& desired;
   const JointCommand& command;
   std::size_t step = 0;
+  std::span<const LegPhase> phases;  // per leg, as planned; empty: every leg in stance
 };
 
 // What an analyser knows of the run before its first step.

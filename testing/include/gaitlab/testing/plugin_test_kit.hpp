@@ -64,10 +64,12 @@ struct AnalyserOutput {
   std::vector<Event> events;
   SummarySection summary;
 };
+// `phases`: the planned leg phases at each step; empty: every leg in stance throughout.
 AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
                             const std::vector<RobotState>& states,
                             const std::vector<Eigen::Vector2d>& waypoints = {{0, 0}, {2, 0}},
-                            const Heightfield* terrain = nullptr);
+                            const Heightfield* terrain = nullptr,
+                            const std::vector<std::vector<LegPhase>>& phases = {});
 
 struct GaitContractOptions {
   int samples_per_cycle = 2000;  // time resolution of the checks
