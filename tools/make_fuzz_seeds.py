@@ -3,10 +3,11 @@
 
 Each terrain seed is one small valid file with the target's leading type byte (see
 tests/fuzz/fuzz_targets.hpp): heightmap 0 .png, 1 .pgm, 2 .asc, 3 .csv; cloud 0 .pcd,
-1 .ply; octomap 0 .bt, 1 .ot. The config seeds are the repository's own configs.
+1 .ply; octomap 0 .bt, 1 .ot. The config seeds are the repository's own configs and studies.
 Usage: tools/make_fuzz_seeds.py
 """
 import os
+import re
 import shutil
 import struct
 import zlib
@@ -104,9 +105,14 @@ def main():
     put("octomap", "chain.ot", 1, header.encode() + bytes(body))
 
     for rel in ["configs/default.yaml", "configs/robots/hexapod.yaml", "configs/examples/stand_ode.yaml",
-                "configs/examples/stand_on_pointcloud.yaml", "configs/examples/stand_on_octomap.yaml"]:
+                "configs/examples/stand_on_pointcloud.yaml", "configs/examples/stand_on_octomap.yaml",
+                "configs/studies/chapter.yaml", "configs/studies/scanned_terrain.yaml"]:
         with open(os.path.join(ROOT, rel), "rb") as f:
-            put("config", os.path.basename(rel), None, f.read())
+            text = f.read()
+        if rel.startswith("configs/studies/"):
+            # The fuzz target writes this base beside its scratch file.
+            text = re.sub(rb"(?m)^base: .*$", b"base: gaitlab_fuzz_base.yaml", text)
+        put("config", os.path.basename(rel), None, text)
 
 
 if __name__ == "__main__":

@@ -57,6 +57,16 @@ TEST(StudyConfig, EveryErrorNamesItsPlace) {
   EXPECT_NE(errors.find(path + ":6:1: colour: unknown key"), std::string::npos) << errors;
 }
 
+// 40 axes of 4 values make 4^40 = 2^80 runs: refused, not wrapped around to a small number.
+TEST(StudyConfig, AGridTooLargeIsRefused) {
+  std::string vary = "vary:\n";
+  for (int i = 0; i < 40; ++i) vary += "  k" + std::to_string(i) + ": [1, 2, 3, 4]\n";
+  const std::string path = write_study("huge", vary);
+  EXPECT_NE(errors_of(path).find(path + ":3:3: vary: makes more than 10000 runs"),
+            std::string::npos)
+      << errors_of(path);
+}
+
 TEST(StudyConfig, TheGridHasTheLastAxisFastest) {
   const StudyConfig study =
       load_study_config(write_study("grid",

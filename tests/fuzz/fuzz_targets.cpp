@@ -15,6 +15,7 @@
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
 #include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/study/study.hpp"
 
 namespace gaitlab::fuzz {
 namespace {
@@ -91,6 +92,17 @@ void config(const std::uint8_t* data, std::size_t size) {
   const std::string path = scratch(".yaml", data, size);
   try {
     load_pipeline_config(path, {}, {});
+  } catch (const std::exception&) {
+  }
+  // The same bytes as a study file: read, checked and expanded into its grid. The seeds'
+  // studies name this base file, which sits beside the scratch file.
+  static const bool base_written = [&] {
+    std::ofstream(fs::path(path).parent_path() / "gaitlab_fuzz_base.yaml") << "robot: r.yaml\n";
+    return true;
+  }();
+  (void)base_written;
+  try {
+    expand_study(load_study_config(path), {});
   } catch (const std::exception&) {
   }
 }

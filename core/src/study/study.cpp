@@ -218,10 +218,13 @@ StudyConfig load_study_config(const std::string& path) {
   }
   study.output_folder = (folder / output).lexically_normal().string();
   std::size_t runs = 1;
-  for (const StudyAxis& a : study.axes) runs *= std::max<std::size_t>(1, a.values.size());
+  // Saturated at the cap: a product of many axes must not wrap around below it.
+  for (const StudyAxis& a : study.axes) {
+    runs = std::min(runs * std::max<std::size_t>(1, a.values.size()), kMaxRuns + 1);
+  }
   if (runs > kMaxRuns) {
     d.error(location_of(path, vary), "vary",
-            "makes " + std::to_string(runs) + " runs; at most " + std::to_string(kMaxRuns));
+            "makes more than " + std::to_string(kMaxRuns) + " runs");
   }
   if (!d.empty()) throw InputError(d);
   return study;

@@ -1,8 +1,7 @@
-# The default study of `tools/run`: the reference hexapod walks 2 m with the chapter's fast
-# ripple gait, simulated in ODE. The walk is open loop (the body is planned to follow the
-# waypoints at the gait's speed; nothing corrects its heading yet), so expect some drift
-# in yaw. Swap the backend with --set physics.type=physics.bullet, or the gait with
-# --set gait.type=gait.wave.
+# The default run of `tools/run`: the reference hexapod walks 2 m between two waypoints with
+# the chapter's fast ripple gait, simulated in ODE, with heading control. Swap the backend
+# with --set physics.type=physics.bullet, the gait with --set gait.type=gait.wave, the
+# controller with --set controller.type=controller.computed_torque.
 robot: robots/hexapod.yaml
 terrain:
   type: terrain.flat
@@ -11,10 +10,24 @@ physics:
   type: physics.ode
 gait:
   type: gait.ripple
+controller:
+  type: controller.joint_servo
+analysers:
+  - {type: analyser.trajectory}
+  - {type: analyser.slip}
+  - {type: analyser.attitude}
+  - {type: analyser.stability}
+  - {type: analyser.tracking}
+  - {type: analyser.reaction_torques}
 task:
   waypoints: [[0, 0], [2, 0]]
   duration: 30
   seed: 1
-  control_rate: 200
+  control_rate: 1000
 output:
   record_rate: 50
+# The chapter cleans its sensor signals with a 6th-order Butterworth filter: the sensed
+# torques and foot forces get filtered copies (NAME_filtered) next to the raw ones.
+filters:
+  - {channels: "*_coxa_torque *_femur_torque *_tibia_torque *_normal_force *_friction_force",
+     band: low, order: 6, cutoff: 5}
