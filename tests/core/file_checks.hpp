@@ -3,14 +3,18 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "test_util.hpp"
@@ -80,6 +84,47 @@ inline pid_t start_in_own_group(std::vector<std::string> args) {
   }
   setpgid(pid, pid);
   return pid;
+}
+
+// Every regular file under `folder` is complete.
+inline void expect_only_complete_files(const fs::path& folder) {
+  if (!fs::exists(folder)) return;
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    if (entry.is_regular_file()) {
+      EXPECT_TRUE(complete(entry.path())) << "in " << folder;
+    }
+  }
+}
+
+// Runs the gaitlab command `args` + `--out base/whole` to its end, then `kills` times more,
+// each killed with SIGKILL (its whole process group) at (k + 0.5) / kills of the whole
+// run's length, into base/killed_K; checks that every file each leaves is complete. Returns
+// how many killed runs lack `last_file` (written last): those were cut short.
+inline int kill_at_moments(const std::vector<std::string>& args, const fs::path& base, int kills,
+                           const std::string& last_file) {
+  const auto with_out = [&](const fs::path& out) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--out", out.string()});
+    return a;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  int status = 0;
+  waitpid(start_in_own_group(with_out(base / "whole")), &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const double length =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  expect_only_complete_files(base / "whole");
+  int cut_short = 0;
+  for (int k = 0; k < kills; ++k) {
+    const fs::path out = base / ("killed_" + std::to_string(k));
+    const pid_t pid = start_in_own_group(with_out(out));
+    std::this_thread::sleep_for(std::chrono::duration<double>(length * (k + 0.5) / kills));
+    killpg(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    if (!fs::exists(out / last_file)) ++cut_short;
+    expect_only_complete_files(out);
+  }
+  return cut_short;
 }
 
 }  // namespace gaitlab::test

@@ -1,19 +1,12 @@
 // What a run leaves in its folder: filtered channels next to the raw ones, and only
 // complete files, whenever the run is killed.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "file_checks.hpp"
 #include "gaitlab/analysis/butterworth.hpp"
@@ -135,38 +128,8 @@ TEST(RunOutputs, AFilterNamingNoChannelIsAnErrorAtItsPlace) {
 TEST(RunOutputs, ARunKilledAtAnyMomentLeavesOnlyCompleteFiles) {
   const fs::path folder = test::fresh_temp_folder("outputs_kill");
   const std::string config = write_walk(folder, 4);
-  const auto start = std::chrono::steady_clock::now();
-  const pid_t whole =
-      test::start_in_own_group({"run", config, "--out", (folder / "whole").string()});
-  int status = 0;
-  waitpid(whole, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-  const double length =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (const auto& entry : fs::recursive_directory_iterator(folder / "whole")) {
-    if (entry.is_regular_file()) {
-      EXPECT_TRUE(test::complete(entry.path()));
-    }
-  }
-
-  constexpr int kKills = 10;
-  int incomplete_folders = 0;
-  for (int k = 0; k < kKills; ++k) {
-    const fs::path out = folder / ("killed_" + std::to_string(k));
-    const pid_t pid = test::start_in_own_group({"run", config, "--out", out.string()});
-    std::this_thread::sleep_for(std::chrono::duration<double>(length * (k + 0.5) / kKills));
-    killpg(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    if (!fs::exists(out)) continue;
-    if (!fs::exists(out / "plots" / "gait.png")) ++incomplete_folders;
-    for (const auto& entry : fs::recursive_directory_iterator(out)) {
-      if (entry.is_regular_file()) {
-        EXPECT_TRUE(test::complete(entry.path())) << "killed at " << k;
-      }
-    }
-  }
-  // The kills did land inside runs (not all after them).
-  EXPECT_GE(incomplete_folders, kKills / 2);
+  // The kills land inside runs (not all after them) for at least half of them.
+  EXPECT_GE(test::kill_at_moments({"run", config}, folder, 10, "plots/gait.png"), 5);
 }
 
 }  // namespace

@@ -1,14 +1,10 @@
 // Studies: the study file's errors at their place, the grid's order, the comparison table,
 // and `gaitlab study` end to end (runs in parallel, each the same as a run made alone).
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 
 #include "file_checks.hpp"
 #include "gaitlab/plugin/loader.hpp"
@@ -178,31 +174,7 @@ TEST(StudyCommand, AStudyKilledAtAnyMomentLeavesOnlyCompleteFiles) {
                                        "  gait.type: [gait.wave, gait.tripod]\n"
                                        "  task.seed: [1, 2]\n");
   const fs::path folder = fs::path(path).parent_path();
-  const auto start = std::chrono::steady_clock::now();
-  int status = 0;
-  waitpid(
-      test::start_in_own_group({"study", path, "-j", "2", "--out", (folder / "whole").string()}),
-      &status, 0);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-  const double length =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  constexpr int kKills = 6;
-  int unfinished = 0;
-  for (int k = 0; k < kKills; ++k) {
-    const fs::path out = folder / ("killed_" + std::to_string(k));
-    const pid_t pid = test::start_in_own_group({"study", path, "-j", "2", "--out", out.string()});
-    std::this_thread::sleep_for(std::chrono::duration<double>(length * (k + 0.5) / kKills));
-    killpg(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    if (!fs::exists(out / "plots" / "tracks.png")) ++unfinished;
-    if (!fs::exists(out)) continue;
-    for (const auto& entry : fs::recursive_directory_iterator(out)) {
-      if (entry.is_regular_file()) {
-        EXPECT_TRUE(test::complete(entry.path())) << "killed at " << k;
-      }
-    }
-  }
-  EXPECT_GE(unfinished, kKills / 2);
+  EXPECT_GE(test::kill_at_moments({"study", path, "-j", "2"}, folder, 6, "plots/tracks.png"), 3);
 }
 
 }  // namespace

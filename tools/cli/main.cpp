@@ -4,7 +4,6 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -16,11 +15,11 @@
 #include "gaitlab/plugin/terrain_source.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 #include "gaitlab/version.hpp"
+#include "plots.hpp"
 #include "study.hpp"
 #include "terrain_convert.hpp"
 
 namespace {
-namespace fs = std::filesystem;
 
 std::vector<gaitlab::Override> parse_overrides(const std::vector<std::string>& sets) {
   std::vector<gaitlab::Override> out;
@@ -99,41 +98,6 @@ gaitlab::Heightfield load_terrain(const std::string& source,
                                                      params, {"--param", "params", ""}, d);
   if (!d.empty()) throw gaitlab::InputError(d);
   return gaitlab::create_plugin<gaitlab::TerrainSource>(module, p)->produce({0});
-}
-
-// The plotting scripts' folder: share/gaitlab once installed, else the source tree's tools/.
-std::string tools_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "gaitlab";
-    if (fs::exists(installed / "plot_run.py", ec)) return installed.string();
-  }
-  return GAITLAB_SOURCE_TOOLS_DIR;
-}
-
-// Debian's interpreter first: python3-matplotlib is installed for it, not for whatever
-// other python3 may come first on PATH.
-std::string plot_python() {
-  std::error_code ec;
-  return fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-// Plots are a convenience on top of the run's files: a missing matplotlib is a warning.
-void plot_run(const std::string& folder) {
-  const std::string command = plot_python() + " " +
-                              shell_quote((fs::path(tools_dir()) / "plot_run.py").string()) + " " +
-                              shell_quote(folder) + " > /dev/null";
-  if (std::system(command.c_str()) != 0) {
-    spdlog::warn("no plots for {}: tools/plot_run.py failed (is python3-matplotlib installed?)",
-                 folder);
-  }
 }
 
 }  // namespace
@@ -226,8 +190,6 @@ int main(int argc, char** argv) {
     if (study->parsed()) {
       study_options.overrides = parse_overrides(sets);
       study_options.plots = !no_study_plots;
-      study_options.plot_python = plot_python();
-      study_options.tools_dir = tools_dir();
       return gaitlab::cli::run_study(study_options);
     }
     if (plugins->parsed())
@@ -239,7 +201,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     const auto result = gaitlab::run_pipeline(config, {out_dir});
-    if (!no_plots) plot_run(result.folder);
+    if (!no_plots) gaitlab::cli::run_plot_script("plot_run.py", result.folder);
     std::cout << result.folder << "\n";
     return result.completed ? 0 : 1;
   } catch (const gaitlab::InputError& e) {

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +18,7 @@
 #include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/study/study.hpp"
+#include "plots.hpp"
 
 extern char** environ;
 
@@ -84,12 +84,6 @@ std::string status_of(int wait_status) {
   return "failed";
 }
 
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 }  // namespace
 
 int run_study(const StudyOptions& options) {
@@ -144,10 +138,14 @@ int run_study(const StudyOptions& options) {
     child->log->publish();
     outcome.status = status_of(wait_status);
     const std::string summary = (fs::path(outcome.folder) / "summary.json").string();
-    if (fs::exists(summary)) {
-      outcome.values = flatten_summary(read_text(summary));
-    } else if (outcome.status == "completed") {
-      outcome.status = "no summary";
+    try {
+      if (fs::exists(summary)) {
+        outcome.values = flatten_summary(read_text(summary));
+      } else if (outcome.status == "completed") {
+        outcome.status = "no summary";
+      }
+    } catch (const std::exception&) {
+      outcome.status = "unreadable summary";
     }
     if (outcome.status != "completed") ++not_completed;
     ++done;
@@ -165,16 +163,7 @@ int run_study(const StudyOptions& options) {
   write_file_atomically((out / "study.csv").string(), study_csv(study, outcomes));
   write_file_atomically((out / "study.json").string(), study_json(study, outcomes));
   write_file_atomically((out / "study.md").string(), study_markdown(study, outcomes, command));
-  if (options.plots) {
-    const std::string script = (fs::path(options.tools_dir) / "plot_study.py").string();
-    const std::string line =
-        options.plot_python + " " + quoted(script) + " " + quoted(folder) + " > /dev/null";
-    if (std::system(line.c_str()) != 0) {
-      std::fprintf(stderr,
-                   "warning: no study plots: %s failed (is python3-matplotlib installed?)\n",
-                   script.c_str());
-    }
-  }
+  if (options.plots) run_plot_script("plot_study.py", folder);
   std::printf("%s\n", folder.c_str());
   return not_completed == 0 ? 0 : 1;
 }

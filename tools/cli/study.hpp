@@ -14,9 +14,7 @@ struct StudyOptions {
   std::vector<Override> overrides;  // --set: applied to every run, after the study's
   std::string out_dir;              // empty: a new folder under the study's output.folder
   unsigned jobs = 0;                // 0: one per core
-  bool plots = true;
-  std::string plot_python;  // interpreter for tools/plot_*.py
-  std::string tools_dir;    // where plot_run.py and plot_study.py are
+  bool plots = true;                // the runs' plots and the study's
 };
 
 // Returns the exit status: 0 when every run completed, 1 otherwise. Throws InputError when
