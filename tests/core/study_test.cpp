@@ -40,7 +40,9 @@ TEST(StudyConfig, EveryErrorNamesItsPlace) {
                                        "  gait.type: []\n"
                                        "  task.seed: [1, 1]\n"
                                        "repeat_over: task.duration\n"
-                                       "colour: blue\n");
+                                       "colour: blue\n"
+                                       "? [a, b]\n"
+                                       ": 1\n");
   const std::string errors = errors_of(path);
   EXPECT_NE(errors.find(path + ":3:14: vary.gait.type: must be a non-empty list"),
             std::string::npos)
@@ -51,6 +53,7 @@ TEST(StudyConfig, EveryErrorNamesItsPlace) {
             std::string::npos)
       << errors;
   EXPECT_NE(errors.find(path + ":6:1: colour: unknown key"), std::string::npos) << errors;
+  EXPECT_NE(errors.find(path + ":7:3: a key must be plain text"), std::string::npos) << errors;
 }
 
 // 40 axes of 4 values make 4^40 = 2^80 runs: refused, not wrapped around to a small number.

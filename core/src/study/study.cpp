@@ -35,6 +35,13 @@ std::string folder_safe(const std::string& s) {
   return out.substr(0, 60);
 }
 
+// A map key's text; a key that is not a plain scalar (`? [a, b]: ...`) is an error.
+std::string key_text(const YAML::Node& key, const std::string& file, Diagnostics& d) {
+  if (key.IsScalar()) return key.Scalar();
+  d.error(location_of(file, key), "", "a key must be plain text");
+  return "?";
+}
+
 // The metrics a study shows when it names none: one or two per analyser.
 std::vector<StudyMetric> default_metrics() {
   return {
@@ -115,14 +122,17 @@ StudyConfig load_study_config(const std::string& path) {
   const std::set<std::string> known = {"name",        "base",    "set",   "vary",
                                        "repeat_over", "metrics", "output"};
   for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
-    if (known.count(key) == 0) {
+    const std::string key = key_text(it->first, path, d);
+    if (key != "?" && known.count(key) == 0) {
       d.error(location_of(path, it->first), key,
               "unknown key (known: name, base, set, vary, repeat_over, metrics, output)");
     }
   }
   study.name = fs::path(path).stem().string();
-  if (root["name"]) read_string(root["name"], path, "name", d, study.name);
+  if (root["name"] && read_string(root["name"], path, "name", d, study.name)) {
+    // It names the study's folder: nothing in it may lead elsewhere ("../x").
+    study.name = folder_safe(study.name);
+  }
   std::string base;
   if (!root["base"]) {
     d.error(location_of(path, root), "base", "is missing: the pipeline config the study varies");
@@ -137,7 +147,7 @@ StudyConfig load_study_config(const std::string& path) {
       d.error(location_of(path, set), "set", "must be a map of key.path: value");
     } else {
       for (auto it = set.begin(); it != set.end(); ++it) {
-        study.fixed.push_back({it->first.as<std::string>(), flow_text(it->second)});
+        study.fixed.push_back({key_text(it->first, path, d), flow_text(it->second)});
         study.fixed_places.push_back(location_of(path, it->second));
       }
     }
@@ -149,7 +159,7 @@ StudyConfig load_study_config(const std::string& path) {
   } else {
     for (auto it = vary.begin(); it != vary.end(); ++it) {
       StudyAxis axis;
-      axis.key = it->first.as<std::string>();
+      axis.key = key_text(it->first, path, d);
       const YAML::Node values = it->second;
       const std::string where = "vary." + axis.key;
       if (values.IsSequence()) {
@@ -160,7 +170,7 @@ StudyConfig load_study_config(const std::string& path) {
         }
       } else if (values.IsMap()) {
         for (auto v = values.begin(); v != values.end(); ++v) {
-          axis.labels.push_back(v->first.as<std::string>());
+          axis.labels.push_back(key_text(v->first, path, d));
           axis.values.push_back(flow_text(v->second));
           axis.places.push_back(location_of(path, v->second));
         }
