@@ -9,7 +9,9 @@
 // the chapter's equations do. The model torque is M(q) q̈ + H(q, q̇) + G(q) - Jᵀ F with the
 // sensed motion and force, the force's moment taken about the contact point. Per joint the RMS and
 // peak of (reaction - sensed) and (model - sensed), apart in stance and in swing.
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/robot/dynamics.hpp"
@@ -31,6 +33,11 @@ struct ErrorStats {
     ++n;
   }
   double rms() const { return n ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0; }
+  void merge(const ErrorStats& other) {
+    sum2 += other.sum2;
+    n += other.n;
+    peak = std::max(peak, other.peak);
+  }
 };
 
 class ReactionTorques : public gaitlab::Analyser {
@@ -105,7 +112,9 @@ class ReactionTorques : public gaitlab::Analyser {
   gaitlab::SummarySection finish(gaitlab::AnalysisSink& /*sink*/) override {
     gaitlab::SummarySection out;
     out["form"] = std::string(chapter_form_ ? "chapter" : "full");
+    // Per joint, per leg (its three joints together) and over all joints.
     ErrorStats all[4];
+    std::vector<std::array<ErrorStats, 4>> legs(robot_->leg_count());
     for (std::size_t k = 0; k < stats_.size(); ++k) {
       const Stats& st = stats_[k];
       const ErrorStats* each[4] = {&st.reaction_stance, &st.reaction_swing, &st.model_stance,
@@ -114,15 +123,19 @@ class ReactionTorques : public gaitlab::Analyser {
       for (int m = 0; m < 4; ++m) {
         out[std::string(kComparisons[m]) + ".rms." + name(k)] = each[m]->rms();
         out[std::string(kComparisons[m]) + ".peak." + name(k)] = each[m]->peak;
-        all[m].sum2 += each[m]->sum2;
-        all[m].n += each[m]->n;
-        all[m].peak = std::max(all[m].peak, each[m]->peak);
+        all[m].merge(*each[m]);
+        legs[k / 3][static_cast<std::size_t>(m)].merge(*each[m]);
       }
     }
 
     for (int m = 0; m < 4; ++m) {
       out[std::string(kComparisons[m]) + ".rms_all"] = all[m].rms();
       out[std::string(kComparisons[m]) + ".peak_all"] = all[m].peak;
+      for (std::size_t leg = 0; leg < legs.size(); ++leg) {
+        const ErrorStats& e = legs[leg][static_cast<std::size_t>(m)];
+        out[std::string(kComparisons[m]) + ".rms_leg." + robot_->leg(leg).name] = e.rms();
+        out[std::string(kComparisons[m]) + ".peak_leg." + robot_->leg(leg).name] = e.peak;
+      }
     }
     return out;
   }
@@ -149,6 +162,6 @@ constexpr gaitlab::ParamSpec kParams[] = {
 
 }  // namespace
 
-GAITLAB_PLUGIN(gaitlab::PluginKind::Analyser, ReactionTorques, "analyser.reaction_torques", "1.0.0",
+GAITLAB_PLUGIN(gaitlab::PluginKind::Analyser, ReactionTorques, "analyser.reaction_torques", "1.1.0",
                "joint torques from sensed foot forces and link weights vs sensed and model",
                kParams)

@@ -211,6 +211,13 @@ TEST(ReactionTorques, EqualTheSensedTorquesInAStaticStance) {
   EXPECT_LT(full["reaction_vs_sensed"]["stance"]["rms_all"].get<double>(), 1e-4);
   // The model adds M q̈ + H with the engine's finite-differenced accelerations.
   EXPECT_LT(full["model_vs_sensed"]["stance"]["rms_all"].get<double>(), 0.01);
+  // A leg's figure is its three joints' together (the same sample count each).
+  const auto& rms = full["model_vs_sensed"]["stance"]["rms"];
+  double sum2 = 0;
+  for (const char* j : {"L2_coxa", "L2_femur", "L2_tibia"})
+    sum2 += std::pow(rms[j].get<double>(), 2);
+  EXPECT_NEAR(full["model_vs_sensed"]["stance"]["rms_leg"]["L2"].get<double>(), std::sqrt(sum2 / 3),
+              1e-12);
   // The chapter's form leaves out the weight of the links beyond each joint's own.
   const auto& chapter = s["analyser.reaction_torques#2"];
   EXPECT_EQ(chapter["form"], "chapter");
