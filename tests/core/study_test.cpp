@@ -67,14 +67,15 @@ TEST(StudyConfig, AGridTooLargeIsRefused) {
 }
 
 TEST(StudyConfig, TheGridHasTheLastAxisFastest) {
-  const StudyConfig study =
-      load_study_config(write_study("grid",
-                                    "set: {task.duration: 5}\n"
-                                    "vary:\n"
-                                    "  gait.type: [gait.wave, gait.ripple]\n"
-                                    "  task.seed: [1, 2, 3]\n"
-                                    "  terrain:\n"
-                                    "    bumpy: {type: terrain.flat, params: {friction: 0.5}}\n"));
+  const StudyConfig study = load_study_config(write_study("grid",
+                                                          "set: {task.duration: 5}\n"
+                                                          "vary:\n"
+                                                          "  gait.type: [gait.wave, gait.ripple]\n"
+                                                          "  task.seed: [1, 2, 3]\n"
+                                                          "  terrain:\n"
+                                                          "    bumpy:\n"
+                                                          "      type: terrain.flat\n"
+                                                          "      params: {friction: 0.5}\n"));
   const auto runs = expand_study(study, {{"task.control_rate", "100"}});
   ASSERT_EQ(runs.size(), 6u);
   EXPECT_EQ(runs[0].name, "1_gait.wave_1_bumpy");
@@ -142,6 +143,13 @@ TEST(StudyCommand, RunsTheGridInParallelAndEachRunIsTheRunMadeAlone) {
                                        "repeat_over: task.seed\n");
   const fs::path out = fs::path(path).parent_path() / "out";
   std::string log;
+  ASSERT_EQ(test::run_cli("study " + path + " --list", &log), 0) << log;
+  EXPECT_NE(log.find("4 runs"), std::string::npos) << log;
+  EXPECT_NE(log.find("3_gait.tripod_1\n    --set task.duration=4\n    --set gait.type=gait.tripod\n"
+                     "    --set task.seed=1\n"),
+            std::string::npos)
+      << log;
+  EXPECT_FALSE(fs::exists(out));
   ASSERT_EQ(test::run_cli("study " + path + " -j 2 --no-plots --out " + out.string(), &log), 0)
       << log;
   EXPECT_NE(log.find("[4/4]"), std::string::npos) << log;

@@ -141,6 +141,8 @@ int main(int argc, char** argv) {
   study->add_option("-j,--jobs", study_options.jobs, "runs at a time (default: one per core)");
   bool no_study_plots = false;
   study->add_flag("--no-plots", no_study_plots, "skip the runs' and the study's plots");
+  study->add_flag("--list", study_options.list_only,
+                  "check every run's config and list the runs with their overrides; run nothing");
 
   auto* terrain = app.add_subcommand("terrain", "terrain tools");
   terrain->require_subcommand(1);

@@ -91,6 +91,16 @@ int run_study(const StudyOptions& options) {
   const StudyConfig study = load_study_config(options.study_file);
   const std::vector<StudyRun> runs = expand_study(study, options.overrides);
   validate_study(study, runs, default_plugin_folders());
+  if (options.list_only) {
+    std::printf("study %s: %zu runs of %s\n", study.name.c_str(), runs.size(), study.base.c_str());
+    for (const StudyRun& run : runs) {
+      std::printf("%s\n", run.name.c_str());
+      for (const Override& o : run.overrides) {
+        std::printf("    --set %s=%s\n", o.key_path.c_str(), o.value.c_str());
+      }
+    }
+    return 0;
+  }
 
   const std::string folder = result_folder(options.out_dir, study.output_folder, study.name);
   write_file_atomically((fs::path(folder) / "study.yaml").string(), read_text(options.study_file));

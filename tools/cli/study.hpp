@@ -15,6 +15,7 @@ struct StudyOptions {
   std::string out_dir;              // empty: a new folder under the study's output.folder
   unsigned jobs = 0;                // 0: one per core
   bool plots = true;                // the runs' plots and the study's
+  bool list_only = false;  // print the validated grid (run names and overrides), run nothing
 };
 
 // Returns the exit status: 0 when every run completed, 1 otherwise. Throws InputError when

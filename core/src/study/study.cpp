@@ -18,9 +18,21 @@ namespace {
 // More runs than this is a typo in a grid, not a study for one machine.
 constexpr std::size_t kMaxRuns = 10000;
 
+void set_flow_style(YAML::Node node) {
+  if (node.IsMap() || node.IsSequence()) node.SetStyle(YAML::EmitterStyle::Flow);
+  if (node.IsSequence()) {
+    for (YAML::Node child : node) set_flow_style(child);
+  } else if (node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it) set_flow_style(it->second);
+  }
+}
+
+// A value as one line of YAML: a node keeps the block style it was written in unless told.
 std::string flow_text(const YAML::Node& node) {
+  const YAML::Node copy = YAML::Clone(node);
+  set_flow_style(copy);
   YAML::Emitter out;
-  out << YAML::Flow << node;
+  out << copy;
   return out.c_str();
 }
 
