@@ -20,7 +20,7 @@ import json
 import os
 import sys
 
-from plotkit import save  # first: it selects matplotlib's headless backend
+from plotkit import read_timeseries, save  # first: it selects matplotlib's headless backend
 
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -29,10 +29,9 @@ JOINTS = ["coxa", "femur", "tibia"]
 
 
 def load(folder):
-    with open(os.path.join(folder, "timeseries.csv"), newline="") as f:
-        rows = list(csv.reader(f))
-    names = [h.split("[")[0] for h in rows[0]]
-    data = {n: [float(r[i]) for r in rows[1:]] for i, n in enumerate(names)}
+    data = read_timeseries(folder)
+    if data is None:
+        sys.exit("%s: no timeseries.csv" % folder)
     events = []
     path = os.path.join(folder, "events.csv")
     if os.path.exists(path):

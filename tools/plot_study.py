@@ -17,7 +17,7 @@ import math
 import os
 import sys
 
-from plotkit import save  # first: it selects matplotlib's headless backend
+from plotkit import read_timeseries, save  # first: it selects matplotlib's headless backend
 
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -79,16 +79,6 @@ def metrics_figure(study, table, folder):
     return save(fig, folder, "metrics.png")
 
 
-def read_run(run_folder):
-    path = os.path.join(run_folder, "timeseries.csv")
-    if not os.path.exists(path):
-        return None
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    names = [h.split("[")[0] for h in rows[0]]
-    return {n: [float(r[i]) for r in rows[1:]] for i, n in enumerate(names)}
-
-
 def moving_average(t, x, window):
     out, start, total = [], 0, 0.0
     for i in range(len(x)):
@@ -107,7 +97,7 @@ def tracks_figure(study, folder):
     drawn = False
     for g, name in enumerate(order):
         for n, run in enumerate(member[name]):
-            d = read_run(run["folder"])
+            d = read_timeseries(run["folder"])
             if not d or "body_x" not in d:
                 continue
             c = colours[g % len(colours)]

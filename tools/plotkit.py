@@ -1,16 +1,28 @@
-"""What tools/plot_run.py and tools/plot_study.py share: saving a figure so that a process
-killed at any moment leaves no half-written file behind.
+"""What tools/plot_run.py and tools/plot_study.py share: reading a run's timeseries.csv, and
+saving a figure so that a process killed at any moment leaves no half-written file behind.
 
 The figure is written into an unnamed file in its folder (O_TMPFILE) and only linked under
 its name once complete; where the file system has no O_TMPFILE, into a hidden temporary that
 is renamed into place.
 """
+import csv
 import os
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_timeseries(folder):
+    """A run folder's timeseries.csv as {channel name (unit cut off): [values]}; None if absent."""
+    path = os.path.join(folder, "timeseries.csv")
+    if not os.path.exists(path):
+        return None
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    names = [h.split("[")[0] for h in rows[0]]
+    return {n: [float(r[i]) for r in rows[1:]] for i, n in enumerate(names)}
 
 
 def _link(fd, name, folder_fd):

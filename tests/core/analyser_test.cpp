@@ -7,10 +7,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <sstream>
 
 #include "gaitlab/analysis/butterworth.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
@@ -18,6 +16,7 @@
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/stability.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
+#include "test_util.hpp"
 
 namespace gaitlab {
 namespace {
@@ -193,9 +192,7 @@ TEST(TrackingAnalyser, ReportsAJointHeldOffItsTarget) {
 // the sensed foot forces and link weights, so the two agree closely (the model's torque,
 // with the finite-differenced joint accelerations, less so).
 TEST(ReactionTorques, EqualTheSensedTorquesInAStaticStance) {
-  const fs::path out =
-      fs::temp_directory_path() / ("gaitlab_reaction_" + std::to_string(::getpid()));
-  fs::remove_all(out);
+  const fs::path out = test::fresh_temp_folder("reaction");
   const PipelineConfig c =
       load_pipeline_config(std::string(GAITLAB_SOURCE_DIR) + "/configs/examples/stand_ode.yaml",
                            {parse_override("analysers=[{type: analyser.reaction_torques}, {type: "
@@ -203,10 +200,7 @@ TEST(ReactionTorques, EqualTheSensedTorquesInAStaticStance) {
                             parse_override("task.duration=2")},
                            default_plugin_folders());
   ASSERT_TRUE(run_pipeline(c, {out.string()}).completed);
-  std::ifstream in(out / "summary.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  const auto s = nlohmann::json::parse(text.str());
+  const auto s = nlohmann::json::parse(test::read_file(out / "summary.json"));
   const auto& full = s["analyser.reaction_torques"];
   EXPECT_LT(full["reaction_vs_sensed"]["stance"]["rms_all"].get<double>(), 1e-4);
   // The model adds M q̈ + H with the engine's finite-differenced accelerations.

@@ -73,9 +73,7 @@ TEST(Cli, ValidatePrintsTheResolvedConfig) {
 }
 
 TEST(Cli, RunWritesACompleteRunFolder) {
-  const auto out =
-      std::filesystem::temp_directory_path() / ("gaitlab_cli_run_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(out);
+  const auto out = test::fresh_temp_folder("cli_run");
   const Result r =
       gaitlab_cli("run " + test::source_path("configs/examples/walk_kinematic.yaml") + " --out " +
                   out.string() + " --set gait.type=gait.tripod --log-level warn");
@@ -151,9 +149,7 @@ std::string indented(const std::string& text) {
 // terrain: exactly (to 9 digits) through .asc, mask included; within one gray level through
 // a 16-bit .png.
 TEST(Cli, TerrainConvertRoundTrips) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("gaitlab_convert_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = test::fresh_temp_folder("convert");
   const std::string room = test::source_path("terrains/steps_room.bt");
   const std::string before = gaitlab_cli("terrain info " + room).out;
   for (const char* name : {"room.asc", "room.png"}) {

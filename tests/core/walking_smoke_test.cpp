@@ -6,14 +6,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plan/walking_planner.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
+#include "test_util.hpp"
 
 namespace gaitlab {
 namespace {
@@ -96,19 +95,14 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsClampedAndReported) {
 }
 
 TEST(Walking, AShortSimulatedWalkArrives) {
-  const fs::path out =
-      fs::temp_directory_path() / ("gaitlab_smoke_walk_" + std::to_string(::getpid()));
-  fs::remove_all(out);
+  const fs::path out = test::fresh_temp_folder("smoke_walk");
   const PipelineConfig c = load_pipeline_config(
       std::string(GAITLAB_SOURCE_DIR) + "/configs/seed/test1_flat_motion.yaml",
       {parse_override("gait.type=gait.tripod"), parse_override("task.waypoints=[[0, 0], [0.3, 0]]"),
        parse_override("task.duration=4")},
       default_plugin_folders());
   ASSERT_TRUE(run_pipeline(c, {out.string()}).completed);
-  std::ifstream in(out / "summary.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  const auto s = nlohmann::json::parse(text.str());
+  const auto s = nlohmann::json::parse(test::read_file(out / "summary.json"));
   EXPECT_TRUE(s["analyser.trajectory"]["arrived"].get<bool>()) << s.dump(2);
   EXPECT_FALSE(s["run"]["fell"].get<bool>());
   EXPECT_LT(s["analyser.trajectory"]["max_lateral_deviation"].get<double>(), 0.02);

@@ -42,16 +42,20 @@ std::vector<std::vector<std::size_t>> match_filter_channels(
 void add_filtered_channels(const std::vector<FilterConfig>& filters,
                            const std::vector<std::vector<std::size_t>>& matches, double sample_rate,
                            TimeSeries& series) {
+  std::vector<std::string> names, units;
+  std::vector<std::vector<double>> columns;
   for (std::size_t i = 0; i < filters.size(); ++i) {
     ButterworthSpec spec = filters[i].spec;
     spec.sample_rate = sample_rate;
     const Butterworth filter(spec);
     for (const std::size_t c : matches[i]) {
       const std::vector<double> x = series.column(c);
-      series.append_column(series.names()[c] + filters[i].suffix, series.unit(c),
-                           filters[i].zero_phase ? filter.filter_zero_phase(x) : filter.filter(x));
+      names.push_back(series.names()[c] + filters[i].suffix);
+      units.push_back(series.unit(c));
+      columns.push_back(filters[i].zero_phase ? filter.filter_zero_phase(x) : filter.filter(x));
     }
   }
+  series.append_columns(names, units, columns);
 }
 
 }  // namespace gaitlab

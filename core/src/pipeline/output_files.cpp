@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -139,24 +140,31 @@ std::vector<double> TimeSeries::column(std::size_t channel) const {
   return out;
 }
 
-void TimeSeries::append_column(const std::string& name, const std::string& unit,
-                               const std::vector<double>& values) {
-  if (values.size() != rows()) throw std::invalid_argument("channel '" + name + "': wrong length");
-  for (const std::string& n : names_) {
-    if (n == name) throw std::invalid_argument("channel '" + name + "' is declared twice");
+void TimeSeries::append_columns(const std::vector<std::string>& names,
+                                const std::vector<std::string>& units,
+                                const std::vector<std::vector<double>>& columns) {
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (columns.at(k).size() != rows())
+      throw std::invalid_argument("channel '" + names[k] + "': wrong length");
+    if (std::find(names_.begin(), names_.end(), names[k]) != names_.end() ||
+        std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(k), names[k]) !=
+            names.begin() + static_cast<std::ptrdiff_t>(k)) {
+      throw std::invalid_argument("channel '" + names[k] + "' is declared twice");
+    }
   }
+  // The rows are interleaved: rebuild them once for all the new columns.
   const std::size_t n = names_.size();
   std::vector<double> data;
-  data.reserve(data_.size() + values.size());
-  for (std::size_t r = 0; r < values.size(); ++r) {
+  data.reserve(data_.size() + rows() * names.size());
+  for (std::size_t r = 0; r < rows(); ++r) {
     data.insert(data.end(), data_.begin() + static_cast<std::ptrdiff_t>(r * n),
                 data_.begin() + static_cast<std::ptrdiff_t>((r + 1) * n));
-    data.push_back(values[r]);
+    for (const std::vector<double>& column : columns) data.push_back(column[r]);
   }
   data_ = std::move(data);
-  names_.push_back(name);
-  units_.push_back(unit);
-  row_.push_back(0.0);
+  names_.insert(names_.end(), names.begin(), names.end());
+  units_.insert(units_.end(), units.begin(), units.end());
+  row_.resize(names_.size(), 0.0);
 }
 
 std::string TimeSeries::to_csv() const {
@@ -177,7 +185,6 @@ std::string TimeSeries::to_csv() const {
   return out;
 }
 
-namespace {
 std::string csv_cell(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -187,7 +194,6 @@ std::string csv_cell(const std::string& s) {
   }
   return out + "\"";
 }
-}  // namespace
 
 std::string events_to_csv(const std::vector<Event>& events) {
   std::string out = "time[s],type,subject,detail\n";

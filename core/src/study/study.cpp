@@ -10,6 +10,7 @@
 
 #include "gaitlab/config/format.hpp"
 #include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/pipeline/output_files.hpp"
 
 namespace gaitlab {
 namespace fs = std::filesystem;
@@ -110,16 +111,6 @@ void cell(std::string& out, const std::string& text) {
   out += ' ';
   out += text;
   out += " |";
-}
-
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
 }
 
 }  // namespace

@@ -53,9 +53,9 @@ class TimeSeries {
   const std::vector<std::string>& names() const { return names_; }
   const std::string& unit(std::size_t channel) const { return units_.at(channel); }
   std::vector<double> column(std::size_t channel) const;
-  // Adds a channel computed from the finished rows (a filtered copy): one value per row.
-  void append_column(const std::string& name, const std::string& unit,
-                     const std::vector<double>& values);
+  // Adds channels computed from the finished rows (filtered copies): one value per row each.
+  void append_columns(const std::vector<std::string>& names, const std::vector<std::string>& units,
+                      const std::vector<std::vector<double>>& columns);
   // CSV: a header of "name[unit]" cells, then one line per row, numbers round-trip exact.
   std::string to_csv() const;
 
@@ -65,6 +65,9 @@ class TimeSeries {
   std::vector<double> row_;
   std::vector<double> data_;
 };
+
+// A CSV cell: quoted (quotes doubled) when it holds a comma, a quote or a newline.
+std::string csv_cell(const std::string& s);
 
 // events.csv: time, type, subject, detail.
 std::string events_to_csv(const std::vector<Event>& events);
