@@ -43,10 +43,8 @@ double time_case(const std::string& module, bool walking, const gaitlab::Heightf
   for (int repeat = 0; repeat < 3; ++repeat) {
     auto backend = kit::create<gaitlab::PhysicsBackend>(kit::load_module(module));
     gaitlab::WorldSetup setup;
-    const Eigen::Vector3d foot =
-        gaitlab::leg_forward_kinematics(robot.leg(0), robot.nominal_stance());
-    setup.initial_body.position = {
-        0, 0, ground.height(0, 0) + 0.03 - foot.z() + robot.leg(0).foot_radius};
+    setup.initial_body.position = {0, 0,
+                                   ground.height(0, 0) + 0.03 + gaitlab::stance_body_height(robot)};
     backend->build(robot, ground, setup);
     gaitlab::JointCommand command;
     command.mode = gaitlab::JointCommand::Mode::PositionServo;
@@ -58,14 +56,14 @@ double time_case(const std::string& module, bool walking, const gaitlab::Heightf
     for (int k = 0; k < steps; ++k) {
       const double t = k * backend->timestep();
       for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
-        Eigen::Vector3d q = robot.nominal_stance();
+        gaitlab::LegVector q = robot.leg(leg).stance;
         if (walking) {
           // Tripod-like: legs 0, 4 and 2 (L1, R2, L3) half a cycle from the others, 1 s cycle.
           const double phase = 2 * M_PI * t + ((leg == 0 || leg == 2 || leg == 4) ? 0.0 : M_PI);
           q[0] += 0.25 * std::sin(phase);
           q[1] += 0.2 * std::max(0.0, std::cos(phase));
         }
-        command.target_position.segment<3>(static_cast<Eigen::Index>(3 * leg)) = q;
+        command.target_position.segment(robot.leg(leg).first_joint, q.size()) = q;
       }
       backend->apply(command);
       backend->step();

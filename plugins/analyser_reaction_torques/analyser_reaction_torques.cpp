@@ -1,6 +1,7 @@
 // analyser.reaction_torques: the torque at every joint from the sensed foot forces and the
-// link weights (MODEL.md eq. 52-60), compared with the torque the joint's sensor reads and
-// with the dynamic model's inverse-dynamics torque (the chapter's Fig. 8D, 12A, 16A):
+// link weights (the chapter's eq. 52-60; J^T F on any chain's Jacobian), compared with the torque
+// the joint's sensor reads and with the dynamic model's inverse-dynamics torque (the chapter's Fig.
+// 8D, 12A, 16A):
 //
 //   tau_j = -n_j . [ (p_foot - p_j) x (F_N + F_R) + sum_{links i distal to j} (c_i - p_j) x W_i ]
 //
@@ -19,7 +20,6 @@
 
 namespace {
 
-constexpr const char* kJoint[3] = {"coxa", "femur", "tibia"};
 // The four comparisons of the summary, in the order of Stats' members.
 constexpr const char* kComparisons[4] = {"reaction_vs_sensed.stance", "reaction_vs_sensed.swing",
                                          "model_vs_sensed.stance", "model_vs_sensed.swing"};
@@ -49,6 +49,10 @@ class ReactionTorques : public gaitlab::Analyser {
     robot_ = &context.robot;
     const std::size_t n = robot_->joint_count();
     stats_.assign(n, {});
+    leg_of_.clear();
+    for (std::size_t leg = 0; leg < robot_->leg_count(); ++leg) {
+      leg_of_.insert(leg_of_.end(), static_cast<std::size_t>(robot_->leg(leg).joint_count()), leg);
+    }
     for (std::size_t j = 0; j < n; ++j) {
       // The chapter's form gets its own channel names, so both can be recorded in one run.
       reaction_channels_.push_back(sink.declare_channel(
@@ -64,8 +68,9 @@ class ReactionTorques : public gaitlab::Analyser {
     const Eigen::Vector3d gravity(0, 0, -gaitlab::kStandardGravity);
     for (std::size_t leg = 0; leg < robot_->leg_count(); ++leg) {
       const gaitlab::LegModel& model = robot_->leg(leg);
-      const auto seg = static_cast<Eigen::Index>(3 * leg);
-      const Eigen::Vector3d q = s.q.segment<3>(seg);
+      const Eigen::Index first = model.first_joint;
+      const int n = model.joint_count();
+      const gaitlab::LegVector q = s.leg_q(leg);
       const gaitlab::LegFrames frames = gaitlab::leg_frames(model, q);
       const auto world = [&](const Eigen::Vector3d& p_leg) {
         return Eigen::Vector3d(s.body.position + R * gaitlab::leg_to_body(model, p_leg));
@@ -76,13 +81,14 @@ class ReactionTorques : public gaitlab::Analyser {
                                         ? Eigen::Vector3d(foot.normal_force + foot.friction_force)
                                         : Eigen::Vector3d::Zero();
       const Eigen::Vector3d foot_point = foot.in_contact ? foot.point : world(frames.foot);
-      Eigen::Vector3d reaction, contact_term;
-      for (int j = 0; j < 3; ++j) {
+      gaitlab::LegVector reaction(n), contact_term(n);
+      for (int j = 0; j < n; ++j) {
         const Eigen::Vector3d p_j = world(frames.joint_position[j]);
         const Eigen::Vector3d n_j = leg_to_world * frames.joint_axis[j];
         Eigen::Vector3d moment = (foot_point - p_j).cross(force);
-        for (int i = j; i < (chapter_form_ ? j + 1 : 3); ++i) {
-          moment += (world(frames.link_com[i]) - p_j).cross(model.links[i].mass * gravity);
+        for (int i = j; i < (chapter_form_ ? j + 1 : n); ++i) {
+          const double mass = model.joints[static_cast<std::size_t>(i)].link.mass;
+          moment += (world(frames.link_com[i]) - p_j).cross(mass * gravity);
         }
         reaction[j] = -n_j.dot(moment);
         contact_term[j] = -n_j.dot((foot_point - p_j).cross(force));
@@ -90,18 +96,18 @@ class ReactionTorques : public gaitlab::Analyser {
       // M q̈ + H + G, and the contact force's moment taken at the contact point, where the
       // engine applies it: J at the foot centre misses r x F_R, 0.02 N m per joint in a
       // plain static stance (the feet push outward against friction).
-      const Eigen::Vector3d model_torque =
-          gaitlab::inverse_dynamics(model, q, s.qd.segment<3>(seg), s.qdd.segment<3>(seg),
+      const gaitlab::LegVector model_torque =
+          gaitlab::inverse_dynamics(model, q, s.leg_qd(leg), s.leg_qdd(leg),
                                     gaitlab::gravity_in_leg_frame(model, R, gravity),
                                     Eigen::Vector3d::Zero()) +
           contact_term;
       const bool stance = foot.in_contact;
-      for (int j = 0; j < 3; ++j) {
-        const std::size_t k = 3 * leg + static_cast<std::size_t>(j);
+      for (int j = 0; j < n; ++j) {
+        const auto k = static_cast<std::size_t>(first + j);
         sink.set(reaction_channels_[k], reaction[j]);
         if (!chapter_form_) sink.set(model_channels_[k], model_torque[j]);
         if (s.time < skip_) continue;
-        const double sensed = s.torque[seg + j];
+        const double sensed = s.torque[first + j];
         Stats& st = stats_[k];
         (stance ? st.reaction_stance : st.reaction_swing).add(reaction[j] - sensed);
         (stance ? st.model_stance : st.model_swing).add(model_torque[j] - sensed);
@@ -112,7 +118,7 @@ class ReactionTorques : public gaitlab::Analyser {
   gaitlab::SummarySection finish(gaitlab::AnalysisSink& /*sink*/) override {
     gaitlab::SummarySection out;
     out["form"] = std::string(chapter_form_ ? "chapter" : "full");
-    // Per joint, per leg (its three joints together) and over all joints.
+    // Per joint, per leg (its joints together) and over all joints.
     ErrorStats all[4];
     std::vector<std::array<ErrorStats, 4>> legs(robot_->leg_count());
     for (std::size_t k = 0; k < stats_.size(); ++k) {
@@ -124,7 +130,7 @@ class ReactionTorques : public gaitlab::Analyser {
         out[std::string(kComparisons[m]) + ".rms." + name(k)] = each[m]->rms();
         out[std::string(kComparisons[m]) + ".peak." + name(k)] = each[m]->peak;
         all[m].merge(*each[m]);
-        legs[k / 3][static_cast<std::size_t>(m)].merge(*each[m]);
+        legs[leg_of_[k]][static_cast<std::size_t>(m)].merge(*each[m]);
       }
     }
 
@@ -144,13 +150,14 @@ class ReactionTorques : public gaitlab::Analyser {
   struct Stats {
     ErrorStats reaction_stance, reaction_swing, model_stance, model_swing;
   };
-  std::string name(std::size_t j) const { return robot_->leg(j / 3).name + "_" + kJoint[j % 3]; }
+  const std::string& name(std::size_t j) const { return robot_->joint(j).name; }
 
   bool chapter_form_;
   double skip_;
   const gaitlab::RobotModel* robot_ = nullptr;
   std::vector<int> reaction_channels_, model_channels_;
   std::vector<Stats> stats_;
+  std::vector<std::size_t> leg_of_;  // per joint, its leg
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {

@@ -7,8 +7,6 @@
 
 namespace {
 
-constexpr const char* kJoint[3] = {"coxa", "femur", "tibia"};
-
 class TrackingAnalyser : public gaitlab::Analyser {
  public:
   explicit TrackingAnalyser(const gaitlab::Params& p) : skip_(p.real("skip")) {}
@@ -56,7 +54,7 @@ class TrackingAnalyser : public gaitlab::Analyser {
   }
 
  private:
-  std::string name(std::size_t j) const { return robot_->leg(j / 3).name + "_" + kJoint[j % 3]; }
+  const std::string& name(std::size_t j) const { return robot_->joint(j).name; }
   double skip_;
   const gaitlab::RobotModel* robot_ = nullptr;
   std::vector<int> channels_;

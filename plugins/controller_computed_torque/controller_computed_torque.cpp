@@ -1,10 +1,12 @@
 // controller.computed_torque: the chapter's "inverse dynamics mode" (eq. 49-51):
 //   tau = M(q) (qdd_d - Kd e' - Kp e) + H(q, qd) + G(q)  [- J^T F_measured],  e = q - q_d,
-// per leg with the leg model of MODEL.md (body held fixed), gravity taken along the measured
+// per leg with the robot's leg model (body held fixed), gravity taken along the measured
 // body attitude. Torques are clamped to each actuator's limit and every clamping is counted.
 //
 // Defaults: Kp = 40000 1/s^2 and Kd = 400 1/s (omega_n = 200 rad/s, critically damped),
 // which needs the controller at 1 kHz (task.control_rate); at 200 Hz the loop is unstable.
+// The gains are accelerations per radian, so they carry over between robots: M scales them
+// into each robot's torques.
 // The measured-force term (contact_forces) is off by default: the torque it adds changes
 // the very force it feeds back, a loop of gain near one. Measured on configs/default.yaml
 // with ODE: 3787 clampings and 0.045 rad of yaw excursion with it, 3 and 0.002 rad without.
@@ -36,11 +38,13 @@ class ComputedTorque : public gaitlab::Controller {
     ++commands_;
     for (std::size_t leg = 0; leg < robot_->leg_count(); ++leg) {
       const gaitlab::LegModel& model = robot_->leg(leg);
-      const auto seg = static_cast<Eigen::Index>(3 * leg);
-      const Eigen::Vector3d q = measured.q.segment<3>(seg), qd = measured.qd.segment<3>(seg);
-      const Eigen::Vector3d e = q - desired.q.segment<3>(seg);
-      const Eigen::Vector3d e_rate = qd - desired.qd.segment<3>(seg);
-      const Eigen::Vector3d acceleration = desired.qdd.segment<3>(seg) - kd_ * e_rate - kp_ * e;
+      const Eigen::Index first = model.first_joint;
+      const int n = model.joint_count();
+      const gaitlab::LegVector q = measured.q.segment(first, n), qd = measured.qd.segment(first, n);
+      const gaitlab::LegVector e = q - desired.q.segment(first, n);
+      const gaitlab::LegVector e_rate = qd - desired.qd.segment(first, n);
+      const gaitlab::LegVector acceleration =
+          desired.qdd.segment(first, n) - kd_ * e_rate - kp_ * e;
       const Eigen::Vector3d gravity =
           gaitlab::gravity_in_leg_frame(model, body_to_world, {0, 0, -gaitlab::kStandardGravity});
       // The ground's force on the foot, in the leg frame.
@@ -50,26 +54,25 @@ class ComputedTorque : public gaitlab::Controller {
         force = (body_to_world * gaitlab::leg_rotation(model)).transpose() *
                 (foot.normal_force + foot.friction_force);
       }
-      const Eigen::Vector3d tau =
+      const gaitlab::LegVector tau =
           gaitlab::inverse_dynamics(model, q, qd, acceleration, gravity, force);
-      for (int j = 0; j < 3; ++j) {
-        const double limit = model.joints[j].max_torque;
+      for (int j = 0; j < n; ++j) {
+        const double limit = model.joints[static_cast<std::size_t>(j)].max_torque;
         double t = tau[j];
         if (limit > 0 && std::abs(t) > limit) {
           t = std::copysign(limit, t);
-          ++clamped_[3 * leg + j];
+          ++clamped_[static_cast<std::size_t>(first + j)];
         }
-        out.torque[seg + j] = t;
+        out.torque[first + j] = t;
       }
     }
   }
 
   gaitlab::SummarySection summary() const override {
-    static const char* const kJoint[3] = {"coxa", "femur", "tibia"};
     gaitlab::SummarySection s;
     std::int64_t total = 0;
     for (std::size_t i = 0; i < clamped_.size(); ++i) {
-      s["clamped." + robot_->leg(i / 3).name + "_" + kJoint[i % 3]] = clamped_[i];
+      s["clamped." + robot_->joint(i).name] = clamped_[i];
       total += clamped_[i];
     }
     s["clamped_total"] = total;

@@ -1,13 +1,16 @@
 // physics.bullet: the reference robot as a Bullet 3.24 btMultiBody (Featherstone), double
 // precision (Debian's bullet-float64 libraries).
 //
-// One multibody: the body is its base, each leg three revolute links. The zero
-// configuration of each link is gaitlab's q = 0, so Bullet's joint positions are gaitlab's
-// angles. Position servo: a PD at the physics rate, clamped to the actuator's peak torque and
-// applied with addJointTorque (not btMultiBodyJointMotor, whose femur impulses were seen to
-// stay zero on a hexapod: PITFALLS.md), the same law as physics.ode. The sensed joint torque
-// is that actuator torque plus the joint-limit constraint's impulse over the step. Viscous
-// joint damping is applied as a torque; Bullet's own default link damping is switched off.
+// One multibody: the body is its base, each leg a chain of revolute links on the model's
+// axes. The zero configuration of each link is gaitlab's q = 0, so Bullet's joint positions
+// are gaitlab's angles. Bullet takes a body's inertia as principal moments in the body's own
+// frame, so each Bullet frame is its link's frame turned onto the link's principal axes
+// (the identity where the inertia is diagonal already). Position servo: a PD at the physics rate,
+// clamped to the actuator's peak torque and applied with addJointTorque (not btMultiBodyJointMotor,
+// whose femur impulses were seen to stay zero on a hexapod: PITFALLS.md), the same law as
+// physics.ode. The sensed joint torque is that actuator torque plus the joint-limit constraint's
+// impulse over the step. Viscous joint damping is applied as a torque; Bullet's own default link
+// damping is switched off.
 #include <btBulletDynamicsCommon.h>
 
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
@@ -17,7 +20,9 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -78,7 +83,9 @@ class BulletBackend : public gaitlab::PhysicsBackend {
 
   ~BulletBackend() override {
     if (world_) {
-      for (auto& c : limits_) world_->removeMultiBodyConstraint(c.get());
+      for (auto& c : limits_) {
+        if (c) world_->removeMultiBodyConstraint(c.get());
+      }
       if (multibody_ != nullptr) world_->removeMultiBody(multibody_.get());
       for (auto& c : colliders_) world_->removeCollisionObject(c.get());
       if (terrain_object_) world_->removeCollisionObject(terrain_object_.get());
@@ -128,7 +135,8 @@ class BulletBackend : public gaitlab::PhysicsBackend {
       const int link = static_cast<int>(j);
       const double q = multibody_->getJointPos(link);
       const double rate = multibody_->getJointVel(link);
-      joint.applied = gaitlab::actuator_torque(command_, i, q, rate, kp_, kd_, joint.max_torque);
+      joint.applied =
+          gaitlab::actuator_torque(command_, i, q, rate, joint.kp, joint.kd, joint.max_torque);
       multibody_->addJointTorque(link, joint.applied - joint.damping * rate);
     }
     // maxSubSteps 0: exactly one step of `timestep_`, no interpolation.
@@ -137,9 +145,9 @@ class BulletBackend : public gaitlab::PhysicsBackend {
     // The limits' rows exist once the solver has run. Row 0 pushes the joint up from its lower
     // limit, row 1 down from its upper.
     for (std::size_t j = 0; j < joints_.size(); ++j) {
-      auto& limit = limits_[j];
+      const auto& limit = limits_[j];
       joints_[j].limit_torque =
-          (limit->getAppliedImpulse(0) - limit->getAppliedImpulse(1)) / timestep_;
+          limit ? (limit->getAppliedImpulse(0) - limit->getAppliedImpulse(1)) / timestep_ : 0.0;
     }
     collect_contacts();
     update_finite_differences();
@@ -163,6 +171,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
  private:
   struct Joint {
     double max_torque = 0, damping = 0;
+    double kp = 0, kd = 0;    // position servo gains
     double applied = 0;       // N m, actuator torque of the last step
     double limit_torque = 0;  // N m, the limit constraint's torque in the last step
   };
@@ -210,11 +219,22 @@ class BulletBackend : public gaitlab::PhysicsBackend {
     colliders_.push_back(std::move(collider));
   }
 
+  // The principal axes of an inertia (columns, a proper rotation) and its moments.
+  static std::pair<Matrix3d, Vector3d> principal(const Matrix3d& inertia) {
+    if (inertia.isDiagonal(0.0)) return {Matrix3d::Identity(), inertia.diagonal()};
+    const Eigen::SelfAdjointEigenSolver<Matrix3d> solver(inertia);
+    Matrix3d axes = solver.eigenvectors();
+    if (axes.determinant() < 0) axes.col(2) *= -1;
+    return {axes, solver.eigenvalues()};
+  }
+
   void build_robot(const gaitlab::RobotModel& robot, const gaitlab::WorldSetup& setup) {
-    const gaitlab::BodyModel& bm = robot.body();
+    const gaitlab::Inertial& bm = robot.body().inertial;
+    const auto [base_axes, base_moments] = principal(bm.inertia);
+    base_axes_ = base_axes;
     const int links = static_cast<int>(robot.joint_count());
     multibody_ =
-        std::make_unique<btMultiBody>(links, bm.mass, bt(bm.inertia), setup.fixed_base, false);
+        std::make_unique<btMultiBody>(links, bm.mass, bt(base_moments), setup.fixed_base, false);
     multibody_->setLinearDamping(0);
     multibody_->setAngularDamping(0);
     multibody_->setHasSelfCollision(false);
@@ -223,49 +243,54 @@ class BulletBackend : public gaitlab::PhysicsBackend {
     btTransform base;
     base.setIdentity();
     base.setOrigin(bt(Vector3d(setup.initial_body.position + body_q * bm.com)));
-    base.setRotation(bt(body_q));
+    base.setRotation(bt(Quaterniond(body_q * Quaterniond(base_axes_))));
     multibody_->setBaseWorldTransform(base);
 
     joints_.clear();
-    tibia_links_.clear();
+    foot_links_.clear();
     foot_offsets_.clear();
-    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
-      const gaitlab::LegModel& lm = robot.leg(leg);
-      for (int i = 0; i < 3; ++i) {
-        const int link = static_cast<int>(3 * leg) + i;
-        const gaitlab::LinkModel& l = lm.links[i];
-        Quaterniond parent_to_this = Quaterniond::Identity();
-        Vector3d parent_com_to_pivot;
-        Vector3d axis = -Vector3d::UnitY();  // femur and tibia: lift the distal link
-        int parent = link - 1;
+    for (const gaitlab::LegModel& lm : robot.legs()) {
+      Matrix3d parent_axes = base_axes_;
+      for (int i = 0; i < lm.joint_count(); ++i) {
+        const int link = static_cast<int>(lm.first_joint) + i;
+        const gaitlab::JointModel& jm = lm.joints[static_cast<std::size_t>(i)];
+        const auto [axes, moments] = principal(jm.link.inertia);
+        // This link's frame in its parent's at q = 0, and the pivot from the parent's com.
+        Matrix3d parent_to_this_frame;
+        Vector3d pivot_from_parent_com;
         if (i == 0) {
-          // Bullet wants the rotation taking parent-frame vectors into this frame.
-          parent_to_this = Quaterniond(gaitlab::leg_rotation(lm)).conjugate();
-          parent_com_to_pivot = lm.mount - bm.com;
-          axis = Vector3d::UnitZ();
-          parent = -1;
+          parent_to_this_frame = parent_axes.transpose() * lm.mount_rotation * axes;
+          pivot_from_parent_com = parent_axes.transpose() * (lm.mount - bm.com);
         } else {
-          const gaitlab::LinkModel& p = lm.links[i - 1];
-          parent_com_to_pivot = Vector3d(p.length, 0, 0) - p.com;
+          const gaitlab::JointModel& parent = lm.joints[static_cast<std::size_t>(i) - 1];
+          parent_to_this_frame = parent_axes.transpose() * jm.origin_rotation * axes;
+          pivot_from_parent_com = parent_axes.transpose() * (jm.origin - parent.link.com);
         }
-        multibody_->setupRevolute(link, l.mass, bt(l.inertia), parent, bt(parent_to_this), bt(axis),
-                                  bt(parent_com_to_pivot), bt(l.com), true);
-        joints_.push_back({lm.joints[i].max_torque, lm.joints[i].damping, 0.0, 0.0});
+        // Bullet wants the rotation taking parent-frame vectors into this frame.
+        multibody_->setupRevolute(link, jm.link.mass, bt(moments), i == 0 ? -1 : link - 1,
+                                  bt(Quaterniond(parent_to_this_frame).conjugate()),
+                                  bt(Vector3d(axes.transpose() * jm.axis)),
+                                  bt(pivot_from_parent_com),
+                                  bt(Vector3d(axes.transpose() * jm.link.com)), true);
+        Joint joint;
+        joint.max_torque = jm.max_torque;
+        joint.damping = jm.damping;
+        joint.kp = kp_ > 0 ? kp_ : jm.servo_kp;
+        joint.kd = kp_ > 0 ? kd_ : jm.servo_kd;
+        joints_.push_back(joint);
+        parent_axes = axes;
       }
-      tibia_links_.push_back(static_cast<int>(3 * leg + 2));
-      const gaitlab::LinkModel& tibia = lm.links[gaitlab::kTibia];
-      foot_offsets_.push_back(Vector3d(tibia.length, 0, 0) - tibia.com);
+      foot_links_.push_back(static_cast<int>(lm.first_joint) + lm.joint_count() - 1);
+      foot_offsets_.push_back(parent_axes.transpose() * (lm.foot - lm.joints.back().link.com));
     }
     multibody_->finalizeMultiDof();  // sizes the state: velocities and positions only after it
     multibody_->setBaseVel(bt(setup.initial_body.linear_velocity));
     multibody_->setBaseOmega(bt(setup.initial_body.angular_velocity));
-    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
-      const Vector3d q0 =
-          setup.initial_q.size() == static_cast<Eigen::Index>(robot.joint_count())
-              ? Vector3d(setup.initial_q.segment<3>(static_cast<Eigen::Index>(3 * leg)))
-              : robot.nominal_stance();
-      for (int i = 0; i < 3; ++i) multibody_->setJointPos(static_cast<int>(3 * leg) + i, q0[i]);
-    }
+    const Eigen::VectorXd q0 =
+        setup.initial_q.size() == static_cast<Eigen::Index>(robot.joint_count())
+            ? setup.initial_q
+            : robot.standing_q();
+    for (int j = 0; j < links; ++j) multibody_->setJointPos(j, q0[j]);
     world_->addMultiBody(multibody_.get());
     btAlignedObjectArray<btQuaternion> world_to_local;
     btAlignedObjectArray<btVector3> local_origin;
@@ -273,24 +298,36 @@ class BulletBackend : public gaitlab::PhysicsBackend {
     local_origin.resize(links + 1);
     multibody_->forwardKinematics(world_to_local, local_origin);
 
-    // Colliders: the body's box and a sphere at each tibia's tip.
-    btTransform body_shape_tr = base;
-    body_shape_tr.setOrigin(base.getOrigin() + base.getBasis() * bt(Vector3d(-bm.com)));
-    auto box = std::make_unique<btCompoundShape>();
-    btTransform offset;
-    offset.setIdentity();
-    offset.setOrigin(bt(Vector3d(-bm.com)));
-    box_shapes_.push_back(std::make_unique<btBoxShape>(bt(Vector3d(0.5 * bm.size))));
-    box->addChildShape(offset, box_shapes_.back().get());
-    add_collider(-1, std::move(box), base);
+    // Colliders: the body's shapes and a sphere at each leg's foot.
+    auto body_shapes = std::make_unique<btCompoundShape>();
+    for (const gaitlab::BodyShape& shape : robot.body().shapes) {
+      btTransform at;
+      at.setIdentity();
+      at.setOrigin(bt(Vector3d(base_axes_.transpose() * (shape.position - bm.com))));
+      at.setRotation(bt(Quaterniond(Matrix3d(base_axes_.transpose() * shape.rotation))));
+      switch (shape.kind) {
+        case gaitlab::BodyShape::Kind::Box:
+          box_shapes_.push_back(std::make_unique<btBoxShape>(bt(Vector3d(0.5 * shape.size))));
+          break;
+        case gaitlab::BodyShape::Kind::Sphere:
+          box_shapes_.push_back(std::make_unique<btSphereShape>(shape.size.x()));
+          break;
+        case gaitlab::BodyShape::Kind::Cylinder:
+          box_shapes_.push_back(std::make_unique<btCylinderShapeZ>(
+              btVector3(shape.size.x(), shape.size.x(), 0.5 * shape.size.y())));
+          break;
+      }
+      body_shapes->addChildShape(at, box_shapes_.back().get());
+    }
+    add_collider(-1, std::move(body_shapes), base);
     for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
       auto compound = std::make_unique<btCompoundShape>();
-      btTransform at_tip;
-      at_tip.setIdentity();
-      at_tip.setOrigin(bt(foot_offsets_[leg]));
+      btTransform at_foot;
+      at_foot.setIdentity();
+      at_foot.setOrigin(bt(foot_offsets_[leg]));
       box_shapes_.push_back(std::make_unique<btSphereShape>(robot.leg(leg).foot_radius));
-      compound->addChildShape(at_tip, box_shapes_.back().get());
-      const int link = tibia_links_[leg];
+      compound->addChildShape(at_foot, box_shapes_.back().get());
+      const int link = foot_links_[leg];
       btTransform tr;
       tr.setIdentity();
       tr.setOrigin(multibody_->localPosToWorld(link, btVector3(0, 0, 0)));
@@ -300,8 +337,11 @@ class BulletBackend : public gaitlab::PhysicsBackend {
     multibody_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
 
     for (int link = 0; link < links; ++link) {
-      const gaitlab::JointModel& jm =
-          robot.leg(static_cast<std::size_t>(link / 3)).joints[link % 3];
+      const gaitlab::JointModel& jm = robot.joint(static_cast<std::size_t>(link));
+      if (!std::isfinite(jm.lower) || !std::isfinite(jm.upper)) {
+        limits_.push_back(nullptr);  // a continuous joint: no limit rows
+        continue;
+      }
       limits_.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(multibody_.get(), link,
                                                                           jm.lower, jm.upper));
       limits_.back()
@@ -339,9 +379,9 @@ class BulletBackend : public gaitlab::PhysicsBackend {
       if (foot_collider == nullptr || (a != nullptr && b != nullptr)) continue;
       const double sign = a != nullptr ? 1.0 : -1.0;  // impulses act on body 0 along +normal
       const int link = foot_collider->m_link;
-      const auto it = std::find(tibia_links_.begin(), tibia_links_.end(), link);
-      if (it == tibia_links_.end()) continue;  // the body box touching the ground: no foot
-      const std::size_t leg = static_cast<std::size_t>(it - tibia_links_.begin());
+      const auto it = std::find(foot_links_.begin(), foot_links_.end(), link);
+      if (it == foot_links_.end()) continue;  // the body box touching the ground: no foot
+      const std::size_t leg = static_cast<std::size_t>(it - foot_links_.begin());
       for (int c = 0; c < manifold->getNumContacts(); ++c) {
         const btManifoldPoint& pt = manifold->getContactPoint(c);
         if (pt.getAppliedImpulse() <= 0 && pt.getDistance() > 0) continue;  // near, not touching
@@ -371,17 +411,19 @@ class BulletBackend : public gaitlab::PhysicsBackend {
       }
       foot.point /= weight[leg];
       foot.normal.normalize();
-      const Vector3d v = point_velocity(tibia_links_[leg], foot.point);
+      const Vector3d v = point_velocity(foot_links_[leg], foot.point);
       foot.slip_velocity = v - v.dot(foot.normal) * foot.normal;
     }
   }
 
   gaitlab::BodyState body_state() const {
     gaitlab::BodyState s;
-    const Quaterniond q = eig(multibody_->getWorldToBaseRot()).conjugate();  // base to world
+    // Base to world, then the body frame from the base's principal axes.
+    const Quaterniond q =
+        eig(multibody_->getWorldToBaseRot()).conjugate() * Quaterniond(base_axes_).conjugate();
     const Vector3d com = eig(multibody_->getBasePos());
     s.orientation = q;
-    s.position = com - q * robot_->body().com;
+    s.position = com - q * robot_->body().inertial.com;
     s.angular_velocity = eig(multibody_->getBaseOmega());
     s.linear_velocity = eig(multibody_->getBaseVel()) + s.angular_velocity.cross(s.position - com);
     return s;
@@ -420,7 +462,8 @@ class BulletBackend : public gaitlab::PhysicsBackend {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits_;
   std::vector<Joint> joints_;
-  std::vector<int> tibia_links_;
+  std::vector<int> foot_links_;                // each leg's last link
+  Matrix3d base_axes_ = Matrix3d::Identity();  // the body's principal axes, body frame
   std::vector<Vector3d> foot_offsets_;
   std::vector<gaitlab::FootContact> feet_;
   gaitlab::JointCommand command_;
@@ -445,11 +488,11 @@ constexpr gaitlab::ParamSpec kParams[] = {
     gaitlab::choice_param("friction_model", "pyramid", "pyramid|sliding_direction",
                           "pyramid: two friction directions, each limited to mu * normal; "
                           "sliding_direction: one, along the relative velocity"),
-    gaitlab::real_param("servo_kp", "40.0", 0.0, 1e5, "N m/rad", "position servo stiffness"),
-    // 0.2 made both engines chatter with six feet held on uneven ground (the explicit D
-    // term on a light tibia in contact): feet loaded in 1 ms impulses of 70-80 N, the robot
-    // hopping and sliding. 0.1 holds all six steadily (tools: a stance on terrain.rough).
-    gaitlab::real_param("servo_kd", "0.1", 0.0, 1e4, "N m s/rad", "position servo damping"),
+    gaitlab::real_param("servo_kp", "0", 0.0, 1e5, "N m/rad",
+                        "position servo stiffness for every joint; 0: each joint's own "
+                        "(the robot file's, or derived from its actuator, see robot info)"),
+    gaitlab::real_param("servo_kd", "0", 0.0, 1e4, "N m s/rad",
+                        "position servo damping for every joint (with servo_kp > 0)"),
 };
 
 }  // namespace

@@ -146,7 +146,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     dBodyID child = nullptr;
     double q0 = 0;  // rad, the posture it was built in
     double lower = 0, upper = 0, max_torque = 0, damping = 0;
-    double applied = 0;  // N m, actuator torque of the last step
+    double kp = 0, kd = 0;  // position servo gains
+    double applied = 0;     // N m, actuator torque of the last step
     dJointFeedback feedback{};
   };
   struct Contact {
@@ -216,11 +217,14 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     dGeomSetData(hf, reinterpret_cast<void*>(kTerrainTag));
   }
 
-  dBodyID make_body(double mass, const Vector3d& inertia, const Vector3d& com_world,
+  // A body at its centre of mass `com_world`, turned by `r`; `inertia` about the com in the
+  // body's own axes.
+  dBodyID make_body(double mass, const Matrix3d& inertia, const Vector3d& com_world,
                     const Matrix3d& r) {
     dBodyID b = dBodyCreate(world_);
     dMass m;
-    dMassSetParameters(&m, mass, 0, 0, 0, inertia.x(), inertia.y(), inertia.z(), 0, 0, 0);
+    dMassSetParameters(&m, mass, 0, 0, 0, inertia(0, 0), inertia(1, 1), inertia(2, 2),
+                       inertia(0, 1), inertia(0, 2), inertia(1, 2));
     dBodySetMass(b, &m);
     dBodySetPosition(b, com_world.x(), com_world.y(), com_world.z());
     set_rotation(b, r);
@@ -228,7 +232,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   }
 
   void build_robot(const gaitlab::RobotModel& robot, const gaitlab::WorldSetup& setup) {
-    const gaitlab::BodyModel& bm = robot.body();
+    const gaitlab::Inertial& bm = robot.body().inertial;
     body_rotation0_ = setup.initial_body.orientation.toRotationMatrix();
     const Matrix3d& rb = body_rotation0_;
     const Vector3d origin = setup.initial_body.position;
@@ -239,32 +243,30 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     dBodySetAngularVel(body_, setup.initial_body.angular_velocity.x(),
                        setup.initial_body.angular_velocity.y(),
                        setup.initial_body.angular_velocity.z());
-    dGeomID box = dCreateBox(space_, bm.size.x(), bm.size.y(), bm.size.z());
-    dGeomSetBody(box, body_);
-    dGeomSetOffsetPosition(box, -bm.com.x(), -bm.com.y(), -bm.com.z());
-    dGeomSetData(box, reinterpret_cast<void*>(kBodyTag));
+    for (const gaitlab::BodyShape& shape : robot.body().shapes) add_body_shape(shape, bm.com);
     if (setup.fixed_base) {
       dJointID fix = dJointCreateFixed(world_, nullptr);
       dJointAttach(fix, body_, nullptr);
       dJointSetFixed(fix);
     }
     feet_.assign(robot.leg_count(), gaitlab::FootContact{});
-    tibias_.clear();
+    foot_bodies_.clear();
+    const Eigen::VectorXd q0 =
+        setup.initial_q.size() == static_cast<Eigen::Index>(robot.joint_count())
+            ? setup.initial_q
+            : robot.standing_q();
     for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
       const gaitlab::LegModel& lm = robot.leg(leg);
-      const Vector3d q0 =
-          setup.initial_q.size() == static_cast<Eigen::Index>(robot.joint_count())
-              ? Vector3d(setup.initial_q.segment<3>(static_cast<Eigen::Index>(3 * leg)))
-              : robot.nominal_stance();
-      const gaitlab::LegFrames f = gaitlab::leg_frames(lm, q0);
+      const gaitlab::LegVector q_leg = q0.segment(lm.first_joint, lm.joint_count());
+      const gaitlab::LegFrames f = gaitlab::leg_frames(lm, q_leg);
       const Matrix3d to_world = rb * gaitlab::leg_rotation(lm);
       const auto world_point = [&](const Vector3d& p_leg) {
         return origin + rb * lm.mount + to_world * p_leg;
       };
       dBodyID parent = body_;
-      for (int i = 0; i < 3; ++i) {
-        const gaitlab::LinkModel& link = lm.links[i];
-        dBodyID b = make_body(link.mass, link.inertia, world_point(f.link_com[i]),
+      for (int i = 0; i < lm.joint_count(); ++i) {
+        const gaitlab::JointModel& jm = lm.joints[static_cast<std::size_t>(i)];
+        dBodyID b = make_body(jm.link.mass, jm.link.inertia, world_point(f.link_com[i]),
                               to_world * f.link_rotation[i]);
         Joint joint;
         joint.hinge = dJointCreateHinge(world_, nullptr);
@@ -274,23 +276,31 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         dJointSetHingeAnchor(joint.hinge, anchor.x(), anchor.y(), anchor.z());
         dJointSetHingeAxis(joint.hinge, axis.x(), axis.y(), axis.z());
         joint.child = b;
-        joint.q0 = q0[i];
-        joint.lower = lm.joints[i].lower;
-        joint.upper = lm.joints[i].upper;
-        joint.max_torque = lm.joints[i].max_torque;
-        joint.damping = lm.joints[i].damping;
-        dJointSetHingeParam(joint.hinge, dParamLoStop, joint.lower - joint.q0);
-        dJointSetHingeParam(joint.hinge, dParamHiStop, joint.upper - joint.q0);
+        joint.q0 = q_leg[i];
+        joint.lower = jm.lower;
+        joint.upper = jm.upper;
+        joint.max_torque = jm.max_torque;
+        joint.damping = jm.damping;
+        joint.kp = kp_ > 0 ? kp_ : jm.servo_kp;
+        joint.kd = kp_ > 0 ? kd_ : jm.servo_kd;
+        // ODE's stops must lie within [-pi, pi] of the build posture; a continuous joint has none.
+        if (std::isfinite(joint.lower)) {
+          dJointSetHingeParam(joint.hinge, dParamLoStop, std::max(-M_PI, joint.lower - joint.q0));
+        }
+        if (std::isfinite(joint.upper)) {
+          dJointSetHingeParam(joint.hinge, dParamHiStop, std::min(M_PI, joint.upper - joint.q0));
+        }
         joints_.push_back(joint);
         parent = b;
       }
-      // The foot: a sphere at the tibia's tip.
-      const gaitlab::LinkModel& tibia = lm.links[gaitlab::kTibia];
+      // The foot: a sphere on the last link, at the chain's foot point.
+      const gaitlab::JointModel& last = lm.joints.back();
+      const Vector3d offset = lm.foot - last.link.com;
       dGeomID foot = dCreateSphere(space_, lm.foot_radius);
       dGeomSetBody(foot, parent);
-      dGeomSetOffsetPosition(foot, tibia.length - tibia.com.x(), -tibia.com.y(), -tibia.com.z());
+      dGeomSetOffsetPosition(foot, offset.x(), offset.y(), offset.z());
       dGeomSetData(foot, reinterpret_cast<void*>(static_cast<std::intptr_t>(leg)));
-      tibias_.push_back(parent);
+      foot_bodies_.push_back(parent);
     }
     // At most max_contacts per robot geom (feet and body) against the one terrain geom.
     // Sized once: ODE keeps pointers into these buffers through each step.
@@ -301,6 +311,30 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     joint_acceleration_.assign(joints_.size(), 0.0);
     previous_rates_.assign(joints_.size(), 0.0);
     previous_body_ = body_state();
+  }
+
+  // A collision shape of the body; its body sits at the com, the shape at its place.
+  void add_body_shape(const gaitlab::BodyShape& shape, const Vector3d& com) {
+    dGeomID g = nullptr;
+    switch (shape.kind) {
+      case gaitlab::BodyShape::Kind::Box:
+        g = dCreateBox(space_, shape.size.x(), shape.size.y(), shape.size.z());
+        break;
+      case gaitlab::BodyShape::Kind::Sphere: g = dCreateSphere(space_, shape.size.x()); break;
+      case gaitlab::BodyShape::Kind::Cylinder:
+        g = dCreateCylinder(space_, shape.size.x(), shape.size.y());
+        break;
+    }
+    dGeomSetBody(g, body_);
+    const Vector3d p = shape.position - com;
+    dGeomSetOffsetPosition(g, p.x(), p.y(), p.z());
+    dMatrix3 m;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) m[4 * i + j] = shape.rotation(i, j);
+      m[4 * i + 3] = 0;
+    }
+    dGeomSetOffsetRotation(g, m);
+    dGeomSetData(g, reinterpret_cast<void*>(kBodyTag));
   }
 
   static void near_callback(void* data, dGeomID a, dGeomID b) {
@@ -360,7 +394,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
       foot.point /= weight[leg];
       foot.normal.normalize();
       dVector3 v;
-      dBodyGetPointVel(tibias_[leg], foot.point.x(), foot.point.y(), foot.point.z(), v);
+      dBodyGetPointVel(foot_bodies_[leg], foot.point.x(), foot.point.y(), foot.point.z(), v);
       const Vector3d velocity = to_eigen(v);
       foot.slip_velocity = velocity - velocity.dot(foot.normal) * foot.normal;
     }
@@ -388,7 +422,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
       const auto i = static_cast<Eigen::Index>(j);
       const double q = joint_angle(j);
       const double rate = dJointGetHingeAngleRate(joint.hinge);
-      joint.applied = gaitlab::actuator_torque(command_, i, q, rate, kp_, kd_, joint.max_torque);
+      joint.applied =
+          gaitlab::actuator_torque(command_, i, q, rate, joint.kp, joint.kd, joint.max_torque);
       dJointAddHingeTorque(joint.hinge, joint.applied - joint.damping * rate);
     }
   }
@@ -398,7 +433,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     const Matrix3d r = rotation_of(body_);
     const Vector3d com = to_eigen(dBodyGetPosition(body_));
     s.orientation = Quaterniond(r);
-    s.position = com - r * robot_->body().com;
+    s.position = com - r * robot_->body().inertial.com;
     s.angular_velocity = to_eigen(dBodyGetAngularVel(body_));
     s.linear_velocity =
         to_eigen(dBodyGetLinearVel(body_)) + s.angular_velocity.cross(s.position - com);
@@ -441,7 +476,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   dBodyID body_ = nullptr;
   Matrix3d body_rotation0_ = Matrix3d::Identity();
   std::vector<Joint> joints_;
-  std::vector<dBodyID> tibias_;
+  std::vector<dBodyID> foot_bodies_;  // each leg's last link
   std::vector<dJointFeedback> contact_feedback_;
   std::vector<Contact> contacts_info_;
   std::size_t contact_count_ = 0;
@@ -469,11 +504,11 @@ constexpr gaitlab::ParamSpec kParams[] = {
         "pyramid: Coulomb, limit mu * normal force per direction (dContactApprox1); "
         "box: a fixed limit mu in newtons"),
     gaitlab::integer_param("max_contacts", "4", 1, 64, "contact points per geom pair"),
-    gaitlab::real_param("servo_kp", "40.0", 0.0, 1e5, "N m/rad", "position servo stiffness"),
-    // 0.2 made both engines chatter with six feet held on uneven ground (the explicit D
-    // term on a light tibia in contact): feet loaded in 1 ms impulses of 70-80 N, the robot
-    // hopping and sliding. 0.1 holds all six steadily (tools: a stance on terrain.rough).
-    gaitlab::real_param("servo_kd", "0.1", 0.0, 1e4, "N m s/rad", "position servo damping"),
+    gaitlab::real_param("servo_kp", "0", 0.0, 1e5, "N m/rad",
+                        "position servo stiffness for every joint; 0: each joint's own "
+                        "(the robot file's, or derived from its actuator, see robot info)"),
+    gaitlab::real_param("servo_kd", "0", 0.0, 1e4, "N m s/rad",
+                        "position servo damping for every joint (with servo_kp > 0)"),
     gaitlab::choice_param(
         "terrain_geom", "trimesh", "trimesh|heightfield",
         "the terrain as a triangle mesh of the grid (default), or as dGeomHeightfield, "

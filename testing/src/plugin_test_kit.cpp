@@ -71,13 +71,12 @@ const RobotModel& reference_hexapod() {
 RobotState standing_state(const RobotModel& robot, double t) {
   RobotState s(robot);
   s.time = t;
-  const Eigen::Vector3d foot = leg_forward_kinematics(robot.leg(0), robot.nominal_stance());
-  s.body.position = {0, 0, -foot.z() + robot.leg(0).foot_radius};
+  s.body.position = {0, 0, stance_body_height(robot)};
+  s.q = robot.standing_q();
   for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
-    s.q.segment<3>(static_cast<Eigen::Index>(3 * leg)) = robot.nominal_stance();
+    const LegModel& model = robot.leg(leg);
     const Eigen::Vector3d p =
-        s.body.position +
-        leg_to_body(robot.leg(leg), leg_forward_kinematics(robot.leg(leg), robot.nominal_stance()));
+        s.body.position + leg_to_body(model, leg_forward_kinematics(model, model.stance));
     s.feet[leg].in_contact = true;
     s.feet[leg].point = {p.x(), p.y(), 0.0};
   }
@@ -134,14 +133,12 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
   const double dt = period / options.samples_per_cycle;
   const int samples = options.samples_per_cycle * options.cycles;
   // Whole-robot centre of mass and the feet in the nominal stance, body frame.
-  Eigen::Vector3d com = robot.body().mass * robot.body().com;
+  const Eigen::Vector3d com = robot_centre_of_mass(robot, Eigen::Vector3d::Zero(),
+                                                   Eigen::Matrix3d::Identity(), robot.standing_q());
   std::vector<Eigen::Vector2d> feet;
   for (const LegModel& leg : robot.legs()) {
-    const LegFrames f = leg_frames(leg, robot.nominal_stance());
-    for (int i = 0; i < 3; ++i) com += leg.links[i].mass * leg_to_body(leg, f.link_com[i]);
-    feet.push_back(leg_to_body(leg, f.foot).head<2>());
+    feet.push_back(leg_to_body(leg, leg_forward_kinematics(leg, leg.stance)).head<2>());
   }
-  com /= robot.total_mass();
 
   std::vector<int> stance_samples(legs, 0);
   std::vector<LegPhase> previous;

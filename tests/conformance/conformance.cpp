@@ -81,21 +81,20 @@ std::function<void(const RobotState&, JointCommand&)> stance_controller(const Ro
     const Vector3d foot_force_world = -robot.total_mass() * gravity / robot.leg_count();
     for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
       const gaitlab::LegModel& lm = robot.leg(leg);
-      const Vector3d q = s.leg_q(leg), qd = s.leg_qd(leg);
+      const gaitlab::LegVector q = s.leg_q(leg), qd = s.leg_qd(leg);
       const Vector3d g_leg = gaitlab::gravity_in_leg_frame(lm, body, gravity);
       const Vector3d f_leg = (body * gaitlab::leg_rotation(lm)).transpose() * foot_force_world;
-      const Vector3d feed_forward =
+      const gaitlab::LegVector feed_forward =
           gaitlab::gravity_torque(lm, q, g_leg) - gaitlab::leg_jacobian(lm, q).transpose() * f_leg;
-      const Vector3d pd = 40.0 * (robot.nominal_stance() - q) - 0.2 * qd;
-      c.torque.segment<3>(static_cast<Eigen::Index>(3 * leg)) = feed_forward + pd;
+      const gaitlab::LegVector pd = 40.0 * (lm.stance - q) - 0.2 * qd;
+      c.torque.segment(lm.first_joint, lm.joint_count()) = feed_forward + pd;
     }
   };
 }
 
 gaitlab::WorldSetup standing_setup(const RobotModel& robot, double ground = 0.0) {
   gaitlab::WorldSetup setup;
-  const Vector3d foot = gaitlab::leg_forward_kinematics(robot.leg(0), robot.nominal_stance());
-  setup.initial_body.position = {0, 0, ground - foot.z() + robot.leg(0).foot_radius};
+  setup.initial_body.position = {0, 0, ground + gaitlab::stance_body_height(robot)};
   return setup;
 }
 
@@ -129,19 +128,17 @@ TEST(Conformance, UnactuatedLegSwingsLikeTheCoreModel) {
   gaitlab::WorldSetup setup;
   setup.fixed_base = true;
   setup.initial_body.position = {0, 0, 1.0};
-  setup.initial_q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count()));
-  for (std::size_t l = 0; l < robot.leg_count(); ++l) {
-    setup.initial_q.segment<3>(static_cast<Eigen::Index>(3 * l)) =
-        l == 0 ? q0 : robot.nominal_stance();
-  }
+  setup.initial_q = robot.standing_q();
+  setup.initial_q.head<3>() = q0;
   const double duration = 0.3;
   // Reference: RK4 at 10 us (its own error is far below a micro-radian here).
   const Vector3d g_leg(0, 0, -kG);
   const Vector3d damping(leg.joints[0].damping, leg.joints[1].damping, leg.joints[2].damping);
   auto accel = [&](const Vector3d& q, const Vector3d& qd) -> Vector3d {
-    return gaitlab::mass_matrix(leg, q).lu().solve(-gaitlab::coriolis_torque(leg, q, qd) -
-                                                   gaitlab::gravity_torque(leg, q, g_leg) -
-                                                   damping.cwiseProduct(qd));
+    const Eigen::Matrix3d m = gaitlab::mass_matrix(leg, q);
+    const Vector3d h = gaitlab::coriolis_torque(leg, q, qd);
+    const Vector3d g = gaitlab::gravity_torque(leg, q, g_leg);
+    return m.lu().solve(-h - g - damping.cwiseProduct(qd));
   };
   std::vector<Vector3d> reference;
   {
@@ -165,9 +162,9 @@ TEST(Conformance, UnactuatedLegSwingsLikeTheCoreModel) {
       [&](const RobotState& s) {
         t += dt;
         const Vector3d expected = reference[static_cast<std::size_t>(std::lround(t / 1e-5))];
-        worst = std::max(worst, (s.leg_q(0) - expected).cwiseAbs().maxCoeff());
+        worst = std::max(worst, (Vector3d(s.leg_q(0)) - expected).cwiseAbs().maxCoeff());
       });
-  EXPECT_GT((w.state.leg_q(0) - q0).norm(), 0.3) << "the leg did swing";
+  EXPECT_GT((Vector3d(w.state.leg_q(0)) - q0).norm(), 0.3) << "the leg did swing";
   // The leg swings ~1 rad in 0.3 s at accelerations ~30 rad/s^2; a first-order engine step of
   // 1 ms is off by ~ a dt t / 2 ~ 5 mrad. Allow 10 mrad, and see below that it is the step.
   EXPECT_LT(worst, 0.01) << "worst joint error against the core model, rad";
@@ -206,12 +203,11 @@ const StandingMeasurement& standing() {
         const gaitlab::LegModel& lm = robot.leg(leg);
         const Vector3d f_leg =
             (body * gaitlab::leg_rotation(lm)).transpose() * (f.normal_force + f.friction_force);
-        const Vector3d q = s.leg_q(leg);
-        const Vector3d model =
+        const gaitlab::LegVector q = s.leg_q(leg);
+        const gaitlab::LegVector model =
             gaitlab::gravity_torque(lm, q, gaitlab::gravity_in_leg_frame(lm, body, gravity)) -
             gaitlab::leg_jacobian(lm, q).transpose() * f_leg;
-        r.mean_torque_error.segment<3>(static_cast<Eigen::Index>(3 * leg)) +=
-            s.torque.segment<3>(static_cast<Eigen::Index>(3 * leg)) - model;
+        r.mean_torque_error.segment(lm.first_joint, lm.joint_count()) += s.leg_torque(leg) - model;
       }
     });
     r.mean_normal_sum /= samples;

@@ -49,13 +49,13 @@ Eigen::Vector3d rnea(const LegModel& leg, const Eigen::Vector3d& q, const Eigen:
   Eigen::Vector3d n_next = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_next = fr.foot;
   for (int i = 2; i >= 0; --i) {
+    const Inertial& link = leg.joints[static_cast<std::size_t>(i)].link;
     const Eigen::Matrix3d inertia =
-        fr.link_rotation[i] * leg.links[i].inertia.asDiagonal() * fr.link_rotation[i].transpose();
-    const Eigen::Vector3d f = leg.links[i].mass * a_com[i] + f_next;
-    const Eigen::Vector3d n =
-        inertia * dw[i] + w[i].cross(inertia * w[i]) +
-        (fr.link_com[i] - fr.joint_position[i]).cross(leg.links[i].mass * a_com[i]) + n_next +
-        (p_next - fr.joint_position[i]).cross(f_next);
+        fr.link_rotation[i] * link.inertia * fr.link_rotation[i].transpose();
+    const Eigen::Vector3d f = link.mass * a_com[i] + f_next;
+    const Eigen::Vector3d n = inertia * dw[i] + w[i].cross(inertia * w[i]) +
+                              (fr.link_com[i] - fr.joint_position[i]).cross(link.mass * a_com[i]) +
+                              n_next + (p_next - fr.joint_position[i]).cross(f_next);
     tau[i] = fr.joint_axis[i].dot(n);
     f_next = f;
     n_next = n;
@@ -180,7 +180,7 @@ TEST(Dynamics, KernelsDoNotAllocate) {
 TEST(Dynamics, StaticStanceTorquesBalanceTheFootForce) {
   // A leg at rest with the foot pushed up by F: tau = G - J^T F, and the same from RNEA.
   const LegModel& leg = leg0();
-  const Eigen::Vector3d q = test::reference_hexapod().nominal_stance();
+  const Eigen::Vector3d q = test::reference_hexapod().leg(0).stance;
   const Eigen::Vector3d f(0, 0, test::reference_hexapod().total_mass() * kStandardGravity / 6);
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   const Eigen::Vector3d tau = inverse_dynamics(leg, q, zero, zero, kGravity, f);

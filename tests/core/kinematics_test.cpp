@@ -17,8 +17,8 @@ const LegModel& leg0() {
 }
 
 TEST(Kinematics, NominalStanceMatchesModelMd) {
-  // MODEL.md: theta_f = 0.3, theta_t = -1.7 puts the foot 0.147 m out, 0.095 m below.
-  const Eigen::Vector3d foot = leg_forward_kinematics(leg0(), {0.0, 0.3, -1.7});
+  // The chapter's model: theta_f = 0.3, theta_t = -1.7 puts the foot 0.147 m out, 0.095 m below.
+  const Eigen::Vector3d foot = leg_forward_kinematics(leg0(), Eigen::Vector3d(0.0, 0.3, -1.7));
   EXPECT_NEAR(foot.x(), 0.147, 5e-4);
   EXPECT_NEAR(foot.y(), 0.0, 1e-15);
   EXPECT_NEAR(foot.z(), -0.095, 5e-4);
@@ -49,15 +49,15 @@ TEST(Kinematics, InverseOfForwardOverRandomReachablePostures) {
     const Eigen::Vector3d q(coxa(rng), femur(rng), tibia(rng));
     const Eigen::Vector3d foot = leg_forward_kinematics(leg, q);
     // Postures with the foot behind the coxa axis (radius <= 0) are not reachable by the
-    // knee-up branch with this coxa angle; skip them as MODEL.md defines reachability.
-    if (leg.links[0].length + leg.links[1].length * std::cos(q[1]) +
-            leg.links[2].length * std::cos(q[1] + q[2]) <=
+    // knee-up branch with this coxa angle; skip them as the chapter defines reachability.
+    if (leg.chapter->coxa + leg.chapter->femur * std::cos(q[1]) +
+            leg.chapter->tibia * std::cos(q[1] + q[2]) <=
         1e-3) {
       continue;
     }
     const IkResult ik = leg_inverse_kinematics(leg, foot);
     ASSERT_TRUE(ik.ok()) << "q = " << q.transpose() << ": " << to_string(ik.status);
-    worst = std::max(worst, (ik.q - q).cwiseAbs().maxCoeff());
+    worst = std::max(worst, (Eigen::Vector3d(ik.q) - q).cwiseAbs().maxCoeff());
     ++checked;
   }
   EXPECT_LT(worst, 1e-9) << "worst joint error over " << checked << " postures";
@@ -138,13 +138,13 @@ TEST(Kinematics, RollPitchYawRoundTripAndConvention) {
 TEST(Kinematics, LegMountsPlaceFeetAroundTheBody) {
   const RobotModel& robot = test::reference_hexapod();
   for (const LegModel& leg : robot.legs()) {
-    const Eigen::Vector3d foot =
-        leg_to_body(leg, leg_forward_kinematics(leg, robot.nominal_stance()));
-    // The foot lies on the leg's neutral direction, outside the mount.
+    const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
+    // The foot lies on the leg's neutral direction (the leg frame's x), outside the mount.
     const Eigen::Vector3d out = foot - leg.mount;
-    EXPECT_NEAR(std::atan2(out.y(), out.x()), leg.mount_yaw, 1e-12) << leg.name;
-    EXPECT_LT((body_to_leg(leg, foot) - leg_forward_kinematics(leg, robot.nominal_stance())).norm(),
-              1e-15);
+    const Eigen::Vector3d neutral = leg.mount_rotation.col(0);
+    EXPECT_NEAR(std::atan2(out.y(), out.x()), std::atan2(neutral.y(), neutral.x()), 1e-12)
+        << leg.name;
+    EXPECT_LT((body_to_leg(leg, foot) - leg_forward_kinematics(leg, leg.stance)).norm(), 1e-15);
   }
 }
 

@@ -17,7 +17,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
   return path.string();
 }
 
-TEST(RobotFile, ReferenceHexapodHoldsModelMdNumbers) {
+TEST(RobotFile, ReferenceHexapodHoldsTheChaptersNumbers) {
   const RobotModel& r = test::reference_hexapod();
   EXPECT_EQ(r.leg_count(), 6u);
   EXPECT_NEAR(r.total_mass(), 2.64, 1e-12);
@@ -25,23 +25,28 @@ TEST(RobotFile, ReferenceHexapodHoldsModelMdNumbers) {
   const double yaws[] = {45, 90, 135, -45, -90, -135};
   for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(r.leg(i).name, names[i]);
-    EXPECT_NEAR(r.leg(i).mount_yaw, yaws[i] * M_PI / 180, 1e-15);
+    const Eigen::Vector3d neutral = r.leg(i).mount_rotation.col(0);
+    EXPECT_NEAR(std::atan2(neutral.y(), neutral.x()), yaws[i] * M_PI / 180, 1e-15);
     EXPECT_NEAR(r.leg(i).foot_radius, 0.012, 1e-15);
   }
   // The file's inertias are those of solid rods and a uniform box: check them.
+  // Rod radii of the file: coxa and femur 0.01 m, tibia 0.008 m.
+  const double radii[3] = {0.01, 0.01, 0.008};
   for (const LegModel& leg : r.legs()) {
-    for (const LinkModel& l : leg.links) {
-      EXPECT_NEAR(l.inertia.x(), l.mass * l.radius * l.radius / 2, 1e-12);
-      EXPECT_NEAR(l.inertia.y(), l.mass * (3 * l.radius * l.radius + l.length * l.length) / 12,
-                  1e-12);
-      EXPECT_NEAR(l.com.x(), l.length / 2, 1e-15);
+    ASSERT_TRUE(leg.chapter.has_value()) << leg.name;
+    const double lengths[3] = {leg.chapter->coxa, leg.chapter->femur, leg.chapter->tibia};
+    for (int i = 0; i < 3; ++i) {
+      const Inertial& l = leg.joints[static_cast<std::size_t>(i)].link;
+      EXPECT_NEAR(l.inertia(0, 0), l.mass * radii[i] * radii[i] / 2, 1e-12);
+      EXPECT_NEAR(l.inertia(1, 1),
+                  l.mass * (3 * radii[i] * radii[i] + lengths[i] * lengths[i]) / 12, 1e-12);
+      EXPECT_NEAR(l.com.x(), lengths[i] / 2, 1e-15);
     }
   }
-  const BodyModel& b = r.body();
-  EXPECT_NEAR(b.inertia.x(), b.mass * (b.size.y() * b.size.y() + b.size.z() * b.size.z()) / 12,
-              1e-12);
-  EXPECT_NEAR(b.inertia.z(), b.mass * (b.size.x() * b.size.x() + b.size.y() * b.size.y()) / 12,
-              1e-12);
+  const Inertial& b = r.body().inertial;
+  const Eigen::Vector3d size = r.body().shapes.at(0).size;
+  EXPECT_NEAR(b.inertia(0, 0), b.mass * (size.y() * size.y() + size.z() * size.z()) / 12, 1e-12);
+  EXPECT_NEAR(b.inertia(2, 2), b.mass * (size.x() * size.x() + size.y() * size.y()) / 12, 1e-12);
   EXPECT_NEAR(r.leg(0).joints[2].lower, -160 * M_PI / 180, 1e-15);
   EXPECT_NEAR(r.leg(0).joints[0].max_torque, 4.0, 0);
 }

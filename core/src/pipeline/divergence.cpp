@@ -30,10 +30,8 @@ std::optional<std::string> find_divergence(const RobotModel& robot, const RobotS
           check("body angular velocity", state.body.angular_velocity, limits.angular_velocity)) {
     return d;
   }
-  static constexpr const char* kJoints[3] = {"coxa", "femur", "tibia"};
   for (Eigen::Index j = 0; j < state.q.size(); ++j) {
-    const std::string joint =
-        robot.leg(static_cast<std::size_t>(j / 3)).name + " " + kJoints[j % 3];
+    const std::string joint = "joint " + robot.joint(static_cast<std::size_t>(j)).name;
     if (bad(state.q[j], 1e6)) return joint + " angle = " + format_number(state.q[j]);
     if (bad(state.qd[j], limits.joint_rate)) return joint + " rate = " + format_number(state.qd[j]);
     if (bad(state.torque[j], limits.torque)) {

@@ -29,8 +29,6 @@ namespace gaitlab {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr const char* kJointNames[3] = {"coxa", "femur", "tibia"};
-
 // Sets "a.b.c" inside `root`, making objects on the way.
 void set_path(nlohmann::json& root, const std::string& path, const nlohmann::json& value) {
   nlohmann::json* node = &root;
@@ -87,8 +85,8 @@ class StateChannels {
     }
     for (const LegModel& leg : robot.legs()) {
       swing_.push_back(s.declare(leg.name + "_swing", "bool"));
-      for (const char* j : kJointNames) {
-        const std::string n = leg.name + "_" + j;
+      for (const JointModel& joint : leg.joints) {
+        const std::string& n = joint.name;
         joints_.push_back(s.declare(n + "_q_desired", "rad"));
         if (sensed) {
           joints_.push_back(s.declare(n + "_q", "rad"));
@@ -120,18 +118,17 @@ class StateChannels {
       }
     }
     const std::size_t per_joint = sensed_ ? 4 : 1;
+    for (Eigen::Index index = 0; index < plan.targets.q.size(); ++index) {
+      const std::size_t c = static_cast<std::size_t>(index) * per_joint;
+      s.set(joints_[c], plan.targets.q[index]);
+      if (sensed_) {
+        s.set(joints_[c + 1], state.q[index]);
+        s.set(joints_[c + 2], state.qd[index]);
+        s.set(joints_[c + 3], state.torque[index]);
+      }
+    }
     for (std::size_t leg = 0; leg < plan.phases.size(); ++leg) {
       s.set(swing_[leg], plan.phases[leg].swing ? 1.0 : 0.0);
-      for (std::size_t j = 0; j < 3; ++j) {
-        const auto index = static_cast<Eigen::Index>(3 * leg + j);
-        const std::size_t c = (3 * leg + j) * per_joint;
-        s.set(joints_[c], plan.targets.q[index]);
-        if (sensed_) {
-          s.set(joints_[c + 1], state.q[index]);
-          s.set(joints_[c + 2], state.qd[index]);
-          s.set(joints_[c + 3], state.torque[index]);
-        }
-      }
       if (sensed_) {
         const FootContact& f = state.feet[leg];
         s.set(feet_[4 * leg], f.in_contact ? 1.0 : 0.0);
@@ -252,7 +249,9 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
         const IkResult& ik = plan.ik[leg];
         if (!ik.ok() && !leg_unreachable[leg]) {
           std::string detail = to_string(ik.status);
-          if (ik.joint >= 0) detail += std::string(" (") + kJointNames[ik.joint] + ")";
+          if (ik.joint >= 0) {
+            detail += " (" + robot.leg(leg).joints[static_cast<std::size_t>(ik.joint)].name + ")";
+          }
           sink.raise({t, "unreachable", robot.leg(leg).name, detail});
         }
         leg_unreachable[leg] = !ik.ok();

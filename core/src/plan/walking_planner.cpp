@@ -114,14 +114,14 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
       settings_(with_gait_speed(settings, gait)),
       follower_(waypoints, settings_.follower),
       legs_(robot.leg_count()) {
-  const Eigen::Vector3d foot = leg_forward_kinematics(robot_.leg(0), robot_.nominal_stance());
-  body_height_ =
-      settings_.body_height > 0 ? settings_.body_height : -foot.z() + robot_.leg(0).foot_radius;
   for (std::size_t i = 0; i < legs_.size(); ++i) {
-    legs_[i].nominal =
-        leg_to_body(robot_.leg(i), leg_forward_kinematics(robot_.leg(i), robot_.nominal_stance()))
-            .head<2>();
+    const LegModel& leg = robot_.leg(i);
+    legs_[i].nominal = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance)).head<2>();
+    legs_[i].last_q = leg.stance;
   }
+  body_height_ = settings_.body_height > 0 ? settings_.body_height : stance_body_height(robot_);
+  foot_velocity_.resize(legs_.size());
+  foot_acceleration_.resize(legs_.size());
   ref_xy_ = waypoints.empty() ? Eigen::Vector2d::Zero() : waypoints.front();
   ref_yaw_ = follower_.segment_heading();
 }
@@ -276,8 +276,8 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
     ground_sum += leg.stance.z() - robot_.leg(i).foot_radius;
 
     // Store the foot's planned motion for the joint targets below.
-    out.targets.qd.segment<3>(static_cast<Eigen::Index>(3 * i)) = foot_v;
-    out.targets.qdd.segment<3>(static_cast<Eigen::Index>(3 * i)) = foot_a;
+    foot_velocity_[i] = foot_v;
+    foot_acceleration_[i] = foot_a;
   }
 
   // The body: its height follows the ground under the feet (smoothly), with corrections.
@@ -290,36 +290,45 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
 
   for (std::size_t i = 0; i < n; ++i) {
     const LegModel& model = robot_.leg(i);
-    const auto seg = static_cast<Eigen::Index>(3 * i);
-    const Eigen::Vector3d foot_v = out.targets.qd.segment<3>(seg);
-    const Eigen::Vector3d foot_a = out.targets.qdd.segment<3>(seg);
+    const Eigen::Index first = model.first_joint;
+    const int joints = model.joint_count();
+    const Eigen::Vector3d& foot_v = foot_velocity_[i];
+    const Eigen::Vector3d& foot_a = foot_acceleration_[i];
     // The foot relative to the body, in the body frame, with its rate and acceleration
     // (the body's own acceleration is bounded by the command's rate limit and left out).
     const Eigen::Vector3d r = R.transpose() * (out.feet[i] - body);
     const Eigen::Vector3d r_v = R.transpose() * (foot_v - body_v) - omega_b.cross(r);
     const Eigen::Vector3d r_a =
         R.transpose() * foot_a - 2 * omega_b.cross(r_v) - omega_b.cross(omega_b.cross(r));
-    const IkResult ik = leg_inverse_kinematics(model, body_to_leg(model, r));
+    const IkResult ik = leg_inverse_kinematics(model, body_to_leg(model, r), legs_[i].last_q);
     out.ik[i] = ik;
-    out.targets.q.segment<3>(seg) = ik.q;
-    Eigen::Vector3d qd = Eigen::Vector3d::Zero(), qdd = Eigen::Vector3d::Zero();
+    legs_[i].last_q = ik.q;
+    out.targets.q.segment(first, joints) = ik.q;
+    LegVector qd = LegVector::Zero(joints), qdd = LegVector::Zero(joints);
     if (ik.ok()) {
       const Eigen::Matrix3d Rl = leg_rotation(model);
-      const Eigen::Matrix3d J = leg_jacobian(model, ik.q);
-      const Eigen::FullPivLU<Eigen::Matrix3d> lu(J);
-      if (lu.rank() == 3) {
-        qd = lu.solve(Rl.transpose() * r_v);
-        qdd = lu.solve(Rl.transpose() * r_a - leg_jacobian_dot(model, ik.q, qd) * qd);
+      const LegJacobian J = leg_jacobian(model, ik.q);
+      const Eigen::Vector3d v = Rl.transpose() * r_v;
+      if (joints == 3) {
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu(J);
+        if (lu.rank() == 3) {
+          qd = lu.solve(v);
+          qdd = lu.solve(Rl.transpose() * r_a - leg_jacobian_dot(model, ik.q, qd) * qd);
+        }
+      } else {
+        // A redundant or short chain: the least-squares, minimum-norm rates.
+        qd = joint_rates_for(J, v);
+        qdd = joint_rates_for(J, Rl.transpose() * r_a - leg_jacobian_dot(model, ik.q, qd) * qd);
       }
       // Near a singular posture the rates are bounded by what the actuators can do.
-      for (int j = 0; j < 3; ++j) {
-        const double max_speed = model.joints[j].max_speed;
+      for (int j = 0; j < joints; ++j) {
+        const double max_speed = model.joints[static_cast<std::size_t>(j)].max_speed;
         if (max_speed > 0) qd[j] = std::clamp(qd[j], -max_speed, max_speed);
         qdd[j] = std::clamp(qdd[j], -500.0, 500.0);
       }
     }
-    out.targets.qd.segment<3>(seg) = qd;
-    out.targets.qdd.segment<3>(seg) = qdd;
+    out.targets.qd.segment(first, joints) = qd;
+    out.targets.qdd.segment(first, joints) = qdd;
   }
 
   out.body_position = body;

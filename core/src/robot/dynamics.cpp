@@ -31,7 +31,7 @@ LinkJacobians link_jacobians(const LegModel& leg, const LegFrames& f) {
       lj.angular[i].col(j) = f.joint_axis[j];
     }
     lj.inertia[i] =
-        f.link_rotation[i] * leg.links[i].inertia.asDiagonal() * f.link_rotation[i].transpose();
+        f.link_rotation[i] * leg.joints[i].link.inertia * f.link_rotation[i].transpose();
   }
   return lj;
 }
@@ -39,7 +39,7 @@ LinkJacobians link_jacobians(const LegModel& leg, const LegFrames& f) {
 Eigen::Matrix3d mass_matrix_from(const LegModel& leg, const LinkJacobians& lj) {
   Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
   for (int i = 0; i < 3; ++i) {
-    m += leg.links[i].mass * lj.linear[i].transpose() * lj.linear[i] +
+    m += leg.joints[i].link.mass * lj.linear[i].transpose() * lj.linear[i] +
          lj.angular[i].transpose() * lj.inertia[i] * lj.angular[i];  // eq. 40
   }
   return m;
@@ -70,7 +70,7 @@ std::array<Eigen::Matrix3d, 3> mass_matrix_derivatives(const LegModel& leg, cons
       const Eigen::Matrix3d d_inertia = skew(zk) * lj.inertia[i] - lj.inertia[i] * skew(zk);
       const Eigen::Matrix3d lin = lj.linear[i].transpose() * d_linear;
       const Eigen::Matrix3d ang = lj.angular[i].transpose() * lj.inertia[i] * d_angular;
-      dm[k] += leg.links[i].mass * (lin + lin.transpose()) + ang + ang.transpose() +
+      dm[k] += leg.joints[i].link.mass * (lin + lin.transpose()) + ang + ang.transpose() +
                lj.angular[i].transpose() * d_inertia * lj.angular[i];
     }
   }
@@ -94,53 +94,183 @@ Eigen::Vector3d coriolis_from(const std::array<Eigen::Matrix3d, 3>& dm, const Ei
 Eigen::Vector3d gravity_from(const LegModel& leg, const LinkJacobians& lj,
                              const Eigen::Vector3d& gravity_leg) {
   Eigen::Vector3d g = Eigen::Vector3d::Zero();
-  for (int i = 0; i < 3; ++i) g -= leg.links[i].mass * lj.linear[i].transpose() * gravity_leg;
+  for (int i = 0; i < 3; ++i) g -= leg.joints[i].link.mass * lj.linear[i].transpose() * gravity_leg;
   return g;
+}
+
+// ---- any chain: CRBA and RNEA in the leg frame ----------------------------------------------
+
+// The recursive Newton-Euler pass: the joint torques that give accelerations qdd at rates qd
+// under gravity g (leg frame), with no foot force. Gravity enters as the base accelerating
+// upward at -g.
+LegVector rnea(const LegModel& leg, const LegFrames& f, const LegVector& qd, const LegVector& qdd,
+               const Eigen::Vector3d& gravity) {
+  const int n = f.count;
+  std::array<Eigen::Vector3d, kMaxLegJoints> omega, alpha, a_com;
+  Eigen::Vector3d w = Eigen::Vector3d::Zero(), wd = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_point = -gravity;  // acceleration of joint i's point
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) {
+      const Eigen::Vector3d d = f.joint_position[i] - f.joint_position[i - 1];
+      a_point += wd.cross(d) + w.cross(w.cross(d));
+    }
+    const Eigen::Vector3d z = f.joint_axis[i];
+    wd += z * qdd[i] + w.cross(z * qd[i]);
+    w += z * qd[i];
+    omega[i] = w;
+    alpha[i] = wd;
+    const Eigen::Vector3d c = f.link_com[i] - f.joint_position[i];
+    a_com[i] = a_point + wd.cross(c) + w.cross(w.cross(c));
+  }
+  LegVector tau(n);
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
+  for (int i = n - 1; i >= 0; --i) {
+    const Inertial& link = leg.joints[static_cast<std::size_t>(i)].link;
+    const Eigen::Matrix3d inertia =
+        f.link_rotation[i] * link.inertia * f.link_rotation[i].transpose();
+    const Eigen::Vector3d f_link = link.mass * a_com[i];
+    // Moments about joint i's point: the distal links' (carried from joint i+1), this link's.
+    if (i + 1 < n) moment += (f.joint_position[i + 1] - f.joint_position[i]).cross(force);
+    moment += (f.link_com[i] - f.joint_position[i]).cross(f_link) + inertia * alpha[i] +
+              omega[i].cross(inertia * omega[i]);
+    force += f_link;
+    tau[i] = f.joint_axis[i].dot(moment);
+  }
+  return tau;
 }
 
 }  // namespace
 
 Eigen::Vector3d gravity_in_leg_frame(const LegModel& leg, const Eigen::Matrix3d& body_to_world,
                                      const Eigen::Vector3d& gravity_world) {
-  return leg_rotation(leg).transpose() * body_to_world.transpose() * gravity_world;
+  return leg.mount_rotation.transpose() * body_to_world.transpose() * gravity_world;
 }
 
+namespace chapter {
+
 Eigen::Matrix3d mass_matrix(const LegModel& leg, const Eigen::Vector3d& q) {
-  const LegFrames f = leg_frames(leg, q);
+  const LegFrames f = frames(leg, q);
   return mass_matrix_from(leg, link_jacobians(leg, f));
 }
 
 Eigen::Vector3d coriolis_torque(const LegModel& leg, const Eigen::Vector3d& q,
                                 const Eigen::Vector3d& qd) {
-  const LegFrames f = leg_frames(leg, q);
+  const LegFrames f = frames(leg, q);
   return coriolis_from(mass_matrix_derivatives(leg, f, link_jacobians(leg, f)), qd);
 }
 
 Eigen::Vector3d gravity_torque(const LegModel& leg, const Eigen::Vector3d& q,
                                const Eigen::Vector3d& gravity_leg) {
-  return gravity_from(leg, link_jacobians(leg, leg_frames(leg, q)), gravity_leg);
+  return gravity_from(leg, link_jacobians(leg, frames(leg, q)), gravity_leg);
 }
 
 Eigen::Vector3d inverse_dynamics(const LegModel& leg, const Eigen::Vector3d& q,
                                  const Eigen::Vector3d& qd, const Eigen::Vector3d& qdd,
                                  const Eigen::Vector3d& gravity_leg,
                                  const Eigen::Vector3d& foot_force_leg) {
-  const LegFrames f = leg_frames(leg, q);
+  const LegFrames f = frames(leg, q);
   const LinkJacobians lj = link_jacobians(leg, f);
   return mass_matrix_from(leg, lj) * qdd + coriolis_from(mass_matrix_derivatives(leg, f, lj), qd) +
-         gravity_from(leg, lj, gravity_leg) - leg_jacobian(leg, q).transpose() * foot_force_leg;
+         gravity_from(leg, lj, gravity_leg) - jacobian(leg, q).transpose() * foot_force_leg;
 }
 
-double leg_kinetic_energy(const LegModel& leg, const Eigen::Vector3d& q,
-                          const Eigen::Vector3d& qd) {
+}  // namespace chapter
+
+namespace chain {
+
+// Composite rigid bodies: joint i accelerating at unit rate moves links i..n-1 as one body
+// (mass m, centre c, rotational inertia I about c); M(j, i), j <= i, is the moment of the
+// force that takes about joint j's axis.
+LegMatrix mass_matrix(const LegModel& leg, const LegVector& q) {
+  const LegFrames f = frames(leg, q);
+  const int n = f.count;
+  LegMatrix m(n, n);
+  double mass = 0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();  // about the leg frame's origin
+  for (int i = n - 1; i >= 0; --i) {
+    const Inertial& link = leg.joints[static_cast<std::size_t>(i)].link;
+    const Eigen::Vector3d& c = f.link_com[i];
+    second_moment +=
+        f.link_rotation[i] * link.inertia * f.link_rotation[i].transpose() +
+        link.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    mass += link.mass;
+    first_moment += link.mass * c;
+    const Eigen::Vector3d centre = mass > 0 ? Eigen::Vector3d(first_moment / mass) : f.link_com[i];
+    const Eigen::Matrix3d inertia =
+        second_moment -
+        mass * (centre.squaredNorm() * Eigen::Matrix3d::Identity() - centre * centre.transpose());
+    const Eigen::Vector3d& z = f.joint_axis[i];
+    const Eigen::Vector3d momentum = mass * z.cross(centre - f.joint_position[i]);
+    const Eigen::Vector3d spin = inertia * z;
+    for (int j = 0; j <= i; ++j) {
+      m(j, i) = f.joint_axis[j].dot(spin + (centre - f.joint_position[j]).cross(momentum));
+      m(i, j) = m(j, i);
+    }
+  }
+  return m;
+}
+
+LegVector coriolis_torque(const LegModel& leg, const LegVector& q, const LegVector& qd) {
+  return rnea(leg, frames(leg, q), qd, LegVector::Zero(qd.size()), Eigen::Vector3d::Zero());
+}
+
+LegVector gravity_torque(const LegModel& leg, const LegVector& q,
+                         const Eigen::Vector3d& gravity_leg) {
+  const LegVector zero = LegVector::Zero(q.size());
+  return rnea(leg, frames(leg, q), zero, zero, gravity_leg);
+}
+
+LegVector inverse_dynamics(const LegModel& leg, const LegVector& q, const LegVector& qd,
+                           const LegVector& qdd, const Eigen::Vector3d& gravity_leg,
+                           const Eigen::Vector3d& foot_force_leg) {
+  const LegFrames f = frames(leg, q);
+  LegVector tau = rnea(leg, f, qd, qdd, gravity_leg);
+  for (int i = 0; i < f.count; ++i) {
+    tau[i] -= f.joint_axis[i].cross(f.foot - f.joint_position[i]).dot(foot_force_leg);
+  }
+  return tau;
+}
+
+}  // namespace chain
+
+LegMatrix mass_matrix(const LegModel& leg, const LegVector& q) {
+  if (leg.chapter) return chapter::mass_matrix(leg, q.head<3>());
+  return chain::mass_matrix(leg, q);
+}
+
+LegVector coriolis_torque(const LegModel& leg, const LegVector& q, const LegVector& qd) {
+  if (leg.chapter) return chapter::coriolis_torque(leg, q.head<3>(), qd.head<3>());
+  return chain::coriolis_torque(leg, q, qd);
+}
+
+LegVector gravity_torque(const LegModel& leg, const LegVector& q,
+                         const Eigen::Vector3d& gravity_leg) {
+  if (leg.chapter) return chapter::gravity_torque(leg, q.head<3>(), gravity_leg);
+  return chain::gravity_torque(leg, q, gravity_leg);
+}
+
+LegVector inverse_dynamics(const LegModel& leg, const LegVector& q, const LegVector& qd,
+                           const LegVector& qdd, const Eigen::Vector3d& gravity_leg,
+                           const Eigen::Vector3d& foot_force_leg) {
+  if (leg.chapter) {
+    return chapter::inverse_dynamics(leg, q.head<3>(), qd.head<3>(), qdd.head<3>(), gravity_leg,
+                                     foot_force_leg);
+  }
+  return chain::inverse_dynamics(leg, q, qd, qdd, gravity_leg, foot_force_leg);
+}
+
+double leg_kinetic_energy(const LegModel& leg, const LegVector& q, const LegVector& qd) {
   return 0.5 * qd.dot(mass_matrix(leg, q) * qd);
 }
 
-double leg_potential_energy(const LegModel& leg, const Eigen::Vector3d& q,
+double leg_potential_energy(const LegModel& leg, const LegVector& q,
                             const Eigen::Vector3d& gravity_leg) {
   const LegFrames f = leg_frames(leg, q);
   double v = 0;
-  for (int i = 0; i < 3; ++i) v -= leg.links[i].mass * gravity_leg.dot(f.link_com[i]);
+  for (int i = 0; i < f.count; ++i) {
+    v -= leg.joints[static_cast<std::size_t>(i)].link.mass * gravity_leg.dot(f.link_com[i]);
+  }
   return v;
 }
 

@@ -1,6 +1,8 @@
 #include "gaitlab/robot/kinematics.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -25,14 +27,18 @@ double wrap_angle(double a) {
 }
 
 // Clamps q into the joint limits; returns the first joint that was outside, or -1.
-int clamp_to_limits(const LegModel& leg, Eigen::Vector3d& q) {
+int clamp_to_limits(const LegModel& leg, LegVector& q) {
   int first = -1;
-  for (int j = 0; j < 3; ++j) {
+  for (int j = 0; j < leg.joint_count(); ++j) {
     const double clamped = std::clamp(q[j], leg.joints[j].lower, leg.joints[j].upper);
     if (clamped != q[j] && first < 0) first = j;
     q[j] = clamped;
   }
   return first;
+}
+
+Eigen::Vector3d head3(const LegVector& v) {
+  return v.head<3>();
 }
 
 }  // namespace
@@ -51,31 +57,40 @@ Eigen::Vector3d matrix_to_rpy(const Eigen::Matrix3d& r) {
   return {roll, pitch, yaw};
 }
 
-Eigen::Vector3d leg_forward_kinematics(const LegModel& leg, const Eigen::Vector3d& q) {
-  const double lc = leg.links[kCoxa].length;
-  const double lf = leg.links[kFemur].length;
-  const double lt = leg.links[kTibia].length;
+Eigen::Vector3d leg_to_body(const LegModel& leg, const Eigen::Vector3d& p_leg) {
+  return leg.mount + leg.mount_rotation * p_leg;
+}
+
+Eigen::Vector3d body_to_leg(const LegModel& leg, const Eigen::Vector3d& p_body) {
+  return leg.mount_rotation.transpose() * (p_body - leg.mount);
+}
+
+const char* to_string(IkStatus status) {
+  switch (status) {
+    case IkStatus::Ok: return "ok";
+    case IkStatus::NotFinite: return "target is not finite";
+    case IkStatus::OnCoxaAxis: return "target on the coxa axis";
+    case IkStatus::OutOfReach: return "target out of reach";
+    case IkStatus::JointLimit: return "joint limit";
+    case IkStatus::NotConverged: return "inverse kinematics did not converge";
+  }
+  return "unknown";
+}
+
+// ---- the chapter's analytic kernels ----------------------------------------------------
+
+namespace chapter {
+
+Eigen::Vector3d forward_kinematics(const LegModel& leg, const Eigen::Vector3d& q) {
+  const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
   const double r = lc + lf * std::cos(q[1]) + lt * std::cos(q[1] + q[2]);
   return {std::cos(q[0]) * r, std::sin(q[0]) * r, lf * std::sin(q[1]) + lt * std::sin(q[1] + q[2])};
 }
 
-Eigen::Matrix3d leg_rotation(const LegModel& leg) {
-  return rot_z(leg.mount_yaw);
-}
-
-Eigen::Vector3d leg_to_body(const LegModel& leg, const Eigen::Vector3d& p_leg) {
-  return leg.mount + leg_rotation(leg) * p_leg;
-}
-
-Eigen::Vector3d body_to_leg(const LegModel& leg, const Eigen::Vector3d& p_body) {
-  return leg_rotation(leg).transpose() * (p_body - leg.mount);
-}
-
-IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot) {
-  const double lc = leg.links[kCoxa].length;
-  const double lf = leg.links[kFemur].length;
-  const double lt = leg.links[kTibia].length;
+IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot) {
+  const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
   IkResult result;
+  result.q = LegVector::Zero(3);
 
   if (!foot.allFinite()) {
     result.status = IkStatus::NotFinite;
@@ -87,7 +102,6 @@ IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot
   constexpr double kAxisTolerance = 1e-9;
   if (radial < kAxisTolerance) {
     result.status = IkStatus::OnCoxaAxis;
-    result.q = Eigen::Vector3d::Zero();
     clamp_to_limits(leg, result.q);
     return result;
   }
@@ -116,7 +130,7 @@ IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot
   const double femur = wrap_angle(std::atan2(z, a) + std::atan2(root, g));  // eq. 20
   const double tibia = std::atan2(z * std::cos(femur) - a * std::sin(femur),
                                   a * std::cos(femur) - lf + z * std::sin(femur));  // eq. 22
-  result.q = {coxa, femur, tibia};
+  result.q << coxa, femur, tibia;
 
   const int violated = clamp_to_limits(leg, result.q);
   if (violated >= 0 && result.status == IkStatus::Ok) {
@@ -126,21 +140,8 @@ IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot
   return result;
 }
 
-const char* to_string(IkStatus status) {
-  switch (status) {
-    case IkStatus::Ok: return "ok";
-    case IkStatus::NotFinite: return "target is not finite";
-    case IkStatus::OnCoxaAxis: return "target on the coxa axis";
-    case IkStatus::OutOfReach: return "target out of reach";
-    case IkStatus::JointLimit: return "joint limit";
-  }
-  return "unknown";
-}
-
-Eigen::Matrix3d leg_jacobian(const LegModel& leg, const Eigen::Vector3d& q) {
-  const double lc = leg.links[kCoxa].length;
-  const double lf = leg.links[kFemur].length;
-  const double lt = leg.links[kTibia].length;
+Eigen::Matrix3d jacobian(const LegModel& leg, const Eigen::Vector3d& q) {
+  const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
   const double sc = std::sin(q[0]), cc = std::cos(q[0]);
   const double s12 = std::sin(q[1] + q[2]), c12 = std::cos(q[1] + q[2]);
   const double r = lc + lf * std::cos(q[1]) + lt * c12;
@@ -152,11 +153,9 @@ Eigen::Matrix3d leg_jacobian(const LegModel& leg, const Eigen::Vector3d& q) {
   return j;
 }
 
-Eigen::Matrix3d leg_jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
-                                 const Eigen::Vector3d& qd) {
-  const double lc = leg.links[kCoxa].length;
-  const double lf = leg.links[kFemur].length;
-  const double lt = leg.links[kTibia].length;
+Eigen::Matrix3d jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
+                             const Eigen::Vector3d& qd) {
+  const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
   const double sc = std::sin(q[0]), cc = std::cos(q[0]);
   const double sf = std::sin(q[1]), cf = std::cos(q[1]);
   const double u = lt * std::sin(q[1] + q[2]);  // tibia's rise
@@ -177,42 +176,225 @@ Eigen::Matrix3d leg_jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
   return jd;
 }
 
-LegFrames leg_frames(const LegModel& leg, const Eigen::Vector3d& q) {
+LegFrames frames(const LegModel& leg, const Eigen::Vector3d& q) {
+  const double lengths[3] = {leg.chapter->coxa, leg.chapter->femur, leg.chapter->tibia};
   LegFrames f;
-  f.link_rotation[kCoxa] = rot_z(q[0]);
-  f.link_rotation[kFemur] = rot_leg_plane(q[0], q[1]);
-  f.link_rotation[kTibia] = rot_leg_plane(q[0], q[1] + q[2]);
-  f.joint_position[kCoxa] = Eigen::Vector3d::Zero();
-  f.joint_axis[kCoxa] = Eigen::Vector3d::UnitZ();
+  f.count = 3;
+  f.link_rotation[0] = rot_z(q[0]);
+  f.link_rotation[1] = rot_leg_plane(q[0], q[1]);
+  f.link_rotation[2] = rot_leg_plane(q[0], q[1] + q[2]);
+  f.joint_position[0] = Eigen::Vector3d::Zero();
+  f.joint_axis[0] = Eigen::Vector3d::UnitZ();
   // Positive femur and tibia rotation lifts the distal link: about -y of the coxa frame.
-  const Eigen::Vector3d pitch_axis = f.link_rotation[kCoxa] * -Eigen::Vector3d::UnitY();
-  f.joint_axis[kFemur] = pitch_axis;
-  f.joint_axis[kTibia] = pitch_axis;
-  f.joint_position[kFemur] =
-      f.link_rotation[kCoxa] * Eigen::Vector3d(leg.links[kCoxa].length, 0, 0);
-  f.joint_position[kTibia] =
-      f.joint_position[kFemur] +
-      f.link_rotation[kFemur] * Eigen::Vector3d(leg.links[kFemur].length, 0, 0);
-  f.foot = f.joint_position[kTibia] +
-           f.link_rotation[kTibia] * Eigen::Vector3d(leg.links[kTibia].length, 0, 0);
+  const Eigen::Vector3d pitch_axis = f.link_rotation[0] * -Eigen::Vector3d::UnitY();
+  f.joint_axis[1] = pitch_axis;
+  f.joint_axis[2] = pitch_axis;
+  f.joint_position[1] = f.link_rotation[0] * Eigen::Vector3d(lengths[0], 0, 0);
+  f.joint_position[2] =
+      f.joint_position[1] + f.link_rotation[1] * Eigen::Vector3d(lengths[1], 0, 0);
+  f.foot = f.joint_position[2] + f.link_rotation[2] * Eigen::Vector3d(lengths[2], 0, 0);
   for (int i = 0; i < 3; ++i) {
-    f.link_com[i] = f.joint_position[i] + f.link_rotation[i] * leg.links[i].com;
+    f.link_com[i] = f.joint_position[i] + f.link_rotation[i] * leg.joints[i].link.com;
   }
   return f;
+}
+
+}  // namespace chapter
+
+// ---- any chain ---------------------------------------------------------------------------
+
+namespace chain {
+
+LegFrames frames(const LegModel& leg, const LegVector& q) {
+  LegFrames f;
+  f.count = leg.joint_count();
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int i = 0; i < f.count; ++i) {
+    const JointModel& joint = leg.joints[static_cast<std::size_t>(i)];
+    p += r * joint.origin;
+    r = r * joint.origin_rotation;
+    f.joint_position[i] = p;
+    f.joint_axis[i] = r * joint.axis;
+    r = r * Eigen::AngleAxisd(q[i], joint.axis).toRotationMatrix();
+    f.link_rotation[i] = r;
+    f.link_com[i] = p + r * joint.link.com;
+  }
+  f.foot = p + r * leg.foot;
+  return f;
+}
+
+Eigen::Vector3d forward_kinematics(const LegModel& leg, const LegVector& q) {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int i = 0; i < leg.joint_count(); ++i) {
+    const JointModel& joint = leg.joints[static_cast<std::size_t>(i)];
+    p += r * joint.origin;
+    r = r * joint.origin_rotation * Eigen::AngleAxisd(q[i], joint.axis).toRotationMatrix();
+  }
+  return p + r * leg.foot;
+}
+
+LegJacobian jacobian(const LegModel& leg, const LegVector& q) {
+  const LegFrames f = frames(leg, q);
+  LegJacobian j(3, f.count);
+  for (int i = 0; i < f.count; ++i) j.col(i) = f.joint_axis[i].cross(f.foot - f.joint_position[i]);
+  return j;
+}
+
+// d/dt of column i, z_i x (foot - p_i): the axis turns with the links proximal to it
+// (z_i' = w_i x z_i, w_i the angular velocity of joint i's link), and the points move with
+// the joints proximal to them.
+LegJacobian jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd) {
+  const LegFrames f = frames(leg, q);
+  const int n = f.count;
+  LegJacobian jd(3, n);
+  Eigen::Vector3d foot_velocity = Eigen::Vector3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    foot_velocity += f.joint_axis[k].cross(f.foot - f.joint_position[k]) * qd[k];
+  }
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();           // of the link carrying joint i
+  Eigen::Vector3d point_velocity = Eigen::Vector3d::Zero();  // of joint i's point
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) {
+      point_velocity += omega.cross(f.joint_position[i] - f.joint_position[i - 1]);
+    }
+    const Eigen::Vector3d axis_rate = omega.cross(f.joint_axis[i]);
+    jd.col(i) = axis_rate.cross(f.foot - f.joint_position[i]) +
+                f.joint_axis[i].cross(foot_velocity - point_velocity);
+    omega += f.joint_axis[i] * qd[i];
+  }
+  return jd;
+}
+
+IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
+                            const LegVector& seed) {
+  const int n = leg.joint_count();
+  IkResult result;
+  result.q = seed.size() == n ? seed : leg.stance;
+  if (result.q.size() != n) result.q = LegVector::Zero(n);
+  clamp_to_limits(leg, result.q);
+  if (!target.allFinite()) {
+    result.status = IkStatus::NotFinite;
+    return result;
+  }
+  const double reach = leg_reach(leg);
+  // Converged when the foot is this close to the target (m): far below a sensor's reading,
+  // near the rounding of the forward kinematics.
+  const double tolerance = 1e-12 * std::max(1.0, reach) + 1e-13;
+  // Damping: lambda^2 in m^2, small against a healthy J J^T (singular values of the order
+  // of the links' lengths) so the steps are Gauss-Newton away from singular postures.
+  const double lambda2 = 1e-8 * reach * reach;
+  constexpr int kIterations = 100;
+  constexpr double kMaxStep = 0.5;  // rad per iteration: keeps the solve on its branch
+  double error = 0;
+  for (int it = 0; it < kIterations; ++it) {
+    const LegFrames f = frames(leg, result.q);
+    const Eigen::Vector3d e = target - f.foot;
+    error = e.norm();
+    if (error <= tolerance) break;
+    LegJacobian j(3, n);
+    for (int i = 0; i < n; ++i) {
+      j.col(i) = f.joint_axis[i].cross(f.foot - f.joint_position[i]);
+      // A joint held at a limit that the step pushes further takes no part in this step.
+      const double push = j.col(i).dot(e);
+      const JointModel& joint = leg.joints[static_cast<std::size_t>(i)];
+      if ((result.q[i] <= joint.lower && push < 0) || (result.q[i] >= joint.upper && push > 0)) {
+        j.col(i).setZero();
+      }
+    }
+    const Eigen::Matrix3d jjt = j * j.transpose() + lambda2 * Eigen::Matrix3d::Identity();
+    // (Zero first: GCC 12 sees fixed-maximum-size vectors as maybe uninitialised.)
+    LegVector step = LegVector::Zero(n);
+    step.noalias() = j.transpose() * jjt.ldlt().solve(e);
+    const double largest = step.cwiseAbs().maxCoeff();
+    if (largest > kMaxStep) step *= kMaxStep / largest;
+    if (largest < 1e-15) break;  // stalled: nothing moves the foot any closer
+    result.q += step;
+    clamp_to_limits(leg, result.q);
+  }
+  error = (target - forward_kinematics(leg, result.q)).norm();
+  if (error <= 1e3 * tolerance) return result;
+  // Not there: out of reach, or held off by a joint limit.
+  const Eigen::Vector3d first = leg.joints.front().origin;
+  if ((target - first).norm() > reach) {
+    result.status = IkStatus::OutOfReach;
+    return result;
+  }
+  for (int i = 0; i < n; ++i) {
+    const JointModel& joint = leg.joints[static_cast<std::size_t>(i)];
+    if (result.q[i] <= joint.lower || result.q[i] >= joint.upper) {
+      result.status = IkStatus::JointLimit;
+      result.joint = i;
+      return result;
+    }
+  }
+  result.status = IkStatus::NotConverged;
+  return result;
+}
+
+}  // namespace chain
+
+// ---- dispatch ------------------------------------------------------------------------------
+
+Eigen::Vector3d leg_forward_kinematics(const LegModel& leg, const LegVector& q) {
+  if (leg.chapter) return chapter::forward_kinematics(leg, head3(q));
+  return chain::forward_kinematics(leg, q);
+}
+
+LegFrames leg_frames(const LegModel& leg, const LegVector& q) {
+  if (leg.chapter) return chapter::frames(leg, head3(q));
+  return chain::frames(leg, q);
+}
+
+LegJacobian leg_jacobian(const LegModel& leg, const LegVector& q) {
+  if (leg.chapter) return chapter::jacobian(leg, head3(q));
+  return chain::jacobian(leg, q);
+}
+
+LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd) {
+  if (leg.chapter) return chapter::jacobian_dot(leg, head3(q), head3(qd));
+  return chain::jacobian_dot(leg, q, qd);
+}
+
+IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
+                                const LegVector& seed) {
+  if (leg.chapter) return chapter::inverse_kinematics(leg, foot_leg);
+  return chain::inverse_kinematics(leg, foot_leg, seed);
+}
+
+double leg_reach(const LegModel& leg) {
+  double reach = 0;
+  for (std::size_t i = 1; i < leg.joints.size(); ++i) reach += leg.joints[i].origin.norm();
+  return reach + leg.foot.norm();
 }
 
 Eigen::Vector3d robot_centre_of_mass(const RobotModel& robot, const Eigen::Vector3d& body_position,
                                      const Eigen::Matrix3d& body_to_world,
                                      const Eigen::VectorXd& q) {
-  Eigen::Vector3d weighted = robot.body().mass * robot.body().com;  // body frame
-  for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
-    const LegModel& model = robot.leg(leg);
-    const LegFrames frames = leg_frames(model, q.segment<3>(static_cast<Eigen::Index>(3 * leg)));
-    for (int i = 0; i < 3; ++i) {
-      weighted += model.links[i].mass * leg_to_body(model, frames.link_com[i]);
+  const Inertial& body = robot.body().inertial;
+  Eigen::Vector3d weighted = body.mass * body.com;  // body frame
+  for (const LegModel& leg : robot.legs()) {
+    const LegFrames frames = leg_frames(leg, q.segment(leg.first_joint, leg.joint_count()));
+    for (int i = 0; i < frames.count; ++i) {
+      weighted +=
+          leg.joints[static_cast<std::size_t>(i)].link.mass * leg_to_body(leg, frames.link_com[i]);
     }
   }
   return body_position + body_to_world * (weighted / robot.total_mass());
+}
+
+double stance_body_height(const RobotModel& robot) {
+  double height = 0;
+  for (const LegModel& leg : robot.legs()) {
+    const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
+    height = std::max(height, -foot.z() + leg.foot_radius);
+  }
+  return height;
+}
+
+LegVector joint_rates_for(const LegJacobian& jacobian, const Eigen::Vector3d& foot_velocity) {
+  return jacobian.completeOrthogonalDecomposition().solve(foot_velocity);
 }
 
 }  // namespace gaitlab

@@ -1,10 +1,14 @@
 #include "gaitlab/robot/robot_model.hpp"
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <numbers>
 #include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/robot_state.hpp"
 
 namespace gaitlab {
@@ -24,15 +28,22 @@ void check_inertia(YamlMap& map, const std::string& key, const Eigen::Vector3d& 
   }
 }
 
-LinkModel read_link(YamlMap map) {
-  LinkModel link;
+// A link of the chapter's leg: its length along x and its mass properties. (`radius` is
+// the rod the inertia was computed for; it is read for the record and not used.)
+struct ChapterLink {
+  double length = 1;
+  Inertial inertial;
+};
+
+ChapterLink read_link(YamlMap map) {
+  ChapterLink link;
   link.length = map.real("length", std::nullopt, 1e-6, 100).value_or(1.0);
-  link.mass = map.real("mass", std::nullopt, 1e-9, 1e6).value_or(1.0);
-  link.com = map.vector3("com", std::nullopt).value_or(Eigen::Vector3d::Zero());
-  link.radius = map.real("radius", std::nullopt, 0, 100).value_or(0.0);
+  link.inertial.mass = map.real("mass", std::nullopt, 1e-9, 1e6).value_or(1.0);
+  link.inertial.com = map.vector3("com", std::nullopt).value_or(Eigen::Vector3d::Zero());
+  map.real("radius", std::nullopt, 0, 100);
   if (auto inertia = map.vector3("inertia", std::nullopt)) {
     check_inertia(map, "inertia", *inertia);
-    link.inertia = *inertia;
+    link.inertial.inertia = inertia->asDiagonal();
   }
   map.reject_unknown_keys();
   return link;
@@ -49,13 +60,16 @@ JointModel read_joint(YamlMap map) {
   joint.max_torque = map.real("max_torque", std::nullopt, 1e-9, kInf).value_or(1.0);
   joint.max_speed = map.real("max_speed", std::nullopt, 1e-9, kInf).value_or(1.0);
   joint.damping = map.real("damping", 0.0, 0, kInf).value_or(0.0);
+  joint.armature = map.real("armature", 0.0, 0, kInf).value_or(0.0);
+  joint.servo_kp = map.real("servo_kp", 0.0, 0, kInf).value_or(0.0);
+  joint.servo_kd = map.real("servo_kd", 0.0, 0, kInf).value_or(0.0);
   map.reject_unknown_keys();
   return joint;
 }
 
 // The parts a leg may take from leg_defaults: read once there, once per leg that has its own.
 struct LegParts {
-  std::optional<std::array<LinkModel, 3>> links;
+  std::optional<std::array<ChapterLink, 3>> links;
   std::optional<std::array<JointModel, 3>> joints;
   std::optional<double> foot_radius;
 };
@@ -64,7 +78,7 @@ LegParts read_leg_parts(YamlMap& map) {
   LegParts parts;
   if (map.has("links")) {
     YamlMap links = map.map("links", true);
-    std::array<LinkModel, 3> l;
+    std::array<ChapterLink, 3> l;
     for (int i = 0; i < 3; ++i) l[i] = read_link(links.map(kPartNames[i], true));
     links.reject_unknown_keys();
     parts.links = l;
@@ -80,21 +94,85 @@ LegParts read_leg_parts(YamlMap& map) {
   return parts;
 }
 
+// The chapter's leg as a chain: the coxa turns about the leg frame's z; femur and tibia about
+// -y of the coxa's frame (positive lifts the distal link), each link along its x.
+void chapter_chain(LegModel& leg, const std::array<ChapterLink, 3>& links,
+                   const std::array<JointModel, 3>& limits) {
+  leg.joints.clear();
+  for (int i = 0; i < 3; ++i) {
+    JointModel joint = limits[static_cast<std::size_t>(i)];
+    joint.name = leg.name + "_" + kPartNames[i];
+    joint.origin = i == 0 ? Eigen::Vector3d::Zero()
+                          : Eigen::Vector3d(links[static_cast<std::size_t>(i) - 1].length, 0, 0);
+    joint.axis = i == 0 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(-Eigen::Vector3d::UnitY());
+    joint.link = links[static_cast<std::size_t>(i)].inertial;
+    leg.joints.push_back(joint);
+  }
+  leg.foot = Eigen::Vector3d(links[2].length, 0, 0);
+  leg.stance = LegVector::Zero(3);
+}
+
 }  // namespace
 
 RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path);
 
+namespace {
+
+void derive_servo_gains(LegModel& leg) {
+  constexpr double kSaturationBand = 0.1;  // rad of error that asks for the peak torque
+  constexpr double kDampingRatio = 0.5;
+  const LegMatrix m = mass_matrix(leg, leg.stance);
+  for (int j = 0; j < leg.joint_count(); ++j) {
+    JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+    const double inertia = m(j, j) + joint.armature;
+    if (joint.servo_kp <= 0) joint.servo_kp = joint.max_torque / kSaturationBand;
+    if (joint.servo_kd <= 0)
+      joint.servo_kd = 2 * kDampingRatio * std::sqrt(joint.servo_kp * inertia);
+  }
+}
+
+}  // namespace
+
 RobotModel::RobotModel(std::string name, BodyModel body, std::vector<LegModel> legs,
-                       const Eigen::Vector3d& nominal_stance, std::string source_file)
+                       std::string source_file)
     : name_(std::move(name)),
       body_(std::move(body)),
       legs_(std::move(legs)),
-      nominal_stance_(nominal_stance),
       source_file_(std::move(source_file)) {
-  total_mass_ = body_.mass;
-  for (const LegModel& leg : legs_) {
-    for (const LinkModel& link : leg.links) total_mass_ += link.mass;
+  total_mass_ = body_.inertial.mass;
+  for (std::size_t l = 0; l < legs_.size(); ++l) {
+    LegModel& leg = legs_[l];
+    const int n = leg.joint_count();
+    if (n < 2 || n > kMaxLegJoints) {
+      throw std::invalid_argument("leg " + leg.name + " has " + std::to_string(n) +
+                                  " joints; a leg has 2 to " + std::to_string(kMaxLegJoints));
+    }
+    if (leg.stance.size() != n) leg.stance = LegVector::Zero(n);
+    leg.first_joint = static_cast<Eigen::Index>(joint_count_);
+    for (int j = 0; j < n; ++j) {
+      const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+      if (std::abs(joint.axis.norm() - 1) > 1e-9) {
+        throw std::invalid_argument("joint " + joint.name + ": the axis is not a unit vector");
+      }
+      if (leg.stance[j] < joint.lower || leg.stance[j] > joint.upper) {
+        throw std::invalid_argument("leg " + leg.name + ": the stance puts joint " + joint.name +
+                                    " outside its limits");
+      }
+      joint_index_.emplace_back(l, static_cast<std::size_t>(j));
+      total_mass_ += joint.link.mass;
+    }
+    joint_count_ += static_cast<std::size_t>(n);
+    leg.chapter = chapter_topology(leg);
+    derive_servo_gains(leg);
   }
+  standing_q_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(joint_count_));
+  for (const LegModel& leg : legs_)
+    standing_q_.segment(leg.first_joint, leg.joint_count()) = leg.stance;
+}
+
+const JointModel& RobotModel::joint(std::size_t j) const {
+  const auto& [leg, index] = joint_index_.at(j);
+  return legs_[leg].joints[index];
 }
 
 int RobotModel::leg_index(const std::string& name) const {
@@ -102,6 +180,30 @@ int RobotModel::leg_index(const std::string& name) const {
     if (legs_[i].name == name) return static_cast<int>(i);
   }
   return -1;
+}
+
+std::optional<ChapterLeg> chapter_topology(const LegModel& leg) {
+  if (leg.joints.size() != 3) return std::nullopt;
+  // Exact up to rounding of numbers written in decimal (a URDF of the same leg).
+  constexpr double kTolerance = 1e-12;
+  const auto near = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return (a - b).cwiseAbs().maxCoeff() <= kTolerance;
+  };
+  const auto along_x = [&](const Eigen::Vector3d& v) {
+    return v.x() > 0 && near(Eigen::Vector3d(0, v.y(), v.z()), Eigen::Vector3d::Zero());
+  };
+  const JointModel& coxa = leg.joints[0];
+  const JointModel& femur = leg.joints[1];
+  const JointModel& tibia = leg.joints[2];
+  const Eigen::Vector3d pitch = -Eigen::Vector3d::UnitY();
+  const bool fits = near(coxa.origin, Eigen::Vector3d::Zero()) &&
+                    coxa.origin_rotation.isIdentity(kTolerance) &&
+                    near(coxa.axis, Eigen::Vector3d::UnitZ()) && along_x(femur.origin) &&
+                    femur.origin_rotation.isIdentity(kTolerance) && near(femur.axis, pitch) &&
+                    along_x(tibia.origin) && tibia.origin_rotation.isIdentity(kTolerance) &&
+                    near(tibia.axis, pitch) && along_x(leg.foot);
+  if (!fits) return std::nullopt;
+  return ChapterLeg{femur.origin.x(), tibia.origin.x(), leg.foot.x()};
 }
 
 RobotModel load_robot_file(const std::string& path) {
@@ -123,17 +225,19 @@ RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path) {
   BodyModel body;
   {
     YamlMap b = top.map("body", true);
+    BodyShape box;  // the body's collision box, centred on the body frame
     if (auto size = b.vector3("size", std::nullopt)) {
       if ((size->array() <= 0).any()) {
         diagnostics.error(b.where("size"), b.path_of("size"), "extents must be positive");
       }
-      body.size = *size;
+      box.size = *size;
     }
-    body.mass = b.real("mass", std::nullopt, 1e-9, 1e6).value_or(1.0);
-    body.com = b.vector3("com", Eigen::Vector3d::Zero()).value_or(Eigen::Vector3d::Zero());
+    body.shapes.push_back(box);
+    body.inertial.mass = b.real("mass", std::nullopt, 1e-9, 1e6).value_or(1.0);
+    body.inertial.com = b.vector3("com", Eigen::Vector3d::Zero()).value_or(Eigen::Vector3d::Zero());
     if (auto inertia = b.vector3("inertia", std::nullopt)) {
       check_inertia(b, "inertia", *inertia);
-      body.inertia = *inertia;
+      body.inertial.inertia = inertia->asDiagonal();
     }
     b.reject_unknown_keys();
   }
@@ -163,7 +267,8 @@ RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path) {
                           "leg name '" + leg.name + "' is used twice");
       }
       leg.mount = leg_map.vector3("mount", std::nullopt).value_or(Eigen::Vector3d::Zero());
-      leg.mount_yaw = leg_map.real("yaw_deg", std::nullopt, -360, 360).value_or(0) * kDeg;
+      const double yaw = leg_map.real("yaw_deg", std::nullopt, -360, 360).value_or(0) * kDeg;
+      leg.mount_rotation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       const LegParts own = read_leg_parts(leg_map);
       const auto& links = own.links ? own.links : default_parts.links;
       const auto& joints = own.joints ? own.joints : default_parts.joints;
@@ -174,8 +279,7 @@ RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path) {
                             "is missing, and leg_defaults does not give it");
         }
       }
-      if (links) leg.links = *links;
-      if (joints) leg.joints = *joints;
+      if (links && joints) chapter_chain(leg, *links, *joints);
       if (foot) leg.foot_radius = *foot;
       leg_map.reject_unknown_keys();
       legs.push_back(std::move(leg));
@@ -183,15 +287,16 @@ RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path) {
   }
   defaults.reject_unknown_keys();
 
-  Eigen::Vector3d stance = Eigen::Vector3d::Zero();
   {
     YamlMap s = top.map("nominal_stance", true);
     for (int j = 0; j < 3; ++j) {
-      stance[j] = s.real(kPartNames[j], std::nullopt, -2 * std::numbers::pi, 2 * std::numbers::pi)
-                      .value_or(0);
-      for (const LegModel& leg : legs) {
-        if (s.has(kPartNames[j]) &&
-            (stance[j] < leg.joints[j].lower || stance[j] > leg.joints[j].upper)) {
+      const double angle =
+          s.real(kPartNames[j], std::nullopt, -2 * std::numbers::pi, 2 * std::numbers::pi)
+              .value_or(0);
+      for (LegModel& leg : legs) {
+        if (leg.joints.size() != 3) continue;
+        leg.stance[j] = angle;
+        if (s.has(kPartNames[j]) && (angle < leg.joints[j].lower || angle > leg.joints[j].upper)) {
           diagnostics.error(s.where(kPartNames[j]), s.path_of(kPartNames[j]),
                             "is outside leg " + leg.name + "'s joint limits");
           break;
@@ -202,7 +307,7 @@ RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path) {
   }
   top.reject_unknown_keys();
   if (!diagnostics.empty()) throw InputError(std::move(diagnostics));
-  return RobotModel(name, body, std::move(legs), stance, path);
+  return RobotModel(name, body, std::move(legs), path);
 }
 
 RobotState::RobotState(const RobotModel& model)
@@ -210,6 +315,9 @@ RobotState::RobotState(const RobotModel& model)
       qd(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.joint_count()))),
       qdd(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.joint_count()))),
       torque(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.joint_count()))),
-      feet(model.leg_count()) {}
+      feet(model.leg_count()) {
+  for (const LegModel& leg : model.legs())
+    leg_ranges_.emplace_back(leg.first_joint, leg.joint_count());
+}
 
 }  // namespace gaitlab

@@ -19,8 +19,8 @@ struct FallLimits {
   double ground_margin = 0.0;  // m: a body corner lower than this above the ground touches it
 };
 
-// Checks the body box's eight corners against the terrain (geometry, so every backend gives
-// the same answer) and its tilt.
+// Checks the body's collision shapes (a box's corners, ...) against the terrain (geometry, so every
+// backend gives the same answer) and its tilt.
 std::optional<FallReport> find_fall(const RobotModel& robot, const RobotState& state,
                                     const Heightfield& terrain, const FallLimits& limits = {});
 

@@ -93,6 +93,7 @@ class WalkingPlanner {
     Eigen::Vector3d liftoff{0, 0, 0};
     Eigen::Vector3d stance{0, 0, 0};  // where the foot is (stance) or will land (swing)
     Eigen::Vector2d nominal{0, 0};    // body frame, m
+    LegVector last_q;                 // the last joint targets: where IK starts next
   };
 
   // The ground under a point of the plan: the plan's frame is the reference body's, which
@@ -108,6 +109,8 @@ class WalkingPlanner {
   PlannerSettings settings_;
   WaypointFollower follower_;
   std::vector<Leg> legs_;
+  // Each foot's planned velocity and acceleration, world frame, between the two passes.
+  std::vector<Eigen::Vector3d> foot_velocity_, foot_acceleration_;
   double body_height_ = 0;
   bool started_ = false;
   // The reference body: position, yaw, height above the ground, and the corrections.

@@ -1,12 +1,16 @@
-// Leg and body kinematics of ../shared/MODEL.md (the chapter's eq. 1-26).
+// Leg and body kinematics for any leg of RobotModel: a serial chain of revolute joints.
 //
-// Conventions: REP-103 frames (x forward, y left, z up). A leg frame sits at the BodyCoxa
-// joint, x along the leg's neutral direction, z up. The coxa turns about leg z; femur and
-// tibia turn about the horizontal axis normal to the leg plane, positive lifting the distal
-// link; the tibia angle is relative to the femur. Body orientation is roll, pitch, yaw
+// Two sets of kernels give the same answers:
+//  - chain::  for any chain (joint frames composed from the model's origins and axes,
+//    damped-least-squares IK within the joint limits);
+//  - chapter:: the analytic forms of the chapter's eq. 1-26 for a leg with the chapter's
+//    topology (LegModel::chapter set): coxa about leg z, femur and tibia about the horizontal
+//    axis normal to the leg plane, positive lifting the distal link, tibia relative to femur.
+// The unqualified functions take the analytic path where a leg allows it, else the chain's.
+//
+// Conventions: REP-103 frames (x forward, y left, z up). Body orientation is roll, pitch, yaw
 // composed as R = Rz(yaw) * Ry(pitch) * Rx(roll) (URDF rpy), not the chapter's Rx*Ry*Rz.
-//
-// All functions work on fixed-size Eigen types and never allocate.
+// All functions work on fixed-size (or fixed-maximum-size) Eigen types and never allocate.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,53 +25,89 @@ Eigen::Matrix3d rpy_to_matrix(double roll, double pitch, double yaw);
 // The inverse of rpy_to_matrix, pitch in [-pi/2, pi/2]: (roll, pitch, yaw).
 Eigen::Vector3d matrix_to_rpy(const Eigen::Matrix3d& rotation);
 
-// Foot centre in the leg frame (eq. 1-3).
-Eigen::Vector3d leg_forward_kinematics(const LegModel& leg, const Eigen::Vector3d& q);
-// Leg frame to body frame and back (mount point and yaw).
+// Leg frame to body frame and back (the leg's mount).
 Eigen::Vector3d leg_to_body(const LegModel& leg, const Eigen::Vector3d& p_leg);
 Eigen::Vector3d body_to_leg(const LegModel& leg, const Eigen::Vector3d& p_body);
 // Rotation from the leg frame to the body frame.
-Eigen::Matrix3d leg_rotation(const LegModel& leg);
+inline const Eigen::Matrix3d& leg_rotation(const LegModel& leg) {
+  return leg.mount_rotation;
+}
 
 enum class IkStatus {
   Ok,
-  NotFinite,   // the target holds a NaN or an infinity
-  OnCoxaAxis,  // the target lies on the coxa axis: the coxa angle is undefined
-  OutOfReach,  // femur and tibia cannot span the distance
-  JointLimit,  // a solution exists but joint `joint` is outside its limits
+  NotFinite,     // the target holds a NaN or an infinity
+  OnCoxaAxis,    // chapter legs: the target lies on the coxa axis, the coxa angle undefined
+  OutOfReach,    // the chain cannot span the distance
+  JointLimit,    // the target needs joint `joint` outside its limits
+  NotConverged,  // chain legs: the iterative solve ended away from the target
 };
 
 struct IkResult {
-  Eigen::Vector3d q{0, 0, 0};  // rad; for a failure, the nearest posture within limits
+  LegVector q;  // rad; for a failure, the nearest posture found within limits
   IkStatus status = IkStatus::Ok;
-  int joint = -1;  // for JointLimit: 0 coxa, 1 femur, 2 tibia
+  int joint = -1;  // for JointLimit: the joint's index in the leg
   bool ok() const { return status == IkStatus::Ok; }
 };
-
-// Inverse kinematics (eq. 12, 20, 22), knee-up branch (tibia angle < 0). Never returns NaN:
-// an unreachable target or a limit violation is reported in `status`, with `q` clamped.
-IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg);
 const char* to_string(IkStatus status);
 
-// Foot Jacobian d(foot_leg)/dq (eq. 24-26) and its time derivative along qd.
-Eigen::Matrix3d leg_jacobian(const LegModel& leg, const Eigen::Vector3d& q);
-Eigen::Matrix3d leg_jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
-                                 const Eigen::Vector3d& qd);
-
-// Every joint and link frame of a leg at q, in the leg frame: what dynamics and the
-// reaction-torque analysis need.
+// Every joint and link frame of a leg at q, in the leg frame: what dynamics, the backends
+// and the reaction-torque analysis need.
 struct LegFrames {
-  std::array<Eigen::Vector3d, 3> joint_position;  // m, joint i's point
-  std::array<Eigen::Vector3d, 3> joint_axis;      // unit, joint i's axis
-  std::array<Eigen::Matrix3d, 3> link_rotation;   // link i's frame to the leg frame
-  std::array<Eigen::Vector3d, 3> link_com;        // m, link i's centre of mass
-  Eigen::Vector3d foot{0, 0, 0};                  // m, foot centre
+  int count = 0;                                              // joints
+  std::array<Eigen::Vector3d, kMaxLegJoints> joint_position;  // m, joint i's point
+  std::array<Eigen::Vector3d, kMaxLegJoints> joint_axis;      // unit, joint i's axis
+  std::array<Eigen::Matrix3d, kMaxLegJoints> link_rotation;   // link i's frame to the leg frame
+  std::array<Eigen::Vector3d, kMaxLegJoints> link_com;        // m, link i's centre of mass
+  Eigen::Vector3d foot{0, 0, 0};                              // m, foot centre
 };
-LegFrames leg_frames(const LegModel& leg, const Eigen::Vector3d& q);
+
+// Foot centre in the leg frame.
+Eigen::Vector3d leg_forward_kinematics(const LegModel& leg, const LegVector& q);
+LegFrames leg_frames(const LegModel& leg, const LegVector& q);
+// Foot Jacobian d(foot_leg)/dq (3 x joints) and its time derivative along qd.
+LegJacobian leg_jacobian(const LegModel& leg, const LegVector& q);
+LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd);
+// Inverse kinematics. Never returns NaN: an unreachable target or a limit violation is
+// reported in `status`, with `q` clamped. `seed` (chain legs; empty: the leg's stance) is
+// where the iterative solve starts: the last solution, so a walk stays on one branch.
+IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
+                                const LegVector& seed = LegVector());
+
+namespace chain {
+Eigen::Vector3d forward_kinematics(const LegModel& leg, const LegVector& q);
+LegFrames frames(const LegModel& leg, const LegVector& q);
+LegJacobian jacobian(const LegModel& leg, const LegVector& q);
+LegJacobian jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd);
+// Damped least squares, joint limits enforced at every step, from `seed`.
+IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
+                            const LegVector& seed);
+}  // namespace chain
+
+namespace chapter {
+// The leg must have LegModel::chapter set.
+Eigen::Vector3d forward_kinematics(const LegModel& leg, const Eigen::Vector3d& q);
+LegFrames frames(const LegModel& leg, const Eigen::Vector3d& q);
+Eigen::Matrix3d jacobian(const LegModel& leg, const Eigen::Vector3d& q);
+Eigen::Matrix3d jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
+                             const Eigen::Vector3d& qd);
+// Eq. 12, 20, 22, knee-up branch (tibia angle < 0).
+IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg);
+}  // namespace chapter
+
+// The farthest a leg's foot can be from its first joint's axis point, m (links straight).
+double leg_reach(const LegModel& leg);
 
 // The whole robot's centre of mass (body and every link) in the world, m.
 Eigen::Vector3d robot_centre_of_mass(const RobotModel& robot, const Eigen::Vector3d& body_position,
                                      const Eigen::Matrix3d& body_to_world,
                                      const Eigen::VectorXd& q);
+
+// The body frame's height above flat ground in the standing posture: over its lowest foot
+// (the feet of a level stance are all at one height), m.
+double stance_body_height(const RobotModel& robot);
+
+// Joint rates for a foot velocity v (leg frame): the least-squares, minimum-norm solution
+// of J qd = v (exact where J has full row rank).
+LegVector joint_rates_for(const LegJacobian& jacobian, const Eigen::Vector3d& foot_velocity);
 
 }  // namespace gaitlab

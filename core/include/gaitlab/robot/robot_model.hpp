@@ -1,79 +1,137 @@
-// The immutable description of a legged robot: a floating body and N legs of three
-// revolute joints (BodyCoxa, CoxaFemur, FemurTibia). Built once from a robot file and never
-// changed, so one model can serve many runs (MuJoCo's mjModel, Pinocchio's Model).
+// The immutable description of a legged robot: a floating body and N legs, each a serial
+// chain of 2 to 6 revolute joints with any axes and any fixed transforms between them,
+// ending in a spherical foot. Built once from a robot file (gaitlab's YAML or a URDF) and
+// never changed, so one model can serve many runs (MuJoCo's mjModel, Pinocchio's Model).
+//
+// Frames: a leg frame is its first joint's frame at zero angle, placed in the body frame by
+// the leg's mount. Joint i's frame is its link's frame: at q = 0 it sits at `origin` in the
+// previous link's frame (the leg frame for the first joint, whose origin is the identity),
+// and the joint turns it about `axis` (unit, in the joint's own frame).
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace gaitlab {
 
-// One rigid link of a leg. Its frame has x along the link from its proximal joint.
-struct LinkModel {
-  double length = 0;                 // m, joint to next joint (tibia: joint to foot centre)
-  double mass = 0;                   // kg
-  Eigen::Vector3d com{0, 0, 0};      // m, centre of mass in the link frame
-  Eigen::Vector3d inertia{0, 0, 0};  // kg m^2, principal moments about the com, link axes
-  double radius = 0;                 // m, of the rod that stands for the link in collisions
+// The most joints a leg may have: the size every per-leg kernel works in without
+// allocating (Eigen's fixed maximum sizes).
+inline constexpr int kMaxLegJoints = 6;
+using LegVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxLegJoints, 1>;
+using LegJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxLegJoints>;
+using LegMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                kMaxLegJoints, kMaxLegJoints>;
+
+// A rigid body's mass properties in its own frame.
+struct Inertial {
+  double mass = 0;                                    // kg
+  Eigen::Vector3d com{0, 0, 0};                       // m, centre of mass
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // kg m^2, about the com
 };
 
+// One revolute joint of a leg and the link it moves.
 struct JointModel {
-  double lower = 0;       // rad
-  double upper = 0;       // rad
-  double max_torque = 0;  // N m, actuator peak torque
-  double max_speed = 0;   // rad/s, actuator peak speed
-  double damping = 0;     // N m s/rad, viscous joint damping
+  std::string name;                 // "L1_coxa", a URDF joint's name
+  Eigen::Vector3d origin{0, 0, 0};  // m, in the previous link's frame
+  Eigen::Matrix3d origin_rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d axis{0, 0, 1};  // unit, in this joint's frame
+  double lower = 0;               // rad
+  double upper = 0;               // rad
+  double max_torque = 0;          // N m, actuator peak torque
+  double max_speed = 0;           // rad/s, actuator peak speed
+  double damping = 0;             // N m s/rad, viscous joint damping
+  double armature = 0;            // kg m^2, reflected rotor inertia (used to derive servo gains)
+  // The position servo's gains, N m/rad and N m s/rad. Left 0 by a robot file, they are
+  // derived (see RobotModel).
+  double servo_kp = 0;
+  double servo_kd = 0;
+  Inertial link;  // the link this joint moves, in this joint's frame
 };
 
-enum LegJoint : int { kCoxa = 0, kFemur = 1, kTibia = 2 };
+// The chapter's leg (coxa about z, femur and tibia about the horizontal axis normal to the
+// leg plane, links along x): its link lengths, for the analytic kernels.
+struct ChapterLeg {
+  double coxa = 0, femur = 0, tibia = 0;  // m
+};
 
 struct LegModel {
-  std::string name;                  // "L1", "R3", ...
-  Eigen::Vector3d mount{0, 0, 0};    // m, BodyCoxa joint in the body frame
-  double mount_yaw = 0;              // rad, leg's neutral direction about body z
-  std::array<LinkModel, 3> links;    // coxa, femur, tibia
-  std::array<JointModel, 3> joints;  // BodyCoxa, CoxaFemur, FemurTibia
-  double foot_radius = 0;            // m, contact sphere centred at the tibia tip
+  std::string name;                                              // "L1", "front_left", ...
+  Eigen::Vector3d mount{0, 0, 0};                                // m, leg frame in body frame
+  Eigen::Matrix3d mount_rotation = Eigen::Matrix3d::Identity();  // leg frame to body frame
+  std::vector<JointModel> joints;                                // proximal to distal
+  Eigen::Vector3d foot{0, 0, 0};  // m, foot sphere's centre in the last link's frame
+  double foot_radius = 0;         // m
+  LegVector stance;               // rad, the standing posture
+  Eigen::Index first_joint = 0;   // this leg's first entry in the robot's joint vectors
+  // Set when the chain has the chapter's topology: the analytic kernels then apply.
+  std::optional<ChapterLeg> chapter;
+
+  int joint_count() const { return static_cast<int>(joints.size()); }
+};
+
+// A collision shape of the body, in the body frame.
+struct BodyShape {
+  enum class Kind { Box, Sphere, Cylinder };
+  Kind kind = Kind::Box;
+  Eigen::Vector3d position{0, 0, 0};
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d size{0, 0, 0};  // box: extents; sphere: (radius, -, -); cylinder: (radius,
+                                  // length along its z, -)
 };
 
 struct BodyModel {
-  Eigen::Vector3d size{0, 0, 0};     // m, box extents x, y, z
-  double mass = 0;                   // kg
-  Eigen::Vector3d com{0, 0, 0};      // m, in the body frame
-  Eigen::Vector3d inertia{0, 0, 0};  // kg m^2, principal moments about the com, body axes
+  Inertial inertial;              // in the body frame
+  std::vector<BodyShape> shapes;  // collision; may be empty
 };
 
 class RobotModel {
  public:
-  RobotModel(std::string name, BodyModel body, std::vector<LegModel> legs,
-             const Eigen::Vector3d& nominal_stance, std::string source_file);
+  // Checks the chains (2..kMaxLegJoints joints, unit axes, stance within limits), sets each
+  // leg's first_joint, detects the chapter's topology and derives the servo gains a joint
+  // lacks: kp puts the actuator's peak torque at 0.1 rad of error (a servo's saturation
+  // band, which is what the hand-tuned 40 N m/rad of the reference hexapod is), and kd
+  // damps the joint's reflected inertia (M_jj in the stance, plus armature) at a damping
+  // ratio of 0.5. Throws std::invalid_argument.
+  RobotModel(std::string name, BodyModel body, std::vector<LegModel> legs, std::string source_file);
 
   const std::string& name() const { return name_; }
   const BodyModel& body() const { return body_; }
   const std::vector<LegModel>& legs() const { return legs_; }
   const LegModel& leg(std::size_t i) const { return legs_.at(i); }
   std::size_t leg_count() const { return legs_.size(); }
-  std::size_t joint_count() const { return 3 * legs_.size(); }
+  std::size_t joint_count() const { return joint_count_; }
   // Index of the leg called `name`, or -1.
   int leg_index(const std::string& name) const;
-  // Joint angles (coxa, femur, tibia) of every leg in the nominal stance, rad.
-  const Eigen::Vector3d& nominal_stance() const { return nominal_stance_; }
+  // Every joint's standing angle, in joint order, rad.
+  const Eigen::VectorXd& standing_q() const { return standing_q_; }
+  // Joint `j` of the robot's joint vectors (leg by leg, proximal to distal).
+  const JointModel& joint(std::size_t j) const;
   double total_mass() const { return total_mass_; }
   const std::string& source_file() const { return source_file_; }
+  // Warnings the loader had (a foot without a sphere, a repaired inertia, ...).
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  void add_warning(std::string warning) { warnings_.push_back(std::move(warning)); }
 
  private:
   std::string name_;
   BodyModel body_;
   std::vector<LegModel> legs_;
-  Eigen::Vector3d nominal_stance_;
+  std::vector<std::pair<std::size_t, std::size_t>> joint_index_;  // (leg, joint in leg)
+  Eigen::VectorXd standing_q_;
+  std::size_t joint_count_ = 0;
   double total_mass_ = 0;
   std::string source_file_;
+  std::vector<std::string> warnings_;
 };
 
-// Reads a robot file (see configs/robots/hexapod.yaml). Throws InputError listing every
-// error with file:line:column and the key path.
+// Whether a leg is the chapter's chain; its link lengths if so.
+std::optional<ChapterLeg> chapter_topology(const LegModel& leg);
+
+// Reads a robot file: gaitlab's YAML (see configs/robots/hexapod.yaml) or, for a file ending
+// in .urdf, a URDF with an optional overlay beside it (see urdf_import.hpp). Throws
+// InputError listing every error with file:line:column and the key path.
 RobotModel load_robot_file(const std::string& path);
 // The same for robot YAML held in memory; `source_name` stands in for the file name.
 RobotModel load_robot_text(const std::string& text, const std::string& source_name);

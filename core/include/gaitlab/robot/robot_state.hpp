@@ -33,15 +33,25 @@ struct RobotState {
 
   double time = 0;  // s
   BodyState body;
-  // Joint vectors, 3 per leg in leg order: coxa, femur, tibia.
+  // Joint vectors, leg by leg, each leg's joints proximal to distal (RobotModel::joint).
   Eigen::VectorXd q;       // rad
   Eigen::VectorXd qd;      // rad/s
   Eigen::VectorXd qdd;     // rad/s^2
   Eigen::VectorXd torque;  // N m, the torque each joint transmits (sensed)
   std::vector<FootContact> feet;
 
-  Eigen::Vector3d leg_q(std::size_t leg) const { return q.segment<3>(3 * leg); }
-  Eigen::Vector3d leg_qd(std::size_t leg) const { return qd.segment<3>(3 * leg); }
+  // One leg's entries of q, qd, qdd, torque.
+  LegVector leg_q(std::size_t leg) const { return leg_part(q, leg); }
+  LegVector leg_qd(std::size_t leg) const { return leg_part(qd, leg); }
+  LegVector leg_qdd(std::size_t leg) const { return leg_part(qdd, leg); }
+  LegVector leg_torque(std::size_t leg) const { return leg_part(torque, leg); }
+
+ private:
+  LegVector leg_part(const Eigen::VectorXd& v, std::size_t leg) const {
+    const auto& [first, count] = leg_ranges_.at(leg);
+    return v.segment(first, count);
+  }
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> leg_ranges_;  // (first joint, count)
 };
 
 }  // namespace gaitlab
