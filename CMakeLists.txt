@@ -26,6 +26,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(urdfdom REQUIRED)  # liburdfdom-dev: robots from URDF (core/src/robot/urdf_import.cpp)
 find_package(Threads REQUIRED)
 # PCL's CMake config on Debian 12 refers to MPI::MPI_C through VTK: the point-cloud plugin
 # must call find_package(MPI COMPONENTS C) before find_package(PCL). See PITFALLS.md.

@@ -8,6 +8,7 @@ endfunction()
 gaitlab_builtin_plugin(wave gait gait_wave/gait_wave.cpp)
 gaitlab_builtin_plugin(ripple gait gait_ripple/gait_ripple.cpp)
 gaitlab_builtin_plugin(tripod gait gait_tripod/gait_tripod.cpp)
+gaitlab_builtin_plugin(trot gait gait_trot/gait_trot.cpp)
 gaitlab_builtin_plugin(flat terrain terrain_flat/terrain_flat.cpp)
 gaitlab_builtin_plugin(computed_torque controller
   controller_computed_torque/controller_computed_torque.cpp)

@@ -1,5 +1,6 @@
-// gait.ripple: two legs on opposite sides in the air, overlapping, duty factor 2/3: the
-// chapter's fast gait (MODEL.md's offsets).
+// gait.ripple: each side a wave of its legs, the right side half a cycle behind, duty factor
+// 2/3: the chapter's fast gait (on the hexapod, two legs on opposite sides in the air,
+// overlapping).
 #include "gaitlab/gait/periodic_gait.hpp"
 #include "gaitlab/plugin/export.hpp"
 
@@ -7,15 +8,7 @@ namespace {
 
 class RippleGait : public gaitlab::PeriodicGait {
  public:
-  explicit RippleGait(const gaitlab::Params& p)
-      : PeriodicGait(p,
-                     {{"L3", 0.0},
-                      {"L2", 1.0 / 3},
-                      {"L1", 2.0 / 3},
-                      {"R3", 1.0 / 2},
-                      {"R2", 5.0 / 6},
-                      {"R1", 1.0 / 6}},
-                     true) {}
+  explicit RippleGait(const gaitlab::Params& p) : PeriodicGait(p, gaitlab::ripple_pattern) {}
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {
@@ -23,6 +16,5 @@ constexpr gaitlab::ParamSpec kParams[] = {
 
 }  // namespace
 
-GAITLAB_PLUGIN(gaitlab::PluginKind::Gait, RippleGait, "gait.ripple", "1.0.0",
-               "ripple gait: two legs on opposite sides in the air, overlapping (duty 2/3)",
-               kParams)
+GAITLAB_PLUGIN(gaitlab::PluginKind::Gait, RippleGait, "gait.ripple", "1.1.0",
+               "ripple gait: a wave on each side, the sides half a cycle apart (duty 2/3)", kParams)

@@ -1,5 +1,5 @@
 // gait.tripod: {L1 R2 L3} and {R1 L2 R3} alternate, duty factor 1/2 (not in the chapter,
-// the gait users expect first).
+// the gait users expect first). Three legs a side.
 #include "gaitlab/gait/periodic_gait.hpp"
 #include "gaitlab/plugin/export.hpp"
 
@@ -7,10 +7,7 @@ namespace {
 
 class TripodGait : public gaitlab::PeriodicGait {
  public:
-  explicit TripodGait(const gaitlab::Params& p)
-      : PeriodicGait(p,
-                     {{"L1", 0.0}, {"R2", 0.0}, {"L3", 0.0}, {"R1", 0.5}, {"L2", 0.5}, {"R3", 0.5}},
-                     true) {}
+  explicit TripodGait(const gaitlab::Params& p) : PeriodicGait(p, gaitlab::tripod_pattern) {}
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {
@@ -18,5 +15,5 @@ constexpr gaitlab::ParamSpec kParams[] = {
 
 }  // namespace
 
-GAITLAB_PLUGIN(gaitlab::PluginKind::Gait, TripodGait, "gait.tripod", "1.0.0",
+GAITLAB_PLUGIN(gaitlab::PluginKind::Gait, TripodGait, "gait.tripod", "1.1.0",
                "tripod gait: two alternating tripods (duty 1/2)", kParams)

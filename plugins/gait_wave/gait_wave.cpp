@@ -1,5 +1,6 @@
-// gait.wave: one leg in the air at a time, lifted rear to front, left side then right
-// (L3 L2 L1 R3 R2 R1), duty factor 5/6: the chapter's slow, stable gait.
+// gait.wave: one leg in the air at a time, each side rear to front, the left side first
+// (L3 L2 L1 R3 R2 R1 on the hexapod), duty factor 5/6: the chapter's slow, stable gait. On
+// four legs it is the crawl (left hind, left fore, right hind, right fore).
 #include "gaitlab/gait/periodic_gait.hpp"
 #include "gaitlab/plugin/export.hpp"
 
@@ -7,15 +8,7 @@ namespace {
 
 class WaveGait : public gaitlab::PeriodicGait {
  public:
-  explicit WaveGait(const gaitlab::Params& p)
-      : PeriodicGait(p,
-                     {{"L3", 0.0 / 6},
-                      {"L2", 1.0 / 6},
-                      {"L1", 2.0 / 6},
-                      {"R3", 3.0 / 6},
-                      {"R2", 4.0 / 6},
-                      {"R1", 5.0 / 6}},
-                     true) {}
+  explicit WaveGait(const gaitlab::Params& p) : PeriodicGait(p, gaitlab::wave_pattern) {}
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {
@@ -23,5 +16,5 @@ constexpr gaitlab::ParamSpec kParams[] = {
 
 }  // namespace
 
-GAITLAB_PLUGIN(gaitlab::PluginKind::Gait, WaveGait, "gait.wave", "1.0.0",
+GAITLAB_PLUGIN(gaitlab::PluginKind::Gait, WaveGait, "gait.wave", "1.1.0",
                "wave gait: one leg in the air at a time, rear to front (duty 5/6)", kParams)

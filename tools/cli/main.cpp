@@ -1,4 +1,4 @@
-// The gaitlab command: plugins, validate, run, study, terrain.
+// The gaitlab command: plugins, validate, run, study, terrain, robot.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -13,9 +13,11 @@
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
+#include "gaitlab/robot/urdf_import.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 #include "gaitlab/version.hpp"
 #include "plots.hpp"
+#include "robot_info.hpp"
 #include "study.hpp"
 #include "terrain_convert.hpp"
 
@@ -168,6 +170,18 @@ int main(int argc, char** argv) {
                               "a terrain file's plugin param key=value (repeatable)");
   terrain_convert->add_option("--set", sets, "for a config: override key.path=value (repeatable)");
 
+  auto* robot = app.add_subcommand("robot", "robot tools");
+  robot->require_subcommand(1);
+  std::string robot_file, export_format = "urdf", export_out;
+  auto* robot_info = robot->add_subcommand(
+      "info", "legs, joints (axes, limits, gains), masses, foot radii, stance, warnings");
+  robot_info->add_option("FILE", robot_file, "a robot file (.yaml or .urdf)")->required();
+  auto* robot_export = robot->add_subcommand(
+      "export", "write the robot as URDF, with the overlay for what URDF cannot hold");
+  robot_export->add_option("FILE", robot_file, "a robot file (.yaml or .urdf)")->required();
+  robot_export->add_option("--format", export_format, "urdf")->check(CLI::IsMember({"urdf"}));
+  robot_export->add_option("--out", export_out, "OUT.urdf (default: FILE's name, .urdf, here)");
+
   CLI11_PARSE(app, argc, argv);
   auto logger = spdlog::stderr_color_mt("gaitlab");
   spdlog::set_default_logger(logger);
@@ -187,6 +201,18 @@ int main(int argc, char** argv) {
       const std::string sidecar = gaitlab::cli::convert_terrain(
           load_terrain(terrain_source, terrain_params, overrides), terrain_source, terrain_output);
       std::cout << terrain_output << "\n" << sidecar << "\n";
+      return 0;
+    }
+    if (robot_info->parsed()) {
+      std::cout << gaitlab::cli::robot_info(gaitlab::load_robot_file(robot_file));
+      return 0;
+    }
+    if (robot_export->parsed()) {
+      const gaitlab::RobotModel model = gaitlab::load_robot_file(robot_file);
+      if (export_out.empty()) {
+        export_out = std::filesystem::path(robot_file).stem().string() + ".urdf";
+      }
+      std::cout << gaitlab::cli::export_robot(model, export_out) << "\n";
       return 0;
     }
     if (study->parsed()) {

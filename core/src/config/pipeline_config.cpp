@@ -7,9 +7,11 @@
 #include "gaitlab/config/yaml_source.hpp"
 #include "gaitlab/plan/walking_planner.hpp"
 #include "gaitlab/plugin/export.hpp"
+#include "gaitlab/plugin/gait.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/robot/urdf_import.hpp"
 
 namespace gaitlab {
 namespace fs = std::filesystem;
@@ -258,23 +260,50 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
   const PluginRegistry registry = PluginRegistry::scan(folders);
   ConfigReader reader(path, base_dir, d, registry);
 
-  // robot
+  std::optional<RobotModel> robot_model;  // to check that the gait can drive it
+  // robot: a robot file, or for a URDF a mapping {urdf: FILE, ...} that is its overlay
   if (const YAML::Node robot = root["robot"]; !robot.IsDefined()) {
     d.error(location_of(path, root), "robot", "is required but missing");
   } else {
     std::string robot_path;
-    if (read_string(robot, path, "robot", d, robot_path)) {
+    YAML::Node overlay;
+    bool named = false;
+    if (robot.IsMap()) {
+      if (!robot["urdf"].IsDefined()) {
+        d.error(location_of(path, robot), "robot",
+                "a robot mapping is a URDF's overlay: it needs urdf: FILE");
+      } else {
+        named = read_string(robot["urdf"], path, "robot.urdf", d, robot_path);
+        overlay = YAML::Clone(robot);
+      }
+    } else {
+      named = read_string(robot, path, "robot", d, robot_path);
+    }
+    if (named) {
       config.robot_file = reader.resolve(robot_path);
       std::error_code ec;
       if (!fs::is_regular_file(config.robot_file, ec)) {
-        d.error(location_of(path, robot), "robot", "robot file not found: " + config.robot_file);
+        d.error(location_of(path, robot.IsMap() ? robot["urdf"] : robot), "robot",
+                "robot file not found: " + config.robot_file);
       } else {
+        config.robot = RobotSource{config.robot_file, overlay, path};
         try {
-          load_robot_file(config.robot_file);
+          robot_model.emplace(load_robot(config.robot));
         } catch (const InputError& e) {
           d.append(e.diagnostics());
         }
-        resolved["robot"] = config.robot_file;
+        if (robot.IsMap()) {
+          YAML::Node resolved_robot = YAML::Clone(robot);
+          resolved_robot["urdf"] = config.robot_file;
+          if (resolved_robot["package_paths"].IsMap()) {
+            for (auto kv : resolved_robot["package_paths"]) {
+              if (kv.second.IsScalar()) kv.second = reader.resolve(kv.second.as<std::string>());
+            }
+          }
+          resolved["robot"] = resolved_robot;
+        } else {
+          resolved["robot"] = config.robot_file;
+        }
       }
     }
   }
@@ -298,6 +327,15 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
     YAML::Node resolved_stage;
     *slot.target = reader.stage(node, slot.name, slot.kind, resolved_stage);
     if (*slot.target) resolved[slot.name] = resolved_stage;
+  }
+  // A gait that cannot drive this robot (tripod on four legs) is refused here, not mid-run.
+  if (config.gait && robot_model) {
+    try {
+      create_plugin<Gait>(config.gait->module, config.gait->params)->prepare(*robot_model);
+    } catch (const std::exception& e) {
+      d.error(location_of(path, root["gait"]), "gait",
+              config.gait->type + " cannot drive robot " + robot_model->name() + ": " + e.what());
+    }
   }
   check_capabilities(config, root, path, d);
   if (const YAML::Node list = root["analysers"]; list.IsDefined() && !list.IsNull()) {

@@ -151,7 +151,7 @@ class StateChannels {
 RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   RunResult result;
-  const RobotModel robot = load_robot_file(config.robot_file);
+  const RobotModel robot = load_robot(config.robot);
   result.folder =
       result_folder(options.out_dir, config.output.folder, fs::path(config.file).stem().string());
   const fs::path folder(result.folder);

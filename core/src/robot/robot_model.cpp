@@ -10,6 +10,7 @@
 #include "gaitlab/config/yaml_source.hpp"
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/robot_state.hpp"
+#include "gaitlab/robot/urdf_import.hpp"
 
 namespace gaitlab {
 namespace {
@@ -207,7 +208,7 @@ std::optional<ChapterLeg> chapter_topology(const LegModel& leg) {
 }
 
 RobotModel load_robot_file(const std::string& path) {
-  return robot_from_yaml(load_yaml_file(path), path);
+  return load_robot(RobotSource{path, YAML::Node(), ""});
 }
 
 RobotModel load_robot_text(const std::string& text, const std::string& source_name) {

@@ -29,6 +29,7 @@
 #include "gaitlab/config/diagnostics.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/params.hpp"
+#include "gaitlab/robot/urdf_import.hpp"
 
 namespace gaitlab {
 
@@ -66,6 +67,7 @@ struct FilterConfig {
 struct PipelineConfig {
   std::string file;        // the config file, as given
   std::string robot_file;  // absolute
+  RobotSource robot;       // the file and, for a URDF given as a mapping, its overlay
   std::optional<StageConfig> terrain;
   std::optional<StageConfig> physics;
   std::optional<StageConfig> gait;  // none: the robot stands in its nominal stance

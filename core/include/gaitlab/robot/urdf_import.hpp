@@ -1,0 +1,48 @@
+// Robots from URDF (parsed by liburdfdom), and back to URDF.
+//
+// Import: fixed joints are merged (masses, centres of mass and inertias lumped into the
+// parent by the parallel-axis theorem); the root's merged body is the floating base; every
+// chain from it to a leaf with at least two revolute (or continuous) joints is a leg, whose
+// foot is the sphere collision on its last link or a fixed leaf child of it. An overlay (a
+// YAML file NAME.overlay.yaml beside NAME.urdf, or the mapping of a config's `robot:`) names
+// legs and feet, sets foot radii, the standing posture, actuator limits and servo gains;
+// without it a URDF stands on defaults (a stance derived from the geometry, see
+// derive_stance). Every refusal names the file, the element (and its line) and what to do.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+#include "gaitlab/robot/robot_model.hpp"
+
+namespace gaitlab {
+
+// Where a robot comes from: a robot file and, for a URDF, an overlay (null for none; then a
+// FILE.overlay.yaml beside FILE.urdf is read if there is one). `overlay_file` names the file
+// the overlay's marks refer to, for error locations.
+struct RobotSource {
+  std::string file;
+  YAML::Node overlay;
+  std::string overlay_file;
+};
+
+// Loads a robot from gaitlab's YAML or a URDF. Throws InputError.
+RobotModel load_robot(const RobotSource& source);
+
+// The overlay file that belongs beside a URDF: robots/quad.urdf -> robots/quad.overlay.yaml.
+std::string overlay_path_for(const std::string& urdf_path);
+
+// The standing posture of a leg from its geometry: the foot below and a little outside its
+// first joint (a quarter of the leg's reach outward, away from the body's centre), the leg
+// spanning about three quarters of its reach, solved by IK within the joint limits from
+// several knee-bend seeds, keeping the solution farthest from its limits. Empty when no
+// seed converges.
+LegVector derive_stance(const LegModel& leg, const Eigen::Vector3d& body_centre);
+
+// The robot as URDF text (17 significant digits, so importing it gives the same numbers) and
+// the overlay that carries what URDF has no element for (stance, servo gains, armature).
+std::string export_urdf(const RobotModel& robot);
+std::string export_overlay(const RobotModel& robot);
+
+}  // namespace gaitlab

@@ -1,0 +1,118 @@
+// A RobotModel written as URDF: one link per joint's moving body, a fixed foot link with
+// the foot's sphere, the body's collision shapes; and the overlay with what URDF cannot say.
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "gaitlab/robot/kinematics.hpp"
+#include "gaitlab/robot/urdf_import.hpp"
+
+namespace gaitlab {
+namespace {
+
+// Every number with 17 significant digits: read back, it is the same double.
+std::string num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+
+std::string triple(const Eigen::Vector3d& v) {
+  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
+}
+
+std::string origin(const Eigen::Vector3d& xyz, const Eigen::Matrix3d& rotation) {
+  return "<origin xyz=\"" + triple(xyz) + "\" rpy=\"" + triple(matrix_to_rpy(rotation)) + "\"/>";
+}
+
+std::string inertial(const Inertial& in) {
+  const Eigen::Matrix3d& i = in.inertia;
+  return "    <inertial>\n      " + origin(in.com, Eigen::Matrix3d::Identity()) +
+         "\n      <mass value=\"" + num(in.mass) + "\"/>\n      <inertia ixx=\"" + num(i(0, 0)) +
+         "\" ixy=\"" + num(i(0, 1)) + "\" ixz=\"" + num(i(0, 2)) + "\" iyy=\"" + num(i(1, 1)) +
+         "\" iyz=\"" + num(i(1, 2)) + "\" izz=\"" + num(i(2, 2)) + "\"/>\n    </inertial>\n";
+}
+
+std::string shape(const BodyShape& s) {
+  std::string geometry;
+  switch (s.kind) {
+    case BodyShape::Kind::Box: geometry = "<box size=\"" + triple(s.size) + "\"/>"; break;
+    case BodyShape::Kind::Sphere: geometry = "<sphere radius=\"" + num(s.size.x()) + "\"/>"; break;
+    case BodyShape::Kind::Cylinder:
+      geometry =
+          "<cylinder radius=\"" + num(s.size.x()) + "\" length=\"" + num(s.size.y()) + "\"/>";
+      break;
+  }
+  return "    <collision>\n      " + origin(s.position, s.rotation) + "\n      <geometry>" +
+         geometry + "</geometry>\n    </collision>\n";
+}
+
+}  // namespace
+
+std::string export_urdf(const RobotModel& robot) {
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\"?>\n<!-- Written by gaitlab robot export from "
+      << robot.source_file() << "; the stance and servo gains are in the overlay beside it. -->\n"
+      << "<robot name=\"" << robot.name() << "\">\n";
+  out << "  <link name=\"body\">\n" << inertial(robot.body().inertial);
+  for (const BodyShape& s : robot.body().shapes) out << shape(s);
+  out << "  </link>\n";
+  for (const LegModel& leg : robot.legs()) {
+    std::string parent = "body";
+    for (std::size_t i = 0; i < leg.joints.size(); ++i) {
+      const JointModel& j = leg.joints[i];
+      const std::string link = j.name + "_link";
+      const bool continuous = !std::isfinite(j.lower) || !std::isfinite(j.upper);
+      out << "  <link name=\"" << link << "\">\n" << inertial(j.link) << "  </link>\n";
+      out << "  <joint name=\"" << j.name << "\" type=\""
+          << (continuous ? "continuous" : "revolute") << "\">\n    <parent link=\"" << parent
+          << "\"/>\n    <child link=\"" << link << "\"/>\n    "
+          << (i == 0 ? origin(leg.mount, leg.mount_rotation) : origin(j.origin, j.origin_rotation))
+          << "\n    <axis xyz=\"" << triple(j.axis) << "\"/>\n    <limit";
+      if (!continuous) out << " lower=\"" << num(j.lower) << "\" upper=\"" << num(j.upper) << "\"";
+      out << " effort=\"" << num(j.max_torque) << "\" velocity=\""
+          << num(std::isfinite(j.max_speed) ? j.max_speed : 0.0) << "\"/>\n";
+      if (j.damping > 0) out << "    <dynamics damping=\"" << num(j.damping) << "\"/>\n";
+      out << "  </joint>\n";
+      parent = link;
+    }
+    const std::string foot = leg.name + "_foot";
+    out << "  <link name=\"" << foot << "\">\n    <collision>\n      <geometry><sphere radius=\""
+        << num(leg.foot_radius) << "\"/></geometry>\n    </collision>\n  </link>\n";
+    out << "  <joint name=\"" << foot << "_fixed\" type=\"fixed\">\n    <parent link=\"" << parent
+        << "\"/>\n    <child link=\"" << foot << "\"/>\n    "
+        << origin(leg.foot, Eigen::Matrix3d::Identity()) << "\n  </joint>\n";
+  }
+  out << "</robot>\n";
+  return out.str();
+}
+
+std::string export_overlay(const RobotModel& robot) {
+  std::ostringstream out;
+  out << "# gaitlab's overlay for the URDF beside it (written by gaitlab robot export): what\n"
+         "# URDF has no element for. Units: rad, N m/rad, N m s/rad, kg m^2.\n"
+      << "name: " << robot.name() << "\nlegs:\n";
+  for (const LegModel& leg : robot.legs()) {
+    out << "  - {joint: " << leg.joints.front().name << ", name: " << leg.name
+        << ", foot_link: " << leg.name << "_foot}\n";
+  }
+  out << "stance:\n";
+  for (const LegModel& leg : robot.legs()) {
+    for (int j = 0; j < leg.joint_count(); ++j) {
+      out << "  " << leg.joints[static_cast<std::size_t>(j)].name << ": " << num(leg.stance[j])
+          << "\n";
+    }
+  }
+  out << "joints:\n";
+  for (const LegModel& leg : robot.legs()) {
+    for (const JointModel& j : leg.joints) {
+      out << "  " << j.name << ": {servo_kp: " << num(j.servo_kp)
+          << ", servo_kd: " << num(j.servo_kd);
+      if (j.armature > 0) out << ", armature: " << num(j.armature);
+      out << "}\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace gaitlab

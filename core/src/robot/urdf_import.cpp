@@ -1,0 +1,900 @@
+#include "gaitlab/robot/urdf_import.hpp"
+
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+
+namespace gaitlab {
+
+RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path);
+
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Isometry3d;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDefaultFootRadius = 0.02;  // m, for a foot the URDF gives no sphere
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  return std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
+                    [](char a, char b) { return std::tolower(a) == std::tolower(b); });
+}
+
+std::string read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(SourceLocation{path, 0, 0}, "", "cannot read the robot file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// urdfdom reports through console_bridge; while it parses, its errors are kept here.
+class CapturedLog : public console_bridge::OutputHandler {
+ public:
+  CapturedLog() { console_bridge::useOutputHandler(this); }
+  ~CapturedLog() override { console_bridge::restorePreviousOutputHandler(); }
+  CapturedLog(const CapturedLog&) = delete;
+  CapturedLog& operator=(const CapturedLog&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*file*/,
+           int /*line*/) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
+  }
+  std::vector<std::string> errors;
+};
+
+// ---- the checks on the XML itself, before urdfdom reads it -----------------------------
+
+// Lines of every <link> and <joint> by name, for messages about them.
+struct ElementLines {
+  std::map<std::string, int> link, joint;
+};
+
+bool is_number_attribute(const std::string& element, const std::string& attribute) {
+  static const std::set<std::string> numeric = {
+      "xyz",    "rpy",      "ixx",     "ixy",      "ixz",  "iyy",   "iyz",
+      "izz",    "value",    "radius",  "length",   "size", "lower", "upper",
+      "effort", "velocity", "damping", "friction", "scale"};
+  return numeric.count(attribute) > 0 && element != "robot";
+}
+
+bool holds_non_finite(const std::string& value) {
+  std::istringstream in(value);
+  std::string word;
+  while (in >> word) {
+    char* end = nullptr;
+    const double v = std::strtod(word.c_str(), &end);
+    if (end != word.c_str() && !std::isfinite(v)) return true;
+  }
+  return false;
+}
+
+void check_element(const TiXmlElement* e, const std::string& path, ElementLines& lines,
+                   Diagnostics& d, int depth) {
+  const std::string tag = e->ValueStr();
+  const SourceLocation where{path, e->Row(), e->Column()};
+  if (tag.rfind("xacro:", 0) == 0) {
+    d.error(where, "<" + tag + ">",
+            "is a xacro element: this file is a xacro template, not a URDF; run "
+            "`xacro in.urdf.xacro > out.urdf` first and load out.urdf");
+    return;  // one message per template is enough
+  }
+  const char* name = e->Attribute("name");
+  if (depth == 1 && tag == "link" && name != nullptr) lines.link[name] = e->Row();
+  if (depth == 1 && tag == "joint" && name != nullptr) lines.joint[name] = e->Row();
+  if (tag == "mimic") {
+    const TiXmlElement* parent = e->Parent() ? e->Parent()->ToElement() : nullptr;
+    const char* joint = parent ? parent->Attribute("name") : nullptr;
+    d.error(where, std::string("joint '") + (joint ? joint : "?") + "' <mimic>",
+            "mimic joints are not supported: a leg's joints are each driven on their own; "
+            "remove the <mimic> element (the joint then moves freely) or make it fixed");
+  }
+  for (const TiXmlAttribute* a = e->FirstAttribute(); a != nullptr; a = a->Next()) {
+    if (is_number_attribute(tag, a->Name()) && holds_non_finite(a->ValueStr())) {
+      d.error(where,
+              "<" + tag + (name ? " name='" + std::string(name) + "'" : std::string()) + "> " +
+                  a->Name(),
+              "'" + a->ValueStr() + "' is not a finite number");
+    }
+  }
+  for (const TiXmlElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
+    check_element(c, path, lines, d, depth + 1);
+  }
+}
+
+ElementLines check_xml(const std::string& text, const std::string& path) {
+  TiXmlDocument doc;
+  doc.Parse(text.c_str(), nullptr, TIXML_ENCODING_UTF8);
+  if (doc.Error()) {
+    throw InputError(SourceLocation{path, doc.ErrorRow(), doc.ErrorCol()}, "",
+                     std::string("not a URDF: the XML does not parse (") + doc.ErrorDesc() +
+                         "); is the file cut short, or not XML at all?");
+  }
+  const TiXmlElement* root = doc.RootElement();
+  if (root == nullptr || root->ValueStr() != "robot") {
+    throw InputError(SourceLocation{path, root ? root->Row() : 1, root ? root->Column() : 1}, "",
+                     "not a URDF: the top element must be <robot>");
+  }
+  Diagnostics d;
+  ElementLines lines;
+  check_element(root, path, lines, d, 0);
+  if (!d.empty()) throw InputError(std::move(d));
+  return lines;
+}
+
+// ---- the overlay ------------------------------------------------------------------------
+
+struct JointSettings {
+  std::optional<double> max_torque, max_speed, damping, armature, servo_kp, servo_kd;
+};
+
+struct LegSettings {
+  std::string name;
+  std::string foot_link;
+  std::optional<double> foot_radius;
+};
+
+struct Overlay {
+  std::string file;  // for messages
+  std::string name;
+  bool repair_inertia = false;
+  std::optional<double> foot_radius;
+  std::map<std::string, std::string> package_paths;  // absolute
+  std::set<std::string> fixed_joints;
+  std::map<std::string, LegSettings> legs;  // by the leg's first joint
+  std::map<std::string, double> stance;     // rad, by joint
+  JointSettings joint_defaults;
+  std::map<std::string, JointSettings> joints;
+};
+
+// An optional real: absent is no error.
+std::optional<double> optional_real(YamlMap& map, const std::string& key, double min, double max) {
+  if (!map.has(key)) return std::nullopt;
+  return map.real(key, std::nullopt, min, max);
+}
+
+JointSettings read_joint_settings(YamlMap map) {
+  JointSettings s;
+  s.max_torque = optional_real(map, "max_torque", 1e-9, kInf);
+  s.max_speed = optional_real(map, "max_speed", 1e-9, kInf);
+  s.damping = optional_real(map, "damping", 0, kInf);
+  s.armature = optional_real(map, "armature", 0, kInf);
+  s.servo_kp = optional_real(map, "servo_kp", 0, kInf);
+  s.servo_kd = optional_real(map, "servo_kd", 0, kInf);
+  map.reject_unknown_keys();
+  return s;
+}
+
+Overlay read_overlay(const YAML::Node& node, const std::string& file, const std::string& base_dir,
+                     Diagnostics& d) {
+  Overlay o;
+  o.file = file;
+  if (!node || node.IsNull()) return o;
+  YamlMap top(node, file, "", d);
+  if (!top.is_map()) {
+    d.error(location_of(file, node), "", "a robot overlay must be a map of keys");
+    return o;
+  }
+  top.mark_used("urdf");  // the config's robot: mapping names the URDF itself
+  o.name = top.text("name", std::string()).value_or("");
+  const std::string inertia = top.text("inertia", std::string("check")).value_or("check");
+  if (inertia != "check" && inertia != "repair") {
+    d.error(top.where("inertia"), top.path_of("inertia"), "must be check or repair");
+  }
+  o.repair_inertia = inertia == "repair";
+  o.foot_radius = optional_real(top, "foot_radius", 1e-6, 10);
+  {
+    YamlMap paths = top.map("package_paths", false);
+    if (paths.is_map()) {
+      for (const auto& kv : top.node("package_paths")) {
+        const std::string key = kv.first.as<std::string>();
+        const auto value = paths.text(key, std::nullopt);
+        if (value) o.package_paths[key] = (fs::path(base_dir) / *value).lexically_normal().string();
+      }
+    }
+    paths.reject_unknown_keys();
+  }
+  if (const YAML::Node fixed = top.node("fixed_joints"); fixed.IsDefined()) {
+    top.mark_used("fixed_joints");
+    if (!fixed.IsSequence()) {
+      d.error(location_of(file, fixed), "fixed_joints", "expected a list of joint names");
+    } else {
+      for (const YAML::Node& j : fixed) o.fixed_joints.insert(j.as<std::string>());
+    }
+  }
+  if (const YAML::Node legs = top.node("legs"); legs.IsDefined()) {
+    top.mark_used("legs");
+    if (!legs.IsSequence()) {
+      d.error(location_of(file, legs), "legs", "expected a list of {joint, name, ...}");
+    } else {
+      for (std::size_t i = 0; i < legs.size(); ++i) {
+        YamlMap leg(legs[i], file, "legs[" + std::to_string(i) + "]", d);
+        if (!leg.is_map()) {
+          d.error(location_of(file, legs[i]), leg.path_of(""), "expected a map of keys");
+          continue;
+        }
+        const std::string joint = leg.text("joint", std::nullopt).value_or("");
+        LegSettings s;
+        s.name = leg.text("name", std::string()).value_or("");
+        s.foot_link = leg.text("foot_link", std::string()).value_or("");
+        s.foot_radius = optional_real(leg, "foot_radius", 1e-6, 10);
+        leg.reject_unknown_keys();
+        o.legs[joint] = s;
+      }
+    }
+  }
+  {
+    YamlMap stance = top.map("stance", false);
+    if (stance.is_map()) {
+      for (const auto& kv : top.node("stance")) {
+        const std::string joint = kv.first.as<std::string>();
+        if (auto v = stance.real(joint, std::nullopt, -100, 100)) o.stance[joint] = *v;
+      }
+    }
+    stance.reject_unknown_keys();
+  }
+  if (top.has("joint_defaults"))
+    o.joint_defaults = read_joint_settings(top.map("joint_defaults", false));
+  {
+    YamlMap joints = top.map("joints", false);
+    if (joints.is_map()) {
+      for (const auto& kv : top.node("joints")) {
+        const std::string joint = kv.first.as<std::string>();
+        o.joints[joint] = read_joint_settings(joints.map(joint, false));
+      }
+    }
+    joints.reject_unknown_keys();
+  }
+  top.reject_unknown_keys();
+  return o;
+}
+
+// ---- frames, merged bodies ----------------------------------------------------------------
+
+Isometry3d to_isometry(const urdf::Pose& p) {
+  Isometry3d t = Isometry3d::Identity();
+  t.translation() = Vector3d(p.position.x, p.position.y, p.position.z);
+  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  return t;
+}
+
+// A link's inertial in its own frame.
+Inertial link_inertial(const urdf::Link& link) {
+  Inertial in;
+  if (!link.inertial) return in;
+  const urdf::Inertial& u = *link.inertial;
+  const Isometry3d frame = to_isometry(u.origin);
+  Matrix3d i;
+  i << u.ixx, u.ixy, u.ixz, u.ixy, u.iyy, u.iyz, u.ixz, u.iyz, u.izz;
+  in.mass = u.mass;
+  in.com = frame.translation();
+  in.inertia = frame.linear() * i * frame.linear().transpose();
+  return in;
+}
+
+// Adds `part` (in a frame placed at `where` in the sum's frame) to `sum`: masses add, the
+// centre of mass is their mean, the inertias move to it by the parallel-axis theorem.
+void lump(Inertial& sum, const Inertial& part, const Isometry3d& where) {
+  const double mass = sum.mass + part.mass;
+  if (mass <= 0) return;
+  const Vector3d com_part = where * part.com;
+  const Vector3d com = (sum.mass * sum.com + part.mass * com_part) / mass;
+  const auto shift = [](double m, const Vector3d& d) {
+    return Matrix3d(m * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose()));
+  };
+  sum.inertia = sum.inertia + shift(sum.mass, sum.com - com) +
+                where.linear() * part.inertia * where.linear().transpose() +
+                shift(part.mass, com_part - com);
+  sum.mass = mass;
+  sum.com = com;
+}
+
+// A body of links joined by fixed joints: its frame is its first link's.
+struct MergedBody {
+  std::string root;                                       // the link whose frame is the body's
+  std::vector<std::pair<std::string, Isometry3d>> links;  // each link's frame in the body's
+  std::vector<urdf::JointConstSharedPtr> movable;         // joints out of the body
+  Inertial inertial;
+};
+
+class Importer {
+ public:
+  Importer(const std::string& path, const urdf::ModelInterface& model, ElementLines lines,
+           Overlay overlay)
+      : path_(path), model_(model), lines_(std::move(lines)), overlay_(std::move(overlay)) {}
+
+  RobotModel build() {
+    const urdf::LinkConstSharedPtr root = model_.getRoot();
+    if (!root) fail_at(1, "robot", "the URDF has no root link");
+    MergedBody base = merge(root);
+    check_inertials(base);
+    if (base.inertial.mass <= 0) {
+      error(link_line(base.root), "link '" + base.root + "'",
+            "the body (the root link and the links fixed to it) has no mass; give its "
+            "<inertial> a mass");
+    }
+    BodyModel body;
+    body.inertial = base.inertial;
+    body.shapes = body_shapes(base);
+
+    std::vector<LegModel> legs;
+    for (const urdf::JointConstSharedPtr& first : base.movable) {
+      if (auto leg = build_leg(base, first)) legs.push_back(std::move(*leg));
+    }
+    if (legs.empty() && diagnostics_.empty()) {
+      error(link_line(base.root), "link '" + base.root + "'",
+            "no legs: no chain of two or more revolute joints leads from the root link to a leaf");
+    } else if (legs.size() == 1 && diagnostics_.empty()) {
+      error(joint_line(legs[0].joints[0].name), "robot",
+            "one leg found; a legged robot needs at least 2");
+    }
+    for (const auto& [joint, settings] : overlay_.legs) {
+      if (seen_first_joints_.count(joint) == 0) {
+        error(SourceLocation{overlay_.file, 0, 0}, "legs",
+              "joint '" + joint + "' is not the first joint of a leg");
+      }
+    }
+    for (const auto& [joint, angle] : overlay_.stance) {
+      if (seen_joints_.count(joint) == 0) {
+        error(SourceLocation{overlay_.file, 0, 0}, "stance." + joint, "no leg joint of this name");
+      }
+    }
+    for (const auto& [joint, settings] : overlay_.joints) {
+      if (seen_joints_.count(joint) == 0) {
+        error(SourceLocation{overlay_.file, 0, 0}, "joints." + joint, "no leg joint of this name");
+      }
+    }
+    if (!diagnostics_.empty()) throw InputError(std::move(diagnostics_));
+
+    // The stance: the overlay's, or derived from the geometry (all feet at one height).
+    set_stances(legs, body.inertial.com);
+    if (!diagnostics_.empty()) throw InputError(std::move(diagnostics_));
+    const std::string name = !overlay_.name.empty() ? overlay_.name : model_.getName();
+    try {
+      RobotModel robot(name, std::move(body), std::move(legs), path_);
+      for (std::string& w : warnings_) robot.add_warning(std::move(w));
+      return robot;
+    } catch (const std::invalid_argument& e) {
+      throw InputError(SourceLocation{path_, 0, 0}, "", e.what());
+    }
+  }
+
+ private:
+  SourceLocation link_line(const std::string& link) const {
+    auto it = lines_.link.find(link);
+    return {path_, it == lines_.link.end() ? 0 : it->second, 0};
+  }
+  SourceLocation joint_line(const std::string& joint) const {
+    auto it = lines_.joint.find(joint);
+    return {path_, it == lines_.joint.end() ? 0 : it->second, 0};
+  }
+  void error(SourceLocation where, std::string element, std::string message) {
+    diagnostics_.error(std::move(where), std::move(element), std::move(message));
+  }
+  [[noreturn]] void fail_at(int line, const std::string& element, const std::string& message) {
+    throw InputError(SourceLocation{path_, line, 0}, element, message);
+  }
+  void warn(const std::string& text) { warnings_.push_back(text); }
+
+  bool is_fixed(const urdf::Joint& j) const {
+    return j.type == urdf::Joint::FIXED || overlay_.fixed_joints.count(j.name) > 0;
+  }
+
+  // The link and everything fixed to it, in its frame.
+  MergedBody merge(const urdf::LinkConstSharedPtr& root) const {
+    MergedBody body;
+    body.root = root->name;
+    std::vector<std::pair<urdf::LinkConstSharedPtr, Isometry3d>> todo{
+        {root, Isometry3d::Identity()}};
+    while (!todo.empty()) {
+      auto [link, frame] = todo.back();
+      todo.pop_back();
+      body.links.emplace_back(link->name, frame);
+      lump(body.inertial, link_inertial(*link), frame);
+      // Sorted by name, so the legs come in one order whatever the file's.
+      std::vector<urdf::JointConstSharedPtr> children(link->child_joints.begin(),
+                                                      link->child_joints.end());
+      std::sort(children.begin(), children.end(),
+                [](const auto& a, const auto& b) { return a->name < b->name; });
+      for (const urdf::JointConstSharedPtr& j : children) {
+        if (is_fixed(*j)) {
+          todo.emplace_back(model_.getLink(j->child_link_name),
+                            frame * to_isometry(j->parent_to_joint_origin_transform));
+        } else {
+          body.movable.push_back(j);
+        }
+      }
+    }
+    std::sort(body.movable.begin(), body.movable.end(),
+              [](const auto& a, const auto& b) { return a->name < b->name; });
+    return body;
+  }
+
+  // Mass and inertia of every link of a body: positive definite, a rigid body's moments.
+  void check_inertials(MergedBody& body) {
+    Inertial merged;
+    for (const auto& [name, frame] : body.links) {
+      const urdf::LinkConstSharedPtr link = model_.getLink(name);
+      Inertial in = link_inertial(*link);
+      if (link->inertial && in.mass < 0) {
+        error(link_line(name), "link '" + name + "' <inertial>",
+              "mass " + std::to_string(in.mass) + " is negative");
+      }
+      if (link->inertial && in.mass > 0) check_inertia(name, in);
+      lump(merged, in, frame);
+    }
+    body.inertial = merged;
+  }
+
+  void check_inertia(const std::string& link, Inertial& in) {
+    const Eigen::SelfAdjointEigenSolver<Matrix3d> solver(in.inertia);
+    const Vector3d m = solver.eigenvalues();  // ascending
+    const double scale = std::max(m.cwiseAbs().maxCoeff(), 1e-300);
+    const bool positive = m[0] > 1e-12 * scale;
+    const bool triangle = m[2] <= m[0] + m[1] + 1e-9 * scale;
+    if (positive && triangle) return;
+    std::ostringstream values;
+    values.precision(6);
+    values << "ixx " << in.inertia(0, 0) << ", iyy " << in.inertia(1, 1) << ", izz "
+           << in.inertia(2, 2) << ", ixy " << in.inertia(0, 1) << ", ixz " << in.inertia(0, 2)
+           << ", iyz " << in.inertia(1, 2) << " (principal moments " << m[0] << ", " << m[1] << ", "
+           << m[2] << ")";
+    const std::string what = positive ? "breaks the triangle inequality (no rigid body has it)"
+                                      : "is not positive definite";
+    if (!overlay_.repair_inertia) {
+      error(link_line(link), "link '" + link + "' <inertia>",
+            "the inertia " + what + ": " + values.str() +
+                "; fix the URDF, or set `inertia: repair` in the overlay");
+      return;
+    }
+    // MuJoCo's balanceinertia: moments that cannot belong to a body become their mean.
+    const double mean = std::max(m.sum() / 3, 1e-9 * in.mass);
+    in.inertia = mean * Matrix3d::Identity();
+    warn("link '" + link + "': the inertia " + what + " (" + values.str() + "); repaired to " +
+         std::to_string(mean) + " kg m^2 about every axis");
+  }
+
+  std::vector<BodyShape> body_shapes(const MergedBody& body) {
+    std::vector<BodyShape> shapes;
+    for (const auto& [name, frame] : body.links) {
+      const urdf::LinkConstSharedPtr link = model_.getLink(name);
+      check_meshes(*link);
+      for (const urdf::CollisionSharedPtr& c : link->collision_array) {
+        if (!c || !c->geometry) continue;
+        const Isometry3d at = frame * to_isometry(c->origin);
+        BodyShape s;
+        s.position = at.translation();
+        s.rotation = at.linear();
+        switch (c->geometry->type) {
+          case urdf::Geometry::BOX: {
+            const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+            s.kind = BodyShape::Kind::Box;
+            s.size = Vector3d(b.dim.x, b.dim.y, b.dim.z);
+            break;
+          }
+          case urdf::Geometry::SPHERE:
+            s.kind = BodyShape::Kind::Sphere;
+            s.size = Vector3d(static_cast<const urdf::Sphere&>(*c->geometry).radius, 0, 0);
+            break;
+          case urdf::Geometry::CYLINDER: {
+            const auto& cy = static_cast<const urdf::Cylinder&>(*c->geometry);
+            s.kind = BodyShape::Kind::Cylinder;
+            s.size = Vector3d(cy.radius, cy.length, 0);
+            break;
+          }
+          case urdf::Geometry::MESH:
+            warn("link '" + name +
+                 "': a mesh collision is not used (the body collides through its box, "
+                 "cylinder and sphere collisions); give the body one of those");
+            continue;
+        }
+        shapes.push_back(s);
+      }
+    }
+    if (shapes.empty()) {
+      warn(
+          "the body has no box, cylinder or sphere collision: it cannot touch the ground, and "
+          "a fall is seen only by its tilt");
+    }
+    return shapes;
+  }
+
+  // Meshes are visuals (for a later replay) only: a missing one is worth a warning.
+  void check_meshes(const urdf::Link& link) {
+    const auto check = [&](const urdf::GeometrySharedPtr& g) {
+      if (!g || g->type != urdf::Geometry::MESH) return;
+      const std::string& file = static_cast<const urdf::Mesh&>(*g).filename;
+      const std::string resolved = resolve_resource(file);
+      std::error_code ec;
+      if (resolved.empty() || !fs::exists(resolved, ec)) {
+        warn("link '" + link.name + "': mesh '" + file + "' not found" +
+             (resolved.empty() ? std::string(" (no package path for it; set package_paths in "
+                                             "the overlay or ROS_PACKAGE_PATH)")
+                               : " at " + resolved) +
+             "; meshes are only visuals, so nothing else changes");
+      }
+    };
+    for (const urdf::VisualSharedPtr& v : link.visual_array) {
+      if (v) check(v->geometry);
+    }
+    for (const urdf::CollisionSharedPtr& c : link.collision_array) {
+      if (c) check(c->geometry);
+    }
+  }
+
+  std::string resolve_resource(const std::string& uri) const {
+    const std::string package = "package://";
+    if (uri.rfind(package, 0) == 0) {
+      const std::string rest = uri.substr(package.size());
+      const std::string name = rest.substr(0, rest.find('/'));
+      const std::string inside = rest.size() > name.size() ? rest.substr(name.size() + 1) : "";
+      if (auto it = overlay_.package_paths.find(name); it != overlay_.package_paths.end()) {
+        return (fs::path(it->second) / inside).string();
+      }
+      if (const char* ros = std::getenv("ROS_PACKAGE_PATH")) {
+        std::istringstream dirs(ros);
+        std::string dir;
+        while (std::getline(dirs, dir, ':')) {
+          const fs::path candidate = fs::path(dir) / name / inside;
+          std::error_code ec;
+          if (!dir.empty() && fs::exists(candidate, ec)) return candidate.string();
+        }
+      }
+      return "";
+    }
+    const std::string file = "file://";
+    if (uri.rfind(file, 0) == 0) return uri.substr(file.size());
+    return (fs::path(path_).parent_path() / uri).string();
+  }
+
+  std::optional<LegModel> build_leg(const MergedBody& base,
+                                    const urdf::JointConstSharedPtr& first) {
+    std::vector<urdf::JointConstSharedPtr> chain{first};
+    MergedBody tip = merge(model_.getLink(first->child_link_name));
+    std::vector<MergedBody> bodies;
+    bool ok = true;
+    while (true) {
+      check_inertials(tip);
+      bodies.push_back(tip);
+      if (tip.movable.empty()) break;
+      if (tip.movable.size() > 1) {
+        error(joint_line(tip.movable[1]->name), "joint '" + tip.movable[1]->name + "'",
+              "the chain from joint '" + first->name + "' branches at link '" + tip.root +
+                  "' (joints '" + tip.movable[0]->name + "' and '" + tip.movable[1]->name +
+                  "'); a leg is a serial chain: list the extra branch in the overlay's "
+                  "fixed_joints");
+        return std::nullopt;
+      }
+      chain.push_back(tip.movable[0]);
+      tip = merge(model_.getLink(tip.movable[0]->child_link_name));
+    }
+    for (const urdf::JointConstSharedPtr& j : chain) {
+      if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS) {
+        const char* kind = j->type == urdf::Joint::PRISMATIC  ? "prismatic"
+                           : j->type == urdf::Joint::PLANAR   ? "planar"
+                           : j->type == urdf::Joint::FLOATING ? "floating"
+                                                              : "unknown";
+        error(joint_line(j->name), "joint '" + j->name + "'",
+              std::string("is ") + kind +
+                  ": a leg's joints must be revolute or continuous; make it fixed, or list "
+                  "it in the overlay's fixed_joints");
+        ok = false;
+      }
+    }
+    if (chain.size() < 2) {
+      error(joint_line(first->name), "joint '" + first->name + "'",
+            "leads to a leaf after 1 joint: a leg needs at least 2 revolute joints; if it is "
+            "not a leg, list it in the overlay's fixed_joints");
+      return std::nullopt;
+    }
+    if (chain.size() > static_cast<std::size_t>(kMaxLegJoints)) {
+      error(joint_line(first->name), "joint '" + first->name + "'",
+            "starts a leg of " + std::to_string(chain.size()) + " joints; at most " +
+                std::to_string(kMaxLegJoints) + " are supported");
+      return std::nullopt;
+    }
+    if (!ok) return std::nullopt;
+
+    LegModel leg;
+    seen_first_joints_.insert(first->name);
+    const auto settings_it = overlay_.legs.find(first->name);
+    const LegSettings settings =
+        settings_it != overlay_.legs.end() ? settings_it->second : LegSettings{};
+    // The mount: the first joint's frame, in the body's.
+    const Isometry3d mount = frame_in(base, first->parent_link_name) *
+                             to_isometry(first->parent_to_joint_origin_transform);
+    leg.mount = mount.translation();
+    leg.mount_rotation = mount.linear();
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+      const urdf::Joint& uj = *chain[i];
+      seen_joints_.insert(uj.name);
+      JointModel joint;
+      joint.name = uj.name;
+      if (i > 0) {
+        const Isometry3d origin = frame_in(bodies[i - 1], uj.parent_link_name) *
+                                  to_isometry(uj.parent_to_joint_origin_transform);
+        joint.origin = origin.translation();
+        joint.origin_rotation = origin.linear();
+      }
+      const Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
+      if (axis.norm() < 1e-9) {
+        error(joint_line(uj.name), "joint '" + uj.name + "' <axis>", "the axis is zero");
+        return std::nullopt;
+      }
+      joint.axis = axis.normalized();
+      joint.lower = -kInf;
+      joint.upper = kInf;
+      if (uj.limits) {
+        if (uj.type == urdf::Joint::REVOLUTE) {
+          joint.lower = uj.limits->lower;
+          joint.upper = uj.limits->upper;
+        }
+        joint.max_torque = uj.limits->effort;
+        joint.max_speed = uj.limits->velocity;
+      }
+      if (uj.dynamics) joint.damping = uj.dynamics->damping;
+      apply(overlay_.joint_defaults, joint);
+      if (auto it = overlay_.joints.find(uj.name); it != overlay_.joints.end())
+        apply(it->second, joint);
+      if (!(joint.lower < joint.upper)) {
+        error(joint_line(uj.name), "joint '" + uj.name + "' <limit>",
+              "lower " + std::to_string(joint.lower) + " is not below upper " +
+                  std::to_string(joint.upper));
+      }
+      if (!(joint.max_torque > 0)) {
+        error(joint_line(uj.name), "joint '" + uj.name + "' <limit>",
+              "has no effort (peak torque) limit; give <limit effort=...> or set "
+              "joints: {" +
+                  uj.name + ": {max_torque: ...}} in the overlay");
+      }
+      if (!(joint.max_speed > 0)) joint.max_speed = kInf;
+      joint.link = bodies[i].inertial;
+      if (!(joint.link.mass > 0)) {
+        error(link_line(bodies[i].root), "link '" + bodies[i].root + "'",
+              "has no mass, but joint '" + uj.name + "' moves it; give its <inertial> a mass");
+      }
+      leg.joints.push_back(joint);
+    }
+    find_foot(leg, bodies.back(), settings);
+    leg.name = !settings.name.empty() ? settings.name : leg_name(bodies.back(), leg);
+    return leg;
+  }
+
+  static void apply(const JointSettings& s, JointModel& j) {
+    if (s.max_torque) j.max_torque = *s.max_torque;
+    if (s.max_speed) j.max_speed = *s.max_speed;
+    if (s.damping) j.damping = *s.damping;
+    if (s.armature) j.armature = *s.armature;
+    if (s.servo_kp) j.servo_kp = *s.servo_kp;
+    if (s.servo_kd) j.servo_kd = *s.servo_kd;
+  }
+
+  static Isometry3d frame_in(const MergedBody& body, const std::string& link) {
+    for (const auto& [name, frame] : body.links) {
+      if (name == link) return frame;
+    }
+    return Isometry3d::Identity();
+  }
+
+  // The leaf link farthest from the last joint: where a foot without a sphere is put.
+  static std::pair<std::string, Isometry3d> deepest_link(const MergedBody& tip) {
+    std::pair<std::string, Isometry3d> best = tip.links.front();
+    for (const auto& link : tip.links) {
+      if (link.second.translation().norm() > best.second.translation().norm()) best = link;
+    }
+    return best;
+  }
+
+  std::string leg_name(const MergedBody& tip, const LegModel& leg) const {
+    const std::string& link = foot_link_.empty() ? deepest_link(tip).first : foot_link_;
+    (void)leg;
+    return link;
+  }
+
+  void find_foot(LegModel& leg, const MergedBody& tip, const LegSettings& settings) {
+    foot_link_.clear();
+    double best = -1;
+    for (const auto& [name, frame] : tip.links) {
+      if (!settings.foot_link.empty() && name != settings.foot_link) continue;
+      const urdf::LinkConstSharedPtr link = model_.getLink(name);
+      for (const urdf::CollisionSharedPtr& c : link->collision_array) {
+        if (!c || !c->geometry || c->geometry->type != urdf::Geometry::SPHERE) continue;
+        const Vector3d centre = frame * to_isometry(c->origin).translation();
+        // Several spheres: the one farthest from the last joint is the foot.
+        if (centre.norm() > best) {
+          best = centre.norm();
+          leg.foot = centre;
+          leg.foot_radius = static_cast<const urdf::Sphere&>(*c->geometry).radius;
+          foot_link_ = name;
+        }
+      }
+    }
+    if (settings.foot_radius) leg.foot_radius = *settings.foot_radius;
+    if (best >= 0) return;
+    std::pair<std::string, Isometry3d> at = deepest_link(tip);
+    if (!settings.foot_link.empty()) {
+      bool found = false;
+      for (const auto& link : tip.links) {
+        if (link.first == settings.foot_link) {
+          at = link;
+          found = true;
+        }
+      }
+      if (!found) {
+        error(SourceLocation{overlay_.file, 0, 0}, "legs.foot_link",
+              "link '" + settings.foot_link + "' is not at the end of the leg of joint '" +
+                  leg.joints.front().name + "'");
+      }
+    }
+    leg.foot = at.second.translation();
+    foot_link_ = at.first;
+    if (!settings.foot_radius) {
+      leg.foot_radius = overlay_.foot_radius.value_or(kDefaultFootRadius);
+      warn("leg at link '" + at.first + "': no sphere collision, so the foot is the link's " +
+           "origin with radius " + std::to_string(leg.foot_radius) +
+           " m; set foot_radius in the overlay to change it");
+    }
+  }
+
+  void set_stances(std::vector<LegModel>& legs, const Vector3d& centre) {
+    std::vector<bool> derive(legs.size(), false);
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+      LegModel& leg = legs[l];
+      leg.stance = LegVector::Zero(leg.joint_count());
+      int given = 0;
+      for (int j = 0; j < leg.joint_count(); ++j) {
+        auto it = overlay_.stance.find(leg.joints[static_cast<std::size_t>(j)].name);
+        if (it != overlay_.stance.end()) {
+          leg.stance[j] = it->second;
+          ++given;
+        }
+      }
+      if (given > 0 && given < leg.joint_count()) {
+        error(SourceLocation{overlay_.file, 0, 0}, "stance",
+              "names some of leg " + leg.name + "'s joints but not all: give every one, or none");
+      }
+      derive[l] = given == 0;
+    }
+    if (std::none_of(derive.begin(), derive.end(), [](bool b) { return b; })) return;
+    // One foot height for every derived leg: the shortest leg's three-quarter span decides.
+    double foot_z = -kInf;
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+      if (!derive[l]) continue;
+      const double reach = leg_reach(legs[l]);
+      foot_z = std::max(foot_z, legs[l].mount.z() - std::sqrt(0.75 * 0.75 - 0.25 * 0.25) * reach);
+    }
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+      if (!derive[l]) continue;
+      LegModel& leg = legs[l];
+      leg.stance = derive_stance_at(leg, centre, foot_z);
+      if (leg.stance.size() == 0) {
+        error(joint_line(leg.joints.front().name), "leg " + leg.name,
+              "no standing posture within the joint limits puts the foot under the leg; set "
+              "one in the overlay's stance");
+        leg.stance = LegVector::Zero(leg.joint_count());
+      }
+    }
+  }
+
+ public:
+  static LegVector derive_stance_at(const LegModel& leg, const Vector3d& centre, double foot_z) {
+    const double reach = leg_reach(leg);
+    Vector3d out = leg.mount - centre;
+    out.z() = 0;
+    if (out.norm() < 1e-9) out = leg.mount_rotation.col(0);
+    out.z() = 0;
+    if (out.norm() < 1e-9) out = Vector3d::UnitX();
+    out.normalize();
+    Vector3d target = leg.mount + 0.25 * reach * out;
+    target.z() = foot_z;
+    const Vector3d target_leg = body_to_leg(leg, target);
+    const int n = leg.joint_count();
+    LegVector best;
+    double best_clearance = -kInf;
+    for (int signs = 0; signs < (1 << (n - 1)); ++signs) {
+      LegVector seed = LegVector::Zero(n);
+      for (int j = 0; j < n; ++j) {
+        const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+        const double want = j == 0 ? 0.0 : ((signs >> (j - 1)) & 1 ? -0.6 : 0.6);
+        seed[j] = std::clamp(want, joint.lower, joint.upper);
+      }
+      const IkResult ik = chain::inverse_kinematics(leg, target_leg, seed);
+      if (!ik.ok()) continue;
+      double clearance = kInf;
+      for (int j = 0; j < n; ++j) {
+        const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+        clearance = std::min({clearance, ik.q[j] - joint.lower, joint.upper - ik.q[j]});
+      }
+      if (clearance > best_clearance + 1e-9) {
+        best_clearance = clearance;
+        best = ik.q;
+      }
+    }
+    return best;
+  }
+
+ private:
+  std::string path_;
+  const urdf::ModelInterface& model_;
+  ElementLines lines_;
+  Overlay overlay_;
+  Diagnostics diagnostics_;
+  std::vector<std::string> warnings_;
+  std::set<std::string> seen_first_joints_, seen_joints_;
+  std::string foot_link_;  // of the leg being built
+};
+
+RobotModel load_urdf(const std::string& path, const YAML::Node& overlay_node,
+                     const std::string& overlay_file) {
+  const std::string text = read_whole_file(path);
+  ElementLines lines = check_xml(text, path);
+  Diagnostics d;
+  const std::string base_dir = fs::path(overlay_file.empty() ? path : overlay_file).parent_path();
+  Overlay overlay = read_overlay(overlay_node, overlay_file, base_dir, d);
+  if (!d.empty()) throw InputError(std::move(d));
+  urdf::ModelInterfaceSharedPtr model;
+  {
+    CapturedLog log;
+    model = urdf::parseURDF(text);
+    if (!model) {
+      std::string why;
+      for (const std::string& e : log.errors) why += (why.empty() ? "" : "; ") + e;
+      throw InputError(SourceLocation{path, 0, 0}, "",
+                       "liburdfdom refused the URDF: " + (why.empty() ? "no reason given" : why));
+    }
+  }
+  return Importer(path, *model, std::move(lines), std::move(overlay)).build();
+}
+
+}  // namespace
+
+std::string overlay_path_for(const std::string& urdf_path) {
+  fs::path p(urdf_path);
+  return (p.parent_path() / (p.stem().string() + ".overlay.yaml")).string();
+}
+
+RobotModel load_robot(const RobotSource& source) {
+  if (!ends_with(source.file, ".urdf")) {
+    if (source.overlay && !source.overlay.IsNull()) {
+      throw InputError(location_of(source.overlay_file, source.overlay), "robot",
+                       "an overlay applies to a URDF; " + source.file + " is a gaitlab robot file");
+    }
+    return robot_from_yaml(load_yaml_file(source.file), source.file);
+  }
+  if (source.overlay && !source.overlay.IsNull()) {
+    return load_urdf(source.file, source.overlay, source.overlay_file);
+  }
+  const std::string beside = overlay_path_for(source.file);
+  std::error_code ec;
+  if (fs::is_regular_file(beside, ec))
+    return load_urdf(source.file, load_yaml_file(beside), beside);
+  return load_urdf(source.file, YAML::Node(), "");
+}
+
+LegVector derive_stance(const LegModel& leg, const Eigen::Vector3d& body_centre) {
+  const double foot_z = leg.mount.z() - std::sqrt(0.75 * 0.75 - 0.25 * 0.25) * leg_reach(leg);
+  return Importer::derive_stance_at(leg, body_centre, foot_z);
+}
+
+}  // namespace gaitlab

@@ -1,0 +1,73 @@
+#include "robot_info.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "gaitlab/pipeline/output_files.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+#include "gaitlab/robot/urdf_import.hpp"
+
+namespace gaitlab::cli {
+namespace {
+
+std::string format(const char* fmt, double a) {
+  char text[64];
+  std::snprintf(text, sizeof text, fmt, a);
+  return text;
+}
+
+std::string angle(double a) {
+  return std::isfinite(a) ? format("%.4f", a) : (a > 0 ? "inf" : "-inf");
+}
+
+}  // namespace
+
+std::string robot_info(const RobotModel& robot) {
+  std::ostringstream out;
+  const Inertial& body = robot.body().inertial;
+  out << "robot " << robot.name() << " (" << robot.source_file() << ")\n"
+      << "  legs " << robot.leg_count() << ", joints " << robot.joint_count() << ", total mass "
+      << format("%.4f", robot.total_mass()) << " kg (body " << format("%.4f", body.mass) << " kg)\n"
+      << "  standing height " << format("%.4f", stance_body_height(robot))
+      << " m (body frame over flat ground)\n";
+  for (const LegModel& leg : robot.legs()) {
+    const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
+    double mass = 0;
+    for (const JointModel& j : leg.joints) mass += j.link.mass;
+    out << "  leg " << leg.name << ": " << leg.joint_count() << " joints"
+        << (leg.chapter ? " (the chapter's topology: analytic kernels)" : "") << ", mass "
+        << format("%.4f", mass) << " kg, foot radius " << format("%.4f", leg.foot_radius)
+        << " m, reach " << format("%.4f", leg_reach(leg)) << " m\n"
+        << "    mount [" << format("%.4f", leg.mount.x()) << ", " << format("%.4f", leg.mount.y())
+        << ", " << format("%.4f", leg.mount.z()) << "], standing foot [" << format("%.4f", foot.x())
+        << ", " << format("%.4f", foot.y()) << ", " << format("%.4f", foot.z())
+        << "] (body frame)\n";
+    for (int k = 0; k < leg.joint_count(); ++k) {
+      const JointModel& j = leg.joints[static_cast<std::size_t>(k)];
+      const Eigen::Vector3d axis = leg.mount_rotation * leg_frames(leg, leg.stance).joint_axis[k];
+      out << "    " << j.name << ": axis (body, standing) [" << format("%.3f", axis.x()) << ", "
+          << format("%.3f", axis.y()) << ", " << format("%.3f", axis.z()) << "], limits ["
+          << angle(j.lower) << ", " << angle(j.upper) << "] rad, stance " << angle(leg.stance[k])
+          << " rad, peak " << format("%.3g", j.max_torque) << " N m, "
+          << (std::isfinite(j.max_speed) ? format("%.3g", j.max_speed) : std::string("inf"))
+          << " rad/s, servo kp " << format("%.4g", j.servo_kp) << " kd "
+          << format("%.4g", j.servo_kd) << ", link mass " << format("%.4f", j.link.mass) << " kg\n";
+    }
+  }
+  if (robot.warnings().empty()) {
+    out << "warnings: none\n";
+  } else {
+    for (const std::string& w : robot.warnings()) out << "warning: " << w << "\n";
+  }
+  return out.str();
+}
+
+std::string export_robot(const RobotModel& robot, const std::string& out_urdf) {
+  const std::string overlay = overlay_path_for(out_urdf);
+  write_file_atomically(out_urdf, export_urdf(robot));
+  write_file_atomically(overlay, export_overlay(robot));
+  return out_urdf + "\n" + overlay;
+}
+
+}  // namespace gaitlab::cli
