@@ -4,8 +4,11 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 
 #include "gaitlab/plugin/export.hpp"
+#include "gaitlab/robot/stability.hpp"
 
 namespace gaitlab {
 namespace {
@@ -35,6 +38,13 @@ constexpr ParamSpec kPlannerSchema[] = {
                "integral gain keeping the measured body height at its set value"),
     real_param("max_acceleration", "0.2", 1e-3, 100.0, "m/s^2", "velocity command rate limit"),
     real_param("max_yaw_acceleration", "0.5", 1e-3, 100.0, "rad/s^2", "turn rate command limit"),
+    choice_param("sway", "auto", "auto|on|off",
+                 "shift the body toward the feet that carry it; auto: where the gait alone does "
+                 "not keep the robot statically stable (the crawl of a quadruped)"),
+    real_param("sway_margin", "0.02", 0.0, 1.0, "m",
+               "how far inside the carrying feet's support polygon the body is swayed"),
+    real_param("sway_frequency", "0.6", 0.01, 100.0, "Hz",
+               "natural frequency of the body's critically damped approach to its sway"),
 };
 
 // Swing blend 0 -> 1 and its first two derivatives in p: zero rate and acceleration at
@@ -91,6 +101,11 @@ PlannerSettings planner_settings(const Params& p) {
   s.height_gain = p.real("height_gain");
   s.max_acceleration = p.real("max_acceleration");
   s.max_yaw_acceleration = p.real("max_yaw_acceleration");
+  s.sway = p.text("sway") == "on"    ? PlannerSettings::Sway::On
+           : p.text("sway") == "off" ? PlannerSettings::Sway::Off
+                                     : PlannerSettings::Sway::Auto;
+  s.sway_margin = p.real("sway_margin");
+  s.sway_frequency = p.real("sway_frequency");
   return s;
 }
 
@@ -120,6 +135,10 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
     legs_[i].last_q = leg.stance;
   }
   body_height_ = settings_.body_height > 0 ? settings_.body_height : stance_body_height(robot_);
+  swaying_ = gait_ != nullptr &&
+             (settings_.sway == PlannerSettings::Sway::On ||
+              (settings_.sway == PlannerSettings::Sway::Auto && !gait_->statically_stable()));
+  for (const Leg& leg : legs_) nominal_centre_ += leg.nominal / static_cast<double>(legs_.size());
   foot_velocity_.resize(legs_.size());
   foot_acceleration_.resize(legs_.size());
   ref_xy_ = waypoints.empty() ? Eigen::Vector2d::Zero() : waypoints.front();
@@ -160,6 +179,72 @@ Eigen::Vector3d WalkingPlanner::foothold(std::size_t leg, double t_touchdown, do
   return {xy.x(), xy.y(), z};
 }
 
+// The body's sway (body frame, m): the point nearest the nominal centre that keeps
+// `sway_margin` inside the support polygon of the feet that carry the body now and through
+// the coming swing (a leg counts as lifted from `lead` before its lift-off until it lands),
+// from their nominal footholds. With fewer than three carrying feet there is no polygon to
+// stand in (a trot's diagonal pair): no sway.
+Eigen::Vector2d WalkingPlanner::sway_target(std::span<const LegPhase> phases) const {
+  const double cycle = gait_->cycle_time();
+  const double swing_share = 1 - gait_->duty_factor();
+  const double lead = swing_share * cycle;
+  std::vector<Eigen::Vector2d> carrying;
+  for (std::size_t i = 0; i < legs_.size(); ++i) {
+    const LegPhase& p = phases[i];
+    if (p.swing || (1 - p.cycle) * cycle < lead) continue;
+    carrying.push_back(legs_[i].nominal - nominal_centre_);
+  }
+  const std::vector<Eigen::Vector2d> hull = convex_hull(carrying);
+  if (hull.size() < 3) return Eigen::Vector2d::Zero();
+  const double margin = settings_.sway_margin;
+  const std::size_t n = hull.size();
+  // Edge i from hull[i] to hull[i+1], counter-clockwise: its left normal points inside.
+  std::vector<Eigen::Vector2d> normal(n);
+  std::vector<double> offset(n);  // inside: normal . p >= offset (the edge moved in by margin)
+  bool inside = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d e = hull[(i + 1) % n] - hull[i];
+    normal[i] = Eigen::Vector2d(-e.y(), e.x()).normalized();
+    offset[i] = normal[i].dot(hull[i]) + margin;
+    if (offset[i] > 0) inside = false;  // the centre (origin) is too close to edge i
+  }
+  if (inside) return Eigen::Vector2d::Zero();
+  // The shrunk polygon's corners: where consecutive moved-in edges meet.
+  std::vector<Eigen::Vector2d> corner(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = (i + 1) % n;
+    Eigen::Matrix2d lines;
+    lines << normal[i].transpose(), normal[j].transpose();
+    corner[j] = lines.fullPivLu().solve(Eigen::Vector2d(offset[i], offset[j]));
+  }
+  const auto feasible = [&](const Eigen::Vector2d& p) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (normal[i].dot(p) < offset[i] - 1e-9) return false;
+    }
+    return true;
+  };
+  // The nearest point of the shrunk polygon: on one of its edges (or a corner).
+  Eigen::Vector2d best = Eigen::Vector2d::Zero();
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d a = corner[i], b = corner[(i + 1) % n];
+    const Eigen::Vector2d ab = b - a;
+    const double t =
+        ab.squaredNorm() > 0 ? std::clamp(-a.dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    const Eigen::Vector2d p = a + t * ab;
+    if (feasible(p) && p.norm() < best_distance) {
+      best_distance = p.norm();
+      best = p;
+    }
+  }
+  // A support polygon too small for the margin: its centroid is the best there is.
+  if (!std::isfinite(best_distance)) {
+    best.setZero();
+    for (const Eigen::Vector2d& v : hull) best += v / static_cast<double>(n);
+  }
+  return best;
+}
+
 void WalkingPlanner::plan(double t, double dt, const RobotState* measured, MotionPlan& out) {
   const std::size_t n = robot_.leg_count();
   if (out.phases.size() != n) {
@@ -187,6 +272,10 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   if (measured != nullptr) {
     position = measured->body.position;
     rpy = matrix_to_rpy(measured->body.orientation.toRotationMatrix());
+    // The follower and the drift estimate see where the body would be without its sway.
+    const Eigen::Vector2d sway_world = rot2(rpy.z()) * sway_;
+    position.x() -= sway_world.x();
+    position.y() -= sway_world.y();
   }
   const VelocityCommand wanted =
       gait_ != nullptr ? follower_.update(position.head<2>(), rpy.z()) : VelocityCommand{};
@@ -284,8 +373,20 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   const double ground_under_feet = ground_sum / static_cast<double>(n);
   ref_z_ += (ground_under_feet + body_height_ - ref_z_) * std::min(1.0, dt / 0.5);
   const Eigen::Matrix3d R = rpy_to_matrix(roll_correction_, pitch_correction_, ref_yaw_);
-  const Eigen::Vector3d body(ref_xy_.x(), ref_xy_.y(), ref_z_ + height_correction_);
-  const Eigen::Vector3d body_v(command_.velocity.x(), command_.velocity.y(), 0);
+  Eigen::Vector3d body(ref_xy_.x(), ref_xy_.y(), ref_z_ + height_correction_);
+  Eigen::Vector3d body_v(command_.velocity.x(), command_.velocity.y(), 0);
+  if (swaying_) {
+    // The target jumps when the carrying feet change; the body follows it as a critically
+    // damped second-order system (natural frequency sway_frequency), so the sway's
+    // acceleration stays bounded and smooth: a bang-bang sway rocked the narrow quadruped
+    // until its far feet lifted.
+    const Eigen::Vector2d wanted = sway_target(out.phases);
+    const double w = 2 * std::numbers::pi * settings_.sway_frequency;
+    const Eigen::Vector2d accel = w * w * (wanted - sway_) - 2 * w * sway_rate_;
+    sway_rate_ += accel * dt;
+    const Eigen::Vector2d sway = sway_ + sway_rate_ * dt;
+    sway_ = sway;
+  }
   const Eigen::Vector3d omega_b = R.transpose() * Eigen::Vector3d(0, 0, command_.yaw_rate);
 
   for (std::size_t i = 0; i < n; ++i) {

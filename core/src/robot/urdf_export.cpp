@@ -1,6 +1,7 @@
 // A RobotModel written as URDF: one link per joint's moving body, a fixed foot link with
 // the foot's sphere, the body's collision shapes; and the overlay with what URDF cannot say.
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -52,7 +53,8 @@ std::string shape(const BodyShape& s) {
 std::string export_urdf(const RobotModel& robot) {
   std::ostringstream out;
   out << "<?xml version=\"1.0\"?>\n<!-- Written by gaitlab robot export from "
-      << robot.source_file() << "; the stance and servo gains are in the overlay beside it. -->\n"
+      << std::filesystem::path(robot.source_file()).filename().string()
+      << "; the stance and servo gains are in the overlay beside it. -->\n"
       << "<robot name=\"" << robot.name() << "\">\n";
   out << "  <link name=\"body\">\n" << inertial(robot.body().inertial);
   for (const BodyShape& s : robot.body().shapes) out << shape(s);

@@ -798,17 +798,43 @@ class Importer {
   }
 
  public:
+  // The stance for a foot at height foot_z (body frame): a quarter of the reach outward from
+  // the body's centre, else along the leg's own neutral direction (its foot at zero angles),
+  // else straight below the first joint; the first of them that IK reaches within limits.
   static LegVector derive_stance_at(const LegModel& leg, const Vector3d& centre, double foot_z) {
     const double reach = leg_reach(leg);
-    Vector3d out = leg.mount - centre;
-    out.z() = 0;
-    if (out.norm() < 1e-9) out = leg.mount_rotation.col(0);
-    out.z() = 0;
-    if (out.norm() < 1e-9) out = Vector3d::UnitX();
-    out.normalize();
-    Vector3d target = leg.mount + 0.25 * reach * out;
-    target.z() = foot_z;
-    const Vector3d target_leg = body_to_leg(leg, target);
+    LegVector zero = LegVector::Zero(leg.joint_count());
+    for (int j = 0; j < leg.joint_count(); ++j) {
+      const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+      zero[j] = std::clamp(0.0, joint.lower, joint.upper);
+    }
+    const Vector3d neutral = leg_to_body(leg, chain::forward_kinematics(leg, zero)) - leg.mount;
+    const Vector3d directions[] = {leg.mount - centre, neutral, Vector3d::Zero()};
+    LegVector closest;
+    double closest_error = kInf;
+    for (Vector3d out : directions) {
+      out.z() = 0;
+      const double length = out.norm();
+      Vector3d target =
+          leg.mount + (length > 1e-9 ? Vector3d(0.25 * reach * out / length) : Vector3d::Zero());
+      target.z() = foot_z;
+      if (length <= 1e-9 && &out != &directions[2]) continue;
+      const LegVector q = stance_for(leg, body_to_leg(leg, target), closest, closest_error);
+      if (q.size() > 0) return q;
+    }
+    // No direction reachable exactly (a planar leg cannot step sideways): the nearest
+    // posture found, if it has the foot below the leg.
+    if (closest.size() > 0) {
+      const Vector3d foot = leg_to_body(leg, chain::forward_kinematics(leg, closest));
+      if (foot.z() < leg.mount.z() - 0.5 * (leg.mount.z() - foot_z)) return closest;
+    }
+    return LegVector();
+  }
+
+  // IK from several knee-bend seeds; the solution farthest from its limits, or empty. Keeps
+  // the nearest miss in `closest`.
+  static LegVector stance_for(const LegModel& leg, const Vector3d& target_leg, LegVector& closest,
+                              double& closest_error) {
     const int n = leg.joint_count();
     LegVector best;
     double best_clearance = -kInf;
@@ -820,7 +846,14 @@ class Importer {
         seed[j] = std::clamp(want, joint.lower, joint.upper);
       }
       const IkResult ik = chain::inverse_kinematics(leg, target_leg, seed);
-      if (!ik.ok()) continue;
+      if (!ik.ok()) {
+        const double error = (chain::forward_kinematics(leg, ik.q) - target_leg).norm();
+        if (error < closest_error) {
+          closest_error = error;
+          closest = ik.q;
+        }
+        continue;
+      }
       double clearance = kInf;
       for (int j = 0; j < n; ++j) {
         const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];

@@ -15,6 +15,8 @@
 //    a foot that finds no ground by the end of its swing keeps descending (to a limit).
 //  - The body is kept at a set height above the ground under its feet, and level: the
 //    measured roll, pitch and height feed integral corrections of the planned body pose.
+//  - Where the gait alone does not keep the robot statically stable (a quadruped's crawl),
+//    the body sways to keep its centre a margin inside the feet that carry it (planner.sway).
 //  - Inverse kinematics per leg gives q_d; q̇_d and q̈_d come analytically from the foot's
 //    and body's planned velocities and accelerations through the leg Jacobian, so sensor
 //    noise is never differentiated. An unreachable target is clamped to the nearest posture
@@ -48,6 +50,12 @@ struct PlannerSettings {
   double height_gain = 2.0;           // 1/s, integral gain on measured body height
   double max_acceleration = 0.2;      // m/s^2, rate limit of the velocity command
   double max_yaw_acceleration = 0.5;  // rad/s^2
+  // Body sway toward the feet that carry it; Auto: where the gait does not claim static
+  // stability by itself.
+  enum class Sway { Auto, On, Off };
+  Sway sway = Sway::Auto;
+  double sway_margin = 0.02;    // m inside the carrying feet's support polygon
+  double sway_frequency = 0.6;  // Hz, of the critically damped approach to the sway
 };
 
 // The `planner:` section of a pipeline config: its schema and its reading.
@@ -100,6 +108,7 @@ class WalkingPlanner {
   // slips away from the world as the robot does; map_from_plan_ is that drift, measured.
   // The height of a foot sphere of `radius` resting on the ground under a point of the plan.
   double foot_height(const Eigen::Vector2d& plan_xy, double radius) const;
+  Eigen::Vector2d sway_target(std::span<const LegPhase> phases) const;
   double contact_height(const FootContact& foot, std::size_t leg) const;
   Eigen::Vector3d foothold(std::size_t leg, double t_touchdown, double t) const;
 
@@ -113,6 +122,10 @@ class WalkingPlanner {
   std::vector<Eigen::Vector3d> foot_velocity_, foot_acceleration_;
   double body_height_ = 0;
   bool started_ = false;
+  bool swaying_ = false;
+  Eigen::Vector2d nominal_centre_{0, 0};  // body frame: the mean of the nominal footholds
+  Eigen::Vector2d sway_{0, 0};            // body frame: the sway of the last plan
+  Eigen::Vector2d sway_rate_{0, 0};       // body frame, m/s
   // The reference body: position, yaw, height above the ground, and the corrections.
   Eigen::Vector2d ref_xy_{0, 0};
   double ref_yaw_ = 0;

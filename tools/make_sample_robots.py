@@ -1,0 +1,207 @@
+#!/usr/bin/env python3
+"""Writes gaitlab's sample URDF robots and the URDF files of the import tests.
+
+    tools/make_sample_robots.py
+
+configs/robots/quadruped.urdf    a 12.6 kg quadruped: hips about x, thighs and knees about y,
+                                 the thigh's range -0.5..4.2 rad (its mid-range is no stance)
+configs/robots/hexapod_sideways.urdf
+                                 a hexapod whose legs extend along +-y, femur and tibia
+                                 turning about x (the PhantomX layout), no overlay
+tests/robots/*.urdf              small robots for the import tests: good ones and one per
+                                 refusal of the importer
+
+Every number is chosen here (rods and boxes of uniform density); nothing is copied from a
+published robot. The reference hexapod's URDF (configs/robots/hexapod.urdf) is not made here:
+gaitlab exports it from configs/robots/hexapod.yaml (gaitlab robot export), and a test holds
+the committed file to a fresh export.
+"""
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def rod_inertia(mass, length, radius, axis):
+    """A solid rod's moments about its centre: (ixx, iyy, izz) for a rod along `axis`."""
+    along = mass * radius * radius / 2
+    across = mass * (3 * radius * radius + length * length) / 12
+    return tuple(along if a == axis else across for a in "xyz")
+
+
+def box_inertia(mass, x, y, z):
+    return (mass * (y * y + z * z) / 12, mass * (x * x + z * z) / 12, mass * (x * x + y * y) / 12)
+
+
+def fmt(*values):
+    return " ".join(f"{v:.12g}" for v in values)
+
+
+def inertial(mass, com, moments):
+    ixx, iyy, izz = moments
+    return (f'    <inertial>\n      <origin xyz="{fmt(*com)}"/>\n      <mass value="{fmt(mass)}"/>\n'
+            f'      <inertia ixx="{fmt(ixx)}" ixy="0" ixz="0" iyy="{fmt(iyy)}" iyz="0" '
+            f'izz="{fmt(izz)}"/>\n    </inertial>\n')
+
+
+def link(name, body="", collision=""):
+    return f'  <link name="{name}">\n{body}{collision}  </link>\n'
+
+
+def sphere(radius, at=(0, 0, 0)):
+    return (f'    <collision>\n      <origin xyz="{fmt(*at)}"/>\n'
+            f'      <geometry><sphere radius="{fmt(radius)}"/></geometry>\n    </collision>\n')
+
+
+def box(size, at=(0, 0, 0)):
+    return (f'    <collision>\n      <origin xyz="{fmt(*at)}"/>\n'
+            f'      <geometry><box size="{fmt(*size)}"/></geometry>\n    </collision>\n')
+
+
+def joint(name, parent, child, xyz, axis, kind="revolute", lower=None, upper=None, effort=0,
+          velocity=0, damping=0.0, rpy=(0, 0, 0), extra=""):
+    limit = ""
+    if kind in ("revolute", "continuous", "prismatic"):
+        bounds = f' lower="{fmt(lower)}" upper="{fmt(upper)}"' if lower is not None else ""
+        limit = f'    <limit{bounds} effort="{fmt(effort)}" velocity="{fmt(velocity)}"/>\n'
+    dyn = f'    <dynamics damping="{fmt(damping)}"/>\n' if damping else ""
+    ax = f'    <axis xyz="{fmt(*axis)}"/>\n' if kind != "fixed" else ""
+    return (f'  <joint name="{name}" type="{kind}">\n    <parent link="{parent}"/>\n'
+            f'    <child link="{child}"/>\n    <origin xyz="{fmt(*xyz)}" rpy="{fmt(*rpy)}"/>\n'
+            f'{ax}{limit}{dyn}{extra}  </joint>\n')
+
+
+def robot(name, parts, comment):
+    return (f'<?xml version="1.0"?>\n<!-- {comment} Written by tools/make_sample_robots.py. -->\n'
+            f'<robot name="{name}">\n' + "".join(parts) + "</robot>\n")
+
+
+def quadruped():
+    body = (0.48, 0.26, 0.11)
+    parts = [link("trunk", inertial(6.4, (0, 0, 0), box_inertia(6.4, *body)), box(body))]
+    for leg, x, y in (("FL", 0.2, 1), ("FR", 0.2, -1), ("HL", -0.2, 1), ("HR", -0.2, -1)):
+        # hip about x; its link reaches out sideways to the thigh joint
+        parts.append(link(f"{leg}_hip", inertial(0.5, (0, 0.05 * y, 0),
+                                                 rod_inertia(0.5, 0.1, 0.04, "y"))))
+        parts.append(joint(f"{leg}_hip_joint", "trunk", f"{leg}_hip", (x, 0.1 * y, 0), (1, 0, 0),
+                           lower=-0.7, upper=0.7, effort=25, velocity=12, damping=0.1))
+        # thigh about y: zero points forward, pi/2 straight down
+        parts.append(link(f"{leg}_thigh", inertial(0.8, (0.11, 0, 0),
+                                                   rod_inertia(0.8, 0.22, 0.025, "x"))))
+        parts.append(joint(f"{leg}_thigh_joint", f"{leg}_hip", f"{leg}_thigh", (0, 0.1 * y, 0),
+                           (0, 1, 0), lower=-0.5, upper=4.2, effort=25, velocity=12, damping=0.1))
+        # knee about y: bends one way only
+        parts.append(link(f"{leg}_calf", inertial(0.2, (0.1, 0, 0),
+                                                  rod_inertia(0.2, 0.22, 0.015, "x"))))
+        parts.append(joint(f"{leg}_knee_joint", f"{leg}_thigh", f"{leg}_calf", (0.22, 0, 0),
+                           (0, 1, 0), lower=0.4, upper=2.7, effort=35, velocity=12, damping=0.1))
+        # the foot: a fixed leaf link with the contact sphere
+        parts.append(link(f"{leg}_foot", inertial(0.05, (0, 0, 0), (2e-5, 2e-5, 2e-5)),
+                          sphere(0.025)))
+        parts.append(joint(f"{leg}_foot_fixed", f"{leg}_calf", f"{leg}_foot", (0.22, 0, 0), (0, 0, 1),
+                           kind="fixed"))
+    return robot("sample_quadruped", parts,
+                 "A 12.6 kg quadruped: hips about x, thighs and knees about y.")
+
+
+def hexapod_sideways():
+    body = (0.30, 0.14, 0.05)
+    parts = [link("base", inertial(1.6, (0, 0, 0), box_inertia(1.6, *body)), box(body))]
+    for side, y in (("l", 1), ("r", -1)):
+        for row, x in (("front", 0.11), ("middle", 0.0), ("rear", -0.11)):
+            leg = f"{side}_{row}"
+            # Along -y a positive turn about +x lowers the link; along +y it lifts it. The
+            # knee bends downward on both sides, so the limits mirror.
+            knee = (-2.8, 0.0) if y > 0 else (0.0, 2.8)
+            parts.append(link(f"{leg}_coxa", inertial(0.05, (0, 0.0225 * y, 0),
+                                                      rod_inertia(0.05, 0.045, 0.01, "y"))))
+            parts.append(joint(f"{leg}_coxa_joint", "base", f"{leg}_coxa", (x, 0.07 * y, 0),
+                               (0, 0, 1), lower=-0.9, upper=0.9, effort=4, velocity=6,
+                               damping=0.01))
+            parts.append(link(f"{leg}_femur", inertial(0.08, (0, 0.045 * y, 0),
+                                                       rod_inertia(0.08, 0.09, 0.01, "y"))))
+            parts.append(joint(f"{leg}_femur_joint", f"{leg}_coxa", f"{leg}_femur",
+                               (0, 0.045 * y, 0), (1, 0, 0), lower=-1.6, upper=1.6, effort=4,
+                               velocity=6, damping=0.01))
+            parts.append(link(f"{leg}_tibia", inertial(0.06, (0, 0.065 * y, 0),
+                                                       rod_inertia(0.06, 0.13, 0.008, "y")),
+                              sphere(0.012, (0, 0.13 * y, 0))))
+            parts.append(joint(f"{leg}_tibia_joint", f"{leg}_femur", f"{leg}_tibia",
+                               (0, 0.09 * y, 0), (1, 0, 0), lower=knee[0], upper=knee[1],
+                               effort=4, velocity=6, damping=0.01))
+    return robot("sample_hexapod_sideways", parts,
+                 "A 2.74 kg hexapod whose legs extend along +-y, femur and tibia about x.")
+
+
+def biped_base(extra_leg_joint=None, leg_parts=None, root_inertia=None, mimic=False,
+               prismatic=False, one_joint=False, no_legs=False, nan=False, sphere_feet=True):
+    """A small two-legged robot for the import tests, with one thing changed per case."""
+    inertia = root_inertia or box_inertia(1.0, 0.2, 0.1, 0.05)
+    parts = [link("body", inertial(1.0, (0, 0, 0), inertia), box((0.2, 0.1, 0.05)))]
+    if no_legs:
+        parts.append(link("mast", inertial(0.1, (0, 0, 0.05), (1e-4, 1e-4, 1e-5))))
+        parts.append(joint("mast_fixed", "body", "mast", (0, 0, 0.03), (0, 0, 1), kind="fixed"))
+        return parts
+    for leg, y in (("left", 1), ("right", -1)):
+        parts.append(link(f"{leg}_thigh", inertial(0.1, (0, 0, -0.05),
+                                                   rod_inertia(0.1, 0.1, 0.01, "z"))))
+        hip_kind = "prismatic" if prismatic and leg == "left" else "revolute"
+        parts.append(joint(f"{leg}_hip", "body", f"{leg}_thigh", (0, 0.06 * y, -0.02), (0, 1, 0),
+                           kind=hip_kind, lower=-1, upper=1, effort=5, velocity=5,
+                           extra=("    <mimic joint=\"right_hip\"/>\n"
+                                  if mimic and leg == "left" else "")))
+        if one_joint and leg == "left":
+            parts.append(link(f"{leg}_foot", sphere(0.02)))
+            parts.append(joint(f"{leg}_foot_fixed", f"{leg}_thigh", f"{leg}_foot", (0, 0, -0.1),
+                               (0, 0, 1), kind="fixed"))
+            continue
+        parts.append(link(f"{leg}_shank", inertial(0.08, (0, 0, -0.05),
+                                                   rod_inertia(0.08, 0.1, 0.008, "z")),
+                          sphere(0.02, (0, 0, -0.1)) if sphere_feet else ""))
+        knee_xyz = ("nan", 0, -0.1) if nan and leg == "left" else (0, 0, -0.1)
+        parts.append(joint(f"{leg}_knee", f"{leg}_thigh", f"{leg}_shank", (0, 0, -0.1), (0, 1, 0),
+                           lower=0, upper=2, effort=5, velocity=5).replace(
+                               f'xyz="{fmt(0, 0, -0.1)}"',
+                               f'xyz="{" ".join(str(v) for v in knee_xyz)}"', 1))
+    return parts
+
+
+def test_robots():
+    out = {}
+    out["biped.urdf"] = robot("biped", biped_base(), "Two legs of two joints, sphere feet.")
+    out["biped_no_spheres.urdf"] = robot("biped_no_spheres", biped_base(sphere_feet=False),
+                                         "Two legs whose feet have no sphere collision.")
+    out["bad_inertia.urdf"] = robot("bad_inertia", biped_base(root_inertia=(0.001, 0.001, 0.01)),
+                                    "The body's moments break the triangle inequality.")
+    out["mimic.urdf"] = robot("mimic", biped_base(mimic=True), "A mimic joint.")
+    out["prismatic.urdf"] = robot("prismatic", biped_base(prismatic=True),
+                                  "A prismatic joint inside a leg.")
+    out["one_joint_leg.urdf"] = robot("one_joint_leg", biped_base(one_joint=True),
+                                      "A leg of one joint.")
+    out["no_legs.urdf"] = robot("no_legs", biped_base(no_legs=True), "No legs at all.")
+    out["nan.urdf"] = robot("nan", biped_base(nan=True), "A NaN in a joint's origin.")
+    whole = out["biped.urdf"]
+    out["truncated.urdf"] = whole[: len(whole) // 2]
+    out["not_xml.urdf"] = "this is not XML: a robot file went wrong\n"
+    out["xacro.urdf"] = whole.replace(
+        '<robot name="biped">',
+        '<robot name="biped" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+        '  <xacro:property name="len" value="0.1"/>')
+    out["xacro_namespace_only.urdf"] = whole.replace(
+        '<robot name="biped">', '<robot name="biped" xmlns:xacro="http://www.ros.org/wiki/xacro">')
+    return out
+
+
+def main():
+    robots = ROOT / "configs" / "robots"
+    (robots / "quadruped.urdf").write_text(quadruped())
+    (robots / "hexapod_sideways.urdf").write_text(hexapod_sideways())
+    tests = ROOT / "tests" / "robots"
+    tests.mkdir(exist_ok=True)
+    for name, text in test_robots().items():
+        (tests / name).write_text(text)
+    print(f"wrote {robots}/quadruped.urdf, hexapod_sideways.urdf and {len(test_robots())} "
+          f"files in {tests}")
+
+
+if __name__ == "__main__":
+    main()
