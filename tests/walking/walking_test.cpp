@@ -4,7 +4,10 @@
 //    0.10 m of the goal without falling, its lateral deviation bounded;
 //  - rough terrain (test 3): wave and ripple with both backends, map known or found by
 //    touchdown detection, arrive without falling;
-//  - ripple is faster than wave.
+//  - ripple is faster than wave;
+//  - robots from URDF: the sample quadruped crawls (gait.wave on four legs) and trots 2 m,
+//    flat and on the chapter's rough terrain, in both backends; the hexapod with legs along
+//    +-y walks 2 m with ripple; the reference hexapod from its URDF walks as from its YAML.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -120,6 +123,94 @@ TEST(GaitSpeed, RippleIsFasterThanWaveOnRoughTerrain) {
       walk("configs/seed/test3_rough_wave.yaml", {})["analyser.trajectory"]["mean_speed"];
   std::cout << "mean speed: ripple " << ripple << " m/s, wave " << wave << " m/s\n";
   EXPECT_GT(ripple, 1.5 * wave);
+}
+
+struct RobotCase {
+  std::string config, backend, gait, terrain;
+};
+void PrintTo(const RobotCase& c, std::ostream* os) {
+  *os << c.config << " " << c.backend << " " << c.gait << " " << c.terrain;
+}
+
+class RobotWalk : public ::testing::TestWithParam<RobotCase> {};
+
+TEST_P(RobotWalk, Walks2mWithoutFalling) {
+  const RobotCase& p = GetParam();
+  std::vector<std::string> sets = {"physics.type=physics." + p.backend, "gait.type=gait." + p.gait};
+  if (p.gait == "trot") sets.push_back("gait.params={}");
+  if (p.terrain == "flat") {
+    sets.push_back("terrain.type=terrain.flat");
+    sets.push_back("terrain.params={}");
+  }
+  const auto s = walk("configs/examples/" + p.config + ".yaml", sets);
+  const auto& t = s["analyser.trajectory"];
+  EXPECT_FALSE(s["run"]["fell"].get<bool>());
+  EXPECT_TRUE(t["arrived"].get<bool>()) << t.dump();
+  EXPECT_GT(t["distance_travelled"].get<double>(), 1.9) << t.dump();
+  EXPECT_LT(t["max_lateral_deviation"].get<double>(), 0.15) << t.dump();
+}
+
+std::vector<RobotCase> robot_cases() {
+  std::vector<RobotCase> cases;
+  for (const char* b : {"ode", "bullet"}) {
+    for (const char* g : {"wave", "trot"}) {
+      for (const char* t : {"flat", "rough"}) cases.push_back({"quadruped_rough", b, g, t});
+    }
+    cases.push_back({"hexapod_sideways_ripple", b, "ripple", "flat"});
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(SampleRobots, RobotWalk, ::testing::ValuesIn(robot_cases()),
+                         [](const auto& info) {
+                           std::string name =
+                               info.param.config.substr(0, info.param.config.find('_')) + "_" +
+                               info.param.backend + "_" + info.param.gait + "_" +
+                               info.param.terrain;
+                           return name;
+                         });
+
+// The reference hexapod from its URDF (gaitlab's own export) and from its YAML: the same run,
+// every recorded number within 1e-9, in both backends.
+TEST(UrdfRobot, TheHexapodFromUrdfRunsAsFromYaml) {
+  for (const char* backend : {"ode", "bullet"}) {
+    const auto series = [&](const std::string& robot) {
+      std::vector<Override> o = {parse_override(std::string("physics.type=physics.") + backend),
+                                 parse_override("task.duration=4"),
+                                 parse_override("robot=" + robot)};
+      const PipelineConfig c = load_pipeline_config(
+          std::string(GAITLAB_SOURCE_DIR) + "/configs/default.yaml", o, default_plugin_folders());
+      const fs::path out = fs::temp_directory_path() /
+                           ("gaitlab_urdf_vs_yaml_" + robot.substr(robot.rfind('.')) + backend);
+      fs::remove_all(out);
+      EXPECT_TRUE(run_pipeline(c, {out.string()}).completed);
+      std::ifstream in(out / "timeseries.csv");
+      std::vector<std::vector<double>> rows;
+      std::string line;
+      std::getline(in, line);  // header
+      while (std::getline(in, line)) {
+        std::vector<double> row;
+        std::stringstream cells(line);
+        std::string cell;
+        while (std::getline(cells, cell, ',')) row.push_back(std::stod(cell));
+        rows.push_back(row);
+      }
+      fs::remove_all(out);
+      return rows;
+    };
+    const auto yaml = series(std::string(GAITLAB_SOURCE_DIR) + "/configs/robots/hexapod.yaml");
+    const auto urdf = series(std::string(GAITLAB_SOURCE_DIR) + "/configs/robots/hexapod.urdf");
+    ASSERT_EQ(yaml.size(), urdf.size()) << backend;
+    ASSERT_GT(yaml.size(), 100u);
+    double worst = 0;
+    for (std::size_t r = 0; r < yaml.size(); ++r) {
+      ASSERT_EQ(yaml[r].size(), urdf[r].size());
+      for (std::size_t k = 0; k < yaml[r].size(); ++k) {
+        worst = std::max(worst, std::abs(yaml[r][k] - urdf[r][k]));
+      }
+    }
+    EXPECT_LE(worst, 1e-9) << backend << ": largest difference of any recorded number";
+  }
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <tuple>
 
 namespace gaitlab {
 namespace {
@@ -267,6 +269,56 @@ LegJacobian jacobian_dot(const LegModel& leg, const LegVector& q, const LegVecto
   return jd;
 }
 
+namespace {
+
+// One damped-least-squares solve from `start`; returns the posture and the foot's error.
+std::pair<LegVector, double> solve_from(const LegModel& leg, const Eigen::Vector3d& target,
+                                        LegVector start, double tolerance) {
+  const int n = leg.joint_count();
+  IkResult result;
+  result.q = std::move(start);
+  clamp_to_limits(leg, result.q);
+  const double reach = leg_reach(leg);
+  // Levenberg-Marquardt damping, lambda^2 in m^2: small against a healthy J J^T (singular
+  // values of the order of the links' lengths), so steps are Gauss-Newton away from singular
+  // postures; raised tenfold whenever a step (clamped into the limits) would not bring the
+  // foot closer, lowered after one that does.
+  const double lambda_min = 1e-10 * reach * reach;
+  double lambda2 = 1e3 * lambda_min;
+  constexpr int kIterations = 200;
+  constexpr double kMaxStep = 0.5;  // rad per iteration: keeps the solve on its branch
+  LegFrames f = frames(leg, result.q);
+  double error = (target - f.foot).norm();
+  for (int it = 0; it < kIterations && error > tolerance; ++it) {
+    const Eigen::Vector3d e = target - f.foot;
+    LegJacobian j(3, n);
+    for (int i = 0; i < n; ++i) j.col(i) = f.joint_axis[i].cross(f.foot - f.joint_position[i]);
+    const Eigen::Matrix3d jjt = j * j.transpose() + lambda2 * Eigen::Matrix3d::Identity();
+    // (Zero first: GCC 12 sees fixed-maximum-size vectors as maybe uninitialised.)
+    LegVector step = LegVector::Zero(n);
+    step.noalias() = j.transpose() * jjt.ldlt().solve(e);
+    const double largest = step.cwiseAbs().maxCoeff();
+    if (largest > kMaxStep) step *= kMaxStep / largest;
+    if (largest < 1e-15) break;  // stalled: nothing moves the foot any closer
+    LegVector trial = result.q + step;
+    clamp_to_limits(leg, trial);
+    const LegFrames trial_frames = frames(leg, trial);
+    const double trial_error = (target - trial_frames.foot).norm();
+    if (trial_error < error) {
+      result.q = trial;
+      f = trial_frames;
+      error = trial_error;
+      lambda2 = std::max(lambda_min, 0.1 * lambda2);
+    } else {
+      lambda2 *= 10;
+      if (lambda2 > 1e6 * reach * reach) break;  // no step helps: a local minimum
+    }
+  }
+  return {result.q, error};
+}
+
+}  // namespace
+
 IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
                             const LegVector& seed) {
   const int n = leg.joint_count();
@@ -282,38 +334,25 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
   // Converged when the foot is this close to the target (m): far below a sensor's reading,
   // near the rounding of the forward kinematics.
   const double tolerance = 1e-12 * std::max(1.0, reach) + 1e-13;
-  // Damping: lambda^2 in m^2, small against a healthy J J^T (singular values of the order
-  // of the links' lengths) so the steps are Gauss-Newton away from singular postures.
-  const double lambda2 = 1e-8 * reach * reach;
-  constexpr int kIterations = 100;
-  constexpr double kMaxStep = 0.5;  // rad per iteration: keeps the solve on its branch
+  const LegVector start = result.q;
   double error = 0;
-  for (int it = 0; it < kIterations; ++it) {
-    const LegFrames f = frames(leg, result.q);
-    const Eigen::Vector3d e = target - f.foot;
-    error = e.norm();
-    if (error <= tolerance) break;
-    LegJacobian j(3, n);
-    for (int i = 0; i < n; ++i) {
-      j.col(i) = f.joint_axis[i].cross(f.foot - f.joint_position[i]);
-      // A joint held at a limit that the step pushes further takes no part in this step.
-      const double push = j.col(i).dot(e);
-      const JointModel& joint = leg.joints[static_cast<std::size_t>(i)];
-      if ((result.q[i] <= joint.lower && push < 0) || (result.q[i] >= joint.upper && push > 0)) {
-        j.col(i).setZero();
+  std::tie(result.q, error) = solve_from(leg, target, start, tolerance);
+  if (error > 1e3 * tolerance) {
+    // A local solve can end on a joint limit or in a fold of the workspace: start again from
+    // the stance and from each knee-bend combination, and keep the converged posture nearest
+    // the warm start (so a walk stays on its branch). Only failures pay for this.
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int signs = -1; signs < (1 << (n - 1)); ++signs) {
+      LegVector restart = leg.stance.size() == n ? leg.stance : LegVector(LegVector::Zero(n));
+      for (int j = 1; signs >= 0 && j < n; ++j) restart[j] = (signs >> (j - 1)) & 1 ? -0.6 : 0.6;
+      auto [q, e] = solve_from(leg, target, restart, tolerance);
+      if (e <= 1e3 * tolerance && (q - start).norm() < nearest) {
+        nearest = (q - start).norm();
+        result.q = q;
+        error = e;
       }
     }
-    const Eigen::Matrix3d jjt = j * j.transpose() + lambda2 * Eigen::Matrix3d::Identity();
-    // (Zero first: GCC 12 sees fixed-maximum-size vectors as maybe uninitialised.)
-    LegVector step = LegVector::Zero(n);
-    step.noalias() = j.transpose() * jjt.ldlt().solve(e);
-    const double largest = step.cwiseAbs().maxCoeff();
-    if (largest > kMaxStep) step *= kMaxStep / largest;
-    if (largest < 1e-15) break;  // stalled: nothing moves the foot any closer
-    result.q += step;
-    clamp_to_limits(leg, result.q);
   }
-  error = (target - forward_kinematics(leg, result.q)).norm();
   if (error <= 1e3 * tolerance) return result;
   // Not there: out of reach, or held off by a joint limit.
   const Eigen::Vector3d first = leg.joints.front().origin;

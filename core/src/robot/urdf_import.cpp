@@ -164,6 +164,8 @@ struct Overlay {
   std::map<std::string, double> stance;     // rad, by joint
   JointSettings joint_defaults;
   std::map<std::string, JointSettings> joints;
+  // Where the overlay's sections are, for errors found against the URDF.
+  SourceLocation where, where_legs, where_stance, where_joints;
 };
 
 // An optional real: absent is no error.
@@ -195,6 +197,10 @@ Overlay read_overlay(const YAML::Node& node, const std::string& file, const std:
     return o;
   }
   top.mark_used("urdf");  // the config's robot: mapping names the URDF itself
+  o.where = location_of(file, node);
+  o.where_legs = top.where("legs");
+  o.where_stance = top.where("stance");
+  o.where_joints = top.where("joints");
   o.name = top.text("name", std::string()).value_or("");
   const std::string inertia = top.text("inertia", std::string("check")).value_or("check");
   if (inertia != "check" && inertia != "repair") {
@@ -351,18 +357,17 @@ class Importer {
     }
     for (const auto& [joint, settings] : overlay_.legs) {
       if (seen_first_joints_.count(joint) == 0) {
-        error(SourceLocation{overlay_.file, 0, 0}, "legs",
-              "joint '" + joint + "' is not the first joint of a leg");
+        error(overlay_.where_legs, "legs", "joint '" + joint + "' is not the first joint of a leg");
       }
     }
     for (const auto& [joint, angle] : overlay_.stance) {
       if (seen_joints_.count(joint) == 0) {
-        error(SourceLocation{overlay_.file, 0, 0}, "stance." + joint, "no leg joint of this name");
+        error(overlay_.where_stance, "stance." + joint, "no leg joint of this name");
       }
     }
     for (const auto& [joint, settings] : overlay_.joints) {
       if (seen_joints_.count(joint) == 0) {
-        error(SourceLocation{overlay_.file, 0, 0}, "joints." + joint, "no leg joint of this name");
+        error(overlay_.where_joints, "joints." + joint, "no leg joint of this name");
       }
     }
     if (!diagnostics_.empty()) throw InputError(std::move(diagnostics_));
@@ -742,7 +747,7 @@ class Importer {
         }
       }
       if (!found) {
-        error(SourceLocation{overlay_.file, 0, 0}, "legs.foot_link",
+        error(overlay_.where_legs, "legs.foot_link",
               "link '" + settings.foot_link + "' is not at the end of the leg of joint '" +
                   leg.joints.front().name + "'");
       }
@@ -768,10 +773,16 @@ class Importer {
         if (it != overlay_.stance.end()) {
           leg.stance[j] = it->second;
           ++given;
+          const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+          if (it->second < joint.lower || it->second > joint.upper) {
+            error(overlay_.where_stance, "stance." + joint.name,
+                  std::to_string(it->second) + " rad is outside the joint's limits [" +
+                      std::to_string(joint.lower) + ", " + std::to_string(joint.upper) + "]");
+          }
         }
       }
       if (given > 0 && given < leg.joint_count()) {
-        error(SourceLocation{overlay_.file, 0, 0}, "stance",
+        error(overlay_.where_stance, "stance",
               "names some of leg " + leg.name + "'s joints but not all: give every one, or none");
       }
       derive[l] = given == 0;

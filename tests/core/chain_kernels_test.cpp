@@ -1,0 +1,194 @@
+// The kernels for any chain (chain::) against the chapter's analytic ones on the reference
+// hexapod, and against independent oracles on the sample robots' legs (hips about x, joints
+// about x in legs along y, planar two-joint legs): Jacobians against finite differences of
+// the forward kinematics, the composite-rigid-body M against the Lagrange-Euler sum
+// m Jv^T Jv + Jw^T I Jw, Newton-Euler's H against the Christoffel form of finite differences
+// of M, G against the gradient of the potential energy; and none of them allocates.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <random>
+
+#include "alloc_counter.hpp"
+#include "gaitlab/robot/dynamics.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+
+const Eigen::Vector3d kGravity(0, 0, -kStandardGravity);
+
+struct Sampler {
+  std::mt19937_64 rng{3};
+  std::uniform_real_distribution<double> unit{0, 1}, rate{-6, 6};
+  // A posture within the leg's limits (continuous joints: within +-pi).
+  LegVector q(const LegModel& leg) {
+    LegVector v(leg.joint_count());
+    for (int j = 0; j < leg.joint_count(); ++j) {
+      const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+      const double lo = std::max(joint.lower, -M_PI), hi = std::min(joint.upper, M_PI);
+      v[j] = lo + (hi - lo) * unit(rng);
+    }
+    return v;
+  }
+  LegVector qd(int n) {
+    LegVector v(n);
+    for (int j = 0; j < n; ++j) v[j] = rate(rng);
+    return v;
+  }
+};
+
+double max_abs(const Eigen::MatrixXd& m) {
+  return m.cwiseAbs().maxCoeff();
+}
+
+TEST(ChainKernels, EqualTheChaptersAnalyticKernelsOnTheReferenceHexapod) {
+  const LegModel& leg = test::reference_hexapod().leg(1);
+  ASSERT_TRUE(leg.chapter.has_value());
+  Sampler s;
+  const Eigen::Vector3d g = gravity_in_leg_frame(leg, rpy_to_matrix(0.1, -0.2, 0.3), kGravity);
+  double worst_kinematics = 0, worst_dynamics = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const LegVector q = s.q(leg), qd = s.qd(3), qdd = 10 * s.qd(3);
+    const Eigen::Vector3d f(s.rate(s.rng), s.rate(s.rng), 5 * std::abs(s.rate(s.rng)));
+    const Eigen::Vector3d q3 = q, qd3 = qd, qdd3 = qdd;
+    const LegFrames a = chapter::frames(leg, q3), b = chain::frames(leg, q);
+    for (int i = 0; i < 3; ++i) {
+      worst_kinematics =
+          std::max({worst_kinematics, max_abs(a.joint_position[i] - b.joint_position[i]),
+                    max_abs(a.joint_axis[i] - b.joint_axis[i]),
+                    max_abs(a.link_rotation[i] - b.link_rotation[i]),
+                    max_abs(a.link_com[i] - b.link_com[i])});
+    }
+    worst_kinematics =
+        std::max({worst_kinematics,
+                  max_abs(chapter::forward_kinematics(leg, q3) - chain::forward_kinematics(leg, q)),
+                  max_abs(chapter::jacobian(leg, q3) - chain::jacobian(leg, q)),
+                  max_abs(chapter::jacobian_dot(leg, q3, qd3) - chain::jacobian_dot(leg, q, qd))});
+    worst_dynamics = std::max(
+        {worst_dynamics, max_abs(chapter::mass_matrix(leg, q3) - chain::mass_matrix(leg, q)),
+         max_abs(chapter::coriolis_torque(leg, q3, qd3) - chain::coriolis_torque(leg, q, qd)),
+         max_abs(chapter::gravity_torque(leg, q3, g) - chain::gravity_torque(leg, q, g)),
+         max_abs(chapter::inverse_dynamics(leg, q3, qd3, qdd3, g, f) -
+                 chain::inverse_dynamics(leg, q, qd, qdd, g, f))});
+  }
+  EXPECT_LT(worst_kinematics, 1e-12) << "m, rad, m/s";
+  EXPECT_LT(worst_dynamics, 1e-12) << "kg m^2, N m";
+}
+
+// Every leg of every sample robot, through the chain kernels (none has the chapter's shape).
+std::vector<RobotModel> sample_robots() {
+  std::vector<RobotModel> robots;
+  for (const char* f : {"configs/robots/quadruped.urdf", "configs/robots/hexapod_sideways.urdf",
+                        "tests/robots/biped.urdf"}) {
+    robots.push_back(load_robot_file(test::source_path(f)));
+  }
+  return robots;
+}
+
+// M by Lagrange-Euler: sum over links of m Jv^T Jv + Jw^T I Jw, each link's Jacobians at its
+// centre of mass from the frames alone.
+LegMatrix lagrange_euler_mass_matrix(const LegModel& leg, const LegVector& q) {
+  const LegFrames f = chain::frames(leg, q);
+  const int n = f.count;
+  LegMatrix m = LegMatrix::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    Eigen::MatrixXd jv = Eigen::MatrixXd::Zero(3, n), jw = Eigen::MatrixXd::Zero(3, n);
+    for (int j = 0; j <= i; ++j) {
+      jv.col(j) = f.joint_axis[j].cross(f.link_com[i] - f.joint_position[j]);
+      jw.col(j) = f.joint_axis[j];
+    }
+    const Inertial& link = leg.joints[static_cast<std::size_t>(i)].link;
+    const Eigen::Matrix3d inertia =
+        f.link_rotation[i] * link.inertia * f.link_rotation[i].transpose();
+    m += link.mass * jv.transpose() * jv + jw.transpose() * inertia * jw;
+  }
+  return m;
+}
+
+TEST(ChainKernels, AgreeWithIndependentOraclesOnEverySampleLeg) {
+  Sampler s;
+  const double h = 1e-6;
+  for (const RobotModel& robot : sample_robots()) {
+    for (const LegModel& leg : robot.legs()) {
+      ASSERT_FALSE(leg.chapter.has_value());
+      const int n = leg.joint_count();
+      double worst_j = 0, worst_jd = 0, worst_m = 0, worst_h = 0, worst_g = 0, worst_id = 0;
+      for (int k = 0; k < 100; ++k) {
+        const LegVector q = s.q(leg), qd = s.qd(n), qdd = 10 * s.qd(n);
+        const LegJacobian j = leg_jacobian(leg, q);
+        std::vector<LegMatrix> dm(static_cast<std::size_t>(n));
+        Eigen::MatrixXd j_fd(3, n), jd_fd = Eigen::MatrixXd::Zero(3, n);
+        LegVector g_fd(n);
+        for (int c = 0; c < n; ++c) {
+          LegVector dq = LegVector::Zero(n);
+          dq[c] = h;
+          j_fd.col(c) =
+              (leg_forward_kinematics(leg, q + dq) - leg_forward_kinematics(leg, q - dq)) / (2 * h);
+          jd_fd += qd[c] *
+                   (Eigen::MatrixXd(leg_jacobian(leg, q + dq)) -
+                    Eigen::MatrixXd(leg_jacobian(leg, q - dq))) /
+                   (2 * h);
+          dm[static_cast<std::size_t>(c)] =
+              (mass_matrix(leg, q + dq) - mass_matrix(leg, q - dq)) / (2 * h);
+          g_fd[c] = (leg_potential_energy(leg, q + dq, kGravity) -
+                     leg_potential_energy(leg, q - dq, kGravity)) /
+                    (2 * h);
+        }
+        worst_j = std::max(worst_j, max_abs(Eigen::MatrixXd(j) - j_fd));
+        worst_jd =
+            std::max(worst_jd, max_abs(Eigen::MatrixXd(leg_jacobian_dot(leg, q, qd)) - jd_fd));
+        const LegMatrix m = mass_matrix(leg, q);
+        worst_m = std::max(worst_m, max_abs(m - lagrange_euler_mass_matrix(leg, q)));
+        EXPECT_LT(max_abs(m - m.transpose()), 1e-15);
+        EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(m)).info(), Eigen::Success);
+        LegVector christoffel = LegVector::Zero(n);
+        for (int a = 0; a < n; ++a)
+          for (int b = 0; b < n; ++b)
+            for (int c = 0; c < n; ++c)
+              christoffel[a] += (dm[static_cast<std::size_t>(c)](a, b) -
+                                 0.5 * dm[static_cast<std::size_t>(a)](b, c)) *
+                                qd[b] * qd[c];
+        worst_h = std::max(worst_h, max_abs(coriolis_torque(leg, q, qd) - christoffel));
+        worst_g = std::max(worst_g, max_abs(gravity_torque(leg, q, kGravity) - g_fd));
+        const Eigen::Vector3d f(s.rate(s.rng), s.rate(s.rng), 20 * std::abs(s.rate(s.rng)));
+        const LegVector expected = m * qdd + coriolis_torque(leg, q, qd) +
+                                   gravity_torque(leg, q, kGravity) - j.transpose() * f;
+        worst_id =
+            std::max(worst_id, max_abs(inverse_dynamics(leg, q, qd, qdd, kGravity, f) - expected));
+      }
+      const std::string where = robot.name() + " " + leg.name;
+      EXPECT_LT(worst_j, 1e-8) << where << ": Jacobian vs finite differences, m/rad";
+      EXPECT_LT(worst_jd, 1e-6) << where << ": its derivative vs finite differences";
+      EXPECT_LT(worst_m, 1e-14) << where << ": CRBA vs Lagrange-Euler, kg m^2";
+      // The quadruped's M ~ 0.1 kg m^2: rounding in the differences ~ 1e-17 / 1e-6 * 36.
+      EXPECT_LT(worst_h, 1e-7) << where << ": RNEA's H vs the Christoffel form, N m";
+      EXPECT_LT(worst_g, 1e-7) << where << ": G vs the potential energy's gradient, N m";
+      EXPECT_LT(worst_id, 1e-10) << where << ": inverse dynamics vs M qdd + H + G - J^T F, N m";
+    }
+  }
+}
+
+TEST(ChainKernels, DoNotAllocate) {
+  const RobotModel robot = load_robot_file(test::source_path("configs/robots/quadruped.urdf"));
+  const LegModel& leg = robot.leg(0);
+  const LegVector q = leg.stance, qd = LegVector::Constant(3, 0.3), qdd = LegVector::Constant(3, 1);
+  const Eigen::Vector3d f(0, 0, 30),
+      target = leg_forward_kinematics(leg, q) + Eigen::Vector3d(0.01, 0, 0.01);
+  volatile double sink = 0;
+  const long before = test::allocation_count();
+  for (int i = 0; i < 10; ++i) {
+    sink = sink + leg_forward_kinematics(leg, q).sum() + leg_jacobian(leg, q).sum() +
+           leg_jacobian_dot(leg, q, qd).sum() + mass_matrix(leg, q).sum() +
+           coriolis_torque(leg, q, qd).sum() + gravity_torque(leg, q, kGravity).sum() +
+           inverse_dynamics(leg, q, qd, qdd, kGravity, f).sum() +
+           leg_inverse_kinematics(leg, target, q).q.sum() +
+           joint_rates_for(leg_jacobian(leg, q), Eigen::Vector3d(0.1, 0, 0)).sum();
+  }
+  EXPECT_EQ(test::allocation_count() - before, 0);
+}
+
+}  // namespace
+}  // namespace gaitlab

@@ -1,0 +1,309 @@
+// Robots from URDF: the reference hexapod's URDF is its YAML model, the sample robots load
+// on defaults, fixed joints are merged by the parallel-axis theorem, and every refusal
+// names its file, line and what to do.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/gait/periodic_gait.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+#include "gaitlab/robot/urdf_import.hpp"
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+
+RobotModel load(const std::string& relative) {
+  return load_robot_file(test::source_path(relative));
+}
+
+// The error text of loading `relative`, or "" when it loads.
+std::string refusal(const std::string& relative, const YAML::Node& overlay = YAML::Node()) {
+  try {
+    load_robot(RobotSource{test::source_path(relative), overlay, "overlay"});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+double max_abs(const Eigen::MatrixXd& m) {
+  return m.size() ? m.cwiseAbs().maxCoeff() : 0.0;
+}
+
+TEST(Urdf, TheReferenceHexapodsUrdfIsItsYamlModel) {
+  const RobotModel& yaml = test::reference_hexapod();
+  const RobotModel urdf = load("configs/robots/hexapod.urdf");
+  ASSERT_EQ(urdf.leg_count(), yaml.leg_count());
+  EXPECT_EQ(urdf.name(), yaml.name());
+  EXPECT_NEAR(urdf.total_mass(), yaml.total_mass(), 1e-12);
+  EXPECT_LT(max_abs(urdf.body().inertial.inertia - yaml.body().inertial.inertia), 1e-15);
+  EXPECT_TRUE(urdf.warnings().empty());
+  for (std::size_t l = 0; l < yaml.leg_count(); ++l) {
+    const LegModel& a = yaml.leg(l);
+    const LegModel& b = urdf.leg(l);
+    EXPECT_EQ(a.name, b.name);
+    ASSERT_TRUE(b.chapter.has_value()) << b.name << ": the chapter's topology, seen from URDF";
+    EXPECT_LT(max_abs(a.mount - b.mount), 1e-15);
+    EXPECT_LT(max_abs(a.mount_rotation - b.mount_rotation), 1e-15);
+    EXPECT_LT(max_abs(a.foot - b.foot), 1e-15);
+    EXPECT_EQ(a.foot_radius, b.foot_radius);
+    EXPECT_LT(max_abs(a.stance - b.stance), 1e-15);
+    for (int j = 0; j < 3; ++j) {
+      const JointModel& ja = a.joints[static_cast<std::size_t>(j)];
+      const JointModel& jb = b.joints[static_cast<std::size_t>(j)];
+      EXPECT_EQ(ja.name, jb.name);
+      EXPECT_LT(max_abs(ja.origin - jb.origin), 1e-15);
+      EXPECT_LT(max_abs(ja.axis - jb.axis), 1e-15);
+      EXPECT_EQ(ja.lower, jb.lower);
+      EXPECT_EQ(ja.upper, jb.upper);
+      EXPECT_EQ(ja.max_torque, jb.max_torque);
+      EXPECT_EQ(ja.max_speed, jb.max_speed);
+      EXPECT_EQ(ja.damping, jb.damping);
+      EXPECT_EQ(ja.servo_kp, jb.servo_kp);
+      EXPECT_EQ(ja.servo_kd, jb.servo_kd);
+      EXPECT_EQ(ja.link.mass, jb.link.mass);
+      EXPECT_LT(max_abs(ja.link.com - jb.link.com), 1e-15);
+      EXPECT_LT(max_abs(ja.link.inertia - jb.link.inertia), 1e-18);
+    }
+  }
+}
+
+TEST(Urdf, TheCommittedHexapodUrdfIsAFreshExport) {
+  // configs/robots/hexapod.urdf is gaitlab's own export: it must not drift from the YAML.
+  EXPECT_EQ(test::read_file(test::source_path("configs/robots/hexapod.urdf")),
+            export_urdf(test::reference_hexapod()));
+  EXPECT_EQ(test::read_file(test::source_path("configs/robots/hexapod.overlay.yaml")),
+            export_overlay(test::reference_hexapod()));
+}
+
+TEST(Urdf, FixedJointsAreMergedByTheParallelAxisTheorem) {
+  // The quadruped's 0.05 kg foot link sits on a fixed joint 0.22 m along the calf (0.2 kg,
+  // centre 0.10 m along it): one body of 0.25 kg, centre at (0.2 0.10 + 0.05 0.22) / 0.25.
+  const RobotModel q = load("configs/robots/quadruped.urdf");
+  const Inertial& calf = q.leg(0).joints[2].link;
+  EXPECT_NEAR(calf.mass, 0.25, 1e-12);
+  EXPECT_NEAR(calf.com.x(), (0.2 * 0.10 + 0.05 * 0.22) / 0.25, 1e-12);
+  // Inertia about y: the rod's own, the foot's own, and both moved to the common centre.
+  const double rod_yy = 0.2 * (3 * 0.015 * 0.015 + 0.22 * 0.22) / 12;
+  const double d_rod = 0.10 - calf.com.x(), d_foot = 0.22 - calf.com.x();
+  EXPECT_NEAR(calf.inertia(1, 1), rod_yy + 2e-5 + 0.2 * d_rod * d_rod + 0.05 * d_foot * d_foot,
+              1e-12);
+  // The foot is found on the fixed leaf link, with its sphere.
+  EXPECT_LT((q.leg(0).foot - Eigen::Vector3d(0.22, 0, 0)).norm(), 1e-12);
+  EXPECT_EQ(q.leg(0).foot_radius, 0.025);
+  EXPECT_NEAR(q.total_mass(), 12.6, 1e-12);
+}
+
+TEST(Urdf, SampleRobotsStandOnADerivedStance) {
+  for (const char* file :
+       {"configs/robots/quadruped.urdf", "configs/robots/hexapod_sideways.urdf"}) {
+    const RobotModel r = load(file);
+    EXPECT_TRUE(r.warnings().empty()) << file;
+    double foot_z = 0;
+    for (const LegModel& leg : r.legs()) {
+      EXPECT_FALSE(leg.chapter.has_value()) << file << " " << leg.name;
+      const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
+      if (&leg == &r.legs().front()) foot_z = foot.z();
+      // Every foot at one height, below its first joint by about three quarters of the reach
+      // (the target's depth is sqrt(0.75^2 - 0.25^2) of it), outside the mount.
+      EXPECT_NEAR(foot.z(), foot_z, 1e-9) << leg.name;
+      EXPECT_LT(foot.z(), leg.mount.z() - 0.6 * leg_reach(leg)) << leg.name;
+      EXPECT_GT(std::abs(foot.y()), std::abs(leg.mount.y())) << leg.name;
+      for (int j = 0; j < leg.joint_count(); ++j) {
+        const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+        EXPECT_GE(leg.stance[j], joint.lower) << joint.name;
+        EXPECT_LE(leg.stance[j], joint.upper) << joint.name;
+      }
+    }
+  }
+  // The thigh's range is -0.5..4.2 rad: its mid-range (1.85) would point the leg backward and
+  // up; the derived stance is not it.
+  const RobotModel q = load("configs/robots/quadruped.urdf");
+  EXPECT_GT(std::abs(q.leg(0).stance[1] - 1.85), 0.5);
+}
+
+TEST(Urdf, ForwardOfInverseKinematicsOverRandomReachableTargets) {
+  // Per sample robot: random postures within the limits, their feet as targets, IK started
+  // 0.2 rad away (a walk's last solution): the foot must land on the target.
+  for (const char* file : {"configs/robots/quadruped.urdf", "configs/robots/hexapod_sideways.urdf",
+                           "tests/robots/biped.urdf"}) {
+    const RobotModel r = load(file);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> unit(0, 1), nudge(-0.2, 0.2);
+    double worst = 0;
+    int checked = 0;
+    for (const LegModel& leg : r.legs()) {
+      for (int k = 0; k < 500; ++k) {
+        LegVector q(leg.joint_count()), seed(leg.joint_count());
+        for (int j = 0; j < leg.joint_count(); ++j) {
+          const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+          q[j] = joint.lower + (joint.upper - joint.lower) * unit(rng);
+          seed[j] = std::clamp(q[j] + nudge(rng), joint.lower, joint.upper);
+        }
+        const Eigen::Vector3d target = leg_forward_kinematics(leg, q);
+        const IkResult ik = leg_inverse_kinematics(leg, target, seed);
+        EXPECT_TRUE(ik.ok()) << file << " " << leg.name << ": " << to_string(ik.status) << " q "
+                             << q.transpose() << " seed " << seed.transpose() << " got "
+                             << ik.q.transpose();
+        worst = std::max(worst, (leg_forward_kinematics(leg, ik.q) - target).norm());
+        ++checked;
+      }
+    }
+    EXPECT_LT(worst, 1e-9) << file << ": worst foot error over " << checked << " targets, m";
+  }
+}
+
+TEST(Urdf, UnreachableAndNonFiniteTargetsAreReportedNeverNaN) {
+  const RobotModel q = load("configs/robots/quadruped.urdf");
+  const LegModel& leg = q.leg(0);
+  const IkResult far = leg_inverse_kinematics(leg, {2.0, 0, 0}, leg.stance);
+  EXPECT_EQ(far.status, IkStatus::OutOfReach);
+  EXPECT_TRUE(far.q.allFinite());
+  const IkResult nan = leg_inverse_kinematics(leg, {NAN, 0, 0}, leg.stance);
+  EXPECT_EQ(nan.status, IkStatus::NotFinite);
+  EXPECT_TRUE(nan.q.allFinite());
+}
+
+TEST(Urdf, WarningsForFeetWithoutSpheresAndRepairedInertias) {
+  const RobotModel r = load("tests/robots/biped_no_spheres.urdf");
+  ASSERT_EQ(r.warnings().size(), 2u);
+  EXPECT_NE(r.warnings()[0].find("no sphere collision, so the foot is the link's origin"),
+            std::string::npos)
+      << r.warnings()[0];
+  // The same robot with a bad inertia: refused, or repaired when the overlay asks.
+  EXPECT_NE(refusal("tests/robots/bad_inertia.urdf").find("triangle inequality"),
+            std::string::npos);
+  const RobotModel repaired =
+      load_robot({test::source_path("tests/robots/bad_inertia.urdf"),
+                  load_yaml_text("{inertia: repair}", "overlay"), "overlay"});
+  ASSERT_EQ(repaired.warnings().size(), 1u);
+  EXPECT_NE(repaired.warnings()[0].find("repaired"), std::string::npos);
+  EXPECT_NEAR(repaired.body().inertial.inertia(0, 0), 0.012 / 3, 1e-15);
+  // A xacro namespace on <robot> is what generated URDFs carry: fine.
+  EXPECT_EQ(refusal("tests/robots/xacro_namespace_only.urdf"), "");
+}
+
+TEST(Urdf, EveryRefusedFileNamesItsPlaceAndWhatToDo) {
+  const struct {
+    const char* file;
+    const char* expected;
+  } cases[] = {
+      {"not_xml.urdf", "not_xml.urdf: not a URDF: the XML does not parse"},
+      {"truncated.urdf", "truncated.urdf:40:10: not a URDF: the XML does not parse"},
+      {"xacro.urdf", "xacro.urdf:4:3: <xacro:property>: is a xacro element"},
+      {"mimic.urdf", "mimic.urdf:28:5: joint 'left_hip' <mimic>: mimic joints are not supported"},
+      {"prismatic.urdf", "prismatic.urdf:22: joint 'left_hip': is prismatic"},
+      {"nan.urdf", "nan.urdf:43:5: <origin> xyz: 'nan 0 -0.1' is not a finite number"},
+      {"no_legs.urdf", "no_legs.urdf:4: link 'body': no legs"},
+      {"one_joint_leg.urdf",
+       "one_joint_leg.urdf:22: joint 'left_hip': leads to a leaf after 1 joint"},
+      {"bad_inertia.urdf", "bad_inertia.urdf:4: link 'body' <inertia>: the inertia breaks"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = refusal(std::string("tests/robots/") + c.file);
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.file << ": " << message;
+  }
+  EXPECT_NE(refusal("tests/robots/xacro.urdf").find("run `xacro in.urdf.xacro > out.urdf` first"),
+            std::string::npos);
+}
+
+TEST(Urdf, OverlayErrorsAreAtTheirPlace) {
+  std::string message = refusal("tests/robots/biped.urdf",
+                                load_yaml_text("\njoints: {nosuch: {max_torque: 2}}", "ov.yaml"));
+  EXPECT_NE(message.find("overlay:2:9: joints.nosuch: no leg joint of this name"),
+            std::string::npos)
+      << message;
+  message =
+      refusal("tests/robots/biped.urdf", load_yaml_text("stance: {left_hip: 0.1}", "ov.yaml"));
+  EXPECT_NE(message.find("overlay:1:9: stance: names some of leg left_shank's joints but not all"),
+            std::string::npos)
+      << message;
+  message = refusal("tests/robots/biped.urdf",
+                    load_yaml_text("stance: {left_hip: 3, left_knee: 1}", "ov.yaml"));
+  EXPECT_NE(
+      message.find("overlay:1:9: stance.left_hip: 3.000000 rad is outside the joint's limits"),
+      std::string::npos)
+      << message;
+}
+
+TEST(Urdf, GaitsOrderLegsByWhereTheyAreMounted) {
+  const RobotModel q = load("configs/robots/quadruped.urdf");  // legs FL FR HL HR
+  const LegLayout layout = leg_layout(q);
+  EXPECT_EQ(layout.left, (std::vector<std::size_t>{0, 2}));
+  EXPECT_EQ(layout.right, (std::vector<std::size_t>{1, 3}));
+  // The crawl: left hind, left fore, right hind, right fore.
+  EXPECT_EQ(wave_pattern(q, layout).offsets, (std::vector<double>{0.25, 0.75, 0.0, 0.5}));
+  EXPECT_FALSE(wave_pattern(q, layout).statically_stable);
+  // The trot: diagonal pairs.
+  EXPECT_EQ(trot_pattern(q, layout).offsets, (std::vector<double>{0.0, 0.5, 0.5, 0.0}));
+  try {
+    tripod_pattern(q, layout);
+    ADD_FAILURE() << "tripod drove four legs";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("three legs a side"), std::string::npos) << e.what();
+  }
+  // The sideways hexapod's legs are named l_front... r_rear: ripple gives each the offset of
+  // the reference hexapod's leg in its place.
+  const RobotModel h = load("configs/robots/hexapod_sideways.urdf");
+  const RobotModel& ref = test::reference_hexapod();
+  const GaitPattern mine = ripple_pattern(h, leg_layout(h));
+  const GaitPattern chapter = ripple_pattern(ref, leg_layout(ref));
+  for (std::size_t i = 0; i < h.leg_count(); ++i) {
+    for (std::size_t k = 0; k < ref.leg_count(); ++k) {
+      if ((h.leg(i).mount.head<2>().cwiseSign() - ref.leg(k).mount.head<2>().cwiseSign()).norm() ==
+              0 &&
+          (h.leg(i).mount.x() == 0) == (ref.leg(k).mount.x() == 0)) {
+        EXPECT_EQ(mine.offsets[i], chapter.offsets[k])
+            << h.leg(i).name << " vs " << ref.leg(k).name;
+      }
+    }
+  }
+}
+
+TEST(Urdf, ValidateRefusesAGaitThatCannotDriveTheRobot) {
+  std::string out;
+  const int code =
+      test::run_cli("validate " + test::source_path("configs/examples/quadruped_trot.yaml") +
+                        " --set gait.type=gait.tripod",
+                    &out);
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("gait: gait.tripod cannot drive robot sample_quadruped: gait.tripod needs "
+                     "three legs a side; this robot has 2 left and 2 right"),
+            std::string::npos)
+      << out;
+}
+
+TEST(Urdf, RobotInfoPrintsLegsJointsStanceAndWarnings) {
+  std::string out;
+  ASSERT_EQ(
+      test::run_cli("robot info " + test::source_path("tests/robots/biped_no_spheres.urdf"), &out),
+      0)
+      << out;
+  for (const char* part : {"legs 2, joints 4", "standing height", "left_hip: axis", "stance",
+                           "warning: leg at link 'left_shank': no sphere collision"}) {
+    EXPECT_NE(out.find(part), std::string::npos) << part << "\n" << out;
+  }
+}
+
+TEST(Urdf, ARobotMappingInAConfigIsTheUrdfsOverlay) {
+  const auto dir = test::fresh_temp_folder("robot_mapping");
+  const std::string config = (dir / "c.yaml").string();
+  std::ofstream(config) << "robot: {urdf: " << test::source_path("tests/robots/bad_inertia.urdf")
+                        << ", inertia: repair, stance: {left_hip: 0.2, left_knee: 0.5, "
+                           "right_hip: 0.2, right_knee: 0.5}}\ntask: {waypoints: [[0, 0]], "
+                           "duration: 0.1}\n";
+  std::string out;
+  EXPECT_EQ(test::run_cli("validate " + config, &out), 0) << out;
+  EXPECT_NE(out.find("inertia: repair"), std::string::npos) << out;
+  std::ofstream(config) << "robot: {urdf: " << test::source_path("tests/robots/biped.urdf")
+                        << ", stance: {left_hip: 9}}\ntask: {waypoints: [[0, 0]], duration: 1}\n";
+  EXPECT_EQ(test::run_cli("validate " + config, &out), 2) << out;
+  EXPECT_NE(out.find("c.yaml:1:"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace gaitlab
