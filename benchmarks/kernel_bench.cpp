@@ -1,5 +1,7 @@
 // The robot model's kernels, all six legs of the reference hexapod per iteration: ns per
 // call, and each kernel's cost as a ratio to forward kinematics measured in the same run.
+// Each kernel twice: the chapter's analytic form (what a leg of its topology gets), and the
+// chain:: form any leg gets (Chain...), on the same legs and postures.
 //   build/release/bin/gaitlab_kernel_bench
 #include <benchmark/benchmark.h>
 
@@ -21,6 +23,7 @@ constexpr int kPostures = 1024;  // cycled through so no result can be folded at
 
 struct Inputs {
   std::array<Vector3d, kPostures> q, qd, qdd, foot, force;
+  std::array<gaitlab::LegVector, kPostures> seed;  // q nudged by up to 0.05 rad: a warm start
   Vector3d gravity{0, 0, -gaitlab::kStandardGravity};
 };
 
@@ -37,6 +40,7 @@ const Inputs& inputs() {
       i.qdd[k] = 10 * i.qd[k];
       i.foot[k] = gaitlab::leg_forward_kinematics(leg, i.q[k]);
       i.force[k] = {rate(rng), rate(rng), 5 + rate(rng)};
+      i.seed[k] = i.q[k] + 0.05 / 3 * Vector3d(rate(rng), rate(rng), rate(rng));
     }
     return i;
   }();
@@ -97,6 +101,46 @@ void BM_InverseDynamics(benchmark::State& s) {
   });
 }
 
+namespace chain = gaitlab::chain;
+void BM_ChainForwardKinematics(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return chain::forward_kinematics(l, i.q[k]);
+  });
+}
+void BM_ChainInverseKinematics(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return chain::inverse_kinematics(l, i.foot[k], i.seed[k]);
+  });
+}
+void BM_ChainJacobian(benchmark::State& s) {
+  run_all_legs(
+      s, [](const LegModel& l, const Inputs& i, int k) { return chain::jacobian(l, i.q[k]); });
+}
+void BM_ChainJacobianDot(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return chain::jacobian_dot(l, i.q[k], i.qd[k]);
+  });
+}
+void BM_ChainMassMatrix(benchmark::State& s) {
+  run_all_legs(
+      s, [](const LegModel& l, const Inputs& i, int k) { return chain::mass_matrix(l, i.q[k]); });
+}
+void BM_ChainCoriolis(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return chain::coriolis_torque(l, i.q[k], i.qd[k]);
+  });
+}
+void BM_ChainGravity(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return chain::gravity_torque(l, i.q[k], i.gravity);
+  });
+}
+void BM_ChainInverseDynamics(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return chain::inverse_dynamics(l, i.q[k], i.qd[k], i.qdd[k], i.gravity, i.force[k]);
+  });
+}
+
 BENCHMARK(BM_ForwardKinematics);
 BENCHMARK(BM_InverseKinematics);
 BENCHMARK(BM_Jacobian);
@@ -105,6 +149,14 @@ BENCHMARK(BM_MassMatrix);
 BENCHMARK(BM_Coriolis);
 BENCHMARK(BM_Gravity);
 BENCHMARK(BM_InverseDynamics);
+BENCHMARK(BM_ChainForwardKinematics);
+BENCHMARK(BM_ChainInverseKinematics);
+BENCHMARK(BM_ChainJacobian);
+BENCHMARK(BM_ChainJacobianDot);
+BENCHMARK(BM_ChainMassMatrix);
+BENCHMARK(BM_ChainCoriolis);
+BENCHMARK(BM_ChainGravity);
+BENCHMARK(BM_ChainInverseDynamics);
 
 // Prints the usual table, then ns per leg and the ratio of each kernel to forward
 // kinematics, the baseline measured in this same run.
@@ -123,12 +175,17 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::Finalize();
     const auto base = ns_per_leg_.find("BM_ForwardKinematics");
     if (base == ns_per_leg_.end()) return;
-    std::printf("\n%-24s %12s %12s %10s\n", "kernel (one leg)", "ns per call", "6 legs, ns",
-                "x FK");
+    std::printf("\n%-24s %12s %12s %10s %14s\n", "kernel (one leg)", "ns per call", "6 legs, ns",
+                "x FK", "x analytic");
     for (const std::string& name : order_) {
       const double ns = ns_per_leg_[name];
-      std::printf("%-24s %12.1f %12.1f %10.2f\n", name.substr(3).c_str(), ns, 6 * ns,
+      // A chain kernel beside its analytic twin: BM_ChainX against BM_X.
+      const bool chain = name.rfind("BM_Chain", 0) == 0;
+      const auto twin = ns_per_leg_.find("BM_" + name.substr(8));
+      std::printf("%-24s %12.1f %12.1f %10.2f", name.substr(3).c_str(), ns, 6 * ns,
                   ns / base->second);
+      if (chain && twin != ns_per_leg_.end()) std::printf(" %14.2f", ns / twin->second);
+      std::printf("\n");
     }
   }
 

@@ -3,7 +3,9 @@
 
 Each terrain seed is one small valid file with the target's leading type byte (see
 tests/fuzz/fuzz_targets.hpp): heightmap 0 .png, 1 .pgm, 2 .asc, 3 .csv; cloud 0 .pcd,
-1 .ply; octomap 0 .bt, 1 .ot. The config seeds are the repository's own configs and studies.
+1 .ply; octomap 0 .bt, 1 .ot. The config seeds are the repository's own configs and studies;
+the urdf seeds the sample robots and two of the import tests' robots (type byte 0: no
+overlay, 1: the inertia repair), so tools/make_sample_robots.py runs first.
 Usage: tools/make_fuzz_seeds.py
 """
 import os
@@ -113,6 +115,13 @@ def main():
             # The fuzz target writes this base beside its scratch file.
             text = re.sub(rb"(?m)^base: .*$", b"base: gaitlab_fuzz_base.yaml", text)
         put("config", os.path.basename(rel), None, text)
+
+    for rel, type_byte in [("configs/robots/quadruped.urdf", 0), ("configs/robots/hexapod.urdf", 0),
+                           ("configs/robots/hexapod_sideways.urdf", 0),
+                           ("tests/robots/biped_no_spheres.urdf", 0),
+                           ("tests/robots/bad_inertia.urdf", 1)]:
+        with open(os.path.join(ROOT, rel), "rb") as f:
+            put("urdf", os.path.basename(rel), type_byte, f.read())
 
 
 if __name__ == "__main__":

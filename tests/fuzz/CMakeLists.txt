@@ -2,7 +2,7 @@
 # (corpus/ seeds and regressions/, where each input that ever made a target fail is kept);
 # the fuzz build (tools/build fuzz, clang) also makes the libFuzzer programs that
 # tools/fuzz runs.
-set(GAITLAB_FUZZ_TARGET_NAMES heightmap cloud octomap config)
+set(GAITLAB_FUZZ_TARGET_NAMES heightmap cloud octomap config urdf)
 set(GAITLAB_FUZZ_PLUGINS gaitlab_terrain_heightmap gaitlab_terrain_pointcloud
   gaitlab_terrain_octomap)
 

@@ -15,6 +15,7 @@
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
 #include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/robot/urdf_import.hpp"
 #include "gaitlab/study/study.hpp"
 
 namespace gaitlab::fuzz {
@@ -107,7 +108,25 @@ void config(const std::uint8_t* data, std::size_t size) {
   }
 }
 
+void urdf(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return;
+  const std::string path = scratch(".urdf", data + 1, size - 1);
+  const YAML::Node overlay =
+      data[0] % 2 ? load_yaml_text("{inertia: repair}", "fuzz") : YAML::Node();
+  try {
+    const RobotModel robot = load_robot(RobotSource{path, overlay, "fuzz"});
+    // A robot that loads is one the kernels can use: a finite stance, masses and limits.
+    if (!robot.standing_q().allFinite() || !(robot.total_mass() > 0)) std::abort();
+    for (const LegModel& leg : robot.legs()) {
+      if (!leg.foot.allFinite() || !(leg.foot_radius > 0)) std::abort();
+    }
+  } catch (const std::exception&) {
+    // Rejected with a message: what a bad robot file should get.
+  }
+}
+
 Target target_named(const std::string& name) {
+  if (name == "urdf") return urdf;
   if (name == "heightmap") return heightmap;
   if (name == "cloud") return cloud;
   if (name == "octomap") return octomap;

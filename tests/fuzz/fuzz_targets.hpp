@@ -19,6 +19,10 @@ void octomap(const std::uint8_t* data, std::size_t size);
 // The input is a pipeline config (with no plugins in the search path) and a robot file.
 void config(const std::uint8_t* data, std::size_t size);
 
+// The input is a URDF (robot.urdf, no overlay) read by the importer; the first byte, when it
+// is odd, adds an overlay asking for the inertia repair.
+void urdf(const std::uint8_t* data, std::size_t size);
+
 using Target = void (*)(const std::uint8_t*, std::size_t);
 // The target of that name, or nullptr.
 Target target_named(const std::string& name);

@@ -1,4 +1,4 @@
-# The reference hexapod of ../shared/MODEL.md ("The reference hexapod"): every number there.
+# The reference hexapod of the chapter gaitlab began from: every number of its model.
 # Units: m, kg, kg m^2, rad (keys ending in _deg are degrees), N m, rad/s.
 # Link frames have x along the link; centres of mass sit at mid-link. Inertias are those of
 # solid rods of the given radius about their centre of mass (x: m r^2 / 2; y, z:
@@ -20,12 +20,18 @@ leg_defaults:
             inertia: [4.0e-6, 4.4666666666666666e-5, 4.4666666666666666e-5]}
     tibia: {length: 0.12, mass: 0.06, com: [0.06, 0, 0], radius: 0.008,
             inertia: [1.92e-6, 7.296e-5, 7.296e-5]}
-  # Actuators: 4 N m peak torque, 6 rad/s peak speed. Damping is not in MODEL.md: a small
-  # viscous term such as a servo's gearbox has.
+  # Actuators: 4 N m peak torque, 6 rad/s peak speed. Damping is not in the chapter's model:
+  # a small viscous term such as a servo's gearbox has. Servo gains: kp 40 N m/rad (the peak
+  # torque at 0.1 rad); kd 0.1 N m s/rad, because 0.2 made both engines chatter with six feet
+  # held on uneven ground (the explicit D term on a light tibia in contact): feet loaded in
+  # 1 ms impulses of 70-80 N, the robot hopping and sliding. 0.1 holds all six steadily.
   joints:
-    coxa:  {lower_deg: -60, upper_deg: 60, max_torque: 4.0, max_speed: 6.0, damping: 0.01}
-    femur: {lower_deg: -90, upper_deg: 90, max_torque: 4.0, max_speed: 6.0, damping: 0.01}
-    tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4.0, max_speed: 6.0, damping: 0.01}
+    coxa:  {lower_deg: -60, upper_deg: 60, max_torque: 4.0, max_speed: 6.0, damping: 0.01,
+            servo_kp: 40, servo_kd: 0.1}
+    femur: {lower_deg: -90, upper_deg: 90, max_torque: 4.0, max_speed: 6.0, damping: 0.01,
+            servo_kp: 40, servo_kd: 0.1}
+    tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4.0, max_speed: 6.0, damping: 0.01,
+            servo_kp: 40, servo_kd: 0.1}
   foot_radius: 0.012
 
 # Mount: the BodyCoxa joint in the body frame; yaw: the leg's neutral direction.
