@@ -29,7 +29,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(urdfdom REQUIRED)  # liburdfdom-dev: robots from URDF (core/src/robot/urdf_import.cpp)
 find_package(Threads REQUIRED)
 # PCL's CMake config on Debian 12 refers to MPI::MPI_C through VTK: the point-cloud plugin
-# must call find_package(MPI COMPONENTS C) before find_package(PCL). See PITFALLS.md.
+# must call find_package(MPI COMPONENTS C) before find_package(PCL): Debian's PCL pulls MPI::MPI_C in through VTK.
 
 # Warnings for gaitlab's own targets; dependencies come in as SYSTEM includes.
 add_library(gaitlab_warnings INTERFACE)

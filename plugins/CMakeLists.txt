@@ -33,7 +33,7 @@ target_link_libraries(gaitlab_terrain_heightmap PRIVATE PkgConfig::STB)
 gaitlab_builtin_plugin(rough terrain terrain_rough/terrain_rough.cpp)
 
 # The point-cloud terrain: PCL's headers stay in this module. Debian 12's PCL config refers to
-# MPI::MPI_C through VTK, so MPI is found first (PITFALLS.md).
+# MPI::MPI_C through VTK, so MPI is found first.
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.12 REQUIRED COMPONENTS common io filters segmentation search kdtree)
 gaitlab_builtin_plugin(pointcloud terrain terrain_pointcloud/terrain_pointcloud.cpp

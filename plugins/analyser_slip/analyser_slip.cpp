@@ -1,5 +1,5 @@
 // analyser.slip: per foot the friction ratio |F_R| / (mu |F_N|) (1 is the edge of the
-// Coulomb cone, MODEL.md "Slip") and the tangential slip speed while in contact. A slip
+// Coulomb cone, as the chapter reads slip) and the tangential slip speed while in contact. A slip
 // event runs while a loaded foot's ratio is at least `ratio_threshold` or it creeps faster
 // than `speed_threshold` (engines let feet creep inside the cone, so force alone is not
 // enough); slips less than `merge_gap` apart are one event (a creeping foot grips and lets

@@ -7,7 +7,7 @@
 // frame, so each Bullet frame is its link's frame turned onto the link's principal axes
 // (the identity where the inertia is diagonal already). Position servo: a PD at the physics rate,
 // clamped to the actuator's peak torque and applied with addJointTorque (not btMultiBodyJointMotor,
-// whose femur impulses were seen to stay zero on a hexapod: PITFALLS.md), the same law as
+// whose femur impulses were seen to stay zero on a hexapod), the same law as
 // physics.ode. The sensed joint torque is that actuator torque plus the joint-limit constraint's
 // impulse over the step. Viscous joint damping is applied as a torque; Bullet's own default link
 // damping is switched off.

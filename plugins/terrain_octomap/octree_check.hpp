@@ -1,8 +1,8 @@
 // Checking an OctoMap file (.bt binary or .ot full) before OctoMap reads it. OctoMap 1.9.7's
 // readers recurse once per nested node with no depth limit and no end-of-data check: a valid
 // header followed by 200 KB of 0xFF bytes overflows the stack, a short body builds nodes past
-// the end of the file (PITFALLS.md). This walks the node stream itself, iteratively, with the
-// octree's depth limit, and accepts only a stream that ends exactly where the file ends and
+// the end of the file (a known OctoMap trap). This walks the node stream itself, iteratively, with
+// the octree's depth limit, and accepts only a stream that ends exactly where the file ends and
 // holds the node count its header declares; only then are the bytes handed to OctoMap.
 #pragma once
 

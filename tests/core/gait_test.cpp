@@ -1,4 +1,4 @@
-// The built-in gaits: their patterns per MODEL.md, and the contract every gait keeps.
+// The built-in gaits: their patterns as the chapter gives them, and the contract every gait keeps.
 #include <gtest/gtest.h>
 
 #include "gaitlab/testing/plugin_test_kit.hpp"

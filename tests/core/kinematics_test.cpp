@@ -1,4 +1,4 @@
-// Kinematics against independent oracles: MODEL.md's numbers, FK of IK, finite differences.
+// Kinematics against independent oracles: the chapter's numbers, FK of IK, finite differences.
 #include "gaitlab/robot/kinematics.hpp"
 
 #include <gtest/gtest.h>

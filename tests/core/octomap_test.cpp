@@ -167,7 +167,7 @@ TEST(OctomapTerrain, BadFilesGetAClearErrorAndNeverReachOctoMapsReader) {
   EXPECT_NE(error_of("color.ot", "# Octomap OcTree file\nid ColorOcTree\nsize 1\nres 0.1\ndata\n")
                 .find("'ColorOcTree' is not supported"),
             std::string::npos);
-  // PITFALLS.md: a valid header and 200 KB of 0xFF overflow OctoMap's stack.
+  // A known OctoMap trap: a valid header and 200 KB of 0xFF overflow OctoMap's stack.
   EXPECT_NE(error_of("ff.bt", bt_header("400000000") + std::string(200000, '\xff'))
                 .find("nests deeper than 16 levels"),
             std::string::npos);

@@ -328,8 +328,10 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
     *slot.target = reader.stage(node, slot.name, slot.kind, resolved_stage);
     if (*slot.target) resolved[slot.name] = resolved_stage;
   }
-  // A gait that cannot drive this robot (tripod on four legs) is refused here, not mid-run.
-  if (config.gait && robot_model) {
+  // A gait that cannot drive this robot (tripod on four legs) is refused here, not mid-run;
+  // checked once the robot and the stages read so far are valid (a gait with invalid params
+  // cannot be made).
+  if (config.gait && robot_model && d.empty()) {
     try {
       create_plugin<Gait>(config.gait->module, config.gait->params)->prepare(*robot_model);
     } catch (const std::exception& e) {

@@ -167,7 +167,7 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
                                e.what());
     }
   }
-  // Without a terrain stage the robot stands on flat ground (MODEL.md's friction).
+  // Without a terrain stage the robot stands on flat ground (friction 0.8, the chapter's).
   Heightfield terrain = Heightfield::flat(20.0, 0.5, 0.0, 0.8);
   if (config.terrain) {
     terrain = create_plugin<TerrainSource>(config.terrain->module, config.terrain->params)

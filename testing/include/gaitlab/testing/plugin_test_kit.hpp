@@ -41,7 +41,7 @@ PluginPtr<Interface> create(const std::shared_ptr<const PluginModule>& module,
   return create_plugin<Interface>(module, validated_params(*module, params_yaml));
 }
 
-// The reference hexapod of MODEL.md (the same file as configs/robots/hexapod.yaml,
+// The chapter's reference hexapod (the same file as configs/robots/hexapod.yaml,
 // compiled into the kit).
 const RobotModel& reference_hexapod();
 
