@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "gaitlab/config/diagnostics.hpp"
@@ -23,7 +24,9 @@ RobotModel load(const std::string& relative) {
 // The error text of loading `relative`, or "" when it loads.
 std::string refusal(const std::string& relative, const YAML::Node& overlay = YAML::Node()) {
   try {
-    load_robot(RobotSource{test::source_path(relative), overlay, "overlay"});
+    load_robot(RobotSource{test::source_path(relative),
+                           overlay.IsNull() ? nullptr : std::make_shared<const YAML::Node>(overlay),
+                           "overlay"});
   } catch (const InputError& e) {
     return e.what();
   }
@@ -177,9 +180,10 @@ TEST(Urdf, WarningsForFeetWithoutSpheresAndRepairedInertias) {
   // The same robot with a bad inertia: refused, or repaired when the overlay asks.
   EXPECT_NE(refusal("tests/robots/bad_inertia.urdf").find("triangle inequality"),
             std::string::npos);
-  const RobotModel repaired =
-      load_robot({test::source_path("tests/robots/bad_inertia.urdf"),
-                  load_yaml_text("{inertia: repair}", "overlay"), "overlay"});
+  const RobotModel repaired = load_robot(
+      {test::source_path("tests/robots/bad_inertia.urdf"),
+       std::make_shared<const YAML::Node>(load_yaml_text("{inertia: repair}", "overlay")),
+       "overlay"});
   ASSERT_EQ(repaired.warnings().size(), 1u);
   EXPECT_NE(repaired.warnings()[0].find("repaired"), std::string::npos);
   EXPECT_NEAR(repaired.body().inertial.inertia(0, 0), 0.012 / 3, 1e-15);

@@ -111,8 +111,9 @@ void config(const std::uint8_t* data, std::size_t size) {
 void urdf(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return;
   const std::string path = scratch(".urdf", data + 1, size - 1);
-  const YAML::Node overlay =
-      data[0] % 2 ? load_yaml_text("{inertia: repair}", "fuzz") : YAML::Node();
+  const std::shared_ptr<const YAML::Node> overlay =
+      data[0] % 2 ? std::make_shared<const YAML::Node>(load_yaml_text("{inertia: repair}", "fuzz"))
+                  : nullptr;
   try {
     const RobotModel robot = load_robot(RobotSource{path, overlay, "fuzz"});
     // A robot that loads is one the kernels can use: a finite stance, masses and limits.

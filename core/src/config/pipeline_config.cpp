@@ -1,6 +1,7 @@
 #include "gaitlab/config/pipeline_config.hpp"
 
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "gaitlab/config/format.hpp"
@@ -286,7 +287,9 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
         d.error(location_of(path, robot.IsMap() ? robot["urdf"] : robot), "robot",
                 "robot file not found: " + config.robot_file);
       } else {
-        config.robot = RobotSource{config.robot_file, overlay, path};
+        config.robot = RobotSource{
+            config.robot_file,
+            robot.IsMap() ? std::make_shared<const YAML::Node>(overlay) : nullptr, path};
         try {
           robot_model.emplace(load_robot(config.robot));
         } catch (const InputError& e) {

@@ -208,7 +208,7 @@ std::optional<ChapterLeg> chapter_topology(const LegModel& leg) {
 }
 
 RobotModel load_robot_file(const std::string& path) {
-  return load_robot(RobotSource{path, YAML::Node(), ""});
+  return load_robot(RobotSource{path, nullptr, ""});
 }
 
 RobotModel load_robot_text(const std::string& text, const std::string& source_name) {

@@ -90,7 +90,7 @@ bool holds_non_finite(const std::string& value) {
 
 void check_element(const TiXmlElement* e, const std::string& path, ElementLines& lines,
                    Diagnostics& d, int depth) {
-  const std::string tag = e->ValueStr();
+  const std::string& tag = e->ValueStr();
   const SourceLocation where{path, e->Row(), e->Column()};
   if (tag.rfind("xacro:", 0) == 0) {
     d.error(where, "<" + tag + ">",
@@ -454,7 +454,7 @@ class Importer {
 
   void check_inertia(const std::string& link, Inertial& in) {
     const Eigen::SelfAdjointEigenSolver<Matrix3d> solver(in.inertia);
-    const Vector3d m = solver.eigenvalues();  // ascending
+    const Vector3d& m = solver.eigenvalues();  // ascending
     const double scale = std::max(m.cwiseAbs().maxCoeff(), 1e-300);
     const bool positive = m[0] > 1e-12 * scale;
     const bool triangle = m[2] <= m[0] + m[1] + 1e-9 * scale;
@@ -823,14 +823,16 @@ class Importer {
     const Vector3d directions[] = {leg.mount - centre, neutral, Vector3d::Zero()};
     LegVector closest;
     double closest_error = kInf;
-    for (Vector3d out : directions) {
+    for (std::size_t d = 0; d < std::size(directions); ++d) {
+      Vector3d out = directions[d];
       out.z() = 0;
       const double length = out.norm();
+      const bool below = d + 1 == std::size(directions);
+      if (length <= 1e-9 && !below) continue;  // no outward direction to speak of
       Vector3d target =
-          leg.mount + (length > 1e-9 ? Vector3d(0.25 * reach * out / length) : Vector3d::Zero());
+          leg.mount + (below ? Vector3d::Zero() : Vector3d(0.25 * reach * out / length));
       target.z() = foot_z;
-      if (length <= 1e-9 && &out != &directions[2]) continue;
-      const LegVector q = stance_for(leg, body_to_leg(leg, target), closest, closest_error);
+      LegVector q = stance_for(leg, body_to_leg(leg, target), closest, closest_error);
       if (q.size() > 0) return q;
     }
     // No direction reachable exactly (a planar leg cannot step sideways): the nearest
@@ -920,14 +922,14 @@ std::string overlay_path_for(const std::string& urdf_path) {
 
 RobotModel load_robot(const RobotSource& source) {
   if (!ends_with(source.file, ".urdf")) {
-    if (source.overlay && !source.overlay.IsNull()) {
-      throw InputError(location_of(source.overlay_file, source.overlay), "robot",
+    if (source.overlay && !source.overlay->IsNull()) {
+      throw InputError(location_of(source.overlay_file, *source.overlay), "robot",
                        "an overlay applies to a URDF; " + source.file + " is a gaitlab robot file");
     }
     return robot_from_yaml(load_yaml_file(source.file), source.file);
   }
-  if (source.overlay && !source.overlay.IsNull()) {
-    return load_urdf(source.file, source.overlay, source.overlay_file);
+  if (source.overlay && !source.overlay->IsNull()) {
+    return load_urdf(source.file, *source.overlay, source.overlay_file);
   }
   const std::string beside = overlay_path_for(source.file);
   std::error_code ec;

@@ -79,7 +79,7 @@ LegFrames frames(const LegModel& leg, const LegVector& q);
 LegJacobian jacobian(const LegModel& leg, const LegVector& q);
 LegJacobian jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd);
 // Damped least squares, joint limits enforced at every step, from `seed`.
-IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
+IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
                             const LegVector& seed);
 }  // namespace chain
 

@@ -12,6 +12,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <memory>
 #include <string>
 
 #include "gaitlab/robot/robot_model.hpp"
@@ -20,10 +21,11 @@ namespace gaitlab {
 
 // Where a robot comes from: a robot file and, for a URDF, an overlay (null for none; then a
 // FILE.overlay.yaml beside FILE.urdf is read if there is one). `overlay_file` names the file
-// the overlay's marks refer to, for error locations.
+// the overlay's marks refer to, for error locations. (The node is held by pointer so that a
+// RobotSource moves without throwing.)
 struct RobotSource {
   std::string file;
-  YAML::Node overlay;
+  std::shared_ptr<const YAML::Node> overlay;
   std::string overlay_file;
 };
 
