@@ -182,6 +182,7 @@ def test_robots():
     whole = out["biped.urdf"]
     out["truncated.urdf"] = whole[: len(whole) // 2]
     out["not_xml.urdf"] = "this is not XML: a robot file went wrong\n"
+    out["too_deep.urdf"] = '<robot name="deep">' + "<a>" * 200 + "</a>" * 200 + "</robot>\n"
     out["xacro.urdf"] = whole.replace(
         '<robot name="biped">',
         '<robot name="biped" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'

@@ -197,6 +197,7 @@ TEST(Urdf, EveryRefusedFileNamesItsPlaceAndWhatToDo) {
     const char* expected;
   } cases[] = {
       {"not_xml.urdf", "not_xml.urdf: not a URDF: the XML does not parse"},
+      {"too_deep.urdf", "too_deep.urdf:1: not a URDF: elements nested deeper than 100 levels"},
       {"truncated.urdf", "truncated.urdf:40:10: not a URDF: the XML does not parse"},
       {"xacro.urdf", "xacro.urdf:4:3: <xacro:property>: is a xacro element"},
       {"mimic.urdf", "mimic.urdf:28:5: joint 'left_hip' <mimic>: mimic joints are not supported"},

@@ -121,7 +121,44 @@ void check_element(const TiXmlElement* e, const std::string& path, ElementLines&
   }
 }
 
+// TinyXML parses (and check_element walks) recursively, one call per nesting level: a file
+// nested absurdly deep would overflow the stack. A URDF nests a handful of levels; refuse
+// anything past kMaxDepth before either sees it. Counts tags the cheap way: "<x" opens
+// (unless it ends "/>"), "</" closes; comments, declarations and CDATA are skipped.
+constexpr int kMaxDepth = 100;
+
+void check_depth(const std::string& text, const std::string& path) {
+  int depth = 0, line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') ++line;
+    if (text[i] != '<' || i + 1 >= text.size()) continue;
+    const char next = text[i + 1];
+    if (text.compare(i, 4, "<!--") == 0 || text.compare(i, 9, "<![CDATA[") == 0) {
+      const std::size_t end = text.find(next == '!' && text[i + 2] == '-' ? "-->" : "]]>", i);
+      if (end == std::string::npos) return;  // unterminated: the parser says so
+      line += static_cast<int>(std::count(text.begin() + static_cast<std::ptrdiff_t>(i),
+                                          text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+      i = end;
+      continue;
+    }
+    if (next == '!' || next == '?') continue;
+    if (next == '/') {
+      --depth;
+      continue;
+    }
+    const std::size_t end = text.find('>', i);
+    if (end == std::string::npos) return;  // truncated: the parser says so, with its place
+    if (text[end - 1] == '/') continue;    // <empty/>
+    if (++depth > kMaxDepth) {
+      throw InputError(
+          SourceLocation{path, line, 0}, "",
+          "not a URDF: elements nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    }
+  }
+}
+
 ElementLines check_xml(const std::string& text, const std::string& path) {
+  check_depth(text, path);
   TiXmlDocument doc;
   doc.Parse(text.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error()) {
