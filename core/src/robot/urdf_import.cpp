@@ -77,13 +77,19 @@ bool is_number_attribute(const std::string& element, const std::string& attribut
   return numeric.count(attribute) > 0 && element != "robot";
 }
 
+// No number of a robot needs more than this magnitude (m, kg, kg m^2, rad, N m, rad/s); past
+// it their products overflow in the dynamics.
+constexpr double kLargestNumber = 1e9;
+
+// Whether an attribute's numbers include a NaN, an infinity or a magnitude past
+// kLargestNumber.
 bool holds_non_finite(const std::string& value) {
   std::istringstream in(value);
   std::string word;
   while (in >> word) {
     char* end = nullptr;
     const double v = std::strtod(word.c_str(), &end);
-    if (end != word.c_str() && !std::isfinite(v)) return true;
+    if (end != word.c_str() && !(std::abs(v) <= kLargestNumber)) return true;
   }
   return false;
 }
@@ -113,7 +119,7 @@ void check_element(const TiXmlElement* e, const std::string& path, ElementLines&
       d.error(where,
               "<" + tag + (name ? " name='" + std::string(name) + "'" : std::string()) + "> " +
                   a->Name(),
-              "'" + a->ValueStr() + "' is not a finite number");
+              "'" + a->ValueStr() + "' is not a finite number of at most 1e9");
     }
   }
   for (const TiXmlElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
