@@ -449,7 +449,8 @@ class Importer {
     return j.type == urdf::Joint::FIXED || overlay_.fixed_joints.count(j.name) > 0;
   }
 
-  // The link and everything fixed to it, in its frame.
+  // The link and everything fixed to it, in its frame. The merged inertial is lumped by
+  // check_inertials, which every merged body goes through.
   MergedBody merge(const urdf::LinkConstSharedPtr& root) const {
     MergedBody body;
     body.root = root->name;
@@ -459,7 +460,6 @@ class Importer {
       auto [link, frame] = todo.back();
       todo.pop_back();
       body.links.emplace_back(link->name, frame);
-      lump(body.inertial, link_inertial(*link), frame);
       // Sorted by name, so the legs come in one order whatever the file's.
       std::vector<urdf::JointConstSharedPtr> children(link->child_joints.begin(),
                                                       link->child_joints.end());
@@ -724,8 +724,8 @@ class Importer {
       }
       leg.joints.push_back(joint);
     }
-    find_foot(leg, bodies.back(), settings);
-    leg.name = !settings.name.empty() ? settings.name : leg_name(bodies.back(), leg);
+    const std::string foot_link = find_foot(leg, bodies.back(), settings);
+    leg.name = !settings.name.empty() ? settings.name : foot_link;
     return leg;
   }
 
@@ -754,14 +754,9 @@ class Importer {
     return best;
   }
 
-  std::string leg_name(const MergedBody& tip, const LegModel& leg) const {
-    const std::string& link = foot_link_.empty() ? deepest_link(tip).first : foot_link_;
-    (void)leg;
-    return link;
-  }
-
-  void find_foot(LegModel& leg, const MergedBody& tip, const LegSettings& settings) {
-    foot_link_.clear();
+  // Sets the leg's foot from the leaf body `tip`; returns the link it is on.
+  std::string find_foot(LegModel& leg, const MergedBody& tip, const LegSettings& settings) {
+    std::string foot_link;
     double best = -1;
     for (const auto& [name, frame] : tip.links) {
       if (!settings.foot_link.empty() && name != settings.foot_link) continue;
@@ -774,35 +769,33 @@ class Importer {
           best = centre.norm();
           leg.foot = centre;
           leg.foot_radius = static_cast<const urdf::Sphere&>(*c->geometry).radius;
-          foot_link_ = name;
+          foot_link = name;
         }
       }
     }
     if (settings.foot_radius) leg.foot_radius = *settings.foot_radius;
-    if (best >= 0) return;
+    if (best >= 0) return foot_link;
     std::pair<std::string, Isometry3d> at = deepest_link(tip);
     if (!settings.foot_link.empty()) {
-      bool found = false;
-      for (const auto& link : tip.links) {
-        if (link.first == settings.foot_link) {
-          at = link;
-          found = true;
-        }
-      }
-      if (!found) {
+      const auto named = std::find_if(tip.links.begin(), tip.links.end(), [&](const auto& link) {
+        return link.first == settings.foot_link;
+      });
+      if (named != tip.links.end()) {
+        at = *named;
+      } else {
         error(overlay_.where_legs, "legs.foot_link",
               "link '" + settings.foot_link + "' is not at the end of the leg of joint '" +
                   leg.joints.front().name + "'");
       }
     }
     leg.foot = at.second.translation();
-    foot_link_ = at.first;
     if (!settings.foot_radius) {
       leg.foot_radius = overlay_.foot_radius.value_or(kDefaultFootRadius);
       warn("leg at link '" + at.first + "': no sphere collision, so the foot is the link's " +
            "origin with radius " + std::to_string(leg.foot_radius) +
            " m; set foot_radius in the overlay to change it");
     }
+    return at.first;
   }
 
   void set_stances(std::vector<LegModel>& legs, const Vector3d& centre) {
@@ -931,7 +924,6 @@ class Importer {
   Diagnostics diagnostics_;
   std::vector<std::string> warnings_;
   std::set<std::string> seen_first_joints_, seen_joints_;
-  std::string foot_link_;  // of the leg being built
 };
 
 RobotModel load_urdf(const std::string& path, const YAML::Node& overlay_node,
