@@ -1,5 +1,5 @@
 # libgaitlab_core: plugin API and loader, config, robot model, terrain grid, pipeline.
-# Links Eigen, yaml-cpp, spdlog, nlohmann-json and liburdfdom (with its tinyxml) only.
+# Links Eigen, yaml-cpp, spdlog, nlohmann-json, liburdfdom (with its tinyxml) and assimp only.
 file(GLOB_RECURSE GAITLAB_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(gaitlab_core SHARED ${GAITLAB_CORE_SOURCES})
 add_library(gaitlab::core ALIAS gaitlab_core)
@@ -10,7 +10,8 @@ target_include_directories(gaitlab_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gaitlab_core
   PUBLIC Eigen3::Eigen yaml-cpp
-  PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json urdfdom::urdfdom_model ${CMAKE_DL_LIBS}
+  PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json urdfdom::urdfdom_model assimp::assimp
+          ${CMAKE_DL_LIBS}
           gaitlab_warnings)
 target_compile_definitions(gaitlab_core PRIVATE
   GAITLAB_VERSION="${PROJECT_VERSION}"

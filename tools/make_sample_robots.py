@@ -10,6 +10,7 @@ configs/robots/hexapod_sideways.urdf
                                  turning about x (the PhantomX layout), no overlay
 tests/robots/*.urdf              small robots for the import tests: good ones and one per
                                  refusal of the importer
+tests/robots/meshes/             the meshes tests/robots/biped_mesh.urdf names
 
 Every number is chosen here (rods and boxes of uniform density); nothing is copied from a
 published robot. The reference hexapod's URDF (configs/robots/hexapod.urdf) is not made here:
@@ -55,6 +56,26 @@ def sphere(radius, at=(0, 0, 0)):
 def box(size, at=(0, 0, 0)):
     return (f'    <collision>\n      <origin xyz="{fmt(*at)}"/>\n'
             f'      <geometry><box size="{fmt(*size)}"/></geometry>\n    </collision>\n')
+
+
+def mesh(uri, at=(0, 0, 0), rpy=(0, 0, 0), scale=None, visual=False):
+    element = "visual" if visual else "collision"
+    scaled = f' scale="{fmt(*scale)}"' if scale else ""
+    return (f'    <{element}>\n      <origin xyz="{fmt(*at)}" rpy="{fmt(*rpy)}"/>\n'
+            f'      <geometry><mesh filename="{uri}"{scaled}/></geometry>\n    </{element}>\n')
+
+
+def stl_box(lo, hi):
+    """An ASCII STL of the box from corner `lo` to corner `hi` (twelve triangles)."""
+    corners = [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+    faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    lines = ["solid box"]
+    for a, b, c, d in faces:
+        for tri in ((a, b, c), (a, c, d)):
+            lines += ["  facet normal 0 0 0", "    outer loop"]
+            lines += [f"      vertex {fmt(*corners[i])}" for i in tri]
+            lines += ["    endloop", "  endfacet"]
+    return "\n".join(lines + ["endsolid box"]) + "\n"
 
 
 def joint(name, parent, child, xyz, axis, kind="revolute", lower=None, upper=None, effort=0,
@@ -133,10 +154,12 @@ def hexapod_sideways():
 
 
 def biped_base(extra_leg_joint=None, leg_parts=None, root_inertia=None, mimic=False,
-               prismatic=False, one_joint=False, no_legs=False, nan=False, sphere_feet=True):
+               prismatic=False, one_joint=False, no_legs=False, nan=False, sphere_feet=True,
+               body_collision=None):
     """A small two-legged robot for the import tests, with one thing changed per case."""
     inertia = root_inertia or box_inertia(1.0, 0.2, 0.1, 0.05)
-    parts = [link("body", inertial(1.0, (0, 0, 0), inertia), box((0.2, 0.1, 0.05)))]
+    parts = [link("body", inertial(1.0, (0, 0, 0), inertia),
+                  body_collision or box((0.2, 0.1, 0.05)))]
     if no_legs:
         parts.append(link("mast", inertial(0.1, (0, 0, 0.05), (1e-4, 1e-4, 1e-5))))
         parts.append(joint("mast_fixed", "body", "mast", (0, 0, 0.03), (0, 0, 1), kind="fixed"))
@@ -179,6 +202,17 @@ def test_robots():
                                       "A leg of one joint.")
     out["no_legs.urdf"] = robot("no_legs", biped_base(no_legs=True), "No legs at all.")
     out["nan.urdf"] = robot("nan", biped_base(nan=True), "A NaN in a joint's origin.")
+    # The body's box as a mesh in millimetres, corner at the origin, turned a quarter about z
+    # and shifted by the collision's origin so that its centre is the body's origin. Beside it
+    # an unreadable mesh, and a visual mesh that is not there.
+    out["biped_mesh.urdf"] = robot("biped_mesh", biped_base(body_collision=(
+        mesh("package://gaitlab_test_meshes/body_mm.stl", at=(0.05, -0.1, -0.025),
+             rpy=(0, 0, 1.5707963267948966), scale=(0.001, 0.001, 0.001))
+        + mesh("package://gaitlab_test_meshes/not_a_mesh.stl")
+        + mesh("package://gaitlab_test_meshes/missing.dae", visual=True))),
+        "The body's collision as a mesh (in mm), an unreadable mesh and a missing visual.")
+    out["meshes/body_mm.stl"] = stl_box((0, 0, 0), (200, 100, 50))
+    out["meshes/not_a_mesh.stl"] = "this is not a mesh\n"
     whole = out["biped.urdf"]
     out["truncated.urdf"] = whole[: len(whole) // 2]
     out["not_xml.urdf"] = "this is not XML: a robot file went wrong\n"
@@ -197,7 +231,7 @@ def main():
     (robots / "quadruped.urdf").write_text(quadruped())
     (robots / "hexapod_sideways.urdf").write_text(hexapod_sideways())
     tests = ROOT / "tests" / "robots"
-    tests.mkdir(exist_ok=True)
+    (tests / "meshes").mkdir(parents=True, exist_ok=True)
     for name, text in test_robots().items():
         (tests / name).write_text(text)
     print(f"wrote {robots}/quadruped.urdf, hexapod_sideways.urdf and {len(test_robots())} "

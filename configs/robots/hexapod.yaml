@@ -33,6 +33,8 @@ leg_defaults:
     tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4.0, max_speed: 6.0, damping: 0.01,
             servo_kp: 40, servo_kd: 0.1}
   foot_radius: 0.012
+  # foot_friction (here or in a leg): a factor on the terrain's friction coefficient; 1 unless
+  # given, so the terrain's coefficient is the contact's.
 
 # Mount: the BodyCoxa joint in the body frame; yaw: the leg's neutral direction.
 legs:

@@ -48,9 +48,9 @@ class SlipAnalyser : public gaitlab::Analyser {
       const gaitlab::FootContact& f = s.feet[i];
       const double normal = f.normal_force.norm();
       const bool loaded = f.in_contact && normal >= min_force_;
-      const double mu = friction_ > 0 ? friction_
-                        : terrain_    ? terrain_->friction(f.point.x(), f.point.y())
-                                      : 0.8;
+      // The pair's coefficient, as the backends take it: the terrain's times the foot's factor.
+      const double terrain_mu = terrain_ ? terrain_->friction(f.point.x(), f.point.y()) : 0.8;
+      const double mu = friction_ > 0 ? friction_ : terrain_mu * robot_->leg(i).foot_friction;
       const double ratio = loaded ? f.friction_force.norm() / (mu * normal) : 0.0;
       const double speed = loaded ? f.slip_velocity.norm() : 0.0;
       const bool slipping = loaded && (ratio >= ratio_threshold_ || speed > speed_threshold_);
@@ -159,8 +159,10 @@ constexpr gaitlab::ParamSpec kParams[] = {
                         "tangential speed above which a loaded foot counts as slipping"),
     gaitlab::real_param("min_normal_force", "0.5", 0.0, 1e4, "N",
                         "a foot carrying less is not judged (touchdown and lift-off)"),
-    gaitlab::real_param("friction", "0", 0.0, 10.0, "",
-                        "mu for the ratio; 0: the terrain's friction under the foot"),
+    gaitlab::real_param(
+        "friction", "0", 0.0, 10.0, "",
+        "mu for the ratio; 0: the terrain's friction under the foot times the foot's "
+        "foot_friction"),
     gaitlab::real_param("merge_gap", "0.05", 0.0, 1e3, "s",
                         "slips of one foot less than this apart are one event"),
 };

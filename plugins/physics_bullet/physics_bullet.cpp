@@ -62,7 +62,10 @@ bool terrain_friction_callback(btManifoldPoint& cp, const btCollisionObjectWrapp
         static_cast<const gaitlab::Heightfield*>(w->getCollisionObject()->getUserPointer());
     if (terrain != nullptr && w->getCollisionObject()->getUserIndex() == kTerrainGroup) {
       const btVector3 p = w == a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
-      cp.m_combinedFriction = terrain->friction(p.x(), p.y());
+      // The robot part's friction is its factor (a foot's foot_friction, 1 for the body).
+      const btCollisionObjectWrapper* part = w == a ? b : a;
+      cp.m_combinedFriction =
+          terrain->friction(p.x(), p.y()) * part->getCollisionObject()->getFriction();
       cp.m_combinedRestitution = 0;
     }
   }
@@ -200,11 +203,13 @@ class BulletBackend : public gaitlab::PhysicsBackend {
     shapes_.push_back(std::move(shape));
   }
 
-  void add_collider(int link, std::unique_ptr<btCollisionShape> shape, const btTransform& world) {
+  // `friction`: a factor on the terrain's coefficient (terrain_friction_callback).
+  void add_collider(int link, std::unique_ptr<btCollisionShape> shape, const btTransform& world,
+                    double friction) {
     auto collider = std::make_unique<btMultiBodyLinkCollider>(multibody_.get(), link);
     collider->setCollisionShape(shape.get());
     collider->setWorldTransform(world);
-    collider->setFriction(1.0);  // the terrain's friction decides (terrain_friction_callback)
+    collider->setFriction(friction);
     collider->setRestitution(0.0);
     collider->setUserIndex(kRobotGroup);
     collider->setCollisionFlags(collider->getCollisionFlags() |
@@ -319,7 +324,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
       }
       body_shapes->addChildShape(at, box_shapes_.back().get());
     }
-    add_collider(-1, std::move(body_shapes), base);
+    add_collider(-1, std::move(body_shapes), base, 1.0);
     for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
       auto compound = std::make_unique<btCompoundShape>();
       btTransform at_foot;
@@ -332,7 +337,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
       tr.setIdentity();
       tr.setOrigin(multibody_->localPosToWorld(link, btVector3(0, 0, 0)));
       tr.setRotation(multibody_->getLink(link).m_cachedWorldTransform.getRotation());
-      add_collider(link, std::move(compound), tr);
+      add_collider(link, std::move(compound), tr, robot.leg(leg).foot_friction);
     }
     multibody_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
 

@@ -251,6 +251,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     }
     feet_.assign(robot.leg_count(), gaitlab::FootContact{});
     foot_bodies_.clear();
+    foot_friction_.clear();
     const Eigen::VectorXd q0 =
         setup.initial_q.size() == static_cast<Eigen::Index>(robot.joint_count())
             ? setup.initial_q
@@ -301,6 +302,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
       dGeomSetOffsetPosition(foot, offset.x(), offset.y(), offset.z());
       dGeomSetData(foot, reinterpret_cast<void*>(static_cast<std::intptr_t>(leg)));
       foot_bodies_.push_back(parent);
+      foot_friction_.push_back(lm.foot_friction);
     }
     // At most max_contacts per robot geom (feet and body) against the one terrain geom.
     // Sized once: ODE keeps pointers into these buffers through each step.
@@ -354,7 +356,10 @@ class OdeBackend : public gaitlab::PhysicsBackend {
       Vector3d normal = to_eigen(c.geom.normal);
       const Vector3d position = to_eigen(c.geom.pos);
       c.surface.mode = dContactSoftERP | dContactSoftCFM | (pyramid_ ? dContactApprox1 : 0);
-      c.surface.mu = terrain_->friction(position.x(), position.y());
+      // The pair's coefficient: the terrain's times the foot's factor (1 for the body).
+      const std::intptr_t part = tag(a);
+      c.surface.mu = terrain_->friction(position.x(), position.y()) *
+                     (part >= 0 ? foot_friction_[static_cast<std::size_t>(part)] : 1.0);
       c.surface.soft_erp = contact_erp_;
       c.surface.soft_cfm = contact_cfm_;
       if (contact_count_ >= contact_feedback_.size()) return;  // cannot happen: sized in build
@@ -476,7 +481,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   dBodyID body_ = nullptr;
   Matrix3d body_rotation0_ = Matrix3d::Identity();
   std::vector<Joint> joints_;
-  std::vector<dBodyID> foot_bodies_;  // each leg's last link
+  std::vector<dBodyID> foot_bodies_;   // each leg's last link
+  std::vector<double> foot_friction_;  // each foot's factor on the terrain's friction
   std::vector<dJointFeedback> contact_feedback_;
   std::vector<Contact> contacts_info_;
   std::size_t contact_count_ = 0;

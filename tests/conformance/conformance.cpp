@@ -247,8 +247,7 @@ TEST(Conformance, StandingJointTorquesMatchTheStaticModel) {
 
 // 4. Friction: on a slope below atan(mu) the robot stays; above it slides. The slope is
 //    made by tilting gravity about y (the same physics as tilting the ground).
-double slide_on_slope(double slope) {
-  const RobotModel& robot = kit::reference_hexapod();
+double slide_on_slope(double slope, const RobotModel& robot = kit::reference_hexapod()) {
   const Vector3d gravity(kG * std::sin(slope), 0, -kG * std::cos(slope));
   gaitlab::WorldSetup setup = standing_setup(robot);
   setup.gravity = gravity;
@@ -267,6 +266,22 @@ TEST(Conformance, FrictionHoldsBelowItsAngleAndSlidesAbove) {
   // acceleration g (sin a - mu cos a) = 0.44 m/s^2 moves it ~0.2 m in 1 s; ask for 5 cm.
   EXPECT_LT(std::abs(below), 0.002) << "slid on a slope 2 degrees below atan(mu), m";
   EXPECT_GT(above, 0.05) << "slid on a slope 2 degrees above atan(mu), m";
+}
+
+// A foot's friction factor scales the terrain's coefficient: feet of factor 0.5 on mu 0.8
+// hold and slide about atan(0.4) = 21.8 degrees, where the plain feet (above) hold firm.
+TEST(Conformance, AFootsFrictionFactorScalesTheTerrains) {
+  const RobotModel& reference = kit::reference_hexapod();
+  std::vector<gaitlab::LegModel> legs = reference.legs();
+  for (gaitlab::LegModel& leg : legs) leg.foot_friction = 0.5;
+  const RobotModel half(reference.name(), reference.body(), legs, reference.source_file());
+  const double critical = std::atan(0.5 * 0.8);
+  const double margin = 2.0 * std::numbers::pi / 180;
+  EXPECT_LT(std::abs(slide_on_slope(critical - margin, half)), 0.002)
+      << "slid on a slope 2 degrees below atan(0.5 mu), m";
+  // g (sin a - 0.4 cos a) at 2 degrees above is 0.36 m/s^2: ~0.18 m in 1 s; ask for 5 cm.
+  EXPECT_GT(slide_on_slope(critical + margin, half), 0.05)
+      << "slid on a slope 2 degrees above atan(0.5 mu), m";
 }
 
 // 5. Heightfield: dropped at 100 random places on rough ground, every foot touches the

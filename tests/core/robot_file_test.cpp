@@ -121,5 +121,20 @@ TEST(RobotFile, MissingAndMalformedFilesNameTheFile) {
   EXPECT_THROW(load_robot_file(deep_path), InputError);
 }
 
+// foot_friction: 1 unless given, in leg_defaults for every leg or in a leg for its own foot.
+TEST(RobotFile, FootFrictionFromLegDefaultsOrTheLeg) {
+  std::string text = test::read_file(test::source_path("configs/robots/hexapod.yaml"));
+  const RobotModel plain = load_robot_file(test::source_path("configs/robots/hexapod.yaml"));
+  for (const LegModel& leg : plain.legs()) EXPECT_EQ(leg.foot_friction, 1.0);
+  const std::string radius = "  foot_radius: 0.012\n";
+  ASSERT_NE(text.find(radius), std::string::npos);
+  text.replace(text.find(radius), radius.size(), radius + "  foot_friction: 0.7\n");
+  const std::string l1 = "name: L1,";
+  ASSERT_NE(text.find(l1), std::string::npos);
+  text.replace(text.find(l1), l1.size(), l1 + " foot_friction: 0.3,");
+  const RobotModel r = load_robot_file(write_temp("friction.yaml", text));
+  for (const LegModel& leg : r.legs()) EXPECT_EQ(leg.foot_friction, leg.name == "L1" ? 0.3 : 0.7);
+}
+
 }  // namespace
 }  // namespace gaitlab

@@ -3,6 +3,7 @@
 // names its file, line and what to do.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -189,6 +190,74 @@ TEST(Urdf, WarningsForFeetWithoutSpheresAndRepairedInertias) {
   EXPECT_NEAR(repaired.body().inertial.inertia(0, 0), 0.012 / 3, 1e-15);
   // A xacro namespace on <robot> is what generated URDFs carry: fine.
   EXPECT_EQ(refusal("tests/robots/xacro_namespace_only.urdf"), "");
+}
+
+// A mesh collision on the body is its bounding box, placed by the collision's origin and
+// scaled; an unreadable one and a missing visual are warnings. package:// resolves through
+// the overlay's package_paths, and without them a mesh is a warning too, never a failure.
+TEST(Urdf, AMeshCollisionIsItsBoundingBox) {
+  const std::string meshes = test::source_path("tests/robots/meshes");
+  const RobotModel r =
+      load_robot({test::source_path("tests/robots/biped_mesh.urdf"),
+                  std::make_shared<const YAML::Node>(load_yaml_text(
+                      "{package_paths: {gaitlab_test_meshes: '" + meshes + "'}}", "overlay")),
+                  "overlay"});
+  ASSERT_EQ(r.body().shapes.size(), 1u);
+  const BodyShape& box = r.body().shapes[0];
+  EXPECT_EQ(box.kind, BodyShape::Kind::Box);
+  // 200 x 100 x 50 mm at scale 0.001, its centre (0.1, 0.05, 0.025) turned a quarter about z
+  // to (-0.05, 0.1, 0.025) and shifted by the origin (0.05, -0.1, -0.025): the body's origin,
+  // up to the file's 12 digits of the quarter turn (1.57079632679 rad).
+  EXPECT_LT((box.size - Eigen::Vector3d(0.2, 0.1, 0.05)).cwiseAbs().maxCoeff(), 1e-15);
+  const Eigen::Matrix3d quarter =
+      Eigen::AngleAxisd(1.57079632679, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d centre =
+      Eigen::Vector3d(0.05, -0.1, -0.025) + quarter * Eigen::Vector3d(0.1, 0.05, 0.025);
+  EXPECT_LT((box.position - centre).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT(centre.norm(), 1e-12);
+  EXPECT_LT((box.rotation - quarter).cwiseAbs().maxCoeff(), 1e-15);
+  ASSERT_EQ(r.warnings().size(), 3u);
+  const auto warned = [&](const std::string& text) {
+    return std::any_of(r.warnings().begin(), r.warnings().end(),
+                       [&](const std::string& w) { return w.find(text) != std::string::npos; });
+  };
+  EXPECT_TRUE(
+      warned("mesh collision 'package://gaitlab_test_meshes/body_mm.stl' is taken as "
+             "its bounding box, 0.2 x 0.1 x 0.05 m"));
+  EXPECT_TRUE(
+      warned("mesh collision 'package://gaitlab_test_meshes/not_a_mesh.stl' could not "
+             "be read"));
+  EXPECT_TRUE(warned("visual mesh 'package://gaitlab_test_meshes/missing.dae' not found at " +
+                     meshes + "/missing.dae"));
+  // No package path: every mesh is a warning and the body has no collision left.
+  const RobotModel bare = load("tests/robots/biped_mesh.urdf");
+  EXPECT_TRUE(bare.body().shapes.empty());
+  ASSERT_EQ(bare.warnings().size(), 4u);
+  EXPECT_NE(bare.warnings()[0].find("no package path for it"), std::string::npos)
+      << bare.warnings()[0];
+  EXPECT_NE(bare.warnings()[3].find("the body has no box, cylinder or sphere collision"),
+            std::string::npos)
+      << bare.warnings()[3];
+}
+
+// A foot's friction factor, for all feet or one, from the overlay (and YAML's legs).
+TEST(Urdf, FootFrictionComesFromTheOverlay) {
+  const RobotModel plain = load("tests/robots/biped.urdf");
+  for (const LegModel& leg : plain.legs()) EXPECT_EQ(leg.foot_friction, 1.0);
+  const RobotModel r = load_robot(
+      {test::source_path("tests/robots/biped.urdf"),
+       std::make_shared<const YAML::Node>(load_yaml_text(
+           "{foot_friction: 0.5, legs: [{joint: right_hip, foot_friction: 0.25}]}", "overlay")),
+       "overlay"});
+  ASSERT_EQ(r.leg_count(), 2u);
+  for (const LegModel& leg : r.legs()) {
+    EXPECT_EQ(leg.foot_friction, leg.joints.front().name == "right_hip" ? 0.25 : 0.5) << leg.name;
+  }
+  // The export carries it, so the round trip keeps it.
+  EXPECT_NE(export_overlay(r).find("foot_friction: 0.25"), std::string::npos);
+  EXPECT_NE(refusal("tests/robots/biped.urdf", load_yaml_text("{foot_friction: -1}", "ov.yaml"))
+                .find("overlay:1:17: foot_friction: -1 is below the minimum"),
+            std::string::npos);
 }
 
 TEST(Urdf, EveryRefusedFileNamesItsPlaceAndWhatToDo) {

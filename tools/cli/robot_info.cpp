@@ -38,7 +38,8 @@ std::string robot_info(const RobotModel& robot) {
     out << "  leg " << leg.name << ": " << leg.joint_count() << " joints"
         << (leg.chapter ? " (the chapter's topology: analytic kernels)" : "") << ", mass "
         << format("%.4f", mass) << " kg, foot radius " << format("%.4f", leg.foot_radius)
-        << " m, reach " << format("%.4f", leg_reach(leg)) << " m\n"
+        << " m, foot friction x" << format("%.3g", leg.foot_friction) << ", reach "
+        << format("%.4f", leg_reach(leg)) << " m\n"
         << "    mount [" << format("%.4f", leg.mount.x()) << ", " << format("%.4f", leg.mount.y())
         << ", " << format("%.4f", leg.mount.z()) << "], standing foot [" << format("%.4f", foot.x())
         << ", " << format("%.4f", foot.y()) << ", " << format("%.4f", foot.z())

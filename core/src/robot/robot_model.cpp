@@ -73,6 +73,7 @@ struct LegParts {
   std::optional<std::array<ChapterLink, 3>> links;
   std::optional<std::array<JointModel, 3>> joints;
   std::optional<double> foot_radius;
+  std::optional<double> foot_friction;
 };
 
 LegParts read_leg_parts(YamlMap& map) {
@@ -92,6 +93,9 @@ LegParts read_leg_parts(YamlMap& map) {
     parts.joints = j;
   }
   if (map.has("foot_radius")) parts.foot_radius = map.real("foot_radius", std::nullopt, 1e-6, 100);
+  if (map.has("foot_friction")) {
+    parts.foot_friction = map.real("foot_friction", std::nullopt, 0, kMaxFootFriction);
+  }
   return parts;
 }
 
@@ -282,6 +286,7 @@ RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path) {
       }
       if (links && joints) chapter_chain(leg, *links, *joints);
       if (foot) leg.foot_radius = *foot;
+      leg.foot_friction = own.foot_friction.value_or(default_parts.foot_friction.value_or(1.0));
       leg_map.reject_unknown_keys();
       legs.push_back(std::move(leg));
     }

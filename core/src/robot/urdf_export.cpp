@@ -96,7 +96,9 @@ std::string export_overlay(const RobotModel& robot) {
       << "name: " << robot.name() << "\nlegs:\n";
   for (const LegModel& leg : robot.legs()) {
     out << "  - {joint: " << leg.joints.front().name << ", name: " << leg.name
-        << ", foot_link: " << leg.name << "_foot}\n";
+        << ", foot_link: " << leg.name << "_foot";
+    if (leg.foot_friction != 1) out << ", foot_friction: " << num(leg.foot_friction);
+    out << "}\n";
   }
   out << "stance:\n";
   for (const LegModel& leg : robot.legs()) {

@@ -15,10 +15,12 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <variant>
 
 #include "gaitlab/config/diagnostics.hpp"
 #include "gaitlab/config/yaml_source.hpp"
 #include "gaitlab/robot/kinematics.hpp"
+#include "mesh_bounds.hpp"
 
 namespace gaitlab {
 
@@ -194,6 +196,7 @@ struct LegSettings {
   std::string name;
   std::string foot_link;
   std::optional<double> foot_radius;
+  std::optional<double> foot_friction;
 };
 
 struct Overlay {
@@ -201,6 +204,7 @@ struct Overlay {
   std::string name;
   bool repair_inertia = false;
   std::optional<double> foot_radius;
+  std::optional<double> foot_friction;
   std::map<std::string, std::string> package_paths;  // absolute
   std::set<std::string> fixed_joints;
   std::map<std::string, LegSettings> legs;  // by the leg's first joint
@@ -251,6 +255,7 @@ Overlay read_overlay(const YAML::Node& node, const std::string& file, const std:
   }
   o.repair_inertia = inertia == "repair";
   o.foot_radius = optional_real(top, "foot_radius", 1e-6, 10);
+  o.foot_friction = optional_real(top, "foot_friction", 0, kMaxFootFriction);
   {
     YamlMap paths = top.map("package_paths", false);
     if (paths.is_map()) {
@@ -286,6 +291,7 @@ Overlay read_overlay(const YAML::Node& node, const std::string& file, const std:
         s.name = leg.text("name", std::string()).value_or("");
         s.foot_link = leg.text("foot_link", std::string()).value_or("");
         s.foot_radius = optional_real(leg, "foot_radius", 1e-6, 10);
+        s.foot_friction = optional_real(leg, "foot_friction", 0, kMaxFootFriction);
         leg.reject_unknown_keys();
         o.legs[joint] = s;
       }
@@ -527,7 +533,7 @@ class Importer {
     std::vector<BodyShape> shapes;
     for (const auto& [name, frame] : body.links) {
       const urdf::LinkConstSharedPtr link = model_.getLink(name);
-      check_meshes(*link);
+      check_visual_meshes(*link);
       for (const urdf::CollisionSharedPtr& c : link->collision_array) {
         if (!c || !c->geometry) continue;
         const Isometry3d at = frame * to_isometry(c->origin);
@@ -551,11 +557,14 @@ class Importer {
             s.size = Vector3d(cy.radius, cy.length, 0);
             break;
           }
-          case urdf::Geometry::MESH:
-            warn("link '" + name +
-                 "': a mesh collision is not used (the body collides through its box, "
-                 "cylinder and sphere collisions); give the body one of those");
-            continue;
+          case urdf::Geometry::MESH: {
+            const auto bounds = mesh_box(name, static_cast<const urdf::Mesh&>(*c->geometry));
+            if (!bounds) continue;
+            s.kind = BodyShape::Kind::Box;
+            s.size = bounds->size;
+            s.position = at * bounds->centre;
+            break;
+          }
         }
         shapes.push_back(s);
       }
@@ -568,27 +577,65 @@ class Importer {
     return shapes;
   }
 
-  // Meshes are visuals (for a later replay) only: a missing one is worth a warning.
-  void check_meshes(const urdf::Link& link) {
-    const auto check = [&](const urdf::GeometrySharedPtr& g) {
-      if (!g || g->type != urdf::Geometry::MESH) return;
-      const std::string& file = static_cast<const urdf::Mesh&>(*g).filename;
-      const std::string resolved = resolve_resource(file);
-      std::error_code ec;
-      if (resolved.empty() || !fs::exists(resolved, ec)) {
-        warn("link '" + link.name + "': mesh '" + file + "' not found" +
-             (resolved.empty() ? std::string(" (no package path for it; set package_paths in "
-                                             "the overlay or ROS_PACKAGE_PATH)")
-                               : " at " + resolved) +
-             "; meshes are only visuals, so nothing else changes");
-      }
-    };
+  struct Box {
+    Vector3d centre, size;  // in the collision's frame
+  };
+
+  // A mesh collision on the body is taken as its bounding box (scaled as the URDF says),
+  // with a warning that says so; one that cannot be read is left out, with a warning.
+  std::optional<Box> mesh_box(const std::string& link, const urdf::Mesh& mesh) {
+    const std::string what = "link '" + link + "': mesh collision '" + mesh.filename + "'";
+    if (const std::string missing = mesh_missing(mesh.filename); !missing.empty()) {
+      warn(what + " " + missing + ": not used; the body collides through its other collisions");
+      return std::nullopt;
+    }
+    const auto bounds = read_mesh_bounds(resolve_resource(mesh.filename));
+    if (const auto* why = std::get_if<std::string>(&bounds)) {
+      warn(what + " could not be read (" + *why +
+           "): not used; the body collides through its "
+           "other collisions");
+      return std::nullopt;
+    }
+    const MeshBounds& b = std::get<MeshBounds>(bounds);
+    const Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+    const Box box{scale.cwiseProduct(b.min + b.max) / 2,
+                  scale.cwiseProduct(b.max - b.min).cwiseAbs()};
+    std::ostringstream size;
+    size.precision(4);
+    size << box.size.x() << " x " << box.size.y() << " x " << box.size.z() << " m";
+    if (!(box.size.minCoeff() > 0)) {
+      warn(what + " is flat (" + size.str() +
+           "): not used; the body collides through its "
+           "other collisions");
+      return std::nullopt;
+    }
+    warn(what + " is taken as its bounding box, " + size.str() +
+         " (a box, cylinder or sphere collision says the shape exactly)");
+    return box;
+  }
+
+  // A visual mesh is only ever for a later replay: a missing one is worth a warning.
+  void check_visual_meshes(const urdf::Link& link) {
     for (const urdf::VisualSharedPtr& v : link.visual_array) {
-      if (v) check(v->geometry);
+      if (!v || !v->geometry || v->geometry->type != urdf::Geometry::MESH) continue;
+      const std::string& file = static_cast<const urdf::Mesh&>(*v->geometry).filename;
+      const std::string missing = mesh_missing(file);
+      if (!missing.empty()) {
+        warn("link '" + link.name + "': visual mesh '" + file + "' " + missing +
+             "; visuals are not simulated, so nothing else changes");
+      }
     }
-    for (const urdf::CollisionSharedPtr& c : link.collision_array) {
-      if (c) check(c->geometry);
+  }
+
+  // Why a mesh cannot be found ("" when it can).
+  std::string mesh_missing(const std::string& uri) const {
+    const std::string resolved = resolve_resource(uri);
+    if (resolved.empty()) {
+      return "not found (no package path for it; set package_paths in the overlay or "
+             "ROS_PACKAGE_PATH)";
     }
+    std::error_code ec;
+    return fs::exists(resolved, ec) ? "" : "not found at " + resolved;
   }
 
   std::string resolve_resource(const std::string& uri) const {
@@ -756,6 +803,7 @@ class Importer {
 
   // Sets the leg's foot from the leaf body `tip`; returns the link it is on.
   std::string find_foot(LegModel& leg, const MergedBody& tip, const LegSettings& settings) {
+    leg.foot_friction = settings.foot_friction.value_or(overlay_.foot_friction.value_or(1.0));
     std::string foot_link;
     double best = -1;
     for (const auto& [name, frame] : tip.links) {

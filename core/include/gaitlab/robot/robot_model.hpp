@@ -56,6 +56,9 @@ struct ChapterLeg {
   double coxa = 0, femur = 0, tibia = 0;  // m
 };
 
+// The largest foot friction factor a robot file may give (terrains cap their coefficient at 10).
+inline constexpr double kMaxFootFriction = 10;
+
 struct LegModel {
   std::string name;                                              // "L1", "front_left", ...
   Eigen::Vector3d mount{0, 0, 0};                                // m, leg frame in body frame
@@ -63,8 +66,11 @@ struct LegModel {
   std::vector<JointModel> joints;                                // proximal to distal
   Eigen::Vector3d foot{0, 0, 0};  // m, foot sphere's centre in the last link's frame
   double foot_radius = 0;         // m
-  LegVector stance;               // rad, the standing posture
-  Eigen::Index first_joint = 0;   // this leg's first entry in the robot's joint vectors
+  // A factor on the terrain's friction coefficient under this foot: a contact's coefficient
+  // is terrain x foot (the product, as Bullet combines materials); 1 keeps the terrain's.
+  double foot_friction = 1;
+  LegVector stance;              // rad, the standing posture
+  Eigen::Index first_joint = 0;  // this leg's first entry in the robot's joint vectors
   // Set when the chain has the chapter's topology: the analytic kernels then apply.
   std::optional<ChapterLeg> chapter;
 
