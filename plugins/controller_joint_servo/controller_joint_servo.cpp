@@ -1,7 +1,7 @@
 // controller.joint_servo: the chapter's "forward dynamics mode": the joints follow the
 // motion profile (angle and rate) through the physics backend's position servo, and the
-// joint sensors record the torque it took. Counts the commands whose target lies outside a
-// joint's limits (the backend's servo holds the limit instead).
+// joint sensors record the torque it took. Counts the joint targets that lie outside their
+// joint's limits (the backend's servo holds the limit instead): `outside_limits`.
 #include "gaitlab/plugin/export.hpp"
 
 namespace {
@@ -19,6 +19,10 @@ class JointServo : public gaitlab::Controller {
                gaitlab::JointCommand& out) override {
     out.mode = gaitlab::JointCommand::Mode::PositionServo;
     out.target_position = desired.q;
+    for (Eigen::Index j = 0; j < desired.q.size(); ++j) {
+      const gaitlab::JointModel& joint = robot_->joint(static_cast<std::size_t>(j));
+      if (desired.q[j] < joint.lower || desired.q[j] > joint.upper) ++outside_limits_;
+    }
     if (feed_rate_) {
       out.target_velocity = desired.qd;
     } else {
@@ -28,13 +32,15 @@ class JointServo : public gaitlab::Controller {
   }
 
   gaitlab::SummarySection summary() const override {
-    return {{"commands", commands_}, {"feed_rate", feed_rate_}};
+    return {
+        {"commands", commands_}, {"feed_rate", feed_rate_}, {"outside_limits", outside_limits_}};
   }
 
  private:
   bool feed_rate_;
   const gaitlab::RobotModel* robot_ = nullptr;
   std::int64_t commands_ = 0;
+  std::int64_t outside_limits_ = 0;  // joint targets beyond their limits, over all commands
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {

@@ -107,6 +107,36 @@ TEST(SlipAnalyser, AFootDraggedInItsPlannedSwingIsNotAStanceSlip) {
   EXPECT_NEAR(number(out.summary, "legs.R1.stance_slip_share"), 0.0, 1e-12);
 }
 
+// The margin by hand: distances to the edges of triangles, squares, segments and points,
+// on and off the support (the analyser below uses this function).
+TEST(StabilityMargin, IsTheDistanceToTheSupportPolygonsNearestEdge) {
+  using V = Eigen::Vector2d;
+  const auto margin = [](std::vector<V> support, V com) {
+    return static_stability_margin(support, com);
+  };
+  const std::vector<V> triangle = {{0, 0}, {2, 0}, {0, 2}};
+  EXPECT_NEAR(margin(triangle, {0.5, 0.5}), 0.5, 1e-15);  // legs 0.5, hypotenuse 1/sqrt(2)
+  EXPECT_NEAR(margin(triangle, {0.2, 0.5}), 0.2, 1e-15);
+  EXPECT_NEAR(margin(triangle, {0.8, 0.8}), 0.4 / std::sqrt(2.0), 1e-15);  // (2 - 1.6) / sqrt 2
+  EXPECT_NEAR(margin(triangle, {1, 0}), 0.0, 1e-15);                       // on an edge
+  EXPECT_NEAR(margin(triangle, {1, -0.3}), -0.3, 1e-15);                   // below the base
+  EXPECT_NEAR(margin(triangle, {3, 0}), -1.0, 1e-15);                      // past a corner
+  EXPECT_NEAR(margin(triangle, {-1, -1}), -std::sqrt(2.0), 1e-15);         // diagonal to (0, 0)
+  // Four feet in any order, one repeated: the square's hull.
+  const std::vector<V> square = {{2, 2}, {0, 0}, {2, 0}, {0, 2}, {2, 0}};
+  EXPECT_NEAR(margin(square, {1, 1}), 1.0, 1e-15);
+  EXPECT_NEAR(margin(square, {1.5, 1}), 0.5, 1e-15);
+  EXPECT_NEAR(margin(square, {1, 2.25}), -0.25, 1e-15);
+  // A foot inside the others' triangle does not count.
+  EXPECT_NEAR(margin({{0, 0}, {2, 0}, {0, 2}, {0.4, 0.4}}, {0.5, 0.5}), 0.5, 1e-15);
+  // No polygon: minus the distance to the segment or the point.
+  EXPECT_NEAR(margin({{0, 0}, {2, 0}}, {1, 3}), -3.0, 1e-15);
+  EXPECT_NEAR(margin({{0, 0}, {2, 0}}, {3, 0}), -1.0, 1e-15);
+  EXPECT_NEAR(margin({{0, 0}, {2, 0}}, {1, 0}), 0.0, 1e-15);
+  EXPECT_NEAR(margin({{0, 0}, {1, 0}, {2, 0}}, {1, 1}), -1.0, 1e-15);  // collinear feet
+  EXPECT_NEAR(margin({{1, 1}}, {4, 5}), -5.0, 1e-15);
+}
+
 TEST(StabilityAnalyser, MarginOverAndOffTheSupport) {
   const RobotModel& robot = kit::reference_hexapod();
   auto states = standing(10);

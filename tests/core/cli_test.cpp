@@ -3,12 +3,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/plugin/loader.hpp"
+#include "gaitlab/plugin/terrain_source.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -148,10 +153,43 @@ std::string indented(const std::string& text) {
 // `terrain convert` writes a heightmap and a sidecar stage that loads back to the same
 // terrain: exactly (to 9 digits) through .asc, mask included; within one gray level through
 // a 16-bit .png.
+// The terrain of a config's terrain stage, made in this process.
+Heightfield terrain_of(const std::string& config) {
+  const PipelineConfig c = load_pipeline_config(config, {}, default_plugin_folders());
+  return create_plugin<TerrainSource>(c.terrain->module, c.terrain->params)->produce({c.task.seed});
+}
+
+// Cell by cell: the same grid, heights within `tolerance`, the same measured mask.
+void expect_same_cells(const Heightfield& a, const Heightfield& b, double tolerance, bool mask,
+                       const std::string& what) {
+  ASSERT_EQ(a.nx(), b.nx()) << what;
+  ASSERT_EQ(a.ny(), b.ny()) << what;
+  EXPECT_NEAR(a.resolution(), b.resolution(), 1e-12) << what;
+  EXPECT_NEAR((a.origin() - b.origin()).norm(), 0.0, 1e-9) << what;
+  double worst = 0;
+  int mask_mismatches = 0;
+  for (int iy = 0; iy < a.ny(); ++iy) {
+    for (int ix = 0; ix < a.nx(); ++ix) {
+      worst = std::max(worst, std::abs(a.at(ix, iy) - b.at(ix, iy)));
+      if (a.measured_at(ix, iy) != b.measured_at(ix, iy)) ++mask_mismatches;
+    }
+  }
+  EXPECT_LE(worst, tolerance) << what << ": the largest height difference of a cell, m";
+  if (mask) {
+    EXPECT_EQ(mask_mismatches, 0) << what << ": cells measured in one, filled in the other";
+  }
+}
+
 TEST(Cli, TerrainConvertRoundTrips) {
   const auto dir = test::fresh_temp_folder("convert");
   const std::string room = test::source_path("terrains/steps_room.bt");
   const std::string before = gaitlab_cli("terrain info " + room).out;
+  // The scan itself, as `terrain info` reads it: the octomap plugin on its defaults.
+  const std::string room_config = (dir / "room.config.yaml").string();
+  std::ofstream(room_config) << "robot: " << test::source_path("configs/robots/hexapod.yaml")
+                             << "\nterrain: {type: terrain.octomap, params: {file: '" << room
+                             << "'}}\n";
+  const Heightfield scan = terrain_of(room_config);
   for (const char* name : {"room.asc", "room.png"}) {
     const std::string out = (dir / name).string();
     const Result r = gaitlab_cli("terrain convert " + room + " " + out);
@@ -171,8 +209,15 @@ TEST(Cli, TerrainConvertRoundTrips) {
     };
     for (const char* key : {"size:", "resolution:", "height:", "roughness:"})
       EXPECT_EQ(line(after, key), line(before, key)) << name << "\n" << after;
+    const Heightfield back = terrain_of(config);
     if (std::string(name) == "room.asc") {
       EXPECT_EQ(line(after, "filled:"), line(before, "filled:"));
+      // %.9g of heights under 10 m: within 5e-9 m.
+      expect_same_cells(scan, back, 5e-9 * std::max(1.0, scan.max_height()), true, name);
+    } else {
+      // 16 bits over the height range, rounded to the nearest level: half a level at most.
+      const double level = (scan.max_height() - scan.min_height()) / 65535;
+      expect_same_cells(scan, back, 0.5 * level + 1e-12, false, name);
     }
   }
   const Result bad = gaitlab_cli("terrain convert " + room + " " + (dir / "room.tif").string());

@@ -4,9 +4,12 @@
 // short simulated walk arrives.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
@@ -85,13 +88,82 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsClampedAndReported) {
   const Heightfield pit(n, n, 0.02, {-1, -1}, h, 0.8);
   WalkingPlanner planner(robot, gait.get(), {{0, 0}, {0.9, 0}}, pit, {});
   MotionPlan p;
-  bool unreachable = false;
+  int unreachable_steps = 0;
+  double worst_excess = 0;  // rad beyond a joint limit, over every target
   for (int i = 0; i <= 8000; ++i) {
     planner.plan(i * 1e-3, i == 0 ? 0.0 : 1e-3, nullptr, p);
     ASSERT_TRUE(p.targets.q.allFinite() && p.targets.qd.allFinite() && p.targets.qdd.allFinite());
+    bool unreachable = false;
     for (const IkResult& ik : p.ik) unreachable |= !ik.ok();
+    unreachable_steps += unreachable ? 1 : 0;
+    for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+      const JointModel& jm = robot.joint(j);
+      const double q = p.targets.q[static_cast<Eigen::Index>(j)];
+      worst_excess = std::max({worst_excess, q - jm.upper, jm.lower - q});
+    }
   }
-  EXPECT_TRUE(unreachable);
+  // Clamped: the pit is out of reach for the legs over it, and no target leaves the limits.
+  EXPECT_GT(unreachable_steps, 100);
+  EXPECT_LE(worst_excess, 0.0) << "rad beyond a joint limit";
+}
+
+// End to end, the same pit in a kinematic run: each leg's loss of reach is an `unreachable`
+// event in events.csv, and the recorded joint angles stay within the limits.
+TEST(WalkingPlanner, AnUnreachableFootholdIsAnEventOfTheRun) {
+  const fs::path dir = test::fresh_temp_folder("pit_walk");
+  {
+    std::ofstream asc(dir / "pit.asc");
+    asc << "ncols 101\nnrows 101\nxllcorner -1\nyllcorner -1\ncellsize 0.02\n"
+           "NODATA_value -9999\n";
+    for (int row = 0; row < 101; ++row) {
+      for (int ix = 0; ix < 101; ++ix) asc << (ix >= 60 ? "-0.4 " : "0 ");
+      asc << "\n";
+    }
+  }
+  std::ofstream(dir / "pit.yaml") << "robot: " << test::source_path("configs/robots/hexapod.yaml")
+                                  << "\nterrain: {type: terrain.heightmap, params: {file: "
+                                  << (dir / "pit.asc").string() << "}}\n"
+                                  << "gait: {type: gait.tripod}\n"
+                                     "task: {waypoints: [[0, 0], [0.9, 0]], duration: 8}\n";
+  const PipelineConfig c =
+      load_pipeline_config((dir / "pit.yaml").string(), {}, default_plugin_folders());
+  ASSERT_FALSE(c.physics);
+  const fs::path out = dir / "run";
+  run_pipeline(c, {out.string()});
+  const std::string events = test::read_file(out / "events.csv");
+  EXPECT_NE(events.find(",unreachable,"), std::string::npos) << events;
+  // The angles as recorded, against each joint's limits.
+  std::istringstream csv(test::read_file(out / "timeseries.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  const RobotModel& robot = kit::reference_hexapod();
+  std::vector<int> columns;
+  {
+    std::istringstream names(header);
+    std::string name;
+    for (int k = 0; std::getline(names, name, ','); ++k) {
+      for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+        if (name == robot.joint(j).name + "_q_desired[rad]") columns.push_back(k);
+      }
+    }
+  }
+  ASSERT_EQ(columns.size(), robot.joint_count()) << header;
+  double worst_excess = 0;
+  int rows = 0;
+  while (std::getline(csv, row)) {
+    std::vector<double> values;
+    std::istringstream cells(row);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) values.push_back(std::stod(cell));
+    for (std::size_t j = 0; j < columns.size(); ++j) {
+      const double q = values.at(static_cast<std::size_t>(columns[j]));
+      worst_excess = std::max({worst_excess, q - robot.joint(j).upper, robot.joint(j).lower - q});
+    }
+    ++rows;
+  }
+  EXPECT_GT(rows, 100);
+  EXPECT_LE(worst_excess, 0.0) << "rad beyond a joint limit in timeseries.csv";
+  fs::remove_all(dir);
 }
 
 TEST(Walking, AShortSimulatedWalkArrives) {

@@ -24,7 +24,11 @@ echo "$listing"
 grep -q "gait.tetrapod" <<<"$listing"
 # The installed gaitlab finds its built-ins in the prefix, never in the build tree.
 grep -q "$work/prefix/lib/gaitlab/plugins/gaitlab-gait-wave.so" <<<"$listing"
-! grep -q "$build/lib" <<<"$listing"
+# (An `if`, not `! grep`: set -e does not stop on a negated command, so `! grep` never fails.)
+if grep -q "$build/lib" <<<"$listing"; then
+  echo "downstream test: the installed gaitlab lists plugins from the build tree $build/lib" >&2
+  exit 1
+fi
 "$gaitlab" plugins describe gait.tetrapod | grep -q "cycle_time (real, s)  default: 1.5"
 
 sed "s|@ROBOT@|$work/prefix/share/gaitlab/configs/robots/hexapod.yaml|" \

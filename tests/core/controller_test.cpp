@@ -1,0 +1,158 @@
+// The two controllers on fixed states with hand-computed answers (every build, sanitizers
+// included): computed torque's law (eq. 49-51) on a planar two-link leg whose M and G are
+// written out by hand, its clamping and counts; the joint servo's targets and its count of
+// targets beyond the limits.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+#include "gaitlab/plugin/controller.hpp"
+#include "gaitlab/robot/dynamics.hpp"
+#include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/robot/robot_state.hpp"
+#include "gaitlab/testing/plugin_test_kit.hpp"
+
+namespace gaitlab {
+namespace {
+
+namespace kit = gaitlab::testing;
+
+// Two legs, each a planar arm of two joints about z: link 1 (1 kg, centre 0.1 m out,
+// Izz 0.01) to joint 2 at 0.2 m, link 2 (0.5 kg, centre 0.1 m out, Izz 0.002). At q = 0, with
+// the links along x, by hand:
+//   M11 = Izz1 + m1 c1^2 + Izz2 + m2 (l1 + c2)^2 = 0.01 + 0.01 + 0.002 + 0.045 = 0.067
+//   M12 = Izz2 + m2 (c2^2 + l1 c2)               = 0.002 + 0.015             = 0.017
+//   M22 = Izz2 + m2 c2^2                         = 0.002 + 0.005             = 0.007
+// and with gravity along the arm's plane (-y), G = g (m1 c1 + m2 (l1 + c2), m2 c2).
+RobotModel planar_arms(double max_torque_1 = 10) {
+  std::vector<LegModel> legs;
+  for (const char* name : {"left", "right"}) {
+    LegModel leg;
+    leg.name = name;
+    leg.mount = {0, std::string(name) == "left" ? 0.1 : -0.1, 0};
+    for (int j = 0; j < 2; ++j) {
+      JointModel joint;
+      joint.name = std::string(name) + (j == 0 ? "_shoulder" : "_elbow");
+      joint.origin = j == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0.2, 0, 0);
+      joint.axis = Eigen::Vector3d::UnitZ();
+      joint.lower = -1;
+      joint.upper = 1;
+      joint.max_torque = j == 0 ? max_torque_1 : 10;
+      joint.max_speed = 10;
+      joint.link.mass = j == 0 ? 1.0 : 0.5;
+      joint.link.com = {0.1, 0, 0};
+      joint.link.inertia = Eigen::Vector3d(1e-4, 1e-4, j == 0 ? 0.01 : 0.002).asDiagonal();
+      leg.joints.push_back(joint);
+    }
+    leg.foot = {0.2, 0, 0};
+    leg.foot_radius = 0.01;
+    leg.stance = LegVector::Zero(2);
+    legs.push_back(leg);
+  }
+  BodyModel body;
+  body.inertial.mass = 1;
+  body.inertial.inertia = Eigen::Matrix3d::Identity() * 0.01;
+  return RobotModel("planar_arms", body, legs, "controller_test");
+}
+
+std::shared_ptr<const PluginModule> controller_module(const std::string& name) {
+  return kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-controller-" + name +
+                          ".so");
+}
+
+double summary_number(const SummarySection& s, const std::string& key) {
+  const auto it = s.find(key);
+  if (it == s.end()) throw std::runtime_error("no summary key " + key);
+  if (const auto* d = std::get_if<double>(&it->second)) return *d;
+  return static_cast<double>(std::get<std::int64_t>(it->second));
+}
+
+JointTargets targets(const Eigen::Vector4d& q, const Eigen::Vector4d& qd,
+                     const Eigen::Vector4d& qdd) {
+  return {q, qd, qdd};
+}
+
+TEST(ComputedTorque, IsMassMatrixTimesTheCorrectedAccelerationByHand) {
+  const RobotModel robot = planar_arms();
+  auto c = kit::create<Controller>(controller_module("computed_torque"), "{kp: 100, kd: 10}");
+  c->prepare(robot);
+  RobotState s(robot);  // q = 0, qd = 0, body level: gravity along z, normal to the arms
+  // e = q - q_d = (-0.1, 0.2), e' = (-0.5, 0), qdd_d = (1, 2):
+  // qdd_d - kd e' - kp e = (1 + 5 + 10, 2 - 0 - 20) = (16, -18);
+  // tau = M (16, -18) = (0.067 * 16 - 0.017 * 18, 0.017 * 16 - 0.007 * 18) = (0.766, 0.146).
+  const JointCommand out =
+      kit::command_for(*c, s, targets({0.1, -0.2, 0.1, -0.2}, {0.5, 0, 0.5, 0}, {1, 2, 1, 2}));
+  ASSERT_EQ(out.mode, JointCommand::Mode::Torque);
+  ASSERT_EQ(out.torque.size(), 4);
+  for (int leg = 0; leg < 2; ++leg) {
+    EXPECT_NEAR(out.torque[2 * leg], 0.766, 1e-12) << leg;
+    EXPECT_NEAR(out.torque[2 * leg + 1], 0.146, 1e-12) << leg;
+  }
+  EXPECT_EQ(summary_number(c->summary(), "clamped_total"), 0);
+  EXPECT_EQ(summary_number(c->summary(), "commands"), 1);
+}
+
+TEST(ComputedTorque, HoldsTheWeightAlongTheMeasuredAttitude) {
+  const RobotModel robot = planar_arms();
+  auto c = kit::create<Controller>(controller_module("computed_torque"), "{kp: 100, kd: 10}");
+  c->prepare(robot);
+  RobotState s(robot);
+  // Rolled a quarter turn about x: the body's y axis points up, so gravity pulls along -y,
+  // in the arms' plane. At the target, at rest: tau = G = g (0.1 + 0.15, 0.05).
+  s.body.orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()));
+  const JointCommand out = kit::command_for(
+      *c, s, targets(Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero()));
+  const double g = kStandardGravity;
+  for (int leg = 0; leg < 2; ++leg) {
+    EXPECT_NEAR(out.torque[2 * leg], g * 0.25, 1e-12) << leg;
+    EXPECT_NEAR(out.torque[2 * leg + 1], g * 0.05, 1e-12) << leg;
+  }
+}
+
+TEST(ComputedTorque, ClampsToThePeakTorqueAndCountsEachClamping) {
+  const RobotModel robot = planar_arms(/*max_torque_1=*/0.5);
+  auto c = kit::create<Controller>(controller_module("computed_torque"), "{kp: 100, kd: 10}");
+  c->prepare(robot);
+  const RobotState s(robot);
+  const JointTargets t = targets({0.1, -0.2, -0.1, 0.2}, {0.5, 0, -0.5, 0}, {1, 2, -1, -2});
+  JointCommand out;
+  for (int k = 0; k < 3; ++k) out = kit::command_for(*c, s, t);
+  // The shoulders want +-0.766 N m of their 0.5; the elbows' +-0.146 pass.
+  EXPECT_EQ(out.torque[0], 0.5);
+  EXPECT_EQ(out.torque[2], -0.5);
+  EXPECT_NEAR(out.torque[1], 0.146, 1e-12);
+  EXPECT_NEAR(out.torque[3], -0.146, 1e-12);
+  const SummarySection sum = c->summary();
+  EXPECT_EQ(summary_number(sum, "clamped.left_shoulder"), 3);
+  EXPECT_EQ(summary_number(sum, "clamped.right_shoulder"), 3);
+  EXPECT_EQ(summary_number(sum, "clamped.left_elbow"), 0);
+  EXPECT_EQ(summary_number(sum, "clamped_total"), 6);
+  EXPECT_EQ(summary_number(sum, "commands"), 3);
+  EXPECT_NEAR(summary_number(sum, "clamped_share"), 6.0 / 12.0, 1e-15);
+}
+
+TEST(JointServo, SendsTheTargetsAndCountsThoseBeyondTheLimits) {
+  const RobotModel robot = planar_arms();  // limits -1..1 rad
+  auto c = kit::create<Controller>(controller_module("joint_servo"));
+  c->prepare(robot);
+  const RobotState s(robot);
+  const JointTargets t = targets({0.3, -1.5, 0.9, 1.2}, {0.1, 0.2, 0.3, 0.4}, {9, 9, 9, 9});
+  const JointCommand out = kit::command_for(*c, s, t);
+  ASSERT_EQ(out.mode, JointCommand::Mode::PositionServo);
+  EXPECT_EQ(out.target_position, t.q);
+  EXPECT_EQ(out.target_velocity, t.qd);
+  kit::command_for(*c, s, t);
+  // -1.5 and 1.2 lie beyond +-1: two joints, in each of two commands.
+  EXPECT_EQ(summary_number(c->summary(), "outside_limits"), 4);
+  EXPECT_EQ(summary_number(c->summary(), "commands"), 2);
+  // Without the rate fed forward, the servo's target rate is zero.
+  auto no_rate = kit::create<Controller>(controller_module("joint_servo"), "{feed_rate: false}");
+  no_rate->prepare(robot);
+  EXPECT_EQ(kit::command_for(*no_rate, s, t).target_velocity, Eigen::Vector4d::Zero().eval());
+}
+
+}  // namespace
+}  // namespace gaitlab
