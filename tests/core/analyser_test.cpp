@@ -5,6 +5,7 @@
 // frequency response.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -105,6 +106,47 @@ TEST(SlipAnalyser, AFootDraggedInItsPlannedSwingIsNotAStanceSlip) {
   // Planned stance 0 to 0.5 s, loaded throughout: 0.1 s of 0.5 s slipping.
   EXPECT_NEAR(number(out.summary, "legs.L1.stance_slip_share"), 0.1 / 0.5, 5e-3);
   EXPECT_NEAR(number(out.summary, "legs.R1.stance_slip_share"), 0.0, 1e-12);
+}
+
+// A prescribed track with figures worked out by hand: the body (so the centre of gravity,
+// the standing hexapod's being over its body origin) moves along x at 0.1 m/s for 20 s,
+// sampled every 10 ms, and stands 4 cm to the left of the line from 5 s to 10 s.
+TEST(TrajectoryAnalyser, APrescribedTrackHasItsFiguresByHand) {
+  const RobotModel& robot = kit::reference_hexapod();
+  const Eigen::Vector3d offset =
+      robot_centre_of_mass(robot, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(),
+                           kit::standing_state(robot).q);
+  ASSERT_LT(offset.head<2>().norm(), 1e-12);  // symmetric: the track is the body's
+  std::vector<RobotState> states;
+  for (int i = 0; i <= 2000; ++i) {
+    RobotState s = kit::standing_state(robot, i * 0.01);
+    // Half a millimetre ahead, so that arrival (within 0.1 m of (2, 0)) falls between
+    // samples: at t = 19.00 s the goal is 0.0995 m away, at 18.99 s 0.1005 m.
+    s.body.position.x() = 0.1 * s.time + 0.0005;
+    s.body.position.y() = (i >= 500 && i < 1000) ? 0.04 : 0.0;
+    states.push_back(s);
+  }
+  auto a = analyser("trajectory", "{arrival_tolerance: 0.1}");
+  const auto out = kit::run_analyser(*a, robot, states, {{0, 0}, {2, 0}});
+  // Each 10 ms step is 1 mm along x; the two steps onto and off the side line are
+  // sqrt(1 mm^2 + 40 mm^2) instead.
+  const double jump = std::hypot(0.001, 0.04);
+  EXPECT_NEAR(number(out.summary, "distance_travelled"), 2.0 - 2 * 0.001 + 2 * jump, 1e-9);
+  EXPECT_TRUE(std::get<bool>(out.summary.at("arrived")));
+  EXPECT_NEAR(number(out.summary, "arrival_time"), 19.0, 1e-9);
+  // Mean speed up to arrival: (1.9 m along x, with the two jumps) over 19 s.
+  EXPECT_NEAR(number(out.summary, "mean_speed"), (1.9 - 2 * 0.001 + 2 * jump) / 19.0, 1e-9);
+  EXPECT_NEAR(number(out.summary, "max_lateral_deviation"), 0.04, 1e-12);
+  // 500 samples 4 cm off, and the last (x = 2.0005 m) 0.5 mm past the line's end: the
+  // deviation is the distance from the polyline, so from its end point there.
+  EXPECT_NEAR(number(out.summary, "rms_lateral_deviation"),
+              std::sqrt((500 * 0.04 * 0.04 + 0.0005 * 0.0005) / 2001.0), 1e-12);
+  EXPECT_NEAR(number(out.summary, "distance_to_goal"), 0.0005, 1e-9);
+  // Left of the line is positive: the recorded deviation at 7 s.
+  const auto column = std::find(out.channels.begin(), out.channels.end(), "lateral_deviation[m]");
+  ASSERT_NE(column, out.channels.end());
+  EXPECT_NEAR(out.rows[700][static_cast<std::size_t>(column - out.channels.begin())], 0.04,
+              1e-12);
 }
 
 // The margin by hand: distances to the edges of triangles, squares, segments and points,
