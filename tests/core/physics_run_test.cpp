@@ -4,12 +4,16 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <yaml-cpp/yaml.h>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gaitlab/robot/dynamics.hpp"
+#include "gaitlab/robot/robot_model.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -75,8 +79,11 @@ TEST(PhysicsRun, OneLineSwitchesTheBackendAndEveryStreamIsRecorded) {
       EXPECT_TRUE(row.count(std::string(leg) + "_femur_torque[N m]")) << backend;
       EXPECT_TRUE(row.count(std::string(leg) + "_slip_speed[m/s]")) << backend;
     }
-    // One instant of a standing robot: the weight, 2.64 kg * g, within the settling noise.
-    EXPECT_NEAR(normal, 2.64 * 9.80665, 0.05 * 2.64 * 9.80665) << backend;
+    // One instant of a standing robot: its weight, within the settling noise.
+    const double weight =
+        load_robot_file(test::source_path("configs/robots/hexapod.yaml")).total_mass() *
+        kStandardGravity;
+    EXPECT_NEAR(normal, weight, 0.05 * weight) << backend;
     EXPECT_NEAR(row.at("roll[rad]"), 0.0, 1e-3) << backend;
   }
 }
@@ -122,8 +129,34 @@ TEST(PhysicsRun, ADivergingRunStopsWithTheStepTimeAndQuantityAndKeepsItsRecord) 
   const std::string csv = read(s.dir / "run" / "timeseries.csv");
   EXPECT_EQ(csv.find("nan"), std::string::npos);
   EXPECT_EQ(csv.find("inf"), std::string::npos);
-  EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 1)
-      << "the rows before the divergence are kept";
+  // The rows before the divergence are kept, whole and finite, up to the last recorded
+  // moment before it: the last row's time is within one record interval of where it stopped.
+  std::istringstream lines(csv);
+  std::string header, line;
+  std::getline(lines, header);
+  const auto fields = std::count(header.begin(), header.end(), ',') + 1;
+  int rows = 0;
+  double last_time = -1;
+  while (std::getline(lines, line)) {
+    ASSERT_EQ(std::count(line.begin(), line.end(), ',') + 1, fields) << "row " << rows;
+    std::istringstream cells(line);
+    std::string cell;
+    for (int k = 0; std::getline(cells, cell, ','); ++k) {
+      const double v = std::stod(cell);
+      ASSERT_TRUE(std::isfinite(v)) << "row " << rows << " column " << k;
+      if (k == 0) last_time = v;
+    }
+    ++rows;
+  }
+  const double stopped = summary["run"]["sim_time"].get<double>();
+  const double interval =
+      1.0 /
+      YAML::LoadFile((s.dir / "run" / "config.resolved.yaml").string())["output"]["record_rate"]
+          .as<double>();
+  EXPECT_GE(rows, 2) << "the rows before the divergence are kept";
+  EXPECT_LE(last_time, stopped + 1e-9);
+  const double timestep = summary["run"]["timestep"].get<double>();
+  EXPECT_GT(last_time, stopped - interval - timestep - 1e-9) << "stopped at " << stopped;
   EXPECT_NE(read(s.dir / "run" / "events.csv").find("divergence"), std::string::npos);
 }
 

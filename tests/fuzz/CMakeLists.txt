@@ -14,9 +14,13 @@ target_compile_definitions(gaitlab_fuzz_target_lib PRIVATE
 add_executable(gaitlab_fuzz_replay replay.cpp)
 target_link_libraries(gaitlab_fuzz_replay PRIVATE gaitlab_fuzz_target_lib gaitlab_warnings)
 add_dependencies(gaitlab_fuzz_replay ${GAITLAB_FUZZ_PLUGINS})
+# Several kept inputs were timeouts (libFuzzer's -timeout=10 per input): replayed, a slow
+# one fails by the ctest TIMEOUT instead of hanging the suite. Each replay takes under a
+# second in the sanitizer build; 60 s is a bound no fixed input comes near.
 foreach(t ${GAITLAB_FUZZ_TARGET_NAMES})
   add_test(NAME fuzz_replay_${t} COMMAND gaitlab_fuzz_replay ${t}
     ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
+  set_tests_properties(fuzz_replay_${t} PROPERTIES TIMEOUT 60)
 endforeach()
 
 if(GAITLAB_FUZZ)

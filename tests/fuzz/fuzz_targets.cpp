@@ -54,10 +54,16 @@ void terrain(const char* module, const std::string& extension, const std::uint8_
   if (!d.empty()) std::abort();  // the target's own params are wrong: not a finding
   try {
     const Heightfield h = create_plugin<TerrainSource>(m, p)->produce({0});
-    // A terrain that loads has finite heights everywhere: the physics and planner trust it.
-    if (!std::isfinite(h.min_height()) || !std::isfinite(h.max_height()) || h.nx() < 1 ||
-        h.ny() < 1) {
+    // A terrain that loads has finite heights and frictions in every cell (not only at its
+    // extremes): the physics and planner trust it.
+    if (h.nx() < 1 || h.ny() < 1 || !std::isfinite(h.resolution()) || !(h.resolution() > 0) ||
+        !h.origin().allFinite()) {
       std::abort();
+    }
+    for (int iy = 0; iy < h.ny(); ++iy) {
+      for (int ix = 0; ix < h.nx(); ++ix) {
+        if (!std::isfinite(h.at(ix, iy)) || !std::isfinite(h.friction_at(ix, iy))) std::abort();
+      }
     }
   } catch (const std::exception&) {
     // Rejected with a message: what a bad file should get.
