@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -48,8 +49,8 @@ inline ::testing::AssertionResult complete(const fs::path& path) {
         return ::testing::AssertionFailure() << path << ":" << n << " is a short row";
     }
   } else if (name == "run.log" || name == "study.md" || name == "study.csv") {
-    if (!text.empty() && text.back() != '\n')
-      return ::testing::AssertionFailure() << path << " does not end a line";
+    if (text.empty()) return ::testing::AssertionFailure() << path << " is empty";
+    if (text.back() != '\n') return ::testing::AssertionFailure() << path << " does not end a line";
   } else if (name == "study.json") {
     if (nlohmann::json::parse(text, nullptr, false).is_discarded())
       return ::testing::AssertionFailure() << path << " is not whole JSON";
@@ -96,10 +97,28 @@ inline void expect_only_complete_files(const fs::path& folder) {
   }
 }
 
-// Runs the gaitlab command `args` + `--out base/whole` to its end, then `kills` times more,
-// each killed with SIGKILL (its whole process group) at (k + 0.5) / kills of the whole
-// run's length, into base/killed_K; checks that every file each leaves is complete. Returns
-// how many killed runs lack `last_file` (written last): those were cut short.
+// Every regular file under `folder`, as paths relative to it, in the order they were
+// written (by modification time).
+inline std::vector<fs::path> files_in_writing_order(const fs::path& folder) {
+  std::vector<std::pair<fs::file_time_type, fs::path>> files;
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    if (entry.is_regular_file())
+      files.emplace_back(entry.last_write_time(), fs::relative(entry.path(), folder));
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<fs::path> order;
+  for (auto& f : files) order.push_back(f.second);
+  return order;
+}
+
+// Runs the gaitlab command `args` + `--out base/whole` to its end (it must succeed and write
+// `last_file`, written last), then `kills` times more, into base/killed_K, each killed with
+// SIGKILL (its whole process group) at a moment observed, not timed: the moment the K-th
+// of `kills` files spread over the whole run's writing order appears (polled every 0.2 ms),
+// so the kill lands while the files after it are being written however loaded the machine
+// is. Files written within 0.2 s of `last_file` are not used as moments (a kill after them
+// could come too late). Checks that every file each killed run leaves is complete; returns
+// how many of them lack `last_file`, which is all of them when every kill cut a run short.
 inline int kill_at_moments(const std::vector<std::string>& args, const fs::path& base, int kills,
                            const std::string& last_file) {
   const auto with_out = [&](const fs::path& out) {
@@ -107,20 +126,33 @@ inline int kill_at_moments(const std::vector<std::string>& args, const fs::path&
     a.insert(a.end(), {"--out", out.string()});
     return a;
   };
-  const auto start = std::chrono::steady_clock::now();
   int status = 0;
   waitpid(start_in_own_group(with_out(base / "whole")), &status, 0);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-  const double length =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_TRUE(fs::exists(base / "whole" / last_file)) << "the whole run wrote no " << last_file;
   expect_only_complete_files(base / "whole");
+  std::vector<fs::path> order = files_in_writing_order(base / "whole");
+  if (fs::exists(base / "whole" / last_file)) {
+    const auto last_time = fs::last_write_time(base / "whole" / last_file);
+    std::erase_if(order, [&](const fs::path& f) {
+      return fs::last_write_time(base / "whole" / f) > last_time - std::chrono::milliseconds(200);
+    });
+  }
+  EXPECT_GE(order.size(), static_cast<std::size_t>(kills)) << "too few files to kill between";
+  if (order.empty()) return 0;
   int cut_short = 0;
   for (int k = 0; k < kills; ++k) {
+    const fs::path moment =
+        order[std::min(order.size() - 1, static_cast<std::size_t>(k) * order.size() / kills)];
     const fs::path out = base / ("killed_" + std::to_string(k));
+    std::cout << "kill " << k << ": when " << moment.string() << " appears\n";
     const pid_t pid = start_in_own_group(with_out(out));
-    std::this_thread::sleep_for(std::chrono::duration<double>(length * (k + 0.5) / kills));
+    std::error_code ec;
+    while (!fs::exists(out / moment, ec) && waitpid(pid, &status, WNOHANG) == 0)
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
     killpg(pid, SIGKILL);
     waitpid(pid, &status, 0);
+    EXPECT_TRUE(fs::exists(out / moment)) << "killed at " << moment;
     if (!fs::exists(out / last_file)) ++cut_short;
     expect_only_complete_files(out);
   }

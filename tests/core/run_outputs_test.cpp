@@ -123,13 +123,13 @@ TEST(RunOutputs, AFilterNamingNoChannelIsAnErrorAtItsPlace) {
       << errors;
 }
 
-// A run (and its plots) killed with SIGKILL at moments spread over its whole length leaves
-// only complete files: every file of the run folder is written unnamed and named when whole.
+// A run (and its plots) killed with SIGKILL at moments spread over its writing leaves only
+// complete files: every file of the run folder is written unnamed and named when whole.
 TEST(RunOutputs, ARunKilledAtAnyMomentLeavesOnlyCompleteFiles) {
   const fs::path folder = test::fresh_temp_folder("outputs_kill");
   const std::string config = write_walk(folder, 4);
-  // The kills land inside runs (not all after them) for at least half of them.
-  EXPECT_GE(test::kill_at_moments({"run", config}, folder, 10, "plots/gait.png"), 5);
+  // Every kill lands inside its run, after one file and before the last.
+  EXPECT_EQ(test::kill_at_moments({"run", config}, folder, 6, "plots/gait.png"), 6);
 }
 
 }  // namespace

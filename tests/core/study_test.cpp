@@ -177,7 +177,7 @@ TEST(StudyCommand, RunsTheGridInParallelAndEachRunIsTheRunMadeAlone) {
 }
 
 // A study killed with SIGKILL (with its runs and their plotting) at moments spread over its
-// length leaves only complete files: its own, its runs', and no half run.log.
+// writing leaves only complete files: its own, its runs', and no half run.log.
 TEST(StudyCommand, AStudyKilledAtAnyMomentLeavesOnlyCompleteFiles) {
   const std::string path = write_study("kill",
                                        "set: {task.duration: 3}\n"
@@ -185,7 +185,7 @@ TEST(StudyCommand, AStudyKilledAtAnyMomentLeavesOnlyCompleteFiles) {
                                        "  gait.type: [gait.wave, gait.tripod]\n"
                                        "  task.seed: [1, 2]\n");
   const fs::path folder = fs::path(path).parent_path();
-  EXPECT_GE(test::kill_at_moments({"study", path, "-j", "2"}, folder, 6, "plots/tracks.png"), 3);
+  EXPECT_EQ(test::kill_at_moments({"study", path, "-j", "2"}, folder, 6, "plots/tracks.png"), 6);
 }
 
 }  // namespace
