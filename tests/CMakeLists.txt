@@ -48,5 +48,12 @@ add_executable(gaitlab_walking_tests walking/walking_test.cpp)
 target_link_libraries(gaitlab_walking_tests PRIVATE gaitlab_core GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json gaitlab_warnings)
 target_compile_definitions(gaitlab_walking_tests PRIVATE GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# COST: on a fresh clone ctest has no timings yet and would start these, the longest tests
+# (one to three minutes each), last, leaving one core idle at the end; the rough walks first,
+# then the other walks, then everything else.
 gtest_discover_tests(gaitlab_walking_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS no_asan TIMEOUT 600)
+  TEST_FILTER "WaveAndRipple/*:GaitSpeed.*"
+  PROPERTIES LABELS no_asan TIMEOUT 600 COST 2000)
+gtest_discover_tests(gaitlab_walking_tests DISCOVERY_TIMEOUT 60
+  TEST_FILTER "-WaveAndRipple/*:GaitSpeed.*"
+  PROPERTIES LABELS no_asan TIMEOUT 600 COST 1000)

@@ -113,9 +113,8 @@ TEST(SlipAnalyser, AFootDraggedInItsPlannedSwingIsNotAStanceSlip) {
 // sampled every 10 ms, and stands 4 cm to the left of the line from 5 s to 10 s.
 TEST(TrajectoryAnalyser, APrescribedTrackHasItsFiguresByHand) {
   const RobotModel& robot = kit::reference_hexapod();
-  const Eigen::Vector3d offset =
-      robot_centre_of_mass(robot, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(),
-                           kit::standing_state(robot).q);
+  const Eigen::Vector3d offset = robot_centre_of_mass(
+      robot, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), kit::standing_state(robot).q);
   ASSERT_LT(offset.head<2>().norm(), 1e-12);  // symmetric: the track is the body's
   std::vector<RobotState> states;
   for (int i = 0; i <= 2000; ++i) {
@@ -145,8 +144,7 @@ TEST(TrajectoryAnalyser, APrescribedTrackHasItsFiguresByHand) {
   // Left of the line is positive: the recorded deviation at 7 s.
   const auto column = std::find(out.channels.begin(), out.channels.end(), "lateral_deviation[m]");
   ASSERT_NE(column, out.channels.end());
-  EXPECT_NEAR(out.rows[700][static_cast<std::size_t>(column - out.channels.begin())], 0.04,
-              1e-12);
+  EXPECT_NEAR(out.rows[700][static_cast<std::size_t>(column - out.channels.begin())], 0.04, 1e-12);
 }
 
 // The margin by hand: distances to the edges of triangles, squares, segments and points,

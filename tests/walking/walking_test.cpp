@@ -107,22 +107,30 @@ TEST_P(RoughWalk, CrossesTheChaptersRoughTerrainWithoutFalling) {
 
 INSTANTIATE_TEST_SUITE_P(
     WaveAndRipple, RoughWalk,
-    ::testing::Values(RoughCase{"ode", "wave", true}, RoughCase{"ode", "ripple", true},
-                      RoughCase{"bullet", "wave", true}, RoughCase{"bullet", "ripple", true},
+    // ODE's walks on the map are GaitSpeed's below (the same two runs, made once).
+    ::testing::Values(RoughCase{"bullet", "wave", true}, RoughCase{"bullet", "ripple", true},
                       RoughCase{"ode", "ripple", false}, RoughCase{"bullet", "wave", false}),
     [](const auto& info) {
       return info.param.backend + "_" + info.param.gait +
              (info.param.terrain_known ? "_map" : "_touchdown");
     });
 
-// The chapter's first finding: the ripple gait is the faster one.
+// The chapter's first finding: the ripple gait is the faster one. These are also the rough
+// walks of ODE on the map (RoughWalk's defaults), held to RoughWalk's checks.
 TEST(GaitSpeed, RippleIsFasterThanWaveOnRoughTerrain) {
-  const double ripple =
-      walk("configs/seed/test3_rough_ripple.yaml", {})["analyser.trajectory"]["mean_speed"];
-  const double wave =
-      walk("configs/seed/test3_rough_wave.yaml", {})["analyser.trajectory"]["mean_speed"];
-  std::cout << "mean speed: ripple " << ripple << " m/s, wave " << wave << " m/s\n";
-  EXPECT_GT(ripple, 1.5 * wave);
+  double speed[2] = {0, 0};
+  const char* gaits[2] = {"ripple", "wave"};
+  for (int g = 0; g < 2; ++g) {
+    const auto s = walk(std::string("configs/seed/test3_rough_") + gaits[g] + ".yaml", {});
+    const auto& t = s["analyser.trajectory"];
+    EXPECT_EQ(s["run"]["backend"], "physics.ode");
+    EXPECT_FALSE(s["run"]["fell"].get<bool>()) << gaits[g];
+    EXPECT_TRUE(t["arrived"].get<bool>()) << gaits[g] << " " << t.dump();
+    EXPECT_LT(t["max_lateral_deviation"].get<double>(), 0.10) << gaits[g] << " " << t.dump();
+    speed[g] = t["mean_speed"];
+  }
+  std::cout << "mean speed: ripple " << speed[0] << " m/s, wave " << speed[1] << " m/s\n";
+  EXPECT_GT(speed[0], 1.5 * speed[1]);
 }
 
 struct RobotCase {
