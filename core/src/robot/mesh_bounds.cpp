@@ -4,6 +4,7 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 
@@ -11,8 +12,11 @@ namespace gaitlab {
 
 std::variant<MeshBounds, std::string> read_mesh_bounds(const std::string& path) {
   std::error_code ec;
-  // Only a regular file: a URDF naming /dev/zero or a folder must not hang the import.
+  // Only a regular file with bytes in it: a URDF naming /dev/zero, a folder or a /proc file
+  // (regular, but of size 0, and some of them block when read) must not hang the import.
   if (!std::filesystem::is_regular_file(path, ec)) return std::string("not a regular file");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size == 0) return std::string("an empty file");
   Assimp::Importer importer;
   // Node transforms baked into the vertices, so the box is in the mesh file's frame; the
   // rest of assimp's post-processing (normals, triangulation) a bounding box does not need.
