@@ -10,6 +10,7 @@
 #include <functional>
 #include <numbers>
 #include <random>
+#include <regex>
 
 #include "gaitlab/pipeline/divergence.hpp"
 #include "gaitlab/plugin/physics_backend.hpp"
@@ -154,20 +155,33 @@ TEST(Conformance, UnactuatedLegSwingsLikeTheCoreModel) {
       qd += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
     }
   }
-  World w(robot, gaitlab::Heightfield::flat(4, 0.5, 0, 0.8), setup);
-  const double dt = w.backend->timestep();
-  double worst = 0, t = 0;
-  w.run(
-      duration, [&](const RobotState&, JointCommand& c) { c = zero_torque(robot); },
-      [&](const RobotState& s) {
-        t += dt;
-        const Vector3d expected = reference[static_cast<std::size_t>(std::lround(t / 1e-5))];
-        worst = std::max(worst, (Vector3d(s.leg_q(0)) - expected).cwiseAbs().maxCoeff());
-      });
-  EXPECT_GT((Vector3d(w.state.leg_q(0)) - q0).norm(), 0.3) << "the leg did swing";
+  // The worst joint error of the engine's swing against the reference, at the engine's own
+  // timestep or at `timestep` when given.
+  const auto swing_error = [&](double timestep) {
+    World w(robot, gaitlab::Heightfield::flat(4, 0.5, 0, 0.8), setup,
+            timestep > 0 ? "{timestep: " + std::to_string(timestep) + "}" : "{}");
+    const double dt = w.backend->timestep();
+    double worst = 0, t = 0;
+    w.run(
+        duration, [&](const RobotState&, JointCommand& c) { c = zero_torque(robot); },
+        [&](const RobotState& s) {
+          t += dt;
+          const Vector3d expected = reference[static_cast<std::size_t>(std::lround(t / 1e-5))];
+          worst = std::max(worst, (Vector3d(s.leg_q(0)) - expected).cwiseAbs().maxCoeff());
+        });
+    EXPECT_GT((Vector3d(w.state.leg_q(0)) - q0).norm(), 0.3) << "the leg did swing";
+    return std::pair{worst, dt};
+  };
+  const auto [worst, dt] = swing_error(0);
   // The leg swings ~1 rad in 0.3 s at accelerations ~30 rad/s^2; a first-order engine step of
-  // 1 ms is off by ~ a dt t / 2 ~ 5 mrad. Allow 10 mrad, and see below that it is the step.
+  // 1 ms is off by ~ a dt t / 2 ~ 5 mrad. Allow 10 mrad.
   EXPECT_LT(worst, 0.01) << "worst joint error against the core model, rad";
+  // And it is the step's error, not the model's: half the step, about half the error (first
+  // order: 0.5; a model error would stay put). Allow up to 0.7.
+  const auto [finer, half_dt] = swing_error(dt / 2);
+  EXPECT_NEAR(half_dt, dt / 2, 1e-15);
+  EXPECT_LT(finer, 0.7 * worst) << "error at dt " << dt << ": " << worst
+                                << " rad, at dt / 2: " << finer << " rad";
 }
 
 // 3. Standing still: the feet carry the weight, the joints the static model's torques.
@@ -324,15 +338,21 @@ TEST(Conformance, FeetRestOnTheHeightfieldWhereverTheyLand) {
           worst = std::max(worst, std::abs(f.point.z() - ground.height(f.point.x(), f.point.y())));
         }
       }
+      const Eigen::Matrix3d body = s.body.orientation.toRotationMatrix();
       for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
-        // The foot centre never goes below the surface (it would have fallen through).
-        const Vector3d centre = s.feet[leg].point;  // contact point when touching
-        if (!s.feet[leg].in_contact) continue;
-        if (centre.z() < ground.height(centre.x(), centre.y()) - 0.01) {
+        // Every foot sphere, touching or not (a foot that fell through touches nothing),
+        // stays above the surface: its centre at least its radius over the ground, less
+        // 1 cm of penetration and the engines' triangles against the bilinear surface.
+        const gaitlab::LegModel& lm = robot.leg(leg);
+        const Vector3d centre =
+            s.body.position +
+            body * gaitlab::leg_to_body(lm, gaitlab::leg_forward_kinematics(lm, s.leg_q(leg)));
+        const double surface = ground.height(centre.x(), centre.y());
+        if (centre.z() < surface + lm.foot_radius - 0.01) {
           fell_through = true;
-          std::cout << "t = " << s.time << " s: " << robot.leg(leg).name << " contact at "
-                    << centre.transpose() << " (force " << s.feet[leg].normal_force.transpose()
-                    << "), terrain there " << ground.height(centre.x(), centre.y()) << "\n";
+          std::cout << "t = " << s.time << " s: " << lm.name << " foot centre at "
+                    << centre.transpose() << (s.feet[leg].in_contact ? " (touching)" : "")
+                    << ", terrain there " << surface << "\n";
         }
       }
     });
@@ -372,8 +392,7 @@ TEST(Conformance, TwoRunsGiveIdenticalSensorStreams) {
 // 7. Divergence: absurd positive-feedback gains on unlimited actuators blow the simulation
 //    up; the core's check finds it and names the quantity before any NaN is used.
 TEST(Conformance, AnUnstableSimulationIsDetected) {
-  const RobotModel& reference = kit::reference_hexapod();
-  std::string yaml = R"(name: unlimited
+  const std::string yaml = R"(name: unlimited
 body: {size: [0.24, 0.16, 0.05], mass: 1.5, inertia: [0.0035125, 0.0075125, 0.0104]}
 leg_defaults:
   links:
@@ -390,7 +409,6 @@ legs:
   - {name: R1, mount: [0.12, -0.08, 0], yaw_deg: -45}
 nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
 )";
-  (void)reference;
   const RobotModel robot = gaitlab::load_robot_text(yaml, "unlimited.yaml");
   gaitlab::WorldSetup setup;
   setup.initial_body.position = {0, 0, 1.0};
@@ -410,8 +428,17 @@ nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
     diverged = gaitlab::find_divergence(robot, w.state);
   }
   ASSERT_TRUE(diverged.has_value()) << "2 s of positive feedback at 1e6 N m/rad did not diverge";
-  EXPECT_FALSE(diverged->empty());
   std::cout << "diverged after " << steps << " steps: " << *diverged << "\n";
+  // Found at the first step past a bound, and before any NaN: the message is "QUANTITY =
+  // VALUE" for a quantity of this robot, with a finite value beyond its bound.
+  static const std::regex kMessage(
+      R"(^(body (position|velocity|angular velocity)\.[xyz]|joint (L1|R1)_(coxa|femur|tibia) )"
+      R"((angle|rate|torque)|(L1|R1) foot (normal|friction) force\.[xyz]) = (\S+)$)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(*diverged, m, kMessage)) << *diverged;
+  const double value = std::stod(m[m.size() - 1].str());
+  EXPECT_TRUE(std::isfinite(value)) << *diverged;
+  EXPECT_GT(std::abs(value), 1e3) << *diverged << ": beyond a bound (the least is 1e3 m/s)";
 }
 
 }  // namespace

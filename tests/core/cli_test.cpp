@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "file_checks.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
@@ -83,12 +85,21 @@ TEST(Cli, RunWritesACompleteRunFolder) {
       gaitlab_cli("run " + test::source_path("configs/examples/walk_kinematic.yaml") + " --out " +
                   out.string() + " --set gait.type=gait.tripod --log-level warn");
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  for (const char* f : {"config.resolved.yaml", "timeseries.csv", "events.csv", "summary.json"}) {
-    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  // config.resolved.yaml is the config with the override and every default in it.
+  const YAML::Node resolved = YAML::LoadFile((out / "config.resolved.yaml").string());
+  EXPECT_EQ(resolved["gait"]["type"].as<std::string>(), "gait.tripod");
+  EXPECT_TRUE(resolved["gait"]["params"]["cycle_time"].IsDefined());
+  EXPECT_EQ(read(out / "events.csv").rfind("time[s],type,subject,detail\n", 0), 0u);
+  // A kinematic run has no sensed channels: its plots are the track and the gait diagram,
+  // whole PNGs of a readable size, and different pictures.
+  const std::string track = read(out / "plots" / "trajectory.png");
+  const std::string gait = read(out / "plots" / "gait.png");
+  for (const auto& [name, png] : {std::pair{"trajectory", &track}, std::pair{"gait", &gait}}) {
+    const auto [width, height] = test::png_size(*png);
+    EXPECT_GE(width, 400) << name << ".png " << r.out;
+    EXPECT_GE(height, 200) << name << ".png";
   }
-  // A kinematic run has no sensed channels: its plots are the track and the gait diagram.
-  EXPECT_TRUE(std::filesystem::exists(out / "plots" / "trajectory.png")) << r.out;
-  EXPECT_TRUE(std::filesystem::exists(out / "plots" / "gait.png")) << r.out;
+  EXPECT_NE(track, gait);
   EXPECT_FALSE(std::filesystem::exists(out / "plots" / "joints.png"));
   const auto summary = nlohmann::json::parse(read(out / "summary.json"));
   EXPECT_EQ(summary["plugins"]["gait"]["type"], "gait.tripod");
@@ -113,6 +124,62 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   EXPECT_EQ(read(out / "timeseries.csv"), read(std::filesystem::path(again) / "timeseries.csv"));
   std::filesystem::remove_all(out);
   std::filesystem::remove_all(again);
+}
+
+// A run never writes into a folder that holds files (a rerun would mix its files with the
+// last run's), nor into one another run is writing; automatic folders are claimed
+// atomically, so runs started together each get their own.
+TEST(Cli, RunsNeverShareAFolder) {
+  const auto dir = test::fresh_temp_folder("cli_out");
+  const std::string walk = "run " + test::source_path("configs/examples/walk_kinematic.yaml") +
+                           " --no-plots --log-level warn --set task.duration=1";
+  const std::filesystem::path out = dir / "run";
+  ASSERT_EQ(gaitlab_cli(walk + " --out " + out.string()).exit_code, 0);
+  const std::string summary = read(out / "summary.json");
+  const Result again = gaitlab_cli(walk + " --set task.seed=2 --out " + out.string());
+  EXPECT_EQ(again.exit_code, 2) << again.out;
+  EXPECT_NE(again.out.find(out.string() + ": --out: the folder is not empty (it holds "
+                                          "config.resolved.yaml, events.csv, summary.json, ..."),
+            std::string::npos)
+      << again.out;
+  EXPECT_EQ(read(out / "summary.json"), summary) << "the first run's files are untouched";
+  // Two runs given the same new --out at once: one writes it, the other is refused.
+  const std::vector<std::string> args = {"run",
+                                         test::source_path("configs/examples/walk_kinematic.yaml"),
+                                         "--no-plots",
+                                         "--set",
+                                         "task.duration=3",
+                                         "--out",
+                                         (dir / "shared").string()};
+  const pid_t first = test::start_in_own_group(args), second = test::start_in_own_group(args);
+  int status_first = 0, status_second = 0;
+  waitpid(first, &status_first, 0);
+  waitpid(second, &status_second, 0);
+  const int codes[2] = {WEXITSTATUS(status_first), WEXITSTATUS(status_second)};
+  EXPECT_EQ(std::count(codes, codes + 2, 0), 1) << codes[0] << " " << codes[1];
+  EXPECT_EQ(std::count(codes, codes + 2, 2), 1) << codes[0] << " " << codes[1];
+  test::expect_only_complete_files(dir / "shared");
+  EXPECT_TRUE(std::filesystem::exists(dir / "shared" / "summary.json"));
+  // Four runs started together without --out: four folders, each a whole run.
+  std::vector<pid_t> pids;
+  for (int k = 0; k < 4; ++k) {
+    pids.push_back(test::start_in_own_group(
+        {"run", test::source_path("configs/examples/walk_kinematic.yaml"), "--no-plots", "--set",
+         "task.duration=1", "--set", "output.folder=" + (dir / "auto").string()}));
+  }
+  for (pid_t pid : pids) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  int folders = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "auto")) {
+    ++folders;
+    EXPECT_TRUE(std::filesystem::exists(entry.path() / "summary.json")) << entry.path();
+    test::expect_only_complete_files(entry.path());
+  }
+  EXPECT_EQ(folders, 4);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, BadArgumentsFailWithAMessage) {

@@ -93,12 +93,11 @@ TEST(PhysicsRun, TheSameConfigAndSeedGiveTheSameBytes) {
   for (const char* backend : {"physics.ode", "physics.bullet"}) {
     const std::string args =
         "run " + kStand + " --set physics.type=" + backend + " --set task.duration=0.5 --out ";
-    ASSERT_EQ(run_cli(args + (s.dir / "a").string()), 0);
-    ASSERT_EQ(run_cli(args + (s.dir / "b").string()), 0);
-    EXPECT_EQ(read(s.dir / "a" / "timeseries.csv"), read(s.dir / "b" / "timeseries.csv"))
-        << backend;
-    EXPECT_EQ(read(s.dir / "a" / "config.resolved.yaml"),
-              read(s.dir / "b" / "config.resolved.yaml"));
+    const fs::path a = s.dir / backend / "a", b = s.dir / backend / "b";
+    ASSERT_EQ(run_cli(args + a.string()), 0);
+    ASSERT_EQ(run_cli(args + b.string()), 0);
+    EXPECT_EQ(read(a / "timeseries.csv"), read(b / "timeseries.csv")) << backend;
+    EXPECT_EQ(read(a / "config.resolved.yaml"), read(b / "config.resolved.yaml"));
   }
 }
 

@@ -143,7 +143,11 @@ TEST(TerrainPointcloud, GroundExtractionRemovesVegetationAndKeepsRubble) {
   }
   // The rubble stays: the ground terrain still stands 2-8 cm blocks on the slope.
   EXPECT_GT(terrain_statistics(ground).slope_p90, 5.0);
-  EXPECT_LT(ground.max_height() - ground.min_height(), 0.1 + 0.09 + 0.02);
+  // Nothing above the rubble is left: the ground rises 0.02 * 3 + 0.01 * 3 = 0.09 m over the
+  // 3 x 3 m patch, the tallest block stands 0.08 m over it, and the returns scatter by
+  // 2 mm (at most 1 cm over 42,000 of them): 0.18 m. A tuft left standing would add 5-40 cm.
+  // (Measured: 0.094 m.)
+  EXPECT_LT(ground.max_height() - ground.min_height(), 0.09 + 0.08 + 0.01);
 }
 
 TEST(TerrainPointcloud, BadFilesGetOneClearMessage) {
@@ -254,13 +258,23 @@ TEST(TerrainPointcloud, TheHexapodStandsOnACloudTerrainWithEitherBackend) {
     double lo = 1e9, hi = -1e9;
     for (const auto& r : rows)
       EXPECT_GT(r.at("body_z[m]"), z0 - 0.01) << backend << " t = " << r.at("time[s]");
+    double roll_lo = 1e9, roll_hi = -1e9, pitch_lo = 1e9, pitch_hi = -1e9;
     for (std::size_t k = rows.size() - 100; k < rows.size(); ++k) {
       lo = std::min(lo, rows[k].at("body_z[m]"));
       hi = std::max(hi, rows[k].at("body_z[m]"));
-      EXPECT_LT(std::abs(rows[k].at("roll[rad]")), 0.05) << backend;
-      EXPECT_LT(std::abs(rows[k].at("pitch[rad]")), 0.05) << backend;
+      roll_lo = std::min(roll_lo, rows[k].at("roll[rad]"));
+      roll_hi = std::max(roll_hi, rows[k].at("roll[rad]"));
+      pitch_lo = std::min(pitch_lo, rows[k].at("pitch[rad]"));
+      pitch_hi = std::max(pitch_hi, rows[k].at("pitch[rad]"));
+      // Level: the feet stand about 0.3 m apart, and one standing 3 mm higher than the
+      // others (the cloud's 2 mm scatter, through each cell's 90th percentile) would tilt the
+      // body by 0.01 rad. (Measured: under 2e-4 rad in both engines.)
+      EXPECT_LT(std::abs(rows[k].at("roll[rad]")), 0.01) << backend;
+      EXPECT_LT(std::abs(rows[k].at("pitch[rad]")), 0.01) << backend;
     }
     std::cout << backend << ": body height range over the last second " << hi - lo << " m\n";
+    std::cout << backend << ": roll " << roll_lo << " .. " << roll_hi << ", pitch " << pitch_lo
+              << " .. " << pitch_hi << " rad over the last second\n";
     // Both settle (0.02 mm measured). Bullet kept bouncing over a 6.7 mm range while the
     // servo's damping was 0.2 N m s/rad: the chatter of six feet held on uneven ground.
     EXPECT_LT(hi - lo, 0.003) << backend << ": body height range over the last second, m";

@@ -153,16 +153,33 @@ TEST(StudyCommand, RunsTheGridInParallelAndEachRunIsTheRunMadeAlone) {
   ASSERT_EQ(test::run_cli("study " + path + " -j 2 --no-plots --out " + out.string(), &log), 0)
       << log;
   EXPECT_NE(log.find("[4/4]"), std::string::npos) << log;
-  for (const char* file : {"study.csv", "study.md", "study.json", "study.yaml"}) {
-    EXPECT_TRUE(fs::exists(out / file)) << file;
+  // study.json: the grid's axes and every run, named, placed and completed.
+  const auto study = nlohmann::json::parse(test::read_file(out / "study.json"));
+  ASSERT_EQ(study["axes"].size(), 2u) << study.dump(1);
+  EXPECT_EQ(study["axes"][0]["key"], "gait.type");
+  EXPECT_EQ(study["axes"][1]["labels"], nlohmann::json::array({"1", "2"}));
+  EXPECT_EQ(study["repeat_over"], "task.seed");
+  const char* names[] = {"1_gait.wave_1", "2_gait.wave_2", "3_gait.tripod_1", "4_gait.tripod_2"};
+  ASSERT_EQ(study["runs"].size(), 4u) << study.dump(1);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(study["runs"][i]["name"], names[i]);
+    EXPECT_EQ(study["runs"][i]["status"], "completed") << names[i];
+    EXPECT_EQ(fs::path(study["runs"][i]["folder"].get<std::string>()), out / "runs" / names[i]);
   }
+  // study.yaml: the study as given, so the folder says what made it.
+  const YAML::Node copy = YAML::LoadFile((out / "study.yaml").string());
+  EXPECT_EQ(copy["vary"]["gait.type"].size(), 2u);
+  EXPECT_EQ(copy["repeat_over"].as<std::string>(), "task.seed");
   const std::string csv = test::read_file(out / "study.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;
   EXPECT_NE(csv.find("\n3_gait.tripod_1,gait.tripod,1,completed,"), std::string::npos) << csv;
   const fs::path run = out / "runs" / "3_gait.tripod_1";
-  for (const char* file : {"summary.json", "timeseries.csv", "events.csv", "run.log"}) {
-    EXPECT_TRUE(fs::exists(run / file)) << file;
-  }
+  const auto summary = nlohmann::json::parse(test::read_file(run / "summary.json"));
+  EXPECT_EQ(summary["plugins"]["gait"]["type"], "gait.tripod");
+  EXPECT_EQ(summary["run"]["completed"], true);
+  EXPECT_EQ(test::read_file(run / "events.csv").rfind("time[s],type,subject,detail\n", 0), 0u);
+  // run.log holds what the run printed: its folder, at least.
+  EXPECT_NE(test::read_file(run / "run.log").find(run.string()), std::string::npos);
   const fs::path alone = fs::path(path).parent_path() / "alone";
   ASSERT_EQ(test::run_cli("run " + test::source_path("configs/examples/walk_kinematic.yaml") +
                               " --no-plots --set task.duration=4 --set gait.type=gait.tripod"

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "gaitlab/robot/robot_model.hpp"
 
@@ -50,6 +51,23 @@ inline std::string read_file(const std::filesystem::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// The width and height of a whole PNG (signature, IHDR first, IEND last), or {0, 0} for
+// anything else.
+inline std::pair<int, int> png_size(const std::string& bytes) {
+  static const std::string kSignature("\x89PNG\r\n\x1a\n", 8);
+  static const std::string kEnd("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  if (bytes.size() < 45 || bytes.compare(0, 8, kSignature) != 0 ||
+      bytes.compare(12, 4, "IHDR") != 0 || bytes.compare(bytes.size() - 12, 12, kEnd) != 0) {
+    return {0, 0};
+  }
+  const auto big_endian = [&](std::size_t at) {
+    int v = 0;
+    for (std::size_t i = 0; i < 4; ++i) v = v * 256 + static_cast<unsigned char>(bytes[at + i]);
+    return v;
+  };
+  return {big_endian(16), big_endian(20)};
 }
 
 }  // namespace gaitlab::test

@@ -10,9 +10,12 @@
 //    +-y walks 2 m with ripple; the reference hexapod from its URDF walks as from its YAML.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -25,7 +28,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json walk(const std::string& config, const std::vector<std::string>& sets) {
+// Runs `config` with `sets` and returns its summary; `last_row`, when given, receives the
+// last row of timeseries.csv by column name.
+nlohmann::json walk(const std::string& config, const std::vector<std::string>& sets,
+                    std::map<std::string, double>* last_row = nullptr) {
   std::vector<Override> overrides;
   for (const std::string& s : sets) overrides.push_back(parse_override(s));
   const PipelineConfig c = load_pipeline_config(std::string(GAITLAB_SOURCE_DIR) + "/" + config,
@@ -41,6 +47,16 @@ nlohmann::json walk(const std::string& config, const std::vector<std::string>& s
   std::ifstream in(out / "summary.json");
   std::stringstream text;
   text << in.rdbuf();
+  if (last_row != nullptr) {
+    std::ifstream csv(out / "timeseries.csv");
+    std::string header, line, last;
+    std::getline(csv, header);
+    while (std::getline(csv, line)) last = line;
+    std::istringstream names(header), values(last);
+    std::string name, value;
+    while (std::getline(names, name, ',') && std::getline(values, value, ','))
+      (*last_row)[name] = std::stod(value);
+  }
   fs::remove_all(out);
   return nlohmann::json::parse(text.str());
 }
@@ -100,9 +116,12 @@ TEST_P(RoughWalk, CrossesTheChaptersRoughTerrainWithoutFalling) {
            {"physics.type=physics." + p.backend,
             std::string("planner.terrain_known=") + (p.terrain_known ? "true" : "false")});
   const auto& t = s["analyser.trajectory"];
+  std::cout << "max lateral deviation " << t["max_lateral_deviation"] << " m\n";
   EXPECT_FALSE(s["run"]["fell"].get<bool>());
   EXPECT_TRUE(t["arrived"].get<bool>()) << t.dump();
-  EXPECT_LT(t["max_lateral_deviation"].get<double>(), 0.10) << t.dump();
+  // Measured 2.1-3.9 mm (map or touchdown, both engines): 2 cm is five times that, and a
+  // heading that drifts (the yaw feedback lost) leaves the line by far more over 2 m.
+  EXPECT_LT(t["max_lateral_deviation"].get<double>(), 0.02) << t.dump();
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -126,12 +145,53 @@ TEST(GaitSpeed, RippleIsFasterThanWaveOnRoughTerrain) {
     EXPECT_EQ(s["run"]["backend"], "physics.ode");
     EXPECT_FALSE(s["run"]["fell"].get<bool>()) << gaits[g];
     EXPECT_TRUE(t["arrived"].get<bool>()) << gaits[g] << " " << t.dump();
-    EXPECT_LT(t["max_lateral_deviation"].get<double>(), 0.10) << gaits[g] << " " << t.dump();
+    EXPECT_LT(t["max_lateral_deviation"].get<double>(), 0.02) << gaits[g] << " " << t.dump();
+    std::cout << gaits[g] << ": max lateral deviation " << t["max_lateral_deviation"] << " m\n";
     speed[g] = t["mean_speed"];
   }
   std::cout << "mean speed: ripple " << speed[0] << " m/s, wave " << speed[1] << " m/s\n";
   EXPECT_GT(speed[0], 1.5 * speed[1]);
 }
+
+// Turning paths, end to end: a 90 degree left turn, and a goal behind the robot (which
+// starts facing +x). The robot arrives, and faces the last segment's way.
+struct TurnCase {
+  std::string name, waypoints;
+  double heading;  // rad, of the last segment
+};
+void PrintTo(const TurnCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class TurningWalk : public ::testing::TestWithParam<TurnCase> {};
+
+TEST_P(TurningWalk, ArrivesFacingTheLastSegment) {
+  const TurnCase& p = GetParam();
+  std::map<std::string, double> last;
+  const auto s =
+      walk("configs/seed/test1_flat_motion.yaml",
+           {"gait.type=gait.ripple", "task.waypoints=" + p.waypoints, "task.duration=40"}, &last);
+  const auto& t = s["analyser.trajectory"];
+  EXPECT_FALSE(s["run"]["fell"].get<bool>());
+  EXPECT_TRUE(s["run"]["arrived"].get<bool>()) << s["run"].dump();
+  EXPECT_TRUE(t["arrived"].get<bool>()) << t.dump();
+  EXPECT_LT(t["distance_to_goal"].get<double>(), 0.10) << t.dump();
+  std::cout << "final yaw " << last["yaw[rad]"] << " rad, " << t.dump() << "\n";
+  ASSERT_TRUE(last.count("yaw[rad]"));
+  // The heading feedback settles on the segment's direction (measured within 0.5 mrad);
+  // 0.02 rad is a degree.
+  const double error = std::remainder(last.at("yaw[rad]") - p.heading, 2 * std::numbers::pi);
+  EXPECT_LT(std::abs(error), 0.02) << "final yaw " << last.at("yaw[rad]") << " rad";
+  // The corner is cut while the body turns (measured 1.7 cm at the left turn, 3.5 mm going
+  // back), never by a stride.
+  EXPECT_LT(t["max_lateral_deviation"].get<double>(), 0.05) << t.dump();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    TurnsAndAbouts, TurningWalk,
+    ::testing::Values(TurnCase{"left_turn", "[[0, 0], [1, 0], [1, 1]]", std::numbers::pi / 2},
+                      TurnCase{"goal_behind", "[[0, 0], [-1, 0]]", std::numbers::pi}),
+    [](const auto& info) { return info.param.name; });
 
 struct RobotCase {
   std::string config, backend, gait, terrain;

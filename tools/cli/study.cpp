@@ -102,7 +102,8 @@ int run_study(const StudyOptions& options) {
     return 0;
   }
 
-  const std::string folder = result_folder(options.out_dir, study.output_folder, study.name);
+  const ResultFolder claimed(options.out_dir, study.output_folder, study.name);
+  const std::string& folder = claimed.path();
   write_file_atomically((fs::path(folder) / "study.yaml").string(), read_text(options.study_file));
   const std::string exe = fs::read_symlink("/proc/self/exe").string();
   const unsigned jobs =

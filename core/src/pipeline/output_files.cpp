@@ -1,6 +1,7 @@
 #include "gaitlab/pipeline/output_files.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "gaitlab/config/diagnostics.hpp"
 #include "gaitlab/config/format.hpp"
 
 namespace fs = std::filesystem;
@@ -85,11 +87,59 @@ void UnnamedFile::publish() {
   }
 }
 
-std::string result_folder(const std::string& out_dir, const std::string& parent,
-                          const std::string& stem) {
+namespace {
+
+// Locks `folder` for this process, or says why not (another process holds it).
+int claim(const std::string& folder) {
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw file_error(folder, "cannot open the run folder");
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw InputError(SourceLocation{folder, 0, 0}, "--out",
+                     "another run is writing into this folder; give each run its own --out");
+  }
+  return fd;
+}
+
+// What `folder` already holds, as a short list for a message ("" when empty). A hidden
+// ".NAME.partial" (the fallback of UnnamedFile where O_TMPFILE is missing, as a study's
+// run.log is before its run ends) is no result and does not count.
+std::string contents(const std::string& folder) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const std::string name = entry.path().filename().string();
+    if (name.front() == '.' && name.ends_with(".partial")) continue;
+    names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (std::size_t i = 0; i < names.size() && i < 3; ++i) list += (i ? ", " : "") + names[i];
+  if (names.size() > 3) list += ", ... (" + std::to_string(names.size()) + " entries)";
+  return list;
+}
+
+}  // namespace
+
+ResultFolder::ResultFolder(const std::string& out_dir, const std::string& parent,
+                           const std::string& stem) {
   if (!out_dir.empty()) {
-    fs::create_directories(out_dir);
-    return fs::absolute(out_dir).lexically_normal().string();
+    path_ = fs::absolute(out_dir).lexically_normal().string();
+    std::error_code ec;
+    if (fs::exists(path_, ec) && !fs::is_directory(path_, ec)) {
+      throw InputError(SourceLocation{path_, 0, 0}, "--out", "is a file, not a folder");
+    }
+    fs::create_directories(path_);
+    fd_ = claim(path_);
+    // Checked once the claim is held: a run that finished a moment ago has left its files.
+    if (const std::string held = contents(path_); !held.empty()) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(SourceLocation{path_, 0, 0}, "--out",
+                       "the folder is not empty (it holds " + held +
+                           "); a run never mixes its files with another's: give --out a new "
+                           "folder, or remove this one");
+    }
+    return;
   }
   const std::time_t now = std::time(nullptr);
   std::tm tm{};
@@ -108,7 +158,12 @@ std::string result_folder(const std::string& out_dir, const std::string& parent,
     folder += '-';
     folder += std::to_string(n);
   }
-  return folder.string();
+  path_ = folder.string();
+  fd_ = claim(path_);
+}
+
+ResultFolder::~ResultFolder() {
+  if (fd_ >= 0) ::close(fd_);  // closing drops the lock
 }
 
 void write_file_atomically(const std::string& path, const std::string& content) {

@@ -152,8 +152,9 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   const auto wall_start = std::chrono::steady_clock::now();
   RunResult result;
   const RobotModel robot = load_robot(config.robot);
-  result.folder =
-      result_folder(options.out_dir, config.output.folder, fs::path(config.file).stem().string());
+  const ResultFolder claimed(options.out_dir, config.output.folder,
+                             fs::path(config.file).stem().string());
+  result.folder = claimed.path();
   const fs::path folder(result.folder);
   write_file_atomically((folder / "config.resolved.yaml").string(), to_yaml_text(config.resolved));
 

@@ -33,11 +33,27 @@ class UnnamedFile {
   int fd_ = -1;
 };
 
-// The folder a run or a study writes into, absolute: `out_dir` when given (made if missing),
-// else a new folder parent/STEM_YYYYmmdd-HHMMSS (then -2, -3, ...), claimed atomically so two
-// processes started in the same second never share one.
-std::string result_folder(const std::string& out_dir, const std::string& parent,
-                          const std::string& stem);
+// The folder a run or a study writes into, claimed for as long as this object lives, so
+// that no two of them ever write into one folder and no rerun mixes its files with an
+// earlier run's:
+// - `out_dir` when given: made if missing; refused (InputError naming it) when it holds
+//   anything already, or when another process holds its claim;
+// - else a new folder parent/STEM_YYYYmmdd-HHMMSS (then -2, -3, ...), made atomically
+//   (whoever creates it owns it), so processes started in the same second never share one.
+// The claim is an advisory lock (flock) on the folder: a killed process drops it.
+class ResultFolder {
+ public:
+  ResultFolder(const std::string& out_dir, const std::string& parent, const std::string& stem);
+  ~ResultFolder();
+  ResultFolder(const ResultFolder&) = delete;
+  ResultFolder& operator=(const ResultFolder&) = delete;
+
+  const std::string& path() const { return path_; }  // absolute
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
 
 // Writes `content` to `path` atomically; throws std::runtime_error naming the file.
 void write_file_atomically(const std::string& path, const std::string& content);
