@@ -179,6 +179,8 @@ TEST(Conformance, UnactuatedLegSwingsLikeTheCoreModel) {
   // And it is the step's error, not the model's: half the step, about half the error (first
   // order: 0.5; a model error would stay put). Allow up to 0.7.
   const auto [finer, half_dt] = swing_error(dt / 2);
+  std::cout << "swing error " << worst << " rad at dt " << dt << " s, " << finer
+            << " rad at dt / 2\n";
   EXPECT_NEAR(half_dt, dt / 2, 1e-15);
   EXPECT_LT(finer, 0.7 * worst) << "error at dt " << dt << ": " << worst
                                 << " rad, at dt / 2: " << finer << " rad";
