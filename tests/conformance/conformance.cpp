@@ -10,7 +10,7 @@
 #include <functional>
 #include <numbers>
 #include <random>
-#include <regex>
+#include <set>
 
 #include "gaitlab/pipeline/divergence.hpp"
 #include "gaitlab/plugin/physics_backend.hpp"
@@ -433,12 +433,23 @@ nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
   std::cout << "diverged after " << steps << " steps: " << *diverged << "\n";
   // Found at the first step past a bound, and before any NaN: the message is "QUANTITY =
   // VALUE" for a quantity of this robot, with a finite value beyond its bound.
-  static const std::regex kMessage(
-      R"(^(body (position|velocity|angular velocity)\.[xyz]|joint (L1|R1)_(coxa|femur|tibia) )"
-      R"((angle|rate|torque)|(L1|R1) foot (normal|friction) force\.[xyz]) = (\S+)$)");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_match(*diverged, m, kMessage)) << *diverged;
-  const double value = std::stod(m[m.size() - 1].str());
+  std::set<std::string> quantities;
+  for (const char* body : {"body position", "body velocity", "body angular velocity"}) {
+    for (const char* axis : {".x", ".y", ".z"}) quantities.insert(std::string(body) + axis);
+  }
+  for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+    for (const char* what : {" angle", " rate", " torque"})
+      quantities.insert("joint " + robot.joint(j).name + what);
+  }
+  for (const gaitlab::LegModel& leg : robot.legs()) {
+    for (const char* force : {" foot normal force", " foot friction force"}) {
+      for (const char* axis : {".x", ".y", ".z"}) quantities.insert(leg.name + force + axis);
+    }
+  }
+  const std::size_t equals = diverged->find(" = ");
+  ASSERT_NE(equals, std::string::npos) << *diverged;
+  EXPECT_EQ(quantities.count(diverged->substr(0, equals)), 1u) << *diverged;
+  const double value = std::stod(diverged->substr(equals + 3));
   EXPECT_TRUE(std::isfinite(value)) << *diverged;
   EXPECT_GT(std::abs(value), 1e3) << *diverged << ": beyond a bound (the least is 1e3 m/s)";
 }
