@@ -580,20 +580,20 @@ class Importer {
   struct Box {
     Vector3d centre, size;  // in the collision's frame
   };
+  static constexpr const char* kMeshNotUsed =
+      "not used; the body collides through its other collisions";
 
   // A mesh collision on the body is taken as its bounding box (scaled as the URDF says),
   // with a warning that says so; one that cannot be read is left out, with a warning.
   std::optional<Box> mesh_box(const std::string& link, const urdf::Mesh& mesh) {
     const std::string what = "link '" + link + "': mesh collision '" + mesh.filename + "'";
     if (const std::string missing = mesh_missing(mesh.filename); !missing.empty()) {
-      warn(what + " " + missing + ": not used; the body collides through its other collisions");
+      warn(what + " " + missing + ": " + kMeshNotUsed);
       return std::nullopt;
     }
     const auto bounds = read_mesh_bounds(resolve_resource(mesh.filename));
     if (const auto* why = std::get_if<std::string>(&bounds)) {
-      warn(what + " could not be read (" + *why +
-           "): not used; the body collides through its "
-           "other collisions");
+      warn(what + " could not be read (" + *why + "): " + kMeshNotUsed);
       return std::nullopt;
     }
     const MeshBounds& b = std::get<MeshBounds>(bounds);
@@ -604,9 +604,7 @@ class Importer {
     size.precision(4);
     size << box.size.x() << " x " << box.size.y() << " x " << box.size.z() << " m";
     if (!(box.size.minCoeff() > 0)) {
-      warn(what + " is flat (" + size.str() +
-           "): not used; the body collides through its "
-           "other collisions");
+      warn(what + " is flat (" + size.str() + "): " + kMeshNotUsed);
       return std::nullopt;
     }
     warn(what + " is taken as its bounding box, " + size.str() +
