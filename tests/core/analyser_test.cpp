@@ -34,13 +34,6 @@ PluginPtr<Analyser> analyser(const std::string& name, const std::string& params 
   return kit::create<Analyser>(m, params);
 }
 
-double number(const SummarySection& s, const std::string& key) {
-  const auto it = s.find(key);
-  if (it == s.end()) throw std::runtime_error("no summary key " + key);
-  if (const auto* d = std::get_if<double>(&it->second)) return *d;
-  return static_cast<double>(std::get<std::int64_t>(it->second));
-}
-
 // 1 s at 1 kHz of the robot standing, every foot in contact under its nominal point.
 std::vector<RobotState> standing(int steps = 1000) {
   std::vector<RobotState> states;
@@ -56,9 +49,9 @@ TEST(AttitudeAnalyser, ReportsTheAttitudeTheBodyIsHeldAt) {
   }
   auto a = analyser("attitude", "{tilt_event: 0.08}");
   const auto out = kit::run_analyser(*a, kit::reference_hexapod(), states);
-  EXPECT_NEAR(number(out.summary, "roll_rms"), 0.1, 1e-12);
-  EXPECT_NEAR(number(out.summary, "pitch_peak"), 0.05, 1e-12);
-  EXPECT_NEAR(number(out.summary, "roll_rate_rms"), 0.0, 1e-12);
+  EXPECT_NEAR(test::summary_number(out.summary, "roll_rms"), 0.1, 1e-12);
+  EXPECT_NEAR(test::summary_number(out.summary, "pitch_peak"), 0.05, 1e-12);
+  EXPECT_NEAR(test::summary_number(out.summary, "roll_rate_rms"), 0.0, 1e-12);
   ASSERT_EQ(out.events.size(), 1u);  // one tilt past 0.08 rad, held: one event
   EXPECT_EQ(out.events[0].type, "tilt");
 }
@@ -79,10 +72,11 @@ TEST(SlipAnalyser, AForcedSlideIsOneSlipEventOfTheDistanceSlid) {
   ASSERT_EQ(out.events.size(), 1u);
   EXPECT_EQ(out.events[0].subject, "L1");
   EXPECT_NEAR(out.events[0].time, 0.5, 1e-6);
-  EXPECT_NEAR(number(out.summary, "legs.L1.slip_distance"), 0.05 * 0.2, 2e-4);
-  EXPECT_NEAR(number(out.summary, "legs.L1.slip_time"), 0.2, 2e-3);
-  EXPECT_NEAR(number(out.summary, "legs.L1.cone_edge_time"), 0.2, 2e-3);  // at the edge throughout
-  EXPECT_EQ(number(out.summary, "legs.R1.slips"), 0);
+  EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.slip_distance"), 0.05 * 0.2, 2e-4);
+  EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.slip_time"), 0.2, 2e-3);
+  EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.cone_edge_time"), 0.2,
+              2e-3);  // at the edge throughout
+  EXPECT_EQ(test::summary_number(out.summary, "legs.R1.slips"), 0);
 }
 
 // A foot still loaded and sliding while its plan has it in swing is dragged, not slipping
@@ -100,12 +94,13 @@ TEST(SlipAnalyser, AFootDraggedInItsPlannedSwingIsNotAStanceSlip) {
   auto a = analyser("slip", "{friction: 0.8}");
   const auto out =
       kit::run_analyser(*a, kit::reference_hexapod(), states, {{0, 0}, {2, 0}}, nullptr, phases);
-  EXPECT_NEAR(number(out.summary, "legs.L1.slip_time"), 0.2, 2e-3);
-  EXPECT_NEAR(number(out.summary, "legs.L1.drag_time"), 0.1, 2e-3);
-  EXPECT_NEAR(number(out.summary, "legs.L1.cone_edge_time"), 0.0, 1e-12);  // slid, no force
+  EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.slip_time"), 0.2, 2e-3);
+  EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.drag_time"), 0.1, 2e-3);
+  EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.cone_edge_time"), 0.0,
+              1e-12);  // slid, no force
   // Planned stance 0 to 0.5 s, loaded throughout: 0.1 s of 0.5 s slipping.
-  EXPECT_NEAR(number(out.summary, "legs.L1.stance_slip_share"), 0.1 / 0.5, 5e-3);
-  EXPECT_NEAR(number(out.summary, "legs.R1.stance_slip_share"), 0.0, 1e-12);
+  EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.stance_slip_share"), 0.1 / 0.5, 5e-3);
+  EXPECT_NEAR(test::summary_number(out.summary, "legs.R1.stance_slip_share"), 0.0, 1e-12);
 }
 
 // A prescribed track with figures worked out by hand: the body (so the centre of gravity,
@@ -130,17 +125,19 @@ TEST(TrajectoryAnalyser, APrescribedTrackHasItsFiguresByHand) {
   // Each 10 ms step is 1 mm along x; the two steps onto and off the side line are
   // sqrt(1 mm^2 + 40 mm^2) instead.
   const double jump = std::hypot(0.001, 0.04);
-  EXPECT_NEAR(number(out.summary, "distance_travelled"), 2.0 - 2 * 0.001 + 2 * jump, 1e-9);
+  EXPECT_NEAR(test::summary_number(out.summary, "distance_travelled"), 2.0 - 2 * 0.001 + 2 * jump,
+              1e-9);
   EXPECT_TRUE(std::get<bool>(out.summary.at("arrived")));
-  EXPECT_NEAR(number(out.summary, "arrival_time"), 19.0, 1e-9);
+  EXPECT_NEAR(test::summary_number(out.summary, "arrival_time"), 19.0, 1e-9);
   // Mean speed up to arrival: (1.9 m along x, with the two jumps) over 19 s.
-  EXPECT_NEAR(number(out.summary, "mean_speed"), (1.9 - 2 * 0.001 + 2 * jump) / 19.0, 1e-9);
-  EXPECT_NEAR(number(out.summary, "max_lateral_deviation"), 0.04, 1e-12);
+  EXPECT_NEAR(test::summary_number(out.summary, "mean_speed"), (1.9 - 2 * 0.001 + 2 * jump) / 19.0,
+              1e-9);
+  EXPECT_NEAR(test::summary_number(out.summary, "max_lateral_deviation"), 0.04, 1e-12);
   // 500 samples 4 cm off, and the last (x = 2.0005 m) 0.5 mm past the line's end: the
   // deviation is the distance from the polyline, so from its end point there.
-  EXPECT_NEAR(number(out.summary, "rms_lateral_deviation"),
+  EXPECT_NEAR(test::summary_number(out.summary, "rms_lateral_deviation"),
               std::sqrt((500 * 0.04 * 0.04 + 0.0005 * 0.0005) / 2001.0), 1e-12);
-  EXPECT_NEAR(number(out.summary, "distance_to_goal"), 0.0005, 1e-9);
+  EXPECT_NEAR(test::summary_number(out.summary, "distance_to_goal"), 0.0005, 1e-9);
   // Left of the line is positive: the recorded deviation at 7 s.
   const auto column = std::find(out.channels.begin(), out.channels.end(), "lateral_deviation[m]");
   ASSERT_NE(column, out.channels.end());
@@ -197,7 +194,7 @@ TEST(StabilityAnalyser, MarginOverAndOffTheSupport) {
   EXPECT_LT(out.rows[9][0], 0);
   ASSERT_EQ(out.events.size(), 1u);
   EXPECT_EQ(out.events[0].type, "unstable");
-  EXPECT_LT(number(out.summary, "min_margin"), 0);
+  EXPECT_LT(test::summary_number(out.summary, "min_margin"), 0);
 }
 
 // Spells below zero shorter than min_duration (a foot landing a step late) raise no event,
@@ -216,8 +213,8 @@ TEST(StabilityAnalyser, ShortSpellsOffTheSupportRaiseNoEvent) {
   const auto out = kit::run_analyser(*a, kit::reference_hexapod(), states);
   ASSERT_EQ(out.events.size(), 1u);
   EXPECT_NEAR(out.events[0].time, 0.14, 1e-9);
-  EXPECT_EQ(number(out.summary, "unstable_events"), 1);
-  EXPECT_NEAR(number(out.summary, "time_unstable"), 0.045, 1.5e-3);
+  EXPECT_EQ(test::summary_number(out.summary, "unstable_events"), 1);
+  EXPECT_NEAR(test::summary_number(out.summary, "time_unstable"), 0.045, 1.5e-3);
 }
 
 // Creep that grips and lets go from step to step is one slip, not one per step.
@@ -237,9 +234,9 @@ TEST(SlipAnalyser, SlipsCloserThanTheMergeGapAreOneEvent) {
   ASSERT_EQ(out.events.size(), 2u);
   EXPECT_NEAR(out.events[0].time, 0.399, 1e-6);
   EXPECT_NEAR(out.events[1].time, 0.71, 1e-6);
-  EXPECT_EQ(number(out.summary, "legs.L1.slips"), 2);
-  EXPECT_NEAR(number(out.summary, "legs.L1.slip_time"), 0.11, 2e-3);
-  EXPECT_NEAR(number(out.summary, "legs.L1.slip_share"), 0.11 / 0.999, 3e-3);
+  EXPECT_EQ(test::summary_number(out.summary, "legs.L1.slips"), 2);
+  EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.slip_time"), 0.11, 2e-3);
+  EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.slip_share"), 0.11 / 0.999, 3e-3);
 
   auto unmerged = analyser("slip", "{friction: 0.8, merge_gap: 0}");
   EXPECT_EQ(kit::run_analyser(*unmerged, kit::reference_hexapod(), states).events.size(), 101u);
@@ -253,9 +250,9 @@ TEST(TrackingAnalyser, ReportsAJointHeldOffItsTarget) {
   }
   auto a = analyser("tracking", "{skip: 0}");
   const auto out = kit::run_analyser(*a, kit::reference_hexapod(), states);
-  EXPECT_NEAR(number(out.summary, "rms_angle_error.L2_femur"), 0.02, 1e-12);
-  EXPECT_NEAR(number(out.summary, "rms_angle_error.L1_coxa"), 0.0, 1e-12);
-  EXPECT_NEAR(number(out.summary, "peak_angle_error_all"), 0.02, 1e-12);
+  EXPECT_NEAR(test::summary_number(out.summary, "rms_angle_error.L2_femur"), 0.02, 1e-12);
+  EXPECT_NEAR(test::summary_number(out.summary, "rms_angle_error.L1_coxa"), 0.0, 1e-12);
+  EXPECT_NEAR(test::summary_number(out.summary, "peak_angle_error_all"), 0.02, 1e-12);
 }
 
 // A static stance simulated in ODE: the joints' sensed torques are the static balance of

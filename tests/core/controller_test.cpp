@@ -13,6 +13,7 @@
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_state.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
+#include "test_util.hpp"
 
 namespace gaitlab {
 namespace {
@@ -62,13 +63,6 @@ std::shared_ptr<const PluginModule> controller_module(const std::string& name) {
                           ".so");
 }
 
-double summary_number(const SummarySection& s, const std::string& key) {
-  const auto it = s.find(key);
-  if (it == s.end()) throw std::runtime_error("no summary key " + key);
-  if (const auto* d = std::get_if<double>(&it->second)) return *d;
-  return static_cast<double>(std::get<std::int64_t>(it->second));
-}
-
 JointTargets targets(const Eigen::Vector4d& q, const Eigen::Vector4d& qd,
                      const Eigen::Vector4d& qdd) {
   return {q, qd, qdd};
@@ -90,8 +84,8 @@ TEST(ComputedTorque, IsMassMatrixTimesTheCorrectedAccelerationByHand) {
     EXPECT_NEAR(out.torque[2 * leg], 0.766, 1e-12) << leg;
     EXPECT_NEAR(out.torque[2 * leg + 1], 0.146, 1e-12) << leg;
   }
-  EXPECT_EQ(summary_number(c->summary(), "clamped_total"), 0);
-  EXPECT_EQ(summary_number(c->summary(), "commands"), 1);
+  EXPECT_EQ(test::summary_number(c->summary(), "clamped_total"), 0);
+  EXPECT_EQ(test::summary_number(c->summary(), "commands"), 1);
 }
 
 TEST(ComputedTorque, HoldsTheWeightAlongTheMeasuredAttitude) {
@@ -126,12 +120,12 @@ TEST(ComputedTorque, ClampsToThePeakTorqueAndCountsEachClamping) {
   EXPECT_NEAR(out.torque[1], 0.146, 1e-12);
   EXPECT_NEAR(out.torque[3], -0.146, 1e-12);
   const SummarySection sum = c->summary();
-  EXPECT_EQ(summary_number(sum, "clamped.left_shoulder"), 3);
-  EXPECT_EQ(summary_number(sum, "clamped.right_shoulder"), 3);
-  EXPECT_EQ(summary_number(sum, "clamped.left_elbow"), 0);
-  EXPECT_EQ(summary_number(sum, "clamped_total"), 6);
-  EXPECT_EQ(summary_number(sum, "commands"), 3);
-  EXPECT_NEAR(summary_number(sum, "clamped_share"), 6.0 / 12.0, 1e-15);
+  EXPECT_EQ(test::summary_number(sum, "clamped.left_shoulder"), 3);
+  EXPECT_EQ(test::summary_number(sum, "clamped.right_shoulder"), 3);
+  EXPECT_EQ(test::summary_number(sum, "clamped.left_elbow"), 0);
+  EXPECT_EQ(test::summary_number(sum, "clamped_total"), 6);
+  EXPECT_EQ(test::summary_number(sum, "commands"), 3);
+  EXPECT_NEAR(test::summary_number(sum, "clamped_share"), 6.0 / 12.0, 1e-15);
 }
 
 TEST(JointServo, SendsTheTargetsAndCountsThoseBeyondTheLimits) {
@@ -146,8 +140,8 @@ TEST(JointServo, SendsTheTargetsAndCountsThoseBeyondTheLimits) {
   EXPECT_EQ(out.target_velocity, t.qd);
   kit::command_for(*c, s, t);
   // -1.5 and 1.2 lie beyond +-1: two joints, in each of two commands.
-  EXPECT_EQ(summary_number(c->summary(), "outside_limits"), 4);
-  EXPECT_EQ(summary_number(c->summary(), "commands"), 2);
+  EXPECT_EQ(test::summary_number(c->summary(), "outside_limits"), 4);
+  EXPECT_EQ(test::summary_number(c->summary(), "commands"), 2);
   // Without the rate fed forward, the servo's target rate is zero.
   auto no_rate = kit::create<Controller>(controller_module("joint_servo"), "{feed_rate: false}");
   no_rate->prepare(robot);

@@ -43,18 +43,6 @@ struct Scratch {
 const std::string kStand = test::source_path("configs/examples/stand_ode.yaml");
 
 // The last row of a time series as name -> value.
-std::map<std::string, double> last_row(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string header, line, last;
-  std::getline(in, header);
-  while (std::getline(in, line)) last = line;
-  std::map<std::string, double> row;
-  std::istringstream h(header), v(last);
-  std::string name, value;
-  while (std::getline(h, name, ',') && std::getline(v, value, ',')) row[name] = std::stod(value);
-  return row;
-}
-
 TEST(PhysicsRun, OneLineSwitchesTheBackendAndEveryStreamIsRecorded) {
   Scratch s;
   for (const char* backend : {"physics.ode", "physics.bullet"}) {
@@ -71,7 +59,9 @@ TEST(PhysicsRun, OneLineSwitchesTheBackendAndEveryStreamIsRecorded) {
     EXPECT_EQ(summary["plugins"]["physics"]["type"], backend);
     const std::string csv = read(out / "timeseries.csv");
     EXPECT_EQ(csv.find("nan"), std::string::npos);
-    const auto row = last_row(csv);
+    const auto rows = test::csv_rows(csv);
+    ASSERT_FALSE(rows.empty()) << backend;
+    const auto& row = rows.back();
     double normal = 0;
     for (const char* leg : {"L1", "L2", "L3", "R1", "R2", "R3"}) {
       normal += row.at(std::string(leg) + "_normal_force[N]");

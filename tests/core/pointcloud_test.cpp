@@ -242,17 +242,7 @@ TEST(TerrainPointcloud, TheHexapodStandsOnACloudTerrainWithEitherBackend) {
     // millimetres higher or lower). Rigid feet on the cloud's 2 mm roughness chatter (two or
     // three feet touch at a time, with impulsive forces), so the contact state of one
     // instant is not the test.
-    std::ifstream csv(dir + "/timeseries.csv");
-    std::string header, line;
-    std::getline(csv, header);
-    std::vector<std::map<std::string, double>> rows;
-    while (std::getline(csv, line)) {
-      std::map<std::string, double> row;
-      std::istringstream h(header), v(line);
-      for (std::string name, value; std::getline(h, name, ',') && std::getline(v, value, ',');)
-        row[name] = std::stod(value);
-      rows.push_back(std::move(row));
-    }
+    const auto rows = test::csv_rows(test::read_file(dir + "/timeseries.csv"));
     ASSERT_GT(rows.size(), 150u);
     const double z0 = rows.front().at("body_z[m]");
     double lo = 1e9, hi = -1e9;

@@ -7,10 +7,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
+#include <variant>
+#include <vector>
 
+#include "gaitlab/plugin/summary.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 
 namespace gaitlab::test {
@@ -51,6 +56,31 @@ inline std::string read_file(const std::filesystem::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// The rows of a timeseries.csv text, each by its header's column names ("L1_q[rad]").
+inline std::vector<std::map<std::string, double>> csv_rows(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(in, line)) {
+    std::map<std::string, double> row;
+    std::istringstream names(header), values(line);
+    for (std::string name, value;
+         std::getline(names, name, ',') && std::getline(values, value, ',');)
+      row[name] = std::stod(value);
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// A number of a plugin's summary section, integer or real.
+inline double summary_number(const SummarySection& s, const std::string& key) {
+  const auto it = s.find(key);
+  if (it == s.end()) throw std::runtime_error("no summary key " + key);
+  if (const auto* d = std::get_if<double>(&it->second)) return *d;
+  return static_cast<double>(std::get<std::int64_t>(it->second));
 }
 
 // The width and height of a whole PNG (signature, IHDR first, IEND last), or {0, 0} for

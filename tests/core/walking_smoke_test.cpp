@@ -133,35 +133,16 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsAnEventOfTheRun) {
   const std::string events = test::read_file(out / "events.csv");
   EXPECT_NE(events.find(",unreachable,"), std::string::npos) << events;
   // The angles as recorded, against each joint's limits.
-  std::istringstream csv(test::read_file(out / "timeseries.csv"));
-  std::string header, row;
-  std::getline(csv, header);
   const RobotModel& robot = kit::reference_hexapod();
-  std::vector<int> columns;
-  {
-    std::istringstream names(header);
-    std::string name;
-    for (int k = 0; std::getline(names, name, ','); ++k) {
-      for (std::size_t j = 0; j < robot.joint_count(); ++j) {
-        if (name == robot.joint(j).name + "_q_desired[rad]") columns.push_back(k);
-      }
-    }
-  }
-  ASSERT_EQ(columns.size(), robot.joint_count()) << header;
+  const auto rows = test::csv_rows(test::read_file(out / "timeseries.csv"));
   double worst_excess = 0;
-  int rows = 0;
-  while (std::getline(csv, row)) {
-    std::vector<double> values;
-    std::istringstream cells(row);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) values.push_back(std::stod(cell));
-    for (std::size_t j = 0; j < columns.size(); ++j) {
-      const double q = values.at(static_cast<std::size_t>(columns[j]));
+  for (const auto& row : rows) {
+    for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+      const double q = row.at(robot.joint(j).name + "_q_desired[rad]");
       worst_excess = std::max({worst_excess, q - robot.joint(j).upper, robot.joint(j).lower - q});
     }
-    ++rows;
   }
-  EXPECT_GT(rows, 100);
+  EXPECT_GT(rows.size(), 100u);
   EXPECT_LE(worst_excess, 0.0) << "rad beyond a joint limit in timeseries.csv";
   fs::remove_all(dir);
 }

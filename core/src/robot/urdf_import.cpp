@@ -587,11 +587,12 @@ class Importer {
   // with a warning that says so; one that cannot be read is left out, with a warning.
   std::optional<Box> mesh_box(const std::string& link, const urdf::Mesh& mesh) {
     const std::string what = "link '" + link + "': mesh collision '" + mesh.filename + "'";
-    if (const std::string missing = mesh_missing(mesh.filename); !missing.empty()) {
+    const std::string resolved = resolve_resource(mesh.filename);
+    if (const std::string missing = why_missing(resolved); !missing.empty()) {
       warn(what + " " + missing + ": " + kMeshNotUsed);
       return std::nullopt;
     }
-    const auto bounds = read_mesh_bounds(resolve_resource(mesh.filename));
+    const auto bounds = read_mesh_bounds(resolved);
     if (const auto* why = std::get_if<std::string>(&bounds)) {
       warn(what + " could not be read (" + *why + "): " + kMeshNotUsed);
       return std::nullopt;
@@ -617,7 +618,7 @@ class Importer {
     for (const urdf::VisualSharedPtr& v : link.visual_array) {
       if (!v || !v->geometry || v->geometry->type != urdf::Geometry::MESH) continue;
       const std::string& file = static_cast<const urdf::Mesh&>(*v->geometry).filename;
-      const std::string missing = mesh_missing(file);
+      const std::string missing = why_missing(resolve_resource(file));
       if (!missing.empty()) {
         warn("link '" + link.name + "': visual mesh '" + file + "' " + missing +
              "; visuals are not simulated, so nothing else changes");
@@ -625,9 +626,8 @@ class Importer {
     }
   }
 
-  // Why a mesh cannot be found ("" when it can).
-  std::string mesh_missing(const std::string& uri) const {
-    const std::string resolved = resolve_resource(uri);
+  // Why a mesh at `resolved` (resolve_resource's answer) cannot be found; "" when it can.
+  static std::string why_missing(const std::string& resolved) {
     if (resolved.empty()) {
       return "not found (no package path for it; set package_paths in the overlay or "
              "ROS_PACKAGE_PATH)";
