@@ -91,4 +91,14 @@ install(FILES ${CMAKE_BINARY_DIR}/gaitlabConfig.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gaitlab)
 install(EXPORT gaitlabTargets NAMESPACE gaitlab::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gaitlab)
-install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab/configs)
+# The robots a config can name from anywhere (gaitlab/robot/robot_search.hpp): installed to
+# share/gaitlab/robots, linked into the build tree at the same place beside lib/; the
+# installed configs keep their robots/ folder as a link to it.
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab/configs
+  PATTERN robots EXCLUDE)
+install(DIRECTORY configs/robots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab/robots)
+install(CODE "file(CREATE_LINK ../robots
+  \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/gaitlab/configs/robots SYMBOLIC)")
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/gaitlab)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/configs/robots ${CMAKE_BINARY_DIR}/share/gaitlab/robots
+  SYMBOLIC)

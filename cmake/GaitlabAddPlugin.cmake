@@ -33,5 +33,15 @@ function(gaitlab_add_plugin)
   if(NOT GAITLAB_PLUGIN_ALLOW_UNDEFINED)
     target_link_options(${target} PRIVATE -Wl,--no-undefined)
   endif()
+  # MODULE.manifest beside it: what it offers, read by plugin discovery without opening it.
+  if(TARGET gaitlab_manifest)
+    set(manifest_tool gaitlab_manifest)  # gaitlab's own build
+  elseif(TARGET gaitlab::manifest)
+    set(manifest_tool gaitlab::manifest)  # against the installed package
+  endif()
+  if(manifest_tool)
+    add_custom_command(TARGET ${target} POST_BUILD
+      COMMAND ${manifest_tool} $<TARGET_FILE:${target}> VERBATIM)
+  endif()
   set(GAITLAB_LAST_PLUGIN_TARGET ${target} PARENT_SCOPE)
 endfunction()

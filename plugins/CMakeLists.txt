@@ -3,6 +3,8 @@ function(gaitlab_builtin_plugin name kind)
   gaitlab_add_plugin(NAME ${name} KIND ${kind} SOURCES ${ARGN})
   target_link_libraries(${GAITLAB_LAST_PLUGIN_TARGET} PRIVATE gaitlab_warnings)
   install(TARGETS ${GAITLAB_LAST_PLUGIN_TARGET} LIBRARY DESTINATION ${GAITLAB_INSTALL_PLUGIN_DIR})
+  install(FILES $<TARGET_FILE:${GAITLAB_LAST_PLUGIN_TARGET}>.manifest
+    DESTINATION ${GAITLAB_INSTALL_PLUGIN_DIR})
 endfunction()
 
 gaitlab_builtin_plugin(wave gait gait_wave/gait_wave.cpp)

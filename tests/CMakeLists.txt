@@ -1,9 +1,17 @@
 include(GoogleTest)
 add_subdirectory(plugin_fixtures)
 
+# Test programs are gtest macros, fixtures and set-up; what they test is in the libraries and
+# modules, built at the build type's optimisation. At -O1 they compile in about half the
+# time -O3 takes (docs/contributing.md), and CI builds every one of them.
+function(gaitlab_test_program target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+endfunction()
+
 # Core unit tests: one binary, run test by test so ctest spreads them over both cores.
 file(GLOB GAITLAB_CORE_TESTS CONFIGURE_DEPENDS core/*.cpp)
 add_executable(gaitlab_core_tests ${GAITLAB_CORE_TESTS})
+gaitlab_test_program(gaitlab_core_tests)
 target_link_libraries(gaitlab_core_tests PRIVATE gaitlab_core gaitlab_testing GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json
   gaitlab_warnings)
@@ -31,6 +39,7 @@ set_tests_properties(downstream_external_plugin PROPERTIES LABELS no_asan TIMEOU
 
 # The physics conformance suite: a program, installed, run here against every backend.
 add_executable(gaitlab-conformance conformance/conformance.cpp)
+gaitlab_test_program(gaitlab-conformance)
 target_link_libraries(gaitlab-conformance PRIVATE gaitlab_testing gaitlab_core gaitlab_warnings)
 install(TARGETS gaitlab-conformance RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set_target_properties(gaitlab-conformance PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -41,10 +50,14 @@ foreach(backend ode bullet)
 endforeach()
 add_subdirectory(fuzz)
 
-# The walking outcomes on full-length runs: Release only (a minute of simulated walking per
-# case is ten under the sanitizers); tests/core/walking_smoke_test.cpp walks a short way in
-# every build.
+# The walking outcomes on full-length runs: not under the sanitizers (a minute of simulated
+# walking per case is ten there), so not built there either;
+# tests/core/walking_smoke_test.cpp walks a short way in every build.
+if(GAITLAB_SANITIZE)
+  return()
+endif()
 add_executable(gaitlab_walking_tests walking/walking_test.cpp)
+gaitlab_test_program(gaitlab_walking_tests)
 target_link_libraries(gaitlab_walking_tests PRIVATE gaitlab_core GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json gaitlab_warnings)
 target_compile_definitions(gaitlab_walking_tests PRIVATE GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,8 @@
   rough_16bit.png   256 x 256, 16-bit grayscale: a rubble-like field of overlapping bumps,
                     a gentle ridge and a flat square in the middle (the start zone).
                     Gray level g maps to height g / 65535 * 0.08 m (height_range [0, 0.08]).
+  rough_16bit.png.yaml  its terrain.heightmap stage (resolution, height range), read by
+                    `gaitlab terrain info` beside the image, the way `terrain convert` writes one.
   steps.asc         ESRI ASCII grid, 80 x 60 cells of 5 cm: three 2 cm steps up along +x,
                     with a NODATA hole.
 
@@ -72,6 +74,10 @@ def main():
     n = 256
     with open(os.path.join(out, "rough_16bit.png"), "wb") as f:
         f.write(png_16bit_gray(n, n, lambda x, y: int(round(rough_height(x, y, n) * 65535))))
+    with open(os.path.join(out, "rough_16bit.png.yaml"), "w") as f:
+        f.write("# terrain.heightmap stage for rough_16bit.png (tools/make_sample_terrains.py)\n"
+                "type: terrain.heightmap\nparams:\n  file: rough_16bit.png\n"
+                "  resolution: 0.02\n  height_range: [0, 0.08]  # black..white\n")
     with open(os.path.join(out, "steps.asc"), "w") as f:
         f.write(steps_asc())
 

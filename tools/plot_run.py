@@ -129,6 +129,8 @@ def trajectory(d, s, folder):
     axes[0].set_xlabel("x [m]")
     axes[0].set_ylabel("y [m]")
     axes[0].set_title("centre-of-gravity track" if x == "cog_x" else "body track")
+    # A metre is a metre both ways: a square path is drawn square.
+    axes[0].set_aspect("equal", adjustable="datalim")
     if "cog_speed" in d:
         axes[1].plot(d["time"], d["cog_speed"], lw=1)
         axes[1].set_ylabel("speed [m/s]")

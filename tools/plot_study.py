@@ -115,6 +115,7 @@ def tracks_figure(study, folder):
     track.set_xlabel("x [m]")
     track.set_ylabel("y [m]")
     track.set_title("centre-of-gravity tracks")
+    track.set_aspect("equal", adjustable="datalim")
     track.grid(alpha=0.3)
     track.legend(fontsize=7)
     speed.set_xlabel("time [s]")

@@ -14,11 +14,15 @@ class AttitudeAnalyser : public gaitlab::Analyser {
  public:
   explicit AttitudeAnalyser(const gaitlab::Params& p) : tilt_event_(p.real("tilt_event")) {}
 
-  void prepare(const gaitlab::AnalysisContext&, gaitlab::AnalysisSink& sink) override {
-    for (const char* a : {"attitude_roll", "attitude_pitch", "attitude_yaw"})
-      channels_.push_back(sink.declare_channel(a, "rad"));
-    for (const char* a : {"attitude_roll_rate", "attitude_pitch_rate", "attitude_yaw_rate"})
-      channels_.push_back(sink.declare_channel(a, "rad/s"));
+  static std::vector<gaitlab::ChannelSpec> channels(const gaitlab::Params&,
+                                                    const gaitlab::RobotModel&) {
+    return {{"attitude_roll", "rad"},         {"attitude_pitch", "rad"},
+            {"attitude_yaw", "rad"},          {"attitude_roll_rate", "rad/s"},
+            {"attitude_pitch_rate", "rad/s"}, {"attitude_yaw_rate", "rad/s"}};
+  }
+
+  void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
+    channels_ = gaitlab::declare_channels(sink, channels(gaitlab::Params{}, context.robot));
   }
 
   void observe(const gaitlab::StepView& step, gaitlab::AnalysisSink& sink) override {

@@ -53,13 +53,17 @@ class ReactionTorques : public gaitlab::Analyser {
     for (std::size_t leg = 0; leg < robot_->leg_count(); ++leg) {
       leg_of_.insert(leg_of_.end(), static_cast<std::size_t>(robot_->leg(leg).joint_count()), leg);
     }
+    const std::vector<int> ids =
+        gaitlab::declare_channels(sink, channel_list(chapter_form_, *robot_));
     for (std::size_t j = 0; j < n; ++j) {
-      // The chapter's form gets its own channel names, so both can be recorded in one run.
-      reaction_channels_.push_back(sink.declare_channel(
-          name(j) + (chapter_form_ ? "_reaction_torque_chapter" : "_reaction_torque"), "N m"));
-      if (!chapter_form_)
-        model_channels_.push_back(sink.declare_channel(name(j) + "_model_torque", "N m"));
+      reaction_channels_.push_back(ids[chapter_form_ ? j : 2 * j]);
+      if (!chapter_form_) model_channels_.push_back(ids[2 * j + 1]);
     }
+  }
+
+  static std::vector<gaitlab::ChannelSpec> channels(const gaitlab::Params& p,
+                                                    const gaitlab::RobotModel& robot) {
+    return channel_list(p.text("form") == "chapter", robot);
   }
 
   void observe(const gaitlab::StepView& step, gaitlab::AnalysisSink& sink) override {
@@ -150,6 +154,18 @@ class ReactionTorques : public gaitlab::Analyser {
   struct Stats {
     ErrorStats reaction_stance, reaction_swing, model_stance, model_swing;
   };
+  // The chapter's form gets its own channel names, so both can be recorded in one run.
+  static std::vector<gaitlab::ChannelSpec> channel_list(bool chapter_form,
+                                                        const gaitlab::RobotModel& robot) {
+    std::vector<gaitlab::ChannelSpec> out;
+    for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+      const std::string& name = robot.joint(j).name;
+      out.push_back(
+          {name + (chapter_form ? "_reaction_torque_chapter" : "_reaction_torque"), "N m"});
+      if (!chapter_form) out.push_back({name + "_model_torque", "N m"});
+    }
+    return out;
+  }
   const std::string& name(std::size_t j) const { return robot_->joint(j).name; }
 
   bool chapter_form_;

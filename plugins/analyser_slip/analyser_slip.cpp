@@ -1,8 +1,9 @@
 // analyser.slip: per foot the friction ratio |F_R| / (mu |F_N|) (1 is the edge of the
-// Coulomb cone, as the chapter reads slip) and the tangential slip speed while in contact. A slip
-// event runs while a loaded foot's ratio is at least `ratio_threshold` or it creeps faster
-// than `speed_threshold` (engines let feet creep inside the cone, so force alone is not
-// enough); slips less than `merge_gap` apart are one event (a creeping foot grips and lets
+// Coulomb cone, as the chapter reads slip; sqrt(2) the corner of a friction pyramid), summed
+// point by point over the foot's contact points (FootContact's loads) and the tangential slip speed
+// while in contact. A slip event runs while a loaded foot's ratio is at least `ratio_threshold` or
+// it creeps faster than `speed_threshold` (engines let feet creep inside the cone, so force alone
+// is not enough); slips less than `merge_gap` apart are one event (a creeping foot grips and lets
 // go from one physics step to the next: without this a 2 m walk counts a thousand "slips").
 // An event is raised when it ends, with its duration, peak ratio and distance slipped.
 // Summarises count, slip time, distance and the share of loaded time slipping, per leg and
@@ -27,14 +28,25 @@ class SlipAnalyser : public gaitlab::Analyser {
         friction_(p.real("friction")),
         merge_gap_(p.real("merge_gap")) {}
 
+  static std::vector<gaitlab::ChannelSpec> channels(const gaitlab::Params&,
+                                                    const gaitlab::RobotModel& robot) {
+    std::vector<gaitlab::ChannelSpec> out;
+    for (const gaitlab::LegModel& leg : robot.legs()) {
+      out.push_back({leg.name + "_friction_ratio", ""});
+      out.push_back({leg.name + "_slipping", "bool"});
+    }
+    return out;
+  }
+
   void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
     robot_ = &context.robot;
-    terrain_ = context.terrain;
+    terrain_ = &context.terrain;
     legs_.assign(robot_->leg_count(), Leg{});
+    const std::vector<int> ids =
+        gaitlab::declare_channels(sink, channels(gaitlab::Params{}, *robot_));
     for (std::size_t i = 0; i < legs_.size(); ++i) {
-      const std::string& name = robot_->leg(i).name;
-      legs_[i].ratio_channel = sink.declare_channel(name + "_friction_ratio", "");
-      legs_[i].slipping_channel = sink.declare_channel(name + "_slipping", "bool");
+      legs_[i].ratio_channel = ids[2 * i];
+      legs_[i].slipping_channel = ids[2 * i + 1];
     }
   }
 
@@ -46,12 +58,13 @@ class SlipAnalyser : public gaitlab::Analyser {
     for (std::size_t i = 0; i < legs_.size(); ++i) {
       Leg& leg = legs_[i];
       const gaitlab::FootContact& f = s.feet[i];
-      const double normal = f.normal_force.norm();
+      // The Coulomb ratio point by point (FootContact's loads), not of the summed vectors.
+      const double normal = f.normal_load;
       const bool loaded = f.in_contact && normal >= min_force_;
       // The pair's coefficient, as the backends take it: the terrain's times the foot's factor.
-      const double terrain_mu = terrain_ ? terrain_->friction(f.point.x(), f.point.y()) : 0.8;
+      const double terrain_mu = terrain_->friction(f.point.x(), f.point.y());
       const double mu = friction_ > 0 ? friction_ : terrain_mu * robot_->leg(i).foot_friction;
-      const double ratio = loaded ? f.friction_force.norm() / (mu * normal) : 0.0;
+      const double ratio = loaded ? f.friction_load / (mu * normal) : 0.0;
       const double speed = loaded ? f.slip_velocity.norm() : 0.0;
       const bool slipping = loaded && (ratio >= ratio_threshold_ || speed > speed_threshold_);
       sink.set(leg.ratio_channel, ratio);

@@ -19,10 +19,17 @@ class StabilityAnalyser : public gaitlab::Analyser {
   explicit StabilityAnalyser(const gaitlab::Params& p)
       : skip_(p.real("skip")), min_duration_(p.real("min_duration")) {}
 
+  static std::vector<gaitlab::ChannelSpec> channels(const gaitlab::Params&,
+                                                    const gaitlab::RobotModel&) {
+    return {{"stability_margin", "m"}, {"support_feet", "count"}};
+  }
+
   void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
     robot_ = &context.robot;
-    margin_channel_ = sink.declare_channel("stability_margin", "m");
-    support_channel_ = sink.declare_channel("support_feet", "count");
+    const std::vector<int> ids =
+        gaitlab::declare_channels(sink, channels(gaitlab::Params{}, *robot_));
+    margin_channel_ = ids[0];
+    support_channel_ = ids[1];
   }
 
   void observe(const gaitlab::StepView& step, gaitlab::AnalysisSink& sink) override {

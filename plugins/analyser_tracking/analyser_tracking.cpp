@@ -17,8 +17,15 @@ class TrackingAnalyser : public gaitlab::Analyser {
     angle2_.assign(n, 0.0);
     rate2_.assign(n, 0.0);
     peak_.assign(n, 0.0);
-    for (std::size_t j = 0; j < n; ++j)
-      channels_.push_back(sink.declare_channel(name(j) + "_q_error", "rad"));
+    channels_ = gaitlab::declare_channels(sink, channels(gaitlab::Params{}, *robot_));
+  }
+
+  static std::vector<gaitlab::ChannelSpec> channels(const gaitlab::Params&,
+                                                    const gaitlab::RobotModel& robot) {
+    std::vector<gaitlab::ChannelSpec> out;
+    for (std::size_t j = 0; j < robot.joint_count(); ++j)
+      out.push_back({robot.joint(j).name + "_q_error", "rad"});
+    return out;
   }
 
   void observe(const gaitlab::StepView& step, gaitlab::AnalysisSink& sink) override {

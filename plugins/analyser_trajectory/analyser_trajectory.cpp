@@ -2,7 +2,9 @@
 // its deviation from the straight line between the waypoints, and how close it came to the
 // goal. Records cog_x/y/z, cog_speed (horizontal, over `speed_window`) and
 // lateral_deviation at every observed step; summarises distance travelled, mean speed,
-// max and RMS lateral deviation, distance to the goal at the end and whether it arrived.
+// max and RMS lateral deviation, the centre of gravity's distance to the goal at the end,
+// and the run's arrival (StepView::arrived: the planner's, so summary.json has one) and its
+// time.
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -14,16 +16,21 @@ namespace {
 
 class TrajectoryAnalyser : public gaitlab::Analyser {
  public:
-  explicit TrajectoryAnalyser(const gaitlab::Params& p)
-      : tolerance_(p.real("arrival_tolerance")), window_(p.real("speed_window")) {}
+  explicit TrajectoryAnalyser(const gaitlab::Params& p) : window_(p.real("speed_window")) {}
+
+  static std::vector<gaitlab::ChannelSpec> channels(const gaitlab::Params&,
+                                                    const gaitlab::RobotModel&) {
+    return {{"cog_x", "m"},
+            {"cog_y", "m"},
+            {"cog_z", "m"},
+            {"cog_speed", "m/s"},
+            {"lateral_deviation", "m"}};
+  }
 
   void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
     robot_ = &context.robot;
     waypoints_ = context.waypoints;
-    for (const char* a : {"cog_x", "cog_y", "cog_z"})
-      channels_.push_back(sink.declare_channel(a, "m"));
-    channels_.push_back(sink.declare_channel("cog_speed", "m/s"));
-    channels_.push_back(sink.declare_channel("lateral_deviation", "m"));
+    channels_ = gaitlab::declare_channels(sink, channels(gaitlab::Params{}, *robot_));
   }
 
   void observe(const gaitlab::StepView& step, gaitlab::AnalysisSink& sink) override {
@@ -46,7 +53,8 @@ class TrajectoryAnalyser : public gaitlab::Analyser {
     max_lateral_ = std::max(max_lateral_, std::abs(lateral));
     sum_lateral2_ += lateral * lateral;
     goal_distance_ = waypoints_.empty() ? 0.0 : (waypoints_.back() - xy).norm();
-    if (goal_distance_ < tolerance_ && !arrived_) {
+    // The run's arrival (the planner's definition and tolerance), not one of its own.
+    if (step.arrived && !arrived_) {
       arrived_ = true;
       arrival_time_ = s.time;
       arrival_distance_ = distance_;
@@ -88,7 +96,7 @@ class TrajectoryAnalyser : public gaitlab::Analyser {
     return best;
   }
 
-  double tolerance_, window_;
+  double window_;
   const gaitlab::RobotModel* robot_ = nullptr;
   std::vector<Eigen::Vector2d> waypoints_;
   std::vector<int> channels_;
@@ -101,8 +109,6 @@ class TrajectoryAnalyser : public gaitlab::Analyser {
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {
-    gaitlab::real_param("arrival_tolerance", "0.10", 0.0, 100.0, "m",
-                        "the centre of gravity this close to the last waypoint has arrived"),
     gaitlab::real_param("speed_window", "1.0", 0.001, 100.0, "s",
                         "the speed channel averages over this trailing window"),
 };

@@ -28,7 +28,7 @@ class ComputedTorque : public gaitlab::Controller {
     robot_ = &robot;
     clamped_.assign(robot.joint_count(), 0);
   }
-  gaitlab::JointCommand::Mode mode() const override { return gaitlab::JointCommand::Mode::Torque; }
+  static constexpr gaitlab::CommandMode kCommandMode = gaitlab::CommandMode::Torque;
 
   void compute(const gaitlab::RobotState& measured, const gaitlab::JointTargets& desired,
                gaitlab::JointCommand& out) override {

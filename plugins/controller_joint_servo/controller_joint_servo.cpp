@@ -11,9 +11,7 @@ class JointServo : public gaitlab::Controller {
   explicit JointServo(const gaitlab::Params& p) : feed_rate_(p.boolean("feed_rate")) {}
 
   void prepare(const gaitlab::RobotModel& robot) override { robot_ = &robot; }
-  gaitlab::JointCommand::Mode mode() const override {
-    return gaitlab::JointCommand::Mode::PositionServo;
-  }
+  static constexpr gaitlab::CommandMode kCommandMode = gaitlab::CommandMode::PositionServo;
 
   void compute(const gaitlab::RobotState&, const gaitlab::JointTargets& desired,
                gaitlab::JointCommand& out) override {

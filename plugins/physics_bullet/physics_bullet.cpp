@@ -27,6 +27,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gaitlab/plugin/backend_support.hpp"
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 
@@ -81,8 +82,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
         contact_erp_(p.real("contact_erp")),
         cfm_(p.real("cfm")),
         two_directions_(p.text("friction_model") == "pyramid"),
-        kp_(p.real("servo_kp")),
-        kd_(p.real("servo_kd")) {}
+        params_(p) {}
 
   ~BulletBackend() override {
     if (world_) {
@@ -95,11 +95,10 @@ class BulletBackend : public gaitlab::PhysicsBackend {
     }
   }
 
-  std::uint32_t capabilities() const override {
-    return gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo |
-           gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing |
-           gaitlab::kCapFixedBase;
-  }
+  static constexpr std::uint32_t kCapabilities =
+      gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo |
+      gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing | gaitlab::kCapFixedBase |
+      gaitlab::kCapFrictionBound;
   double timestep() const override { return timestep_; }
 
   void build(const gaitlab::RobotModel& robot, const gaitlab::Heightfield& terrain,
@@ -138,8 +137,8 @@ class BulletBackend : public gaitlab::PhysicsBackend {
       const int link = static_cast<int>(j);
       const double q = multibody_->getJointPos(link);
       const double rate = multibody_->getJointVel(link);
-      joint.applied =
-          gaitlab::actuator_torque(command_, i, q, rate, joint.kp, joint.kd, joint.max_torque);
+      joint.applied = gaitlab::actuator_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd,
+                                               joint.max_torque);
       multibody_->addJointTorque(link, joint.applied - joint.damping * rate);
     }
     // maxSubSteps 0: exactly one step of `timestep_`, no interpolation.
@@ -153,19 +152,17 @@ class BulletBackend : public gaitlab::PhysicsBackend {
           limit ? (limit->getAppliedImpulse(0) - limit->getAppliedImpulse(1)) / timestep_ : 0.0;
     }
     collect_contacts();
-    update_finite_differences();
+    differences_.update(body_state(), joint_rates(), timestep_);
   }
 
   void read(gaitlab::RobotState& state) const override {
     state.time = time_;
     state.body = body_state();
-    state.body.linear_acceleration = body_acceleration_;
-    state.body.angular_acceleration = body_angular_acceleration_;
+    differences_.fill(state);
+    state.qd = joint_rates();
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       const auto i = static_cast<Eigen::Index>(j);
       state.q[i] = multibody_->getJointPos(static_cast<int>(j));
-      state.qd[i] = multibody_->getJointVel(static_cast<int>(j));
-      state.qdd[i] = joint_acceleration_[j];
       state.torque[i] = joints_[j].applied + joints_[j].limit_torque;
     }
     for (std::size_t leg = 0; leg < feet_.size(); ++leg) state.feet[leg] = feet_[leg];
@@ -174,7 +171,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
  private:
   struct Joint {
     double max_torque = 0, damping = 0;
-    double kp = 0, kd = 0;    // position servo gains
+    gaitlab::ServoGains servo;
     double applied = 0;       // N m, actuator torque of the last step
     double limit_torque = 0;  // N m, the limit constraint's torque in the last step
   };
@@ -280,8 +277,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
         Joint joint;
         joint.max_torque = jm.max_torque;
         joint.damping = jm.damping;
-        joint.kp = kp_ > 0 ? kp_ : jm.servo_kp;
-        joint.kd = kp_ > 0 ? kd_ : jm.servo_kd;
+        joint.servo = gaitlab::servo_gains(jm, params_);
         joints_.push_back(joint);
         parent_axes = axes;
       }
@@ -354,9 +350,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
       world_->addMultiBodyConstraint(limits_.back().get());
     }
     feet_.assign(robot.leg_count(), gaitlab::FootContact{});
-    joint_acceleration_.assign(joints_.size(), 0.0);
-    previous_rates_.assign(joints_.size(), 0.0);
-    previous_body_ = body_state();
+    differences_.start(body_state(), joint_rates());
   }
 
   // Velocity of a point fixed to `link`, world frame.
@@ -374,8 +368,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
   }
 
   void collect_contacts() {
-    for (gaitlab::FootContact& f : feet_) f = gaitlab::FootContact{};
-    std::vector<double> weight(feet_.size(), 0.0);
+    std::vector<gaitlab::FootContactSum> sums(feet_.size());
     for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
       const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
       const auto* a = btMultiBodyLinkCollider::upcast(manifold->getBody0());
@@ -397,27 +390,13 @@ class BulletBackend : public gaitlab::PhysicsBackend {
         Vector3d up = sign * eig(pt.m_normalWorldOnB);  // out of the ground, into the foot
         const Vector3d position =
             eig(a != nullptr ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA());
-        gaitlab::FootContact& foot = feet_[leg];
-        const Vector3d normal_force = force.dot(up) * up;
-        foot.in_contact = true;
-        foot.normal_force += normal_force;
-        foot.friction_force += force - normal_force;
-        const double w = std::max(normal_force.norm(), 1e-12);
-        foot.point += w * position;
-        foot.normal += w * up;
-        weight[leg] += w;
+        sums[leg].add(position, up, force);
       }
     }
     for (std::size_t leg = 0; leg < feet_.size(); ++leg) {
-      gaitlab::FootContact& foot = feet_[leg];
-      if (!foot.in_contact) {
-        foot.normal = Vector3d::UnitZ();
-        continue;
-      }
-      foot.point /= weight[leg];
-      foot.normal.normalize();
-      const Vector3d v = point_velocity(foot_links_[leg], foot.point);
-      foot.slip_velocity = v - v.dot(foot.normal) * foot.normal;
+      const Vector3d v = sums[leg].empty() ? Vector3d(0, 0, 0)
+                                           : point_velocity(foot_links_[leg], sums[leg].point());
+      feet_[leg] = sums[leg].finish(v);
     }
   }
 
@@ -434,24 +413,19 @@ class BulletBackend : public gaitlab::PhysicsBackend {
     return s;
   }
 
-  void update_finite_differences() {
-    const gaitlab::BodyState now = body_state();
-    body_acceleration_ = (now.linear_velocity - previous_body_.linear_velocity) / timestep_;
-    body_angular_acceleration_ =
-        (now.angular_velocity - previous_body_.angular_velocity) / timestep_;
-    previous_body_ = now;
+  Eigen::VectorXd joint_rates() const {
+    Eigen::VectorXd qd(static_cast<Eigen::Index>(joints_.size()));
     for (std::size_t j = 0; j < joints_.size(); ++j) {
-      const double rate = multibody_->getJointVel(static_cast<int>(j));
-      joint_acceleration_[j] = (rate - previous_rates_[j]) / timestep_;
-      previous_rates_[j] = rate;
+      qd[static_cast<Eigen::Index>(j)] = multibody_->getJointVel(static_cast<int>(j));
     }
+    return qd;
   }
 
   double timestep_;
   int iterations_;
   double erp_, contact_erp_, cfm_;
   bool two_directions_;
-  double kp_, kd_;
+  gaitlab::Params params_;  // servo_kp, servo_kd
   const gaitlab::RobotModel* robot_ = nullptr;
   const gaitlab::Heightfield* terrain_ = nullptr;
   // Declared in construction order; destroyed in reverse, the world before what it uses.
@@ -473,13 +447,11 @@ class BulletBackend : public gaitlab::PhysicsBackend {
   std::vector<gaitlab::FootContact> feet_;
   gaitlab::JointCommand command_;
   double time_ = 0;
-  gaitlab::BodyState previous_body_;
-  Vector3d body_acceleration_{0, 0, 0}, body_angular_acceleration_{0, 0, 0};
-  std::vector<double> joint_acceleration_, previous_rates_;
+  gaitlab::FiniteDifferences differences_;
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {
-    gaitlab::real_param("timestep", "0.001", 1e-5, 0.05, "s", "physics step"),
+    gaitlab::kTimestepParam,
     gaitlab::integer_param("solver_iterations", "100", 1, 10000,
                            "iterations of the sequential-impulse solver per step"),
     gaitlab::real_param("erp", "0.2", 0.0, 1.0, "", "error reduction of joint constraints"),
@@ -493,11 +465,8 @@ constexpr gaitlab::ParamSpec kParams[] = {
     gaitlab::choice_param("friction_model", "pyramid", "pyramid|sliding_direction",
                           "pyramid: two friction directions, each limited to mu * normal; "
                           "sliding_direction: one, along the relative velocity"),
-    gaitlab::real_param("servo_kp", "0", 0.0, 1e5, "N m/rad",
-                        "position servo stiffness for every joint; 0: each joint's own "
-                        "(the robot file's, or derived from its actuator, see robot info)"),
-    gaitlab::real_param("servo_kd", "0", 0.0, 1e4, "N m s/rad",
-                        "position servo damping for every joint (with servo_kp > 0)"),
+    gaitlab::kServoKpParam,
+    gaitlab::kServoKdParam,
 };
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gaitlab/plugin/backend_support.hpp"
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 
@@ -60,8 +61,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         contact_cfm_(p.real("contact_cfm")),
         pyramid_(p.text("friction_model") == "pyramid"),
         max_contacts_(static_cast<int>(p.integer("max_contacts"))),
-        kp_(p.real("servo_kp")),
-        kd_(p.real("servo_kd")),
+        params_(p),
         trimesh_(p.text("terrain_geom") == "trimesh") {
     // ODE's process-wide data: made on first use (not when the module is opened) and freed
     // by dCloseODE when the module is unloaded.
@@ -80,11 +80,13 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     if (world_ != nullptr) dWorldDestroy(world_);  // destroys bodies and joints
   }
 
-  std::uint32_t capabilities() const override {
-    return gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo |
-           gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing |
-           gaitlab::kCapFixedBase;
-  }
+  // Not kCapFrictionBound: ODE's solvers (dWorldStep and dWorldQuickStep alike) return
+  // friction above mu times the normal force at lightly loaded contact points, single points
+  // in the contact joint's own frame (up to 30 times the pyramid's bound in the conformance
+  // suite's slide across bumps).
+  static constexpr std::uint32_t kCapabilities =
+      gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo |
+      gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing | gaitlab::kCapFixedBase;
   double timestep() const override { return timestep_; }
 
   void build(const gaitlab::RobotModel& robot, const gaitlab::Heightfield& terrain,
@@ -122,19 +124,17 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     }
     time_ += timestep_;
     collect_contact_forces();
-    update_finite_differences();
+    differences_.update(body_state(), joint_rates(), timestep_);
   }
 
   void read(gaitlab::RobotState& state) const override {
     state.time = time_;
     state.body = body_state();
-    state.body.linear_acceleration = body_acceleration_;
-    state.body.angular_acceleration = body_angular_acceleration_;
+    differences_.fill(state);
+    state.qd = joint_rates();
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       const auto i = static_cast<Eigen::Index>(j);
       state.q[i] = joint_angle(j);
-      state.qd[i] = dJointGetHingeAngleRate(joints_[j].hinge);
-      state.qdd[i] = joint_acceleration_[j];
       state.torque[i] = joints_[j].applied + limit_torque(j);
     }
     for (std::size_t leg = 0; leg < feet_.size(); ++leg) state.feet[leg] = feet_[leg];
@@ -146,8 +146,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     dBodyID child = nullptr;
     double q0 = 0;  // rad, the posture it was built in
     double lower = 0, upper = 0, max_torque = 0, damping = 0;
-    double kp = 0, kd = 0;  // position servo gains
-    double applied = 0;     // N m, actuator torque of the last step
+    gaitlab::ServoGains servo;
+    double applied = 0;  // N m, actuator torque of the last step
     dJointFeedback feedback{};
   };
   struct Contact {
@@ -282,8 +282,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         joint.upper = jm.upper;
         joint.max_torque = jm.max_torque;
         joint.damping = jm.damping;
-        joint.kp = kp_ > 0 ? kp_ : jm.servo_kp;
-        joint.kd = kp_ > 0 ? kd_ : jm.servo_kd;
+        joint.servo = gaitlab::servo_gains(jm, params_);
         // ODE's stops must lie within [-pi, pi] of the build posture; a continuous joint has none.
         if (std::isfinite(joint.lower)) {
           dJointSetHingeParam(joint.hinge, dParamLoStop, std::max(-M_PI, joint.lower - joint.q0));
@@ -310,9 +309,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     contacts_info_.resize(contact_feedback_.size());
     // Feedback pointers must stay put: set them once the vector no longer grows.
     for (Joint& j : joints_) dJointSetFeedback(j.hinge, &j.feedback);
-    joint_acceleration_.assign(joints_.size(), 0.0);
-    previous_rates_.assign(joints_.size(), 0.0);
-    previous_body_ = body_state();
+    differences_.start(body_state(),
+                       Eigen::VectorXd::Zero(static_cast<Eigen::Index>(joints_.size())));
   }
 
   // A collision shape of the body; its body sits at the com, the shape at its place.
@@ -374,34 +372,23 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   }
 
   void collect_contact_forces() {
-    for (gaitlab::FootContact& f : feet_) f = gaitlab::FootContact{};
-    std::vector<double> weight(feet_.size(), 0.0);
+    std::vector<gaitlab::FootContactSum> sums(feet_.size());
     for (std::size_t k = 0; k < contact_count_; ++k) {
       const Contact& c = contacts_info_[k];
       if (c.leg < 0) continue;  // the body box touching the ground is not a foot contact
-      gaitlab::FootContact& foot = feet_[static_cast<std::size_t>(c.leg)];
-      const Vector3d force = to_eigen(contact_feedback_[k].f1);  // ground on the foot
-      const Vector3d normal_force = force.dot(c.normal) * c.normal;
-      foot.in_contact = true;
-      foot.normal_force += normal_force;
-      foot.friction_force += force - normal_force;
-      const double w = std::max(normal_force.norm(), 1e-12);
-      foot.point += w * c.position;
-      foot.normal += w * c.normal;
-      weight[static_cast<std::size_t>(c.leg)] += w;
+      // f1: the force of the ground on the foot's body.
+      sums[static_cast<std::size_t>(c.leg)].add(c.position, c.normal,
+                                                to_eigen(contact_feedback_[k].f1));
     }
     for (std::size_t leg = 0; leg < feet_.size(); ++leg) {
-      gaitlab::FootContact& foot = feet_[leg];
-      if (!foot.in_contact) {
-        foot.normal = Vector3d::UnitZ();
-        continue;
+      Vector3d velocity(0, 0, 0);
+      if (!sums[leg].empty()) {
+        const Vector3d p = sums[leg].point();
+        dVector3 v;
+        dBodyGetPointVel(foot_bodies_[leg], p.x(), p.y(), p.z(), v);
+        velocity = to_eigen(v);
       }
-      foot.point /= weight[leg];
-      foot.normal.normalize();
-      dVector3 v;
-      dBodyGetPointVel(foot_bodies_[leg], foot.point.x(), foot.point.y(), foot.point.z(), v);
-      const Vector3d velocity = to_eigen(v);
-      foot.slip_velocity = velocity - velocity.dot(foot.normal) * foot.normal;
+      feet_[leg] = sums[leg].finish(velocity);
     }
   }
 
@@ -427,8 +414,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
       const auto i = static_cast<Eigen::Index>(j);
       const double q = joint_angle(j);
       const double rate = dJointGetHingeAngleRate(joint.hinge);
-      joint.applied =
-          gaitlab::actuator_torque(command_, i, q, rate, joint.kp, joint.kd, joint.max_torque);
+      joint.applied = gaitlab::actuator_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd,
+                                               joint.max_torque);
       dJointAddHingeTorque(joint.hinge, joint.applied - joint.damping * rate);
     }
   }
@@ -445,17 +432,12 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     return s;
   }
 
-  void update_finite_differences() {
-    const gaitlab::BodyState now = body_state();
-    body_acceleration_ = (now.linear_velocity - previous_body_.linear_velocity) / timestep_;
-    body_angular_acceleration_ =
-        (now.angular_velocity - previous_body_.angular_velocity) / timestep_;
-    previous_body_ = now;
+  Eigen::VectorXd joint_rates() const {
+    Eigen::VectorXd qd(static_cast<Eigen::Index>(joints_.size()));
     for (std::size_t j = 0; j < joints_.size(); ++j) {
-      const double rate = dJointGetHingeAngleRate(joints_[j].hinge);
-      joint_acceleration_[j] = (rate - previous_rates_[j]) / timestep_;
-      previous_rates_[j] = rate;
+      qd[static_cast<Eigen::Index>(j)] = dJointGetHingeAngleRate(joints_[j].hinge);
     }
+    return qd;
   }
 
   // parameters
@@ -465,7 +447,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   double erp_, cfm_, contact_erp_, contact_cfm_;
   bool pyramid_;
   int max_contacts_;
-  double kp_, kd_;
+  gaitlab::Params params_;  // servo_kp, servo_kd
   bool trimesh_;
   // world
   const gaitlab::RobotModel* robot_ = nullptr;
@@ -489,13 +471,11 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   std::vector<gaitlab::FootContact> feet_;
   gaitlab::JointCommand command_;
   double time_ = 0;
-  gaitlab::BodyState previous_body_;
-  Vector3d body_acceleration_{0, 0, 0}, body_angular_acceleration_{0, 0, 0};
-  std::vector<double> joint_acceleration_, previous_rates_;
+  gaitlab::FiniteDifferences differences_;
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {
-    gaitlab::real_param("timestep", "0.001", 1e-5, 0.05, "s", "physics step"),
+    gaitlab::kTimestepParam,
     gaitlab::choice_param(
         "solver", "step", "step|quickstep",
         "dWorldStep (exact LCP, accurate contact forces) or dWorldQuickStep (iterative, faster)"),
@@ -510,11 +490,8 @@ constexpr gaitlab::ParamSpec kParams[] = {
         "pyramid: Coulomb, limit mu * normal force per direction (dContactApprox1); "
         "box: a fixed limit mu in newtons"),
     gaitlab::integer_param("max_contacts", "4", 1, 64, "contact points per geom pair"),
-    gaitlab::real_param("servo_kp", "0", 0.0, 1e5, "N m/rad",
-                        "position servo stiffness for every joint; 0: each joint's own "
-                        "(the robot file's, or derived from its actuator, see robot info)"),
-    gaitlab::real_param("servo_kd", "0", 0.0, 1e4, "N m s/rad",
-                        "position servo damping for every joint (with servo_kp > 0)"),
+    gaitlab::kServoKpParam,
+    gaitlab::kServoKdParam,
     gaitlab::choice_param(
         "terrain_geom", "trimesh", "trimesh|heightfield",
         "the terrain as a triangle mesh of the grid (default), or as dGeomHeightfield, "

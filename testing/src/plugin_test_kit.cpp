@@ -83,10 +83,15 @@ RobotState standing_state(const RobotModel& robot, double t) {
   return s;
 }
 
+const Heightfield& flat_ground() {
+  static const Heightfield ground = Heightfield::flat(20.0, 0.5, 0.0, 0.8);
+  return ground;
+}
+
 std::vector<LegPhase> phases_at(Gait& gait, const RobotModel& robot, double t,
-                                const RobotState* state) {
+                                OptionalRef<const RobotState> measured) {
   std::vector<LegPhase> out(robot.leg_count());
-  gait.phases(t, state, out);
+  gait.phases(t, measured, out);
   return out;
 }
 
@@ -100,8 +105,9 @@ JointCommand command_for(Controller& controller, const RobotState& measured,
 AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
                             const std::vector<RobotState>& states,
                             const std::vector<Eigen::Vector2d>& waypoints,
-                            const Heightfield* terrain,
-                            const std::vector<std::vector<LegPhase>>& phases) {
+                            const Heightfield& terrain,
+                            const std::vector<std::vector<LegPhase>>& phases,
+                            std::optional<std::size_t> arrived_from) {
   RecordingSink sink;
   analyser.prepare({robot, waypoints, terrain}, sink);
   AnalyserOutput out;
@@ -112,7 +118,8 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
   for (std::size_t i = 0; i < states.size(); ++i) {
     const std::span<const LegPhase> planned =
         i < phases.size() ? std::span<const LegPhase>(phases[i]) : std::span<const LegPhase>();
-    analyser.observe({states[i], desired, command, i, planned}, sink);
+    const bool arrived = arrived_from.has_value() && i >= *arrived_from;
+    analyser.observe({states[i], desired, command, i, planned, arrived}, sink);
     out.rows.push_back(sink.row);
   }
   out.channels = sink.channels;

@@ -58,8 +58,7 @@ struct World {
 };
 
 bool has(std::uint32_t capability) {
-  auto b = kit::create<gaitlab::PhysicsBackend>(kit::load_module(g_module_path));
-  return (b->capabilities() & capability) != 0;
+  return (kit::load_module(g_module_path)->descriptor().capabilities & capability) != 0;
 }
 
 JointCommand zero_torque(const RobotModel& robot) {
@@ -298,6 +297,55 @@ TEST(Conformance, AFootsFrictionFactorScalesTheTerrains) {
   // g (sin a - 0.4 cos a) at 2 degrees above is 0.36 m/s^2: ~0.18 m in 1 s; ask for 5 cm.
   EXPECT_GT(slide_on_slope(critical + margin, half), 0.05)
       << "slid on a slope 2 degrees above atan(0.5 mu), m";
+}
+
+// A backend declaring friction_bound keeps every contact point's friction within the
+// friction pyramid (sqrt(2) mu times its normal force; the loads sum them point by point),
+// also where a foot touches a bumpy mesh at several points; sliding reaches the limit, so
+// the bound is tested at its edge. One that does not declare it must break it here (else
+// it should declare it): ODE returns up to 30 times the bound at lightly loaded points.
+TEST(Conformance, FootFrictionStaysInsideThePyramidWhereDeclared) {
+  const RobotModel& robot = kit::reference_hexapod();
+  const int n = 61;
+  const double res = 0.05;
+  std::vector<double> h(static_cast<std::size_t>(n) * n);
+  for (int iy = 0; iy < n; ++iy) {
+    for (int ix = 0; ix < n; ++ix) {
+      const double x = -1.5 + ix * res, y = -1.5 + iy * res;
+      h[static_cast<std::size_t>(iy) * n + ix] =
+          0.015 * std::sin(2 * M_PI * x / 0.3) * std::cos(2 * M_PI * (y - 0.05) / 0.35);
+    }
+  }
+  const double mu = 0.8;
+  const gaitlab::Heightfield ground(n, n, res, {-1.5, -1.5}, h, mu);
+  // Gravity tilted 4 degrees past atan(mu): the robot slides across the bumps.
+  const double slope = std::atan(mu) + 4.0 * std::numbers::pi / 180;
+  const Vector3d gravity(kG * std::sin(slope), 0, -kG * std::cos(slope));
+  gaitlab::WorldSetup setup = standing_setup(robot);
+  setup.gravity = gravity;
+  setup.initial_body.position.z() += 0.03;
+  World w(robot, ground, setup);
+  double worst = 0;  // friction_load / (sqrt(2) mu normal_load)
+  double highest_ratio = 0;
+  int loaded = 0;
+  w.run(1.0, stance_controller(robot, gravity), [&](const RobotState& s) {
+    for (const auto& f : s.feet) {
+      if (!f.in_contact || f.normal_load < 0.5) continue;
+      ++loaded;
+      worst = std::max(worst, f.friction_load / (std::sqrt(2.0) * mu * f.normal_load));
+      highest_ratio = std::max(highest_ratio, f.friction_load / (mu * f.normal_load));
+      // The loads sum what the vectors sum: never less than their norms.
+      EXPECT_GE(f.normal_load, f.normal_force.norm() * (1 - 1e-12) - 1e-12);
+      EXPECT_GE(f.friction_load, f.friction_force.norm() * (1 - 1e-12) - 1e-12);
+    }
+  });
+  EXPECT_GT(loaded, 300) << "loaded foot contacts checked";
+  EXPECT_GT(highest_ratio, 0.99) << "the slide never reached the friction limit";
+  if (has(gaitlab::kCapFrictionBound)) {
+    EXPECT_LE(worst, 1 + 1e-6) << "friction load over the pyramid's bound sqrt(2) mu N";
+  } else {
+    EXPECT_GT(worst, 1 + 1e-6) << "the backend keeps the friction bound: declare friction_bound";
+  }
 }
 
 // 5. Heightfield: dropped at 100 random places on rough ground, every foot touches the

@@ -62,8 +62,10 @@ TEST(SlipAnalyser, AForcedSlideIsOneSlipEventOfTheDistanceSlid) {
   for (auto& s : states) {
     FootContact& f = s.feet[0];
     f.normal_force = {0, 0, 5};
+    f.normal_load = 5;
     if (s.time >= 0.3 - 1e-9 && s.time < 0.5 - 1e-9) {
       f.friction_force = {0.8 * 5, 0, 0};
+      f.friction_load = 0.8 * 5;
       f.slip_velocity = {0.05, 0, 0};
     }
   }
@@ -87,13 +89,14 @@ TEST(SlipAnalyser, AFootDraggedInItsPlannedSwingIsNotAStanceSlip) {
   for (std::size_t i = 0; i < states.size(); ++i) {
     FootContact& f = states[i].feet[0];
     f.normal_force = {0, 0, 5};
+    f.normal_load = 5;
     // L1 planned in swing from 0.5 s; it slides from 0.4 s to 0.6 s: 0.1 s of each kind.
     phases[i][0].swing = states[i].time >= 0.5 - 1e-9;
     if (states[i].time >= 0.4 - 1e-9 && states[i].time < 0.6 - 1e-9) f.slip_velocity = {0.02, 0, 0};
   }
   auto a = analyser("slip", "{friction: 0.8}");
-  const auto out =
-      kit::run_analyser(*a, kit::reference_hexapod(), states, {{0, 0}, {2, 0}}, nullptr, phases);
+  const auto out = kit::run_analyser(*a, kit::reference_hexapod(), states, {{0, 0}, {2, 0}},
+                                     kit::flat_ground(), phases);
   EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.slip_time"), 0.2, 2e-3);
   EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.drag_time"), 0.1, 2e-3);
   EXPECT_NEAR(test::summary_number(out.summary, "legs.L1.cone_edge_time"), 0.0,
@@ -114,14 +117,14 @@ TEST(TrajectoryAnalyser, APrescribedTrackHasItsFiguresByHand) {
   std::vector<RobotState> states;
   for (int i = 0; i <= 2000; ++i) {
     RobotState s = kit::standing_state(robot, i * 0.01);
-    // Half a millimetre ahead, so that arrival (within 0.1 m of (2, 0)) falls between
-    // samples: at t = 19.00 s the goal is 0.0995 m away, at 18.99 s 0.1005 m.
-    s.body.position.x() = 0.1 * s.time + 0.0005;
+    s.body.position.x() = 0.1 * s.time + 0.0005;  // half a millimetre ahead
     s.body.position.y() = (i >= 500 && i < 1000) ? 0.04 : 0.0;
     states.push_back(s);
   }
-  auto a = analyser("trajectory", "{arrival_tolerance: 0.1}");
-  const auto out = kit::run_analyser(*a, robot, states, {{0, 0}, {2, 0}});
+  auto a = analyser("trajectory");
+  // The run arrives (by the planner's definition) at step 1900, t = 19 s.
+  const auto out =
+      kit::run_analyser(*a, robot, states, {{0, 0}, {2, 0}}, kit::flat_ground(), {}, 1900);
   // Each 10 ms step is 1 mm along x; the two steps onto and off the side line are
   // sqrt(1 mm^2 + 40 mm^2) instead.
   const double jump = std::hypot(0.001, 0.04);
@@ -224,6 +227,7 @@ TEST(SlipAnalyser, SlipsCloserThanTheMergeGapAreOneEvent) {
   for (auto& s : states) {
     FootContact& f = s.feet[0];
     f.normal_force = {0, 0, 5};
+    f.normal_load = 5;
     const auto step = static_cast<int>(std::lround(s.time * 1000));
     if ((step >= 200 && step < 400 && step % 2 == 0) || (step >= 700 && step < 710)) {
       f.slip_velocity = {0.01, 0, 0};
@@ -266,7 +270,7 @@ TEST(ReactionTorques, EqualTheSensedTorquesInAStaticStance) {
                                            "analyser.reaction_torques, params: {form: chapter}}]"),
                             parse_override("task.duration=2")},
                            default_plugin_folders());
-  ASSERT_TRUE(run_pipeline(c, {out.string()}).completed);
+  ASSERT_TRUE(run_pipeline(c, {out.string(), {}}).completed);
   const auto s = nlohmann::json::parse(test::read_file(out / "summary.json"));
   const auto& full = s["analyser.reaction_torques"];
   EXPECT_LT(full["reaction_vs_sensed"]["stance"]["rms_all"].get<double>(), 1e-4);

@@ -26,9 +26,9 @@ struct Result {
   std::string out;  // stdout and stderr together
 };
 
-Result gaitlab_cli(const std::string& args) {
+Result gaitlab_cli(const std::string& args, const std::string& environment = "") {
   Result r{};
-  r.exit_code = test::run_cli(args, &r.out);
+  r.exit_code = test::run_cli(args, &r.out, environment);
   return r;
 }
 
@@ -195,14 +195,47 @@ TEST(Cli, BadArgumentsFailWithAMessage) {
 // Every sample terrain loads through `terrain info`, alone and through a config.
 TEST(Cli, TerrainInfoOnEverySampleAndItsConfig) {
   for (const char* source :
-       {"terrains/rough_16bit.png --param resolution=0.02", "terrains/steps.asc",
-        "terrains/rubble_field.pcd", "terrains/steps_room.bt",
-        "configs/examples/stand_on_heightmap.yaml", "configs/examples/stand_on_pointcloud.yaml",
-        "configs/examples/stand_on_octomap.yaml"}) {
+       {"terrains/rough_16bit.png", "terrains/steps.asc", "terrains/rubble_field.pcd",
+        "terrains/steps_room.bt", "configs/examples/stand_on_heightmap.yaml",
+        "configs/examples/stand_on_pointcloud.yaml", "configs/examples/stand_on_octomap.yaml"}) {
     const Result r = gaitlab_cli("terrain info " + test::source_path(source));
     EXPECT_EQ(r.exit_code, 0) << source << "\n" << r.out;
     EXPECT_NE(r.out.find("roughness:   RMS height"), std::string::npos) << source << r.out;
   }
+}
+
+// Validating and running a kinematic walk on flat ground opens the modules it uses and no
+// other: the built plugins' manifests name the rest (the dynamic loader's own log says
+// which libraries were loaded).
+TEST(Cli, ARunOpensOnlyThePluginsItUses) {
+  const std::filesystem::path dir = test::fresh_temp_folder("opened_modules");
+  const Result r =
+      gaitlab_cli("run --no-plots " + test::source_path("configs/examples/walk_kinematic.yaml") +
+                      " --out " + (dir / "run").string(),
+                  "LD_DEBUG=files");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  const auto loaded = [&](const std::string& module) {
+    return r.out.find("file=" + std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/" + module) !=
+           std::string::npos;
+  };
+  EXPECT_TRUE(loaded("gaitlab-gait-ripple.so")) << r.out.substr(0, 3000);
+  for (const char* unused : {"gaitlab-terrain-pointcloud.so", "gaitlab-terrain-octomap.so",
+                             "gaitlab-physics-ode.so", "gaitlab-physics-bullet.so"}) {
+    EXPECT_FALSE(loaded(unused)) << unused;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// A terrain that cannot be loaded prints its error alone, not after the header line of the
+// description it never got.
+TEST(Cli, TerrainInfoOnABadFilePrintsOnlyTheError) {
+  const std::filesystem::path dir = test::fresh_temp_folder("terrain_info_bad");
+  const std::string empty = (dir / "empty.pcd").string();
+  std::ofstream{empty};
+  const Result r = gaitlab_cli("terrain info " + empty);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, empty + ": the file is empty\n1 error(s); nothing was run\n");
+  std::filesystem::remove_all(dir);
 }
 
 // Every line of `text` indented by two spaces (a YAML block nested one level).

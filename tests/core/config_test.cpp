@@ -10,6 +10,7 @@
 
 namespace gaitlab {
 namespace {
+namespace fs = std::filesystem;
 
 std::vector<std::string> folders() {
   return {GAITLAB_BUILD_PLUGIN_DIR};
@@ -115,7 +116,42 @@ TEST(Config, ReportsRobotFileErrorsInTheirOwnFile) {
   TempConfig c("robot: robots/missing.yaml\ngait: {type: gait.wave}\n");
   const auto errors = errors_of(c.path);
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_NE(errors[0].find(":1:8: robot: robot file not found: "), std::string::npos) << errors[0];
+  EXPECT_NE(errors[0].find(":1:8: robot: robot file 'robots/missing.yaml' not found (searched: " +
+                           c.dir.string()),
+            std::string::npos)
+      << errors[0];
+}
+
+// A config copied out of the repository finds an installed robot by name: beside the config
+// first, then GAITLAB_ROBOT_PATH, then the robots installed beside the core library (the
+// build tree's share/gaitlab/robots here).
+TEST(Config, ARobotIsFoundByNameInTheRobotSearchPath) {
+  TempConfig c("robot: quadruped.urdf\ngait: {type: gait.trot}\n");
+  ::unsetenv("GAITLAB_ROBOT_PATH");
+  const auto installed = load_pipeline_config(c.path, {}, folders());
+  EXPECT_EQ(fs::canonical(installed.robot_file),
+            fs::canonical(test::source_path("configs/robots/quadruped.urdf")));
+  // GAITLAB_ROBOT_PATH comes before the installed robots.
+  const fs::path mine = c.dir / "my_robots";
+  fs::create_directories(mine);
+  fs::copy_file(test::source_path("configs/robots/quadruped.urdf"), mine / "quadruped.urdf");
+  ::setenv("GAITLAB_ROBOT_PATH", ("/nonexistent:" + mine.string()).c_str(), 1);
+  const auto from_path = load_pipeline_config(c.path, {}, folders());
+  ::unsetenv("GAITLAB_ROBOT_PATH");
+  EXPECT_EQ(from_path.robot_file, (mine / "quadruped.urdf").string());
+}
+
+// Every pipeline config the repository ships validates (the README's overview among them).
+TEST(Config, EveryShippedConfigValidates) {
+  int checked = 0;
+  for (const char* folder : {"configs", "configs/examples", "configs/seed"}) {
+    for (const auto& entry : fs::directory_iterator(test::source_path(folder))) {
+      if (entry.path().extension() != ".yaml") continue;
+      EXPECT_NO_THROW(load_pipeline_config(entry.path().string(), {}, folders())) << entry.path();
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 13);
 }
 
 TEST(Config, MalformedYamlGetsLineAndColumn) {

@@ -2,6 +2,10 @@
 #include "gaitlab/plugin/loader.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "gaitlab/plugin/gait.hpp"
 #include "gaitlab/plugin/schema.hpp"
@@ -38,6 +42,13 @@ TEST(Loader, OpensAGoodModuleAndCreatesItsPlugin) {
   EXPECT_DOUBLE_EQ(gait->cycle_time(), 2.0);
 }
 
+// gaitlab::kNoParams is the plain form of a plugin without parameters.
+TEST(Loader, APluginWithoutParametersDeclaresTheEmptySchema) {
+  const auto module = PluginModule::open(fixture("noparams", "noparams"));
+  EXPECT_EQ(module->descriptor().param_count, 0u);
+  EXPECT_NE(create_plugin<Gait>(module, Params{}), nullptr);
+}
+
 TEST(Loader, RefusesAMissingFile) {
   expect_refused("/nonexistent/gaitlab-gait-x.so", "file not found");
 }
@@ -56,6 +67,19 @@ TEST(Loader, RefusesAnotherAbiVersion) {
 
 TEST(Loader, RefusesAWrongDescriptorSize) {
   expect_refused(fixture("badsize", "badsize"), "descriptor size 16 bytes");
+}
+
+TEST(Loader, RefusesAnotherStandardLibraryOrEigenLayout) {
+  // Both tags in the message: the user sees which side differs.
+  expect_refused(fixture("badbuild", "badbuild"),
+                 std::string("built with libstdc++ 11 cxx11-abi 1, Eigen 3.3.9 align 32/32, this "
+                             "gaitlab with ") +
+                     gaitlab::kBuildAbi);
+}
+
+TEST(Loader, RefusesDescriptorDataOfAnotherKind) {
+  expect_refused(fixture("badmode", "badmode"),
+                 "descriptor states a command mode, but only a controller has one");
 }
 
 TEST(Loader, RefusesATypeNameOfAnotherKind) {
@@ -98,7 +122,7 @@ TEST(Loader, AScanKeepsGoodModulesAndReportsBrokenOnes) {
   const std::string dir = GAITLAB_FIXTURE_DIR;
   const auto registry = PluginRegistry::scan(
       {dir + "/good", dir + "/badmagic", dir + "/unresolved", dir + "/good", "/nonexistent"});
-  ASSERT_EQ(registry.modules().size(), 1u);  // the second "good" is the same folder
+  ASSERT_EQ(registry.entries().size(), 1u);  // the second "good" is the same folder
   EXPECT_EQ(registry.problems().size(), 2u);
   std::string why;
   EXPECT_NE(registry.find("gait.fixture", why), nullptr);
@@ -130,6 +154,53 @@ TEST(Loader, ObjectsKeepTheirModuleLoaded) {
   }  // the last named handle is gone; the object's deleter still holds the module
   EXPECT_DOUBLE_EQ(gait->cycle_time(), 1.0);
   gait.reset();
+}
+
+}  // namespace
+}  // namespace gaitlab
+
+namespace gaitlab {
+namespace {
+
+// A module with a manifest is known without being opened, and opened when its type is
+// asked for; its type must then be the manifest's. A manifest of another build (another
+// size) is not trusted: the module is opened at scan time instead.
+TEST(Loader, AManifestNamesAModuleUntilItIsOpened) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("gaitlab_manifest_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string module = (dir / "gaitlab-gait-good.so").string();
+  std::filesystem::copy_file(fixture("good", "good"), module);
+  std::string manifest = make_manifest(module);
+  EXPECT_NE(manifest.find("type gait.fixture\n"), std::string::npos) << manifest;
+  EXPECT_FALSE(read_manifest(module).has_value());  // not written yet
+  std::ofstream(manifest_path(module)) << manifest;
+  const auto entry = read_manifest(module);
+  ASSERT_TRUE(entry.has_value());
+  EXPECT_EQ(entry->type, "gait.fixture");
+  EXPECT_EQ(entry->kind, PluginKind::Gait);
+  std::string why;
+  EXPECT_NE(PluginRegistry::scan({dir.string()}).find("gait.fixture", why), nullptr) << why;
+
+  // A manifest naming another type than the module offers: refused when opened.
+  std::string other = manifest;
+  other.replace(other.find("type gait.fixture"), 17, "type gait.othername");
+  std::ofstream(manifest_path(module)) << other;
+  const PluginRegistry lying = PluginRegistry::scan({dir.string()});
+  EXPECT_EQ(lying.find("gait.othername", why), nullptr);
+  EXPECT_NE(why.find("offers 'gait.fixture', its manifest says 'gait.othername'"),
+            std::string::npos)
+      << why;
+
+  // Another build's manifest (the size differs): the module is opened and found as it is.
+  std::string stale = manifest;
+  const std::size_t at = stale.find("module_size ") + 12;
+  stale.replace(at, stale.find('\n', at) - at, "1");
+  std::ofstream(manifest_path(module)) << stale;
+  EXPECT_FALSE(read_manifest(module).has_value());
+  EXPECT_NE(PluginRegistry::scan({dir.string()}).find("gait.fixture", why), nullptr) << why;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -211,6 +211,21 @@ TEST(TerrainPointcloud, BadFilesGetOneClearMessage) {
             std::string::npos);
 }
 
+// An airborne survey at the default 2 cm cells: the error describes the cloud and names a
+// resolution that fits.
+TEST(TerrainPointcloud, ACloudTooWideForItsResolutionIsDescribed) {
+  std::vector<std::array<double, 3>> survey;
+  for (int i = 0; i < 100; ++i) {
+    for (int j = 0; j < 100; ++j) survey.push_back({i * 20.0, j * 20.0, 0.1 * (i % 7)});
+  }
+  const std::string error = error_of("survey.pcd", pcd_doubles(survey));
+  EXPECT_NE(error.find("at resolution 0.02 m the grid has 9801198001 cells, more than 64 Mi "
+                       "cells: 10000 points over 1980 x 1980 m, about 19.8 m apart; a "
+                       "resolution of 2 m or coarser fits"),
+            std::string::npos)
+      << error;
+}
+
 TEST(TerrainPointcloud, ReadsAsciiPly) {
   std::string ply =
       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float "

@@ -70,7 +70,7 @@ TEST(RunOutputs, AFilteredChannelIsTheButterworthFilterOfTheRecordedOne) {
       "  - {channels: L2_femur_torque, band: band, cutoff: 1, upper_cutoff: 8, zero_phase: false,"
       " suffix: _band}\n");
   const auto c = load_pipeline_config(config, {}, default_plugin_folders());
-  const RunResult r = run_pipeline(c, {(folder / "run").string(), false});
+  const RunResult r = run_pipeline(c, {(folder / "run").string(), {}});
   ASSERT_TRUE(r.completed) << r.error;
   const Table t = read_csv(folder / "run" / "timeseries.csv");
   const Butterworth low({6, FilterBand::LowPass, 4, 0, 100});
@@ -95,13 +95,14 @@ TEST(RunOutputs, AFilteredChannelIsTheButterworthFilterOfTheRecordedOne) {
   EXPECT_LT(smooth, 0.5 * raw);
 }
 
+// Found by validation, before anything runs or is written: the analysers' channels are
+// known from their descriptors.
 TEST(RunOutputs, AFilterNamingNoChannelIsAnErrorAtItsPlace) {
   const fs::path folder = test::fresh_temp_folder("outputs_filter_bad");
   const std::string config =
       write_walk(folder, 1, "filters:\n  - {channels: \"L1_femur_torque L9_*\", cutoff: 4}\n");
-  const auto c = load_pipeline_config(config, {}, default_plugin_folders());
   try {
-    run_pipeline(c, {(folder / "run").string(), false});
+    load_pipeline_config(config, {}, default_plugin_folders());
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.diagnostics().str().find(config + ":8:5: filters[0].channels: 'L9_*' matches no "

@@ -29,10 +29,12 @@ inline const RobotModel& reference_hexapod() {
   return model;
 }
 
-// Runs the gaitlab command with `args` (shell words); returns its exit code and, when asked,
-// its stdout and stderr together.
-inline int run_cli(const std::string& args, std::string* output = nullptr) {
-  const std::string command = std::string(GAITLAB_CLI) + " " + args + " 2>&1";
+// Runs the gaitlab command with `args` (shell words), with `environment` ("NAME=value ...")
+// set for it; returns its exit code and, when asked, its stdout and stderr together.
+inline int run_cli(const std::string& args, std::string* output = nullptr,
+                   const std::string& environment = "") {
+  const std::string command =
+      (environment.empty() ? "" : "env " + environment + " ") + GAITLAB_CLI + " " + args + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   char buffer[4096];

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gaitlab/config/format.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plan/walking_planner.hpp"
@@ -46,6 +47,45 @@ TEST(WaypointFollower, TurnsTheCornerOfAPolyline) {
   f.update({1.01, 0}, 0);  // past the first segment's end
   EXPECT_EQ(f.segment(), 1u);
   EXPECT_NEAR(f.segment_heading(), M_PI / 2, 1e-12);
+}
+
+// Arrival is the last waypoint reached after the others, in order: a closed path starts at
+// its goal without having arrived.
+TEST(WaypointFollower, AClosedPathArrivesOnlyAfterItsLastSegment) {
+  WaypointFollower f({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}}, {});
+  EXPECT_FALSE(f.update({0, 0}, 0).arrived);
+  EXPECT_FALSE(f.update({0.02, 0}, 0).arrived);
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(1.01, 0), Eigen::Vector2d(1, 1.01),
+                                   Eigen::Vector2d(-0.01, 1), Eigen::Vector2d(0, 0.2)}) {
+    EXPECT_FALSE(f.update(p, 0).arrived) << p.transpose();
+  }
+  EXPECT_EQ(f.segment(), 3u);
+  EXPECT_TRUE(f.update({0, 0.04}, 0).arrived);
+}
+
+// The closed square walked home, kinematically: 4 m, arrived, and the run's arrival is the
+// trajectory analyser's, at one time.
+TEST(Walking, AClosedSquareIsWalkedHome) {
+  const fs::path dir = test::fresh_temp_folder("closed_square");
+  std::ofstream(dir / "square.yaml")
+      << "robot: " << test::source_path("configs/robots/hexapod.yaml")
+      << "\ngait: {type: gait.tripod}\nanalysers: [{type: analyser.trajectory}]\n"
+         "task: {waypoints: [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]], duration: 200, "
+         "control_rate: 100}\noutput: {record_rate: 10}\n";
+  const PipelineConfig c =
+      load_pipeline_config((dir / "square.yaml").string(), {}, default_plugin_folders());
+  ASSERT_TRUE(run_pipeline(c, {(dir / "run").string(), {}}).completed);
+  const auto s = nlohmann::json::parse(test::read_file(dir / "run" / "summary.json"));
+  const auto& t = s["analyser.trajectory"];
+  EXPECT_TRUE(s["run"]["arrived"].get<bool>()) << s.dump(2);
+  EXPECT_TRUE(t["arrived"].get<bool>());
+  EXPECT_GT(s["run"]["sim_time"].get<double>(), 30.0);
+  EXPECT_LT(s["run"]["sim_time"].get<double>(), 200.0);
+  // A kinematic run stops at arrival: the trajectory's arrival is its last step.
+  EXPECT_DOUBLE_EQ(t["arrival_time"].get<double>(), s["run"]["sim_time"].get<double>());
+  EXPECT_NEAR(t["distance_travelled"].get<double>(), 4.0, 0.15);
+  EXPECT_LT(s["run"]["distance_to_goal"].get<double>(), 0.05);
+  fs::remove_all(dir);
 }
 
 // Kinematic planning (no sensing): q̇_d from the Jacobian matches the central difference of
@@ -129,7 +169,7 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsAnEventOfTheRun) {
       load_pipeline_config((dir / "pit.yaml").string(), {}, default_plugin_folders());
   ASSERT_FALSE(c.physics);
   const fs::path out = dir / "run";
-  run_pipeline(c, {out.string()});
+  run_pipeline(c, {out.string(), {}});
   const std::string events = test::read_file(out / "events.csv");
   EXPECT_NE(events.find(",unreachable,"), std::string::npos) << events;
   // The angles as recorded, against each joint's limits.
@@ -154,11 +194,24 @@ TEST(Walking, AShortSimulatedWalkArrives) {
       {parse_override("gait.type=gait.tripod"), parse_override("task.waypoints=[[0, 0], [0.3, 0]]"),
        parse_override("task.duration=4")},
       default_plugin_folders());
-  ASSERT_TRUE(run_pipeline(c, {out.string()}).completed);
+  ASSERT_TRUE(run_pipeline(c, {out.string(), {}}).completed);
   const auto s = nlohmann::json::parse(test::read_file(out / "summary.json"));
   EXPECT_TRUE(s["analyser.trajectory"]["arrived"].get<bool>()) << s.dump(2);
+  EXPECT_EQ(s["run"]["arrived"], s["analyser.trajectory"]["arrived"]);
   EXPECT_FALSE(s["run"]["fell"].get<bool>());
   EXPECT_LT(s["analyser.trajectory"]["max_lateral_deviation"].get<double>(), 0.02);
+  // The time column is the step index times the timestep (row k is step 10 k), in the
+  // shortest form that reads back exactly.
+  const std::string csv = test::read_file(out / "timeseries.csv");
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  for (int k = 0; std::getline(lines, line); ++k) {
+    const std::string cell = line.substr(0, line.find(','));
+    const double t = static_cast<double>(10 * k) * 0.001;
+    ASSERT_EQ(cell, format_number(t)) << "row " << k;
+    ASSERT_EQ(std::stod(cell), t) << "row " << k;
+  }
   fs::remove_all(out);
 }
 

@@ -32,7 +32,8 @@ class TetrapodGait : public gaitlab::Gait {
   gaitlab::StepShape step_shape() const override { return shape_; }
   bool statically_stable() const override { return true; }
 
-  void phases(double t, const gaitlab::RobotState*, std::span<gaitlab::LegPhase> out) override {
+  void phases(double t, gaitlab::OptionalRef<const gaitlab::RobotState>,
+              std::span<gaitlab::LegPhase> out) override {
     const double swing_share = 1.0 - duty_factor();
     for (std::size_t i = 0; i < out.size() && i < offsets_.size(); ++i) {
       double c = t / cycle_time_ - offsets_[i];

@@ -28,14 +28,31 @@ constexpr std::uint32_t kParamCount = 0;
 #ifndef FIXTURE_SIZE
 #define FIXTURE_SIZE sizeof(::gaitlab::PluginDescriptor)
 #endif
+#ifndef FIXTURE_BUILD_ABI
+#define FIXTURE_BUILD_ABI ::gaitlab::kBuildAbi
+#endif
+#ifndef FIXTURE_COMMAND_MODE
+#define FIXTURE_COMMAND_MODE ::gaitlab::CommandMode::None
+#endif
 #ifndef FIXTURE_TYPE
 #define FIXTURE_TYPE "gait.broken"
 #endif
 
-constexpr gaitlab::PluginDescriptor kDescriptor{
-    FIXTURE_MAGIC, FIXTURE_ABI, FIXTURE_SIZE,     gaitlab::PluginKind::Gait,
-    FIXTURE_TYPE,  "0.0.1",     "broken fixture", kParamsPtr,
-    kParamCount,   &create,     &destroy};
+constexpr gaitlab::PluginDescriptor kDescriptor{FIXTURE_MAGIC,
+                                                FIXTURE_ABI,
+                                                FIXTURE_SIZE,
+                                                FIXTURE_BUILD_ABI,
+                                                gaitlab::PluginKind::Gait,
+                                                FIXTURE_TYPE,
+                                                "0.0.1",
+                                                "broken fixture",
+                                                kParamsPtr,
+                                                kParamCount,
+                                                0,
+                                                FIXTURE_COMMAND_MODE,
+                                                nullptr,
+                                                &create,
+                                                &destroy};
 }  // namespace
 
 #if defined(FIXTURE_UNRESOLVED)

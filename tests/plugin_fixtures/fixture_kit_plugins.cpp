@@ -11,6 +11,10 @@ namespace {
 class FixtureAnalyser : public gaitlab::Analyser {
  public:
   explicit FixtureAnalyser(const gaitlab::Params&) {}
+  static std::vector<gaitlab::ChannelSpec> channels(const gaitlab::Params&,
+                                                    const gaitlab::RobotModel&) {
+    return {{"max_normal_force", "N"}};
+  }
   void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
     const gaitlab::RobotModel& robot = context.robot;
     robot_ = &robot;
@@ -46,7 +50,7 @@ class FixtureController : public gaitlab::Controller {
  public:
   explicit FixtureController(const gaitlab::Params& p) : kp_(p.real("kp")) {}
   void prepare(const gaitlab::RobotModel&) override {}
-  gaitlab::JointCommand::Mode mode() const override { return gaitlab::JointCommand::Mode::Torque; }
+  static constexpr gaitlab::CommandMode kCommandMode = gaitlab::CommandMode::Torque;
   void compute(const gaitlab::RobotState& measured, const gaitlab::JointTargets& desired,
                gaitlab::JointCommand& out) override {
     out.mode = gaitlab::JointCommand::Mode::Torque;

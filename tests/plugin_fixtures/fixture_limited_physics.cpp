@@ -7,9 +7,7 @@ namespace {
 class LimitedPhysics : public gaitlab::PhysicsBackend {
  public:
   explicit LimitedPhysics(const gaitlab::Params&) {}
-  std::uint32_t capabilities() const override {
-    return gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode;
-  }
+  static constexpr std::uint32_t kCapabilities = gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode;
   void build(const gaitlab::RobotModel&, const gaitlab::Heightfield&,
              const gaitlab::WorldSetup&) override {
     throw std::logic_error("physics.limited is a validation fixture");

@@ -42,7 +42,7 @@ nlohmann::json walk(const std::string& config, const std::vector<std::string>& s
     if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
   const fs::path out = fs::temp_directory_path() / ("gaitlab_walk_" + name);
   fs::remove_all(out);
-  const RunResult r = run_pipeline(c, {out.string()});
+  const RunResult r = run_pipeline(c, {out.string(), {}});
   EXPECT_TRUE(r.completed) << r.error;
   std::ifstream in(out / "summary.json");
   std::stringstream text;
@@ -251,7 +251,7 @@ TEST(UrdfRobot, TheHexapodFromUrdfRunsAsFromYaml) {
       const fs::path out = fs::temp_directory_path() /
                            ("gaitlab_urdf_vs_yaml_" + robot.substr(robot.rfind('.')) + backend);
       fs::remove_all(out);
-      EXPECT_TRUE(run_pipeline(c, {out.string()}).completed);
+      EXPECT_TRUE(run_pipeline(c, {out.string(), {}}).completed);
       std::ifstream in(out / "timeseries.csv");
       std::vector<std::vector<double>> rows;
       std::string line;

@@ -4,6 +4,13 @@ target_link_libraries(gaitlab PRIVATE gaitlab_core CLI11::CLI11 spdlog::spdlog P
 # Find libgaitlab_core (and through it the built-in plugins) next to the binary once installed.
 set_target_properties(gaitlab PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS gaitlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Writes a module's manifest at build time (gaitlab_add_plugin); installed and exported as
+# gaitlab::manifest for plugins built against the package.
+add_executable(gaitlab_manifest manifest_main.cpp)
+target_link_libraries(gaitlab_manifest PRIVATE gaitlab_core gaitlab_warnings)
+set_target_properties(gaitlab_manifest PROPERTIES OUTPUT_NAME gaitlab-manifest EXPORT_NAME manifest
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS gaitlab_manifest EXPORT gaitlabTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The plotting scripts: found in share/gaitlab once installed, else in the source tree.
 target_compile_definitions(gaitlab PRIVATE GAITLAB_SOURCE_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_run.py ${PROJECT_SOURCE_DIR}/tools/plot_study.py

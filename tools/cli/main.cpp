@@ -1,9 +1,11 @@
 // The gaitlab command: plugins, validate, run, study, terrain, robot.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
@@ -32,10 +34,9 @@ std::vector<gaitlab::Override> parse_overrides(const std::vector<std::string>& s
 int list_plugins() {
   const auto registry = gaitlab::PluginRegistry::scan(gaitlab::default_plugin_folders());
   std::cout << "kind        type                      version  summary\n";
-  for (const auto& m : registry.modules()) {
-    const auto& d = m->descriptor();
-    std::printf("%-11s %-25s %-8s %s\n            %s\n", gaitlab::to_string(d.kind), d.type_name,
-                d.version, d.summary, m->path().c_str());
+  for (const auto& e : registry.entries()) {
+    std::printf("%-11s %-25s %-8s %s\n            %s\n", gaitlab::to_string(e.kind), e.type.c_str(),
+                e.version.c_str(), e.summary.c_str(), e.path.c_str());
   }
   std::cout << "searched:";
   for (const auto& f : registry.folders()) std::cout << " " << f;
@@ -89,7 +90,23 @@ gaitlab::Heightfield load_terrain(const std::string& source,
   std::string why;
   const auto module = registry.find(type, why);
   if (!module) throw gaitlab::InputError({source, 0, 0}, "", why);
+  // A stage sidecar beside the file (FILE.yaml, as `terrain convert` writes one) gives the
+  // params the file needs (an image's resolution and height range); --param overrides them.
+  const std::string sidecar = source + ".yaml";
+  std::string params_source = "--param";
   YAML::Node params(YAML::NodeType::Map);
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(sidecar, ec)) {
+    const YAML::Node stage = gaitlab::load_yaml_file(sidecar);
+    if (!stage.IsMap() || !stage["type"].IsScalar() || stage["type"].Scalar() != type ||
+        !stage["params"].IsMap()) {
+      throw gaitlab::InputError(
+          gaitlab::location_of(sidecar, stage), "",
+          "a terrain sidecar is a " + type + " stage: {type: " + type + ", params: {...}}");
+    }
+    params = YAML::Clone(stage["params"]);
+    params_source = sidecar;
+  }
   params["file"] = std::filesystem::absolute(source).string();
   for (const std::string& arg : param_args) {
     const gaitlab::Override o = gaitlab::parse_override(arg);
@@ -97,9 +114,28 @@ gaitlab::Heightfield load_terrain(const std::string& source,
   }
   gaitlab::Diagnostics d;
   const gaitlab::Params p = gaitlab::validate_params(gaitlab::schema_of(module->descriptor()),
-                                                     params, {"--param", "params", ""}, d);
+                                                     params, {params_source, "params", ""}, d);
   if (!d.empty()) throw gaitlab::InputError(d);
   return gaitlab::create_plugin<gaitlab::TerrainSource>(module, p)->produce({0});
+}
+
+// A progress line on stderr (sim time, real-time factor, ETA) about once a second, when
+// stderr is a terminal; nothing otherwise.
+bool progress_shown = false;
+gaitlab::ProgressCallback progress_line() {
+  if (isatty(fileno(stderr)) == 0) return {};
+  return [next = 0.0](const gaitlab::RunProgress& p) mutable {
+    if (p.wall_time < next) return;
+    next = p.wall_time + 1.0;
+    const double rtf = p.wall_time > 0 ? p.sim_time / p.wall_time : 0.0;
+    std::fprintf(stderr, "\r  t = %.1f / %.1f s   real-time factor %.1f   ETA %.0f s   ",
+                 p.sim_time, p.duration, rtf, rtf > 0 ? (p.duration - p.sim_time) / rtf : 0.0);
+    progress_shown = true;
+  };
+}
+void clear_progress_line() {
+  if (progress_shown) std::fprintf(stderr, "\r%70s\r", "");
+  progress_shown = false;
 }
 
 }  // namespace
@@ -191,9 +227,10 @@ int main(int argc, char** argv) {
   try {
     if (terrain_info->parsed()) {
       const auto overrides = parse_overrides(sets);
-      std::cout << terrain_source << "\n"
-                << gaitlab::to_text(gaitlab::terrain_statistics(
-                       load_terrain(terrain_source, terrain_params, overrides)));
+      // Loaded before anything is printed: an error is then the only output.
+      const auto statistics =
+          gaitlab::terrain_statistics(load_terrain(terrain_source, terrain_params, overrides));
+      std::cout << terrain_source << "\n" << gaitlab::to_text(statistics);
       return 0;
     }
     if (terrain_convert->parsed()) {
@@ -228,7 +265,8 @@ int main(int argc, char** argv) {
       std::cout << gaitlab::to_yaml_text(config.resolved);
       return 0;
     }
-    const auto result = gaitlab::run_pipeline(config, {out_dir});
+    const auto result = gaitlab::run_pipeline(config, {out_dir, progress_line()});
+    clear_progress_line();
     if (!no_plots) gaitlab::cli::run_plot_script("plot_run.py", result.folder);
     std::cout << result.folder << "\n";
     return result.completed ? 0 : 1;

@@ -6,12 +6,15 @@
 
 #include "gaitlab/config/format.hpp"
 #include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/pipeline/channel_filters.hpp"
+#include "gaitlab/pipeline/recorded_channels.hpp"
 #include "gaitlab/plan/walking_planner.hpp"
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/plugin/gait.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/robot/robot_search.hpp"
 #include "gaitlab/robot/urdf_import.hpp"
 
 namespace gaitlab {
@@ -106,10 +109,14 @@ void apply_override(YAML::Node& root, const Override& o) {
   }
 }
 
+// Reads one config file: one small reader per section, every error into one Diagnostics.
 class ConfigReader {
  public:
-  ConfigReader(std::string file, std::string base_dir, Diagnostics& d, const PluginRegistry& r)
-      : file_(std::move(file)), base_dir_(std::move(base_dir)), d_(d), registry_(r) {}
+  ConfigReader(std::string file, const YAML::Node& root, Diagnostics& d)
+      : file_(std::move(file)),
+        base_dir_(fs::absolute(file_).parent_path().lexically_normal().string()),
+        root_(root),
+        d_(d) {}
 
   std::string resolve(const std::string& p) const {
     fs::path path(p);
@@ -117,9 +124,322 @@ class ConfigReader {
     return path.lexically_normal().string();
   }
 
+  void check_top_level_keys() {
+    for (const auto& kv : root_) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "<complex key>";
+      if (std::find(std::begin(kTopLevelKeys), std::end(kTopLevelKeys), key) ==
+          std::end(kTopLevelKeys)) {
+        d_.error(location_of(file_, kv.first), key, "unknown key");
+      }
+    }
+  }
+
+  // plugin_paths first: they decide which plugins the stages can name.
+  void read_plugin_paths(PipelineConfig& config) {
+    const YAML::Node pp = root_["plugin_paths"];
+    if (!pp.IsDefined() || pp.IsNull()) return;
+    if (!pp.IsSequence()) {
+      d_.error(location_of(file_, pp), "plugin_paths", "expected a list of folders");
+      return;
+    }
+    YAML::Node resolved_paths(YAML::NodeType::Sequence);
+    for (std::size_t i = 0; i < pp.size(); ++i) {
+      const std::string key = "plugin_paths[" + std::to_string(i) + "]";
+      std::string folder;
+      if (!read_string(pp[i], file_, key, d_, folder)) continue;
+      const std::string p = resolve(folder);
+      std::error_code ec;
+      if (!fs::is_directory(p, ec)) {
+        d_.error(location_of(file_, pp[i]), key, "folder not found: " + p);
+        continue;
+      }
+      config.plugin_paths.push_back(p);
+      resolved_paths.push_back(p);
+    }
+    resolved_["plugin_paths"] = resolved_paths;
+  }
+
+  // robot: a robot file, or for a URDF a mapping {urdf: FILE, ...} that is its overlay.
+  // The model is loaded here, once: the run uses it.
+  void read_robot(PipelineConfig& config) {
+    const YAML::Node robot = root_["robot"];
+    if (!robot.IsDefined()) {
+      d_.error(location_of(file_, root_), "robot", "is required but missing");
+      return;
+    }
+    std::string robot_path;
+    bool named = false;
+    if (robot.IsMap()) {
+      if (!robot["urdf"].IsDefined()) {
+        d_.error(location_of(file_, robot), "robot",
+                 "a robot mapping is a URDF's overlay: it needs urdf: FILE");
+        return;
+      }
+      named = read_string(robot["urdf"], file_, "robot.urdf", d_, robot_path);
+    } else {
+      named = read_string(robot, file_, "robot", d_, robot_path);
+    }
+    if (!named) return;
+    // Beside the config first, then in the robot search path (robot_search.hpp).
+    std::vector<std::string> searched;
+    config.robot_file = find_robot_file(robot_path, base_dir_, searched);
+    if (config.robot_file.empty()) {
+      std::string where;
+      for (const std::string& s : searched) where += (where.empty() ? "" : ", ") + s;
+      d_.error(location_of(file_, robot.IsMap() ? robot["urdf"] : robot), "robot",
+               "robot file '" + robot_path + "' not found (searched: " + where + ")");
+      return;
+    }
+    config.robot = RobotSource{
+        config.robot_file,
+        robot.IsMap() ? std::make_shared<const YAML::Node>(YAML::Clone(robot)) : nullptr, file_};
+    try {
+      config.robot_model = std::make_shared<const RobotModel>(load_robot(config.robot));
+    } catch (const InputError& e) {
+      d_.append(e.diagnostics());
+    }
+    if (!robot.IsMap()) {
+      resolved_["robot"] = config.robot_file;
+      return;
+    }
+    YAML::Node resolved_robot = YAML::Clone(robot);
+    resolved_robot["urdf"] = config.robot_file;
+    if (resolved_robot["package_paths"].IsMap()) {
+      for (auto kv : resolved_robot["package_paths"]) {
+        if (kv.second.IsScalar()) kv.second = resolve(kv.second.as<std::string>());
+      }
+    }
+    resolved_["robot"] = resolved_robot;
+  }
+
+  // terrain, physics, gait, controller: each optional, each {type, params}.
+  void read_stages(PipelineConfig& config, const PluginRegistry& registry) {
+    struct Slot {
+      const char* name;
+      PluginKind kind;
+      std::optional<StageConfig>* target;
+    };
+    for (const Slot& slot : {Slot{"terrain", PluginKind::Terrain, &config.terrain},
+                             Slot{"physics", PluginKind::Physics, &config.physics},
+                             Slot{"gait", PluginKind::Gait, &config.gait},
+                             Slot{"controller", PluginKind::Controller, &config.controller}}) {
+      const YAML::Node node = root_[slot.name];
+      if (!node.IsDefined() || node.IsNull()) continue;
+      YAML::Node resolved_stage;
+      *slot.target = stage(node, slot.name, slot.kind, registry, resolved_stage);
+      if (*slot.target) resolved_[slot.name] = resolved_stage;
+    }
+  }
+
+  void read_analysers(PipelineConfig& config, const PluginRegistry& registry) {
+    const YAML::Node list = root_["analysers"];
+    if (!list.IsDefined() || list.IsNull()) return;
+    if (!list.IsSequence()) {
+      d_.error(location_of(file_, list), "analysers", "expected a list of {type, params}");
+      return;
+    }
+    YAML::Node resolved_list(YAML::NodeType::Sequence);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      YAML::Node resolved_stage;
+      auto s = stage(list[i], "analysers[" + std::to_string(i) + "]", PluginKind::Analyser,
+                     registry, resolved_stage);
+      if (!s) continue;
+      resolved_list.push_back(resolved_stage);
+      config.analysers.push_back(std::move(*s));
+    }
+    resolved_["analysers"] = resolved_list;
+  }
+
+  // task: waypoints, then the scalar settings against their schema.
+  void read_task(PipelineConfig& config) {
+    YAML::Node task = root_["task"];
+    if (task.IsDefined() && !task.IsNull() && !task.IsMap()) {
+      d_.error(location_of(file_, task), "task", "expected a map of keys");
+      task = YAML::Node(YAML::NodeType::Undefined);
+    }
+    const YAML::Node waypoints = task.IsDefined() && task.IsMap()
+                                     ? task["waypoints"]
+                                     : YAML::Node(YAML::NodeType::Undefined);
+    config.task.waypoints = waypoints.IsDefined()
+                                ? read_waypoints(waypoints)
+                                : std::vector<Eigen::Vector2d>{{0.0, 0.0}, {2.0, 0.0}};
+    YAML::Node waypoints_out(YAML::NodeType::Sequence);
+    for (const Eigen::Vector2d& p : config.task.waypoints) {
+      YAML::Node wp(YAML::NodeType::Sequence);
+      wp.push_back(format_number(p.x()));
+      wp.push_back(format_number(p.y()));
+      wp.SetStyle(YAML::EmitterStyle::Flow);
+      waypoints_out.push_back(wp);
+    }
+    const Params p =
+        validate_params(kTaskSchema, task, {file_, "task", base_dir_, {"waypoints"}}, d_);
+    if (p.has("duration")) config.task.duration = p.real("duration");
+    if (p.has("seed")) config.task.seed = static_cast<std::uint64_t>(p.integer("seed"));
+    if (p.has("control_rate")) config.task.control_rate = p.real("control_rate");
+    if (p.has("stop_on_arrival")) config.task.stop_on_arrival = p.boolean("stop_on_arrival");
+    YAML::Node resolved_task(YAML::NodeType::Map);
+    resolved_task["waypoints"] = waypoints_out;
+    for (const auto& kv : params_to_yaml(kTaskSchema, p)) resolved_task[kv.first] = kv.second;
+    resolved_["task"] = resolved_task;
+  }
+
+  void read_planner(PipelineConfig& config) {
+    const std::span<const ParamSpec> schema = planner_schema();
+    config.planner = validate_params(schema, root_["planner"], {file_, "planner", base_dir_}, d_);
+    resolved_["planner"] = params_to_yaml(schema, config.planner);
+  }
+
+  void read_output(PipelineConfig& config) {
+    const YAML::Node output = root_["output"];
+    const Params p = validate_params(kOutputSchema, output, {file_, "output", base_dir_}, d_);
+    if (p.has("folder")) {
+      const bool given = output.IsDefined() && output.IsMap() && output["folder"].IsDefined();
+      // A folder the config names resolves like every path in it; the default is
+      // "runs" in the working directory, where a user looks for results.
+      config.output.folder = given ? resolve(p.text("folder"))
+                                   : (fs::current_path() / "runs").lexically_normal().string();
+    }
+    if (p.has("record_rate")) config.output.record_rate = p.real("record_rate");
+    YAML::Node resolved_output = params_to_yaml(kOutputSchema, p);
+    resolved_output["folder"] = config.output.folder;
+    resolved_["output"] = resolved_output;
+    if (config.output.record_rate > config.task.control_rate && config.task.control_rate > 0) {
+      d_.error(location_of(file_, output.IsDefined() ? output : root_), "output.record_rate",
+               "is above task.control_rate (" + format_number(config.task.control_rate) + " Hz)");
+    }
+  }
+
+  // filters (after output: their cutoffs must lie below half the record rate).
+  void read_filters(PipelineConfig& config) {
+    const YAML::Node filters = root_["filters"];
+    if (!filters.IsDefined() || filters.IsNull()) return;
+    if (!filters.IsSequence()) {
+      d_.error(location_of(file_, filters), "filters", "expected a list of filters");
+      return;
+    }
+    YAML::Node resolved_filters(YAML::NodeType::Sequence);
+    for (std::size_t i = 0; i < filters.size(); ++i) {
+      const std::string key = "filters[" + std::to_string(i) + "]";
+      const Params p = validate_params(kFilterSchema, filters[i], {file_, key, base_dir_}, d_);
+      if (!p.has("channels") || !p.has("cutoff")) continue;
+      if (auto f = filter(p, location_of(file_, filters[i]), key, config.output.record_rate)) {
+        config.filters.push_back(std::move(*f));
+      }
+      resolved_filters.push_back(params_to_yaml(kFilterSchema, p));
+    }
+    resolved_["filters"] = resolved_filters;
+  }
+
+  // A gait that cannot drive this robot (tripod on four legs) is refused here, not mid-run.
+  // Only the gait's own code can tell, so this is the one plugin object validation makes;
+  // checked once the robot and the stages are valid (a gait with invalid params cannot be
+  // made).
+  void check_gait(const PipelineConfig& config) {
+    if (!config.gait || !config.robot_model || !d_.empty()) return;
+    try {
+      create_plugin<Gait>(config.gait->module, config.gait->params)->prepare(*config.robot_model);
+    } catch (const std::exception& e) {
+      d_.error(config.gait->where, "gait",
+               config.gait->type + " cannot drive robot " + config.robot_model->name() + ": " +
+                   e.what());
+    }
+  }
+
+  // The backend must be able to do what the config asks of it (gz-physics' named features):
+  // collide with a heightfield, and take the command mode the controller produces. Both
+  // are descriptor data: no plugin object is made.
+  void check_capabilities(const PipelineConfig& config) {
+    if (!config.physics) return;
+    CommandMode mode = CommandMode::PositionServo;
+    std::string why_mode = "no controller: the joints follow the plan by position servo";
+    if (config.controller) {
+      mode = config.controller->module->descriptor().command_mode;
+      why_mode = "controller " + config.controller->type + " commands " +
+                 (mode == CommandMode::Torque ? "torques" : "position-servo targets");
+    }
+    const std::uint32_t needed =
+        kCapHeightfield | (mode == CommandMode::Torque ? kCapTorqueMode : kCapPositionServo);
+    const std::uint32_t missing = needed & ~config.physics->module->descriptor().capabilities;
+    for (const std::string& name : capability_names(missing)) {
+      d_.error(location_of(file_, root_["physics"]["type"]), "physics.type",
+               config.physics->type + " lacks the capability '" + name + "' this config needs" +
+                   (name == "heightfield" ? std::string(" (terrain)") : " (" + why_mode + ")"));
+    }
+  }
+
+  // Every channel the run will record is known now: the analysers' from their descriptors.
+  // A filter naming none, or two stages recording one name, is an error before the run.
+  void check_channels(const PipelineConfig& config) {
+    if (!config.robot_model || !d_.empty()) return;
+    try {
+      std::vector<std::string> names;
+      for (const ChannelSpec& c : run_channels(config, *config.robot_model))
+        names.push_back(c.name);
+      match_filter_channels(config.filters, names);
+    } catch (const InputError& e) {
+      d_.append(e.diagnostics());
+    }
+  }
+
+  YAML::Node resolved() const { return resolved_; }
+
+ private:
+  std::vector<Eigen::Vector2d> read_waypoints(const YAML::Node& waypoints) {
+    std::vector<Eigen::Vector2d> out;
+    if (!waypoints.IsSequence() || waypoints.size() == 0) {
+      d_.error(location_of(file_, waypoints), "task.waypoints",
+               "expected a non-empty list of [x, y]");
+      return out;
+    }
+    for (std::size_t i = 0; i < waypoints.size(); ++i) {
+      const std::string wp_path = "task.waypoints[" + std::to_string(i) + "]";
+      const YAML::Node wp = waypoints[i];
+      Eigen::Vector2d p;
+      if (!wp.IsSequence() || wp.size() != 2) {
+        d_.error(location_of(file_, wp), wp_path, "expected [x, y] in metres");
+        continue;
+      }
+      if (read_real(wp[0], file_, wp_path + "[0]", d_, p.x()) &&
+          read_real(wp[1], file_, wp_path + "[1]", d_, p.y())) {
+        out.push_back(p);
+      }
+    }
+    return out;
+  }
+
+  std::optional<FilterConfig> filter(const Params& p, const SourceLocation& where,
+                                     const std::string& key, double record_rate) {
+    FilterConfig f;
+    f.where = where;
+    f.key_path = key;
+    std::istringstream patterns(p.text("channels"));
+    for (std::string pattern; patterns >> pattern;) f.channels.push_back(pattern);
+    f.spec.band = parse_filter_band(p.text("band"));
+    f.spec.order = static_cast<int>(p.integer("order"));
+    f.spec.cutoff = p.real("cutoff");
+    f.spec.upper_cutoff = p.real("upper_cutoff");
+    f.zero_phase = p.boolean("zero_phase");
+    f.suffix = p.text("suffix");
+    const double nyquist = record_rate / 2;
+    const double top = f.spec.band == FilterBand::BandPass ? f.spec.upper_cutoff : f.spec.cutoff;
+    if (f.channels.empty()) {
+      d_.error(f.where, key + ".channels", "names no channel");
+    } else if (f.spec.band == FilterBand::BandPass && f.spec.upper_cutoff <= f.spec.cutoff) {
+      d_.error(f.where, key + ".upper_cutoff", "must be above cutoff for a band-pass");
+    } else if (nyquist > 0 && top >= nyquist) {
+      d_.error(f.where, key,
+               "a cutoff of " + format_number(top) +
+                   " Hz is not below half of output.record_rate (" + format_number(nyquist) +
+                   " Hz)");
+    } else {
+      return f;
+    }
+    return std::nullopt;
+  }
+
   // Reads {type, params} for `slot`, expecting a plugin of `kind`.
   std::optional<StageConfig> stage(const YAML::Node& node, const std::string& slot, PluginKind kind,
-                                   YAML::Node& resolved_out) {
+                                   const PluginRegistry& registry, YAML::Node& resolved_out) {
     if (!node.IsMap()) {
       d_.error(location_of(file_, node), slot, "expected a map with 'type' and 'params'");
       return std::nullopt;
@@ -130,10 +450,10 @@ class ConfigReader {
     map.reject_unknown_keys();
     if (!type) return std::nullopt;
     std::string why;
-    std::shared_ptr<const PluginModule> module = registry_.find(*type, why);
+    std::shared_ptr<const PluginModule> module = registry.find(*type, why);
     if (!module) {
-      if (!registry_.problems().empty()) {
-        why += "; " + std::to_string(registry_.problems().size()) +
+      if (!registry.problems().empty()) {
+        why += "; " + std::to_string(registry.problems().size()) +
                " module(s) in the search path could not be loaded";
       }
       d_.error(map.where("type"), map.path_of("type"), why);
@@ -146,6 +466,7 @@ class ConfigReader {
       return std::nullopt;
     }
     StageConfig stage;
+    stage.where = location_of(file_, node);
     stage.slot = slot;
     stage.type = *type;
     stage.module = module;
@@ -157,41 +478,30 @@ class ConfigReader {
     return stage;
   }
 
- private:
   std::string file_;
   std::string base_dir_;
+  YAML::Node root_;
   Diagnostics& d_;
-  const PluginRegistry& registry_;
+  YAML::Node resolved_{YAML::NodeType::Map};
 };
 
-// The backend must be able to do what the config asks of it (gz-physics' named features):
-// collide with a heightfield, and take the command mode the controller produces.
-void check_capabilities(const PipelineConfig& config, const YAML::Node& root,
-                        const std::string& path, Diagnostics& d) {
-  if (!config.physics) return;
-  std::uint32_t needed = kCapHeightfield;
-  std::string why_mode = "no controller: the joints follow the plan by position servo";
-  JointCommand::Mode mode = JointCommand::Mode::PositionServo;
-  try {
-    if (config.controller) {
-      const auto controller =
-          create_plugin<Controller>(config.controller->module, config.controller->params);
-      mode = controller->mode();
-      why_mode = "controller " + config.controller->type + " commands " +
-                 (mode == JointCommand::Mode::Torque ? "torques" : "position-servo targets");
+// Errors in values given by --set point at the override, not at the file; all in file order.
+Diagnostics point_at_overrides(const Diagnostics& d, const std::vector<Override>& overrides) {
+  std::vector<Diagnostic> items = d.items();
+  std::stable_sort(items.begin(), items.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    return std::tie(a.where.file, a.where.line, a.where.column) <
+           std::tie(b.where.file, b.where.line, b.where.column);
+  });
+  Diagnostics remapped;
+  for (Diagnostic diag : items) {
+    for (const Override& o : overrides) {
+      if (diag.key_path == o.key_path || diag.key_path.rfind(o.key_path + ".", 0) == 0) {
+        diag.where = {"--set " + o.key_path + "=" + o.value, 0, 0};
+      }
     }
-    needed |= mode == JointCommand::Mode::Torque ? kCapTorqueMode : kCapPositionServo;
-    const auto backend =
-        create_plugin<PhysicsBackend>(config.physics->module, config.physics->params);
-    const std::uint32_t missing = needed & ~backend->capabilities();
-    for (const std::string& name : capability_names(missing)) {
-      d.error(location_of(path, root["physics"]["type"]), "physics.type",
-              config.physics->type + " lacks the capability '" + name + "' this config needs" +
-                  (name == "heightfield" ? std::string(" (terrain)") : " (" + why_mode + ")"));
-    }
-  } catch (const PluginLoadError& e) {
-    d.error(location_of(path, root["physics"]), "physics", e.what());
+    remapped.error(diag.where, diag.key_path, diag.message);
   }
+  return remapped;
 }
 
 }  // namespace
@@ -220,285 +530,26 @@ PipelineConfig load_pipeline_config(const std::string& path, const std::vector<O
   Diagnostics d;
   PipelineConfig config;
   config.file = path;
-  const std::string base_dir = fs::absolute(path).parent_path().lexically_normal().string();
-  YAML::Node resolved(YAML::NodeType::Map);
-
-  for (const auto& kv : root) {
-    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "<complex key>";
-    if (std::find(std::begin(kTopLevelKeys), std::end(kTopLevelKeys), key) ==
-        std::end(kTopLevelKeys)) {
-      d.error(location_of(path, kv.first), key, "unknown key");
-    }
-  }
-
-  // plugin_paths first: they decide which plugins the stages can name.
+  ConfigReader reader(path, root, d);
+  reader.check_top_level_keys();
+  reader.read_plugin_paths(config);
   std::vector<std::string> folders = plugin_folders;
-  if (const YAML::Node pp = root["plugin_paths"]; pp.IsDefined() && !pp.IsNull()) {
-    if (!pp.IsSequence()) {
-      d.error(location_of(path, pp), "plugin_paths", "expected a list of folders");
-    } else {
-      YAML::Node resolved_paths(YAML::NodeType::Sequence);
-      for (std::size_t i = 0; i < pp.size(); ++i) {
-        std::string folder;
-        if (!read_string(pp[i], path, "plugin_paths[" + std::to_string(i) + "]", d, folder))
-          continue;
-        fs::path p(folder);
-        if (p.is_relative()) p = fs::path(base_dir) / p;
-        p = p.lexically_normal();
-        std::error_code ec;
-        if (!fs::is_directory(p, ec)) {
-          d.error(location_of(path, pp[i]), "plugin_paths[" + std::to_string(i) + "]",
-                  "folder not found: " + p.string());
-          continue;
-        }
-        config.plugin_paths.push_back(p.string());
-        folders.push_back(p.string());
-        resolved_paths.push_back(p.string());
-      }
-      resolved["plugin_paths"] = resolved_paths;
-    }
-  }
+  folders.insert(folders.end(), config.plugin_paths.begin(), config.plugin_paths.end());
   const PluginRegistry registry = PluginRegistry::scan(folders);
-  ConfigReader reader(path, base_dir, d, registry);
+  reader.read_robot(config);
+  reader.read_stages(config, registry);
+  reader.read_analysers(config, registry);
+  reader.read_task(config);
+  reader.read_planner(config);
+  reader.read_output(config);
+  reader.read_filters(config);
+  reader.check_gait(config);
+  reader.check_capabilities(config);
+  reader.check_channels(config);
 
-  std::optional<RobotModel> robot_model;  // to check that the gait can drive it
-  // robot: a robot file, or for a URDF a mapping {urdf: FILE, ...} that is its overlay
-  if (const YAML::Node robot = root["robot"]; !robot.IsDefined()) {
-    d.error(location_of(path, root), "robot", "is required but missing");
-  } else {
-    std::string robot_path;
-    YAML::Node overlay;
-    bool named = false;
-    if (robot.IsMap()) {
-      if (!robot["urdf"].IsDefined()) {
-        d.error(location_of(path, robot), "robot",
-                "a robot mapping is a URDF's overlay: it needs urdf: FILE");
-      } else {
-        named = read_string(robot["urdf"], path, "robot.urdf", d, robot_path);
-        overlay = YAML::Clone(robot);
-      }
-    } else {
-      named = read_string(robot, path, "robot", d, robot_path);
-    }
-    if (named) {
-      config.robot_file = reader.resolve(robot_path);
-      std::error_code ec;
-      if (!fs::is_regular_file(config.robot_file, ec)) {
-        d.error(location_of(path, robot.IsMap() ? robot["urdf"] : robot), "robot",
-                "robot file not found: " + config.robot_file);
-      } else {
-        config.robot = RobotSource{
-            config.robot_file,
-            robot.IsMap() ? std::make_shared<const YAML::Node>(overlay) : nullptr, path};
-        try {
-          robot_model.emplace(load_robot(config.robot));
-        } catch (const InputError& e) {
-          d.append(e.diagnostics());
-        }
-        if (robot.IsMap()) {
-          YAML::Node resolved_robot = YAML::Clone(robot);
-          resolved_robot["urdf"] = config.robot_file;
-          if (resolved_robot["package_paths"].IsMap()) {
-            for (auto kv : resolved_robot["package_paths"]) {
-              if (kv.second.IsScalar()) kv.second = reader.resolve(kv.second.as<std::string>());
-            }
-          }
-          resolved["robot"] = resolved_robot;
-        } else {
-          resolved["robot"] = config.robot_file;
-        }
-      }
-    }
-  }
-
-  // stages
-  struct Slot {
-    const char* name;
-    PluginKind kind;
-    bool required;
-    std::optional<StageConfig>* target;
-  };
-  for (const Slot& slot : {Slot{"terrain", PluginKind::Terrain, false, &config.terrain},
-                           Slot{"physics", PluginKind::Physics, false, &config.physics},
-                           Slot{"gait", PluginKind::Gait, false, &config.gait},
-                           Slot{"controller", PluginKind::Controller, false, &config.controller}}) {
-    const YAML::Node node = root[slot.name];
-    if (!node.IsDefined() || node.IsNull()) {
-      if (slot.required) d.error(location_of(path, root), slot.name, "is required but missing");
-      continue;
-    }
-    YAML::Node resolved_stage;
-    *slot.target = reader.stage(node, slot.name, slot.kind, resolved_stage);
-    if (*slot.target) resolved[slot.name] = resolved_stage;
-  }
-  // A gait that cannot drive this robot (tripod on four legs) is refused here, not mid-run;
-  // checked once the robot and the stages read so far are valid (a gait with invalid params
-  // cannot be made).
-  if (config.gait && robot_model && d.empty()) {
-    try {
-      create_plugin<Gait>(config.gait->module, config.gait->params)->prepare(*robot_model);
-    } catch (const std::exception& e) {
-      d.error(location_of(path, root["gait"]), "gait",
-              config.gait->type + " cannot drive robot " + robot_model->name() + ": " + e.what());
-    }
-  }
-  check_capabilities(config, root, path, d);
-  if (const YAML::Node list = root["analysers"]; list.IsDefined() && !list.IsNull()) {
-    if (!list.IsSequence()) {
-      d.error(location_of(path, list), "analysers", "expected a list of {type, params}");
-    } else {
-      YAML::Node resolved_list(YAML::NodeType::Sequence);
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        YAML::Node resolved_stage;
-        auto stage = reader.stage(list[i], "analysers[" + std::to_string(i) + "]",
-                                  PluginKind::Analyser, resolved_stage);
-        if (!stage) continue;
-        resolved_list.push_back(resolved_stage);
-        config.analysers.push_back(std::move(*stage));
-      }
-      resolved["analysers"] = resolved_list;
-    }
-  }
-
-  // task: waypoints, then the scalar settings against their schema
-  {
-    YAML::Node task = root["task"];
-    if (task.IsDefined() && !task.IsNull() && !task.IsMap()) {
-      d.error(location_of(path, task), "task", "expected a map of keys");
-      task = YAML::Node(YAML::NodeType::Undefined);
-    }
-    YAML::Node resolved_task(YAML::NodeType::Map);
-    YAML::Node waypoints_out(YAML::NodeType::Sequence);
-    const YAML::Node waypoints = task.IsDefined() && task.IsMap()
-                                     ? task["waypoints"]
-                                     : YAML::Node(YAML::NodeType::Undefined);
-    if (waypoints.IsDefined()) {
-      if (!waypoints.IsSequence() || waypoints.size() == 0) {
-        d.error(location_of(path, waypoints), "task.waypoints",
-                "expected a non-empty list of [x, y]");
-      } else {
-        for (std::size_t i = 0; i < waypoints.size(); ++i) {
-          const std::string wp_path = "task.waypoints[" + std::to_string(i) + "]";
-          const YAML::Node wp = waypoints[i];
-          Eigen::Vector2d p;
-          if (!wp.IsSequence() || wp.size() != 2) {
-            d.error(location_of(path, wp), wp_path, "expected [x, y] in metres");
-            continue;
-          }
-          if (read_real(wp[0], path, wp_path + "[0]", d, p.x()) &&
-              read_real(wp[1], path, wp_path + "[1]", d, p.y())) {
-            config.task.waypoints.push_back(p);
-          }
-        }
-      }
-    } else {
-      config.task.waypoints = {{0.0, 0.0}, {2.0, 0.0}};
-    }
-    for (const Eigen::Vector2d& p : config.task.waypoints) {
-      YAML::Node wp(YAML::NodeType::Sequence);
-      wp.push_back(format_number(p.x()));
-      wp.push_back(format_number(p.y()));
-      wp.SetStyle(YAML::EmitterStyle::Flow);
-      waypoints_out.push_back(wp);
-    }
-    const Params p = validate_params(kTaskSchema, task, {path, "task", base_dir, {"waypoints"}}, d);
-    if (p.has("duration")) config.task.duration = p.real("duration");
-    if (p.has("seed")) config.task.seed = static_cast<std::uint64_t>(p.integer("seed"));
-    if (p.has("control_rate")) config.task.control_rate = p.real("control_rate");
-    if (p.has("stop_on_arrival")) config.task.stop_on_arrival = p.boolean("stop_on_arrival");
-    resolved_task["waypoints"] = waypoints_out;
-    for (const auto& kv : params_to_yaml(kTaskSchema, p)) resolved_task[kv.first] = kv.second;
-    resolved["task"] = resolved_task;
-  }
-
-  // planner
-  {
-    const std::span<const ParamSpec> schema = planner_schema();
-    const Params p = validate_params(schema, root["planner"], {path, "planner", base_dir}, d);
-    config.planner = p;
-    resolved["planner"] = params_to_yaml(schema, p);
-  }
-
-  // output
-  {
-    const YAML::Node output = root["output"];
-    const Params p = validate_params(kOutputSchema, output, {path, "output", base_dir}, d);
-    if (p.has("folder")) {
-      const bool given = output.IsDefined() && output.IsMap() && output["folder"].IsDefined();
-      // A folder the config names resolves like every path in it; the default is
-      // "runs" in the working directory, where a user looks for results.
-      config.output.folder = given ? reader.resolve(p.text("folder"))
-                                   : (fs::current_path() / "runs").lexically_normal().string();
-    }
-    if (p.has("record_rate")) config.output.record_rate = p.real("record_rate");
-    YAML::Node resolved_output = params_to_yaml(kOutputSchema, p);
-    resolved_output["folder"] = config.output.folder;
-    resolved["output"] = resolved_output;
-  }
-  // filters (after output: their cutoffs must lie below half the record rate)
-  if (const YAML::Node filters = root["filters"]; filters.IsDefined() && !filters.IsNull()) {
-    if (!filters.IsSequence()) {
-      d.error(location_of(path, filters), "filters", "expected a list of filters");
-    } else {
-      YAML::Node resolved_filters(YAML::NodeType::Sequence);
-      for (std::size_t i = 0; i < filters.size(); ++i) {
-        const std::string key = "filters[" + std::to_string(i) + "]";
-        const Params p = validate_params(kFilterSchema, filters[i], {path, key, base_dir}, d);
-        if (!p.has("channels") || !p.has("cutoff")) continue;
-        FilterConfig f;
-        f.where = location_of(path, filters[i]);
-        f.key_path = key;
-        std::istringstream patterns(p.text("channels"));
-        for (std::string pattern; patterns >> pattern;) f.channels.push_back(pattern);
-        f.spec.band = parse_filter_band(p.text("band"));
-        f.spec.order = static_cast<int>(p.integer("order"));
-        f.spec.cutoff = p.real("cutoff");
-        f.spec.upper_cutoff = p.real("upper_cutoff");
-        f.zero_phase = p.boolean("zero_phase");
-        f.suffix = p.text("suffix");
-        const double nyquist = config.output.record_rate / 2;
-        const double top =
-            f.spec.band == FilterBand::BandPass ? f.spec.upper_cutoff : f.spec.cutoff;
-        if (f.channels.empty()) {
-          d.error(f.where, key + ".channels", "names no channel");
-        } else if (f.spec.band == FilterBand::BandPass && f.spec.upper_cutoff <= f.spec.cutoff) {
-          d.error(f.where, key + ".upper_cutoff", "must be above cutoff for a band-pass");
-        } else if (nyquist > 0 && top >= nyquist) {
-          d.error(f.where, key,
-                  "a cutoff of " + format_number(top) +
-                      " Hz is not below half of output.record_rate (" + format_number(nyquist) +
-                      " Hz)");
-        } else {
-          config.filters.push_back(f);
-        }
-        resolved_filters.push_back(params_to_yaml(kFilterSchema, p));
-      }
-      resolved["filters"] = resolved_filters;
-    }
-  }
-  if (config.output.record_rate > config.task.control_rate && config.task.control_rate > 0) {
-    const YAML::Node output = root["output"];
-    d.error(location_of(path, output.IsDefined() ? output : root), "output.record_rate",
-            "is above task.control_rate (" + format_number(config.task.control_rate) + " Hz)");
-  }
-
-  // Errors in values given by --set point at the override, not at the file.
-  std::vector<Diagnostic> items = d.items();
-  std::stable_sort(items.begin(), items.end(), [](const Diagnostic& a, const Diagnostic& b) {
-    return std::tie(a.where.file, a.where.line, a.where.column) <
-           std::tie(b.where.file, b.where.line, b.where.column);
-  });
-  Diagnostics remapped;
-  for (Diagnostic diag : items) {
-    for (const Override& o : overrides) {
-      if (diag.key_path == o.key_path || diag.key_path.rfind(o.key_path + ".", 0) == 0) {
-        diag.where = {"--set " + o.key_path + "=" + o.value, 0, 0};
-      }
-    }
-    remapped.error(diag.where, diag.key_path, diag.message);
-  }
-  if (!remapped.empty()) throw InputError(std::move(remapped));
-  config.resolved = resolved;
+  const Diagnostics located = point_at_overrides(d, overrides);
+  if (!located.empty()) throw InputError(located);
+  config.resolved = reader.resolved();
   return config;
 }
 

@@ -145,7 +145,8 @@ void PeriodicGait::prepare(const RobotModel& robot) {
   statically_stable_ = p.statically_stable;
 }
 
-void PeriodicGait::phases(double t, const RobotState* /*state*/, std::span<LegPhase> out) {
+void PeriodicGait::phases(double t, OptionalRef<const RobotState> /*measured*/,
+                          std::span<LegPhase> out) {
   const double swing_share = 1.0 - duty_factor_;
   for (std::size_t i = 0; i < out.size() && i < offsets_.size(); ++i) {
     double cycle = t / cycle_time_ - offsets_[i];

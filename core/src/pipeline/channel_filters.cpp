@@ -7,27 +7,26 @@
 namespace gaitlab {
 
 std::vector<std::vector<std::size_t>> match_filter_channels(
-    const std::vector<FilterConfig>& filters, const TimeSeries& series) {
+    const std::vector<FilterConfig>& filters, const std::vector<std::string>& names) {
   Diagnostics d;
-  std::vector<std::string> taken = series.names();
+  std::vector<std::string> taken = names;
   std::vector<std::vector<std::size_t>> matches;
   for (const FilterConfig& f : filters) {
     std::vector<std::size_t> channels;
     for (const std::string& pattern : f.channels) {
       bool any = false;
-      for (std::size_t c = 0; c < series.names().size(); ++c) {
-        if (fnmatch(pattern.c_str(), series.names()[c].c_str(), 0) != 0) continue;
+      for (std::size_t c = 0; c < names.size(); ++c) {
+        if (fnmatch(pattern.c_str(), names[c].c_str(), 0) != 0) continue;
         any = true;
         if (std::find(channels.begin(), channels.end(), c) == channels.end()) channels.push_back(c);
       }
       if (!any) {
-        d.error(
-            f.where, f.key_path + ".channels",
-            "'" + pattern + "' matches no recorded channel (e.g. " + series.names().back() + ")");
+        d.error(f.where, f.key_path + ".channels",
+                "'" + pattern + "' matches no recorded channel (e.g. " + names.back() + ")");
       }
     }
     for (const std::size_t c : channels) {
-      const std::string name = series.names()[c] + f.suffix;
+      const std::string name = names[c] + f.suffix;
       if (std::find(taken.begin(), taken.end(), name) != taken.end()) {
         d.error(f.where, f.key_path, "the filtered channel '" + name + "' exists already");
       }

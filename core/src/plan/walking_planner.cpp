@@ -301,7 +301,13 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
 
   // Gait phases and each leg's swing / stance bookkeeping.
   if (gait_ != nullptr) {
-    gait_->phases(t, measured, out.phases);
+    try {
+      gait_->phases(t,
+                    measured != nullptr ? OptionalRef<const RobotState>(*measured) : std::nullopt,
+                    out.phases);
+    } catch (const std::exception& e) {
+      throw GaitError(e.what());
+    }
   } else {
     std::fill(out.phases.begin(), out.phases.end(), LegPhase{false, 0.5, 0.5});
   }

@@ -40,7 +40,6 @@ double WaypointFollower::distance_to_goal(const Eigen::Vector2d& position) const
 
 VelocityCommand WaypointFollower::update(const Eigen::Vector2d& position, double yaw) {
   VelocityCommand out;
-  if (!arrived_ && distance_to_goal(position) < settings_.arrival_tolerance) arrived_ = true;
   if (arrived_) {
     out.arrived = true;
     return out;
@@ -51,10 +50,17 @@ VelocityCommand WaypointFollower::update(const Eigen::Vector2d& position, double
     if ((position - a).dot(b - a) < (b - a).squaredNorm()) break;
     ++segment_;
   }
+  // Arrival is at the last waypoint after the others, in order: a closed path, back at its
+  // start, is not arrived at its first step.
+  const bool last = segment_ + 2 == waypoints_.size();
+  if (last && distance_to_goal(position) < settings_.arrival_tolerance) {
+    arrived_ = true;
+    out.arrived = true;
+    return out;
+  }
   const Eigen::Vector2d a = waypoints_[segment_], b = waypoints_[segment_ + 1];
   const Eigen::Vector2d dir = (b - a).normalized();
   const Eigen::Vector2d left(-dir.y(), dir.x());
-  const bool last = segment_ + 2 == waypoints_.size();
   const double remaining = (b - position).dot(dir);  // along the line
   Eigen::Vector2d v;
   if (last && remaining < 0) {

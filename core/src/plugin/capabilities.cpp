@@ -10,6 +10,7 @@ std::vector<std::string> capability_names(std::uint32_t capabilities) {
       {kCapContactForceSplit, "contact_force_split"},
       {kCapJointTorqueSensing, "joint_torque_sensing"},
       {kCapFixedBase, "fixed_base"},
+      {kCapFrictionBound, "friction_bound"},
   };
   std::vector<std::string> names;
   for (const auto& [bit, name] : kNames) {

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "gaitlab/plugin/schema.hpp"
@@ -47,6 +48,19 @@ std::string check_descriptor(const PluginDescriptor& d) {
   if (d.create == nullptr || d.destroy == nullptr) return "descriptor lacks create or destroy";
   if (d.param_count > 0 && d.params == nullptr)
     return "descriptor declares parameters but has none";
+  const bool controller = d.kind == PluginKind::Controller;
+  if (controller !=
+      (d.command_mode == CommandMode::Torque || d.command_mode == CommandMode::PositionServo)) {
+    return controller ? "a controller's descriptor must state its command mode"
+                      : "descriptor states a command mode, but only a controller has one";
+  }
+  if ((d.kind == PluginKind::Analyser) != (d.declare_channels != nullptr)) {
+    return d.kind == PluginKind::Analyser ? "an analyser's descriptor must declare its channels"
+                                          : "descriptor declares channels, but only an analyser "
+                                            "records them";
+  }
+  if (d.kind != PluginKind::Physics && d.capabilities != 0)
+    return "descriptor states capabilities, but only a physics backend has them";
   std::string schema_problem = check_schema(d);
   if (!schema_problem.empty()) return schema_problem;
   return "";
@@ -98,6 +112,11 @@ std::shared_ptr<const PluginModule> PluginModule::open(const std::string& path) 
     fail("descriptor size " + std::to_string(d->descriptor_size) + " bytes, expected " +
          std::to_string(sizeof(PluginDescriptor)));
   }
+  if (d->build_abi == nullptr || std::strcmp(d->build_abi, kBuildAbi) != 0) {
+    fail(std::string("built with ") +
+         (d->build_abi != nullptr ? d->build_abi : "no build ABI tag") + ", this gaitlab with " +
+         kBuildAbi + "; rebuild it against this gaitlab");
+  }
   const std::string problem = check_descriptor(*d);
   if (!problem.empty()) fail(problem);
   return std::shared_ptr<const PluginModule>(new PluginModule(path, handle, d));
@@ -124,10 +143,85 @@ void* create_raw(const PluginModule& module, const Params& params) {
   return object;
 }
 
+namespace {
+
+constexpr const char* kManifestHeader = "gaitlab plugin manifest 1";
+
+PluginKind kind_from(const std::string& name, bool& ok) {
+  ok = true;
+  for (auto k : {PluginKind::Physics, PluginKind::Terrain, PluginKind::Gait, PluginKind::Controller,
+                 PluginKind::Analyser}) {
+    if (name == to_string(k)) return k;
+  }
+  ok = false;
+  return PluginKind::Gait;
+}
+
+}  // namespace
+
+std::string manifest_path(const std::string& module_path) {
+  return module_path + ".manifest";
+}
+
+// Line-based, one key and value a line: read without a parser, written by the same code.
+std::string make_manifest(const std::string& module_path) {
+  const auto module = PluginModule::open(module_path);
+  const PluginDescriptor& d = module->descriptor();
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(module_path, ec);
+  std::string out = std::string(kManifestHeader) + "\n";
+  out += "abi_version " + std::to_string(d.abi_version) + "\n";
+  out += std::string("build_abi ") + d.build_abi + "\n";
+  out += "module_size " + std::to_string(size) + "\n";
+  out += std::string("kind ") + to_string(d.kind) + "\n";
+  out += std::string("type ") + d.type_name + "\n";
+  out += std::string("version ") + d.version + "\n";
+  out += std::string("summary ") + d.summary + "\n";
+  return out;
+}
+
+std::optional<PluginEntry> read_manifest(const std::string& module_path) {
+  std::ifstream in(manifest_path(module_path));
+  if (!in) return std::nullopt;
+  std::map<std::string, std::string> fields;
+  std::string line;
+  if (!std::getline(in, line) || line != kManifestHeader) return std::nullopt;
+  while (std::getline(in, line)) {
+    const std::size_t space = line.find(' ');
+    if (space == std::string::npos) return std::nullopt;
+    fields[line.substr(0, space)] = line.substr(space + 1);
+  }
+  for (const char* key :
+       {"abi_version", "build_abi", "module_size", "kind", "type", "version", "summary"}) {
+    if (fields.count(key) == 0) return std::nullopt;
+  }
+  if (fields["abi_version"] != std::to_string(kPluginAbiVersion) ||
+      fields["build_abi"] != kBuildAbi) {
+    return std::nullopt;
+  }
+  // The size tells another build of the module (installing rewrites only its RPATH, in
+  // place); opening it later checks it offers the type named here.
+  std::error_code ec;
+  if (fields["module_size"] != std::to_string(fs::file_size(module_path, ec))) return std::nullopt;
+  bool ok = false;
+  PluginEntry entry;
+  entry.kind = kind_from(fields["kind"], ok);
+  if (!ok) return std::nullopt;
+  entry.type = fields["type"];
+  entry.version = fields["version"];
+  entry.summary = fields["summary"];
+  entry.path = module_path;
+  return entry;
+}
+
 PluginRegistry PluginRegistry::scan(const std::vector<std::string>& folders) {
   PluginRegistry registry;
   std::vector<std::string> seen_files;
-  std::map<std::string, std::vector<std::shared_ptr<const PluginModule>>> by_type;
+  struct Found {
+    PluginEntry entry;
+    std::shared_ptr<const PluginModule> module;  // null: known from its manifest
+  };
+  std::map<std::string, std::vector<Found>> by_type;
   for (const std::string& folder : folders) {
     std::error_code ec;
     if (!fs::is_directory(folder, ec)) continue;
@@ -148,21 +242,28 @@ PluginRegistry PluginRegistry::scan(const std::vector<std::string>& folders) {
     for (const std::string& file : files) {
       if (std::find(seen_files.begin(), seen_files.end(), file) != seen_files.end()) continue;
       seen_files.push_back(file);
+      if (auto entry = read_manifest(file)) {
+        by_type[entry->type].push_back({*entry, nullptr});
+        continue;
+      }
       try {
         auto module = PluginModule::open(file);
-        by_type[module->type_name()].push_back(module);
+        const PluginDescriptor& d = module->descriptor();
+        by_type[d.type_name].push_back(
+            {{d.type_name, d.kind, d.version, d.summary, module->path()}, module});
       } catch (const PluginLoadError& e) {
         registry.problems_.push_back(e.what());
       }
     }
   }
-  for (auto& [type, modules] : by_type) {
-    if (modules.size() == 1) {
-      registry.modules_.push_back(modules.front());
+  for (auto& [type, found] : by_type) {
+    if (found.size() == 1) {
+      registry.entries_.push_back(found.front().entry);
+      registry.opened_.push_back(found.front().module);
       continue;
     }
     std::string message = "type name '" + type + "' is offered by more than one module:";
-    for (const auto& m : modules) message += " " + m->path();
+    for (const auto& f : found) message += " " + f.entry.path;
     registry.problems_.push_back(message);
     registry.duplicates_.emplace_back(type, message);
   }
@@ -171,8 +272,23 @@ PluginRegistry PluginRegistry::scan(const std::vector<std::string>& folders) {
 
 std::shared_ptr<const PluginModule> PluginRegistry::find(const std::string& type_name,
                                                          std::string& why) const {
-  for (const auto& m : modules_) {
-    if (m->type_name() == type_name) return m;
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    if (entries_[i].type != type_name) continue;
+    if (!opened_[i]) {
+      try {
+        auto module = PluginModule::open(entries_[i].path);
+        if (module->type_name() != type_name) {
+          why = entries_[i].path + ": offers '" + module->type_name() + "', its manifest says '" +
+                type_name + "'";
+          return nullptr;
+        }
+        opened_[i] = std::move(module);
+      } catch (const PluginLoadError& e) {
+        why = e.what();
+        return nullptr;
+      }
+    }
+    return opened_[i];
   }
   for (const auto& [type, message] : duplicates_) {
     if (type == type_name) {

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <vector>
 
+#include "gaitlab/config/format.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 
 namespace gaitlab {
@@ -18,6 +20,32 @@ CellStatistic parse_cell_statistic(const std::string& name) {
   if (name == "percentile") return CellStatistic::Percentile;
   throw std::invalid_argument("unknown cell statistic '" + name + "'");
 }
+
+namespace {
+
+// "1,000 points over 8000 x 6000 m, about 219 m apart; a resolution of 500 m or coarser
+// fits": what a user needs to pick a resolution for a cloud too sparse or too wide for one.
+std::string describe_cloud(std::size_t points, double width, double depth, double limit_cells) {
+  const double area = std::max(width, 1e-9) * std::max(depth, 1e-9);
+  const double spacing = std::sqrt(area / static_cast<double>(points));
+  // The finest 1, 2, 5 x 10^k whose grid has at most limit_cells cells.
+  double fits = std::sqrt(area / limit_cells);
+  const double decade = std::pow(10.0, std::floor(std::log10(fits)));
+  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * decade >= fits) {
+      fits = m * decade;
+      break;
+    }
+  }
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "%zu points over %.6g x %.6g m, about %.3g m apart; a resolution of %.3g m or "
+                "coarser fits",
+                points, width, depth, spacing, fits);
+  return text;
+}
+
+}  // namespace
 
 Heightfield rasterise(std::span<const CloudPoint> points, const RasteriseOptions& o) {
   if (!(o.resolution > 0)) throw std::invalid_argument("resolution must be positive");
@@ -39,18 +67,16 @@ Heightfield rasterise(std::span<const CloudPoint> points, const RasteriseOptions
     throw std::invalid_argument("all points fall within one cell row or column at resolution " +
                                 std::to_string(res) + " m: no terrain to make");
   }
-  if (nxd * nyd > 64.0 * 1024 * 1024) {
-    throw std::invalid_argument("the cloud spans more than 64 Mi cells at resolution " +
-                                std::to_string(res) + " m");
-  }
   // A grid mostly invented by hole filling is no measurement of the terrain (and costs
   // time): a few points kilometres apart made a 40-million-cell grid (found by fuzzing).
-  if (nxd * nyd > 100.0 * static_cast<double>(finite) + 1e4) {
-    throw std::invalid_argument(std::to_string(finite) + " points spread over " +
-                                std::to_string(static_cast<long long>(nxd * nyd)) +
-                                " cells at resolution " + std::to_string(res) +
-                                " m, fewer than one point per 100 cells: crop the cloud or "
-                                "choose a coarser resolution");
+  const double max_cells = std::min(64.0 * 1024 * 1024, 100.0 * static_cast<double>(finite) + 1e4);
+  if (nxd * nyd > max_cells) {
+    const std::string why = nxd * nyd > 64.0 * 1024 * 1024 ? "more than 64 Mi cells"
+                                                           : "fewer than one point per 100 cells";
+    throw std::invalid_argument(
+        "at resolution " + format_number(res) + " m the grid has " +
+        std::to_string(static_cast<long long>(nxd * nyd)) + " cells, " + why + ": " +
+        describe_cloud(finite, hi_x - lo_x, hi_y - lo_y, max_cells) + " (or crop the cloud)");
   }
   const int nx = static_cast<int>(nxd), ny = static_cast<int>(nyd);
   const std::size_t cells = static_cast<std::size_t>(nx) * ny;

@@ -2,7 +2,7 @@
 //
 //   robot: robots/hexapod.yaml
 //   terrain: {type: terrain.flat, params: {...}}
-//   physics: {type: physics.bullet, params: {...}}      (optional until a backend exists)
+//   physics: {type: physics.bullet, params: {...}}      (optional: none is kinematics only)
 //   gait: {type: gait.wave, params: {...}}               (optional: none stands still)
 //   controller: {type: controller.computed_torque}       (optional)
 //   analysers: [{type: analyser.slip}, ...]              (optional)
@@ -14,7 +14,9 @@
 //   plugin_paths: [../my_plugins]                        (optional)
 //
 // Every error is reported at once with file:line:column and the key path; paths resolve
-// relative to the config file.
+// relative to the config file. Validation reads plugins' descriptors (schemas, capabilities,
+// command modes, channels) and creates no plugin object but the gait, whose own code is
+// what says whether it can drive the robot.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -29,13 +31,15 @@
 #include "gaitlab/config/diagnostics.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/params.hpp"
+#include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/urdf_import.hpp"
 
 namespace gaitlab {
 
 struct StageConfig {
-  std::string slot;  // "gait", "analysers[1]", ...
-  std::string type;  // "gait.wave"
+  SourceLocation where;  // the stage in the config
+  std::string slot;      // "gait", "analysers[1]", ...
+  std::string type;      // "gait.wave"
   Params params;
   std::shared_ptr<const PluginModule> module;
 };
@@ -68,6 +72,7 @@ struct PipelineConfig {
   std::string file;        // the config file, as given
   std::string robot_file;  // absolute
   RobotSource robot;       // the file and, for a URDF given as a mapping, its overlay
+  std::shared_ptr<const RobotModel> robot_model;  // loaded once, by validation
   std::optional<StageConfig> terrain;
   std::optional<StageConfig> physics;
   std::optional<StageConfig> gait;  // none: the robot stands in its nominal stance

@@ -51,7 +51,7 @@ class PeriodicGait : public Gait {
   double duty_factor() const override { return duty_factor_; }
   StepShape step_shape() const override { return shape_; }
   bool statically_stable() const override { return statically_stable_; }
-  void phases(double t, const RobotState* state, std::span<LegPhase> out) override;
+  void phases(double t, OptionalRef<const RobotState> measured, std::span<LegPhase> out) override;
 
   const std::vector<double>& offsets() const { return offsets_; }  // after prepare()
 

@@ -8,11 +8,11 @@
 
 namespace gaitlab {
 
-// The channels each filter names, by index into the series; throws InputError at the
-// filter's place in the config for a name or pattern that matches no recorded channel, or
-// a filtered name that is already taken.
+// The channels each filter names, by index into `names` (the recorded channels, in order);
+// throws InputError at the filter's place in the config for a name or pattern that matches
+// no recorded channel, or a filtered name that is already taken.
 std::vector<std::vector<std::size_t>> match_filter_channels(
-    const std::vector<FilterConfig>& filters, const TimeSeries& series);
+    const std::vector<FilterConfig>& filters, const std::vector<std::string>& names);
 
 // Appends the filtered copy of every matched channel, sampled at `sample_rate` (the rate
 // the rows were recorded at).

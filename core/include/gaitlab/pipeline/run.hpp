@@ -1,17 +1,26 @@
-// Running a validated pipeline and writing its run folder.
+// Running a validated pipeline and writing its run folder: build the run (plugins, terrain,
+// planner, physics world), simulate it, write what it recorded.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "gaitlab/config/pipeline_config.hpp"
 
 namespace gaitlab {
 
+// Where a run is, for a progress display.
+struct RunProgress {
+  double sim_time = 0;   // s simulated so far
+  double duration = 0;   // s, the task's
+  double wall_time = 0;  // s since the step loop began
+};
+// Called every 500 steps of the loop; the caller decides what to show and how often.
+using ProgressCallback = std::function<void(const RunProgress&)>;
+
 struct RunOptions {
-  std::string out_dir;  // the run folder; empty: a new folder under config.output.folder
-  // A progress line (sim time, real-time factor, ETA) on stderr, about once a second, when
-  // stderr is a terminal.
-  bool progress = true;
+  std::string out_dir;        // the run folder; empty: a new folder under config.output.folder
+  ProgressCallback progress;  // may be empty
 };
 
 struct RunResult {
@@ -20,10 +29,12 @@ struct RunResult {
   std::string error;       // why it stopped early, if it did
 };
 
-// Runs the pipeline and writes config.resolved.yaml, timeseries.csv, events.csv and
-// summary.json into the run folder, each atomically. Without a physics stage this is a
-// kinematics-only run: the body follows the waypoints at the gait's speed and each leg
-// follows its planned foot path through inverse kinematics.
+// Builds and runs the pipeline, and writes config.resolved.yaml, timeseries.csv,
+// events.csv and summary.json into the run folder, each atomically (summary.json last).
+// Without a physics stage this is a kinematics-only run: the body follows the waypoints at
+// the gait's speed and each leg follows its planned foot path through inverse kinematics.
+// A plugin failing while it is set up throws (naming it) before anything is written; one
+// failing inside the run ends it like a divergence: completed false, the failure named.
 RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options);
 
 }  // namespace gaitlab

@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "gaitlab/plan/waypoint_follower.hpp"
@@ -73,6 +74,12 @@ struct MotionPlan {
   double lateral_error = 0;                // m, measured body off the current line
   double distance_to_goal = 0;             // m, measured
   bool arrived = false;
+};
+
+// What the gait threw while the planner asked it for its phases, so a run can name the gait.
+class GaitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 class WalkingPlanner {

@@ -11,7 +11,7 @@ namespace gaitlab {
 
 struct FollowerSettings {
   double speed = 0.05;              // m/s, at most
-  double arrival_tolerance = 0.05;  // m: closer than this to the last waypoint is arrived
+  double arrival_tolerance = 0.05;  // m: this close to the last waypoint, on the last segment
   double lateral_gain = 1.0;        // 1/s: sideways speed per metre off the line
   double heading_gain = 1.5;        // 1/s: turn rate per radian of heading error
   double max_yaw_rate = 0.3;        // rad/s

@@ -41,14 +41,33 @@ struct StepView {
   const JointCommand& command;
   std::size_t step = 0;
   std::span<const LegPhase> phases;  // per leg, as planned; empty: every leg in stance
+  // The run's own arrival (the planner's: the last waypoint reached after the others, in
+  // order, within planner.arrival_tolerance), so every section of summary.json agrees on it.
+  bool arrived = false;
 };
 
-// What an analyser knows of the run before its first step.
+// What an analyser knows of the run before its first step. It lives until after finish().
 struct AnalysisContext {
   const RobotModel& robot;
   std::vector<Eigen::Vector2d> waypoints;  // m, world: the task's path
-  const Heightfield* terrain = nullptr;    // the ground, when there is one
+  const Heightfield& terrain;              // the ground (flat when the config has none)
 };
+
+// An analyser class declares its channels up front, so `gaitlab validate` can check a
+// filter's channel names without creating the analyser:
+//   static std::vector<gaitlab::ChannelSpec> channels(const gaitlab::Params&,
+//                                                     const gaitlab::RobotModel&);
+// prepare() then declares exactly these, in this order (the core refuses any other).
+class Analyser;
+
+// Declares `specs` in order; returns their ids (the usual first line of prepare()).
+inline std::vector<int> declare_channels(AnalysisSink& sink,
+                                         const std::vector<ChannelSpec>& specs) {
+  std::vector<int> ids;
+  ids.reserve(specs.size());
+  for (const ChannelSpec& c : specs) ids.push_back(sink.declare_channel(c.name, c.unit));
+  return ids;
+}
 
 class Analyser {
  public:

@@ -16,11 +16,12 @@ struct JointTargets {
   Eigen::VectorXd qdd;  // rad/s^2
 };
 
+// A controller class declares the command mode compute() produces as descriptor data:
+//   static constexpr gaitlab::CommandMode kCommandMode = gaitlab::CommandMode::Torque;
 class Controller {
  public:
   virtual ~Controller() = default;
   virtual void prepare(const RobotModel& robot) = 0;
-  virtual JointCommand::Mode mode() const = 0;
   virtual void compute(const RobotState& measured, const JointTargets& desired,
                        JointCommand& out) = 0;
   // The controller's section of summary.json at the end of a run (e.g. clamping counts).

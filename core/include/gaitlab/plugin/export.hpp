@@ -6,9 +6,22 @@
 //   };
 //   GAITLAB_PLUGIN(gaitlab::PluginKind::Gait, MyGait, "gait.mine", "1.0.0", "one line", kParams)
 //
+// A plugin without parameters passes gaitlab::kNoParams. The class also states, as static
+// members the macro reads into the descriptor (a missing one is a compile error):
+//   physics backend: static constexpr std::uint32_t kCapabilities  (physics_backend.hpp)
+//   controller:      static constexpr gaitlab::CommandMode kCommandMode  (controller.hpp)
+//   analyser:        static std::vector<gaitlab::ChannelSpec> channels(params, robot)
+//                                                                      (analyser.hpp)
+//
 // The descriptor is constant data: no static initialiser runs when the module is opened.
+//
+// Lifetimes: what a plugin's methods receive by reference (the RobotModel, the Heightfield,
+// the AnalysisContext) outlives the plugin object: the core creates plugins after the robot
+// and terrain exist and destroys them before. A per-step argument (RobotState, StepView,
+// JointTargets) is valid only during the call; copy what must be kept.
 #pragma once
 
+#include <concepts>
 #include <limits>
 #include <span>
 
@@ -23,6 +36,8 @@
 namespace gaitlab {
 
 inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+// The schema of a plugin without parameters.
+inline constexpr std::span<const ParamSpec> kNoParams{};
 
 constexpr ParamSpec real_param(const char* name, const char* default_value, double min, double max,
                                const char* unit, const char* doc) {
@@ -84,6 +99,48 @@ void destroy(void* object) {
   delete static_cast<Interface*>(object);
 }
 
+template <class Class>
+std::vector<ChannelSpec> declare_channels(const Params& params, const RobotModel& robot) {
+  return Class::channels(params, robot);
+}
+
+// The descriptor data a class of kind K states (export.hpp's header says which).
+template <PluginKind K, class Class>
+constexpr std::uint32_t capabilities_of() {
+  if constexpr (K == PluginKind::Physics) {
+    static_assert(
+        requires { Class::kCapabilities; },
+        "a physics backend states static constexpr std::uint32_t kCapabilities");
+    return Class::kCapabilities;
+  } else {
+    return 0;
+  }
+}
+template <PluginKind K, class Class>
+constexpr CommandMode command_mode_of() {
+  if constexpr (K == PluginKind::Controller) {
+    static_assert(
+        requires { Class::kCommandMode; },
+        "a controller states static constexpr gaitlab::CommandMode kCommandMode");
+    return Class::kCommandMode;
+  } else {
+    return CommandMode::None;
+  }
+}
+template <PluginKind K, class Class>
+constexpr ChannelDeclarer channels_of() {
+  if constexpr (K == PluginKind::Analyser) {
+    static_assert(
+        requires(const Params& p, const RobotModel& r) {
+          { Class::channels(p, r) } -> std::same_as<std::vector<ChannelSpec>>;
+        },
+        "an analyser states static std::vector<gaitlab::ChannelSpec> channels(params, robot)");
+    return &declare_channels<Class>;
+  } else {
+    return nullptr;
+  }
+}
+
 }  // namespace plugin_detail
 }  // namespace gaitlab
 
@@ -96,12 +153,16 @@ void destroy(void* object) {
         ::gaitlab::kPluginMagic,                                                       \
         ::gaitlab::kPluginAbiVersion,                                                  \
         sizeof(::gaitlab::PluginDescriptor),                                           \
+        ::gaitlab::kBuildAbi,                                                          \
         KIND,                                                                          \
         TYPE_NAME,                                                                     \
         VERSION,                                                                       \
         SUMMARY,                                                                       \
         kGaitlabParams.data(),                                                         \
         static_cast<std::uint32_t>(kGaitlabParams.size()),                             \
+        ::gaitlab::plugin_detail::capabilities_of<KIND, CLASS>(),                      \
+        ::gaitlab::plugin_detail::command_mode_of<KIND, CLASS>(),                      \
+        ::gaitlab::plugin_detail::channels_of<KIND, CLASS>(),                          \
         &::gaitlab::plugin_detail::create<GaitlabInterface, CLASS>,                    \
         &::gaitlab::plugin_detail::destroy<GaitlabInterface>};                         \
     return &kGaitlabDescriptor;                                                        \

@@ -1,6 +1,8 @@
 // A gait: which legs swing and how far through its swing or stance each leg is, at a time.
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -21,6 +23,10 @@ struct StepShape {
   double stride_length = 0;  // m, foot travel per cycle relative to the body
 };
 
+// A reference that may be absent (C++20 has no std::optional<T&>).
+template <class T>
+using OptionalRef = std::optional<std::reference_wrapper<T>>;
+
 class Gait {
  public:
   virtual ~Gait() = default;
@@ -32,9 +38,10 @@ class Gait {
   virtual StepShape step_shape() const = 0;
   // True if the gait claims the legs on the ground always keep the robot statically stable.
   virtual bool statically_stable() const = 0;
-  // Phases of every leg at time t (s). `state` is the measured state, for adaptive gaits;
-  // nullptr when none is available. out.size() == robot.leg_count().
-  virtual void phases(double t, const RobotState* state, std::span<LegPhase> out) = 0;
+  // Phases of every leg at time t (s). `measured` is the sensed state, for adaptive gaits;
+  // absent in a kinematics-only run. out.size() == robot.leg_count().
+  virtual void phases(double t, OptionalRef<const RobotState> measured,
+                      std::span<LegPhase> out) = 0;
 };
 
 }  // namespace gaitlab

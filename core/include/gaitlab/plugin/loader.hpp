@@ -8,6 +8,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -98,22 +99,46 @@ PluginPtr<Interface> create_plugin(const std::shared_ptr<const PluginModule>& mo
                               PluginDeleter<Interface>{module});
 }
 
-// Every module found in a search path, by type name.
+// What a module offers, known from its manifest without opening it.
+struct PluginEntry {
+  std::string type;  // "gait.wave"
+  PluginKind kind = PluginKind::Gait;
+  std::string version;
+  std::string summary;
+  std::string path;  // the module
+};
+
+// The manifest beside a module: MODULE.manifest, written at build time (gaitlab_add_plugin
+// runs gaitlab-manifest on each module it builds) from the module's descriptor, with the
+// module's size, so that a manifest of another build is not trusted.
+std::string manifest_path(const std::string& module_path);
+// Opens and checks the module, and returns its manifest's text.
+std::string make_manifest(const std::string& module_path);
+// The entry a manifest describes, when it is one of this gaitlab's and describes the module
+// as it is on disk; nothing otherwise (the module is then opened to find out).
+std::optional<PluginEntry> read_manifest(const std::string& module_path);
+
+// Every module found in a search path, by type name. A module with a valid manifest is opened
+// only when a type it offers is asked for, so a run on flat ground maps no point-cloud
+// library; one without is opened at scan time. Either way a module is checked (handshake,
+// descriptor) when it is opened, and its type must be the one its manifest names.
 class PluginRegistry {
  public:
   // Scans each folder for gaitlab-*.so modules (folders that do not exist are skipped).
   // Broken modules and duplicate type names are kept as problems, not thrown.
   static PluginRegistry scan(const std::vector<std::string>& folders);
 
-  const std::vector<std::shared_ptr<const PluginModule>>& modules() const { return modules_; }
+  const std::vector<PluginEntry>& entries() const { return entries_; }
   const std::vector<std::string>& problems() const { return problems_; }
-  // The module offering `type_name`, or nullptr with the reason in `why`.
+  // The module offering `type_name`, opened on first use, or nullptr with the reason in `why`.
   std::shared_ptr<const PluginModule> find(const std::string& type_name, std::string& why) const;
   const std::vector<std::string>& folders() const { return folders_; }
 
  private:
   std::vector<std::string> folders_;
-  std::vector<std::shared_ptr<const PluginModule>> modules_;
+  std::vector<PluginEntry> entries_;
+  // Per entry, the module once opened (kept from the scan for modules without manifests).
+  mutable std::vector<std::shared_ptr<const PluginModule>> opened_;
   std::vector<std::string> problems_;
   std::vector<std::pair<std::string, std::string>> duplicates_;  // type name, message
 };

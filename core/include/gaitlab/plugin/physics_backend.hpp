@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "gaitlab/plugin/abi.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_state.hpp"
 #include "gaitlab/terrain/heightfield.hpp"
@@ -20,11 +21,14 @@ enum Capability : std::uint32_t {
   kCapContactForceSplit = 1u << 3,   // normal and friction force reported separately
   kCapJointTorqueSensing = 1u << 4,  // RobotState::torque is what the joint transmits
   kCapFixedBase = 1u << 5,           // WorldSetup::fixed_base
+  // Every contact point's friction force stays within its coefficient times its normal
+  // force (sqrt(2) times that for a friction pyramid), as Coulomb's law bounds it.
+  kCapFrictionBound = 1u << 6,
 };
 std::vector<std::string> capability_names(std::uint32_t capabilities);
 
 struct JointCommand {
-  enum class Mode { Torque, PositionServo };
+  using Mode = CommandMode;  // Torque or PositionServo (plugin/abi.hpp)
   Mode mode = Mode::Torque;
   Eigen::VectorXd torque;           // N m, per joint (Torque mode)
   Eigen::VectorXd target_position;  // rad (PositionServo mode)
@@ -56,10 +60,11 @@ struct WorldSetup {
   std::uint64_t seed = 0;                   // for engines with internal randomness
 };
 
+// A backend class declares what it can do as descriptor data, read without creating one:
+//   static constexpr std::uint32_t kCapabilities = kCapHeightfield | kCapTorqueMode | ...;
 class PhysicsBackend {
  public:
   virtual ~PhysicsBackend() = default;
-  virtual std::uint32_t capabilities() const = 0;
   // Builds a fresh world. May be called once per object.
   virtual void build(const RobotModel& robot, const Heightfield& terrain,
                      const WorldSetup& setup) = 0;

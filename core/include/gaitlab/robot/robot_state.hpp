@@ -17,6 +17,13 @@ struct FootContact {
   Eigen::Vector3d normal_force{0, 0, 0};    // N, world, ground on foot, along the normal
   Eigen::Vector3d friction_force{0, 0, 0};  // N, world, ground on foot, tangential
   Eigen::Vector3d slip_velocity{0, 0, 0};   // m/s, world, foot's tangential velocity
+  // Where a foot touches at several points (a sphere on two triangles of a mesh), their
+  // normals lie other ways; these sum the force on each contact plane in its own frame, so
+  // friction_load <= mu normal_load holds as it does at each point (sqrt(2) mu for a
+  // friction pyramid; backend_support.hpp's FootContactSum). The vectors above sum to the
+  // net force.
+  double normal_load = 0;    // N, the points' normal forces summed
+  double friction_load = 0;  // N, the magnitudes of the points' friction forces summed
 };
 
 struct BodyState {

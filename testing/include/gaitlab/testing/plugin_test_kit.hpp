@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,9 +50,12 @@ const RobotModel& reference_hexapod();
 // in contact, at time t.
 RobotState standing_state(const RobotModel& robot, double t = 0.0);
 
+// Flat ground at z = 0, friction 0.8 (what a run without a terrain stage stands on).
+const Heightfield& flat_ground();
+
 // The phases of every leg at t.
 std::vector<LegPhase> phases_at(Gait& gait, const RobotModel& robot, double t,
-                                const RobotState* state = nullptr);
+                                OptionalRef<const RobotState> measured = std::nullopt);
 
 // One controller step.
 JointCommand command_for(Controller& controller, const RobotState& measured,
@@ -65,11 +69,14 @@ struct AnalyserOutput {
   SummarySection summary;
 };
 // `phases`: the planned leg phases at each step; empty: every leg in stance throughout.
+// `arrived_from`: the first step at which the run has arrived (StepView::arrived); none:
+// it never does.
 AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
                             const std::vector<RobotState>& states,
                             const std::vector<Eigen::Vector2d>& waypoints = {{0, 0}, {2, 0}},
-                            const Heightfield* terrain = nullptr,
-                            const std::vector<std::vector<LegPhase>>& phases = {});
+                            const Heightfield& terrain = flat_ground(),
+                            const std::vector<std::vector<LegPhase>>& phases = {},
+                            std::optional<std::size_t> arrived_from = std::nullopt);
 
 struct GaitContractOptions {
   int samples_per_cycle = 2000;  // time resolution of the checks

@@ -1,0 +1,89 @@
+// What every physics backend does the same way, so that "the same servo law and the same
+// sensing in every engine" holds by construction: the step's and the servo's parameters,
+// each joint's servo gains, accelerations by finite difference, and a foot's contact points
+// summed into one FootContact. (actuator_torque, the servo law itself, is in
+// physics_backend.hpp.)
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "gaitlab/plugin/export.hpp"
+#include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/robot/robot_state.hpp"
+
+namespace gaitlab {
+
+inline constexpr ParamSpec kTimestepParam =
+    real_param("timestep", "0.001", 1e-5, 0.05, "s", "physics step");
+inline constexpr ParamSpec kServoKpParam =
+    real_param("servo_kp", "0", 0.0, 1e5, "N m/rad",
+               "position servo stiffness for every joint; 0: each joint's own "
+               "(the robot file's, or derived from its actuator, see robot info)");
+inline constexpr ParamSpec kServoKdParam =
+    real_param("servo_kd", "0", 0.0, 1e4, "N m s/rad",
+               "position servo damping for every joint (with servo_kp > 0)");
+
+struct ServoGains {
+  double kp = 0;  // N m/rad
+  double kd = 0;  // N m s/rad
+};
+// The joint's servo gains: the backend's servo_kp and servo_kd when servo_kp > 0, else the
+// joint's own.
+ServoGains servo_gains(const JointModel& joint, const Params& backend_params);
+
+// Body and joint accelerations as the change of the velocities over the last step (what an
+// IMU and a differentiated encoder rate would give).
+class FiniteDifferences {
+ public:
+  // At build: the velocities the world starts with (accelerations zero).
+  void start(const BodyState& body, const Eigen::VectorXd& qd);
+  // After each step.
+  void update(const BodyState& body, const Eigen::VectorXd& qd, double dt);
+  // Writes the accelerations into the state's body and qdd.
+  void fill(RobotState& state) const;
+
+ private:
+  BodyState previous_;
+  Eigen::VectorXd previous_qd_;
+  Eigen::Vector3d linear_{0, 0, 0}, angular_{0, 0, 0};
+  Eigen::VectorXd qdd_;
+};
+
+// A foot's contact points summed into one contact: each point's force split in its own
+// frame into a normal and a friction part, the parts summed as vectors (their total is the
+// net force of the ground on the foot) and as loads (FootContact::normal_load and
+// friction_load), at the load-weighted point and normal. For the loads, points on one plane
+// (one normal) are summed as vectors first: how a solver shares a foot's load among its
+// points on one face is arbitrary (statically indeterminate), and friction pushing one point
+// forward and another back is no friction of the foot. Planes of different normals (a sphere
+// on two triangles of a mesh) are then summed as magnitudes, each in its own frame, which
+// keeps the friction ratio a Coulomb ratio: split in one mean frame instead, a part of the
+// steeper face's normal force counts as friction (a ratio of 3.6 was seen on the rough
+// ripple walk in ODE); as vector sums, normal parts of different directions partly cancel.
+class FootContactSum {
+ public:
+  // force: ground on foot, world; normal: unit, out of the ground.
+  void add(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+           const Eigen::Vector3d& force);
+  bool empty() const { return count_ == 0; }
+  Eigen::Vector3d point() const;  // where the foot touches; only when not empty
+  // The summed contact, its slip velocity from the foot's velocity at point(); no contact
+  // (normal +z) when empty.
+  FootContact finish(const Eigen::Vector3d& velocity_at_point) const;
+
+ private:
+  struct Plane {
+    Eigen::Vector3d normal;
+    double normal_load = 0;
+    Eigen::Vector3d friction{0, 0, 0};
+  };
+  int count_ = 0;
+  Eigen::Vector3d normal_force_{0, 0, 0}, friction_force_{0, 0, 0};
+  std::vector<Plane> planes_;
+  Eigen::Vector3d weighted_point_{0, 0, 0};
+  Eigen::Vector3d weighted_normal_{0, 0, 0};
+  double weight_ = 0;
+};
+
+}  // namespace gaitlab

@@ -1,0 +1,247 @@
+#include "simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "gaitlab/config/format.hpp"
+#include "gaitlab/pipeline/fall.hpp"
+#include "gaitlab/pipeline/recorded_channels.hpp"
+#include "stepper.hpp"
+
+namespace gaitlab {
+namespace {
+
+// A plugin's exception on its way out of the loop, with the stage it came from.
+struct StageError {
+  const StageConfig* stage;  // null: the core's planner
+  std::string message;
+};
+
+template <class Call>
+void guarded(const StageConfig* stage, Call&& call) {
+  try {
+    call();
+  } catch (const std::exception& e) {
+    throw StageError{stage, e.what()};
+  }
+}
+
+// Collects the analysers' channels into the time series and their events into one list,
+// holding each analyser to the channels its descriptor declared.
+class RunSink : public AnalysisSink {
+ public:
+  RunSink(TimeSeries& series, const std::vector<std::vector<ChannelSpec>>& declared)
+      : series_(series), declared_(declared) {}
+
+  void begin_prepare(std::size_t analyser) {
+    current_ = analyser;
+    next_ = 0;
+  }
+  // After prepare: every declared channel must have been declared.
+  void end_prepare() const {
+    const auto& expected = declared_[current_];
+    if (next_ != expected.size()) {
+      throw std::runtime_error("prepare() declared " + std::to_string(next_) +
+                               " channels where its descriptor declares " +
+                               std::to_string(expected.size()));
+    }
+  }
+
+  int declare_channel(const std::string& name, const std::string& unit) override {
+    const auto& expected = declared_[current_];
+    if (next_ >= expected.size() || expected[next_].name != name || expected[next_].unit != unit) {
+      throw std::runtime_error(
+          "prepare() declared channel '" + name + "' [" + unit + "] where its descriptor " +
+          (next_ < expected.size()
+               ? "declares '" + expected[next_].name + "' [" + expected[next_].unit + "]"
+               : std::string("declares no more")));
+    }
+    ++next_;
+    return series_.declare(name, unit);
+  }
+  void set(int channel, double value) override {
+    // A NaN in a result file is never written: it is the analyser's bug, stopped here.
+    if (!std::isfinite(value)) {
+      throw std::runtime_error("recorded " + format_number(value) + " in channel '" +
+                               series_.names().at(static_cast<std::size_t>(channel)) + "'");
+    }
+    series_.set(channel, value);
+  }
+  void raise(Event event) override { events.push_back(std::move(event)); }
+
+  std::vector<Event> events;
+
+ private:
+  TimeSeries& series_;
+  const std::vector<std::vector<ChannelSpec>>& declared_;
+  std::size_t current_ = 0;
+  std::size_t next_ = 0;
+};
+
+void raise_unreachable(const RobotModel& robot, const MotionPlan& plan, double t,
+                       std::vector<bool>& unreachable, AnalysisSink& sink) {
+  for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+    const IkResult& ik = plan.ik[leg];
+    if (!ik.ok() && !unreachable[leg]) {
+      std::string detail = to_string(ik.status);
+      if (ik.joint >= 0) {
+        detail += " (" + robot.leg(leg).joints[static_cast<std::size_t>(ik.joint)].name + ")";
+      }
+      sink.raise({t, "unreachable", robot.leg(leg).name, detail});
+    }
+    unreachable[leg] = !ik.ok();
+  }
+}
+
+}  // namespace
+
+RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const PipelineConfig& config = run.config;
+  const RobotModel& robot = *run.robot;
+  const RunClock& clock = run.clock;
+  const std::unique_ptr<Stepper> stepper = make_stepper(run);
+
+  RunRecord record;
+  RunSink sink(record.series, run.analyser_channels);
+  const CoreChannelRecorder core_channels(robot, stepper->sensed(), record.series);
+  const AnalysisContext context{robot, config.task.waypoints, run.terrain};
+  std::vector<bool> failed(run.analysers.size(), false);
+
+  MotionPlan plan;
+  RobotState state(robot);
+  JointCommand command;
+  command.mode = JointCommand::Mode::PositionServo;
+  std::vector<bool> leg_unreachable(robot.leg_count(), false);
+  // A kinematic run ends on arrival; a simulated one runs its whole duration unless told.
+  const bool stop_at_arrival = !stepper->sensed() || config.task.stop_on_arrival;
+  double last_plan_time = 0;
+  std::size_t step = 0;
+  try {
+    for (std::size_t i = 0; i < run.analysers.size(); ++i) {
+      guarded(&config.analysers[i], [&] {
+        sink.begin_prepare(i);
+        run.analysers[i]->prepare(context, sink);
+        sink.end_prepare();
+      });
+    }
+    for (; step <= clock.steps; ++step) {
+      // The clock is the step count: no rounding accumulates in the time column.
+      const double t = clock.time(step);
+      std::optional<std::string> diverged;
+      guarded(config.physics ? &*config.physics : nullptr,
+              [&] { diverged = stepper->sense(state); });
+      state.time = t;
+      if (diverged) {
+        record.error = "the simulation diverged at step " + std::to_string(step) +
+                       " (t = " + format_number(t) + " s): " + *diverged;
+        sink.raise({t, "divergence", "", *diverged});
+        break;
+      }
+      if (stepper->sensed() && !record.fell) {
+        if (const auto fall = find_fall(robot, state, run.terrain)) {
+          record.fell = true;
+          sink.raise({t, "fell", "", fall->what});
+        }
+      }
+      const bool control = step % clock.control_every == 0;
+      if (control) {
+        try {
+          run.planner->plan(t, step == 0 ? 0.0 : t - last_plan_time,
+                            stepper->sensed() ? &state : nullptr, plan);
+        } catch (const GaitError& e) {
+          throw StageError{&*config.gait, e.what()};
+        } catch (const std::exception& e) {
+          throw StageError{nullptr, e.what()};
+        }
+        last_plan_time = t;
+        raise_unreachable(robot, plan, t, leg_unreachable, sink);
+      }
+      stepper->follow(plan, state);
+      if (control) {
+        if (run.controller) {
+          guarded(&*config.controller,
+                  [&] { run.controller->compute(state, plan.targets, command); });
+        } else {
+          command.mode = JointCommand::Mode::PositionServo;
+          command.target_position = plan.targets.q;
+          command.target_velocity = plan.targets.qd;
+        }
+        guarded(config.physics ? &*config.physics : nullptr, [&] { stepper->actuate(command); });
+      }
+      const StepView view{state, plan.targets, command, step, plan.phases, plan.arrived};
+      for (std::size_t i = 0; i < run.analysers.size(); ++i) {
+        guarded(&config.analysers[i], [&] { run.analysers[i]->observe(view, sink); });
+      }
+      if (step % clock.record_every == 0) core_channels.record(record.series, state, plan);
+      if (plan.arrived && stop_at_arrival) break;
+      if (step < clock.steps) {
+        guarded(config.physics ? &*config.physics : nullptr, [&] { stepper->advance(); });
+      }
+      if (progress && step % 500 == 0) {
+        progress(
+            {t, config.task.duration,
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count()});
+      }
+    }
+  } catch (const StageError& e) {
+    PluginFailure f;
+    f.type = e.stage != nullptr ? e.stage->type : "planner";
+    f.slot = e.stage != nullptr ? e.stage->slot : "planner";
+    f.step = std::min(step, clock.steps);
+    f.time = clock.time(f.step);
+    f.message = e.message;
+    record.error = f.type + " (" + f.slot + ") failed at step " + std::to_string(f.step) +
+                   " (t = " + format_number(f.time) + " s): " + f.message;
+    sink.raise({f.time, "plugin_failure", f.type, f.message});
+    for (std::size_t i = 0; i < config.analysers.size(); ++i) {
+      if (&config.analysers[i] == e.stage) failed[i] = true;
+    }
+    record.failure = std::move(f);
+  }
+  record.last_step = std::min(step, clock.steps);
+  record.arrived = plan.arrived;
+  record.distance_to_goal = plan.distance_to_goal;
+
+  // The sections of summary.json; a plugin failing here fails the run too.
+  for (std::size_t i = 0; i < run.analysers.size(); ++i) {
+    if (failed[i]) {
+      record.analyser_sections.emplace_back();
+      continue;
+    }
+    try {
+      record.analyser_sections.emplace_back(run.analysers[i]->finish(sink));
+    } catch (const std::exception& e) {
+      record.analyser_sections.emplace_back();
+      if (!record.failure) {
+        const StageConfig& stage = config.analysers[i];
+        record.failure = PluginFailure{stage.type, stage.slot, record.last_step,
+                                       clock.time(record.last_step), e.what()};
+        record.error = stage.type + " (" + stage.slot + ") failed in finish(): " + e.what();
+      }
+    }
+  }
+  if (run.controller) {
+    try {
+      record.controller_section = run.controller->summary();
+    } catch (const std::exception& e) {
+      if (!record.failure) {
+        const StageConfig& stage = *config.controller;
+        record.failure = PluginFailure{stage.type, stage.slot, record.last_step,
+                                       clock.time(record.last_step), e.what()};
+        record.error = stage.type + " (" + stage.slot + ") failed in summary(): " + e.what();
+      }
+    }
+  }
+  // In time order: an analyser raises some events when they end (a slip, an unstable spell).
+  record.events = std::move(sink.events);
+  std::stable_sort(record.events.begin(), record.events.end(),
+                   [](const Event& a, const Event& b) { return a.time < b.time; });
+  record.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return record;
+}
+
+}  // namespace gaitlab

@@ -1,0 +1,45 @@
+// The step loop of a built run (Drake's Simulator): sense, plan, control, actuate, observe,
+// record, advance, until the duration, the arrival, a divergence or a plugin's failure.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "built_run.hpp"
+#include "gaitlab/pipeline/output_files.hpp"
+#include "gaitlab/pipeline/run.hpp"
+
+namespace gaitlab {
+
+// A plugin that threw (or recorded a non-finite value) inside the run.
+struct PluginFailure {
+  std::string type;  // "analyser.slip"
+  std::string slot;  // "analysers[2]"; "planner" for the core's own planner
+  std::size_t step = 0;
+  double time = 0;  // s
+  std::string message;
+};
+
+// What a run leaves, before it is written.
+struct RunRecord {
+  TimeSeries series;
+  std::vector<Event> events;  // in time order
+  // Per analyser its section of summary.json; absent for one that failed.
+  std::vector<std::optional<SummarySection>> analyser_sections;
+  std::optional<SummarySection> controller_section;
+  std::size_t last_step = 0;
+  bool fell = false;
+  bool arrived = false;
+  double distance_to_goal = 0;  // m
+  std::string error;            // why the run stopped early; empty: it completed
+  std::optional<PluginFailure> failure;
+  double wall_time = 0;  // s, the step loop's
+};
+
+// Runs the loop. Never throws for what a plugin does: a failure ends the run like a
+// divergence, with what was recorded until then kept.
+RunRecord simulate(BuiltRun& run, const ProgressCallback& progress);
+
+}  // namespace gaitlab

@@ -1,0 +1,74 @@
+#include "gaitlab/plugin/backend_support.hpp"
+
+#include <algorithm>
+
+namespace gaitlab {
+
+ServoGains servo_gains(const JointModel& joint, const Params& backend_params) {
+  const double kp = backend_params.real("servo_kp");
+  if (kp > 0) return {kp, backend_params.real("servo_kd")};
+  return {joint.servo_kp, joint.servo_kd};
+}
+
+void FiniteDifferences::start(const BodyState& body, const Eigen::VectorXd& qd) {
+  previous_ = body;
+  previous_qd_ = qd;
+  linear_.setZero();
+  angular_.setZero();
+  qdd_ = Eigen::VectorXd::Zero(qd.size());
+}
+
+void FiniteDifferences::update(const BodyState& body, const Eigen::VectorXd& qd, double dt) {
+  linear_ = (body.linear_velocity - previous_.linear_velocity) / dt;
+  angular_ = (body.angular_velocity - previous_.angular_velocity) / dt;
+  qdd_ = (qd - previous_qd_) / dt;
+  previous_ = body;
+  previous_qd_ = qd;
+}
+
+void FiniteDifferences::fill(RobotState& state) const {
+  state.body.linear_acceleration = linear_;
+  state.body.angular_acceleration = angular_;
+  state.qdd = qdd_;
+}
+
+void FootContactSum::add(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                         const Eigen::Vector3d& force) {
+  const double pressing = force.dot(normal);
+  const Eigen::Vector3d friction = force - pressing * normal;
+  normal_force_ += pressing * normal;
+  friction_force_ += friction;
+  // One plane: normals within about 0.1 degree (a mesh's points on one triangle share theirs).
+  auto plane = std::find_if(planes_.begin(), planes_.end(),
+                            [&](const Plane& p) { return p.normal.dot(normal) > 1 - 1e-6; });
+  if (plane == planes_.end()) plane = planes_.insert(planes_.end(), Plane{normal});
+  plane->normal_load += pressing;
+  plane->friction += friction;
+  const double w = std::max(pressing, 1e-12);
+  weighted_point_ += w * point;
+  weighted_normal_ += w * normal;
+  weight_ += w;
+  ++count_;
+}
+
+Eigen::Vector3d FootContactSum::point() const {
+  return weighted_point_ / weight_;
+}
+
+FootContact FootContactSum::finish(const Eigen::Vector3d& velocity_at_point) const {
+  FootContact c;
+  if (empty()) return c;
+  c.in_contact = true;
+  c.point = point();
+  c.normal = weighted_normal_.normalized();
+  c.normal_force = normal_force_;
+  c.friction_force = friction_force_;
+  for (const Plane& p : planes_) {
+    c.normal_load += p.normal_load;
+    c.friction_load += p.friction.norm();
+  }
+  c.slip_velocity = velocity_at_point - velocity_at_point.dot(c.normal) * c.normal;
+  return c;
+}
+
+}  // namespace gaitlab

@@ -1,0 +1,107 @@
+// A plugin that fails inside the step loop ends the run like a divergence: what was
+// recorded is written, summary.json names the plugin, the step and the message, the exit
+// code is 1. One fixture plugin of each kind fails at its 100th call
+// (tests/plugin_fixtures/fixture_throwing.cpp).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/pipeline/run.hpp"
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+namespace fs = std::filesystem;
+
+struct FailureCase {
+  std::string name;
+  std::string stages;  // YAML lines naming the failing fixture in its slot
+  std::string type;
+  std::string slot;
+  std::string message;
+  std::size_t recorded_rows;  // rows before the failing step
+};
+
+void PrintTo(const FailureCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
+// Kinematic runs plan, control and record at every step (100 Hz); the physics fixture steps
+// at 1 kHz and is recorded every 10th step.
+std::string write_config(const fs::path& folder, const FailureCase& c) {
+  const fs::path path = folder / "walk.yaml";
+  std::ofstream(path) << "robot: " << test::source_path("configs/robots/hexapod.yaml") << "\n"
+                      << "plugin_paths: [" << GAITLAB_FIXTURE_DIR << "/throwing]\n"
+                      << c.stages << "task: {duration: 3, control_rate: 100}\n"
+                      << "output: {record_rate: 100}\n";
+  return path.string();
+}
+
+class PluginFailure : public ::testing::TestWithParam<FailureCase> {};
+
+TEST_P(PluginFailure, EndsTheRunWithWhatWasRecordedAndNamesThePlugin) {
+  const FailureCase& c = GetParam();
+  const fs::path folder = test::fresh_temp_folder("failure_" + c.name);
+  const PipelineConfig config =
+      load_pipeline_config(write_config(folder, c), {}, default_plugin_folders());
+  const RunResult r = run_pipeline(config, {(folder / "run").string(), {}});
+  EXPECT_FALSE(r.completed);
+  EXPECT_NE(r.error.find(c.type + " (" + c.slot + ") failed at step 100 (t = "), std::string::npos)
+      << r.error;
+
+  std::ifstream in(folder / "run" / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_FALSE(s["run"]["completed"].get<bool>());
+  EXPECT_EQ(s["run"]["failure"]["plugin"], c.type);
+  EXPECT_EQ(s["run"]["failure"]["slot"], c.slot);
+  EXPECT_EQ(s["run"]["failure"]["step"], 100);
+  EXPECT_NE(s["run"]["failure"]["message"].get<std::string>().find(c.message), std::string::npos)
+      << s["run"]["failure"];
+  const auto rows = test::csv_rows(test::read_file(folder / "run" / "timeseries.csv"));
+  EXPECT_EQ(rows.size(), c.recorded_rows);
+  for (const auto& row : rows) {
+    for (const auto& [name, value] : row) EXPECT_TRUE(std::isfinite(value)) << name;
+  }
+  const std::string events = test::read_file(folder / "run" / "events.csv");
+  EXPECT_NE(events.find("plugin_failure," + c.type), std::string::npos) << events;
+}
+
+const std::string kGait = "gait: {type: gait.throwing}\n";
+INSTANTIATE_TEST_SUITE_P(
+    EachKind, PluginFailure,
+    ::testing::Values(
+        FailureCase{"gait", kGait, "gait.throwing", "gait", "thrown at call 100", 100},
+        FailureCase{"controller",
+                    "gait: {type: gait.wave}\ncontroller: {type: controller.throwing}\n",
+                    "controller.throwing", "controller", "thrown at call 100", 100},
+        FailureCase{"analyser",
+                    "gait: {type: gait.wave}\nanalysers: [{type: analyser.trajectory},"
+                    " {type: analyser.throwing}]\n",
+                    "analyser.throwing", "analysers[1]", "thrown at call 100", 100},
+        FailureCase{"analyser_nan",
+                    "gait: {type: gait.wave}\nanalysers: [{type: analyser.throwing, "
+                    "params: {nan: true}}]\n",
+                    "analyser.throwing", "analysers[0]", "recorded nan in channel 'calls'", 100},
+        FailureCase{"physics", "physics: {type: physics.throwing}\n", "physics.throwing", "physics",
+                    "thrown at call 100", 10}),
+    [](const auto& info) { return info.param.name; });
+
+// The command line's exit code for it is 1, and the folder is still written.
+TEST(PluginFailureCli, ExitsWithOne) {
+  const FailureCase c{"cli", kGait, "", "", "", 0};
+  const fs::path folder = test::fresh_temp_folder("failure_cli");
+  std::string out;
+  EXPECT_EQ(test::run_cli(
+                "run --no-plots " + write_config(folder, c) + " --out " + (folder / "run").string(),
+                &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("gait.throwing (gait) failed at step 100"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(folder / "run" / "summary.json"));
+}
+
+}  // namespace
+}  // namespace gaitlab
