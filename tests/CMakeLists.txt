@@ -2,8 +2,10 @@ include(GoogleTest)
 add_subdirectory(plugin_fixtures)
 
 # Test programs are gtest macros, fixtures and set-up; what they test is in the libraries and
-# modules, built at the build type's optimisation. At -O1 they compile in about half the
-# time -O3 takes (docs/contributing.md), and CI builds every one of them.
+# modules, built at the build type's optimisation. At -O1 they compile in 15-27 % less CPU
+# time than at -O3 (analyser_test.cpp 22.0 -> 18.8 s, cli_test.cpp 28.3 -> 20.6 s), and CI
+# builds every one of them. (-O0 saves more to compile, but leaves the tests' own Eigen
+# arithmetic unoptimised.)
 function(gaitlab_test_program target)
   target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
 endfunction()
