@@ -73,10 +73,13 @@ Heightfield rasterise(std::span<const CloudPoint> points, const RasteriseOptions
   if (nxd * nyd > max_cells) {
     const std::string why = nxd * nyd > 64.0 * 1024 * 1024 ? "more than 64 Mi cells"
                                                            : "fewer than one point per 100 cells";
-    throw std::invalid_argument(
-        "at resolution " + format_number(res) + " m the grid has " +
-        std::to_string(static_cast<long long>(nxd * nyd)) + " cells, " + why + ": " +
-        describe_cloud(finite, hi_x - lo_x, hi_y - lo_y, max_cells) + " (or crop the cloud)");
+    // As a double: a cloud spanning 1e17 m has more cells than any integer holds (fuzzing).
+    char count[32];
+    std::snprintf(count, sizeof count, "%.15g", nxd * nyd);
+    throw std::invalid_argument("at resolution " + format_number(res) + " m the grid has " + count +
+                                " cells, " + why + ": " +
+                                describe_cloud(finite, hi_x - lo_x, hi_y - lo_y, max_cells) +
+                                " (or crop the cloud)");
   }
   const int nx = static_cast<int>(nxd), ny = static_cast<int>(nyd);
   const std::size_t cells = static_cast<std::size_t>(nx) * ny;
