@@ -17,10 +17,6 @@ gaitlab_test_program(gaitlab_core_tests)
 target_link_libraries(gaitlab_core_tests PRIVATE gaitlab_core gaitlab_testing GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json
   gaitlab_warnings)
-# The OctoMap terrain's tests write their maps with OctoMap itself.
-find_package(octomap REQUIRED)
-target_include_directories(gaitlab_core_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(gaitlab_core_tests PRIVATE ${OCTOMAP_LIBRARIES})
 target_compile_definitions(gaitlab_core_tests PRIVATE
   GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GAITLAB_FIXTURE_DIR="${GAITLAB_FIXTURE_DIR}"
@@ -29,6 +25,28 @@ target_compile_definitions(gaitlab_core_tests PRIVATE
 add_dependencies(gaitlab_core_tests gaitlab_test_fixtures gaitlab
   gaitlab_gait_wave gaitlab_gait_ripple gaitlab_gait_tripod gaitlab_terrain_flat)
 gtest_discover_tests(gaitlab_core_tests DISCOVERY_TIMEOUT 60)
+
+# A plugin's own tests live beside it, in plugins/NAME/test/; each plugin gets one test
+# program, gaitlab_NAME_tests, with the core tests' helpers (tests/core/test_util.hpp).
+function(gaitlab_plugin_tests name plugin_target)
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plugins/${name}/test/*.cpp)
+  add_executable(gaitlab_${name}_tests ${sources})
+  gaitlab_test_program(gaitlab_${name}_tests)
+  target_include_directories(gaitlab_${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
+  target_link_libraries(gaitlab_${name}_tests PRIVATE gaitlab_core gaitlab_testing GTest::gtest
+    GTest::gtest_main gaitlab_warnings ${ARGN})
+  target_compile_definitions(gaitlab_${name}_tests PRIVATE
+    GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}"
+    GAITLAB_CLI="$<TARGET_FILE:gaitlab>")
+  add_dependencies(gaitlab_${name}_tests ${plugin_target} gaitlab)
+  gtest_discover_tests(gaitlab_${name}_tests DISCOVERY_TIMEOUT 60)
+endfunction()
+gaitlab_plugin_tests(terrain_pointcloud gaitlab_terrain_pointcloud)
+# The OctoMap terrain's tests write their maps with OctoMap itself.
+find_package(octomap REQUIRED)
+gaitlab_plugin_tests(terrain_octomap gaitlab_terrain_octomap ${OCTOMAP_LIBRARIES})
+target_include_directories(gaitlab_terrain_octomap_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 # GCC 12 flags malloc/free inside replaced operator new/delete as mismatched: they are not.
 set_source_files_properties(core/alloc_counter.cpp PROPERTIES COMPILE_OPTIONS -Wno-mismatched-new-delete)
 
