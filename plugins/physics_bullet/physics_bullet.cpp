@@ -152,14 +152,15 @@ class BulletBackend : public gaitlab::PhysicsBackend {
           limit ? (limit->getAppliedImpulse(0) - limit->getAppliedImpulse(1)) / timestep_ : 0.0;
     }
     collect_contacts();
-    differences_.update(body_state(), joint_rates(), timestep_);
+    joint_rates(rates_);
+    differences_.update(body_state(), rates_, timestep_);
   }
 
   void read(gaitlab::RobotState& state) const override {
     state.time = time_;
     state.body = body_state();
     differences_.fill(state);
-    state.qd = joint_rates();
+    joint_rates(state.qd);
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       const auto i = static_cast<Eigen::Index>(j);
       state.q[i] = multibody_->getJointPos(static_cast<int>(j));
@@ -350,7 +351,8 @@ class BulletBackend : public gaitlab::PhysicsBackend {
       world_->addMultiBodyConstraint(limits_.back().get());
     }
     feet_.assign(robot.leg_count(), gaitlab::FootContact{});
-    differences_.start(body_state(), joint_rates());
+    joint_rates(rates_);
+    differences_.start(body_state(), rates_);
   }
 
   // Velocity of a point fixed to `link`, world frame.
@@ -368,7 +370,8 @@ class BulletBackend : public gaitlab::PhysicsBackend {
   }
 
   void collect_contacts() {
-    std::vector<gaitlab::FootContactSum> sums(feet_.size());
+    sums_.resize(feet_.size());
+    for (gaitlab::FootContactSum& s : sums_) s.clear();
     for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
       const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
       const auto* a = btMultiBodyLinkCollider::upcast(manifold->getBody0());
@@ -390,13 +393,13 @@ class BulletBackend : public gaitlab::PhysicsBackend {
         Vector3d up = sign * eig(pt.m_normalWorldOnB);  // out of the ground, into the foot
         const Vector3d position =
             eig(a != nullptr ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA());
-        sums[leg].add(position, up, force);
+        sums_[leg].add(position, up, force);
       }
     }
     for (std::size_t leg = 0; leg < feet_.size(); ++leg) {
-      const Vector3d v = sums[leg].empty() ? Vector3d(0, 0, 0)
-                                           : point_velocity(foot_links_[leg], sums[leg].point());
-      feet_[leg] = sums[leg].finish(v);
+      const Vector3d v = sums_[leg].empty() ? Vector3d(0, 0, 0)
+                                            : point_velocity(foot_links_[leg], sums_[leg].point());
+      feet_[leg] = sums_[leg].finish(v);
     }
   }
 
@@ -413,12 +416,12 @@ class BulletBackend : public gaitlab::PhysicsBackend {
     return s;
   }
 
-  Eigen::VectorXd joint_rates() const {
-    Eigen::VectorXd qd(static_cast<Eigen::Index>(joints_.size()));
+  // Into `qd` (sized once): no allocation per step.
+  void joint_rates(Eigen::VectorXd& qd) const {
+    qd.resize(static_cast<Eigen::Index>(joints_.size()));
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       qd[static_cast<Eigen::Index>(j)] = multibody_->getJointVel(static_cast<int>(j));
     }
-    return qd;
   }
 
   double timestep_;
@@ -448,6 +451,8 @@ class BulletBackend : public gaitlab::PhysicsBackend {
   gaitlab::JointCommand command_;
   double time_ = 0;
   gaitlab::FiniteDifferences differences_;
+  Eigen::VectorXd rates_;                      // the joint rates after the last step
+  std::vector<gaitlab::FootContactSum> sums_;  // per foot, reused every step
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {

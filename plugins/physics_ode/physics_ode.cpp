@@ -124,14 +124,15 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     }
     time_ += timestep_;
     collect_contact_forces();
-    differences_.update(body_state(), joint_rates(), timestep_);
+    joint_rates(rates_);
+    differences_.update(body_state(), rates_, timestep_);
   }
 
   void read(gaitlab::RobotState& state) const override {
     state.time = time_;
     state.body = body_state();
     differences_.fill(state);
-    state.qd = joint_rates();
+    joint_rates(state.qd);
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       const auto i = static_cast<Eigen::Index>(j);
       state.q[i] = joint_angle(j);
@@ -372,23 +373,24 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   }
 
   void collect_contact_forces() {
-    std::vector<gaitlab::FootContactSum> sums(feet_.size());
+    sums_.resize(feet_.size());
+    for (gaitlab::FootContactSum& s : sums_) s.clear();
     for (std::size_t k = 0; k < contact_count_; ++k) {
       const Contact& c = contacts_info_[k];
       if (c.leg < 0) continue;  // the body box touching the ground is not a foot contact
       // f1: the force of the ground on the foot's body.
-      sums[static_cast<std::size_t>(c.leg)].add(c.position, c.normal,
-                                                to_eigen(contact_feedback_[k].f1));
+      sums_[static_cast<std::size_t>(c.leg)].add(c.position, c.normal,
+                                                 to_eigen(contact_feedback_[k].f1));
     }
     for (std::size_t leg = 0; leg < feet_.size(); ++leg) {
       Vector3d velocity(0, 0, 0);
-      if (!sums[leg].empty()) {
-        const Vector3d p = sums[leg].point();
+      if (!sums_[leg].empty()) {
+        const Vector3d p = sums_[leg].point();
         dVector3 v;
         dBodyGetPointVel(foot_bodies_[leg], p.x(), p.y(), p.z(), v);
         velocity = to_eigen(v);
       }
-      feet_[leg] = sums[leg].finish(velocity);
+      feet_[leg] = sums_[leg].finish(velocity);
     }
   }
 
@@ -432,12 +434,12 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     return s;
   }
 
-  Eigen::VectorXd joint_rates() const {
-    Eigen::VectorXd qd(static_cast<Eigen::Index>(joints_.size()));
+  // Into `qd` (sized once): no allocation per step.
+  void joint_rates(Eigen::VectorXd& qd) const {
+    qd.resize(static_cast<Eigen::Index>(joints_.size()));
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       qd[static_cast<Eigen::Index>(j)] = dJointGetHingeAngleRate(joints_[j].hinge);
     }
-    return qd;
   }
 
   // parameters
@@ -472,6 +474,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   gaitlab::JointCommand command_;
   double time_ = 0;
   gaitlab::FiniteDifferences differences_;
+  Eigen::VectorXd rates_;                      // the joint rates after the last step
+  std::vector<gaitlab::FootContactSum> sums_;  // per foot, reused every step
 };
 
 constexpr gaitlab::ParamSpec kParams[] = {

@@ -369,8 +369,19 @@ class ConfigReader {
 
   // Every channel the run will record is known now: the analysers' from their descriptors.
   // A filter naming none, or two stages recording one name, is an error before the run.
-  void check_channels(const PipelineConfig& config) {
+  void check_channels(PipelineConfig& config) {
     if (!config.robot_model || !d_.empty()) return;
+    for (StageConfig& stage : config.analysers) {
+      try {
+        stage.channels =
+            stage.module->descriptor().declare_channels(stage.params, *config.robot_model);
+      } catch (const std::exception& e) {
+        d_.error(stage.where, stage.slot,
+                 stage.type + " could not declare its channels (" + stage.module->path() +
+                     "): " + e.what());
+      }
+    }
+    if (!d_.empty()) return;
     try {
       std::vector<std::string> names;
       for (const ChannelSpec& c : run_channels(config, *config.robot_model))

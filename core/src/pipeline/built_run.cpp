@@ -61,10 +61,6 @@ std::unique_ptr<BuiltRun> build_run(const PipelineConfig& config) {
   }
   for (const StageConfig& stage : config.analysers) {
     run->analysers.push_back(create_plugin<Analyser>(stage.module, stage.params));
-    set_up(stage, "declare_channels", [&] {
-      run->analyser_channels.push_back(
-          stage.module->descriptor().declare_channels(stage.params, robot));
-    });
   }
   run->planner = std::make_unique<WalkingPlanner>(robot, run->gait.get(), config.task.waypoints,
                                                   run->terrain, planner_settings(config.planner));

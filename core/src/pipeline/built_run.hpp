@@ -39,11 +39,10 @@ struct BuiltRun {
   const PipelineConfig& config;
   std::shared_ptr<const RobotModel> robot;
   Heightfield terrain;
-  PluginPtr<Gait> gait;               // null: the robot stands
-  PluginPtr<PhysicsBackend> physics;  // null: kinematics only
-  PluginPtr<Controller> controller;   // null: position servo on the plan
-  std::vector<PluginPtr<Analyser>> analysers;
-  std::vector<std::vector<ChannelSpec>> analyser_channels;  // as their descriptors declare
+  PluginPtr<Gait> gait;                        // null: the robot stands
+  PluginPtr<PhysicsBackend> physics;           // null: kinematics only
+  PluginPtr<Controller> controller;            // null: position servo on the plan
+  std::vector<PluginPtr<Analyser>> analysers;  // config.analysers[i]'s channels are theirs
   std::unique_ptr<WalkingPlanner> planner;
   RunClock clock;
 };

@@ -38,16 +38,7 @@ std::vector<ChannelSpec> run_channels(const PipelineConfig& config, const RobotM
   std::vector<ChannelSpec> out = core_channels(robot, config.physics.has_value());
   Diagnostics d;
   for (const StageConfig& stage : config.analysers) {
-    std::vector<ChannelSpec> declared;
-    try {
-      declared = stage.module->descriptor().declare_channels(stage.params, robot);
-    } catch (const std::exception& e) {
-      d.error(stage.where, stage.slot,
-              stage.type + " could not declare its channels (" + stage.module->path() +
-                  "): " + e.what());
-      continue;
-    }
-    for (const ChannelSpec& c : declared) {
+    for (const ChannelSpec& c : stage.channels) {
       const bool taken = std::any_of(out.begin(), out.end(),
                                      [&](const ChannelSpec& o) { return o.name == c.name; });
       if (taken) {

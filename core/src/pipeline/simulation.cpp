@@ -32,8 +32,8 @@ void guarded(const StageConfig* stage, Call&& call) {
 // holding each analyser to the channels its descriptor declared.
 class RunSink : public AnalysisSink {
  public:
-  RunSink(TimeSeries& series, const std::vector<std::vector<ChannelSpec>>& declared)
-      : series_(series), declared_(declared) {}
+  RunSink(TimeSeries& series, const std::vector<StageConfig>& analysers)
+      : series_(series), analysers_(analysers) {}
 
   void begin_prepare(std::size_t analyser) {
     current_ = analyser;
@@ -41,7 +41,7 @@ class RunSink : public AnalysisSink {
   }
   // After prepare: every declared channel must have been declared.
   void end_prepare() const {
-    const auto& expected = declared_[current_];
+    const auto& expected = analysers_[current_].channels;
     if (next_ != expected.size()) {
       throw std::runtime_error("prepare() declared " + std::to_string(next_) +
                                " channels where its descriptor declares " +
@@ -50,7 +50,7 @@ class RunSink : public AnalysisSink {
   }
 
   int declare_channel(const std::string& name, const std::string& unit) override {
-    const auto& expected = declared_[current_];
+    const auto& expected = analysers_[current_].channels;
     if (next_ >= expected.size() || expected[next_].name != name || expected[next_].unit != unit) {
       throw std::runtime_error(
           "prepare() declared channel '" + name + "' [" + unit + "] where its descriptor " +
@@ -75,7 +75,7 @@ class RunSink : public AnalysisSink {
 
  private:
   TimeSeries& series_;
-  const std::vector<std::vector<ChannelSpec>>& declared_;
+  const std::vector<StageConfig>& analysers_;  // each holds its declared channels
   std::size_t current_ = 0;
   std::size_t next_ = 0;
 };
@@ -95,6 +95,17 @@ void raise_unreachable(const RobotModel& robot, const MotionPlan& plan, double t
   }
 }
 
+// Records the run's first plugin failure; `during` says when ("at step 12 (t = 0.012 s)",
+// "in finish()"). Null `stage`: the core's planner.
+void record_failure(RunRecord& record, const StageConfig* stage, std::size_t step, double time,
+                    const std::string& during, const std::string& message) {
+  if (record.failure) return;
+  PluginFailure f{stage != nullptr ? stage->type : "planner",
+                  stage != nullptr ? stage->slot : "planner", step, time, message};
+  record.error = f.type + " (" + f.slot + ") failed " + during + ": " + message;
+  record.failure = std::move(f);
+}
+
 }  // namespace
 
 RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
@@ -103,9 +114,11 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
   const RobotModel& robot = *run.robot;
   const RunClock& clock = run.clock;
   const std::unique_ptr<Stepper> stepper = make_stepper(run);
+  // What the stepper throws is the backend's; a kinematic stepper throws nothing.
+  const StageConfig* physics_stage = config.physics ? &*config.physics : nullptr;
 
   RunRecord record;
-  RunSink sink(record.series, run.analyser_channels);
+  RunSink sink(record.series, config.analysers);
   const CoreChannelRecorder core_channels(robot, stepper->sensed(), record.series);
   const AnalysisContext context{robot, config.task.waypoints, run.terrain};
   std::vector<bool> failed(run.analysers.size(), false);
@@ -131,8 +144,7 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
       // The clock is the step count: no rounding accumulates in the time column.
       const double t = clock.time(step);
       std::optional<std::string> diverged;
-      guarded(config.physics ? &*config.physics : nullptr,
-              [&] { diverged = stepper->sense(state); });
+      guarded(physics_stage, [&] { diverged = stepper->sense(state); });
       state.time = t;
       if (diverged) {
         record.error = "the simulation diverged at step " + std::to_string(step) +
@@ -169,7 +181,7 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
           command.target_position = plan.targets.q;
           command.target_velocity = plan.targets.qd;
         }
-        guarded(config.physics ? &*config.physics : nullptr, [&] { stepper->actuate(command); });
+        guarded(physics_stage, [&] { stepper->actuate(command); });
       }
       const StepView view{state, plan.targets, command, step, plan.phases, plan.arrived};
       for (std::size_t i = 0; i < run.analysers.size(); ++i) {
@@ -178,7 +190,7 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
       if (step % clock.record_every == 0) core_channels.record(record.series, state, plan);
       if (plan.arrived && stop_at_arrival) break;
       if (step < clock.steps) {
-        guarded(config.physics ? &*config.physics : nullptr, [&] { stepper->advance(); });
+        guarded(physics_stage, [&] { stepper->advance(); });
       }
       if (progress && step % 500 == 0) {
         progress(
@@ -187,19 +199,15 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
       }
     }
   } catch (const StageError& e) {
-    PluginFailure f;
-    f.type = e.stage != nullptr ? e.stage->type : "planner";
-    f.slot = e.stage != nullptr ? e.stage->slot : "planner";
-    f.step = std::min(step, clock.steps);
-    f.time = clock.time(f.step);
-    f.message = e.message;
-    record.error = f.type + " (" + f.slot + ") failed at step " + std::to_string(f.step) +
-                   " (t = " + format_number(f.time) + " s): " + f.message;
-    sink.raise({f.time, "plugin_failure", f.type, f.message});
+    const std::size_t at = std::min(step, clock.steps);
+    const double time = clock.time(at);
+    record_failure(record, e.stage, at, time,
+                   "at step " + std::to_string(at) + " (t = " + format_number(time) + " s)",
+                   e.message);
+    sink.raise({time, "plugin_failure", record.failure->type, e.message});
     for (std::size_t i = 0; i < config.analysers.size(); ++i) {
       if (&config.analysers[i] == e.stage) failed[i] = true;
     }
-    record.failure = std::move(f);
   }
   record.last_step = std::min(step, clock.steps);
   record.arrived = plan.arrived;
@@ -215,24 +223,16 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
       record.analyser_sections.emplace_back(run.analysers[i]->finish(sink));
     } catch (const std::exception& e) {
       record.analyser_sections.emplace_back();
-      if (!record.failure) {
-        const StageConfig& stage = config.analysers[i];
-        record.failure = PluginFailure{stage.type, stage.slot, record.last_step,
-                                       clock.time(record.last_step), e.what()};
-        record.error = stage.type + " (" + stage.slot + ") failed in finish(): " + e.what();
-      }
+      record_failure(record, &config.analysers[i], record.last_step, clock.time(record.last_step),
+                     "in finish()", e.what());
     }
   }
   if (run.controller) {
     try {
       record.controller_section = run.controller->summary();
     } catch (const std::exception& e) {
-      if (!record.failure) {
-        const StageConfig& stage = *config.controller;
-        record.failure = PluginFailure{stage.type, stage.slot, record.last_step,
-                                       clock.time(record.last_step), e.what()};
-        record.error = stage.type + " (" + stage.slot + ") failed in summary(): " + e.what();
-      }
+      record_failure(record, &*config.controller, record.last_step, clock.time(record.last_step),
+                     "in summary()", e.what());
     }
   }
   // In time order: an analyser raises some events when they end (a slip, an unstable spell).

@@ -51,6 +51,16 @@ void FootContactSum::add(const Eigen::Vector3d& point, const Eigen::Vector3d& no
   ++count_;
 }
 
+void FootContactSum::clear() {
+  count_ = 0;
+  normal_force_.setZero();
+  friction_force_.setZero();
+  planes_.clear();
+  weighted_point_.setZero();
+  weighted_normal_.setZero();
+  weight_ = 0;
+}
+
 Eigen::Vector3d FootContactSum::point() const {
   return weighted_point_ / weight_;
 }

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 
+#include "../core_location.hpp"
 #include "gaitlab/plugin/schema.hpp"
 
 namespace gaitlab {
@@ -307,19 +308,10 @@ std::vector<std::string> default_plugin_folders() {
   // The folder beside the core library: build/lib/gaitlab/plugins in the build tree,
   // <prefix>/<libdir>/gaitlab/plugins once installed. One rule for both, so an installed
   // copy and a build tree never offer the same types twice.
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&default_plugin_folders), &info) != 0 &&
-      info.dli_fname != nullptr) {
-    folders.push_back((fs::path(info.dli_fname).parent_path() / "gaitlab" / "plugins").string());
-  }
-  if (const char* env = std::getenv("GAITLAB_PLUGIN_PATH")) {
-    std::string paths = env;
-    std::size_t start = 0;
-    while (start <= paths.size()) {
-      const std::size_t end = std::min(paths.find(':', start), paths.size());
-      if (end > start) folders.push_back(paths.substr(start, end - start));
-      start = end + 1;
-    }
+  const fs::path libdir = core_library_folder();
+  if (!libdir.empty()) folders.push_back((libdir / "gaitlab" / "plugins").string());
+  for (std::string& f : folders_from_environment("GAITLAB_PLUGIN_PATH")) {
+    folders.push_back(std::move(f));
   }
   return folders;
 }

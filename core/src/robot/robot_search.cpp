@@ -1,28 +1,16 @@
 #include "gaitlab/robot/robot_search.hpp"
 
-#include <dlfcn.h>
-
-#include <cstdlib>
 #include <filesystem>
+
+#include "../core_location.hpp"
 
 namespace gaitlab {
 namespace fs = std::filesystem;
 
 std::vector<std::string> robot_search_folders() {
-  std::vector<std::string> folders;
-  if (const char* env = std::getenv("GAITLAB_ROBOT_PATH")) {
-    const std::string paths = env;
-    std::size_t start = 0;
-    while (start <= paths.size()) {
-      const std::size_t end = std::min(paths.find(':', start), paths.size());
-      if (end > start) folders.push_back(paths.substr(start, end - start));
-      start = end + 1;
-    }
-  }
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&robot_search_folders), &info) != 0 &&
-      info.dli_fname != nullptr) {
-    const fs::path libdir = fs::path(info.dli_fname).parent_path();
+  std::vector<std::string> folders = folders_from_environment("GAITLAB_ROBOT_PATH");
+  const fs::path libdir = core_library_folder();
+  if (!libdir.empty()) {
     folders.push_back((libdir.parent_path() / "share" / "gaitlab" / "robots").string());
   }
   return folders;

@@ -42,6 +42,9 @@ struct StageConfig {
   std::string type;      // "gait.wave"
   Params params;
   std::shared_ptr<const PluginModule> module;
+  // An analyser's channels, as its descriptor declares them for these params and the config's
+  // robot (validation asks once; the run records exactly these).
+  std::vector<ChannelSpec> channels;
 };
 
 struct TaskConfig {

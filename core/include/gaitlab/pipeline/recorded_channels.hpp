@@ -18,8 +18,8 @@ namespace gaitlab {
 // its foot's. `sensed`: a simulated run (a kinematic one records only the plan).
 std::vector<ChannelSpec> core_channels(const RobotModel& robot, bool sensed);
 
-// Every channel of a run of `config` on `robot`: the core's, then each analyser's. Throws
-// InputError at the analyser's place when its declaration fails or a name is taken twice.
+// Every channel of a run of `config` on `robot`: the core's, then each analyser's (its
+// StageConfig::channels). Throws InputError at the analyser's place for a name taken twice.
 std::vector<ChannelSpec> run_channels(const PipelineConfig& config, const RobotModel& robot);
 
 // Writes the core's channels (declared first, in core_channels' order) into a row.

@@ -67,6 +67,7 @@ class FootContactSum {
   void add(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
            const Eigen::Vector3d& force);
   bool empty() const { return count_ == 0; }
+  void clear();                   // for the next step (keeps its storage)
   Eigen::Vector3d point() const;  // where the foot touches; only when not empty
   // The summed contact, its slip velocity from the foot's velocity at point(); no contact
   // (normal +z) when empty.
