@@ -18,6 +18,12 @@ option(GAITLAB_BUILD_TESTS "Build the test suite" ON)
 option(GAITLAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GAITLAB_WERROR "Treat warnings in gaitlab's own code as errors" ON)
 set(GAITLAB_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+# The plugins with a heavy dependency, each optional: with one OFF its library is not looked
+# for, its module and its tests are not built, and the tests that run it are skipped.
+option(GAITLAB_WITH_ODE "Build the ODE physics backend (libode-dev)" ON)
+option(GAITLAB_WITH_BULLET "Build the Bullet physics backend (libbullet-dev)" ON)
+option(GAITLAB_WITH_PCL "Build the point-cloud terrain (libpcl-dev)" ON)
+option(GAITLAB_WITH_OCTOMAP "Build the OctoMap terrain (liboctomap-dev)" ON)
 
 include(GNUInstallDirs)
 

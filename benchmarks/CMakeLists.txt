@@ -4,21 +4,27 @@ target_link_libraries(gaitlab_kernel_bench PRIVATE gaitlab_core gaitlab_testing 
   gaitlab_warnings)
 
 # Physics backends' speed, both in one run, with their ratio.
-add_executable(gaitlab_physics_bench physics_bench.cpp)
-target_link_libraries(gaitlab_physics_bench PRIVATE gaitlab_core gaitlab_testing gaitlab_warnings)
-target_compile_definitions(gaitlab_physics_bench PRIVATE GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}")
-add_dependencies(gaitlab_physics_bench gaitlab_physics_ode gaitlab_physics_bullet)
+if(GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET)
+  add_executable(gaitlab_physics_bench physics_bench.cpp)
+  target_link_libraries(gaitlab_physics_bench PRIVATE gaitlab_core gaitlab_testing
+    gaitlab_warnings)
+  target_compile_definitions(gaitlab_physics_bench PRIVATE
+    GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}")
+  add_dependencies(gaitlab_physics_bench gaitlab_physics_ode gaitlab_physics_bullet)
+endif()
 
 # Terrain building beside PCL's VoxelGrid and OctoMap's reader (their headers stay here).
-find_package(MPI COMPONENTS C)
-find_package(PCL 1.12 REQUIRED COMPONENTS common filters)
-find_package(octomap REQUIRED)
-add_executable(gaitlab_terrain_bench terrain_bench.cpp)
-target_include_directories(gaitlab_terrain_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
-  ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(gaitlab_terrain_bench PRIVATE gaitlab_core gaitlab_testing
-  benchmark::benchmark ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} gaitlab_warnings)
-# The same Eigen/PCL allocation agreement as the point-cloud plugin (plugins/CMakeLists.txt).
-target_compile_definitions(gaitlab_terrain_bench PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1
-  GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}")
-add_dependencies(gaitlab_terrain_bench gaitlab_terrain_octomap)
+if(GAITLAB_WITH_PCL AND GAITLAB_WITH_OCTOMAP)
+  find_package(MPI COMPONENTS C)
+  find_package(PCL 1.12 REQUIRED COMPONENTS common filters)
+  find_package(octomap REQUIRED)
+  add_executable(gaitlab_terrain_bench terrain_bench.cpp)
+  target_include_directories(gaitlab_terrain_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
+    ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(gaitlab_terrain_bench PRIVATE gaitlab_core gaitlab_testing
+    benchmark::benchmark ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} gaitlab_warnings)
+  # The same Eigen/PCL allocation agreement as the point-cloud plugin (plugins/CMakeLists.txt).
+  target_compile_definitions(gaitlab_terrain_bench PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1
+    GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}")
+  add_dependencies(gaitlab_terrain_bench gaitlab_terrain_octomap)
+endif()

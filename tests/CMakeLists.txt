@@ -6,8 +6,13 @@ add_subdirectory(plugin_fixtures)
 # time than at -O3 (analyser_test.cpp 22.0 -> 18.8 s, cli_test.cpp 28.3 -> 20.6 s), and CI
 # builds every one of them. (-O0 saves more to compile, but leaves the tests' own Eigen
 # arithmetic unoptimised.)
+# Each test program also knows which optional plugins are built (GAITLAB_WITH_* as 0 or 1),
+# so a test that runs one is skipped, not failed, where it is OFF (tests/core/test_util.hpp).
 function(gaitlab_test_program target)
   target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  foreach(option GAITLAB_WITH_ODE GAITLAB_WITH_BULLET GAITLAB_WITH_PCL GAITLAB_WITH_OCTOMAP)
+    target_compile_definitions(${target} PRIVATE ${option}=$<BOOL:${${option}}>)
+  endforeach()
 endfunction()
 
 # Core unit tests: one binary, run test by test so ctest spreads them over both cores.
@@ -42,20 +47,26 @@ function(gaitlab_plugin_tests name plugin_target)
   add_dependencies(gaitlab_${name}_tests ${plugin_target} gaitlab)
   gtest_discover_tests(gaitlab_${name}_tests DISCOVERY_TIMEOUT 60)
 endfunction()
-gaitlab_plugin_tests(terrain_pointcloud gaitlab_terrain_pointcloud)
-# The OctoMap terrain's tests write their maps with OctoMap itself.
-find_package(octomap REQUIRED)
-gaitlab_plugin_tests(terrain_octomap gaitlab_terrain_octomap ${OCTOMAP_LIBRARIES})
-target_include_directories(gaitlab_terrain_octomap_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+if(GAITLAB_WITH_PCL)
+  gaitlab_plugin_tests(terrain_pointcloud gaitlab_terrain_pointcloud)
+endif()
+if(GAITLAB_WITH_OCTOMAP)
+  # The OctoMap terrain's tests write their maps with OctoMap itself.
+  gaitlab_plugin_tests(terrain_octomap gaitlab_terrain_octomap ${OCTOMAP_LIBRARIES})
+  target_include_directories(gaitlab_terrain_octomap_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+endif()
 # GCC 12 flags malloc/free inside replaced operator new/delete as mismatched: they are not.
 set_source_files_properties(core/alloc_counter.cpp PROPERTIES COMPILE_OPTIONS -Wno-mismatched-new-delete)
 
 # Packaging: install, build tests/external_plugin against the install, run its tests and its
 # plugin. Not under the sanitizers: it checks the package, and an ASan-built core cannot be
 # loaded by an uninstrumented downstream program.
-add_test(NAME downstream_external_plugin
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/external_plugin/downstream_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(downstream_external_plugin PROPERTIES LABELS no_asan TIMEOUT 600)
+# Its walk runs on ODE.
+if(GAITLAB_WITH_ODE)
+  add_test(NAME downstream_external_plugin
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/external_plugin/downstream_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(downstream_external_plugin PROPERTIES LABELS no_asan TIMEOUT 600)
+endif()
 
 # The physics conformance suite: a program, installed, run here against every backend.
 add_executable(gaitlab-conformance conformance/conformance.cpp)
@@ -63,7 +74,14 @@ gaitlab_test_program(gaitlab-conformance)
 target_link_libraries(gaitlab-conformance PRIVATE gaitlab_testing gaitlab_core gaitlab_warnings)
 install(TARGETS gaitlab-conformance RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set_target_properties(gaitlab-conformance PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(backends)
 foreach(backend ode bullet)
+  string(TOUPPER ${backend} option)
+  if(GAITLAB_WITH_${option})
+    list(APPEND backends ${backend})
+  endif()
+endforeach()
+foreach(backend ${backends})
   add_test(NAME conformance_${backend}
     COMMAND gaitlab-conformance $<TARGET_FILE:gaitlab_physics_${backend}>)
   set_tests_properties(conformance_${backend} PROPERTIES TIMEOUT 900)
@@ -73,7 +91,8 @@ add_subdirectory(fuzz)
 # The walking outcomes on full-length runs: not under the sanitizers (a minute of simulated
 # walking per case is ten there), so not built there either;
 # tests/core/walking_smoke_test.cpp walks a short way in every build.
-if(GAITLAB_SANITIZE)
+# They walk on both engines, so they are built only with both.
+if(GAITLAB_SANITIZE OR NOT (GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET))
   return()
 endif()
 add_executable(gaitlab_walking_tests walking/walking_test.cpp)

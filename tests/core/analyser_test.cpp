@@ -263,6 +263,7 @@ TEST(TrackingAnalyser, ReportsAJointHeldOffItsTarget) {
 // the sensed foot forces and link weights, so the two agree closely (the model's torque,
 // with the finite-differenced joint accelerations, less so).
 TEST(ReactionTorques, EqualTheSensedTorquesInAStaticStance) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   const fs::path out = test::fresh_temp_folder("reaction");
   const PipelineConfig c =
       load_pipeline_config(std::string(GAITLAB_SOURCE_DIR) + "/configs/examples/stand_ode.yaml",

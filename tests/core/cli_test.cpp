@@ -72,6 +72,7 @@ TEST(Cli, ValidatePrintsEveryErrorAndFails) {
 }
 
 TEST(Cli, ValidatePrintsTheResolvedConfig) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   const Result r = gaitlab_cli("validate " + test::source_path("configs/default.yaml") +
                                " --set gait.type=gait.wave");
   EXPECT_EQ(r.exit_code, 0) << r.out;
@@ -198,6 +199,7 @@ TEST(Cli, TerrainInfoOnEverySampleAndItsConfig) {
        {"terrains/rough_16bit.png", "terrains/steps.asc", "terrains/rubble_field.pcd",
         "terrains/steps_room.bt", "configs/examples/stand_on_heightmap.yaml",
         "configs/examples/stand_on_pointcloud.yaml", "configs/examples/stand_on_octomap.yaml"}) {
+    if (!test::needs_only_built_plugins(test::source_path(source))) continue;
     const Result r = gaitlab_cli("terrain info " + test::source_path(source));
     EXPECT_EQ(r.exit_code, 0) << source << "\n" << r.out;
     EXPECT_NE(r.out.find("roughness:   RMS height"), std::string::npos) << source << r.out;
@@ -229,6 +231,7 @@ TEST(Cli, ARunOpensOnlyThePluginsItUses) {
 // A terrain that cannot be loaded prints its error alone, not after the header line of the
 // description it never got.
 TEST(Cli, TerrainInfoOnABadFilePrintsOnlyTheError) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_PCL);
   const std::filesystem::path dir = test::fresh_temp_folder("terrain_info_bad");
   const std::string empty = (dir / "empty.pcd").string();
   std::ofstream{empty};
@@ -281,6 +284,7 @@ void expect_same_cells(const Heightfield& a, const Heightfield& b, double tolera
 }
 
 TEST(Cli, TerrainConvertRoundTrips) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_OCTOMAP);
   const auto dir = test::fresh_temp_folder("convert");
   const std::string room = test::source_path("terrains/steps_room.bt");
   const std::string before = gaitlab_cli("terrain info " + room).out;

@@ -143,15 +143,19 @@ TEST(Config, ARobotIsFoundByNameInTheRobotSearchPath) {
 
 // Every pipeline config the repository ships validates (the README's overview among them).
 TEST(Config, EveryShippedConfigValidates) {
-  int checked = 0;
+  int found = 0, checked = 0;
   for (const char* folder : {"configs", "configs/examples", "configs/seed"}) {
     for (const auto& entry : fs::directory_iterator(test::source_path(folder))) {
       if (entry.path().extension() != ".yaml") continue;
+      ++found;
+      if (!test::needs_only_built_plugins(entry.path().string())) continue;
       EXPECT_NO_THROW(load_pipeline_config(entry.path().string(), {}, folders())) << entry.path();
       ++checked;
     }
   }
-  EXPECT_GE(checked, 13);
+  EXPECT_GE(found, 13);
+  if (checked < found)
+    GTEST_SKIP() << found - checked << " of " << found << " need plugins not built";
 }
 
 TEST(Config, MalformedYamlGetsLineAndColumn) {

@@ -44,6 +44,7 @@ const std::string kStand = test::source_path("configs/examples/stand_ode.yaml");
 
 // The last row of a time series as name -> value.
 TEST(PhysicsRun, OneLineSwitchesTheBackendAndEveryStreamIsRecorded) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE && GAITLAB_WITH_BULLET);
   Scratch s;
   for (const char* backend : {"physics.ode", "physics.bullet"}) {
     const fs::path out = s.dir / backend;
@@ -79,6 +80,7 @@ TEST(PhysicsRun, OneLineSwitchesTheBackendAndEveryStreamIsRecorded) {
 }
 
 TEST(PhysicsRun, TheSameConfigAndSeedGiveTheSameBytes) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE && GAITLAB_WITH_BULLET);
   Scratch s;
   for (const char* backend : {"physics.ode", "physics.bullet"}) {
     const std::string args =
@@ -92,6 +94,7 @@ TEST(PhysicsRun, TheSameConfigAndSeedGiveTheSameBytes) {
 }
 
 TEST(PhysicsRun, ADivergingRunStopsWithTheStepTimeAndQuantityAndKeepsItsRecord) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   Scratch s;
   // Unlimited actuators and an absurd servo gain at a coarse step: the explicit PD blows up.
   std::string robot = read(test::source_path("configs/robots/hexapod.yaml"));

@@ -62,6 +62,7 @@ const std::vector<double>& column(const Table& t, const std::string& name) {
 }
 
 TEST(RunOutputs, AFilteredChannelIsTheButterworthFilterOfTheRecordedOne) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   const fs::path folder = test::fresh_temp_folder("outputs_filter");
   const std::string config = write_walk(
       folder, 3,
@@ -98,6 +99,7 @@ TEST(RunOutputs, AFilteredChannelIsTheButterworthFilterOfTheRecordedOne) {
 // Found by validation, before anything runs or is written: the analysers' channels are
 // known from their descriptors.
 TEST(RunOutputs, AFilterNamingNoChannelIsAnErrorAtItsPlace) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   const fs::path folder = test::fresh_temp_folder("outputs_filter_bad");
   const std::string config =
       write_walk(folder, 1, "filters:\n  - {channels: \"L1_femur_torque L9_*\", cutoff: 4}\n");
@@ -127,6 +129,7 @@ TEST(RunOutputs, AFilterNamingNoChannelIsAnErrorAtItsPlace) {
 // A run (and its plots) killed with SIGKILL at moments spread over its writing leaves only
 // complete files: every file of the run folder is written unnamed and named when whole.
 TEST(RunOutputs, ARunKilledAtAnyMomentLeavesOnlyCompleteFiles) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   const fs::path folder = test::fresh_temp_folder("outputs_kill");
   const std::string config = write_walk(folder, 4);
   // Every kill lands inside its run, after one file and before the last.

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -18,10 +19,35 @@
 #include "gaitlab/plugin/summary.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 
+// Skips the test where a plugin it runs is not built: OPTION is GAITLAB_WITH_ODE, _BULLET, _PCL
+// or _OCTOMAP, defined as 0 or 1 for every test program (tests/CMakeLists.txt).
+#define GAITLAB_SKIP_UNLESS_BUILT(OPTION) \
+  if (!(OPTION)) GTEST_SKIP() << #OPTION " is OFF in this build"
+
 namespace gaitlab::test {
 
 inline std::string source_path(const std::string& relative) {
   return std::string(GAITLAB_SOURCE_DIR) + "/" + relative;
+}
+
+// Whether every optional plugin a file needs is built: the ones a config's text names
+// (physics.ode, terrain.octomap, ...) or, for a terrain file, the one that reads it.
+inline bool needs_only_built_plugins(const std::string& path) {
+  const std::filesystem::path file(path);
+  const std::string ext = file.extension().string();
+  if ((ext == ".pcd" || ext == ".ply") && !GAITLAB_WITH_PCL) return false;
+  if ((ext == ".bt" || ext == ".ot") && !GAITLAB_WITH_OCTOMAP) return false;
+  if (ext != ".yaml") return true;
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::pair<const char*, bool> plugins[] = {{"physics.ode", GAITLAB_WITH_ODE},
+                                                  {"physics.bullet", GAITLAB_WITH_BULLET},
+                                                  {"terrain.pointcloud", GAITLAB_WITH_PCL},
+                                                  {"terrain.octomap", GAITLAB_WITH_OCTOMAP}};
+  for (const auto& [type, built] : plugins) {
+    if (!built && text.find(type) != std::string::npos) return false;
+  }
+  return true;
 }
 
 inline const RobotModel& reference_hexapod() {

@@ -339,6 +339,7 @@ TEST(Urdf, GaitsOrderLegsByWhereTheyAreMounted) {
 }
 
 TEST(Urdf, ValidateRefusesAGaitThatCannotDriveTheRobot) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   std::string out;
   const int code =
       test::run_cli("validate " + test::source_path("configs/examples/quadruped_trot.yaml") +

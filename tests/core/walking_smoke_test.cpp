@@ -188,6 +188,7 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsAnEventOfTheRun) {
 }
 
 TEST(Walking, AShortSimulatedWalkArrives) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   const fs::path out = test::fresh_temp_folder("smoke_walk");
   const PipelineConfig c = load_pipeline_config(
       std::string(GAITLAB_SOURCE_DIR) + "/configs/seed/test1_flat_motion.yaml",

@@ -2,9 +2,16 @@
 # (corpus/ seeds and regressions/, where each input that ever made a target fail is kept);
 # the fuzz build (tools/build fuzz, clang) also makes the libFuzzer programs that
 # tools/fuzz runs.
-set(GAITLAB_FUZZ_TARGET_NAMES heightmap cloud octomap config urdf)
-set(GAITLAB_FUZZ_PLUGINS gaitlab_terrain_heightmap gaitlab_terrain_pointcloud
-  gaitlab_terrain_octomap)
+set(GAITLAB_FUZZ_TARGET_NAMES heightmap config urdf)
+set(GAITLAB_FUZZ_PLUGINS gaitlab_terrain_heightmap)
+if(GAITLAB_WITH_PCL)
+  list(APPEND GAITLAB_FUZZ_TARGET_NAMES cloud)
+  list(APPEND GAITLAB_FUZZ_PLUGINS gaitlab_terrain_pointcloud)
+endif()
+if(GAITLAB_WITH_OCTOMAP)
+  list(APPEND GAITLAB_FUZZ_TARGET_NAMES octomap)
+  list(APPEND GAITLAB_FUZZ_PLUGINS gaitlab_terrain_octomap)
+endif()
 
 add_library(gaitlab_fuzz_target_lib STATIC fuzz_targets.cpp)
 target_link_libraries(gaitlab_fuzz_target_lib PUBLIC gaitlab_core PRIVATE gaitlab_warnings)
