@@ -3,7 +3,7 @@ project(gaitlab VERSION 0.1.0 LANGUAGES C CXX)  # C: for find_package(MPI COMPON
 
 # gaitlab: a headless plugin framework for legged-robot gait analysis.
 # The core links Eigen, yaml-cpp and spdlog only; every heavy dependency (Bullet, ODE,
-# PCL, OctoMap) lives in its own plugin so the core builds fast.
+# MuJoCo, PCL, OctoMap) lives in its own plugin so the core builds fast.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,6 +22,7 @@ set(GAITLAB_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,und
 # for, its module and its tests are not built, and the tests that run it are skipped.
 option(GAITLAB_WITH_ODE "Build the ODE physics backend (libode-dev)" ON)
 option(GAITLAB_WITH_BULLET "Build the Bullet physics backend (libbullet-dev)" ON)
+option(GAITLAB_WITH_MUJOCO "Build the MuJoCo physics backend (libmujoco-dev)" ON)
 option(GAITLAB_WITH_PCL "Build the point-cloud terrain (libpcl-dev)" ON)
 option(GAITLAB_WITH_OCTOMAP "Build the OctoMap terrain (liboctomap-dev)" ON)
 

@@ -3,14 +3,18 @@ add_executable(gaitlab_kernel_bench kernel_bench.cpp)
 target_link_libraries(gaitlab_kernel_bench PRIVATE gaitlab_core gaitlab_testing benchmark::benchmark
   gaitlab_warnings)
 
-# Physics backends' speed, both in one run, with their ratio.
-if(GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET)
+# Physics backends' speed, all three in one run, with their ratios, and the rough walk through
+# the whole pipeline beside bare MuJoCo.
+if(GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET AND GAITLAB_WITH_MUJOCO)
+  find_package(mujoco 2.2 REQUIRED)
   add_executable(gaitlab_physics_bench physics_bench.cpp)
   target_link_libraries(gaitlab_physics_bench PRIVATE gaitlab_core gaitlab_testing
-    gaitlab_warnings)
+    mujoco::mujoco nlohmann_json::nlohmann_json gaitlab_warnings)
   target_compile_definitions(gaitlab_physics_bench PRIVATE
-    GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}")
-  add_dependencies(gaitlab_physics_bench gaitlab_physics_ode gaitlab_physics_bullet)
+    GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}" GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(gaitlab_physics_bench gaitlab_physics_ode gaitlab_physics_bullet
+    gaitlab_physics_mujoco gaitlab_terrain_rough gaitlab_gait_ripple
+    gaitlab_controller_joint_servo)
 endif()
 
 # Terrain building beside PCL's VoxelGrid and OctoMap's reader (their headers stay here).

@@ -1,6 +1,9 @@
 // Steps per second of the reference hexapod in each physics backend: standing, and walking
 // with a fixed periodic position-target pattern, on flat ground and on a rough heightfield.
-// Prints each figure and the ratio between the backends, all measured in this one run.
+// Then the chapter's rough ripple walk (configs/seed/test3_rough_ripple.yaml) through the
+// whole pipeline (planner, controller, every analyser, recording) on ODE and on MuJoCo, and
+// the same MJCF stepped by bare mj_step with a PD to the stance, no gaitlab around it.
+// Prints each figure and the ratios, all measured in this one run.
 //   build/release/bin/gaitlab_physics_bench [seconds of simulated time per case, default 5]
 #include <chrono>
 #include <cmath>
@@ -10,8 +13,20 @@
 #include <string>
 #include <vector>
 
+#include <mujoco/mujoco.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/pipeline/run.hpp"
+#include "gaitlab/plugin/backend_support.hpp"
+#include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/physics_backend.hpp"
+#include "gaitlab/plugin/terrain_source.hpp"
 #include "gaitlab/robot/kinematics.hpp"
+#include "gaitlab/robot/mjcf_export.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
 
 namespace {
@@ -75,19 +90,95 @@ double time_case(const std::string& module, bool walking, const gaitlab::Heightf
   return best;
 }
 
+const std::string kRoughWalk =
+    std::string(GAITLAB_SOURCE_DIR) + "/configs/seed/test3_rough_ripple.yaml";
+
+gaitlab::PipelineConfig rough_walk(const std::string& backend) {
+  return gaitlab::load_pipeline_config(kRoughWalk,
+                                       {gaitlab::parse_override("physics.type=" + backend)},
+                                       gaitlab::default_plugin_folders());
+}
+
+// Steps per second of the whole pipeline on the rough walk: the steps over the stepping
+// loop's wall time (summary.json's run.wall_time; writing the files is not in it).
+double pipeline_rate(const std::string& backend) {
+  const gaitlab::PipelineConfig config = rough_walk(backend);
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("gaitlab_bench_walk_" + backend)).string();
+  std::filesystem::remove_all(out);
+  gaitlab::run_pipeline(config, {out, {}});
+  std::ifstream in(out + "/summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  std::filesystem::remove_all(out);
+  const double steps =
+      summary["run"]["sim_time"].get<double>() / summary["run"]["timestep"].get<double>();
+  return steps / summary["run"]["wall_time"].get<double>();
+}
+
+// The rough walk's robot and terrain as physics.mujoco builds them, stepped by mj_step alone
+// for the walk's duration, each joint held at its stance by the servo gains physics.mujoco
+// uses (a PD computed in the loop: one multiply-add per joint).
+double bare_mujoco_rate() {
+  const gaitlab::PipelineConfig config = rough_walk("physics.mujoco");
+  const gaitlab::RobotModel& robot = *config.robot_model;
+  const gaitlab::Heightfield terrain =
+      gaitlab::create_plugin<gaitlab::TerrainSource>(config.terrain->module, config.terrain->params)
+          ->produce({config.task.seed});
+  gaitlab::MjcfStart start;
+  start.body_position = {0, 0, terrain.height(0, 0) + 0.03 + gaitlab::stance_body_height(robot)};
+  start.q = robot.standing_q();
+  const gaitlab::MjcfModel files = gaitlab::robot_mjcf(
+      robot, terrain, gaitlab::mjcf_options(config.physics->params), start, "walk");
+  const auto dir = std::filesystem::temp_directory_path() / "gaitlab_bench_mjcf";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "walk.xml") << files.xml;
+  std::ofstream(dir / files.hfield_file, std::ios::binary)
+      .write(files.hfield_bytes.data(), static_cast<std::streamsize>(files.hfield_bytes.size()));
+  char error[1024] = "";
+  mjModel* m = mj_loadXML((dir / "walk.xml").string().c_str(), nullptr, error, sizeof error);
+  std::filesystem::remove_all(dir);
+  if (m == nullptr) throw std::runtime_error(error);
+  mjData* d = mj_makeData(m);
+  const int joints = static_cast<int>(robot.joint_count());
+  std::vector<double> kp(joints), kd(joints), target(joints);
+  for (int j = 0; j < joints; ++j) {
+    const gaitlab::ServoGains g = gaitlab::servo_gains(robot.joint(j), config.physics->params);
+    kp[j] = g.kp;
+    kd[j] = g.kd;
+    target[j] = robot.standing_q()[j];
+    d->qpos[7 + j] = target[j];
+  }
+  const auto steps = static_cast<long>(std::lround(config.task.duration / m->opt.timestep));
+  const auto begin = std::chrono::steady_clock::now();
+  for (long k = 0; k < steps; ++k) {
+    for (int j = 0; j < joints; ++j) {
+      d->qfrc_applied[6 + j] = kp[j] * (target[j] - d->qpos[7 + j]) - kd[j] * d->qvel[6 + j];
+    }
+    mj_step(m, d);
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  return static_cast<double>(steps) / wall;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 5.0;
   const std::string dir = GAITLAB_BUILD_PLUGIN_DIR;
   const std::vector<std::pair<std::string, std::string>> backends = {
-      {"ode", dir + "/gaitlab-physics-ode.so"}, {"bullet", dir + "/gaitlab-physics-bullet.so"}};
+      {"ode", dir + "/gaitlab-physics-ode.so"},
+      {"bullet", dir + "/gaitlab-physics-bullet.so"},
+      {"mujoco", dir + "/gaitlab-physics-mujoco.so"}};
   const gaitlab::Heightfield flat = gaitlab::Heightfield::flat(8, 0.25, 0, 0.8);
   const gaitlab::Heightfield rough = rough_ground();
   std::printf(
       "steps per second (1 ms steps, best of 3 runs of %.1f s simulated), reference hexapod\n\n",
       seconds);
-  std::printf("%-22s %14s %14s %16s\n", "case", "physics.ode", "physics.bullet", "ode / bullet");
+  std::printf("%-18s %12s %12s %12s %14s %14s\n", "case", "ode", "bullet", "mujoco", "mujoco / ode",
+              "mujoco / bullet");
   for (const bool walking : {false, true}) {
     for (const bool is_rough : {false, true}) {
       std::map<std::string, double> rate;
@@ -96,9 +187,18 @@ int main(int argc, char** argv) {
       }
       const std::string label =
           std::string(walking ? "walking" : "standing") + (is_rough ? ", rough" : ", flat");
-      std::printf("%-22s %14.0f %14.0f %16.2f\n", label.c_str(), rate["ode"], rate["bullet"],
-                  rate["ode"] / rate["bullet"]);
+      std::printf("%-18s %12.0f %12.0f %12.0f %14.2f %14.2f\n", label.c_str(), rate["ode"],
+                  rate["bullet"], rate["mujoco"], rate["mujoco"] / rate["ode"],
+                  rate["mujoco"] / rate["bullet"]);
     }
   }
+  std::printf("\nthe rough ripple walk (%s), steps per second\n", kRoughWalk.c_str());
+  const double ode = pipeline_rate("physics.ode");
+  const double mujoco = pipeline_rate("physics.mujoco");
+  const double bare = bare_mujoco_rate();
+  std::printf("  pipeline on physics.ode      %10.0f\n", ode);
+  std::printf("  pipeline on physics.mujoco   %10.0f   %.2f x physics.ode\n", mujoco, mujoco / ode);
+  std::printf("  bare mj_step, same MJCF      %10.0f   pipeline / bare = %.2f\n", bare,
+              mujoco / bare);
   return 0;
 }

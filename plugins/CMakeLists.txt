@@ -31,6 +31,11 @@ if(GAITLAB_WITH_BULLET)
   gaitlab_builtin_plugin(bullet physics physics_bullet/physics_bullet.cpp)
   target_link_libraries(gaitlab_physics_bullet PRIVATE PkgConfig::BULLET)
 endif()
+if(GAITLAB_WITH_MUJOCO)
+  find_package(mujoco 2.2 REQUIRED)
+  gaitlab_builtin_plugin(mujoco physics physics_mujoco/physics_mujoco.cpp)
+  target_link_libraries(gaitlab_physics_mujoco PRIVATE mujoco::mujoco)
+endif()
 
 # Terrain sources.
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)

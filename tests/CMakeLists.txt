@@ -10,7 +10,8 @@ add_subdirectory(plugin_fixtures)
 # so a test that runs one is skipped, not failed, where it is OFF (tests/core/test_util.hpp).
 function(gaitlab_test_program target)
   target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
-  foreach(option GAITLAB_WITH_ODE GAITLAB_WITH_BULLET GAITLAB_WITH_PCL GAITLAB_WITH_OCTOMAP)
+  foreach(option GAITLAB_WITH_ODE GAITLAB_WITH_BULLET GAITLAB_WITH_MUJOCO GAITLAB_WITH_PCL
+                 GAITLAB_WITH_OCTOMAP)
     target_compile_definitions(${target} PRIVATE ${option}=$<BOOL:${${option}}>)
   endforeach()
 endfunction()
@@ -50,8 +51,13 @@ endfunction()
 if(GAITLAB_WITH_PCL)
   gaitlab_plugin_tests(terrain_pointcloud gaitlab_terrain_pointcloud)
 endif()
+if(GAITLAB_WITH_MUJOCO)
+  find_package(mujoco 2.2 REQUIRED)  # its tests read the exported model with MuJoCo itself
+  gaitlab_plugin_tests(physics_mujoco gaitlab_physics_mujoco mujoco::mujoco)
+endif()
 if(GAITLAB_WITH_OCTOMAP)
   # The OctoMap terrain's tests write their maps with OctoMap itself.
+  find_package(octomap REQUIRED)
   gaitlab_plugin_tests(terrain_octomap gaitlab_terrain_octomap ${OCTOMAP_LIBRARIES})
   target_include_directories(gaitlab_terrain_octomap_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 endif()
@@ -75,17 +81,35 @@ target_link_libraries(gaitlab-conformance PRIVATE gaitlab_testing gaitlab_core g
 install(TARGETS gaitlab-conformance RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set_target_properties(gaitlab-conformance PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set(backends)
-foreach(backend ode bullet)
+foreach(backend ode bullet mujoco)
   string(TOUPPER ${backend} option)
   if(GAITLAB_WITH_${option})
     list(APPEND backends ${backend})
   endif()
 endforeach()
+# MuJoCo fails one test at the suite's tolerance, a known failure kept in view rather than
+# widened (docs/physics.md, "MuJoCo"): 2 degrees below atan(mu) its soft contacts let the
+# hexapod move 3.0 mm in the second (2.4 mm settling, then 0.8 mm/s of creep) where the suite
+# allows 2 mm. conformance_mujoco runs everything else; conformance_mujoco_known_failure runs
+# that test and passes only while it fails that way, so the day MuJoCo holds it shows.
+set(GAITLAB_MUJOCO_KNOWN_FAILURE Conformance.FrictionHoldsBelowItsAngleAndSlidesAbove)
 foreach(backend ${backends})
+  set(filter)
+  if(backend STREQUAL mujoco)
+    set(filter --gtest_filter=-${GAITLAB_MUJOCO_KNOWN_FAILURE})
+  endif()
   add_test(NAME conformance_${backend}
-    COMMAND gaitlab-conformance $<TARGET_FILE:gaitlab_physics_${backend}>)
+    COMMAND gaitlab-conformance $<TARGET_FILE:gaitlab_physics_${backend}> ${filter})
   set_tests_properties(conformance_${backend} PROPERTIES TIMEOUT 900)
 endforeach()
+if(GAITLAB_WITH_MUJOCO)
+  add_test(NAME conformance_mujoco_known_failure
+    COMMAND gaitlab-conformance $<TARGET_FILE:gaitlab_physics_mujoco>
+      --gtest_filter=${GAITLAB_MUJOCO_KNOWN_FAILURE})
+  set_tests_properties(conformance_mujoco_known_failure PROPERTIES TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "slid on a slope 2 degrees below atan\\(mu\\)"
+    FAIL_REGULAR_EXPRESSION "above atan")
+endif()
 add_subdirectory(fuzz)
 
 # The walking outcomes on full-length runs: not under the sanitizers (a minute of simulated

@@ -4,6 +4,7 @@
 // lacks) is skipped with the reason; no tolerance depends on the backend.
 #include <gtest/gtest.h>
 
+#include <yaml-cpp/yaml.h>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
@@ -27,12 +28,23 @@ using gaitlab::RobotModel;
 using gaitlab::RobotState;
 
 std::string g_module_path;
+// The backend's params for every test (--params), YAML; a test's own keys override them.
+std::string g_params = "{}";
+
+// g_params with `key` set to `value`.
+std::string params_with(const std::string& key, double value) {
+  YAML::Node params = YAML::Load(g_params);
+  params[key] = value;
+  YAML::Emitter out;
+  out << YAML::Flow << params;
+  return out.c_str();
+}
 constexpr double kG = gaitlab::kStandardGravity;
 
 // A fresh world: one backend object, built once.
 struct World {
   World(const RobotModel& r, gaitlab::Heightfield t, const gaitlab::WorldSetup& setup,
-        const std::string& params = "{}")
+        const std::string& params = g_params)
       : robot(r), terrain(std::move(t)), state(r) {
     backend = kit::create<gaitlab::PhysicsBackend>(kit::load_module(g_module_path), params);
     backend->build(robot, terrain, setup);
@@ -158,7 +170,7 @@ TEST(Conformance, UnactuatedLegSwingsLikeTheCoreModel) {
   // timestep or at `timestep` when given.
   const auto swing_error = [&](double timestep) {
     World w(robot, gaitlab::Heightfield::flat(4, 0.5, 0, 0.8), setup,
-            timestep > 0 ? "{timestep: " + std::to_string(timestep) + "}" : "{}");
+            timestep > 0 ? params_with("timestep", timestep) : g_params);
     const double dt = w.backend->timestep();
     double worst = 0, t = 0;
     w.run(
@@ -472,21 +484,29 @@ nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
     c.torque = 1e6 * (w.state.q - Eigen::VectorXd::Constant(w.state.q.size(), 0.0)) +
                Eigen::VectorXd::Constant(w.state.q.size(), 1.0);
     w.backend->apply(c);
-    w.backend->step();
-    w.backend->read(w.state);
     ++steps;
+    try {
+      w.backend->step();
+    } catch (const gaitlab::DivergenceError& e) {
+      diverged = e.what();  // the engine's own check found it first
+      break;
+    }
+    w.backend->read(w.state);
     diverged = gaitlab::find_divergence(robot, w.state);
   }
   ASSERT_TRUE(diverged.has_value()) << "2 s of positive feedback at 1e6 N m/rad did not diverge";
   std::cout << "diverged after " << steps << " steps: " << *diverged << "\n";
   // Found at the first step past a bound, and before any NaN: the message is "QUANTITY =
-  // VALUE" for a quantity of this robot, with a finite value beyond its bound.
+  // VALUE" for a quantity of this robot, with a finite value beyond its bound. An engine
+  // that checks its accelerations (MuJoCo's bound is 1e10) may name one of those, through
+  // gaitlab::DivergenceError from step().
   std::set<std::string> quantities;
-  for (const char* body : {"body position", "body velocity", "body angular velocity"}) {
+  for (const char* body : {"body position", "body velocity", "body angular velocity",
+                           "body acceleration", "body angular acceleration"}) {
     for (const char* axis : {".x", ".y", ".z"}) quantities.insert(std::string(body) + axis);
   }
   for (std::size_t j = 0; j < robot.joint_count(); ++j) {
-    for (const char* what : {" angle", " rate", " torque"})
+    for (const char* what : {" angle", " rate", " torque", " acceleration"})
       quantities.insert("joint " + robot.joint(j).name + what);
   }
   for (const gaitlab::LegModel& leg : robot.legs()) {
@@ -506,14 +526,16 @@ nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  if (argc != 2) {
-    std::cerr << "usage: gaitlab-conformance MODULE [gtest options]\n"
-                 "  runs the physics conformance suite against the backend module at MODULE\n";
+  if (argc == 4 && std::string(argv[2]) == "--params") g_params = argv[3];
+  if (argc != 2 && !(argc == 4 && g_params != "{}")) {
+    std::cerr << "usage: gaitlab-conformance MODULE [--params YAML] [gtest options]\n"
+                 "  runs the physics conformance suite against the backend module at MODULE,\n"
+                 "  on its default params or on YAML (\"{cone: pyramidal}\")\n";
     return 2;
   }
   g_module_path = argv[1];
   try {
-    kit::load_module(g_module_path);
+    kit::create<gaitlab::PhysicsBackend>(kit::load_module(g_module_path), g_params);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

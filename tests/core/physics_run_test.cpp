@@ -44,9 +44,9 @@ const std::string kStand = test::source_path("configs/examples/stand_ode.yaml");
 
 // The last row of a time series as name -> value.
 TEST(PhysicsRun, OneLineSwitchesTheBackendAndEveryStreamIsRecorded) {
-  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE && GAITLAB_WITH_BULLET);
+  if (test::built_backends().empty()) GTEST_SKIP() << "no physics backend is built";
   Scratch s;
-  for (const char* backend : {"physics.ode", "physics.bullet"}) {
+  for (const char* backend : test::built_backends()) {
     const fs::path out = s.dir / backend;
     std::string log;
     ASSERT_EQ(run_cli("run " + kStand + " --set physics.type=" + backend +
@@ -80,9 +80,9 @@ TEST(PhysicsRun, OneLineSwitchesTheBackendAndEveryStreamIsRecorded) {
 }
 
 TEST(PhysicsRun, TheSameConfigAndSeedGiveTheSameBytes) {
-  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE && GAITLAB_WITH_BULLET);
+  if (test::built_backends().empty()) GTEST_SKIP() << "no physics backend is built";
   Scratch s;
-  for (const char* backend : {"physics.ode", "physics.bullet"}) {
+  for (const char* backend : test::built_backends()) {
     const std::string args =
         "run " + kStand + " --set physics.type=" + backend + " --set task.duration=0.5 --out ";
     const fs::path a = s.dir / backend / "a", b = s.dir / backend / "b";
@@ -93,8 +93,10 @@ TEST(PhysicsRun, TheSameConfigAndSeedGiveTheSameBytes) {
   }
 }
 
-TEST(PhysicsRun, ADivergingRunStopsWithTheStepTimeAndQuantityAndKeepsItsRecord) {
-  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
+// Each backend's divergence: found by gaitlab's check on the sensed state (ODE, Bullet) or by
+// the engine's own (MuJoCo's bad accelerations, DivergenceError), the run stops the same way.
+void expect_divergence_stops_the_run(const std::string& backend) {
+  SCOPED_TRACE(backend);
   Scratch s;
   // Unlimited actuators and an absurd servo gain at a coarse step: the explicit PD blows up.
   std::string robot = read(test::source_path("configs/robots/hexapod.yaml"));
@@ -103,10 +105,10 @@ TEST(PhysicsRun, ADivergingRunStopsWithTheStepTimeAndQuantityAndKeepsItsRecord) 
     robot.replace(at, 15, "max_torque: 1e12");
   }
   std::ofstream(s.dir / "unlimited.yaml") << robot;
-  std::ofstream(s.dir / "unstable.yaml")
-      << "robot: unlimited.yaml\n"
-         "physics: {type: physics.ode, params: {servo_kp: 100000, timestep: 0.01}}\n"
-         "task: {duration: 5, control_rate: 100}\n";
+  std::ofstream(s.dir / "unstable.yaml") << "robot: unlimited.yaml\n"
+                                         << "physics: {type: " << backend
+                                         << ", params: {servo_kp: 100000, timestep: 0.01}}\n"
+                                            "task: {duration: 5, control_rate: 100}\n";
   std::string log;
   EXPECT_EQ(
       run_cli("run " + (s.dir / "unstable.yaml").string() + " --out " + (s.dir / "run").string(),
@@ -150,6 +152,15 @@ TEST(PhysicsRun, ADivergingRunStopsWithTheStepTimeAndQuantityAndKeepsItsRecord) 
   const double timestep = summary["run"]["timestep"].get<double>();
   EXPECT_GT(last_time, stopped - interval - timestep - 1e-9) << "stopped at " << stopped;
   EXPECT_NE(read(s.dir / "run" / "events.csv").find("divergence"), std::string::npos);
+}
+
+// ODE and MuJoCo blow up on this config (MuJoCo: "body velocity.z = -39619" at step 3);
+// Bullet's Featherstone stays bounded on it to the end, and its divergence is the
+// conformance suite's.
+TEST(PhysicsRun, ADivergingRunStopsWithTheStepTimeAndQuantityAndKeepsItsRecord) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE || GAITLAB_WITH_MUJOCO);
+  if (GAITLAB_WITH_ODE) expect_divergence_stops_the_run("physics.ode");
+  if (GAITLAB_WITH_MUJOCO) expect_divergence_stops_the_run("physics.mujoco");
 }
 
 TEST(PhysicsRun, ABackendWithoutACapabilityTheConfigNeedsIsRefused) {

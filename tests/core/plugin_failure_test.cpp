@@ -89,6 +89,29 @@ INSTANTIATE_TEST_SUITE_P(
                     "thrown at call 100", 10}),
     [](const auto& info) { return info.param.name; });
 
+// A divergence the engine finds in its step (gaitlab::DivergenceError) ends the run as a
+// divergence, not as a plugin failure: the error names the step it failed to reach.
+TEST(EngineDivergence, EndsTheRunAsADivergenceWithWhatWasRecorded) {
+  const FailureCase c{
+      "diverge", "physics: {type: physics.throwing, params: {diverge: true}}\n", "", "", "", 0};
+  const fs::path folder = test::fresh_temp_folder("engine_divergence");
+  const PipelineConfig config =
+      load_pipeline_config(write_config(folder, c), {}, default_plugin_folders());
+  const RunResult r = run_pipeline(config, {(folder / "run").string(), {}});
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.error,
+            "the simulation diverged at step 101 (t = 0.101 s): joint L1_coxa "
+            "acceleration = 1e+11");
+  std::ifstream in(folder / "run" / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_FALSE(s["run"]["completed"].get<bool>());
+  EXPECT_FALSE(s["run"].contains("failure")) << s["run"];
+  // Steps 0 to 100 were sensed; recorded every 10th: 11 rows.
+  EXPECT_EQ(test::csv_rows(test::read_file(folder / "run" / "timeseries.csv")).size(), 11u);
+  const std::string events = test::read_file(folder / "run" / "events.csv");
+  EXPECT_NE(events.find("divergence"), std::string::npos) << events;
+}
+
 // The command line's exit code for it is 1, and the folder is still written.
 TEST(PluginFailureCli, ExitsWithOne) {
   const FailureCase c{"cli", kGait, "", "", "", 0};

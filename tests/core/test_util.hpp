@@ -19,8 +19,8 @@
 #include "gaitlab/plugin/summary.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 
-// Skips the test where a plugin it runs is not built: OPTION is GAITLAB_WITH_ODE, _BULLET, _PCL
-// or _OCTOMAP, defined as 0 or 1 for every test program (tests/CMakeLists.txt).
+// Skips the test where a plugin it runs is not built: OPTION is GAITLAB_WITH_ODE, _BULLET,
+// _MUJOCO, _PCL or _OCTOMAP, defined as 0 or 1 for every test program (tests/CMakeLists.txt).
 #define GAITLAB_SKIP_UNLESS_BUILT(OPTION) \
   if (!(OPTION)) GTEST_SKIP() << #OPTION " is OFF in this build"
 
@@ -42,12 +42,22 @@ inline bool needs_only_built_plugins(const std::string& path) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::pair<const char*, bool> plugins[] = {{"physics.ode", GAITLAB_WITH_ODE},
                                                   {"physics.bullet", GAITLAB_WITH_BULLET},
+                                                  {"physics.mujoco", GAITLAB_WITH_MUJOCO},
                                                   {"terrain.pointcloud", GAITLAB_WITH_PCL},
                                                   {"terrain.octomap", GAITLAB_WITH_OCTOMAP}};
   for (const auto& [type, built] : plugins) {
     if (!built && text.find(type) != std::string::npos) return false;
   }
   return true;
+}
+
+// The physics backends this build has, by type.
+inline std::vector<const char*> built_backends() {
+  std::vector<const char*> types;
+  if (GAITLAB_WITH_ODE) types.push_back("physics.ode");
+  if (GAITLAB_WITH_BULLET) types.push_back("physics.bullet");
+  if (GAITLAB_WITH_MUJOCO) types.push_back("physics.mujoco");
+  return types;
 }
 
 inline const RobotModel& reference_hexapod() {

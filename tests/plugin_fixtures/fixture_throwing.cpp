@@ -1,7 +1,8 @@
 // Plugins that fail inside the step loop at a step of the test's choosing (`at_call`, their
 // own call count from 0), for the tests of contained failures. FIXTURE_KIND picks the kind:
-// 1 physics (read), 3 gait (phases), 4 controller (compute), 5 analyser (observe; with
-// `nan: true` it records a NaN instead of throwing).
+// 1 physics (read; or, with `diverge: true`, a divergence found in step), 3 gait (phases), 4
+// controller (compute), 5 analyser (observe; with `nan: true` it records a NaN instead of
+// throwing).
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -21,7 +22,8 @@ class ThrowingPhysics : public gaitlab::PhysicsBackend {
  public:
   static constexpr std::uint32_t kCapabilities =
       gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo;
-  explicit ThrowingPhysics(const gaitlab::Params& p) : at_(p.integer("at_call")) {}
+  explicit ThrowingPhysics(const gaitlab::Params& p)
+      : at_(p.integer("at_call")), diverge_(p.boolean("diverge")) {}
   void build(const gaitlab::RobotModel& robot, const gaitlab::Heightfield&,
              const gaitlab::WorldSetup& setup) override {
     robot_ = &robot;
@@ -29,9 +31,14 @@ class ThrowingPhysics : public gaitlab::PhysicsBackend {
   }
   double timestep() const override { return 0.001; }
   void apply(const gaitlab::JointCommand&) override {}
-  void step() override {}
+  // With `diverge`, the engine's own check finds a blow-up in the step at_call instead.
+  void step() override {
+    if (diverge_ && steps_++ == at_) {
+      throw gaitlab::DivergenceError("joint L1_coxa acceleration = 1e+11");
+    }
+  }
   void read(gaitlab::RobotState& state) const override {
-    count_or_throw(calls_, at_);
+    if (!diverge_) count_or_throw(calls_, at_);
     state.body = body_;
     for (std::size_t leg = 0; leg < robot_->leg_count(); ++leg) {
       const gaitlab::LegModel& model = robot_->leg(leg);
@@ -41,7 +48,9 @@ class ThrowingPhysics : public gaitlab::PhysicsBackend {
 
  private:
   std::int64_t at_;
+  bool diverge_;
   mutable std::int64_t calls_ = 0;
+  std::int64_t steps_ = 0;
   const gaitlab::RobotModel* robot_ = nullptr;
   gaitlab::BodyState body_;
 };
@@ -113,6 +122,10 @@ class ThrowingAnalyser : public gaitlab::Analyser {
 
 constexpr gaitlab::ParamSpec kParams[] = {
     gaitlab::integer_param("at_call", "100", 0, 1e9, "the call (from 0) that fails"),
+#if FIXTURE_KIND == 1
+    gaitlab::bool_param("diverge", "false",
+                        "throw DivergenceError from step() at_call instead of failing in read()"),
+#endif
 #if FIXTURE_KIND == 5
     gaitlab::bool_param("nan", "false", "record a NaN instead of throwing"),
 #endif

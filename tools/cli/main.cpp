@@ -213,10 +213,14 @@ int main(int argc, char** argv) {
       "info", "legs, joints (axes, limits, gains), masses, foot radii, stance, warnings");
   robot_info->add_option("FILE", robot_file, "a robot file (.yaml or .urdf)")->required();
   auto* robot_export = robot->add_subcommand(
-      "export", "write the robot as URDF, with the overlay for what URDF cannot hold");
+      "export",
+      "write the robot as URDF (with the overlay for what URDF cannot hold) or as the MJCF "
+      "physics.mujoco builds (on flat ground, for MuJoCo's viewer)");
   robot_export->add_option("FILE", robot_file, "a robot file (.yaml or .urdf)")->required();
-  robot_export->add_option("--format", export_format, "urdf")->check(CLI::IsMember({"urdf"}));
-  robot_export->add_option("--out", export_out, "OUT.urdf (default: FILE's name, .urdf, here)");
+  robot_export->add_option("--format", export_format, "urdf or mjcf")
+      ->check(CLI::IsMember({"urdf", "mjcf"}));
+  robot_export->add_option("--out", export_out,
+                           "OUT.urdf or OUT.xml (default: FILE's name, .urdf or .xml, here)");
 
   CLI11_PARSE(app, argc, argv);
   auto logger = spdlog::stderr_color_mt("gaitlab");
@@ -246,10 +250,13 @@ int main(int argc, char** argv) {
     }
     if (robot_export->parsed()) {
       const gaitlab::RobotModel model = gaitlab::load_robot_file(robot_file);
+      const bool mjcf = export_format == "mjcf";
       if (export_out.empty()) {
-        export_out = std::filesystem::path(robot_file).stem().string() + ".urdf";
+        export_out = std::filesystem::path(robot_file).stem().string() + (mjcf ? ".xml" : ".urdf");
       }
-      std::cout << gaitlab::cli::export_robot(model, export_out) << "\n";
+      std::cout << (mjcf ? gaitlab::cli::export_robot_mjcf(model, export_out)
+                         : gaitlab::cli::export_robot(model, export_out))
+                << "\n";
       return 0;
     }
     if (study->parsed()) {

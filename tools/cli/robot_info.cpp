@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "gaitlab/pipeline/output_files.hpp"
+#include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/kinematics.hpp"
+#include "gaitlab/robot/mjcf_export.hpp"
 #include "gaitlab/robot/urdf_import.hpp"
 
 namespace gaitlab::cli {
@@ -69,6 +72,25 @@ std::string export_robot(const RobotModel& robot, const std::string& out_urdf) {
   write_file_atomically(out_urdf, export_urdf(robot));
   write_file_atomically(overlay, export_overlay(robot));
   return out_urdf + "\n" + overlay;
+}
+
+std::string export_robot_mjcf(const RobotModel& robot, const std::string& out_xml) {
+  // physics.mujoco's defaults, from the same parameter list the backend declares.
+  Diagnostics diagnostics;
+  const Params defaults =
+      validate_params(kMujocoParams, YAML::Node(), {"", "physics.params", ""}, diagnostics);
+  MjcfStart start;
+  start.body_position = {0, 0, stance_body_height(robot)};
+  start.q = robot.standing_q();
+  // Flat ground of 10 m by 10 m at the terrains' default friction, the robot standing on it.
+  const Heightfield ground = Heightfield::flat(10, 0.1, 0, 0.8);
+  const std::filesystem::path xml(out_xml);
+  const std::string stem = xml.stem().string();
+  const MjcfModel model = robot_mjcf(robot, ground, mjcf_options(defaults), start, stem);
+  const std::string bin = (xml.parent_path() / model.hfield_file).string();
+  write_file_atomically(bin, std::string(model.hfield_bytes.begin(), model.hfield_bytes.end()));
+  write_file_atomically(out_xml, model.xml);
+  return out_xml + "\n" + bin;
 }
 
 }  // namespace gaitlab::cli

@@ -1,4 +1,5 @@
-// gaitlab robot info / export: what gaitlab makes of a robot file, and the robot as URDF.
+// gaitlab robot info / export: what gaitlab makes of a robot file, and the robot as URDF or
+// as MuJoCo's MJCF.
 #pragma once
 
 #include <string>
@@ -13,5 +14,8 @@ std::string robot_info(const RobotModel& robot);
 
 // Writes OUT.urdf and OUT.overlay.yaml; returns the two paths, one per line.
 std::string export_robot(const RobotModel& robot, const std::string& out_urdf);
+// The robot as physics.mujoco builds it (its default params), standing on flat ground:
+// OUT.xml and the ground's OUT.hfield.bin beside it. Returns both paths, one per line.
+std::string export_robot_mjcf(const RobotModel& robot, const std::string& out_xml);
 
 }  // namespace gaitlab::cli

@@ -190,7 +190,22 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
       if (step % clock.record_every == 0) core_channels.record(record.series, state, plan);
       if (plan.arrived && stop_at_arrival) break;
       if (step < clock.steps) {
-        guarded(physics_stage, [&] { stepper->advance(); });
+        std::optional<std::string> engine_diverged;
+        guarded(physics_stage, [&] {
+          try {
+            stepper->advance();
+          } catch (const DivergenceError& e) {
+            engine_diverged = e.what();
+          }
+        });
+        if (engine_diverged) {
+          // The step to step + 1 failed: what was sensed up to `step` stands.
+          const double failed_at = clock.time(step + 1);
+          record.error = "the simulation diverged at step " + std::to_string(step + 1) +
+                         " (t = " + format_number(failed_at) + " s): " + *engine_diverged;
+          sink.raise({failed_at, "divergence", "", *engine_diverged});
+          break;
+        }
       }
       if (progress && step % 500 == 0) {
         progress(

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,15 @@ struct WorldSetup {
   BodyState initial_body;                   // body pose and twist at t = 0
   Eigen::VectorXd initial_q;                // rad, per joint; empty for the nominal stance
   std::uint64_t seed = 0;                   // for engines with internal randomness
+};
+
+// Thrown by step() when the engine itself finds the simulation blown up before gaitlab's own
+// check could (MuJoCo refuses an acceleration beyond 1e10 and would restart the world): the
+// run ends as a divergence, not as a plugin failure. what() is "QUANTITY = VALUE", the
+// quantity named as find_divergence names them ("joint L1_tibia acceleration = 2.4e+10").
+class DivergenceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // A backend class declares what it can do as descriptor data, read without creating one:

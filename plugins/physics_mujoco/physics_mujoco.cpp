@@ -1,0 +1,401 @@
+// physics.mujoco: the robot as a MuJoCo 2.2.2 model (Debian's libmujoco).
+//
+// The model is the MJCF of gaitlab/robot/mjcf_export.hpp (the one `gaitlab robot export
+// --format mjcf` writes), compiled from memory through MuJoCo's virtual file system: the
+// body on a free joint, hinges whose angles are gaitlab's q, the terrain as an hfield.
+// Actuation as in physics.ode and physics.bullet: the commanded torque, or the position
+// servo's PD at the physics rate (actuator_torque), applied as a generalised force on the
+// hinge; the joints' viscous damping is MuJoCo's own (implicit). The sensed joint torque is
+// that actuator torque plus the joint-limit constraint's force about the axis. Contact
+// forces come from mj_contactForce in each contact's frame, summed per foot.
+//
+// MuJoCo resets the simulation silently when it meets a bad number (its warnings
+// mjWARN_BADQPOS, BADQVEL, BADQACC); the backend reads the warning counters after every
+// step and ends the run with the warning named instead.
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "gaitlab/plugin/backend_support.hpp"
+#include "gaitlab/plugin/export.hpp"
+#include "gaitlab/robot/mjcf_export.hpp"
+
+namespace {
+
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+Vector3d eig(const mjtNum* v) {
+  return {v[0], v[1], v[2]};
+}
+
+// MuJoCo's default handlers write MUJOCO_LOG.TXT into the working directory and, for an
+// error, exit the process. Warnings are read from mjData's counters instead; an error (only
+// MuJoCo's own stack running out, which the model's sizes prevent) becomes an exception.
+void ignore_warning(const char*) {}
+void throw_error(const char* message) {
+  throw std::runtime_error(std::string("MuJoCo error: ") + message);
+}
+void install_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_warning = &ignore_warning;
+    mju_user_error = &throw_error;
+  });
+}
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+
+// The model compiled from the generator's files, held in a virtual file system for the load.
+mjModel* compile(const gaitlab::MjcfModel& files) {
+  auto vfs = std::make_unique<mjVFS>();  // ~2 MB of fixed arrays: not on the stack
+  mj_defaultVFS(vfs.get());
+  const auto add = [&](const std::string& name, const char* data, std::size_t size) {
+    if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(size)) != 0) {
+      throw std::runtime_error("physics.mujoco: could not add " + name + " to the virtual files");
+    }
+    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name.c_str())], data, size);
+  };
+  add("robot.xml", files.xml.data(), files.xml.size());
+  add(files.hfield_file, files.hfield_bytes.data(), files.hfield_bytes.size());
+  char error[1024] = "";
+  mjModel* model = mj_loadXML("robot.xml", vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (model == nullptr) {
+    throw std::invalid_argument(std::string("physics.mujoco: MuJoCo refused the robot's model: ") +
+                                error + " (`gaitlab robot export ROBOT --format mjcf` writes it)");
+  }
+  return model;
+}
+
+class MujocoBackend : public gaitlab::PhysicsBackend {
+ public:
+  explicit MujocoBackend(const gaitlab::Params& p)
+      : options_(gaitlab::mjcf_options(p)), params_(p) {}
+
+  static constexpr std::uint32_t kCapabilities =
+      gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo |
+      gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing | gaitlab::kCapFixedBase |
+      gaitlab::kCapFrictionBound;
+  double timestep() const override { return options_.timestep; }
+
+  void build(const gaitlab::RobotModel& robot, const gaitlab::Heightfield& terrain,
+             const gaitlab::WorldSetup& setup) override {
+    if (model_) throw std::logic_error("physics.mujoco: build() called twice");
+    install_handlers();
+    fixed_base_ = setup.fixed_base;
+    fixed_body_ = setup.initial_body;
+    const Eigen::VectorXd q0 =
+        setup.initial_q.size() == static_cast<Eigen::Index>(robot.joint_count())
+            ? setup.initial_q
+            : robot.standing_q();
+    gaitlab::MjcfStart start;
+    start.gravity = setup.gravity;
+    start.body_position = setup.initial_body.position;
+    start.body_orientation = setup.initial_body.orientation;
+    start.fixed_base = setup.fixed_base;
+    start.q = q0;
+    try {
+      model_.reset(compile(gaitlab::robot_mjcf(robot, terrain, options_, start, "robot")));
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      throw std::invalid_argument(what.rfind("physics.mujoco", 0) == 0 ? what
+                                                                       : "physics.mujoco: " + what);
+    }
+    data_.reset(mj_makeData(model_.get()));
+    find_parts(robot);
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      data_->qpos[joints_[j].qpos] = q0[static_cast<Eigen::Index>(j)];
+    }
+    if (!fixed_base_) {
+      // The free joint's linear velocity is the body frame's, in the world; its angular
+      // velocity is in the body's own frame.
+      const Vector3d v = setup.initial_body.linear_velocity;
+      const Vector3d w =
+          setup.initial_body.orientation.conjugate() * setup.initial_body.angular_velocity;
+      for (int i = 0; i < 3; ++i) {
+        data_->qvel[i] = v[i];
+        data_->qvel[3 + i] = w[i];
+      }
+    }
+    mj_forward(model_.get(), data_.get());
+    feet_.assign(robot.leg_count(), gaitlab::FootContact{});
+    sums_.resize(robot.leg_count());
+    joint_rates(rates_);
+    differences_.start(body_state(), rates_);
+    for (int w = 0; w < mjNWARNING; ++w) warnings_seen_[w] = data_->warning[w].number;
+  }
+
+  void apply(const gaitlab::JointCommand& command) override { command_ = command; }
+
+  void step() override {
+    mjData* d = data_.get();
+    mju_zero(d->qfrc_applied, model_->nv);
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      Joint& joint = joints_[j];
+      joint.applied = gaitlab::actuator_torque(command_, static_cast<Eigen::Index>(j),
+                                               d->qpos[joint.qpos], d->qvel[joint.dof],
+                                               joint.servo.kp, joint.servo.kd, joint.max_torque);
+      d->qfrc_applied[joint.dof] = joint.applied;
+    }
+    // The state the step starts from, kept to name a bad number should MuJoCo find one.
+    const int nq = model_->nq, nv = model_->nv;
+    before_.resize(static_cast<std::size_t>(nq + 2 * nv));
+    std::copy(d->qpos, d->qpos + nq, before_.begin());
+    std::copy(d->qvel, d->qvel + nv, before_.begin() + nq);
+    std::copy(d->qfrc_applied, d->qfrc_applied + nv, before_.begin() + nq + nv);
+    mj_step(model_.get(), d);
+    check_warnings();
+    // mj_step leaves positions and velocities one step ahead of the kinematics it computed
+    // them from: bring the frames and body velocities up to the new state, so the body pose,
+    // the feet and their slip velocities read below describe one moment.
+    mj_kinematics(model_.get(), d);
+    mj_comPos(model_.get(), d);
+    mj_comVel(model_.get(), d);
+    collect_limit_torques();
+    collect_contacts();
+    joint_rates(rates_);
+    differences_.update(body_state(), rates_, options_.timestep);
+  }
+
+  void read(gaitlab::RobotState& state) const override {
+    state.time = data_->time;
+    state.body = body_state();
+    differences_.fill(state);
+    joint_rates(state.qd);
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      const auto i = static_cast<Eigen::Index>(j);
+      state.q[i] = data_->qpos[joints_[j].qpos];
+      state.torque[i] = joints_[j].applied + joints_[j].limit_torque;
+    }
+    for (std::size_t leg = 0; leg < feet_.size(); ++leg) state.feet[leg] = feet_[leg];
+  }
+
+ private:
+  struct Joint {
+    int id = 0, qpos = 0, dof = 0;  // MuJoCo's joint id and addresses
+    double max_torque = 0;
+    gaitlab::ServoGains servo;
+    double applied = 0;       // N m, actuator torque of the last step
+    double limit_torque = 0;  // N m, the limit constraint's torque in the last step
+  };
+
+  int id_of(mjtObj type, const std::string& name) const {
+    const int id = mj_name2id(model_.get(), type, name.c_str());
+    if (id < 0) throw std::logic_error("physics.mujoco: the model has no '" + name + "'");
+    return id;
+  }
+
+  void find_parts(const gaitlab::RobotModel& robot) {
+    joints_.clear();
+    dof_joint_.assign(static_cast<std::size_t>(model_->nv), -1);
+    for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+      const gaitlab::JointModel& jm = robot.joint(j);
+      Joint joint;
+      joint.id = id_of(mjOBJ_JOINT, jm.name);
+      joint.qpos = model_->jnt_qposadr[joint.id];
+      joint.dof = model_->jnt_dofadr[joint.id];
+      joint.max_torque = jm.max_torque;
+      joint.servo = gaitlab::servo_gains(jm, params_);
+      joints_.push_back(joint);
+      robot_joint_names_.push_back(jm.name);
+      dof_joint_[static_cast<std::size_t>(joint.dof)] = static_cast<int>(j);
+    }
+    foot_of_geom_.assign(static_cast<std::size_t>(model_->ngeom), -1);
+    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+      foot_geoms_.push_back(id_of(mjOBJ_GEOM, gaitlab::mjcf_foot_geom(robot.leg(leg))));
+      foot_of_geom_[static_cast<std::size_t>(foot_geoms_.back())] = static_cast<int>(leg);
+    }
+  }
+
+  // A bad number makes MuJoCo restart the simulation from its initial state; a full contact
+  // or constraint buffer drops contacts: either way the run cannot go on.
+  void check_warnings() {
+    const mjData* d = data_.get();
+    for (const int bad : {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC}) {
+      if (d->warning[bad].number != warnings_seen_[bad]) {
+        throw gaitlab::DivergenceError(bad_number(bad, d->warning[bad].lastinfo));
+      }
+    }
+    static constexpr std::pair<int, const char*> kFatal[] = {
+        {mjWARN_INERTIA, "a (nearly) singular inertia matrix"},
+        {mjWARN_CONTACTFULL, "more contacts than the model has room for"},
+        {mjWARN_CNSTRFULL, "more constraints than the model has room for"},
+    };
+    for (const auto& [warning, what] : kFatal) {
+      if (d->warning[warning].number != warnings_seen_[warning]) {
+        throw std::runtime_error("MuJoCo found " + std::string(what) +
+                                 " at t = " + std::to_string(d->time) + " s");
+      }
+    }
+  }
+
+  // "QUANTITY = VALUE" for MuJoCo's bad number at `index` (a qpos, qvel or qacc address).
+  // MuJoCo has already reset the world: the step is taken again from its saved start to
+  // find the value (a failure path, so its cost does not matter).
+  std::string bad_number(int warning, int index) {
+    mjData* d = data_.get();
+    const int nq = model_->nq, nv = model_->nv;
+    std::copy(before_.begin(), before_.begin() + nq, d->qpos);
+    std::copy(before_.begin() + nq, before_.begin() + nq + nv, d->qvel);
+    std::copy(before_.begin() + nq + nv, before_.end(), d->qfrc_applied);
+    double value = 0;
+    std::string what;
+    if (warning == mjWARN_BADQPOS) {
+      value = d->qpos[index];
+      what = "angle";
+    } else if (warning == mjWARN_BADQVEL) {
+      value = d->qvel[index];
+      what = "rate";
+    } else {
+      mj_forward(model_.get(), d);
+      value = d->qacc[index];
+      what = "acceleration";
+    }
+    // The free joint's coordinates come first: qpos 7 (position, quaternion), qvel 6.
+    const int free = fixed_base_ ? 0 : (warning == mjWARN_BADQPOS ? 7 : 6);
+    std::string name;
+    if (index < free) {
+      static constexpr const char* kAxes[] = {".x", ".y", ".z"};
+      const bool linear = index < 3;
+      name = std::string(linear ? "body " : "body angular ") +
+             (warning == mjWARN_BADQPOS   ? (linear ? "position" : "orientation")
+              : warning == mjWARN_BADQVEL ? "velocity"
+                                          : "acceleration") +
+             (linear || warning != mjWARN_BADQPOS ? kAxes[index % 3] : "");
+    } else {
+      // Past the free joint a hinge has one qpos and one qvel: qpos leads by one.
+      const int dof = warning == mjWARN_BADQPOS && !fixed_base_ ? index - 1 : index;
+      const int j = dof >= 0 && dof < nv ? dof_joint_[static_cast<std::size_t>(dof)] : -1;
+      name =
+          "joint " +
+          (j >= 0 ? robot_joint_names_[static_cast<std::size_t>(j)] : "#" + std::to_string(index)) +
+          " " + what;
+    }
+    std::ostringstream text;
+    text << name << " = " << value << " (MuJoCo's bound is 1e10)";
+    return text.str();
+  }
+
+  // Each joint-limit row's force about its hinge: J (+1 at the lower limit, -1 at the upper)
+  // times the row's force.
+  void collect_limit_torques() {
+    for (Joint& joint : joints_) joint.limit_torque = 0;
+    const mjModel* m = model_.get();
+    const mjData* d = data_.get();
+    const bool sparse = mj_isSparse(m) != 0;
+    for (int row = 0; row < d->nefc; ++row) {
+      if (d->efc_type[row] != mjCNSTR_LIMIT_JOINT) continue;
+      const int dof = m->jnt_dofadr[d->efc_id[row]];
+      const int j = dof_joint_[static_cast<std::size_t>(dof)];
+      if (j < 0) continue;
+      double jacobian = 0;
+      if (sparse) {
+        for (int k = 0; k < d->efc_J_rownnz[row]; ++k) {
+          const int at = d->efc_J_rowadr[row] + k;
+          if (d->efc_J_colind[at] == dof) jacobian = d->efc_J[at];
+        }
+      } else {
+        jacobian = d->efc_J[row * m->nv + dof];
+      }
+      joints_[static_cast<std::size_t>(j)].limit_torque += jacobian * d->efc_force[row];
+    }
+  }
+
+  void collect_contacts() {
+    const mjModel* m = model_.get();
+    const mjData* d = data_.get();
+    for (gaitlab::FootContactSum& s : sums_) s.clear();
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& contact = d->contact[c];
+      if (contact.efc_address < 0) continue;  // excluded from the solve
+      // The force is geom1's on geom2, along the frame's normal from geom1 to geom2.
+      int leg = foot_of_geom_[static_cast<std::size_t>(contact.geom2)];
+      double sign = 1;
+      if (leg < 0) {
+        leg = foot_of_geom_[static_cast<std::size_t>(contact.geom1)];
+        sign = -1;
+      }
+      if (leg < 0) continue;  // the body touching the ground: no foot
+      mjtNum f[6];
+      mj_contactForce(m, d, c, f);
+      if (f[0] <= 0) continue;  // touching, carrying nothing
+      const Vector3d normal = eig(contact.frame), t1 = eig(contact.frame + 3),
+                     t2 = eig(contact.frame + 6);
+      sums_[static_cast<std::size_t>(leg)].add(eig(contact.pos), sign * normal,
+                                               sign * (f[0] * normal + f[1] * t1 + f[2] * t2));
+    }
+    for (std::size_t leg = 0; leg < feet_.size(); ++leg) {
+      Vector3d v(0, 0, 0);
+      if (!sums_[leg].empty()) {
+        mjtNum velocity[6];  // angular, linear; at the geom's centre, world axes
+        mj_objectVelocity(m, d, mjOBJ_GEOM, foot_geoms_[leg], velocity, 0);
+        const Vector3d centre = eig(d->geom_xpos + 3 * foot_geoms_[leg]);
+        v = eig(velocity + 3) + eig(velocity).cross(sums_[leg].point() - centre);
+      }
+      feet_[leg] = sums_[leg].finish(v);
+    }
+  }
+
+  gaitlab::BodyState body_state() const {
+    if (fixed_base_) {
+      gaitlab::BodyState s;
+      s.position = fixed_body_.position;
+      s.orientation = fixed_body_.orientation;
+      return s;
+    }
+    const mjtNum* q = data_->qpos;
+    gaitlab::BodyState s;
+    s.position = eig(q);
+    s.orientation = Quaterniond(q[3], q[4], q[5], q[6]).normalized();
+    s.linear_velocity = eig(data_->qvel);
+    s.angular_velocity = s.orientation * eig(data_->qvel + 3);
+    return s;
+  }
+
+  // Into `qd` (sized once): no allocation per step.
+  void joint_rates(Eigen::VectorXd& qd) const {
+    qd.resize(static_cast<Eigen::Index>(joints_.size()));
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      qd[static_cast<Eigen::Index>(j)] = data_->qvel[joints_[j].dof];
+    }
+  }
+
+  gaitlab::MjcfOptions options_;
+  gaitlab::Params params_;  // servo_kp, servo_kd
+  bool fixed_base_ = false;
+  gaitlab::BodyState fixed_body_;
+  std::unique_ptr<mjModel, ModelDeleter> model_;
+  std::unique_ptr<mjData, DataDeleter> data_;
+  std::vector<Joint> joints_;
+  std::vector<std::string> robot_joint_names_;
+  std::vector<int> dof_joint_;     // per MuJoCo dof: the gaitlab joint, or -1
+  std::vector<int> foot_geoms_;    // per leg: its foot sphere's geom id
+  std::vector<int> foot_of_geom_;  // per geom: the leg whose foot it is, or -1
+  int warnings_seen_[mjNWARNING] = {};
+  std::vector<double> before_;  // qpos, qvel, qfrc_applied at the start of the last step
+  std::vector<gaitlab::FootContact> feet_;
+  gaitlab::JointCommand command_;
+  gaitlab::FiniteDifferences differences_;
+  Eigen::VectorXd rates_;                      // the joint rates after the last step
+  std::vector<gaitlab::FootContactSum> sums_;  // per foot, reused every step
+};
+
+}  // namespace
+
+GAITLAB_PLUGIN(gaitlab::PluginKind::Physics, MujocoBackend, "physics.mujoco", "1.0.0",
+               "MuJoCo 2.2.2: soft contacts solved as a convex problem, hfield terrain",
+               gaitlab::kMujocoParams)
