@@ -1,6 +1,6 @@
 # The chapter's study (test 3): the fast ripple gait against the slow wave gait, walking 2 m
 # straight over rough terrain (random depressions and elevations up to 3 cm) with heading
-# control, in both physics backends, over three terrain seeds. Each run ends when the robot
+# control, in the three physics backends, over three terrain seeds. Each run ends when the robot
 # arrives, so every statistic is of the walk. `tools/run` (no arguments) runs this study;
 # alone: `build/release/bin/gaitlab study configs/studies/chapter.yaml`.
 name: chapter_wave_vs_ripple
@@ -10,7 +10,7 @@ set:
   task.duration: 100
 vary:
   gait.type: [gait.wave, gait.ripple]
-  physics.type: [physics.ode, physics.bullet]
+  physics.type: [physics.ode, physics.bullet, physics.mujoco]
   task.seed: [1, 2, 3]
 repeat_over: task.seed
 metrics:

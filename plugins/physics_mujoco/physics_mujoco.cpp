@@ -270,12 +270,13 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
     std::string name;
     if (index < free) {
       static constexpr const char* kAxes[] = {".x", ".y", ".z"};
-      const bool linear = index < 3;
-      name = std::string(linear ? "body " : "body angular ") +
-             (warning == mjWARN_BADQPOS   ? (linear ? "position" : "orientation")
-              : warning == mjWARN_BADQVEL ? "velocity"
-                                          : "acceleration") +
-             (linear || warning != mjWARN_BADQPOS ? kAxes[index % 3] : "");
+      if (warning == mjWARN_BADQPOS) {
+        name = index < 3 ? std::string("body position") + kAxes[index]
+                         : "body orientation quaternion[" + std::to_string(index - 3) + "]";
+      } else {
+        const char* kind = warning == mjWARN_BADQVEL ? "velocity" : "acceleration";
+        name = std::string(index < 3 ? "body " : "body angular ") + kind + kAxes[index % 3];
+      }
     } else {
       // Past the free joint a hinge has one qpos and one qvel: qpos leads by one.
       const int dof = warning == mjWARN_BADQPOS && !fixed_base_ ? index - 1 : index;

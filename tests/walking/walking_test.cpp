@@ -87,7 +87,7 @@ TEST_P(FlatWalk, ArrivesWithin10cmOf2mWithoutFalling) {
 
 std::vector<FlatCase> flat_cases() {
   std::vector<FlatCase> cases;
-  for (const char* b : {"ode", "bullet"})
+  for (const char* b : {"ode", "bullet", "mujoco"})
     for (const char* g : {"wave", "ripple", "tripod"})
       for (const char* c : {"joint_servo", "computed_torque"}) cases.push_back({b, g, c});
   return cases;
@@ -128,7 +128,9 @@ INSTANTIATE_TEST_SUITE_P(
     WaveAndRipple, RoughWalk,
     // ODE's walks on the map are GaitSpeed's below (the same two runs, made once).
     ::testing::Values(RoughCase{"bullet", "wave", true}, RoughCase{"bullet", "ripple", true},
-                      RoughCase{"ode", "ripple", false}, RoughCase{"bullet", "wave", false}),
+                      RoughCase{"mujoco", "wave", true}, RoughCase{"mujoco", "ripple", true},
+                      RoughCase{"ode", "ripple", false}, RoughCase{"bullet", "wave", false},
+                      RoughCase{"mujoco", "ripple", false}),
     [](const auto& info) {
       return info.param.backend + "_" + info.param.gait +
              (info.param.terrain_known ? "_map" : "_touchdown");
@@ -220,7 +222,7 @@ TEST_P(RobotWalk, Walks2mWithoutFalling) {
 
 std::vector<RobotCase> robot_cases() {
   std::vector<RobotCase> cases;
-  for (const char* b : {"ode", "bullet"}) {
+  for (const char* b : {"ode", "bullet", "mujoco"}) {
     for (const char* g : {"wave", "trot"}) {
       for (const char* t : {"flat", "rough"}) cases.push_back({"quadruped_rough", b, g, t});
     }
@@ -239,9 +241,9 @@ INSTANTIATE_TEST_SUITE_P(SampleRobots, RobotWalk, ::testing::ValuesIn(robot_case
                          });
 
 // The reference hexapod from its URDF (gaitlab's own export) and from its YAML: the same run,
-// every recorded number within 1e-9, in both backends.
+// every recorded number within 1e-9, in every backend.
 TEST(UrdfRobot, TheHexapodFromUrdfRunsAsFromYaml) {
-  for (const char* backend : {"ode", "bullet"}) {
+  for (const char* backend : {"ode", "bullet", "mujoco"}) {
     const auto series = [&](const std::string& robot) {
       std::vector<Override> o = {parse_override(std::string("physics.type=physics.") + backend),
                                  parse_override("task.duration=4"),
