@@ -59,21 +59,28 @@ struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
 
-// The model compiled from the generator's files, held in a virtual file system for the load.
-mjModel* compile(const gaitlab::MjcfModel& files) {
-  auto vfs = std::make_unique<mjVFS>();  // ~2 MB of fixed arrays: not on the stack
-  mj_defaultVFS(vfs.get());
-  const auto add = [&](const std::string& name, const char* data, std::size_t size) {
+// A virtual file system, on the heap (~2 MB of fixed arrays) and emptied on every exit.
+struct VirtualFiles {
+  VirtualFiles() { mj_defaultVFS(vfs.get()); }
+  ~VirtualFiles() { mj_deleteVFS(vfs.get()); }
+  VirtualFiles(const VirtualFiles&) = delete;
+  VirtualFiles& operator=(const VirtualFiles&) = delete;
+  void add(const std::string& name, const char* data, std::size_t size) {
     if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(size)) != 0) {
       throw std::runtime_error("physics.mujoco: could not add " + name + " to the virtual files");
     }
     std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name.c_str())], data, size);
-  };
-  add("robot.xml", files.xml.data(), files.xml.size());
-  add(files.hfield_file, files.hfield_bytes.data(), files.hfield_bytes.size());
+  }
+  std::unique_ptr<mjVFS> vfs = std::make_unique<mjVFS>();
+};
+
+// The model compiled from the generator's files.
+mjModel* compile(const gaitlab::MjcfModel& files) {
+  VirtualFiles vfs;
+  vfs.add("robot.xml", files.xml.data(), files.xml.size());
+  vfs.add(files.hfield_file, files.hfield_bytes.data(), files.hfield_bytes.size());
   char error[1024] = "";
-  mjModel* model = mj_loadXML("robot.xml", vfs.get(), error, sizeof error);
-  mj_deleteVFS(vfs.get());
+  mjModel* model = mj_loadXML("robot.xml", vfs.vfs.get(), error, sizeof error);
   if (model == nullptr) {
     throw std::invalid_argument(std::string("physics.mujoco: MuJoCo refused the robot's model: ") +
                                 error + " (`gaitlab robot export ROBOT --format mjcf` writes it)");
@@ -116,6 +123,7 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
                                                                        : "physics.mujoco: " + what);
     }
     data_.reset(mj_makeData(model_.get()));
+    if (!data_) throw std::runtime_error("physics.mujoco: MuJoCo could not allocate its data");
     find_parts(robot);
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       data_->qpos[joints_[j].qpos] = q0[static_cast<Eigen::Index>(j)];

@@ -1,7 +1,7 @@
 # Fuzz targets (fuzz_targets.cpp): one per loader. Every build replays the kept inputs
 # (corpus/ seeds and regressions/, where each input that ever made a target fail is kept);
-# the fuzz build (tools/build fuzz, clang) also makes the libFuzzer programs that
-# tools/fuzz runs.
+# the sanitizer build (tools/build asan: clang, GAITLAB_FUZZ) also makes the libFuzzer
+# programs that tools/fuzz runs.
 set(GAITLAB_FUZZ_TARGET_NAMES heightmap config urdf)
 set(GAITLAB_FUZZ_PLUGINS gaitlab_terrain_heightmap)
 if(GAITLAB_WITH_PCL)

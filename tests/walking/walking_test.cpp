@@ -119,7 +119,7 @@ TEST_P(RoughWalk, CrossesTheChaptersRoughTerrainWithoutFalling) {
   std::cout << "max lateral deviation " << t["max_lateral_deviation"] << " m\n";
   EXPECT_FALSE(s["run"]["fell"].get<bool>());
   EXPECT_TRUE(t["arrived"].get<bool>()) << t.dump();
-  // Measured 2.1-3.9 mm (map or touchdown, both engines): 2 cm is five times that, and a
+  // Measured 2.1-3.9 mm (map or touchdown, all three engines): 2 cm is five times that, and a
   // heading that drifts (the yaw feedback lost) leaves the line by far more over 2 m.
   EXPECT_LT(t["max_lateral_deviation"].get<double>(), 0.02) << t.dump();
 }
