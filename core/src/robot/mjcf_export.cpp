@@ -121,7 +121,9 @@ void write_leg(std::ostringstream& out, const LegModel& leg, const MjcfOptions& 
     const bool last = i + 1 == leg.joint_count();
     const Eigen::Vector3d next =
         last ? leg.foot : leg.joints[static_cast<std::size_t>(i) + 1].origin;
-    out << indent << "  " << link_visual(next) << "\n";
+    if (const std::string visual = link_visual(next); !visual.empty()) {
+      out << indent << "  " << visual << "\n";
+    }
     if (last) {
       out << indent << "  <geom name=\"" << escaped(mjcf_foot_geom(leg))
           << "\" type=\"sphere\" size=\"" << num(leg.foot_radius) << "\" pos=\"" << triple(leg.foot)
@@ -187,11 +189,9 @@ MjcfOptions mjcf_options(const Params& p) {
   o.noslip_iterations = static_cast<int>(p.integer("noslip_iterations"));
   o.solref[0] = p.real("contact_timeconst");
   o.solref[1] = p.real("contact_dampratio");
-  const std::vector<double>& solimp = p.reals("solimp");
-  if (solimp.size() != 3) {
-    throw std::invalid_argument("solimp: expected three numbers (dmin, dmax, width)");
-  }
-  for (int i = 0; i < 3; ++i) o.solimp[i] = solimp[static_cast<std::size_t>(i)];
+  o.solimp[0] = p.real("contact_dmin");
+  o.solimp[1] = p.real("contact_dmax");
+  o.solimp[2] = p.real("contact_width");
   return o;
 }
 

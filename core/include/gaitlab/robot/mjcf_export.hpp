@@ -49,8 +49,12 @@ inline constexpr ParamSpec kMujocoParams[] = {
                "solref time constant of contacts and joint limits (at least 2 timesteps)"),
     real_param("contact_dampratio", "5", 0.0, 100.0, "",
                "solref damping ratio (above 1: overdamped, no stick-slip chatter of the feet)"),
-    real_list_param("solimp", "[0.95, 0.99, 0.001]", 0.0, 1.0, "",
-                    "contact and limit impedance: dmin, dmax, width (m)"),
+    // solimp, as three so that each is checked where the config gives it.
+    real_param("contact_dmin", "0.95", 1e-4, 0.9999, "",
+               "solimp dmin: impedance of contacts and limits at zero penetration"),
+    real_param("contact_dmax", "0.99", 1e-4, 0.9999, "",
+               "solimp dmax: impedance at contact_width of penetration and beyond"),
+    real_param("contact_width", "0.001", 0.0, 1.0, "m", "solimp width"),
     kServoKpParam,
     kServoKdParam,
 };
