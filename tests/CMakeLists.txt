@@ -115,8 +115,8 @@ add_subdirectory(fuzz)
 # The walking outcomes on full-length runs: not under the sanitizers (a minute of simulated
 # walking per case is ten there), so not built there either;
 # tests/core/walking_smoke_test.cpp walks a short way in every build.
-# They walk on both engines, so they are built only with both.
-if(GAITLAB_SANITIZE OR NOT (GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET))
+# They walk on the three engines, so they are built only with all three.
+if(GAITLAB_SANITIZE OR NOT (GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET AND GAITLAB_WITH_MUJOCO))
   return()
 endif()
 add_executable(gaitlab_walking_tests walking/walking_test.cpp)
