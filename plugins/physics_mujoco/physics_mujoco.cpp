@@ -103,6 +103,7 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
              const gaitlab::WorldSetup& setup) override {
     if (model_) throw std::logic_error("physics.mujoco: build() called twice");
     install_handlers();
+    robot_ = &robot;
     fixed_base_ = setup.fixed_base;
     fixed_body_ = setup.initial_body;
     const Eigen::VectorXd q0 =
@@ -115,13 +116,13 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
     start.body_orientation = setup.initial_body.orientation;
     start.fixed_base = setup.fixed_base;
     start.q = q0;
+    gaitlab::MjcfModel files;
     try {
-      model_.reset(compile(gaitlab::robot_mjcf(robot, terrain, options_, start, "robot")));
-    } catch (const std::invalid_argument& e) {
-      const std::string what = e.what();
-      throw std::invalid_argument(what.rfind("physics.mujoco", 0) == 0 ? what
-                                                                       : "physics.mujoco: " + what);
+      files = gaitlab::robot_mjcf(robot, terrain, options_, start, "robot");
+    } catch (const std::invalid_argument& e) {  // what MJCF cannot hold, named by the generator
+      throw std::invalid_argument(std::string("physics.mujoco: ") + e.what());
     }
+    model_.reset(compile(files));
     data_.reset(mj_makeData(model_.get()));
     if (!data_) throw std::runtime_error("physics.mujoco: MuJoCo could not allocate its data");
     find_parts(robot);
@@ -219,7 +220,6 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
       joint.max_torque = jm.max_torque;
       joint.servo = gaitlab::servo_gains(jm, params_);
       joints_.push_back(joint);
-      robot_joint_names_.push_back(jm.name);
       dof_joint_[static_cast<std::size_t>(joint.dof)] = static_cast<int>(j);
     }
     foot_of_geom_.assign(static_cast<std::size_t>(model_->ngeom), -1);
@@ -291,7 +291,7 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
       const int j = dof >= 0 && dof < nv ? dof_joint_[static_cast<std::size_t>(dof)] : -1;
       name =
           "joint " +
-          (j >= 0 ? robot_joint_names_[static_cast<std::size_t>(j)] : "#" + std::to_string(index)) +
+          (j >= 0 ? robot_->joint(static_cast<std::size_t>(j)).name : "#" + std::to_string(index)) +
           " " + what;
     }
     std::ostringstream text;
@@ -384,13 +384,13 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
   }
 
   gaitlab::MjcfOptions options_;
-  gaitlab::Params params_;  // servo_kp, servo_kd
+  gaitlab::Params params_;                      // servo_kp, servo_kd
+  const gaitlab::RobotModel* robot_ = nullptr;  // outlives the backend (plugin/export.hpp)
   bool fixed_base_ = false;
   gaitlab::BodyState fixed_body_;
   std::unique_ptr<mjModel, ModelDeleter> model_;
   std::unique_ptr<mjData, DataDeleter> data_;
   std::vector<Joint> joints_;
-  std::vector<std::string> robot_joint_names_;
   std::vector<int> dof_joint_;     // per MuJoCo dof: the gaitlab joint, or -1
   std::vector<int> foot_geoms_;    // per leg: its foot sphere's geom id
   std::vector<int> foot_of_geom_;  // per geom: the leg whose foot it is, or -1

@@ -81,6 +81,13 @@ inline int run_cli(const std::string& args, std::string* output = nullptr,
 }
 
 // An empty folder in the temporary directory, unique to this test process.
+// A path in the temporary folder for this process's file `name` of the tests tagged `tag`.
+inline std::string temp_path(const std::string& tag, const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("gaitlab_" + tag + "_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
 inline std::filesystem::path fresh_temp_folder(const std::string& tag) {
   const std::filesystem::path p = std::filesystem::temp_directory_path() /
                                   ("gaitlab_" + tag + "_" + std::to_string(::getpid()));

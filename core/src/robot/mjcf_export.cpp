@@ -5,43 +5,22 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <iomanip>
 #include <sstream>
 #include <stdexcept>
+
+#include "xml_text.hpp"
 
 namespace gaitlab {
 namespace {
 
-// Every number with 17 significant digits: read back, it is the same double.
-std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(17) << v;
-  return s.str();
-}
-
-std::string triple(const Eigen::Vector3d& v) {
-  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
-}
+using xml::escaped;
+using xml::num;
+using xml::triple;
 
 // MuJoCo's quaternion order: w x y z.
 std::string quat(const Eigen::Matrix3d& rotation) {
   const Eigen::Quaterniond q = Eigen::Quaterniond(rotation).normalized();
   return num(q.w()) + " " + num(q.x()) + " " + num(q.y()) + " " + num(q.z());
-}
-
-// A name as an XML attribute value.
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 std::string frame(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation) {
@@ -60,12 +39,14 @@ std::string inertial(const Inertial& in) {
 std::string solref(const MjcfOptions& o) {
   return num(o.solref[0]) + " " + num(o.solref[1]);
 }
+std::string solimp(const MjcfOptions& o) {
+  return num(o.solimp[0]) + " " + num(o.solimp[1]) + " " + num(o.solimp[2]);
+}
 
 // The contact parameters of a robot geom: it decides its contacts with the terrain.
 std::string contact(const MjcfOptions& o, double friction) {
   return "contype=\"2\" conaffinity=\"1\" priority=\"1\" condim=\"3\" friction=\"" + num(friction) +
-         " 0 0\" solref=\"" + solref(o) + "\" solimp=\"" + num(o.solimp[0]) + " " +
-         num(o.solimp[1]) + " " + num(o.solimp[2]) + "\" margin=\"0\"";
+         " 0 0\" solref=\"" + solref(o) + "\" solimp=\"" + solimp(o) + "\" margin=\"0\"";
 }
 
 std::string body_shape(const BodyShape& s, const MjcfOptions& o, double friction) {
@@ -93,11 +74,9 @@ std::string link_visual(const Eigen::Vector3d& to) {
 }
 
 std::string joint_limits(const JointModel& j, const MjcfOptions& o) {
-  const std::string solver = " solreflimit=\"" + solref(o) + "\" solimplimit=\"" +
-                             num(o.solimp[0]) + " " + num(o.solimp[1]) + " " + num(o.solimp[2]) +
-                             "\"";
   if (!std::isfinite(j.lower) || !std::isfinite(j.upper)) return " limited=\"false\"";
-  return " limited=\"true\" range=\"" + num(j.lower) + " " + num(j.upper) + "\"" + solver;
+  return " limited=\"true\" range=\"" + num(j.lower) + " " + num(j.upper) + "\" solreflimit=\"" +
+         solref(o) + "\" solimplimit=\"" + solimp(o) + "\"";
 }
 
 void write_leg(std::ostringstream& out, const LegModel& leg, const MjcfOptions& o,

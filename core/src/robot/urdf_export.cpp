@@ -2,25 +2,17 @@
 // the foot's sphere, the body's collision shapes; and the overlay with what URDF cannot say.
 #include <cmath>
 #include <filesystem>
-#include <iomanip>
 #include <sstream>
 
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/urdf_import.hpp"
+#include "xml_text.hpp"
 
 namespace gaitlab {
 namespace {
 
-// Every number with 17 significant digits: read back, it is the same double.
-std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(17) << v;
-  return s.str();
-}
-
-std::string triple(const Eigen::Vector3d& v) {
-  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
-}
+using xml::num;
+using xml::triple;
 
 std::string origin(const Eigen::Vector3d& xyz, const Eigen::Matrix3d& rotation) {
   return "<origin xyz=\"" + triple(xyz) + "\" rpy=\"" + triple(matrix_to_rpy(rotation)) + "\"/>";

@@ -3,7 +3,6 @@
 // reader would crash on.
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -20,11 +19,6 @@ namespace {
 namespace kit = gaitlab::testing;
 namespace fs = std::filesystem;
 
-std::string temp_path(const std::string& name) {
-  return (fs::temp_directory_path() / ("gaitlab_octo_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
-
 Heightfield from_octomap(const std::string& path, const std::string& extra = "") {
   auto module =
       kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-terrain-octomap.so");
@@ -32,7 +26,7 @@ Heightfield from_octomap(const std::string& path, const std::string& extra = "")
 }
 
 std::string error_of(const std::string& name, const std::string& bytes) {
-  const std::string path = temp_path(name);
+  const std::string path = test::temp_path("octo", name);
   std::ofstream(path, std::ios::binary) << bytes;
   std::string message;
   try {
@@ -71,7 +65,7 @@ octomap::OcTree room_with_table(double table_log_odds = 5.0) {
 }
 
 std::string write_tree(const octomap::OcTree& tree, const std::string& name, bool binary) {
-  const std::string path = temp_path(name);
+  const std::string path = test::temp_path("octo", name);
   if (binary) {
     EXPECT_TRUE(tree.writeBinaryConst(path));
   } else {

@@ -22,13 +22,8 @@ namespace {
 namespace kit = gaitlab::testing;
 namespace fs = std::filesystem;
 
-std::string temp_path(const std::string& name) {
-  return (fs::temp_directory_path() / ("gaitlab_cloud_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
-
 std::string write(const std::string& name, const std::string& bytes) {
-  const std::string p = temp_path(name);
+  const std::string p = test::temp_path("cloud", name);
   std::ofstream(p, std::ios::binary) << bytes;
   return p;
 }
@@ -240,7 +235,7 @@ using test::run_cli;
 
 TEST(TerrainPointcloud, TheHexapodStandsOnACloudTerrainWithEitherBackend) {
   for (const char* backend : {"physics.ode", "physics.bullet"}) {
-    const std::string dir = temp_path(std::string("stand_") + backend);
+    const std::string dir = test::temp_path("cloud", std::string("stand_") + backend);
     std::string log;
     ASSERT_EQ(run_cli("run " + test::source_path("configs/examples/stand_on_pointcloud.yaml") +
                           " --set physics.type=" + backend + " --set task.duration=2 --out " + dir,
