@@ -32,3 +32,16 @@ if(GAITLAB_WITH_PCL AND GAITLAB_WITH_OCTOMAP)
     GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}")
   add_dependencies(gaitlab_terrain_bench gaitlab_terrain_octomap)
 endif()
+
+# The whole pipeline profiled stage by stage on each backend, and the recording's rate.
+if(GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET AND GAITLAB_WITH_MUJOCO)
+  add_executable(gaitlab_pipeline_bench pipeline_bench.cpp)
+  target_link_libraries(gaitlab_pipeline_bench PRIVATE gaitlab_core gaitlab_warnings)
+  target_compile_definitions(gaitlab_pipeline_bench PRIVATE GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GAITLAB_CLI="$<TARGET_FILE:gaitlab>")
+  add_dependencies(gaitlab_pipeline_bench gaitlab gaitlab_terrain_flat gaitlab_physics_ode gaitlab_physics_bullet
+    gaitlab_physics_mujoco gaitlab_terrain_rough gaitlab_gait_ripple
+    gaitlab_controller_joint_servo gaitlab_analyser_trajectory gaitlab_analyser_slip
+    gaitlab_analyser_attitude gaitlab_analyser_stability gaitlab_analyser_tracking
+    gaitlab_analyser_reaction_torques)
+endif()

@@ -1,7 +1,9 @@
 // The robot model's kernels, all six legs of the reference hexapod per iteration: ns per
 // call, and each kernel's cost as a ratio to forward kinematics measured in the same run.
-// Each kernel twice: the chapter's analytic form (what a leg of its topology gets), and the
-// chain:: form any leg gets (Chain...), on the same legs and postures.
+// Each kernel twice: on the chapter's closed-form frames (what a leg of its topology gets),
+// and on the chain's frames any leg gets (Chain...), on the same legs and postures; the
+// chapter's Lagrange-Euler dynamics for reference; and a whole control step's kernels from
+// one set of frames, against the target of the performance work (<= 1 us for six legs).
 //   build/release/bin/gaitlab_kernel_bench
 #include <benchmark/benchmark.h>
 
@@ -18,6 +20,7 @@ namespace {
 
 using Eigen::Vector3d;
 using gaitlab::LegModel;
+namespace chain = gaitlab::chain;
 
 constexpr int kPostures = 1024;  // cycled through so no result can be folded at compile time
 
@@ -61,6 +64,14 @@ void run_all_legs(benchmark::State& state, Kernel kernel) {
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(robot.leg_count()));
 }
 
+void BM_Frames(benchmark::State& s) {
+  run_all_legs(
+      s, [](const LegModel& l, const Inputs& i, int k) { return gaitlab::leg_frames(l, i.q[k]); });
+}
+void BM_ChainFrames(benchmark::State& s) {
+  run_all_legs(s,
+               [](const LegModel& l, const Inputs& i, int k) { return chain::frames(l, i.q[k]); });
+}
 void BM_ForwardKinematics(benchmark::State& s) {
   run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
     return gaitlab::leg_forward_kinematics(l, i.q[k]);
@@ -101,7 +112,6 @@ void BM_InverseDynamics(benchmark::State& s) {
   });
 }
 
-namespace chain = gaitlab::chain;
 void BM_ChainForwardKinematics(benchmark::State& s) {
   run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
     return chain::forward_kinematics(l, i.q[k]);
@@ -122,26 +132,91 @@ void BM_ChainJacobianDot(benchmark::State& s) {
   });
 }
 void BM_ChainMassMatrix(benchmark::State& s) {
-  run_all_legs(
-      s, [](const LegModel& l, const Inputs& i, int k) { return chain::mass_matrix(l, i.q[k]); });
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return gaitlab::mass_matrix(l, chain::frames(l, i.q[k]));
+  });
 }
 void BM_ChainCoriolis(benchmark::State& s) {
   run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
-    return chain::coriolis_torque(l, i.q[k], i.qd[k]);
+    return gaitlab::bias_torque(l, chain::frames(l, i.q[k]), i.qd[k], Vector3d::Zero());
   });
 }
 void BM_ChainGravity(benchmark::State& s) {
   run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
-    return chain::gravity_torque(l, i.q[k], i.gravity);
+    return gaitlab::bias_torque(l, chain::frames(l, i.q[k]), gaitlab::LegVector::Zero(3),
+                                i.gravity);
   });
 }
 void BM_ChainInverseDynamics(benchmark::State& s) {
   run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
-    return chain::inverse_dynamics(l, i.q[k], i.qd[k], i.qdd[k], i.gravity, i.force[k]);
+    return gaitlab::inverse_dynamics(l, chain::frames(l, i.q[k]), i.qd[k], i.qdd[k], i.gravity,
+                                     i.force[k]);
+  });
+}
+
+// The chapter's Lagrange-Euler forms (eq. 37-48), the reference the kernels above are
+// tested against.
+namespace chapter = gaitlab::chapter;
+void BM_LagrangeEulerMassMatrix(benchmark::State& s) {
+  run_all_legs(
+      s, [](const LegModel& l, const Inputs& i, int k) { return chapter::mass_matrix(l, i.q[k]); });
+}
+void BM_LagrangeEulerCoriolis(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return chapter::coriolis_torque(l, i.q[k], i.qd[k]);
+  });
+}
+void BM_LagrangeEulerInverseDynamics(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return chapter::inverse_dynamics(l, i.q[k], i.qd[k], i.qdd[k], i.gravity, i.force[k]);
+  });
+}
+
+// Everything one control step needs of a leg, from one set of frames: J, J-dot, M and
+// H + G (a computed-torque law's terms), or the inverse dynamics directly.
+struct StepTerms {
+  gaitlab::LegJacobian j, jd;
+  gaitlab::LegMatrix m;
+  gaitlab::LegVector bias;
+};
+template <class Frames>
+StepTerms step_terms(const LegModel& l, const Inputs& i, int k, Frames frames_of) {
+  const gaitlab::LegFrames f = frames_of(l, i.q[k]);
+  gaitlab::LegDynamicsTerms d = gaitlab::dynamics_terms(l, f, i.qd[k], i.gravity);
+  return {gaitlab::jacobian(f), gaitlab::jacobian_dot(f, i.qd[k]), std::move(d.mass),
+          std::move(d.bias)};
+}
+void BM_ControlStep(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return step_terms(l, i, k, [](const LegModel& m, const gaitlab::LegVector& q) {
+      return gaitlab::leg_frames(m, q);
+    });
+  });
+}
+void BM_ChainControlStep(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return step_terms(l, i, k, [](const LegModel& m, const gaitlab::LegVector& q) {
+      return chain::frames(m, q);
+    });
+  });
+}
+void BM_ControlStepInverseDynamics(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    const gaitlab::LegFrames f = gaitlab::leg_frames(l, i.q[k]);
+    return std::make_pair(gaitlab::jacobian(f), gaitlab::inverse_dynamics(l, f, i.qd[k], i.qdd[k],
+                                                                          i.gravity, i.force[k]));
+  });
+}
+void BM_ChainControlStepInverseDynamics(benchmark::State& s) {
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    const gaitlab::LegFrames f = chain::frames(l, i.q[k]);
+    return std::make_pair(gaitlab::jacobian(f), gaitlab::inverse_dynamics(l, f, i.qd[k], i.qdd[k],
+                                                                          i.gravity, i.force[k]));
   });
 }
 
 BENCHMARK(BM_ForwardKinematics);
+BENCHMARK(BM_Frames);
 BENCHMARK(BM_InverseKinematics);
 BENCHMARK(BM_Jacobian);
 BENCHMARK(BM_JacobianDot);
@@ -150,6 +225,7 @@ BENCHMARK(BM_Coriolis);
 BENCHMARK(BM_Gravity);
 BENCHMARK(BM_InverseDynamics);
 BENCHMARK(BM_ChainForwardKinematics);
+BENCHMARK(BM_ChainFrames);
 BENCHMARK(BM_ChainInverseKinematics);
 BENCHMARK(BM_ChainJacobian);
 BENCHMARK(BM_ChainJacobianDot);
@@ -157,6 +233,13 @@ BENCHMARK(BM_ChainMassMatrix);
 BENCHMARK(BM_ChainCoriolis);
 BENCHMARK(BM_ChainGravity);
 BENCHMARK(BM_ChainInverseDynamics);
+BENCHMARK(BM_LagrangeEulerMassMatrix);
+BENCHMARK(BM_LagrangeEulerCoriolis);
+BENCHMARK(BM_LagrangeEulerInverseDynamics);
+BENCHMARK(BM_ControlStep);
+BENCHMARK(BM_ChainControlStep);
+BENCHMARK(BM_ControlStepInverseDynamics);
+BENCHMARK(BM_ChainControlStepInverseDynamics);
 
 // Prints the usual table, then ns per leg and the ratio of each kernel to forward
 // kinematics, the baseline measured in this same run.
@@ -186,6 +269,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
                   ns / base->second);
       if (chain && twin != ns_per_leg_.end()) std::printf(" %14.2f", ns / twin->second);
       std::printf("\n");
+    }
+    const auto step = ns_per_leg_.find("BM_ControlStep");
+    const auto chain_step = ns_per_leg_.find("BM_ChainControlStep");
+    if (step != ns_per_leg_.end() && chain_step != ns_per_leg_.end()) {
+      std::printf(
+          "\ncontrol step, six legs (frames, J, J-dot, M, H + G): %.0f ns (target <= 1000); "
+          "chain path %.0f ns = %.2f x the analytic (target <= 1.5)\n",
+          6 * step->second, 6 * chain_step->second, chain_step->second / step->second);
     }
   }
 

@@ -101,7 +101,7 @@ class ReactionTorques : public gaitlab::Analyser {
       // engine applies it: J at the foot centre misses r x F_R, 0.02 N m per joint in a
       // plain static stance (the feet push outward against friction).
       const gaitlab::LegVector model_torque =
-          gaitlab::inverse_dynamics(model, q, s.leg_qd(leg), s.leg_qdd(leg),
+          gaitlab::inverse_dynamics(model, frames, s.leg_qd(leg), s.leg_qdd(leg),
                                     gaitlab::gravity_in_leg_frame(model, R, gravity),
                                     Eigen::Vector3d::Zero()) +
           contact_term;

@@ -67,12 +67,26 @@ TEST(ChainKernels, EqualTheChaptersAnalyticKernelsOnTheReferenceHexapod) {
                   max_abs(chapter::forward_kinematics(leg, q3) - chain::forward_kinematics(leg, q)),
                   max_abs(chapter::jacobian(leg, q3) - chain::jacobian(leg, q)),
                   max_abs(chapter::jacobian_dot(leg, q3, qd3) - chain::jacobian_dot(leg, q, qd))});
-    worst_dynamics = std::max(
-        {worst_dynamics, max_abs(chapter::mass_matrix(leg, q3) - chain::mass_matrix(leg, q)),
-         max_abs(chapter::coriolis_torque(leg, q3, qd3) - chain::coriolis_torque(leg, q, qd)),
-         max_abs(chapter::gravity_torque(leg, q3, g) - chain::gravity_torque(leg, q, g)),
-         max_abs(chapter::inverse_dynamics(leg, q3, qd3, qdd3, g, f) -
-                 chain::inverse_dynamics(leg, q, qd, qdd, g, f))});
+    // The Newton-Euler and composite-body kernels on either set of frames (the chapter's
+    // closed forms, the chain's) against Lagrange-Euler; the frame-based Jacobians too.
+    const LegVector zero = LegVector::Zero(3);
+    for (const LegFrames* frames : {&a, &b}) {
+      worst_kinematics =
+          std::max({worst_kinematics, max_abs(chapter::jacobian(leg, q3) - jacobian(*frames)),
+                    max_abs(chapter::jacobian_dot(leg, q3, qd3) - jacobian_dot(*frames, qd))});
+      worst_dynamics = std::max(
+          {worst_dynamics, max_abs(chapter::mass_matrix(leg, q3) - mass_matrix(leg, *frames)),
+           max_abs(chapter::coriolis_torque(leg, q3, qd3) + chapter::gravity_torque(leg, q3, g) -
+                   bias_torque(leg, *frames, qd, g)),
+           max_abs(chapter::gravity_torque(leg, q3, g) - bias_torque(leg, *frames, zero, g)),
+           max_abs(chapter::inverse_dynamics(leg, q3, qd3, qdd3, g, f) -
+                   inverse_dynamics(leg, *frames, qd, qdd, g, f))});
+      const LegDynamicsTerms terms = dynamics_terms(leg, *frames, qd, g);
+      worst_dynamics =
+          std::max({worst_dynamics, max_abs(chapter::mass_matrix(leg, q3) - terms.mass),
+                    max_abs(chapter::coriolis_torque(leg, q3, qd3) +
+                            chapter::gravity_torque(leg, q3, g) - terms.bias)});
+    }
   }
   EXPECT_LT(worst_kinematics, 1e-12) << "m, rad, m/s";
   EXPECT_LT(worst_dynamics, 1e-12) << "kg m^2, N m";

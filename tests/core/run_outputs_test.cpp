@@ -4,13 +4,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "file_checks.hpp"
 #include "gaitlab/analysis/butterworth.hpp"
+#include "gaitlab/config/format.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "test_util.hpp"
@@ -134,6 +137,91 @@ TEST(RunOutputs, ARunKilledAtAnyMomentLeavesOnlyCompleteFiles) {
   const std::string config = write_walk(folder, 4);
   // Every kill lands inside its run, after one file and before the last.
   EXPECT_EQ(test::kill_at_moments({"run", config}, folder, 6, "plots/gait.png"), 6);
+}
+
+// The time series goes to disk as it is recorded: rows are formatted into an unnamed file
+// (nothing is named in the folder until the CSV is whole), only the kept channels stay in
+// memory, and the columns appended at the end land on their own rows, across the scratch
+// file's read-back chunks; without appended columns the rows go to the CSV directly.
+TEST(RunOutputs, TheTimeSeriesStreamsItsRowsAndAppendsColumnsAtTheEnd) {
+  const fs::path folder = test::fresh_temp_folder("outputs_stream");
+  const fs::path csv = folder / "timeseries.csv";
+  TimeSeries series(csv.string());
+  const int time = series.declare("time", "s");
+  const int a = series.declare("a", "N");
+  const int b = series.declare("b, with a comma", "m");
+  series.keep(static_cast<std::size_t>(a));
+  series.announce_appended({"minus_a"}, {"N"});
+  constexpr int kRows = 60000;  // about 3 MB of rows: several flushes and read-back chunks
+  std::string expected_rows;
+  std::vector<double> extra;
+  for (int r = 0; r < kRows; ++r) {
+    const double va = std::sin(0.001 * r) * 1e3, vb = 1.0 / (r + 3);
+    series.set(time, r * 0.001);
+    series.set(a, va);
+    series.set(b, vb);
+    series.commit_row();
+    extra.push_back(-va);
+    expected_rows += format_number(r * 0.001) + "," + format_number(va) + "," + format_number(vb) +
+                     "," + format_number(-va) + "\n";
+  }
+  EXPECT_EQ(series.rows(), static_cast<std::size_t>(kRows));
+  EXPECT_EQ(series.column(static_cast<std::size_t>(a)).size(), static_cast<std::size_t>(kRows));
+  EXPECT_THROW(series.column(static_cast<std::size_t>(b)), std::logic_error);  // not kept
+  EXPECT_TRUE(fs::is_empty(folder)) << "rows are on disk but nothing is named yet";
+  series.release(static_cast<std::size_t>(a));
+  series.write_csv({extra});
+  std::ifstream in(csv);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string header = "time[s],a[N],b, with a comma[m],minus_a[N]\n";
+  ASSERT_EQ(text.substr(0, header.size()), header);
+  EXPECT_TRUE(text.substr(header.size()) == expected_rows) << "the rows differ";
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
+}
+
+TEST(RunOutputs, WithoutAppendedColumnsTheRowsGoStraightToTheCsv) {
+  const fs::path folder = test::fresh_temp_folder("outputs_direct");
+  TimeSeries series((folder / "timeseries.csv").string());
+  const int x = series.declare("x", "m");
+  std::string expected = "x[m]\n";
+  for (int r = 0; r < 200000; ++r) {
+    series.set(x, r / 7.0);
+    series.commit_row();
+    expected += format_number(r / 7.0) + "\n";
+  }
+  EXPECT_TRUE(fs::is_empty(folder));
+  EXPECT_THROW(series.write_csv({std::vector<double>(200000)}), std::invalid_argument);
+  series.write_csv({});
+  std::ifstream in(folder / "timeseries.csv");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(text == expected);
+}
+
+// A profiled run times every stage of its loop once per step (the planner, the controller
+// and the recording at their rates), and the stages fit inside the loop's time.
+TEST(RunOutputs, AProfiledRunTimesEveryStage) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
+  const fs::path folder = test::fresh_temp_folder("outputs_profile");
+  const auto c = load_pipeline_config(write_walk(folder, 1), {}, default_plugin_folders());
+  RunProfile profile;
+  const RunResult r = run_pipeline(c, {(folder / "run").string(), {}, &profile});
+  ASSERT_TRUE(r.completed) << r.error;
+  EXPECT_EQ(profile.steps, 1001u);
+  for (const char* stage : {"physics read", "divergence check", "planner", "physics apply",
+                            "analyser.trajectory (analysers[0])", "analyser.slip (analysers[1])",
+                            "analyser.reaction_torques (analysers[2])"}) {
+    const StageTiming* s = profile.find(stage);
+    ASSERT_NE(s, nullptr) << stage;
+    EXPECT_EQ(s->calls, 1001u) << stage;
+    EXPECT_TRUE(s->in_loop) << stage;
+  }
+  EXPECT_EQ(profile.find("physics step")->calls, 1000u);  // none after the last step
+  EXPECT_EQ(profile.find("recording")->calls, 101u);      // 100 Hz of 1 kHz steps
+  ASSERT_NE(profile.find("write timeseries.csv"), nullptr);
+  EXPECT_FALSE(profile.find("build run")->in_loop);
+  EXPECT_GT(profile.loop_seconds_of("physics "), 0.0);
+  EXPECT_LE(profile.loop_seconds_of(""), profile.loop_seconds);
+  EXPECT_NE(profile.table().find("analyser.slip (analysers[1])"), std::string::npos);
 }
 
 }  // namespace

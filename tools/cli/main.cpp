@@ -168,6 +168,9 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "run folder (default: a new folder under output.folder)");
   bool no_plots = false;
   run->add_flag("--no-plots", no_plots, "skip plots/*.png (tools/plot_run.py, matplotlib)");
+  bool profile_run = false;
+  run->add_flag("--profile", profile_run,
+                "print where the run's time went, stage by stage, to stderr");
 
   gaitlab::cli::StudyOptions study_options;
   auto* study = app.add_subcommand(
@@ -272,8 +275,11 @@ int main(int argc, char** argv) {
       std::cout << gaitlab::to_yaml_text(config.resolved);
       return 0;
     }
-    const auto result = gaitlab::run_pipeline(config, {out_dir, progress_line()});
+    gaitlab::RunProfile profile;
+    const auto result =
+        gaitlab::run_pipeline(config, {out_dir, progress_line(), profile_run ? &profile : nullptr});
     clear_progress_line();
+    if (profile_run) std::cerr << profile.table();
     if (!no_plots) gaitlab::cli::run_plot_script("plot_run.py", result.folder);
     std::cout << result.folder << "\n";
     return result.completed ? 0 : 1;

@@ -1,6 +1,9 @@
 #include "gaitlab/pipeline/divergence.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <string_view>
+#include <utility>
 
 #include "gaitlab/config/format.hpp"
 
@@ -11,16 +14,17 @@ bool bad(double v, double limit) {
   return !std::isfinite(v) || std::abs(v) > limit;
 }
 
-std::optional<std::string> check(const std::string& name, const Eigen::Vector3d& v, double limit) {
+std::optional<std::string> check(std::string_view name, const Eigen::Vector3d& v, double limit) {
   static constexpr const char* kAxes[3] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
-    if (bad(v[i], limit)) return name + "." + kAxes[i] + " = " + format_number(v[i]);
+    if (bad(v[i], limit)) return std::string(name) + "." + kAxes[i] + " = " + format_number(v[i]);
   }
   return std::nullopt;
 }
 
 }  // namespace
 
+// Checked every step, so the names are put together only for the quantity that fails.
 std::optional<std::string> find_divergence(const RobotModel& robot, const RobotState& state,
                                            const DivergenceLimits& limits) {
   if (auto d = check("body position", state.body.position, limits.position)) return d;
@@ -31,18 +35,25 @@ std::optional<std::string> find_divergence(const RobotModel& robot, const RobotS
     return d;
   }
   for (Eigen::Index j = 0; j < state.q.size(); ++j) {
-    const std::string joint = "joint " + robot.joint(static_cast<std::size_t>(j)).name;
-    if (bad(state.q[j], 1e6)) return joint + " angle = " + format_number(state.q[j]);
-    if (bad(state.qd[j], limits.joint_rate)) return joint + " rate = " + format_number(state.qd[j]);
+    const auto joint = [&] { return "joint " + robot.joint(static_cast<std::size_t>(j)).name; };
+    if (bad(state.q[j], 1e6)) return joint() + " angle = " + format_number(state.q[j]);
+    if (bad(state.qd[j], limits.joint_rate)) {
+      return joint() + " rate = " + format_number(state.qd[j]);
+    }
     if (bad(state.torque[j], limits.torque)) {
-      return joint + " torque = " + format_number(state.torque[j]);
+      return joint() + " torque = " + format_number(state.torque[j]);
     }
   }
   for (std::size_t f = 0; f < state.feet.size(); ++f) {
-    const std::string foot = robot.leg(f).name + " foot";
-    if (auto d = check(foot + " normal force", state.feet[f].normal_force, limits.force)) return d;
-    if (auto d = check(foot + " friction force", state.feet[f].friction_force, limits.force))
-      return d;
+    const FootContact& foot = state.feet[f];
+    for (const auto& [what, force] : {std::pair{" foot normal force", &foot.normal_force},
+                                      std::pair{" foot friction force", &foot.friction_force}}) {
+      if (std::all_of(force->data(), force->data() + 3,
+                      [&](double v) { return !bad(v, limits.force); })) {
+        continue;
+      }
+      return check(robot.leg(f).name + what, *force, limits.force);
+    }
   }
   return std::nullopt;
 }

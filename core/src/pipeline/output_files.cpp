@@ -172,72 +172,204 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   file.publish();
 }
 
+namespace {
+
+// An unnamed file for reading back in `folder` (O_TMPFILE; else a name unlinked at once).
+int open_scratch(const std::string& folder, const std::string& for_file) {
+  int fd = ::open(folder.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+  if (fd < 0 && (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL)) {
+    const std::string name = (fs::path(folder) / hidden_name(for_file, ".rows")).string();
+    fd = ::open(name.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+    if (fd >= 0) ::unlink(name.c_str());
+  }
+  if (fd < 0) throw file_error(for_file, "cannot be written (scratch file for its rows)");
+  return fd;
+}
+
+void write_all(int fd, std::string_view content, const std::string& path) {
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw file_error(path, "write failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+constexpr std::size_t kFlushBytes = std::size_t{1} << 20;
+
+}  // namespace
+
+TimeSeries::TimeSeries(std::string csv_path) : csv_path_(std::move(csv_path)) {}
+
+TimeSeries::~TimeSeries() {
+  if (scratch_fd_ >= 0) ::close(scratch_fd_);
+}
+
 int TimeSeries::declare(const std::string& name, const std::string& unit) {
-  if (!data_.empty()) throw std::logic_error("channel '" + name + "' declared after the first row");
+  if (rows_ > 0) throw std::logic_error("channel '" + name + "' declared after the first row");
   for (const std::string& n : names_) {
     if (n == name) throw std::invalid_argument("channel '" + name + "' is declared twice");
   }
   names_.push_back(name);
   units_.push_back(unit);
   row_.push_back(0.0);
+  kept_index_.push_back(-1);
   return static_cast<int>(names_.size() - 1);
 }
 
-void TimeSeries::commit_row() {
-  data_.insert(data_.end(), row_.begin(), row_.end());
+void TimeSeries::keep(std::size_t channel) {
+  if (rows_ > 0) throw std::logic_error("channel kept after the first row");
+  if (kept_index_.at(channel) >= 0) return;
+  kept_index_[channel] = static_cast<int>(kept_.size());
+  kept_.emplace_back();
 }
 
-std::vector<double> TimeSeries::column(std::size_t channel) const {
-  const std::size_t n = names_.size();
-  std::vector<double> out;
-  out.reserve(rows());
-  for (std::size_t r = 0; r < rows(); ++r) out.push_back(data_[r * n + channel]);
-  return out;
-}
-
-void TimeSeries::append_columns(const std::vector<std::string>& names,
-                                const std::vector<std::string>& units,
-                                const std::vector<std::vector<double>>& columns) {
+void TimeSeries::announce_appended(std::vector<std::string> names, std::vector<std::string> units) {
+  if (rows_ > 0) throw std::logic_error("appended columns announced after the first row");
   for (std::size_t k = 0; k < names.size(); ++k) {
-    if (columns.at(k).size() != rows())
-      throw std::invalid_argument("channel '" + names[k] + "': wrong length");
     if (std::find(names_.begin(), names_.end(), names[k]) != names_.end() ||
         std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(k), names[k]) !=
             names.begin() + static_cast<std::ptrdiff_t>(k)) {
       throw std::invalid_argument("channel '" + names[k] + "' is declared twice");
     }
   }
-  // The rows are interleaved: rebuild them once for all the new columns.
-  const std::size_t n = names_.size();
-  std::vector<double> data;
-  data.reserve(data_.size() + rows() * names.size());
-  for (std::size_t r = 0; r < rows(); ++r) {
-    data.insert(data.end(), data_.begin() + static_cast<std::ptrdiff_t>(r * n),
-                data_.begin() + static_cast<std::ptrdiff_t>((r + 1) * n));
-    for (const std::vector<double>& column : columns) data.push_back(column[r]);
-  }
-  data_ = std::move(data);
-  names_.insert(names_.end(), names.begin(), names.end());
-  units_.insert(units_.end(), units.begin(), units.end());
-  row_.resize(names_.size(), 0.0);
+  appended_names_ = std::move(names);
+  appended_units_ = std::move(units);
 }
 
-std::string TimeSeries::to_csv() const {
+std::string TimeSeries::header() const {
   std::string out;
-  for (std::size_t c = 0; c < names_.size(); ++c) {
+  const std::size_t own = names_.size();
+  for (std::size_t c = 0; c < own + appended_names_.size(); ++c) {
     if (c > 0) out += ',';
-    out += names_[c] + "[" + units_[c] + "]";
+    out += c < own ? names_[c] : appended_names_[c - own];
+    out += '[';
+    out += c < own ? units_[c] : appended_units_.at(c - own);
+    out += ']';
   }
-  out += '\n';
-  const std::size_t n = names_.size();
-  for (std::size_t r = 0; n > 0 && r < data_.size() / n; ++r) {
-    for (std::size_t c = 0; c < n; ++c) {
-      if (c > 0) out += ',';
-      out += format_number(data_[r * n + c]);
+  return out + '\n';
+}
+
+void TimeSeries::open_output() {
+  if (file_ || scratch_fd_ >= 0) return;
+  if (appended_names_.empty()) {
+    file_ = std::make_unique<UnnamedFile>(csv_path_);
+    file_->write(header());
+    return;
+  }
+  fs::path folder = fs::path(csv_path_).parent_path();
+  if (folder.empty()) folder = ".";
+  scratch_fd_ = open_scratch(folder.string(), csv_path_);
+}
+
+void TimeSeries::commit_row() {
+  for (std::size_t c = 0; c < row_.size(); ++c) {
+    if (kept_index_[c] >= 0) kept_[static_cast<std::size_t>(kept_index_[c])].push_back(row_[c]);
+  }
+  ++rows_;
+  if (csv_path_.empty()) return;
+  for (std::size_t c = 0; c < row_.size(); ++c) {
+    if (c > 0) pending_ += ',';
+    append_number(pending_, row_[c]);
+  }
+  pending_ += '\n';
+  if (pending_.size() >= kFlushBytes) flush_rows();
+}
+
+void TimeSeries::flush_rows() {
+  open_output();
+  if (pending_.empty()) return;
+  if (file_) {
+    file_->write(pending_);
+  } else {
+    write_all(scratch_fd_, pending_, csv_path_);
+  }
+  pending_.clear();
+}
+
+const std::vector<double>& TimeSeries::column(std::size_t channel) const {
+  const int k = kept_index_.at(channel);
+  if (k < 0) throw std::logic_error("channel '" + names_[channel] + "' is not kept in memory");
+  const auto& values = kept_[static_cast<std::size_t>(k)];
+  if (values.size() != rows_) throw std::logic_error("channel '" + names_[channel] + "' released");
+  return values;
+}
+
+void TimeSeries::release(std::size_t channel) {
+  const int k = kept_index_.at(channel);
+  if (k >= 0) std::vector<double>().swap(kept_[static_cast<std::size_t>(k)]);
+}
+
+void TimeSeries::write_csv(const std::vector<std::vector<double>>& appended) {
+  if (appended.size() != appended_names_.size()) {
+    throw std::invalid_argument(std::to_string(appended.size()) + " columns appended where " +
+                                std::to_string(appended_names_.size()) + " were announced");
+  }
+  for (std::size_t k = 0; k < appended.size(); ++k) {
+    if (appended[k].size() != rows_)
+      throw std::invalid_argument("channel '" + appended_names_[k] + "': wrong length");
+  }
+  flush_rows();
+  if (file_) {
+    file_->publish();
+    file_.reset();
+    return;
+  }
+  // The rows back from the scratch file, each line with its appended cells.
+  UnnamedFile file(csv_path_);
+  std::string out = header();
+  std::vector<char> chunk(kFlushBytes);
+  std::string partial;  // a line cut by the chunk's end
+  std::size_t row = 0;
+  off_t offset = 0;
+  const auto emit_line = [&](std::string_view line) {
+    if (row >= rows_) throw std::runtime_error(csv_path_ + ": more rows read back than written");
+    out.append(line);
+    for (const std::vector<double>& column : appended) {
+      out += ',';
+      append_number(out, column[row]);
     }
     out += '\n';
+    ++row;
+  };
+  while (true) {
+    const ssize_t n = ::pread(scratch_fd_, chunk.data(), chunk.size(), offset);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw file_error(csv_path_, "cannot read back its rows");
+    }
+    if (n == 0) break;
+    offset += n;
+    std::string_view data(chunk.data(), static_cast<std::size_t>(n));
+    while (!data.empty()) {
+      const std::size_t end = data.find('\n');
+      if (end == std::string_view::npos) {
+        partial.append(data);
+        break;
+      }
+      if (partial.empty()) {
+        emit_line(data.substr(0, end));
+      } else {
+        partial.append(data.substr(0, end));
+        emit_line(partial);
+        partial.clear();
+      }
+      data.remove_prefix(end + 1);
+    }
+    if (out.size() >= kFlushBytes) {
+      file.write(out);
+      out.clear();
+    }
   }
-  return out;
+  if (row != rows_) {
+    throw std::runtime_error(csv_path_ + ": read back " + std::to_string(row) + " rows of " +
+                             std::to_string(rows_));
+  }
+  file.write(out);
+  file.publish();
 }
 
 std::string csv_cell(const std::string& s) {

@@ -8,21 +8,27 @@
 #include "gaitlab/pipeline/output_files.hpp"
 #include "run_writer.hpp"
 #include "simulation.hpp"
+#include "stage_clock.hpp"
 
 namespace gaitlab {
 namespace fs = std::filesystem;
 
 RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) {
+  StageClock stage_clock(options.profile);
   // Built before the folder is claimed: a plugin that cannot be set up leaves no folder.
-  const std::unique_ptr<BuiltRun> run = build_run(config);
+  const std::unique_ptr<BuiltRun> run = [&] {
+    const auto timing = stage_clock.time(stage_clock.stage("build run", false));
+    return build_run(config);
+  }();
   const ResultFolder claimed(options.out_dir, config.output.folder,
                              fs::path(config.file).stem().string());
   RunResult result;
   result.folder = claimed.path();
   write_file_atomically((fs::path(result.folder) / "config.resolved.yaml").string(),
                         to_yaml_text(config.resolved));
-  RunRecord record = simulate(*run, options.progress);
-  write_run_folder(result.folder, *run, record);
+  RunRecord record((fs::path(result.folder) / "timeseries.csv").string());
+  simulate(*run, record, options.progress, options.profile);
+  write_run_folder(result.folder, *run, record, stage_clock);
   result.completed = record.error.empty();
   result.error = record.error;
   if (result.completed) {

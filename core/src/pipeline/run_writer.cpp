@@ -94,15 +94,25 @@ nlohmann::json summary_json(const BuiltRun& run, const RunRecord& record) {
 
 }  // namespace
 
-void write_run_folder(const std::string& folder, const BuiltRun& run, RunRecord& record) {
+void write_run_folder(const std::string& folder, const BuiltRun& run, RunRecord& record,
+                      StageClock& stage_clock) {
   const PipelineConfig& config = run.config;
   const fs::path dir(folder);
-  // Validation checked the filters against the declared channels; these are those.
-  const auto matches = match_filter_channels(config.filters, record.series.names());
-  add_filtered_channels(config.filters, matches,
-                        1.0 / (static_cast<double>(run.clock.record_every) * run.clock.dt),
-                        record.series);
-  write_file_atomically((dir / "timeseries.csv").string(), record.series.to_csv());
+  std::vector<std::vector<double>> filtered;
+  // Announced before the first row; a run whose analysers failed to prepare has none.
+  if (!record.series.appended_names().empty()) {
+    const auto timing = stage_clock.time(stage_clock.stage("filters", false));
+    // Validation checked the filters against the declared channels; these are those.
+    const auto matches = match_filter_channels(config.filters, record.series.names());
+    filtered = filter_channels(config.filters, matches,
+                               1.0 / (static_cast<double>(run.clock.record_every) * run.clock.dt),
+                               record.series);
+  }
+  {
+    const auto timing = stage_clock.time(stage_clock.stage("write timeseries.csv", false));
+    record.series.write_csv(filtered);
+  }
+  const auto timing = stage_clock.time(stage_clock.stage("write events.csv, summary.json", false));
   write_file_atomically((dir / "events.csv").string(), events_to_csv(record.events));
   // summary.json last: its presence says the run folder is complete.
   write_file_atomically((dir / "summary.json").string(), summary_json(run, record).dump(2) + "\n");

@@ -6,9 +6,11 @@
 
 #include "built_run.hpp"
 #include "simulation.hpp"
+#include "stage_clock.hpp"
 
 namespace gaitlab {
 
-void write_run_folder(const std::string& folder, const BuiltRun& run, RunRecord& record);
+void write_run_folder(const std::string& folder, const BuiltRun& run, RunRecord& record,
+                      StageClock& stage_clock);
 
 }  // namespace gaitlab

@@ -6,8 +6,11 @@
 #include <stdexcept>
 
 #include "gaitlab/config/format.hpp"
+#include "gaitlab/pipeline/channel_filters.hpp"
+#include "gaitlab/pipeline/divergence.hpp"
 #include "gaitlab/pipeline/fall.hpp"
 #include "gaitlab/pipeline/recorded_channels.hpp"
+#include "stage_clock.hpp"
 #include "stepper.hpp"
 
 namespace gaitlab {
@@ -108,16 +111,38 @@ void record_failure(RunRecord& record, const StageConfig* stage, std::size_t ste
 
 }  // namespace
 
-RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
+// The loop's stages in the profile, registered in the order a step meets them.
+struct LoopStages {
+  LoopStages(StageClock& clock, const PipelineConfig& config, bool physics) {
+    if (physics) read = clock.stage("physics read", true);
+    if (physics) divergence = clock.stage("divergence check", true);
+    if (physics) fall = clock.stage("fall check", true);
+    planner = clock.stage("planner", true);
+    controller = clock.stage(config.controller ? config.controller->type : "position servo", true);
+    if (physics) apply = clock.stage("physics apply", true);
+    for (const StageConfig& a : config.analysers) {
+      analysers.push_back(clock.stage(a.type + " (" + a.slot + ")", true));
+    }
+    recording = clock.stage("recording", true);
+    if (physics) step = clock.stage("physics step", true);
+  }
+  std::size_t read = 0, divergence = 0, fall = 0, planner = 0, controller = 0, apply = 0,
+              recording = 0, step = 0;
+  std::vector<std::size_t> analysers;
+};
+
+void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress,
+              RunProfile* profile) {
   const auto wall_start = std::chrono::steady_clock::now();
+  StageClock stage_clock(profile);
   const PipelineConfig& config = run.config;
   const RobotModel& robot = *run.robot;
   const RunClock& clock = run.clock;
   const std::unique_ptr<Stepper> stepper = make_stepper(run);
   // What the stepper throws is the backend's; a kinematic stepper throws nothing.
   const StageConfig* physics_stage = config.physics ? &*config.physics : nullptr;
+  const LoopStages timed(stage_clock, config, stepper->sensed());
 
-  RunRecord record;
   RunSink sink(record.series, config.analysers);
   const CoreChannelRecorder core_channels(robot, stepper->sensed(), record.series);
   const AnalysisContext context{robot, config.task.waypoints, run.terrain};
@@ -140,11 +165,25 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
         sink.end_prepare();
       });
     }
+    // What the filters read at the end stays in memory; the rest goes to the file only.
+    const auto filtered = match_filter_channels(config.filters, record.series.names());
+    for (const auto& channels : filtered) {
+      for (const std::size_t c : channels) record.series.keep(c);
+    }
+    ChannelNames appended = filtered_channel_names(config.filters, filtered, record.series);
+    record.series.announce_appended(std::move(appended.names), std::move(appended.units));
     for (; step <= clock.steps; ++step) {
       // The clock is the step count: no rounding accumulates in the time column.
       const double t = clock.time(step);
       std::optional<std::string> diverged;
-      guarded(physics_stage, [&] { diverged = stepper->sense(state); });
+      if (stepper->sensed()) {
+        {
+          const auto timing = stage_clock.time(timed.read);
+          guarded(physics_stage, [&] { stepper->sense(state); });
+        }
+        const auto timing = stage_clock.time(timed.divergence);
+        diverged = find_divergence(robot, state);
+      }
       state.time = t;
       if (diverged) {
         record.error = "the simulation diverged at step " + std::to_string(step) +
@@ -153,6 +192,7 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
         break;
       }
       if (stepper->sensed() && !record.fell) {
+        const auto timing = stage_clock.time(timed.fall);
         if (const auto fall = find_fall(robot, state, run.terrain)) {
           record.fell = true;
           sink.raise({t, "fell", "", fall->what});
@@ -160,6 +200,7 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
       }
       const bool control = step % clock.control_every == 0;
       if (control) {
+        const auto timing = stage_clock.time(timed.planner);
         try {
           run.planner->plan(t, step == 0 ? 0.0 : t - last_plan_time,
                             stepper->sensed() ? &state : nullptr, plan);
@@ -173,24 +214,33 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
       }
       stepper->follow(plan, state);
       if (control) {
-        if (run.controller) {
-          guarded(&*config.controller,
-                  [&] { run.controller->compute(state, plan.targets, command); });
-        } else {
-          command.mode = JointCommand::Mode::PositionServo;
-          command.target_position = plan.targets.q;
-          command.target_velocity = plan.targets.qd;
+        {
+          const auto timing = stage_clock.time(timed.controller);
+          if (run.controller) {
+            guarded(&*config.controller,
+                    [&] { run.controller->compute(state, plan.targets, command); });
+          } else {
+            command.mode = JointCommand::Mode::PositionServo;
+            command.target_position = plan.targets.q;
+            command.target_velocity = plan.targets.qd;
+          }
         }
+        const auto timing = stage_clock.time(timed.apply);
         guarded(physics_stage, [&] { stepper->actuate(command); });
       }
       const StepView view{state, plan.targets, command, step, plan.phases, plan.arrived};
       for (std::size_t i = 0; i < run.analysers.size(); ++i) {
+        const auto timing = stage_clock.time(timed.analysers[i]);
         guarded(&config.analysers[i], [&] { run.analysers[i]->observe(view, sink); });
       }
-      if (step % clock.record_every == 0) core_channels.record(record.series, state, plan);
+      if (step % clock.record_every == 0) {
+        const auto timing = stage_clock.time(timed.recording);
+        core_channels.record(record.series, state, plan);
+      }
       if (plan.arrived && stop_at_arrival) break;
       if (step < clock.steps) {
         std::optional<std::string> engine_diverged;
+        const auto timing = stage_clock.time(timed.step);
         guarded(physics_stage, [&] {
           try {
             stepper->advance();
@@ -225,6 +275,12 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
     }
   }
   record.last_step = std::min(step, clock.steps);
+  if (profile != nullptr) {
+    profile->steps = record.last_step + 1;
+    profile->loop_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  }
+  const auto finishing = stage_clock.time(stage_clock.stage("analysers finish", false));
   record.arrived = plan.arrived;
   record.distance_to_goal = plan.distance_to_goal;
 
@@ -256,7 +312,6 @@ RunRecord simulate(BuiltRun& run, const ProgressCallback& progress) {
                    [](const Event& a, const Event& b) { return a.time < b.time; });
   record.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return record;
 }
 
 }  // namespace gaitlab

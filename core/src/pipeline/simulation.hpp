@@ -10,6 +10,7 @@
 #include "built_run.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/pipeline/run.hpp"
+#include "gaitlab/pipeline/run_profile.hpp"
 
 namespace gaitlab {
 
@@ -22,8 +23,9 @@ struct PluginFailure {
   std::string message;
 };
 
-// What a run leaves, before it is written.
+// What a run leaves, before it is written. Its rows are on their way to `csv_path` already.
 struct RunRecord {
+  explicit RunRecord(std::string csv_path) : series(std::move(csv_path)) {}
   TimeSeries series;
   std::vector<Event> events;  // in time order
   // Per analyser its section of summary.json; absent for one that failed.
@@ -39,7 +41,8 @@ struct RunRecord {
 };
 
 // Runs the loop. Never throws for what a plugin does: a failure ends the run like a
-// divergence, with what was recorded until then kept.
-RunRecord simulate(BuiltRun& run, const ProgressCallback& progress);
+// divergence, with what was recorded until then kept. With a profile, times every stage.
+void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress,
+              RunProfile* profile);
 
 }  // namespace gaitlab

@@ -1,33 +1,26 @@
 #include "stepper.hpp"
 
-#include "gaitlab/pipeline/divergence.hpp"
-
 namespace gaitlab {
 namespace {
 
 class PhysicsStepper final : public Stepper {
  public:
-  PhysicsStepper(PhysicsBackend& physics, const RobotModel& robot)
-      : physics_(physics), robot_(robot) {}
+  explicit PhysicsStepper(PhysicsBackend& physics) : physics_(physics) {}
   bool sensed() const override { return true; }
-  std::optional<std::string> sense(RobotState& state) override {
-    physics_.read(state);
-    return find_divergence(robot_, state);
-  }
+  void sense(RobotState& state) override { physics_.read(state); }
   void follow(const MotionPlan&, RobotState&) override {}
   void actuate(const JointCommand& command) override { physics_.apply(command); }
   void advance() override { physics_.step(); }
 
  private:
   PhysicsBackend& physics_;
-  const RobotModel& robot_;
 };
 
 // Kinematics only: the robot is where the plan puts it, its feet down unless they swing.
 class KinematicStepper final : public Stepper {
  public:
   bool sensed() const override { return false; }
-  std::optional<std::string> sense(RobotState&) override { return std::nullopt; }
+  void sense(RobotState&) override {}
   void follow(const MotionPlan& plan, RobotState& state) override {
     state.body.position = plan.body_position;
     state.body.orientation = Eigen::AngleAxisd(plan.body_yaw, Eigen::Vector3d::UnitZ());
@@ -46,7 +39,7 @@ class KinematicStepper final : public Stepper {
 }  // namespace
 
 std::unique_ptr<Stepper> make_stepper(BuiltRun& run) {
-  if (run.physics) return std::make_unique<PhysicsStepper>(*run.physics, *run.robot);
+  if (run.physics) return std::make_unique<PhysicsStepper>(*run.physics);
   return std::make_unique<KinematicStepper>();
 }
 

@@ -4,8 +4,6 @@
 #pragma once
 
 #include <memory>
-#include <optional>
-#include <string>
 
 #include "built_run.hpp"
 
@@ -16,8 +14,8 @@ class Stepper {
   virtual ~Stepper() = default;
   // Whether the state is measured (the planner, the checks and the channels see it).
   virtual bool sensed() const = 0;
-  // Before planning: the state at this step. Returns what diverged, if the world has.
-  virtual std::optional<std::string> sense(RobotState& state) = 0;
+  // Before planning: the state at this step (a sensed world's; the loop checks it).
+  virtual void sense(RobotState& state) = 0;
   // After planning: where the plan puts the robot, for a world that is not simulated.
   virtual void follow(const MotionPlan& plan, RobotState& state) = 0;
   virtual void actuate(const JointCommand& command) = 0;

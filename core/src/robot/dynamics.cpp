@@ -100,11 +100,23 @@ Eigen::Vector3d gravity_from(const LegModel& leg, const LinkJacobians& lj,
 
 // ---- any chain: CRBA and RNEA in the leg frame ----------------------------------------------
 
+// Each link's rotational inertia about its centre of mass, turned into the leg frame: what
+// both passes below need, computed once when a step needs both.
+using LinkInertias = std::array<Eigen::Matrix3d, kMaxLegJoints>;
+LinkInertias link_inertias(const LegModel& leg, const LegFrames& f) {
+  LinkInertias out;
+  for (int i = 0; i < f.count; ++i) {
+    out[i] = f.link_rotation[i] * leg.joints[static_cast<std::size_t>(i)].link.inertia *
+             f.link_rotation[i].transpose();
+  }
+  return out;
+}
+
 // The recursive Newton-Euler pass: the joint torques that give accelerations qdd at rates qd
 // under gravity g (leg frame), with no foot force. Gravity enters as the base accelerating
 // upward at -g.
-LegVector rnea(const LegModel& leg, const LegFrames& f, const LegVector& qd, const LegVector& qdd,
-               const Eigen::Vector3d& gravity) {
+LegVector rnea(const LegModel& leg, const LegFrames& f, const LinkInertias& inertias,
+               const LegVector& qd, const LegVector& qdd, const Eigen::Vector3d& gravity) {
   const int n = f.count;
   std::array<Eigen::Vector3d, kMaxLegJoints> omega, alpha, a_com;
   Eigen::Vector3d w = Eigen::Vector3d::Zero(), wd = Eigen::Vector3d::Zero();
@@ -126,8 +138,7 @@ LegVector rnea(const LegModel& leg, const LegFrames& f, const LegVector& qd, con
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
   for (int i = n - 1; i >= 0; --i) {
     const Inertial& link = leg.joints[static_cast<std::size_t>(i)].link;
-    const Eigen::Matrix3d inertia =
-        f.link_rotation[i] * link.inertia * f.link_rotation[i].transpose();
+    const Eigen::Matrix3d& inertia = inertias[i];
     const Eigen::Vector3d f_link = link.mass * a_com[i];
     // Moments about joint i's point: the distal links' (carried from joint i+1), this link's.
     if (i + 1 < n) moment += (f.joint_position[i + 1] - f.joint_position[i]).cross(force);
@@ -137,6 +148,37 @@ LegVector rnea(const LegModel& leg, const LegFrames& f, const LegVector& qd, con
     tau[i] = f.joint_axis[i].dot(moment);
   }
   return tau;
+}
+
+// Composite rigid bodies: joint i accelerating at unit rate moves links i..n-1 as one body
+// (mass m, centre c, rotational inertia I about c); M(j, i), j <= i, is the moment of the
+// force that takes about joint j's axis.
+LegMatrix crba(const LegModel& leg, const LegFrames& f, const LinkInertias& inertias) {
+  const int n = f.count;
+  LegMatrix m(n, n);
+  double mass = 0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();  // about the leg frame's origin
+  for (int i = n - 1; i >= 0; --i) {
+    const Inertial& link = leg.joints[static_cast<std::size_t>(i)].link;
+    const Eigen::Vector3d& c = f.link_com[i];
+    second_moment += inertias[i] + link.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                                c * c.transpose());
+    mass += link.mass;
+    first_moment += link.mass * c;
+    const Eigen::Vector3d centre = mass > 0 ? Eigen::Vector3d(first_moment / mass) : f.link_com[i];
+    const Eigen::Matrix3d inertia =
+        second_moment -
+        mass * (centre.squaredNorm() * Eigen::Matrix3d::Identity() - centre * centre.transpose());
+    const Eigen::Vector3d& z = f.joint_axis[i];
+    const Eigen::Vector3d momentum = mass * z.cross(centre - f.joint_position[i]);
+    const Eigen::Vector3d spin = inertia * z;
+    for (int j = 0; j <= i; ++j) {
+      m(j, i) = f.joint_axis[j].dot(spin + (centre - f.joint_position[j]).cross(momentum));
+      m(i, j) = m(j, i);
+    }
+  }
+  return m;
 }
 
 }  // namespace
@@ -176,88 +218,53 @@ Eigen::Vector3d inverse_dynamics(const LegModel& leg, const Eigen::Vector3d& q,
 
 }  // namespace chapter
 
-namespace chain {
-
-// Composite rigid bodies: joint i accelerating at unit rate moves links i..n-1 as one body
-// (mass m, centre c, rotational inertia I about c); M(j, i), j <= i, is the moment of the
-// force that takes about joint j's axis.
-LegMatrix mass_matrix(const LegModel& leg, const LegVector& q) {
-  const LegFrames f = frames(leg, q);
-  const int n = f.count;
-  LegMatrix m(n, n);
-  double mass = 0;
-  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();  // about the leg frame's origin
-  for (int i = n - 1; i >= 0; --i) {
-    const Inertial& link = leg.joints[static_cast<std::size_t>(i)].link;
-    const Eigen::Vector3d& c = f.link_com[i];
-    second_moment +=
-        f.link_rotation[i] * link.inertia * f.link_rotation[i].transpose() +
-        link.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
-    mass += link.mass;
-    first_moment += link.mass * c;
-    const Eigen::Vector3d centre = mass > 0 ? Eigen::Vector3d(first_moment / mass) : f.link_com[i];
-    const Eigen::Matrix3d inertia =
-        second_moment -
-        mass * (centre.squaredNorm() * Eigen::Matrix3d::Identity() - centre * centre.transpose());
-    const Eigen::Vector3d& z = f.joint_axis[i];
-    const Eigen::Vector3d momentum = mass * z.cross(centre - f.joint_position[i]);
-    const Eigen::Vector3d spin = inertia * z;
-    for (int j = 0; j <= i; ++j) {
-      m(j, i) = f.joint_axis[j].dot(spin + (centre - f.joint_position[j]).cross(momentum));
-      m(i, j) = m(j, i);
-    }
-  }
-  return m;
+LegMatrix mass_matrix(const LegModel& leg, const LegFrames& f) {
+  return crba(leg, f, link_inertias(leg, f));
 }
 
-LegVector coriolis_torque(const LegModel& leg, const LegVector& q, const LegVector& qd) {
-  return rnea(leg, frames(leg, q), qd, LegVector::Zero(qd.size()), Eigen::Vector3d::Zero());
+LegVector bias_torque(const LegModel& leg, const LegFrames& frames, const LegVector& qd,
+                      const Eigen::Vector3d& gravity_leg) {
+  return rnea(leg, frames, link_inertias(leg, frames), qd, LegVector::Zero(frames.count),
+              gravity_leg);
 }
 
-LegVector gravity_torque(const LegModel& leg, const LegVector& q,
-                         const Eigen::Vector3d& gravity_leg) {
-  const LegVector zero = LegVector::Zero(q.size());
-  return rnea(leg, frames(leg, q), zero, zero, gravity_leg);
+LegDynamicsTerms dynamics_terms(const LegModel& leg, const LegFrames& frames, const LegVector& qd,
+                                const Eigen::Vector3d& gravity_leg) {
+  const LinkInertias inertias = link_inertias(leg, frames);
+  return {crba(leg, frames, inertias),
+          rnea(leg, frames, inertias, qd, LegVector::Zero(frames.count), gravity_leg)};
 }
 
-LegVector inverse_dynamics(const LegModel& leg, const LegVector& q, const LegVector& qd,
+LegVector inverse_dynamics(const LegModel& leg, const LegFrames& f, const LegVector& qd,
                            const LegVector& qdd, const Eigen::Vector3d& gravity_leg,
                            const Eigen::Vector3d& foot_force_leg) {
-  const LegFrames f = frames(leg, q);
-  LegVector tau = rnea(leg, f, qd, qdd, gravity_leg);
+  LegVector tau = rnea(leg, f, link_inertias(leg, f), qd, qdd, gravity_leg);
   for (int i = 0; i < f.count; ++i) {
     tau[i] -= f.joint_axis[i].cross(f.foot - f.joint_position[i]).dot(foot_force_leg);
   }
   return tau;
 }
 
-}  // namespace chain
-
 LegMatrix mass_matrix(const LegModel& leg, const LegVector& q) {
-  if (leg.chapter) return chapter::mass_matrix(leg, q.head<3>());
-  return chain::mass_matrix(leg, q);
+  return mass_matrix(leg, leg_frames(leg, q));
 }
 
 LegVector coriolis_torque(const LegModel& leg, const LegVector& q, const LegVector& qd) {
-  if (leg.chapter) return chapter::coriolis_torque(leg, q.head<3>(), qd.head<3>());
-  return chain::coriolis_torque(leg, q, qd);
+  const LegFrames f = leg_frames(leg, q);
+  return rnea(leg, f, link_inertias(leg, f), qd, LegVector::Zero(f.count), Eigen::Vector3d::Zero());
 }
 
 LegVector gravity_torque(const LegModel& leg, const LegVector& q,
                          const Eigen::Vector3d& gravity_leg) {
-  if (leg.chapter) return chapter::gravity_torque(leg, q.head<3>(), gravity_leg);
-  return chain::gravity_torque(leg, q, gravity_leg);
+  const LegFrames f = leg_frames(leg, q);
+  const LegVector zero = LegVector::Zero(f.count);
+  return rnea(leg, f, link_inertias(leg, f), zero, zero, gravity_leg);
 }
 
 LegVector inverse_dynamics(const LegModel& leg, const LegVector& q, const LegVector& qd,
                            const LegVector& qdd, const Eigen::Vector3d& gravity_leg,
                            const Eigen::Vector3d& foot_force_leg) {
-  if (leg.chapter) {
-    return chapter::inverse_dynamics(leg, q.head<3>(), qd.head<3>(), qdd.head<3>(), gravity_leg,
-                                     foot_force_leg);
-  }
-  return chain::inverse_dynamics(leg, q, qd, qdd, gravity_leg, foot_force_leg);
+  return inverse_dynamics(leg, leg_frames(leg, q), qd, qdd, gravity_leg, foot_force_leg);
 }
 
 double leg_kinetic_energy(const LegModel& leg, const LegVector& q, const LegVector& qd) {

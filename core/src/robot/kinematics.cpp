@@ -12,16 +12,6 @@
 namespace gaitlab {
 namespace {
 
-Eigen::Matrix3d rot_z(double a) {
-  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-}
-
-// Link frame rotation for a pitch `a` of the leg plane at coxa angle `coxa`:
-// Rz(coxa) * Ry(-a), so that the link's x axis rises with positive `a`.
-Eigen::Matrix3d rot_leg_plane(double coxa, double a) {
-  return rot_z(coxa) * Eigen::AngleAxisd(-a, Eigen::Vector3d::UnitY()).toRotationMatrix();
-}
-
 double wrap_angle(double a) {
   while (a > std::numbers::pi) a -= 2 * std::numbers::pi;
   while (a <= -std::numbers::pi) a += 2 * std::numbers::pi;
@@ -178,23 +168,28 @@ Eigen::Matrix3d jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
   return jd;
 }
 
+// Three sines and cosines for the whole leg: the link frames are Rz(coxa) Ry(-a) for the
+// femur's and the tibia's pitch a, written out.
 LegFrames frames(const LegModel& leg, const Eigen::Vector3d& q) {
-  const double lengths[3] = {leg.chapter->coxa, leg.chapter->femur, leg.chapter->tibia};
+  const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
+  const double sc = std::sin(q[0]), cc = std::cos(q[0]);
+  const double s1 = std::sin(q[1]), c1 = std::cos(q[1]);
+  const double s12 = std::sin(q[1] + q[2]), c12 = std::cos(q[1] + q[2]);
   LegFrames f;
   f.count = 3;
-  f.link_rotation[0] = rot_z(q[0]);
-  f.link_rotation[1] = rot_leg_plane(q[0], q[1]);
-  f.link_rotation[2] = rot_leg_plane(q[0], q[1] + q[2]);
-  f.joint_position[0] = Eigen::Vector3d::Zero();
+  f.link_rotation[0] << cc, -sc, 0, sc, cc, 0, 0, 0, 1;
+  f.link_rotation[1] << cc * c1, -sc, -cc * s1, sc * c1, cc, -sc * s1, s1, 0, c1;
+  f.link_rotation[2] << cc * c12, -sc, -cc * s12, sc * c12, cc, -sc * s12, s12, 0, c12;
+  f.joint_position[0].setZero();
   f.joint_axis[0] = Eigen::Vector3d::UnitZ();
   // Positive femur and tibia rotation lifts the distal link: about -y of the coxa frame.
-  const Eigen::Vector3d pitch_axis = f.link_rotation[0] * -Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d pitch_axis(sc, -cc, 0);
   f.joint_axis[1] = pitch_axis;
   f.joint_axis[2] = pitch_axis;
-  f.joint_position[1] = f.link_rotation[0] * Eigen::Vector3d(lengths[0], 0, 0);
-  f.joint_position[2] =
-      f.joint_position[1] + f.link_rotation[1] * Eigen::Vector3d(lengths[1], 0, 0);
-  f.foot = f.joint_position[2] + f.link_rotation[2] * Eigen::Vector3d(lengths[2], 0, 0);
+  f.joint_position[1] = Eigen::Vector3d(cc * lc, sc * lc, 0);
+  const double r2 = lc + lf * c1, r3 = r2 + lt * c12;
+  f.joint_position[2] = Eigen::Vector3d(cc * r2, sc * r2, lf * s1);
+  f.foot = Eigen::Vector3d(cc * r3, sc * r3, lf * s1 + lt * s12);
   for (int i = 0; i < 3; ++i) {
     f.link_com[i] = f.joint_position[i] + f.link_rotation[i] * leg.joints[i].link.com;
   }
@@ -202,6 +197,38 @@ LegFrames frames(const LegModel& leg, const Eigen::Vector3d& q) {
 }
 
 }  // namespace chapter
+
+// ---- on frames computed once --------------------------------------------------------------
+
+LegJacobian jacobian(const LegFrames& f) {
+  LegJacobian j(3, f.count);
+  for (int i = 0; i < f.count; ++i) j.col(i) = f.joint_axis[i].cross(f.foot - f.joint_position[i]);
+  return j;
+}
+
+// d/dt of column i, z_i x (foot - p_i): the axis turns with the links proximal to it
+// (z_i' = w_i x z_i, w_i the angular velocity of joint i's link), and the points move with
+// the joints proximal to them.
+LegJacobian jacobian_dot(const LegFrames& f, const LegVector& qd) {
+  const int n = f.count;
+  LegJacobian jd(3, n);
+  Eigen::Vector3d foot_velocity = Eigen::Vector3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    foot_velocity += f.joint_axis[k].cross(f.foot - f.joint_position[k]) * qd[k];
+  }
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();           // of the link carrying joint i
+  Eigen::Vector3d point_velocity = Eigen::Vector3d::Zero();  // of joint i's point
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) {
+      point_velocity += omega.cross(f.joint_position[i] - f.joint_position[i - 1]);
+    }
+    const Eigen::Vector3d axis_rate = omega.cross(f.joint_axis[i]);
+    jd.col(i) = axis_rate.cross(f.foot - f.joint_position[i]) +
+                f.joint_axis[i].cross(foot_velocity - point_velocity);
+    omega += f.joint_axis[i] * qd[i];
+  }
+  return jd;
+}
 
 // ---- any chain ---------------------------------------------------------------------------
 
@@ -238,35 +265,11 @@ Eigen::Vector3d forward_kinematics(const LegModel& leg, const LegVector& q) {
 }
 
 LegJacobian jacobian(const LegModel& leg, const LegVector& q) {
-  const LegFrames f = frames(leg, q);
-  LegJacobian j(3, f.count);
-  for (int i = 0; i < f.count; ++i) j.col(i) = f.joint_axis[i].cross(f.foot - f.joint_position[i]);
-  return j;
+  return gaitlab::jacobian(frames(leg, q));
 }
 
-// d/dt of column i, z_i x (foot - p_i): the axis turns with the links proximal to it
-// (z_i' = w_i x z_i, w_i the angular velocity of joint i's link), and the points move with
-// the joints proximal to them.
 LegJacobian jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd) {
-  const LegFrames f = frames(leg, q);
-  const int n = f.count;
-  LegJacobian jd(3, n);
-  Eigen::Vector3d foot_velocity = Eigen::Vector3d::Zero();
-  for (int k = 0; k < n; ++k) {
-    foot_velocity += f.joint_axis[k].cross(f.foot - f.joint_position[k]) * qd[k];
-  }
-  Eigen::Vector3d omega = Eigen::Vector3d::Zero();           // of the link carrying joint i
-  Eigen::Vector3d point_velocity = Eigen::Vector3d::Zero();  // of joint i's point
-  for (int i = 0; i < n; ++i) {
-    if (i > 0) {
-      point_velocity += omega.cross(f.joint_position[i] - f.joint_position[i - 1]);
-    }
-    const Eigen::Vector3d axis_rate = omega.cross(f.joint_axis[i]);
-    jd.col(i) = axis_rate.cross(f.foot - f.joint_position[i]) +
-                f.joint_axis[i].cross(foot_velocity - point_velocity);
-    omega += f.joint_axis[i] * qd[i];
-  }
-  return jd;
+  return gaitlab::jacobian_dot(frames(leg, q), qd);
 }
 
 namespace {

@@ -14,10 +14,21 @@ namespace gaitlab {
 std::vector<std::vector<std::size_t>> match_filter_channels(
     const std::vector<FilterConfig>& filters, const std::vector<std::string>& names);
 
-// Appends the filtered copy of every matched channel, sampled at `sample_rate` (the rate
-// the rows were recorded at).
-void add_filtered_channels(const std::vector<FilterConfig>& filters,
-                           const std::vector<std::vector<std::size_t>>& matches, double sample_rate,
-                           TimeSeries& series);
+// The filtered copies' names (NAME + the filter's suffix) and units, in the order
+// filter_channels makes them: what the time series announces before its first row.
+struct ChannelNames {
+  std::vector<std::string> names;
+  std::vector<std::string> units;
+};
+ChannelNames filtered_channel_names(const std::vector<FilterConfig>& filters,
+                                    const std::vector<std::vector<std::size_t>>& matches,
+                                    const TimeSeries& series);
+
+// The filtered copies of the matched channels, one value per row each (every matched channel
+// kept in `series`, and released once filtered), sampled at `sample_rate` (the rate the rows
+// were recorded at).
+std::vector<std::vector<double>> filter_channels(
+    const std::vector<FilterConfig>& filters, const std::vector<std::vector<std::size_t>>& matches,
+    double sample_rate, TimeSeries& series);
 
 }  // namespace gaitlab

@@ -2,6 +2,7 @@
 // each file is written to a temporary name in the same folder, flushed, then renamed.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -58,28 +59,59 @@ class ResultFolder {
 // Writes `content` to `path` atomically; throws std::runtime_error naming the file.
 void write_file_atomically(const std::string& path, const std::string& content);
 
-// Time series with named channels and units, in rows at the record rate.
+// A run's time series: named channels with units, in rows at the record rate, streamed to
+// its CSV file as the rows come, so memory stays flat in the run's length. Only the channels
+// asked for with keep() (what a filter needs) are also held in memory, one value per row.
+// The file is written unnamed (UnnamedFile) and named by write_csv(). Columns computed at
+// the end (filtered copies) are announced before the first row: then the rows go to an
+// unnamed scratch file first, and write_csv() appends the columns to each row.
 class TimeSeries {
  public:
+  // `csv_path`: the file; empty: the rows are counted and kept channels kept, not written.
+  explicit TimeSeries(std::string csv_path = {});
+  ~TimeSeries();
+  TimeSeries(const TimeSeries&) = delete;
+  TimeSeries& operator=(const TimeSeries&) = delete;
+
   int declare(const std::string& name, const std::string& unit);
   void set(int channel, double value) { row_.at(static_cast<std::size_t>(channel)) = value; }
+  // Before the first row: hold this channel's values in memory for column().
+  void keep(std::size_t channel);
+  // Before the first row: the columns write_csv() will append, after the declared ones.
+  void announce_appended(std::vector<std::string> names, std::vector<std::string> units);
+  const std::vector<std::string>& appended_names() const { return appended_names_; }
   void commit_row();  // appends the current values as one row; values carry over
-  std::size_t rows() const { return data_.size() / std::max<std::size_t>(1, names_.size()); }
+  std::size_t rows() const { return rows_; }
   std::size_t channels() const { return names_.size(); }
   const std::vector<std::string>& names() const { return names_; }
   const std::string& unit(std::size_t channel) const { return units_.at(channel); }
-  std::vector<double> column(std::size_t channel) const;
-  // Adds channels computed from the finished rows (filtered copies): one value per row each.
-  void append_columns(const std::vector<std::string>& names, const std::vector<std::string>& units,
-                      const std::vector<std::vector<double>>& columns);
-  // CSV: a header of "name[unit]" cells, then one line per row, numbers round-trip exact.
-  std::string to_csv() const;
+  // A kept channel's values, one per row; throws std::logic_error for one not kept.
+  const std::vector<double>& column(std::size_t channel) const;
+  // Frees a kept channel's values (once its filtered copy is made).
+  void release(std::size_t channel);
+
+  // Completes and names the CSV: a header of "name[unit]" cells, then one line per row,
+  // numbers round-trip exact, each line followed by the announced columns' values
+  // (`appended`: one column per announced name, one value per row). Throws
+  // std::runtime_error naming the file. Call once, after the last row.
+  void write_csv(const std::vector<std::vector<double>>& appended);
 
  private:
+  void open_output();
+  void flush_rows();
+  std::string header() const;
+
+  std::string csv_path_;
   std::vector<std::string> names_;
   std::vector<std::string> units_;
+  std::vector<std::string> appended_names_, appended_units_;
   std::vector<double> row_;
-  std::vector<double> data_;
+  std::vector<int> kept_index_;  // per channel: its index in kept_, or -1
+  std::vector<std::vector<double>> kept_;
+  std::size_t rows_ = 0;
+  std::string pending_;                // formatted rows not yet written
+  std::unique_ptr<UnnamedFile> file_;  // the CSV, when no column is appended
+  int scratch_fd_ = -1;                // the rows, when columns are appended
 };
 
 // A CSV cell: quoted (quotes doubled) when it holds a comma, a quote or a newline.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/pipeline/run_profile.hpp"
 
 namespace gaitlab {
 
@@ -19,8 +20,9 @@ struct RunProgress {
 using ProgressCallback = std::function<void(const RunProgress&)>;
 
 struct RunOptions {
-  std::string out_dir;        // the run folder; empty: a new folder under config.output.folder
-  ProgressCallback progress;  // may be empty
+  std::string out_dir;            // the run folder; empty: a new folder under config.output.folder
+  ProgressCallback progress;      // may be empty
+  RunProfile* profile = nullptr;  // when given, filled with the time of every stage
 };
 
 struct RunResult {

@@ -3,15 +3,17 @@
 // F the ground's reaction force on the foot, in the leg frame. No heap allocation.
 //
 // Two sets of kernels give the same answers:
-//  - chain::   any chain: the composite-rigid-body algorithm for M, recursive Newton-Euler
-//    for H, G and the inverse dynamics;
+//  - the unqualified ones, for any chain: the composite-rigid-body algorithm for M, one
+//    recursive Newton-Euler pass for H + G and the inverse dynamics, on a leg's frames
+//    (leg_frames: the chapter's closed forms for a leg of its topology, else the chain's);
 //  - chapter:: Lagrange-Euler as the chapter writes it (eq. 37-48, with the analytic dM/dq),
-//    for a leg with the chapter's topology.
-// The unqualified functions take the chapter's path where a leg allows it.
+//    for a leg with the chapter's topology: the reference the others are tested against,
+//    three to ten times their cost.
 #pragma once
 
 #include <Eigen/Core>
 
+#include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 
 namespace gaitlab {
@@ -35,20 +37,27 @@ LegVector inverse_dynamics(const LegModel& leg, const LegVector& q, const LegVec
                            const LegVector& qdd, const Eigen::Vector3d& gravity_leg,
                            const Eigen::Vector3d& foot_force_leg);
 
+// The same on frames computed once (leg_frames(leg, q)), for a step that needs several.
+LegMatrix mass_matrix(const LegModel& leg, const LegFrames& frames);
+// H + G in one Newton-Euler pass.
+LegVector bias_torque(const LegModel& leg, const LegFrames& frames, const LegVector& qd,
+                      const Eigen::Vector3d& gravity_leg);
+LegVector inverse_dynamics(const LegModel& leg, const LegFrames& frames, const LegVector& qd,
+                           const LegVector& qdd, const Eigen::Vector3d& gravity_leg,
+                           const Eigen::Vector3d& foot_force_leg);
+// M and H + G together, the links' inertias turned into the leg frame once for both (what a
+// computed-torque law needs of a leg per step).
+struct LegDynamicsTerms {
+  LegMatrix mass;  // M(q), kg m^2
+  LegVector bias;  // H(q, qd) + G(q), N m
+};
+LegDynamicsTerms dynamics_terms(const LegModel& leg, const LegFrames& frames, const LegVector& qd,
+                                const Eigen::Vector3d& gravity_leg);
+
 // Potential and kinetic energy of the leg (for energy checks), J.
 double leg_kinetic_energy(const LegModel& leg, const LegVector& q, const LegVector& qd);
 double leg_potential_energy(const LegModel& leg, const LegVector& q,
                             const Eigen::Vector3d& gravity_leg);
-
-namespace chain {
-LegMatrix mass_matrix(const LegModel& leg, const LegVector& q);
-LegVector coriolis_torque(const LegModel& leg, const LegVector& q, const LegVector& qd);
-LegVector gravity_torque(const LegModel& leg, const LegVector& q,
-                         const Eigen::Vector3d& gravity_leg);
-LegVector inverse_dynamics(const LegModel& leg, const LegVector& q, const LegVector& qd,
-                           const LegVector& qdd, const Eigen::Vector3d& gravity_leg,
-                           const Eigen::Vector3d& foot_force_leg);
-}  // namespace chain
 
 namespace chapter {
 // The leg must have LegModel::chapter set.

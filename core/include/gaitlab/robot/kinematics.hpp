@@ -73,6 +73,13 @@ LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegV
 IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
                                 const LegVector& seed = LegVector());
 
+// The foot Jacobian and its derivative from frames computed once: a control step computes a
+// leg's sines, cosines and frames once (leg_frames) and every kernel it needs from them (as
+// Pinocchio's Data holds a model's intermediate results); dynamics.hpp has M, H, G and the
+// inverse dynamics on the same frames. The same answers as the functions of q.
+LegJacobian jacobian(const LegFrames& frames);
+LegJacobian jacobian_dot(const LegFrames& frames, const LegVector& qd);
+
 namespace chain {
 Eigen::Vector3d forward_kinematics(const LegModel& leg, const LegVector& q);
 LegFrames frames(const LegModel& leg, const LegVector& q);

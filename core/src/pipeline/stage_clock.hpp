@@ -1,0 +1,53 @@
+// Timing a run's stages into a RunProfile, or doing nothing when there is none.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include "gaitlab/pipeline/run_profile.hpp"
+
+namespace gaitlab {
+
+class StageClock {
+ public:
+  explicit StageClock(RunProfile* profile) : profile_(profile) {}
+
+  // The stage's index, adding it when new; 0 (and nothing kept) without a profile.
+  std::size_t stage(const std::string& name, bool in_loop) {
+    if (profile_ == nullptr) return 0;
+    for (std::size_t i = 0; i < profile_->stages.size(); ++i) {
+      if (profile_->stages[i].stage == name) return i;
+    }
+    profile_->stages.push_back({name, 0.0, 0, in_loop});
+    return profile_->stages.size() - 1;
+  }
+
+  // Adds the time from its construction to its end (or a throw) to one stage.
+  class Scope {
+   public:
+    Scope(RunProfile* profile, std::size_t stage) : profile_(profile), stage_(stage) {
+      if (profile_ != nullptr) start_ = std::chrono::steady_clock::now();
+    }
+    ~Scope() {
+      if (profile_ == nullptr) return;
+      StageTiming& s = profile_->stages[stage_];
+      s.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      ++s.calls;
+    }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+   private:
+    RunProfile* profile_;
+    std::size_t stage_;
+    std::chrono::steady_clock::time_point start_;
+  };
+
+  Scope time(std::size_t stage) const { return {profile_, stage}; }
+  bool on() const { return profile_ != nullptr; }
+
+ private:
+  RunProfile* profile_;
+};
+
+}  // namespace gaitlab
