@@ -2,7 +2,8 @@
 // with a fixed periodic position-target pattern, on flat ground and on a rough heightfield.
 // Then the chapter's rough ripple walk (configs/seed/test3_rough_ripple.yaml) through the
 // whole pipeline (planner, controller, every analyser, recording) on ODE and on MuJoCo, and
-// the same MJCF stepped by bare mj_step with a PD to the stance, no gaitlab around it.
+// the same MJCF stepped by bare mj_step through the same walk (the pipeline's recorded joint
+// targets, replayed by the same servo law), no gaitlab around it.
 // Prints each figure and the ratios, all measured in this one run.
 //   build/release/bin/gaitlab_physics_bench [seconds of simulated time per case, default 5]
 #include <chrono>
@@ -99,9 +100,49 @@ gaitlab::PipelineConfig rough_walk(const std::string& backend) {
                                        gaitlab::default_plugin_folders());
 }
 
+// The joint targets a walk's planner gave, as recorded (the *_q_desired channels), one row
+// per record step.
+struct RecordedTargets {
+  double period = 0;                      // s between rows
+  std::vector<std::vector<double>> rows;  // per row, one target per joint, rad
+};
+
+RecordedTargets read_targets(const std::string& csv, int joints) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<int> columns;
+  int c = 0;
+  for (std::size_t start = 0; start <= line.size(); ++c) {
+    const std::size_t end = std::min(line.find(',', start), line.size());
+    if (line.substr(start, end - start).find("_q_desired[") != std::string::npos) {
+      columns.push_back(c);
+    }
+    start = end + 1;
+  }
+  if (static_cast<int>(columns.size()) != joints) throw std::runtime_error(csv + ": targets?");
+  RecordedTargets out;
+  std::vector<double> times;
+  while (std::getline(in, line)) {
+    std::vector<double> cells;
+    for (std::size_t start = 0; start < line.size();) {
+      const std::size_t end = std::min(line.find(',', start), line.size());
+      cells.push_back(std::stod(line.substr(start, end - start)));
+      start = end + 1;
+    }
+    times.push_back(cells[0]);
+    std::vector<double> row;
+    for (const int column : columns) row.push_back(cells[static_cast<std::size_t>(column)]);
+    out.rows.push_back(std::move(row));
+  }
+  out.period = times.size() > 1 ? times[1] - times[0] : 1.0;
+  return out;
+}
+
 // Steps per second of the whole pipeline on the rough walk: the steps over the stepping
-// loop's wall time (summary.json's run.wall_time; writing the files is not in it).
-double pipeline_rate(const std::string& backend) {
+// loop's wall time (summary.json's run.wall_time; writing the files is not in it). Keeps the
+// walk's recorded joint targets in `targets` when given.
+double pipeline_rate(const std::string& backend, RecordedTargets* targets = nullptr) {
   const gaitlab::PipelineConfig config = rough_walk(backend);
   const std::string out =
       (std::filesystem::temp_directory_path() / ("gaitlab_bench_walk_" + backend)).string();
@@ -109,16 +150,22 @@ double pipeline_rate(const std::string& backend) {
   gaitlab::run_pipeline(config, {out, {}});
   std::ifstream in(out + "/summary.json");
   const auto summary = nlohmann::json::parse(in);
+  if (targets != nullptr) {
+    *targets =
+        read_targets(out + "/timeseries.csv", static_cast<int>(config.robot_model->joint_count()));
+  }
   std::filesystem::remove_all(out);
   const double steps =
       summary["run"]["sim_time"].get<double>() / summary["run"]["timestep"].get<double>();
   return steps / summary["run"]["wall_time"].get<double>();
 }
 
-// The rough walk's robot and terrain as physics.mujoco builds them, stepped by mj_step alone
-// for the walk's duration, each joint held at its stance by the servo gains physics.mujoco
-// uses (a PD computed in the loop: one multiply-add per joint).
-double bare_mujoco_rate() {
+// The rough walk's robot and terrain as physics.mujoco builds them (robot_mjcf, the exported
+// model), stepped by mj_step alone for the walk's duration, each joint driven to the walk's
+// recorded targets (linear between record steps, rates by their differences) by the servo
+// law physics.mujoco applies (actuator_torque: a PD and a clamp per joint), no gaitlab around
+// it: the same walk, bare.
+double bare_mujoco_rate(const RecordedTargets& walk) {
   const gaitlab::PipelineConfig config = rough_walk("physics.mujoco");
   const gaitlab::RobotModel& robot = *config.robot_model;
   const gaitlab::Heightfield terrain =
@@ -140,19 +187,32 @@ double bare_mujoco_rate() {
   if (m == nullptr) throw std::runtime_error(error);
   mjData* d = mj_makeData(m);
   const int joints = static_cast<int>(robot.joint_count());
-  std::vector<double> kp(joints), kd(joints), target(joints);
+  std::vector<double> kp(joints), kd(joints), max_torque(joints);
   for (int j = 0; j < joints; ++j) {
     const gaitlab::ServoGains g = gaitlab::servo_gains(robot.joint(j), config.physics->params);
     kp[j] = g.kp;
     kd[j] = g.kd;
-    target[j] = robot.standing_q()[j];
-    d->qpos[7 + j] = target[j];
+    max_torque[j] = robot.joint(j).max_torque;
+    d->qpos[7 + j] = robot.standing_q()[j];
   }
+  gaitlab::JointCommand command;
+  command.mode = gaitlab::JointCommand::Mode::PositionServo;
+  command.target_position.resize(joints);
+  command.target_velocity.resize(joints);
   const auto steps = static_cast<long>(std::lround(config.task.duration / m->opt.timestep));
+  const auto last = static_cast<double>(walk.rows.size() - 1);
   const auto begin = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
+    const double at = std::min(k * m->opt.timestep / walk.period, last - 1e-9);
+    const auto row = static_cast<std::size_t>(at);
+    const double blend = at - static_cast<double>(row);
+    const std::vector<double>& a = walk.rows[row];
+    const std::vector<double>& b = walk.rows[row + 1];
     for (int j = 0; j < joints; ++j) {
-      d->qfrc_applied[6 + j] = kp[j] * (target[j] - d->qpos[7 + j]) - kd[j] * d->qvel[6 + j];
+      command.target_position[j] = a[j] + blend * (b[j] - a[j]);
+      command.target_velocity[j] = (b[j] - a[j]) / walk.period;
+      d->qfrc_applied[6 + j] = gaitlab::actuator_torque(command, j, d->qpos[7 + j], d->qvel[6 + j],
+                                                        kp[j], kd[j], max_torque[j]);
     }
     mj_step(m, d);
   }
@@ -194,11 +254,12 @@ int main(int argc, char** argv) {
   }
   std::printf("\nthe rough ripple walk (%s), steps per second\n", kRoughWalk.c_str());
   const double ode = pipeline_rate("physics.ode");
-  const double mujoco = pipeline_rate("physics.mujoco");
-  const double bare = bare_mujoco_rate();
+  RecordedTargets walk;
+  const double mujoco = pipeline_rate("physics.mujoco", &walk);
+  const double bare = bare_mujoco_rate(walk);
   std::printf("  pipeline on physics.ode      %10.0f\n", ode);
   std::printf("  pipeline on physics.mujoco   %10.0f   %.2f x physics.ode\n", mujoco, mujoco / ode);
-  std::printf("  bare mj_step, same MJCF      %10.0f   pipeline / bare = %.2f\n", bare,
+  std::printf("  bare mj_step, the same walk  %10.0f   pipeline / bare = %.2f\n", bare,
               mujoco / bare);
   return 0;
 }

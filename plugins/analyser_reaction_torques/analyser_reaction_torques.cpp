@@ -85,17 +85,25 @@ class ReactionTorques : public gaitlab::Analyser {
                                         ? Eigen::Vector3d(foot.normal_force + foot.friction_force)
                                         : Eigen::Vector3d::Zero();
       const Eigen::Vector3d foot_point = foot.in_contact ? foot.point : world(frames.foot);
+      // Each joint's point and each link's weight in the world once; the weights' moments
+      // about joint j summed from the foot inward.
+      std::array<Eigen::Vector3d, gaitlab::kMaxLegJoints> p_world, weight, com_world;
+      for (int i = 0; i < n; ++i) {
+        p_world[i] = world(frames.joint_position[i]);
+        com_world[i] = world(frames.link_com[i]);
+        weight[i] = model.joints[static_cast<std::size_t>(i)].link.mass * gravity;
+      }
       gaitlab::LegVector reaction(n), contact_term(n);
       for (int j = 0; j < n; ++j) {
-        const Eigen::Vector3d p_j = world(frames.joint_position[j]);
+        const Eigen::Vector3d& p_j = p_world[j];
         const Eigen::Vector3d n_j = leg_to_world * frames.joint_axis[j];
-        Eigen::Vector3d moment = (foot_point - p_j).cross(force);
+        const Eigen::Vector3d contact_moment = (foot_point - p_j).cross(force);
+        Eigen::Vector3d moment = contact_moment;
         for (int i = j; i < (chapter_form_ ? j + 1 : n); ++i) {
-          const double mass = model.joints[static_cast<std::size_t>(i)].link.mass;
-          moment += (world(frames.link_com[i]) - p_j).cross(mass * gravity);
+          moment += (com_world[i] - p_j).cross(weight[i]);
         }
         reaction[j] = -n_j.dot(moment);
-        contact_term[j] = -n_j.dot((foot_point - p_j).cross(force));
+        contact_term[j] = -n_j.dot(contact_moment);
       }
       // M q̈ + H + G, and the contact force's moment taken at the contact point, where the
       // engine applies it: J at the foot centre misses r x F_R, 0.02 N m per joint in a

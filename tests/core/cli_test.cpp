@@ -80,6 +80,29 @@ TEST(Cli, ValidatePrintsTheResolvedConfig) {
   EXPECT_NE(r.out.find("duty_factor: 0.8333333333333334"), std::string::npos) << r.out;
 }
 
+// --profile prints the table of the run's stages: the kinematic run's planner and the
+// recording in it, timed once per step, and the writing after it.
+TEST(Cli, RunProfilePrintsWhereTheTimeWent) {
+  const auto out = test::fresh_temp_folder("cli_profile");
+  const Result r =
+      gaitlab_cli("run " + test::source_path("configs/examples/walk_kinematic.yaml") + " --out " +
+                  out.string() + " --set task.duration=2 --no-plots --profile --log-level warn");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* line :
+       {"stage ", "planner ", "recording ", "write timeseries.csv ", "step loop "}) {
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << " in\n" << r.out;
+  }
+  EXPECT_EQ(r.out.find("physics step"), std::string::npos) << "a kinematic run has no physics";
+  // The calls column: a kinematic run plans at every step.
+  const auto calls = [&](const std::string& stage) {
+    const std::size_t at = r.out.find("\n" + stage + " ");
+    return at == std::string::npos ? -1L : std::stol(r.out.substr(at + 1 + stage.size()));
+  };
+  EXPECT_GT(calls("planner"), 100);
+  EXPECT_EQ(calls("planner"), calls("step loop"));
+  EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
+}
+
 TEST(Cli, RunWritesACompleteRunFolder) {
   const auto out = test::fresh_temp_folder("cli_run");
   const Result r =

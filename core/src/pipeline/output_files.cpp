@@ -29,6 +29,17 @@ std::string hidden_name(const std::string& path, const std::string& suffix) {
   name += suffix;
   return name;
 }
+void write_all(int fd, std::string_view content, const std::string& path) {
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw file_error(path, "write failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
 }  // namespace
 
 UnnamedFile::UnnamedFile(std::string path) : path_(std::move(path)) {
@@ -48,15 +59,7 @@ UnnamedFile::~UnnamedFile() {
 }
 
 void UnnamedFile::write(std::string_view content) {
-  std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd_, content.data() + done, content.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw file_error(path_, "write failed");
-    }
-    done += static_cast<std::size_t>(n);
-  }
+  write_all(fd_, content, path_);
 }
 
 void UnnamedFile::publish() {
@@ -184,18 +187,6 @@ int open_scratch(const std::string& folder, const std::string& for_file) {
   }
   if (fd < 0) throw file_error(for_file, "cannot be written (scratch file for its rows)");
   return fd;
-}
-
-void write_all(int fd, std::string_view content, const std::string& path) {
-  std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw file_error(path, "write failed");
-    }
-    done += static_cast<std::size_t>(n);
-  }
 }
 
 constexpr std::size_t kFlushBytes = std::size_t{1} << 20;

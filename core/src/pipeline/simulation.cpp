@@ -126,8 +126,11 @@ struct LoopStages {
     recording = clock.stage("recording", true);
     if (physics) step = clock.stage("physics step", true);
   }
-  std::size_t read = 0, divergence = 0, fall = 0, planner = 0, controller = 0, apply = 0,
-              recording = 0, step = 0;
+  // The physics stages stay untimed in a kinematic run.
+  std::size_t read = StageClock::kUntimed, divergence = StageClock::kUntimed,
+              fall = StageClock::kUntimed, planner = StageClock::kUntimed,
+              controller = StageClock::kUntimed, apply = StageClock::kUntimed,
+              recording = StageClock::kUntimed, step = StageClock::kUntimed;
   std::vector<std::size_t> analysers;
 };
 

@@ -10,11 +10,14 @@ namespace gaitlab {
 
 class StageClock {
  public:
+  // A stage that is not timed (none registered, or no profile): its scopes do nothing.
+  static constexpr std::size_t kUntimed = static_cast<std::size_t>(-1);
+
   explicit StageClock(RunProfile* profile) : profile_(profile) {}
 
-  // The stage's index, adding it when new; 0 (and nothing kept) without a profile.
+  // The stage's index, adding it when new; kUntimed without a profile.
   std::size_t stage(const std::string& name, bool in_loop) {
-    if (profile_ == nullptr) return 0;
+    if (profile_ == nullptr) return kUntimed;
     for (std::size_t i = 0; i < profile_->stages.size(); ++i) {
       if (profile_->stages[i].stage == name) return i;
     }
@@ -25,7 +28,8 @@ class StageClock {
   // Adds the time from its construction to its end (or a throw) to one stage.
   class Scope {
    public:
-    Scope(RunProfile* profile, std::size_t stage) : profile_(profile), stage_(stage) {
+    Scope(RunProfile* profile, std::size_t stage)
+        : profile_(stage == kUntimed ? nullptr : profile), stage_(stage) {
       if (profile_ != nullptr) start_ = std::chrono::steady_clock::now();
     }
     ~Scope() {

@@ -83,6 +83,10 @@ double Heightfield::height(double x, double y) const {
                               ") is outside the terrain grid");
     }
   }
+  return interpolate(x, y);
+}
+
+double Heightfield::interpolate(double x, double y) const {
   const double fx = std::clamp((x - origin_.x()) / resolution_, 0.0, nx_ - 1.0);
   const double fy = std::clamp((y - origin_.y()) / resolution_, 0.0, ny_ - 1.0);
   const int ix = std::min(static_cast<int>(fx), nx_ - 2);
@@ -109,14 +113,21 @@ double Heightfield::friction(double x, double y) const {
 }
 
 double Heightfield::sphere_rest_height(double x, double y, double radius) const {
-  double best = height(x, y) + radius;
+  // The planner asks this of every swinging foot at every step: a footprint wholly inside
+  // the grid (the usual case) is sampled without the outside policy's checks, by the same
+  // interpolation height() does, so the answer is the same to the bit.
+  const bool inside_grid = inside(x - radius, y - radius) && inside(x + radius, y + radius);
+  const auto sample = [&](double px, double py) {
+    return inside_grid ? interpolate(px, py) : height(px, py);
+  };
+  double best = sample(x, y) + radius;
   constexpr int kSteps = 4;
   for (int i = -kSteps; i <= kSteps; ++i) {
     for (int j = -kSteps; j <= kSteps; ++j) {
       const double dx = radius * i / kSteps, dy = radius * j / kSteps;
       const double d2 = dx * dx + dy * dy;
       if (d2 > radius * radius) continue;
-      best = std::max(best, height(x + dx, y + dy) + std::sqrt(radius * radius - d2));
+      best = std::max(best, sample(x + dx, y + dy) + std::sqrt(radius * radius - d2));
     }
   }
   return best;

@@ -55,6 +55,7 @@ class Heightfield {
  private:
   std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx_ + ix; }
   bool inside(double x, double y) const;
+  double interpolate(double x, double y) const;  // bilinear, for a point inside()
   int nx_, ny_;
   double resolution_;
   Eigen::Vector2d origin_;
