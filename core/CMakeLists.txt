@@ -1,5 +1,6 @@
 # libgaitlab_core: plugin API and loader, config, robot model, terrain grid, pipeline.
-# Links Eigen, yaml-cpp, spdlog, nlohmann-json, liburdfdom (with its tinyxml) and assimp only.
+# Links Eigen, yaml-cpp, spdlog, nlohmann-json, liburdfdom (with its tinyxml) and assimp only
+# (and the system's threads: the time series is written on a thread of its own).
 file(GLOB_RECURSE GAITLAB_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(gaitlab_core SHARED ${GAITLAB_CORE_SOURCES})
 add_library(gaitlab::core ALIAS gaitlab_core)
@@ -11,7 +12,7 @@ target_include_directories(gaitlab_core PUBLIC
 target_link_libraries(gaitlab_core
   PUBLIC Eigen3::Eigen yaml-cpp
   PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json urdfdom::urdfdom_model assimp::assimp
-          ${CMAKE_DL_LIBS}
+          Threads::Threads ${CMAKE_DL_LIBS}
           gaitlab_warnings)
 target_compile_definitions(gaitlab_core PRIVATE
   GAITLAB_VERSION="${PROJECT_VERSION}"

@@ -1,10 +1,12 @@
 // What a run leaves in its folder: filtered channels next to the raw ones, and only
 // complete files, whenever the run is killed.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -195,6 +197,37 @@ TEST(RunOutputs, WithoutAppendedColumnsTheRowsGoStraightToTheCsv) {
   std::ifstream in(folder / "timeseries.csv");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_TRUE(text == expected);
+}
+
+// A write that fails on the writer's thread (here the file-size limit, as a full disk would)
+// comes back to the step loop as an error naming the file, and nothing is named.
+TEST(RunOutputs, AFailedWriteOfTheTimeSeriesIsAnErrorNamingTheFile) {
+  const fs::path folder = test::fresh_temp_folder("outputs_full");
+  const fs::path csv = folder / "timeseries.csv";
+  rlimit saved{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // write() fails with EFBIG instead
+  rlimit small = saved;
+  small.rlim_cur = 256 * 1024;
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string error;
+  {
+    TimeSeries series(csv.string());
+    for (int c = 0; c < 20; ++c) series.declare("c" + std::to_string(c), "m");
+    try {
+      for (int r = 0; r < 100000; ++r) {  // about 40 MB of text
+        for (int c = 0; c < 20; ++c) series.set(c, std::sqrt(r + c * 0.1));
+        series.commit_row();
+      }
+      series.write_csv({});
+    } catch (const std::runtime_error& e) {
+      error = e.what();
+    }
+  }
+  setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(error.find(csv.string() + ": write failed"), std::string::npos) << error;
+  EXPECT_TRUE(fs::is_empty(folder));
 }
 
 // A profiled run times every stage of its loop once per step (the planner, the controller

@@ -6,10 +6,16 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <condition_variable>
 #include <cstring>
 #include <ctime>
+#include <deque>
+#include <exception>
 #include <filesystem>
+#include <functional>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "gaitlab/config/diagnostics.hpp"
 #include "gaitlab/config/format.hpp"
@@ -193,9 +199,115 @@ constexpr std::size_t kFlushBytes = std::size_t{1} << 20;
 
 }  // namespace
 
+namespace {
+// Rows in batches of about 64 KiB; at most 32 MiB of them waiting, so a slow disk holds the
+// step loop back rather than filling memory.
+constexpr std::size_t kBatchBytes = std::size_t{64} << 10;
+constexpr std::size_t kMaxQueuedValues = (std::size_t{32} << 20) / sizeof(double);
+}  // namespace
+
+class TimeSeries::RowWriter {
+ public:
+  RowWriter(std::size_t channels, std::function<void(std::string_view)> sink)
+      : channels_(channels), sink_(std::move(sink)), thread_([this] { run(); }) {}
+
+  // A run that ends without write_csv() (it threw): what is still queued is dropped.
+  ~RowWriter() {
+    if (!thread_.joinable()) return;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      queue_.clear();
+      closing_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+  }
+  RowWriter(const RowWriter&) = delete;
+  RowWriter& operator=(const RowWriter&) = delete;
+
+  // Whole rows, one after another; rethrows the writer's failure (a full disk) at once.
+  void push(std::vector<double>&& rows) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    room_.wait(lock, [&] { return queued_values_ < kMaxQueuedValues || error_; });
+    if (error_) std::rethrow_exception(error_);
+    queued_values_ += rows.size();
+    queue_.push_back(std::move(rows));
+    lock.unlock();
+    wake_.notify_one();
+  }
+
+  // Writes everything pushed and stops; rethrows the writer's failure.
+  void finish() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void run() {
+    std::string text;
+    while (true) {
+      std::vector<double> rows;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return closing_ || !queue_.empty(); });
+        if (queue_.empty()) break;
+        rows = std::move(queue_.front());
+        queue_.pop_front();
+        queued_values_ -= rows.size();
+        if (error_) continue;  // failed: the rest is dropped
+      }
+      room_.notify_one();
+      try {
+        for (std::size_t i = 0; i < rows.size(); i += channels_) {
+          for (std::size_t c = 0; c < channels_; ++c) {
+            if (c > 0) text += ',';
+            append_number(text, rows[i + c]);
+          }
+          text += '\n';
+        }
+        if (text.size() >= kFlushBytes) {
+          sink_(text);
+          text.clear();
+        }
+      } catch (...) {
+        fail();
+      }
+    }
+    try {
+      if (!error_ && !text.empty()) sink_(text);
+    } catch (...) {
+      fail();
+    }
+  }
+
+  void fail() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::current_exception();
+    }
+    room_.notify_all();
+  }
+
+  const std::size_t channels_;
+  const std::function<void(std::string_view)> sink_;
+  std::mutex mutex_;
+  std::condition_variable wake_, room_;
+  std::deque<std::vector<double>> queue_;
+  std::size_t queued_values_ = 0;
+  bool closing_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: started once everything it uses is made
+};
+
 TimeSeries::TimeSeries(std::string csv_path) : csv_path_(std::move(csv_path)) {}
 
 TimeSeries::~TimeSeries() {
+  writer_.reset();  // before the files it writes to
   if (scratch_fd_ >= 0) ::close(scratch_fd_);
 }
 
@@ -244,16 +356,23 @@ std::string TimeSeries::header() const {
   return out + '\n';
 }
 
-void TimeSeries::open_output() {
-  if (file_ || scratch_fd_ >= 0) return;
+void TimeSeries::start_writer() {
   if (appended_names_.empty()) {
     file_ = std::make_unique<UnnamedFile>(csv_path_);
     file_->write(header());
-    return;
+  } else {
+    fs::path folder = fs::path(csv_path_).parent_path();
+    if (folder.empty()) folder = ".";
+    scratch_fd_ = open_scratch(folder.string(), csv_path_);
   }
-  fs::path folder = fs::path(csv_path_).parent_path();
-  if (folder.empty()) folder = ".";
-  scratch_fd_ = open_scratch(folder.string(), csv_path_);
+  writer_ = std::make_unique<RowWriter>(names_.size(), [this](std::string_view text) {
+    if (file_) {
+      file_->write(text);
+    } else {
+      write_all(scratch_fd_, text, csv_path_);
+    }
+  });
+  batch_.reserve(std::max(kBatchBytes / sizeof(double), names_.size()));
 }
 
 void TimeSeries::commit_row() {
@@ -261,24 +380,15 @@ void TimeSeries::commit_row() {
     if (kept_index_[c] >= 0) kept_[static_cast<std::size_t>(kept_index_[c])].push_back(row_[c]);
   }
   ++rows_;
-  if (csv_path_.empty()) return;
-  for (std::size_t c = 0; c < row_.size(); ++c) {
-    if (c > 0) pending_ += ',';
-    append_number(pending_, row_[c]);
+  if (csv_path_.empty() || row_.empty()) return;
+  if (!writer_) start_writer();
+  batch_.insert(batch_.end(), row_.begin(), row_.end());
+  if (batch_.size() * sizeof(double) >= kBatchBytes) {
+    const std::size_t capacity = batch_.capacity();
+    writer_->push(std::move(batch_));
+    batch_ = {};
+    batch_.reserve(capacity);
   }
-  pending_ += '\n';
-  if (pending_.size() >= kFlushBytes) flush_rows();
-}
-
-void TimeSeries::flush_rows() {
-  open_output();
-  if (pending_.empty()) return;
-  if (file_) {
-    file_->write(pending_);
-  } else {
-    write_all(scratch_fd_, pending_, csv_path_);
-  }
-  pending_.clear();
 }
 
 const std::vector<double>& TimeSeries::column(std::size_t channel) const {
@@ -303,7 +413,11 @@ void TimeSeries::write_csv(const std::vector<std::vector<double>>& appended) {
     if (appended[k].size() != rows_)
       throw std::invalid_argument("channel '" + appended_names_[k] + "': wrong length");
   }
-  flush_rows();
+  if (!writer_) start_writer();  // no rows: the header alone
+  if (!batch_.empty()) writer_->push(std::move(batch_));
+  batch_ = {};
+  writer_->finish();
+  writer_.reset();
   if (file_) {
     file_->publish();
     file_.reset();

@@ -60,8 +60,10 @@ class ResultFolder {
 void write_file_atomically(const std::string& path, const std::string& content);
 
 // A run's time series: named channels with units, in rows at the record rate, streamed to
-// its CSV file as the rows come, so memory stays flat in the run's length. Only the channels
-// asked for with keep() (what a filter needs) are also held in memory, one value per row.
+// its CSV file as the rows come, so memory stays flat in the run's length. The rows are
+// formatted and written on a thread of the series' own (the step loop only copies them), in
+// order, so the file's bytes are the same as written inline. Only the channels asked for
+// with keep() (what a filter needs) are also held in memory, one value per row.
 // The file is written unnamed (UnnamedFile) and named by write_csv(). Columns computed at
 // the end (filtered copies) are announced before the first row: then the rows go to an
 // unnamed scratch file first, and write_csv() appends the columns to each row.
@@ -97,8 +99,8 @@ class TimeSeries {
   void write_csv(const std::vector<std::vector<double>>& appended);
 
  private:
-  void open_output();
-  void flush_rows();
+  class RowWriter;  // the thread that formats and writes the rows
+  void start_writer();
   std::string header() const;
 
   std::string csv_path_;
@@ -109,7 +111,8 @@ class TimeSeries {
   std::vector<int> kept_index_;  // per channel: its index in kept_, or -1
   std::vector<std::vector<double>> kept_;
   std::size_t rows_ = 0;
-  std::string pending_;                // formatted rows not yet written
+  std::vector<double> batch_;          // rows not yet handed to the writer
+  std::unique_ptr<RowWriter> writer_;  // from the first row to write_csv()
   std::unique_ptr<UnnamedFile> file_;  // the CSV, when no column is appended
   int scratch_fd_ = -1;                // the rows, when columns are appended
 };

@@ -8,7 +8,7 @@
 //    (leg_frames: the chapter's closed forms for a leg of its topology, else the chain's);
 //  - chapter:: Lagrange-Euler as the chapter writes it (eq. 37-48, with the analytic dM/dq),
 //    for a leg with the chapter's topology: the reference the others are tested against,
-//    three to ten times their cost.
+//    1.3 (M) to 6 (inverse dynamics) times their cost.
 #pragma once
 
 #include <Eigen/Core>
