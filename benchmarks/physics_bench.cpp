@@ -6,6 +6,7 @@
 // targets, replayed by the same servo law), no gaitlab around it.
 // Prints each figure and the ratios, all measured in this one run.
 //   build/release/bin/gaitlab_physics_bench [seconds of simulated time per case, default 5]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -252,11 +253,17 @@ int main(int argc, char** argv) {
                   rate["mujoco"] / rate["bullet"]);
     }
   }
-  std::printf("\nthe rough ripple walk (%s), steps per second\n", kRoughWalk.c_str());
-  const double ode = pipeline_rate("physics.ode");
+  std::printf("\nthe rough ripple walk (%s), steps per second, best of 3 taken in turn\n",
+              kRoughWalk.c_str());
+  // The best of three of each, taken in turn: this machine's speed drifts within a minute,
+  // and a pipeline run and a bare run measured far apart compare the drift.
+  double ode = 0, mujoco = 0, bare = 0;
   RecordedTargets walk;
-  const double mujoco = pipeline_rate("physics.mujoco", &walk);
-  const double bare = bare_mujoco_rate(walk);
+  for (int repeat = 0; repeat < 3; ++repeat) {
+    ode = std::max(ode, pipeline_rate("physics.ode"));
+    mujoco = std::max(mujoco, pipeline_rate("physics.mujoco", &walk));
+    bare = std::max(bare, bare_mujoco_rate(walk));
+  }
   std::printf("  pipeline on physics.ode      %10.0f\n", ode);
   std::printf("  pipeline on physics.mujoco   %10.0f   %.2f x physics.ode\n", mujoco, mujoco / ode);
   std::printf("  bare mj_step, the same walk  %10.0f   pipeline / bare = %.2f\n", bare,
