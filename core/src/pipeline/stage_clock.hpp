@@ -48,7 +48,6 @@ class StageClock {
   };
 
   Scope time(std::size_t stage) const { return {profile_, stage}; }
-  bool on() const { return profile_ != nullptr; }
 
  private:
   RunProfile* profile_;
