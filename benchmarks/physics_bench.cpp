@@ -108,32 +108,34 @@ struct RecordedTargets {
   std::vector<std::vector<double>> rows;  // per row, one target per joint, rad
 };
 
+// The cells of one CSV line (the time series' cells hold no commas).
+std::vector<std::string> cells_of(const std::string& line) {
+  std::vector<std::string> cells;
+  for (std::size_t start = 0; start <= line.size();) {
+    const std::size_t end = std::min(line.find(',', start), line.size());
+    cells.push_back(line.substr(start, end - start));
+    start = end + 1;
+  }
+  return cells;
+}
+
 RecordedTargets read_targets(const std::string& csv, int joints) {
   std::ifstream in(csv);
   std::string line;
   std::getline(in, line);
-  std::vector<int> columns;
-  int c = 0;
-  for (std::size_t start = 0; start <= line.size(); ++c) {
-    const std::size_t end = std::min(line.find(',', start), line.size());
-    if (line.substr(start, end - start).find("_q_desired[") != std::string::npos) {
-      columns.push_back(c);
-    }
-    start = end + 1;
+  std::vector<std::size_t> columns;
+  const std::vector<std::string> header = cells_of(line);
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    if (header[c].find("_q_desired[") != std::string::npos) columns.push_back(c);
   }
   if (static_cast<int>(columns.size()) != joints) throw std::runtime_error(csv + ": targets?");
   RecordedTargets out;
   std::vector<double> times;
   while (std::getline(in, line)) {
-    std::vector<double> cells;
-    for (std::size_t start = 0; start < line.size();) {
-      const std::size_t end = std::min(line.find(',', start), line.size());
-      cells.push_back(std::stod(line.substr(start, end - start)));
-      start = end + 1;
-    }
-    times.push_back(cells[0]);
+    const std::vector<std::string> cells = cells_of(line);
+    times.push_back(std::stod(cells[0]));
     std::vector<double> row;
-    for (const int column : columns) row.push_back(cells[static_cast<std::size_t>(column)]);
+    for (const std::size_t column : columns) row.push_back(std::stod(cells[column]));
     out.rows.push_back(std::move(row));
   }
   out.period = times.size() > 1 ? times[1] - times[0] : 1.0;

@@ -47,9 +47,9 @@ void profile_walk(const std::string& backend, double duration) {
   const double backend_s = profile.loop_seconds_of("physics ");
   const double framework_s = profile.loop_seconds - backend_s;
   // The framework's own mechanics, apart from the work its plugins and planner do.
-  const double core_s =
-      profile.loop_seconds_of("divergence check") + profile.loop_seconds_of("fall check") +
-      profile.loop_seconds_of("recording") + (profile.loop_seconds - profile.loop_seconds_of(""));
+  const double core_s = profile.loop_seconds_of("divergence check") +
+                        profile.loop_seconds_of("fall check") +
+                        profile.loop_seconds_of("recording") + profile.loop_untimed_seconds();
   const double per_step = 1e6 / static_cast<double>(profile.steps);
   std::printf("\n%s, %.0f s simulated, %zu steps\n%s", backend.c_str(), duration, profile.steps,
               profile.table().c_str());

@@ -85,8 +85,8 @@ class ReactionTorques : public gaitlab::Analyser {
                                         ? Eigen::Vector3d(foot.normal_force + foot.friction_force)
                                         : Eigen::Vector3d::Zero();
       const Eigen::Vector3d foot_point = foot.in_contact ? foot.point : world(frames.foot);
-      // Each joint's point and each link's weight in the world once; the weights' moments
-      // about joint j summed from the foot inward.
+      // Each joint's point, each link's centre and weight in the world once, not once for
+      // every joint whose moment needs them.
       std::array<Eigen::Vector3d, gaitlab::kMaxLegJoints> p_world, weight, com_world;
       for (int i = 0; i < n; ++i) {
         p_world[i] = world(frames.joint_position[i]);

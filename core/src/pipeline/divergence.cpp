@@ -1,9 +1,7 @@
 #include "gaitlab/pipeline/divergence.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <string_view>
-#include <utility>
 
 #include "gaitlab/config/format.hpp"
 
@@ -14,24 +12,30 @@ bool bad(double v, double limit) {
   return !std::isfinite(v) || std::abs(v) > limit;
 }
 
-std::optional<std::string> check(std::string_view name, const Eigen::Vector3d& v, double limit) {
+// `name` and `what` together name the vector ("L1" " foot normal force"), joined only when
+// it fails: this runs at every step.
+std::optional<std::string> check(std::string_view name, std::string_view what,
+                                 const Eigen::Vector3d& v, double limit) {
   static constexpr const char* kAxes[3] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
-    if (bad(v[i], limit)) return std::string(name) + "." + kAxes[i] + " = " + format_number(v[i]);
+    if (bad(v[i], limit)) {
+      return std::string(name).append(what) + "." + kAxes[i] + " = " + format_number(v[i]);
+    }
   }
   return std::nullopt;
 }
 
 }  // namespace
 
-// Checked every step, so the names are put together only for the quantity that fails.
 std::optional<std::string> find_divergence(const RobotModel& robot, const RobotState& state,
                                            const DivergenceLimits& limits) {
-  if (auto d = check("body position", state.body.position, limits.position)) return d;
+  if (auto d = check("body position", "", state.body.position, limits.position)) return d;
   if (!state.body.orientation.coeffs().allFinite()) return std::string("body orientation = nan");
-  if (auto d = check("body velocity", state.body.linear_velocity, limits.linear_velocity)) return d;
-  if (auto d =
-          check("body angular velocity", state.body.angular_velocity, limits.angular_velocity)) {
+  if (auto d = check("body velocity", "", state.body.linear_velocity, limits.linear_velocity)) {
+    return d;
+  }
+  if (auto d = check("body angular velocity", "", state.body.angular_velocity,
+                     limits.angular_velocity)) {
     return d;
   }
   for (Eigen::Index j = 0; j < state.q.size(); ++j) {
@@ -45,14 +49,12 @@ std::optional<std::string> find_divergence(const RobotModel& robot, const RobotS
     }
   }
   for (std::size_t f = 0; f < state.feet.size(); ++f) {
-    const FootContact& foot = state.feet[f];
-    for (const auto& [what, force] : {std::pair{" foot normal force", &foot.normal_force},
-                                      std::pair{" foot friction force", &foot.friction_force}}) {
-      if (std::all_of(force->data(), force->data() + 3,
-                      [&](double v) { return !bad(v, limits.force); })) {
-        continue;
-      }
-      return check(robot.leg(f).name + what, *force, limits.force);
+    const std::string& leg = robot.leg(f).name;
+    if (auto d = check(leg, " foot normal force", state.feet[f].normal_force, limits.force)) {
+      return d;
+    }
+    if (auto d = check(leg, " foot friction force", state.feet[f].friction_force, limits.force)) {
+      return d;
     }
   }
   return std::nullopt;

@@ -46,17 +46,25 @@ void write_all(int fd, std::string_view content, const std::string& path) {
     done += static_cast<std::size_t>(n);
   }
 }
+// A file with no name in the folder of `path` (O_TMPFILE, opened with `access`), or, on a
+// file system without O_TMPFILE, the hidden ".NAME<suffix>" beside it, whose name is then
+// returned in `fallback`. Throws naming `path`.
+int open_unnamed(const std::string& path, int access, mode_t mode, const std::string& suffix,
+                 std::string& fallback) {
+  fs::path folder = fs::path(path).parent_path();
+  if (folder.empty()) folder = ".";
+  int fd = ::open(folder.c_str(), O_TMPFILE | access | O_CLOEXEC, mode);
+  if (fd < 0 && (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL)) {
+    fallback = (folder / hidden_name(path, suffix)).string();
+    fd = ::open(fallback.c_str(), access | O_CREAT | O_TRUNC | O_CLOEXEC, mode);
+  }
+  if (fd < 0) throw file_error(path, "cannot be written");
+  return fd;
+}
 }  // namespace
 
 UnnamedFile::UnnamedFile(std::string path) : path_(std::move(path)) {
-  fs::path folder = fs::path(path_).parent_path();
-  if (folder.empty()) folder = ".";
-  fd_ = ::open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
-  if (fd_ < 0 && (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL)) {
-    fallback_ = (folder / hidden_name(path_, ".partial")).string();
-    fd_ = ::open(fallback_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  }
-  if (fd_ < 0) throw file_error(path_, "cannot be written");
+  fd_ = open_unnamed(path_, O_WRONLY, 0644, ".partial", fallback_);
 }
 
 UnnamedFile::~UnnamedFile() {
@@ -183,27 +191,21 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 
 namespace {
 
-// An unnamed file for reading back in `folder` (O_TMPFILE; else a name unlinked at once).
-int open_scratch(const std::string& folder, const std::string& for_file) {
-  int fd = ::open(folder.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
-  if (fd < 0 && (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL)) {
-    const std::string name = (fs::path(folder) / hidden_name(for_file, ".rows")).string();
-    fd = ::open(name.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
-    if (fd >= 0) ::unlink(name.c_str());
-  }
-  if (fd < 0) throw file_error(for_file, "cannot be written (scratch file for its rows)");
+// The scratch file that holds a CSV's rows until its appended columns are known: unnamed,
+// read back once (a fallback name is removed at once, nothing to rename it to).
+int open_scratch(const std::string& csv_path) {
+  std::string fallback;
+  const int fd = open_unnamed(csv_path, O_RDWR, 0600, ".rows", fallback);
+  if (!fallback.empty()) ::unlink(fallback.c_str());
   return fd;
 }
 
 constexpr std::size_t kFlushBytes = std::size_t{1} << 20;
-
-}  // namespace
-
-namespace {
 // Rows in batches of about 64 KiB; at most 32 MiB of them waiting, so a slow disk holds the
 // step loop back rather than filling memory.
 constexpr std::size_t kBatchBytes = std::size_t{64} << 10;
 constexpr std::size_t kMaxQueuedValues = (std::size_t{32} << 20) / sizeof(double);
+
 }  // namespace
 
 class TimeSeries::RowWriter {
@@ -361,9 +363,7 @@ void TimeSeries::start_writer() {
     file_ = std::make_unique<UnnamedFile>(csv_path_);
     file_->write(header());
   } else {
-    fs::path folder = fs::path(csv_path_).parent_path();
-    if (folder.empty()) folder = ".";
-    scratch_fd_ = open_scratch(folder.string(), csv_path_);
+    scratch_fd_ = open_scratch(csv_path_);
   }
   writer_ = std::make_unique<RowWriter>(names_.size(), [this](std::string_view text) {
     if (file_) {

@@ -26,10 +26,8 @@ std::string RunProfile::table() const {
                 "us per step", "of loop");
   out += line;
   const double per_step = steps > 0 ? 1e6 / static_cast<double>(steps) : 0.0;
-  double timed = 0;
   for (const StageTiming& s : stages) {
     if (s.in_loop) {
-      timed += s.seconds;
       std::snprintf(line, sizeof line, "%-40s %9zu %10.4f %12.3f %7.1f%%\n", s.stage.c_str(),
                     s.calls, s.seconds, s.seconds * per_step,
                     loop_seconds > 0 ? 100 * s.seconds / loop_seconds : 0.0);
@@ -39,10 +37,9 @@ std::string RunProfile::table() const {
     }
     out += line;
   }
-  // What the loop spent between the timed calls: the loop itself and the clock reads.
+  const double untimed = loop_untimed_seconds();
   std::snprintf(line, sizeof line, "%-40s %9s %10.4f %12.3f %7.1f%%\n", "loop, untimed", "",
-                loop_seconds - timed, (loop_seconds - timed) * per_step,
-                loop_seconds > 0 ? 100 * (loop_seconds - timed) / loop_seconds : 0.0);
+                untimed, untimed * per_step, loop_seconds > 0 ? 100 * untimed / loop_seconds : 0.0);
   out += line;
   std::snprintf(line, sizeof line, "%-40s %9zu %10.4f %12.3f\n", "step loop", steps, loop_seconds,
                 loop_seconds * per_step);

@@ -99,12 +99,9 @@ void write_run_folder(const std::string& folder, const BuiltRun& run, RunRecord&
   const PipelineConfig& config = run.config;
   const fs::path dir(folder);
   std::vector<std::vector<double>> filtered;
-  // Announced before the first row; a run whose analysers failed to prepare has none.
-  if (!record.series.appended_names().empty()) {
+  if (!record.filter_inputs.empty()) {
     const auto timing = stage_clock.time(stage_clock.stage("filters", false));
-    // Validation checked the filters against the declared channels; these are those.
-    const auto matches = match_filter_channels(config.filters, record.series.names());
-    filtered = filter_channels(config.filters, matches,
+    filtered = filter_channels(config.filters, record.filter_inputs,
                                1.0 / (static_cast<double>(run.clock.record_every) * run.clock.dt),
                                record.series);
   }

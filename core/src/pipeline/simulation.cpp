@@ -169,11 +169,12 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
       });
     }
     // What the filters read at the end stays in memory; the rest goes to the file only.
-    const auto filtered = match_filter_channels(config.filters, record.series.names());
-    for (const auto& channels : filtered) {
+    record.filter_inputs = match_filter_channels(config.filters, record.series.names());
+    for (const auto& channels : record.filter_inputs) {
       for (const std::size_t c : channels) record.series.keep(c);
     }
-    ChannelNames appended = filtered_channel_names(config.filters, filtered, record.series);
+    ChannelNames appended =
+        filtered_channel_names(config.filters, record.filter_inputs, record.series);
     record.series.announce_appended(std::move(appended.names), std::move(appended.units));
     for (; step <= clock.steps; ++step) {
       // The clock is the step count: no rounding accumulates in the time column.

@@ -27,6 +27,9 @@ struct PluginFailure {
 struct RunRecord {
   explicit RunRecord(std::string csv_path) : series(std::move(csv_path)) {}
   TimeSeries series;
+  // Per filter, the recorded channels it reads, found once all are declared; empty when the
+  // run never got that far (an analyser failed to prepare).
+  std::vector<std::vector<std::size_t>> filter_inputs;
   std::vector<Event> events;  // in time order
   // Per analyser its section of summary.json; absent for one that failed.
   std::vector<std::optional<SummarySection>> analyser_sections;

@@ -249,16 +249,14 @@ LegMatrix mass_matrix(const LegModel& leg, const LegVector& q) {
   return mass_matrix(leg, leg_frames(leg, q));
 }
 
+// H and G are the bias torque without gravity and without motion.
 LegVector coriolis_torque(const LegModel& leg, const LegVector& q, const LegVector& qd) {
-  const LegFrames f = leg_frames(leg, q);
-  return rnea(leg, f, link_inertias(leg, f), qd, LegVector::Zero(f.count), Eigen::Vector3d::Zero());
+  return bias_torque(leg, leg_frames(leg, q), qd, Eigen::Vector3d::Zero());
 }
 
 LegVector gravity_torque(const LegModel& leg, const LegVector& q,
                          const Eigen::Vector3d& gravity_leg) {
-  const LegFrames f = leg_frames(leg, q);
-  const LegVector zero = LegVector::Zero(f.count);
-  return rnea(leg, f, link_inertias(leg, f), zero, zero, gravity_leg);
+  return bias_torque(leg, leg_frames(leg, q), LegVector::Zero(leg.joint_count()), gravity_leg);
 }
 
 LegVector inverse_dynamics(const LegModel& leg, const LegVector& q, const LegVector& qd,

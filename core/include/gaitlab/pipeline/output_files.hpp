@@ -81,7 +81,6 @@ class TimeSeries {
   void keep(std::size_t channel);
   // Before the first row: the columns write_csv() will append, after the declared ones.
   void announce_appended(std::vector<std::string> names, std::vector<std::string> units);
-  const std::vector<std::string>& appended_names() const { return appended_names_; }
   void commit_row();  // appends the current values as one row; values carry over
   std::size_t rows() const { return rows_; }
   std::size_t channels() const { return names_.size(); }

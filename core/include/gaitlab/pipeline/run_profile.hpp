@@ -27,6 +27,8 @@ struct RunProfile {
   const StageTiming* find(std::string_view stage) const;
   // Seconds of the loop's stages whose name starts with `prefix` ("physics ").
   double loop_seconds_of(std::string_view prefix) const;
+  // The loop's time between its timed calls: the loop itself and the clock reads.
+  double loop_untimed_seconds() const { return loop_seconds - loop_seconds_of(""); }
   // A text table: stage, calls, total seconds, microseconds per step, share of the loop.
   std::string table() const;
 };
