@@ -140,6 +140,19 @@ if(TARGET gaitlab_python)
   add_dependencies(gaitlab_kernel_values gaitlab_python gaitlab)
 endif()
 
+# Studies through a real single-node Slurm (tests/slurm: munged, slurmctld and slurmd from
+# Debian's slurm-wlm and munge, started by the test on a private configuration): the quick
+# study, so ODE and Bullet. Not under the sanitizers: it checks the executor, not memory.
+if(NOT GAITLAB_SANITIZE AND GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET)
+  if(NOT DEFINED GAITLAB_PYTHON)
+    set(GAITLAB_PYTHON /usr/bin/python3)
+  endif()
+  add_test(NAME slurm_study
+    COMMAND ${GAITLAB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/slurm)
+  set_tests_properties(slurm_study PROPERTIES LABELS no_asan TIMEOUT 900 COST 900
+    ENVIRONMENT "GAITLAB_CLI=$<TARGET_FILE:gaitlab>;GAITLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
 # The walking outcomes on full-length runs: not under the sanitizers (a minute of simulated
 # walking per case is ten there), so not built there either;
 # tests/core/walking_smoke_test.cpp walks a short way in every build.

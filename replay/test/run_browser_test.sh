@@ -11,7 +11,7 @@ work=$2
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 command -v node >/dev/null || { echo "replay_browser: node is not installed (tools/setup)" >&2; exit 1; }
-[[ -x ${CHROMIUM:-/usr/bin/chromium} ]] || { echo "replay_browser: no ${CHROMIUM:-/usr/bin/chromium} (tools/setup --browser)" >&2; exit 1; }
+[[ -x ${CHROMIUM:-/usr/bin/chromium} ]] || { echo "replay_browser: no ${CHROMIUM:-/usr/bin/chromium} (tools/setup --test)" >&2; exit 1; }
 rm -rf "$work"
 mkdir -p "$work"
 "$gaitlab" run "$root/configs/seed/test3_rough_ripple.yaml" --set task.duration=10 --no-plots \

@@ -48,7 +48,8 @@ inline ::testing::AssertionResult complete(const fs::path& path) {
       if (name == "timeseries.csv" && std::count(line.begin(), line.end(), ',') != commas)
         return ::testing::AssertionFailure() << path << ":" << n << " is a short row";
     }
-  } else if (name == "run.log" || name == "study.md" || name == "study.csv") {
+  } else if (name == "run.log" || name == "run.status" || name == "study.md" ||
+             name == "study.csv" || name == "runs.tsv") {
     if (text.empty()) return ::testing::AssertionFailure() << path << " is empty";
     if (text.back() != '\n') return ::testing::AssertionFailure() << path << " does not end a line";
   } else if (name == "study.json") {

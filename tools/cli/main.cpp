@@ -187,16 +187,52 @@ int main(int argc, char** argv) {
 
   gaitlab::cli::StudyOptions study_options;
   auto* study = app.add_subcommand(
-      "study", "run a grid of variations of a config in parallel; compare them in one table");
-  study->add_option("STUDY", study_options.study_file, "study file (YAML)")->required();
+      "study",
+      "run a grid of variations of a config (here, or on Slurm); compare them in one table");
+  study->add_option("STUDY", study_options.study_file, "study file (YAML)");
+  study->add_option("--resume", study_options.resume_dir,
+                    "run again the runs of a study folder with no complete result (failed, "
+                    "cancelled, never run)");
   study->add_option("--set", sets, "override key.path=value in every run (repeatable)");
   study->add_option("--out", study_options.out_dir,
                     "study folder (default: a new folder under the study's output.folder)");
-  study->add_option("-j,--jobs", study_options.jobs, "runs at a time (default: one per core)");
+  study->add_option("-j,--jobs", study_options.jobs,
+                    "local executor: runs at a time (default: one per core)");
   bool no_study_plots = false;
   study->add_flag("--no-plots", no_study_plots, "skip the runs' and the study's plots");
   study->add_flag("--list", study_options.list_only,
                   "check every run's config and list the runs with their overrides; run nothing");
+  std::string executor = "local";
+  study
+      ->add_option("--executor", executor,
+                   "local (this machine, -j at a time) or slurm (a job array, then a collect job)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  auto& slurm = study_options.slurm;
+  study->add_option("--partition", slurm.partition, "slurm: the partition (default: Slurm's)");
+  study->add_option("--time", slurm.time, "slurm: time limit per run, HH:MM:SS");
+  study->add_option("--cpus", slurm.cpus, "slurm: CPUs per run (default 1)");
+  study->add_option("--mem", slurm.mem, "slurm: memory per run, e.g. 2G");
+  study->add_option("--array-parallelism", slurm.array_parallelism,
+                    "slurm: at most K runs at a time (the array's %K; default: no limit)");
+  study->add_option("--sbatch-arg", slurm.sbatch_args,
+                    "slurm: an argument for sbatch as it is, e.g. --sbatch-arg=--qos=short "
+                    "(repeatable)");
+  std::string study_dir;
+  bool no_collect_plots = false;
+  auto* study_collect = study->add_subcommand(
+      "collect", "write a study folder's tables and plots from whatever runs completed");
+  study_collect->add_option("DIR", study_dir, "study folder")->required();
+  study_collect->add_flag("--no-plots", no_collect_plots, "skip the study's plots");
+  auto* study_status = study->add_subcommand(
+      "status", "count a study folder's runs: done, failed, running, pending, not run");
+  study_status->add_option("DIR", study_dir, "study folder")->required();
+  std::size_t task_index = 0;
+  bool no_task_plots = false;
+  auto* study_task = study->add_subcommand(
+      "task", "carry out one run of a study folder (what each Slurm array task runs)");
+  study_task->add_option("DIR", study_dir, "study folder")->required();
+  study_task->add_option("INDEX", task_index, "the run's index in DIR/runs.tsv")->required();
+  study_task->add_flag("--no-plots", no_task_plots, "skip the run's plots");
 
   std::vector<std::string> replay_runs;
   std::string replay_out;
@@ -296,9 +332,19 @@ int main(int argc, char** argv) {
                                                 : std::string());
       return 0;
     }
+    if (study_collect->parsed()) return gaitlab::cli::collect_study(study_dir, !no_collect_plots);
+    if (study_status->parsed()) return gaitlab::cli::print_study_status(study_dir);
+    if (study_task->parsed())
+      return gaitlab::cli::run_study_task(study_dir, task_index, !no_task_plots);
     if (study->parsed()) {
+      if (study_options.study_file.empty() == study_options.resume_dir.empty()) {
+        std::cerr << "error: gaitlab study needs a study file, or --resume DIR (not both)\n";
+        return 2;
+      }
       study_options.overrides = parse_overrides(sets);
       study_options.plots = !no_study_plots;
+      study_options.executor =
+          executor == "slurm" ? gaitlab::cli::Executor::slurm : gaitlab::cli::Executor::local;
       return gaitlab::cli::run_study(study_options);
     }
     if (plugins->parsed())

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/study/study.hpp"
+#include "gaitlab/study/study_folder.hpp"
 #include "plots.hpp"
 
 extern char** environ;
@@ -33,30 +35,37 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
+std::string run_folder_of(const std::string& dir, const std::string& name) {
+  return (fs::path(dir) / "runs" / name).string();
+}
+
 // One `gaitlab run` of the grid, running as a child process. Its output goes to an unnamed
 // file that becomes run.log when the run ends, so a killed study leaves no half log.
 struct Child {
   pid_t pid = -1;
   std::size_t index = 0;
+  std::string folder;
   std::unique_ptr<UnnamedFile> log;
   std::chrono::steady_clock::time_point start;
 };
 
-Child spawn_run(const std::string& exe, const StudyConfig& study, const StudyRun& run,
-                const std::string& folder, std::size_t index, bool plots) {
+Child spawn_run(const PlannedRun& run, const std::string& folder, bool plots) {
+  const std::string exe = fs::read_symlink("/proc/self/exe").string();
   fs::create_directories(folder);
-  std::vector<std::string> args = {exe, "run", study.base, "--out", folder, "--log-level", "warn"};
+  std::vector<std::string> args = {exe, "run", run.config, "--out", folder, "--log-level", "warn"};
   if (!plots) args.emplace_back("--no-plots");
   for (const Override& o : run.overrides) {
     args.emplace_back("--set");
     args.push_back(o.key_path + "=" + o.value);
   }
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
 
   Child child;
-  child.index = index;
+  child.index = run.index;
+  child.folder = folder;
   child.log = std::make_unique<UnnamedFile>((fs::path(folder) / "run.log").string());
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -84,46 +93,66 @@ std::string status_of(int wait_status) {
   return "failed";
 }
 
-}  // namespace
+// The child has ended: its log and how it ended are published beside its results.
+std::string finish_run(Child& child, int wait_status) {
+  child.log->publish();
+  std::string status = status_of(wait_status);
+  write_run_status(child.folder, status);
+  return status;
+}
 
-int run_study(const StudyOptions& options) {
+// Whether a process holds the run folder's claim (a `gaitlab run` writing into it now).
+bool folder_is_claimed(const std::string& folder) {
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool claimed = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+  ::close(fd);
+  return claimed;
+}
+
+enum class Readiness { ready, complete, running };
+
+// Makes a run's folder ready to run into: an earlier attempt that never completed (killed,
+// cancelled, crashed) leaves files that are no result (its run.log, its run.status, half of
+// its plots); they are cleared, since `gaitlab run` writes only into an empty folder.
+Readiness prepare_run_folder(const std::string& folder) {
+  if (run_is_complete(folder)) return Readiness::complete;
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return Readiness::ready;
+  if (folder_is_claimed(folder)) return Readiness::running;
+  for (const auto& entry : fs::directory_iterator(folder)) fs::remove_all(entry.path());
+  return Readiness::ready;
+}
+
+std::string command_text(const StudyOptions& options) {
+  std::string command = "gaitlab study " + options.study_file;
+  for (const Override& o : options.overrides) command += " --set " + o.key_path + "=" + o.value;
+  return command;
+}
+
+// Carries out the runs `indices` of the study folder here, `jobs` at a time, then collects.
+int run_locally(const std::string& dir, const std::vector<PlannedRun>& runs,
+                const std::vector<std::size_t>& indices, unsigned jobs, bool plots) {
   const auto wall_start = std::chrono::steady_clock::now();
-  const StudyConfig study = load_study_config(options.study_file);
-  const std::vector<StudyRun> runs = expand_study(study, options.overrides);
-  validate_study(study, runs, default_plugin_folders());
-  if (options.list_only) {
-    std::printf("study %s: %zu runs of %s\n", study.name.c_str(), runs.size(), study.base.c_str());
-    for (const StudyRun& run : runs) {
-      std::printf("%s\n", run.name.c_str());
-      for (const Override& o : run.overrides) {
-        std::printf("    --set %s=%s\n", o.key_path.c_str(), o.value.c_str());
-      }
-    }
-    return 0;
-  }
-
-  const ResultFolder claimed(options.out_dir, study.output_folder, study.name);
-  const std::string& folder = claimed.path();
-  write_file_atomically((fs::path(folder) / "study.yaml").string(), read_text(options.study_file));
-  const std::string exe = fs::read_symlink("/proc/self/exe").string();
-  const unsigned jobs =
-      options.jobs > 0 ? options.jobs : std::max(1U, std::thread::hardware_concurrency());
   const bool tty = isatty(fileno(stderr)) != 0;
-  std::fprintf(stderr, "study %s: %zu runs, %u at a time, in %s\n", study.name.c_str(), runs.size(),
-               jobs, folder.c_str());
-
-  std::vector<StudyOutcome> outcomes(runs.size());
   std::vector<Child> running;
   std::size_t next = 0, done = 0, not_completed = 0;
   double last_progress = -1;
-  while (done < runs.size()) {
-    while (running.size() < jobs && next < runs.size()) {
-      const std::string run_folder = (fs::path(folder) / "runs" / runs[next].name).string();
-      outcomes[next].run = runs[next];
-      outcomes[next].folder = run_folder;
-      running.push_back(spawn_run(exe, study, runs[next], run_folder, next, options.plots));
-      ++next;
+  while (done < indices.size()) {
+    while (running.size() < jobs && next < indices.size()) {
+      const PlannedRun& run = runs[indices[next++]];
+      const std::string folder = run_folder_of(dir, run.name);
+      const Readiness readiness = prepare_run_folder(folder);
+      if (readiness != Readiness::ready) {
+        ++done;
+        std::fprintf(stderr, "  [%zu/%zu] %s: %s\n", done, indices.size(), run.name.c_str(),
+                     readiness == Readiness::complete ? "complete already, not run again"
+                                                      : "being run by another process, skipped");
+        continue;
+      }
+      running.push_back(spawn_run(run, folder, plots));
     }
+    if (running.empty()) continue;
     int wait_status = 0;
     const pid_t pid = waitpid(-1, &wait_status, WNOHANG);
     const double elapsed =
@@ -131,11 +160,11 @@ int run_study(const StudyOptions& options) {
     if (pid == 0 || (pid < 0 && errno == EINTR)) {
       if (tty && elapsed - last_progress >= 1.0) {
         last_progress = elapsed;
-        const double eta =
-            done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(runs.size() - done)
-                     : 0.0;
+        const double eta = done > 0 ? elapsed / static_cast<double>(done) *
+                                          static_cast<double>(indices.size() - done)
+                                    : 0.0;
         std::fprintf(stderr, "\r  %zu/%zu done (%zu not completed), %zu running, %.0f s, ETA %s   ",
-                     done, runs.size(), not_completed, running.size(), elapsed,
+                     done, indices.size(), not_completed, running.size(), elapsed,
                      done > 0 ? (std::to_string(static_cast<int>(eta)) + " s").c_str() : "?");
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -145,39 +174,227 @@ int run_study(const StudyOptions& options) {
     auto child =
         std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
     if (child == running.end()) continue;
-    StudyOutcome& outcome = outcomes[child->index];
-    child->log->publish();
-    outcome.status = status_of(wait_status);
-    const std::string summary = (fs::path(outcome.folder) / "summary.json").string();
-    try {
-      if (fs::exists(summary)) {
-        outcome.values = flatten_summary(read_text(summary));
-      } else if (outcome.status == "completed") {
-        outcome.status = "no summary";
-      }
-    } catch (const std::exception&) {
-      outcome.status = "unreadable summary";
-    }
-    if (outcome.status != "completed") ++not_completed;
+    const std::string status = finish_run(*child, wait_status);
+    if (status != "completed") ++not_completed;
     ++done;
     const double run_wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - child->start).count();
     if (tty) std::fprintf(stderr, "\r%78s\r", "");
-    std::fprintf(stderr, "  [%zu/%zu] %s: %s (%.1f s)\n", done, runs.size(),
-                 outcome.run.name.c_str(), outcome.status.c_str(), run_wall);
+    std::fprintf(stderr, "  [%zu/%zu] %s: %s (%.1f s)\n", done, indices.size(),
+                 runs[child->index].name.c_str(), status.c_str(), run_wall);
     running.erase(child);
   }
+  return collect_study(dir, plots);
+}
 
-  std::string command = "gaitlab study " + options.study_file;
-  for (const Override& o : options.overrides) command += " --set " + o.key_path + "=" + o.value;
-  const fs::path out(folder);
-  write_file_atomically((out / "study.csv").string(), study_csv(study, outcomes));
-  write_file_atomically((out / "study.json").string(), study_json(study, outcomes));
-  write_file_atomically((out / "study.md").string(), study_markdown(study, outcomes, command));
-  write_file_atomically((out / "index.html").string(), study_index_html(study, outcomes));
-  if (options.plots) run_plot_script("plot_study.py", folder);
-  std::printf("%s\n", folder.c_str());
+unsigned jobs_of(const StudyOptions& options) {
+  return options.jobs > 0 ? options.jobs : std::max(1U, std::thread::hardware_concurrency());
+}
+
+int carry_out(const StudyOptions& options, const std::string& dir, const std::string& name,
+              const std::vector<PlannedRun>& runs, const std::vector<std::size_t>& indices) {
+  if (options.executor == Executor::slurm) {
+    try {
+      submit_to_slurm(dir, name, indices, options.slurm, options.plots);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string(e.what()) + "\nThe study folder " + dir +
+                               " is written; `gaitlab study --resume " + dir +
+                               " --executor slurm` submits what it lacks.");
+    }
+    std::printf("%s\n", dir.c_str());
+    return 0;
+  }
+  std::fprintf(stderr, "study %s: %zu runs, %u at a time, in %s\n", name.c_str(), indices.size(),
+               jobs_of(options), dir.c_str());
+  return run_locally(dir, runs, indices, jobs_of(options), options.plots);
+}
+
+// `--resume DIR`: the runs with no complete result and not in Slurm's queue, checked again
+// against their configs (the base config may have been mended since).
+int resume_study(const StudyOptions& options) {
+  if (!options.overrides.empty()) {
+    throw InputError({options.resume_dir, 0, 0}, "--set",
+                     "a resumed study keeps its grid (runs.tsv): --set is not allowed with "
+                     "--resume");
+  }
+  const std::string dir = fs::absolute(options.resume_dir).lexically_normal().string();
+  const StudyPlan plan = read_study_json((fs::path(dir) / "study.json").string());
+  const std::vector<PlannedRun> runs = read_runs_tsv((fs::path(dir) / "runs.tsv").string());
+  const std::map<std::size_t, std::string> queued = slurm_queued_runs(dir);
+  std::vector<std::size_t> indices;
+  std::size_t complete = 0, still_queued = 0;
+  Diagnostics errors;
+  for (const PlannedRun& run : runs) {
+    if (run_is_complete(run_folder_of(dir, run.name))) {
+      ++complete;
+    } else if (queued.count(run.index) != 0) {
+      ++still_queued;
+    } else {
+      indices.push_back(run.index);
+      try {
+        load_pipeline_config(run.config, run.overrides, default_plugin_folders());
+      } catch (const InputError& e) {
+        for (const Diagnostic& d : e.diagnostics().items())
+          errors.error(d.where, d.key_path, d.message);
+      }
+    }
+  }
+  if (!errors.empty()) throw InputError(errors);
+  std::fprintf(stderr,
+               "study %s: %zu of %zu runs complete, %zu still queued in Slurm, %zu to run\n",
+               plan.study.name.c_str(), complete, runs.size(), still_queued, indices.size());
+  if (indices.empty()) {
+    if (still_queued > 0) return 0;  // the collect job queued after them writes the tables
+    return collect_study(dir, options.plots);
+  }
+  return carry_out(options, dir, plan.study.name, runs, indices);
+}
+
+}  // namespace
+
+int run_study(const StudyOptions& options) {
+  if (!options.resume_dir.empty()) return resume_study(options);
+  if (options.executor == Executor::slurm && options.jobs > 0) {
+    throw InputError({options.study_file, 0, 0}, "-j",
+                     "-j is the local executor's; with Slurm, --array-parallelism K limits the "
+                     "runs at a time");
+  }
+  const StudyConfig study = load_study_config(options.study_file);
+  const std::vector<StudyRun> grid = expand_study(study, options.overrides);
+  validate_study(study, grid, default_plugin_folders());
+  if (options.list_only) {
+    std::printf("study %s: %zu runs of %s\n", study.name.c_str(), grid.size(), study.base.c_str());
+    for (const StudyRun& run : grid) {
+      std::printf("%s\n", run.name.c_str());
+      for (const Override& o : run.overrides) {
+        std::printf("    --set %s=%s\n", o.key_path.c_str(), o.value.c_str());
+      }
+    }
+    return 0;
+  }
+
+  // The plan first, whole, so that any process can carry out any run of it.
+  const ResultFolder claimed(options.out_dir, study.output_folder, study.name);
+  const std::string& dir = claimed.path();
+  const fs::path out(dir);
+  write_file_atomically((out / "study.yaml").string(), read_text(options.study_file));
+  write_file_atomically((out / "runs.tsv").string(), runs_tsv(study.base, grid));
+  std::vector<StudyOutcome> not_run;
+  not_run.reserve(grid.size());
+  for (const StudyRun& run : grid)
+    not_run.push_back({run, run_folder_of(dir, run.name), "not run", {}});
+  write_file_atomically((out / "study.json").string(),
+                        study_json(study, not_run, command_text(options)));
+  const std::vector<PlannedRun> runs = read_runs_tsv((out / "runs.tsv").string());
+  std::vector<std::size_t> indices(runs.size());
+  for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = i;
+  return carry_out(options, dir, study.name, runs, indices);
+}
+
+int run_study_task(const std::string& dir_arg, std::size_t index, bool plots) {
+  const std::string dir = fs::absolute(dir_arg).lexically_normal().string();
+  const std::vector<PlannedRun> runs = read_runs_tsv((fs::path(dir) / "runs.tsv").string());
+  if (index >= runs.size()) {
+    throw InputError({(fs::path(dir) / "runs.tsv").string(), 0, 0}, "INDEX",
+                     "run " + std::to_string(index) + " is not in the study (" +
+                         std::to_string(runs.size()) + " runs: 0 to " +
+                         std::to_string(runs.size() - 1) + ")");
+  }
+  const PlannedRun& run = runs[index];
+  const std::string folder = run_folder_of(dir, run.name);
+  switch (prepare_run_folder(folder)) {
+    case Readiness::complete:
+      std::printf("%s: complete already, not run again\n", run.name.c_str());
+      return 0;
+    case Readiness::running:
+      std::printf("%s: being run by another process, not run twice\n", run.name.c_str());
+      return 1;
+    case Readiness::ready: break;
+  }
+  Child child = spawn_run(run, folder, plots);
+  int wait_status = 0;
+  while (waitpid(child.pid, &wait_status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+  }
+  const std::string status = finish_run(child, wait_status);
+  std::printf("%s: %s\n", run.name.c_str(), status.c_str());
+  return status == "completed" ? 0 : 1;
+}
+
+int collect_study(const std::string& dir_arg, bool plots) {
+  const std::string dir = fs::absolute(dir_arg).lexically_normal().string();
+  const fs::path out(dir);
+  const StudyPlan plan = read_study_json((out / "study.json").string());
+  std::vector<StudyOutcome> outcomes;
+  std::size_t not_completed = 0;
+  for (const StudyRun& run : plan.runs) {
+    outcomes.push_back(outcome_of(run, run_folder_of(dir, run.name)));
+    if (outcomes.back().status != "completed") ++not_completed;
+  }
+  write_file_atomically((out / "study.csv").string(), study_csv(plan.study, outcomes));
+  write_file_atomically((out / "study.json").string(),
+                        study_json(plan.study, outcomes, plan.command));
+  write_file_atomically((out / "study.md").string(),
+                        study_markdown(plan.study, outcomes, plan.command));
+  write_file_atomically((out / "index.html").string(), study_index_html(plan.study, outcomes));
+  if (plots) run_plot_script("plot_study.py", dir);
+  if (not_completed > 0) {
+    std::fprintf(stderr, "study %s: %zu of %zu runs did not complete (study.csv says how)\n",
+                 plan.study.name.c_str(), not_completed, outcomes.size());
+  }
+  std::printf("%s\n", dir.c_str());
   return not_completed == 0 ? 0 : 1;
+}
+
+int print_study_status(const std::string& dir_arg) {
+  const std::string dir = fs::absolute(dir_arg).lexically_normal().string();
+  const std::vector<PlannedRun> runs = read_runs_tsv((fs::path(dir) / "runs.tsv").string());
+  std::map<std::size_t, std::string> queued;
+  std::string queue_note;
+  try {
+    queued = slurm_queued_runs(dir);
+  } catch (const std::exception& e) {
+    queue_note = std::string(" (Slurm's queue unread: ") + e.what() + ")";
+  }
+  std::size_t done = 0, running = 0, pending = 0;
+  std::vector<std::string> failed, not_run;
+  for (const PlannedRun& run : runs) {
+    const std::string folder = run_folder_of(dir, run.name);
+    const auto in_queue = queued.find(run.index);
+    std::error_code ec;
+    if (run_is_complete(folder)) {
+      ++done;
+    } else if (in_queue != queued.end()) {
+      ++(in_queue->second == "PD" ? pending : running);
+    } else if (fs::is_directory(folder, ec) && folder_is_claimed(folder)) {
+      ++running;  // a local study's run, writing now
+    } else {
+      StudyRun named;
+      named.name = run.name;
+      const std::string status = outcome_of(named, folder).status;
+      if (status == "not run" || status == "did not finish") {
+        not_run.push_back(status == "not run" ? run.name : run.name + " (" + status + ")");
+      } else {
+        failed.push_back(run.name + ": " + status);
+      }
+    }
+  }
+  std::printf("%s: %zu runs%s\n", dir.c_str(), runs.size(), queue_note.c_str());
+  std::printf("  done     %zu\n  failed   %zu\n  running  %zu\n  pending  %zu\n  not run  %zu\n",
+              done, failed.size(), running, pending, not_run.size());
+  // The first few of each by name: a grid of thousands would bury the counts.
+  const auto list = [](const char* what, const std::vector<std::string>& names) {
+    for (std::size_t i = 0; i < names.size() && i < 20; ++i) {
+      std::printf("  %s: %s\n", what, names[i].c_str());
+    }
+    if (names.size() > 20) std::printf("  ... %zu more %s\n", names.size() - 20, what);
+  };
+  list("failed", failed);
+  list("not run", not_run);
+  if (!failed.empty() || !not_run.empty()) {
+    std::printf("`gaitlab study --resume %s` runs the failed and the not run again\n", dir.c_str());
+  }
+  return 0;
 }
 
 }  // namespace gaitlab::cli

@@ -441,10 +441,12 @@ std::string study_markdown(const StudyConfig& study, const std::vector<StudyOutc
   return out;
 }
 
-std::string study_json(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes) {
+std::string study_json(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes,
+                       const std::string& command) {
   nlohmann::json j;
   j["name"] = study.name;
   j["base"] = study.base;
+  j["command"] = command;
   j["repeat_over"] = study.repeat_over;
   j["axes"] = nlohmann::json::array();
   for (const StudyAxis& a : study.axes) j["axes"].push_back({{"key", a.key}, {"labels", a.labels}});

@@ -95,7 +95,9 @@ std::string study_markdown(const StudyConfig& study, const std::vector<StudyOutc
 // index.html: study.md's table of runs as a page, each run's name linking its replay.html
 // (runs/NAME/replay.html, relative, so the folder can be moved or copied whole).
 std::string study_index_html(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes);
-// study.json: what tools/plot_study.py needs (axes, metrics, runs and their folders).
-std::string study_json(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes);
+// study.json: what tools/plot_study.py needs (axes, metrics, runs and their folders), and
+// the command that made the study (read back by read_study_json, study_folder.hpp).
+std::string study_json(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes,
+                       const std::string& command);
 
 }  // namespace gaitlab
