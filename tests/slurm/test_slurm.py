@@ -1,7 +1,7 @@
 """`gaitlab study --executor slurm` against a real Slurm (Debian's slurm-wlm and munge, a private
 single-node cluster started for these tests: private_slurm.py): the quick study through Slurm
 gives the local executor's study.csv, number for number; a run cancelled mid-run (scancel) is
-marked, and `--resume` runs it alone, after which the collect job shows every run.
+marked killed, and `--resume` runs it alone, after which the collect job shows every run.
 
 ctest sets GAITLAB_CLI and GAITLAB_SOURCE_DIR (tests/CMakeLists.txt)."""
 
@@ -77,14 +77,16 @@ def test_the_quick_study_through_slurm_is_the_local_study_and_resumes_a_cancelle
              120, "task 1 did not start", slurm)
     subprocess.run(["scancel", f"{array}_1"], env=slurm.env, check=True)
     slurm.wait_until_empty(300)  # the other runs, then the collect job
+    # Slurm's SIGTERM ended the run; its task lived on to say so and keep the run's log.
     rows = {row[0]: row for row in table(out)[1:]}
     status = table(out)[0].index("status")
-    assert rows["2_gait.wave_physics.bullet"][status] == "did not finish", rows
-    assert sorted(row[status] for row in rows.values()) == ["completed"] * 5 + ["did not finish"]
+    assert rows["2_gait.wave_physics.bullet"][status] == "killed (signal 15)", rows
+    assert sorted(row[status] for row in rows.values()) == ["completed"] * 5 + ["killed (signal 15)"]
+    assert (cancelled / "run.log").is_file() and not (cancelled / "summary.json").exists()
     assert "CANCELLED" in (out / "slurm" / f"{array}_1.out").read_text()
     counts = gaitlab(slurm, "study", "status", out).stdout
-    assert "  done     5\n  failed   0\n  running  0\n  pending  0\n  not run  1\n" in counts, counts
-    assert "not run: 2_gait.wave_physics.bullet (did not finish)" in counts, counts
+    assert "  done     5\n  failed   1\n  running  0\n  pending  0\n  not run  0\n" in counts, counts
+    assert "failed: 2_gait.wave_physics.bullet: killed (signal 15)" in counts, counts
 
     resumed = gaitlab(slurm, "study", "--resume", out, "--executor", "slurm", "--no-plots")
     assert "5 of 6 runs complete, 0 still queued in Slurm, 1 to run" in resumed.stderr, resumed.stderr

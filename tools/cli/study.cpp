@@ -1,6 +1,7 @@
 #include "study.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/file.h>
 #include <sys/wait.h>
@@ -108,6 +109,13 @@ bool folder_is_claimed(const std::string& folder) {
   const bool claimed = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
   ::close(fd);
   return claimed;
+}
+
+// The run a `study task` waits for, and the signals it passes on to it (a signal sent to
+// the task alone, by kill or a scheduler, reaches its run too).
+volatile sig_atomic_t task_child = 0;
+void forward_to_task_child(int signal) {
+  if (task_child > 0) ::kill(task_child, signal);
 }
 
 enum class Readiness { ready, complete, running };
@@ -312,10 +320,18 @@ int run_study_task(const std::string& dir_arg, std::size_t index, bool plots) {
     case Readiness::ready: break;
   }
   Child child = spawn_run(run, folder, plots);
+  // Slurm ends a cancelled or timed-out task with SIGTERM (SIGKILL KillWait seconds later):
+  // the run gets it, and this process lives on to say so in run.status and keep run.log.
+  task_child = child.pid;
+  struct sigaction forward {};
+  forward.sa_handler = forward_to_task_child;
+  sigemptyset(&forward.sa_mask);
+  for (const int signal : {SIGTERM, SIGINT, SIGHUP}) sigaction(signal, &forward, nullptr);
   int wait_status = 0;
   while (waitpid(child.pid, &wait_status, 0) < 0) {
     if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
   }
+  task_child = 0;
   const std::string status = finish_run(child, wait_status);
   std::printf("%s: %s\n", run.name.c_str(), status.c_str());
   return status == "completed" ? 0 : 1;
