@@ -61,7 +61,7 @@ class PrivateSlurm:
 
     def __enter__(self):
         missing = [path for path in DAEMONS.values() if not os.access(path, os.X_OK)]
-        missing += [c for c in ("sbatch", "squeue", "scontrol", "scancel") if shutil.which(c) is None]
+        missing += [c for c in ("sbatch", "squeue", "scontrol", "scancel", "sinfo") if shutil.which(c) is None]
         if missing:
             raise SlurmError("not installed: " + ", ".join(missing) +
                              " (Debian's slurm-wlm and munge; tools/setup installs them)")
