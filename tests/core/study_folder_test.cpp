@@ -219,6 +219,10 @@ TEST(StudyResume, RunsOnlyWhatIsMissingAndTheTablesAreTheUninterruptedStudys) {
   EXPECT_NE(log.find("run 2 is not in the study (2 runs: 0 to 1)"), std::string::npos) << log;
   EXPECT_EQ(test::run_cli("study --resume " + out.string() + " --set task.seed=3", &log), 2);
   EXPECT_NE(log.find("--set is not allowed with --resume"), std::string::npos) << log;
+  EXPECT_EQ(test::run_cli("study --resume " + (folder / "nothing").string(), &log), 2);
+  EXPECT_NE(log.find("nothing/study.json: no such file: not a study folder's study.json"),
+            std::string::npos)
+      << log;
 }
 
 // Fake Slurm commands: sbatch records its arguments and answers job ids 1, 2, 3, ...; scontrol

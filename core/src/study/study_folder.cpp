@@ -123,6 +123,10 @@ std::vector<PlannedRun> read_runs_tsv(const std::string& path) {
 }
 
 StudyPlan read_study_json(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw InputError({path, 0, 0}, "", "no such file: not a study folder's study.json");
+  }
   const nlohmann::json j = nlohmann::json::parse(read_text(path), nullptr, false);
   StudyPlan plan;
   try {
