@@ -358,7 +358,9 @@ TEST(StudySlurm, ASlurmCommandsRefusalIsReportedWithItsOwnWords) {
   EXPECT_NE(log.find("`scontrol show config` failed (exit 127)"), std::string::npos) << log;
   EXPECT_NE(log.find("sbatch, scontrol and squeue must be on PATH"), std::string::npos) << log;
   EXPECT_EQ(test::run_cli("study " + study + " --executor slurm -j 2", &log, path), 2);
-  EXPECT_NE(log.find("--array-parallelism"), std::string::npos) << log;
+  EXPECT_NE(log.find("-j is the local executor's"), std::string::npos) << log;
+  EXPECT_EQ(test::run_cli("study " + study + " --partition short", &log, path), 2);
+  EXPECT_NE(log.find("are for --executor slurm"), std::string::npos) << log;
 }
 
 }  // namespace

@@ -210,7 +210,8 @@ int main(int argc, char** argv) {
   auto& slurm = study_options.slurm;
   study->add_option("--partition", slurm.partition, "slurm: the partition (default: Slurm's)");
   study->add_option("--time", slurm.time, "slurm: time limit per run, HH:MM:SS");
-  study->add_option("--cpus", slurm.cpus, "slurm: CPUs per run (default 1)");
+  study->add_option("--cpus", slurm.cpus, "slurm: CPUs per run (default 1)")
+      ->check(CLI::PositiveNumber);
   study->add_option("--mem", slurm.mem, "slurm: memory per run, e.g. 2G");
   study->add_option("--array-parallelism", slurm.array_parallelism,
                     "slurm: at most K runs at a time (the array's %K; default: no limit)");

@@ -261,12 +261,22 @@ int resume_study(const StudyOptions& options) {
 }  // namespace
 
 int run_study(const StudyOptions& options) {
-  if (!options.resume_dir.empty()) return resume_study(options);
+  // An option of the other executor would be silently ignored: refused instead.
+  const std::string& given = options.resume_dir.empty() ? options.study_file : options.resume_dir;
   if (options.executor == Executor::slurm && options.jobs > 0) {
-    throw InputError({options.study_file, 0, 0}, "-j",
+    throw InputError({given, 0, 0}, "-j",
                      "-j is the local executor's; with Slurm, --array-parallelism K limits the "
                      "runs at a time");
   }
+  const SlurmOptions& slurm = options.slurm;
+  if (options.executor == Executor::local &&
+      (!slurm.partition.empty() || !slurm.time.empty() || !slurm.mem.empty() || slurm.cpus != 1 ||
+       slurm.array_parallelism > 0 || !slurm.sbatch_args.empty())) {
+    throw InputError({given, 0, 0}, "--executor",
+                     "--partition, --time, --cpus, --mem, --array-parallelism and --sbatch-arg "
+                     "are for --executor slurm");
+  }
+  if (!options.resume_dir.empty()) return resume_study(options);
   const StudyConfig study = load_study_config(options.study_file);
   const std::vector<StudyRun> grid = expand_study(study, options.overrides);
   validate_study(study, grid, default_plugin_folders());
