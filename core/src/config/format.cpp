@@ -6,15 +6,21 @@
 
 namespace gaitlab {
 
-void append_number(std::string& out, double value) {
-  char buffer[64];
-  char* end = std::to_chars(buffer, buffer + sizeof buffer - 2, value).ptr;
-  if (std::isfinite(value) &&
-      std::find_if(buffer, end, [](char c) { return c == '.' || c == 'e'; }) == end) {
+char* write_number(char* out, double value) {
+  char* end = std::to_chars(out, out + kMaxNumberChars - 2, value).ptr;
+  // The shortest form lacks both '.' and 'e' only for a whole number in fixed notation, so
+  // only whole numbers need the search.
+  if (std::isfinite(value) && value == std::trunc(value) &&
+      std::find_if(out, end, [](char c) { return c == '.' || c == 'e'; }) == end) {
     *end++ = '.';
     *end++ = '0';
   }
-  out.append(buffer, end);
+  return end;
+}
+
+void append_number(std::string& out, double value) {
+  char buffer[kMaxNumberChars];
+  out.append(buffer, write_number(buffer, value));
 }
 
 std::string format_number(double value) {

@@ -74,6 +74,17 @@ UnnamedFile::~UnnamedFile() {
 
 void UnnamedFile::write(std::string_view content) {
   write_all(fd_, content, path_);
+  written_ += content.size();
+  // A big file (a long run's time series) is sent to the disk as it grows, not all at once
+  // by publish()'s fsync: otherwise, with the default dirty-page limits of a machine with a
+  // lot of memory, the whole file waits for that fsync, which then takes as long again as
+  // the formatting did. Only a hint: an error here shows again at fsync, where it counts.
+  constexpr std::size_t kWritebackBytes = std::size_t{8} << 20;
+  if (written_ - writeback_start_ >= kWritebackBytes) {
+    ::sync_file_range(fd_, static_cast<off_t>(writeback_start_),
+                      static_cast<off_t>(written_ - writeback_start_), SYNC_FILE_RANGE_WRITE);
+    writeback_start_ = written_;
+  }
 }
 
 void UnnamedFile::publish() {
@@ -251,7 +262,9 @@ class TimeSeries::RowWriter {
 
  private:
   void run() {
-    std::string text;
+    // The rows' text, formatted in place: room for a whole row is there before it is written.
+    std::vector<char> text(kFlushBytes + channels_ * (kMaxNumberChars + 1));
+    std::size_t used = 0;
     while (true) {
       std::vector<double> rows;
       {
@@ -266,22 +279,24 @@ class TimeSeries::RowWriter {
       room_.notify_one();
       try {
         for (std::size_t i = 0; i < rows.size(); i += channels_) {
+          char* end = text.data() + used;
           for (std::size_t c = 0; c < channels_; ++c) {
-            if (c > 0) text += ',';
-            append_number(text, rows[i + c]);
+            end = write_number(end, rows[i + c]);
+            *end++ = ',';
           }
-          text += '\n';
-        }
-        if (text.size() >= kFlushBytes) {
-          sink_(text);
-          text.clear();
+          end[-1] = '\n';
+          used = static_cast<std::size_t>(end - text.data());
+          if (used >= kFlushBytes) {
+            sink_(std::string_view(text.data(), used));
+            used = 0;
+          }
         }
       } catch (...) {
         fail();
       }
     }
     try {
-      if (!error_ && !text.empty()) sink_(text);
+      if (!error_ && used > 0) sink_(std::string_view(text.data(), used));
     } catch (...) {
       fail();
     }

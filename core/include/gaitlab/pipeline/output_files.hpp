@@ -2,6 +2,7 @@
 // each file is written to a temporary name in the same folder, flushed, then renamed.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -32,6 +33,8 @@ class UnnamedFile {
   std::string path_;
   std::string fallback_;  // the named temporary, when O_TMPFILE is not available
   int fd_ = -1;
+  std::size_t written_ = 0;          // bytes
+  std::size_t writeback_start_ = 0;  // the first byte whose write to disk is not yet started
 };
 
 // The folder a run or a study writes into, claimed for as long as this object lives, so
