@@ -60,7 +60,8 @@ double blend_dd(double p) {
 }
 // Lift profile, peak 1 at p = 1/2, zero height, rate and acceleration at both ends.
 double lift(double p) {
-  return 64 * std::pow(p * (1 - p), 3);
+  const double s = p * (1 - p);
+  return 64 * s * s * s;
 }
 double lift_d(double p) {
   return 192 * p * p * (1 - p) * (1 - p) * (1 - 2 * p);
@@ -417,10 +418,17 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
       const LegJacobian J = leg_jacobian(model, ik.q);
       const Eigen::Vector3d v = Rl.transpose() * r_v;
       if (joints == 3) {
-        const Eigen::FullPivLU<Eigen::Matrix3d> lu(J);
-        if (lu.rank() == 3) {
-          qd = lu.solve(v);
-          qdd = lu.solve(Rl.transpose() * r_a - leg_jacobian_dot(model, ik.q, qd) * qd);
+        // The closed-form inverse (this runs for every leg at every step); singular only
+        // where the determinant vanishes to rounding against the Jacobian's scale (a leg
+        // stretched straight), where the rates stay zero.
+        const Eigen::Matrix3d J3 = J;
+        const double scale = J3.cwiseAbs().maxCoeff();
+        Eigen::Matrix3d inverse;
+        bool invertible = false;
+        J3.computeInverseWithCheck(inverse, invertible, 1e-12 * scale * scale * scale);
+        if (invertible) {
+          qd = inverse * v;
+          qdd = inverse * (Rl.transpose() * r_a - leg_jacobian_dot(model, ik.q, qd) * qd);
         }
       } else {
         // A redundant or short chain: the least-squares, minimum-norm rates.
