@@ -137,10 +137,7 @@ class Energetics : public gaitlab::Analyser {
     if (!started_) start_time_ = s.time;
     started_ = true;
     last_time_ = s.time;
-    const Eigen::Vector2d cog =
-        gaitlab::robot_centre_of_mass(*robot_, s.body.position,
-                                      s.body.orientation.toRotationMatrix(), s.q)
-            .head<2>();
+    const Eigen::Vector2d cog = step.centre_of_mass.head<2>();
     if (dt > 0) distance_ += (cog - last_cog_).norm();
     last_cog_ = cog;
 

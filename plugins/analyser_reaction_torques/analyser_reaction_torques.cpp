@@ -74,8 +74,7 @@ class ReactionTorques : public gaitlab::Analyser {
       const gaitlab::LegModel& model = robot_->leg(leg);
       const Eigen::Index first = model.first_joint;
       const int n = model.joint_count();
-      const gaitlab::LegVector q = s.leg_q(leg);
-      const gaitlab::LegFrames frames = gaitlab::leg_frames(model, q);
+      const gaitlab::LegFrames& frames = step.frames[leg];
       const auto world = [&](const Eigen::Vector3d& p_leg) {
         return Eigen::Vector3d(s.body.position + R * gaitlab::leg_to_body(model, p_leg));
       };

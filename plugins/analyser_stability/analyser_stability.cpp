@@ -37,8 +37,7 @@ class StabilityAnalyser : public gaitlab::Analyser {
     support_.clear();
     for (const auto& f : s.feet)
       if (f.in_contact) support_.push_back(f.point.head<2>());
-    const Eigen::Vector3d com = gaitlab::robot_centre_of_mass(
-        *robot_, s.body.position, s.body.orientation.toRotationMatrix(), s.q);
+    const Eigen::Vector3d& com = step.centre_of_mass;
     // With no foot down the robot is not standing: no margin to speak of, count it as 0.
     const double margin =
         support_.empty() ? 0.0 : gaitlab::static_stability_margin(support_, com.head<2>());

@@ -35,8 +35,7 @@ class TrajectoryAnalyser : public gaitlab::Analyser {
 
   void observe(const gaitlab::StepView& step, gaitlab::AnalysisSink& sink) override {
     const gaitlab::RobotState& s = step.state;
-    const Eigen::Vector3d cog = gaitlab::robot_centre_of_mass(
-        *robot_, s.body.position, s.body.orientation.toRotationMatrix(), s.q);
+    const Eigen::Vector3d& cog = step.centre_of_mass;
     const Eigen::Vector2d xy = cog.head<2>();
     if (samples_ > 0) distance_ += (xy - last_).norm();
     if (samples_ == 0) start_time_ = s.time;

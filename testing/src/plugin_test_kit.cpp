@@ -115,11 +115,16 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
                              Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count())),
                              Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count()))};
   const JointCommand command;
+  std::vector<LegFrames> frames;
   for (std::size_t i = 0; i < states.size(); ++i) {
     const std::span<const LegPhase> planned =
         i < phases.size() ? std::span<const LegPhase>(phases[i]) : std::span<const LegPhase>();
     const bool arrived = arrived_from.has_value() && i >= *arrived_from;
-    analyser.observe({states[i], desired, command, i, planned, arrived}, sink);
+    const RobotState& s = states[i];
+    robot_leg_frames(robot, s.q, frames);
+    const Eigen::Vector3d centre_of_mass =
+        robot_centre_of_mass(robot, s.body.position, s.body.orientation.toRotationMatrix(), frames);
+    analyser.observe({s, desired, command, i, planned, arrived, frames, centre_of_mass}, sink);
     out.rows.push_back(sink.row);
   }
   out.channels = sink.channels;

@@ -33,6 +33,37 @@ TEST(Kinematics, ForwardKinematicsAgreesWithChainedFrames) {
   }
 }
 
+// The centre of mass an analyser gets from the step's shared frames is the one computed from
+// the joint angles, to the bit, and the mass-weighted mean of every link's centre taken on
+// the chain's frames (the general path, not the chapter's closed forms).
+TEST(Kinematics, CentreOfMassFromSharedFramesIsTheOneFromTheAngles) {
+  const RobotModel& robot = test::reference_hexapod();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<LegFrames> frames;
+  for (int k = 0; k < 200; ++k) {
+    Eigen::VectorXd q(static_cast<Eigen::Index>(robot.joint_count()));
+    for (Eigen::Index j = 0; j < q.size(); ++j) q[j] = u(rng);
+    const Eigen::Vector3d position(u(rng), u(rng), 0.2 + 0.1 * u(rng));
+    const Eigen::Matrix3d rotation = rpy_to_matrix(0.3 * u(rng), 0.3 * u(rng), 3 * u(rng));
+    robot_leg_frames(robot, q, frames);
+    ASSERT_EQ(frames.size(), robot.leg_count());
+    const Eigen::Vector3d shared = robot_centre_of_mass(robot, position, rotation, frames);
+    EXPECT_EQ(shared, robot_centre_of_mass(robot, position, rotation, q));
+    Eigen::Vector3d weighted = robot.body().inertial.mass * robot.body().inertial.com;
+    for (std::size_t l = 0; l < robot.leg_count(); ++l) {
+      const LegModel& leg = robot.leg(l);
+      const LegFrames f = chain::frames(leg, q.segment(leg.first_joint, leg.joint_count()));
+      for (int i = 0; i < f.count; ++i) {
+        weighted +=
+            leg.joints[static_cast<std::size_t>(i)].link.mass * leg_to_body(leg, f.link_com[i]);
+      }
+    }
+    const Eigen::Vector3d oracle = position + rotation * (weighted / robot.total_mass());
+    EXPECT_LT((shared - oracle).norm(), 1e-12);
+  }
+}
+
 TEST(Kinematics, InverseOfForwardOverRandomReachablePostures) {
   const LegModel& leg = leg0();
   std::mt19937_64 rng(42);

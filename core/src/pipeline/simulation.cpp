@@ -10,6 +10,7 @@
 #include "gaitlab/pipeline/divergence.hpp"
 #include "gaitlab/pipeline/fall.hpp"
 #include "gaitlab/pipeline/recorded_channels.hpp"
+#include "gaitlab/robot/kinematics.hpp"
 #include "stage_clock.hpp"
 #include "stepper.hpp"
 
@@ -120,6 +121,7 @@ struct LoopStages {
     planner = clock.stage("planner", true);
     controller = clock.stage(config.controller ? config.controller->type : "position servo", true);
     if (physics) apply = clock.stage("physics apply", true);
+    if (!config.analysers.empty()) kinematics = clock.stage("posture kinematics", true);
     for (const StageConfig& a : config.analysers) {
       analysers.push_back(clock.stage(a.type + " (" + a.slot + ")", true));
     }
@@ -130,7 +132,8 @@ struct LoopStages {
   std::size_t read = StageClock::kUntimed, divergence = StageClock::kUntimed,
               fall = StageClock::kUntimed, planner = StageClock::kUntimed,
               controller = StageClock::kUntimed, apply = StageClock::kUntimed,
-              recording = StageClock::kUntimed, step = StageClock::kUntimed;
+              kinematics = StageClock::kUntimed, recording = StageClock::kUntimed,
+              step = StageClock::kUntimed;
   std::vector<std::size_t> analysers;
 };
 
@@ -156,6 +159,7 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
   JointCommand command;
   command.mode = JointCommand::Mode::PositionServo;
   std::vector<bool> leg_unreachable(robot.leg_count(), false);
+  std::vector<LegFrames> leg_frames;  // the measured posture's, for the analysers
   // A kinematic run ends on arrival; a simulated one runs its whole duration unless told.
   const bool stop_at_arrival = !stepper->sensed() || config.task.stop_on_arrival;
   double last_plan_time = 0;
@@ -232,7 +236,15 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
         const auto timing = stage_clock.time(timed.apply);
         guarded(physics_stage, [&] { stepper->actuate(command); });
       }
-      const StepView view{state, plan.targets, command, step, plan.phases, plan.arrived};
+      Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
+      if (!run.analysers.empty()) {
+        const auto timing = stage_clock.time(timed.kinematics);
+        robot_leg_frames(robot, state.q, leg_frames);
+        centre_of_mass = robot_centre_of_mass(
+            robot, state.body.position, state.body.orientation.toRotationMatrix(), leg_frames);
+      }
+      const StepView view{state,       plan.targets, command,    step,
+                          plan.phases, plan.arrived, leg_frames, centre_of_mass};
       for (std::size_t i = 0; i < run.analysers.size(); ++i) {
         const auto timing = stage_clock.time(timed.analysers[i]);
         guarded(&config.analysers[i], [&] { run.analysers[i]->observe(view, sink); });

@@ -32,7 +32,8 @@ inline constexpr std::uint32_t kPluginMagic = 0x4C544147u;  // "GATL" in memory 
 // Gait::phases takes an optional reference, AnalysisContext::terrain a reference; StepView
 // carries the run's arrival.
 // 4: JointModel and BodyModel carry the robot file's visuals (for the replay page).
-inline constexpr std::uint32_t kPluginAbiVersion = 4;
+// 5: StepView carries the measured posture's leg frames and centre of mass.
+inline constexpr std::uint32_t kPluginAbiVersion = 5;
 
 #define GAITLAB_ABI_STRING_(x) #x
 #define GAITLAB_ABI_STRING(x) GAITLAB_ABI_STRING_(x)

@@ -11,6 +11,7 @@
 #include "gaitlab/plugin/controller.hpp"
 #include "gaitlab/plugin/gait.hpp"
 #include "gaitlab/plugin/summary.hpp"
+#include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_state.hpp"
 #include "gaitlab/terrain/heightfield.hpp"
@@ -44,6 +45,12 @@ struct StepView {
   // The run's own arrival (the planner's: the last waypoint reached after the others, in
   // order, within planner.arrival_tolerance), so every section of summary.json agrees on it.
   bool arrived = false;
+  // The measured posture's kinematics, computed once per step for every analyser (as
+  // Pinocchio's Data holds a model's intermediate results): each leg's frames at the state's
+  // joint angles (robot_leg_frames, leg frames), and the whole robot's centre of mass in the
+  // world, m. The core and the plugin test kit always fill both.
+  std::span<const LegFrames> frames;
+  Eigen::Vector3d centre_of_mass{0, 0, 0};
 };
 
 // What an analyser knows of the run before its first step. It lives until after finish().

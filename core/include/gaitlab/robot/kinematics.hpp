@@ -10,11 +10,14 @@
 //
 // Conventions: REP-103 frames (x forward, y left, z up). Body orientation is roll, pitch, yaw
 // composed as R = Rz(yaw) * Ry(pitch) * Rx(roll) (URDF rpy), not the chapter's Rx*Ry*Rz.
-// All functions work on fixed-size (or fixed-maximum-size) Eigen types and never allocate.
+// All functions work on fixed-size (or fixed-maximum-size) Eigen types and never allocate
+// (robot_leg_frames sizes its output once).
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
+#include <span>
+#include <vector>
 
 #include "gaitlab/robot/robot_model.hpp"
 
@@ -104,10 +107,18 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg
 // The farthest a leg's foot can be from its first joint's axis point, m (links straight).
 double leg_reach(const LegModel& leg);
 
+// Every leg's frames at the robot's joint angles q, in leg order (`out` resized to fit).
+void robot_leg_frames(const RobotModel& robot, const Eigen::VectorXd& q,
+                      std::vector<LegFrames>& out);
+
 // The whole robot's centre of mass (body and every link) in the world, m.
 Eigen::Vector3d robot_centre_of_mass(const RobotModel& robot, const Eigen::Vector3d& body_position,
                                      const Eigen::Matrix3d& body_to_world,
                                      const Eigen::VectorXd& q);
+// The same from the legs' frames at q (robot_leg_frames), computed once for several uses.
+Eigen::Vector3d robot_centre_of_mass(const RobotModel& robot, const Eigen::Vector3d& body_position,
+                                     const Eigen::Matrix3d& body_to_world,
+                                     std::span<const LegFrames> frames);
 
 // The body frame's height above flat ground in the standing posture: over its lowest foot
 // (the feet of a level stance are all at one height), m.
