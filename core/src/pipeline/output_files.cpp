@@ -76,9 +76,10 @@ void UnnamedFile::write(std::string_view content) {
   write_all(fd_, content, path_);
   written_ += content.size();
   // A big file (a long run's time series) is sent to the disk as it grows, not all at once
-  // by publish()'s fsync: otherwise, with the default dirty-page limits of a machine with a
-  // lot of memory, the whole file waits for that fsync, which then takes as long again as
-  // the formatting did. Only a hint: an error here shows again at fsync, where it counts.
+  // by publish()'s fsync: with the default dirty-page limits of a machine with a lot of
+  // memory nothing would be written back before that fsync, so the disk's work would follow
+  // the formatting instead of going on beside it. Only a hint: an error here shows again at
+  // fsync, where it counts.
   constexpr std::size_t kWritebackBytes = std::size_t{8} << 20;
   if (written_ - writeback_start_ >= kWritebackBytes) {
     ::sync_file_range(fd_, static_cast<off_t>(writeback_start_),
