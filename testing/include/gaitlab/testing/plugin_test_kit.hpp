@@ -70,7 +70,8 @@ struct AnalyserOutput {
 };
 // `phases`: the planned leg phases at each step; empty: every leg in stance throughout.
 // `arrived_from`: the first step at which the run has arrived (StepView::arrived); none:
-// it never does.
+// it never does. Each step's StepView carries the state's leg frames and centre of mass, as
+// a run's does.
 AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
                             const std::vector<RobotState>& states,
                             const std::vector<Eigen::Vector2d>& waypoints = {{0, 0}, {2, 0}},
