@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -73,7 +74,18 @@ Child spawn_run(const PlannedRun& run, const std::string& folder, bool plots) {
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_adddup2(&actions, child.log->fd(), 1);
   posix_spawn_file_actions_adddup2(&actions, child.log->fd(), 2);
-  const int error = posix_spawn(&child.pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  // The run starts with this process's signal mask but for SIGCHLD, which run_locally holds
+  // back while it waits for its runs.
+  sigset_t mask;
+  pthread_sigmask(SIG_BLOCK, nullptr, &mask);
+  sigdelset(&mask, SIGCHLD);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setsigmask(&attributes, &mask);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
+  const int error =
+      posix_spawn(&child.pid, exe.c_str(), &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0) {
     throw std::runtime_error("cannot start " + exe + ": " + std::strerror(error));
@@ -138,10 +150,41 @@ std::string command_text(const StudyOptions& options) {
   return command;
 }
 
+// SIGCHLD held back for as long as this lives, so that a run's end can be waited for with
+// a timeout (sigtimedwait): a run that ends is collected at once, where polling every 50 ms
+// left each of -j's slots idle for up to 50 ms per run.
+class ChildSignalsHeld {
+ public:
+  ChildSignalsHeld() {
+    sigemptyset(&child_);
+    sigaddset(&child_, SIGCHLD);
+    pthread_sigmask(SIG_BLOCK, &child_, &before_);
+  }
+  ~ChildSignalsHeld() {
+    // A SIGCHLD still pending is taken here: ignored by default, it would do nothing anyway.
+    const timespec none{0, 0};
+    while (sigtimedwait(&child_, nullptr, &none) > 0) {
+    }
+    pthread_sigmask(SIG_SETMASK, &before_, nullptr);
+  }
+  ChildSignalsHeld(const ChildSignalsHeld&) = delete;
+  ChildSignalsHeld& operator=(const ChildSignalsHeld&) = delete;
+  // Until a child ends (or has ended since the last call), or `seconds` pass.
+  void wait(long seconds) const {
+    const timespec timeout{seconds, 0};
+    sigtimedwait(&child_, nullptr, &timeout);
+  }
+
+ private:
+  sigset_t child_{};
+  sigset_t before_{};
+};
+
 // Carries out the runs `indices` of the study folder here, `jobs` at a time, then collects.
 int run_locally(const std::string& dir, const std::vector<PlannedRun>& runs,
                 const std::vector<std::size_t>& indices, unsigned jobs, bool plots) {
   const auto wall_start = std::chrono::steady_clock::now();
+  std::optional<ChildSignalsHeld> held(std::in_place);
   const bool tty = isatty(fileno(stderr)) != 0;
   std::vector<Child> running;
   std::size_t next = 0, done = 0, not_completed = 0;
@@ -175,7 +218,7 @@ int run_locally(const std::string& dir, const std::vector<PlannedRun>& runs,
                      done, indices.size(), not_completed, running.size(), elapsed,
                      done > 0 ? (std::to_string(static_cast<int>(eta)) + " s").c_str() : "?");
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      held->wait(1);  // the progress line is refreshed every second
       continue;
     }
     if (pid < 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
@@ -192,6 +235,7 @@ int run_locally(const std::string& dir, const std::vector<PlannedRun>& runs,
                  runs[child->index].name.c_str(), status.c_str(), run_wall);
     running.erase(child);
   }
+  held.reset();  // the plots' processes start with the mask as it was
   return collect_study(dir, plots);
 }
 
