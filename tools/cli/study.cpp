@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -160,13 +159,8 @@ class ChildSignalsHeld {
     sigaddset(&child_, SIGCHLD);
     pthread_sigmask(SIG_BLOCK, &child_, &before_);
   }
-  ~ChildSignalsHeld() {
-    // A SIGCHLD still pending is taken here: ignored by default, it would do nothing anyway.
-    const timespec none{0, 0};
-    while (sigtimedwait(&child_, nullptr, &none) > 0) {
-    }
-    pthread_sigmask(SIG_SETMASK, &before_, nullptr);
-  }
+  // A SIGCHLD still pending is dropped when unblocked: its default action is to ignore it.
+  ~ChildSignalsHeld() { pthread_sigmask(SIG_SETMASK, &before_, nullptr); }
   ChildSignalsHeld(const ChildSignalsHeld&) = delete;
   ChildSignalsHeld& operator=(const ChildSignalsHeld&) = delete;
   // Until a child ends (or has ended since the last call), or `seconds` pass.
@@ -180,11 +174,11 @@ class ChildSignalsHeld {
   sigset_t before_{};
 };
 
-// Carries out the runs `indices` of the study folder here, `jobs` at a time, then collects.
-int run_locally(const std::string& dir, const std::vector<PlannedRun>& runs,
-                const std::vector<std::size_t>& indices, unsigned jobs, bool plots) {
+// Carries out the runs `indices` of the study folder here, `jobs` at a time.
+void carry_out_runs(const std::string& dir, const std::vector<PlannedRun>& runs,
+                    const std::vector<std::size_t>& indices, unsigned jobs, bool plots) {
   const auto wall_start = std::chrono::steady_clock::now();
-  std::optional<ChildSignalsHeld> held(std::in_place);
+  const ChildSignalsHeld held;  // until the last run has ended: the plots start unmasked
   const bool tty = isatty(fileno(stderr)) != 0;
   std::vector<Child> running;
   std::size_t next = 0, done = 0, not_completed = 0;
@@ -218,7 +212,7 @@ int run_locally(const std::string& dir, const std::vector<PlannedRun>& runs,
                      done, indices.size(), not_completed, running.size(), elapsed,
                      done > 0 ? (std::to_string(static_cast<int>(eta)) + " s").c_str() : "?");
       }
-      held->wait(1);  // the progress line is refreshed every second
+      held.wait(1);  // the progress line is refreshed every second
       continue;
     }
     if (pid < 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
@@ -235,7 +229,12 @@ int run_locally(const std::string& dir, const std::vector<PlannedRun>& runs,
                  runs[child->index].name.c_str(), status.c_str(), run_wall);
     running.erase(child);
   }
-  held.reset();  // the plots' processes start with the mask as it was
+}
+
+// The runs `indices` carried out here, then the tables and plots of the whole folder.
+int run_locally(const std::string& dir, const std::vector<PlannedRun>& runs,
+                const std::vector<std::size_t>& indices, unsigned jobs, bool plots) {
+  carry_out_runs(dir, runs, indices, jobs, plots);
   return collect_study(dir, plots);
 }
 

@@ -421,37 +421,38 @@ void robot_leg_frames(const RobotModel& robot, const Eigen::VectorXd& q,
 }
 
 namespace {
-// A leg's links' masses times their centres, body frame, kg m.
-Eigen::Vector3d leg_first_moment(const LegModel& leg, const LegFrames& frames) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (int i = 0; i < frames.count; ++i) {
-    sum += leg.joints[static_cast<std::size_t>(i)].link.mass * leg_to_body(leg, frames.link_com[i]);
+// The whole robot's centre of mass in the world, leg l's frames given by frames_of(l).
+template <class FramesOf>
+Eigen::Vector3d centre_of_mass(const RobotModel& robot, const Eigen::Vector3d& body_position,
+                               const Eigen::Matrix3d& body_to_world, FramesOf frames_of) {
+  const Inertial& body = robot.body().inertial;
+  Eigen::Vector3d weighted = body.mass * body.com;  // body frame
+  for (std::size_t l = 0; l < robot.leg_count(); ++l) {
+    const LegModel& leg = robot.leg(l);
+    const LegFrames& frames = frames_of(l);
+    for (int i = 0; i < frames.count; ++i) {
+      weighted +=
+          leg.joints[static_cast<std::size_t>(i)].link.mass * leg_to_body(leg, frames.link_com[i]);
+    }
   }
-  return sum;
+  return body_position + body_to_world * (weighted / robot.total_mass());
 }
 }  // namespace
 
 Eigen::Vector3d robot_centre_of_mass(const RobotModel& robot, const Eigen::Vector3d& body_position,
                                      const Eigen::Matrix3d& body_to_world,
                                      std::span<const LegFrames> frames) {
-  const Inertial& body = robot.body().inertial;
-  Eigen::Vector3d weighted = body.mass * body.com;  // body frame
-  for (std::size_t l = 0; l < robot.leg_count(); ++l) {
-    weighted += leg_first_moment(robot.leg(l), frames[l]);
-  }
-  return body_position + body_to_world * (weighted / robot.total_mass());
+  return centre_of_mass(robot, body_position, body_to_world,
+                        [&](std::size_t l) -> const LegFrames& { return frames[l]; });
 }
 
 Eigen::Vector3d robot_centre_of_mass(const RobotModel& robot, const Eigen::Vector3d& body_position,
                                      const Eigen::Matrix3d& body_to_world,
                                      const Eigen::VectorXd& q) {
-  const Inertial& body = robot.body().inertial;
-  Eigen::Vector3d weighted = body.mass * body.com;  // body frame
-  for (const LegModel& leg : robot.legs()) {
-    weighted +=
-        leg_first_moment(leg, leg_frames(leg, q.segment(leg.first_joint, leg.joint_count())));
-  }
-  return body_position + body_to_world * (weighted / robot.total_mass());
+  return centre_of_mass(robot, body_position, body_to_world, [&](std::size_t l) {
+    const LegModel& leg = robot.leg(l);
+    return leg_frames(leg, q.segment(leg.first_joint, leg.joint_count()));
+  });
 }
 
 double stance_body_height(const RobotModel& robot) {
