@@ -1,8 +1,9 @@
 // Where a run's time goes: the chapter's rough ripple walk (configs/seed/test3_rough_ripple.yaml:
 // planner, servo controller, all six analysers, recording, the Butterworth filters) on each
-// physics backend, profiled stage by stage (RunOptions::profile). The framework's overhead is
-// the step loop's time minus the backend's own (its read, apply and step calls), as a share
-// of the backend's, all measured in the same run. Then the recording alone: the same rows
+// physics backend, profiled stage by stage (RunOptions::profile), then again with only the
+// backend's calls timed. The framework's overhead is the step loop's time minus the
+// backend's own (its read, apply and step calls), as a share of the backend's, both measured
+// in the same run. Then the recording alone: the same rows
 // written to timeseries.csv at 1 kHz, in MB/s, beside a plain write() of the same bytes. Then
 // the start-up of a short run beside its step loop, and a 12-run study with -j 1 and -j 2.
 //   build/release/bin/gaitlab_pipeline_bench [seconds simulated per walk, default 10]
@@ -33,33 +34,51 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// One run of the walk, profiled; `backend_only`: only the backend's calls timed.
+gaitlab::RunProfile profiled_run(const gaitlab::PipelineConfig& config, const std::string& backend,
+                                 bool backend_only) {
+  const fs::path out = fs::temp_directory_path() / ("gaitlab_pipeline_bench_" + backend);
+  fs::remove_all(out);
+  gaitlab::RunProfile profile;
+  profile.backend_only = backend_only;
+  gaitlab::run_pipeline(config, {out.string(), {}, &profile});
+  fs::remove_all(out);
+  return profile;
+}
+
+// The walk twice on one backend: once timed stage by stage (the split), once with only the
+// backend's calls timed (the overhead as a plain run has it: the stage clocks' own reads,
+// two per stage and step, are not the framework's cost).
 void profile_walk(const std::string& backend, double duration) {
   const gaitlab::PipelineConfig config = gaitlab::load_pipeline_config(
       kRoughWalk,
       {gaitlab::parse_override("physics.type=" + backend),
        gaitlab::parse_override("task.duration=" + std::to_string(duration))},
       gaitlab::default_plugin_folders());
-  const fs::path out = fs::temp_directory_path() / ("gaitlab_pipeline_bench_" + backend);
-  fs::remove_all(out);
-  gaitlab::RunProfile profile;
-  gaitlab::run_pipeline(config, {out.string(), {}, &profile});
-  fs::remove_all(out);
-  const double backend_s = profile.loop_seconds_of("physics ");
-  const double framework_s = profile.loop_seconds - backend_s;
+  const gaitlab::RunProfile staged = profiled_run(config, backend, false);
+  const double per_step = 1e6 / static_cast<double>(staged.steps);
+  const double backend_s = staged.loop_seconds_of("physics ");
+  const double framework_s = staged.loop_seconds - backend_s;
   // The framework's own mechanics, apart from the work its plugins and planner do.
-  const double core_s = profile.loop_seconds_of("divergence check") +
-                        profile.loop_seconds_of("fall check") +
-                        profile.loop_seconds_of("recording") + profile.loop_untimed_seconds();
-  const double per_step = 1e6 / static_cast<double>(profile.steps);
-  std::printf("\n%s, %.0f s simulated, %zu steps\n%s", backend.c_str(), duration, profile.steps,
-              profile.table().c_str());
+  const double core_s = staged.loop_seconds_of("divergence check") +
+                        staged.loop_seconds_of("fall check") + staged.loop_seconds_of("recording") +
+                        staged.loop_untimed_seconds();
+  std::printf("\n%s, %.0f s simulated, %zu steps\n%s", backend.c_str(), duration, staged.steps,
+              staged.table().c_str());
   std::printf(
-      "backend %.1f us/step, the rest of the loop %.1f us/step: framework overhead %.1f %% of the "
-      "backend's time (target <= 3 %%); of it the core's checks and recording %.1f us/step "
-      "(%.1f %%), the planner, controller and analysers %.1f us/step (%.1f %%)\n",
+      "timed by stage: backend %.1f us/step, the rest of the loop %.1f us/step (%.1f %%); of it "
+      "the core's checks, recording and the clocks %.1f us/step, the planner, controller and "
+      "analysers %.1f us/step\n",
       backend_s * per_step, framework_s * per_step, 100 * framework_s / backend_s,
-      core_s * per_step, 100 * core_s / backend_s, (framework_s - core_s) * per_step,
-      100 * (framework_s - core_s) / backend_s);
+      core_s * per_step, (framework_s - core_s) * per_step);
+  const gaitlab::RunProfile plain = profiled_run(config, backend, true);
+  const double plain_backend_s = plain.loop_seconds_of("physics ");
+  const double plain_framework_s = plain.loop_seconds - plain_backend_s;
+  std::printf(
+      "backend's calls alone timed: backend %.1f us/step, the rest of the loop %.1f us/step: "
+      "framework overhead %.1f %% of the backend's time (target <= 3 %%)\n",
+      plain_backend_s * per_step, plain_framework_s * per_step,
+      100 * plain_framework_s / plain_backend_s);
 }
 
 // Rows like a 1 kHz recording of the rough walk: 224 channels of varied, full-precision values.

@@ -258,5 +258,28 @@ TEST(RunOutputs, AProfiledRunTimesEveryStage) {
   EXPECT_NE(profile.table().find("analyser.slip (analysers[1])"), std::string::npos);
 }
 
+// With backend_only, the loop times the backend's calls and nothing else of the loop: the
+// framework's share is then the loop's time less the backend's, without the stage clocks.
+TEST(RunOutputs, ABackendOnlyProfileTimesOnlyThePhysicsCalls) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
+  const fs::path folder = test::fresh_temp_folder("outputs_profile_backend");
+  const auto c = load_pipeline_config(write_walk(folder, 1), {}, default_plugin_folders());
+  RunProfile profile;
+  profile.backend_only = true;
+  const RunResult r = run_pipeline(c, {(folder / "run").string(), {}, &profile});
+  ASSERT_TRUE(r.completed) << r.error;
+  EXPECT_EQ(profile.steps, 1001u);
+  EXPECT_EQ(profile.find("physics read")->calls, 1001u);
+  EXPECT_EQ(profile.find("physics apply")->calls, 1001u);
+  EXPECT_EQ(profile.find("physics step")->calls, 1000u);
+  for (const StageTiming& s : profile.stages) {
+    if (s.in_loop) {
+      EXPECT_TRUE(s.stage.starts_with("physics ")) << s.stage;
+    }
+  }
+  EXPECT_EQ(profile.find("planner"), nullptr);
+  EXPECT_GT(profile.loop_untimed_seconds(), 0.0);
+}
+
 }  // namespace
 }  // namespace gaitlab

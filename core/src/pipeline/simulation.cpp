@@ -114,18 +114,22 @@ void record_failure(RunRecord& record, const StageConfig* stage, std::size_t ste
 
 // The loop's stages in the profile, registered in the order a step meets them.
 struct LoopStages {
-  LoopStages(StageClock& clock, const PipelineConfig& config, bool physics) {
+  // backend_only (RunProfile::backend_only): the physics calls alone.
+  LoopStages(StageClock& clock, const PipelineConfig& config, bool physics, bool backend_only) {
+    const auto framework = [&](const std::string& name, bool present = true) {
+      return present && !backend_only ? clock.stage(name, true) : StageClock::kUntimed;
+    };
     if (physics) read = clock.stage("physics read", true);
-    if (physics) divergence = clock.stage("divergence check", true);
-    if (physics) fall = clock.stage("fall check", true);
-    planner = clock.stage("planner", true);
-    controller = clock.stage(config.controller ? config.controller->type : "position servo", true);
+    divergence = framework("divergence check", physics);
+    fall = framework("fall check", physics);
+    planner = framework("planner");
+    controller = framework(config.controller ? config.controller->type : "position servo");
     if (physics) apply = clock.stage("physics apply", true);
-    if (!config.analysers.empty()) kinematics = clock.stage("posture kinematics", true);
+    kinematics = framework("posture kinematics", !config.analysers.empty());
     for (const StageConfig& a : config.analysers) {
-      analysers.push_back(clock.stage(a.type + " (" + a.slot + ")", true));
+      analysers.push_back(framework(a.type + " (" + a.slot + ")"));
     }
-    recording = clock.stage("recording", true);
+    recording = framework("recording");
     if (physics) step = clock.stage("physics step", true);
   }
   // The physics stages stay untimed in a kinematic run.
@@ -147,7 +151,8 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
   const std::unique_ptr<Stepper> stepper = make_stepper(run);
   // What the stepper throws is the backend's; a kinematic stepper throws nothing.
   const StageConfig* physics_stage = config.physics ? &*config.physics : nullptr;
-  const LoopStages timed(stage_clock, config, stepper->sensed());
+  const LoopStages timed(stage_clock, config, stepper->sensed(),
+                         profile != nullptr && profile->backend_only);
 
   RunSink sink(record.series, config.analysers);
   const CoreChannelRecorder core_channels(robot, stepper->sensed(), record.series);

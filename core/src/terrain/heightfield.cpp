@@ -1,6 +1,7 @@
 #include "gaitlab/terrain/heightfield.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -86,14 +87,30 @@ double Heightfield::height(double x, double y) const {
   return interpolate(x, y);
 }
 
+namespace {
+
+// Along one axis of the grid: a coordinate's cell and the weight of the cell's far corner.
+struct GridAxis {
+  int cell;
+  double weight;
+};
+GridAxis grid_axis(double coordinate, double origin, double resolution, int count) {
+  const double f = std::clamp((coordinate - origin) / resolution, 0.0, count - 1.0);
+  const int cell = std::min(static_cast<int>(f), count - 2);
+  return {cell, f - cell};
+}
+double bilinear(const Heightfield& grid, const GridAxis& column, const GridAxis& row) {
+  const int ix = column.cell, iy = row.cell;
+  const double tx = column.weight, ty = row.weight;
+  return (1 - ty) * ((1 - tx) * grid.at(ix, iy) + tx * grid.at(ix + 1, iy)) +
+         ty * ((1 - tx) * grid.at(ix, iy + 1) + tx * grid.at(ix + 1, iy + 1));
+}
+
+}  // namespace
+
 double Heightfield::interpolate(double x, double y) const {
-  const double fx = std::clamp((x - origin_.x()) / resolution_, 0.0, nx_ - 1.0);
-  const double fy = std::clamp((y - origin_.y()) / resolution_, 0.0, ny_ - 1.0);
-  const int ix = std::min(static_cast<int>(fx), nx_ - 2);
-  const int iy = std::min(static_cast<int>(fy), ny_ - 2);
-  const double tx = fx - ix, ty = fy - iy;
-  return (1 - ty) * ((1 - tx) * at(ix, iy) + tx * at(ix + 1, iy)) +
-         ty * ((1 - tx) * at(ix, iy + 1) + tx * at(ix + 1, iy + 1));
+  return bilinear(*this, grid_axis(x, origin_.x(), resolution_, nx_),
+                  grid_axis(y, origin_.y(), resolution_, ny_));
 }
 
 Eigen::Vector3d Heightfield::normal(double x, double y) const {
@@ -113,21 +130,32 @@ double Heightfield::friction(double x, double y) const {
 }
 
 double Heightfield::sphere_rest_height(double x, double y, double radius) const {
-  // The planner asks this of every swinging foot at every step: a footprint wholly inside
-  // the grid (the usual case) is sampled without the outside policy's checks, by the same
-  // interpolation height() does, so the answer is the same to the bit.
-  const bool inside_grid = inside(x - radius, y - radius) && inside(x + radius, y + radius);
-  const auto sample = [&](double px, double py) {
-    return inside_grid ? interpolate(px, py) : height(px, py);
-  };
-  double best = sample(x, y) + radius;
+  // A 9 x 9 grid of samples over the footprint (those within the radius). The planner asks
+  // this of every swinging foot at every step: a footprint wholly inside the grid (the usual
+  // case) is sampled without the outside policy's checks, each sample column's and row's
+  // cell and weight found once rather than once per sample, by the arithmetic interpolate()
+  // does, so the answer is the same to the bit as height()'s.
   constexpr int kSteps = 4;
+  const auto offset = [&](int i) { return radius * i / kSteps; };
+  const bool inside_grid = inside(x - radius, y - radius) && inside(x + radius, y + radius);
+  std::array<GridAxis, 2 * kSteps + 1> columns{}, rows{};
+  if (inside_grid) {
+    for (int i = -kSteps; i <= kSteps; ++i) {
+      columns[i + kSteps] = grid_axis(x + offset(i), origin_.x(), resolution_, nx_);
+      rows[i + kSteps] = grid_axis(y + offset(i), origin_.y(), resolution_, ny_);
+    }
+  }
+  const auto sample = [&](int i, int j) {
+    return inside_grid ? bilinear(*this, columns[i + kSteps], rows[j + kSteps])
+                       : height(x + offset(i), y + offset(j));
+  };
+  double best = sample(0, 0) + radius;
   for (int i = -kSteps; i <= kSteps; ++i) {
     for (int j = -kSteps; j <= kSteps; ++j) {
-      const double dx = radius * i / kSteps, dy = radius * j / kSteps;
+      const double dx = offset(i), dy = offset(j);
       const double d2 = dx * dx + dy * dy;
       if (d2 > radius * radius) continue;
-      best = std::max(best, sample(x + dx, y + dy) + std::sqrt(radius * radius - d2));
+      best = std::max(best, sample(i, j) + std::sqrt(radius * radius - d2));
     }
   }
   return best;

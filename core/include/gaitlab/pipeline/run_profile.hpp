@@ -19,6 +19,11 @@ struct StageTiming {
 };
 
 struct RunProfile {
+  // Set before the run: time only the backend's calls (physics read, apply, step) inside the
+  // loop. The per-stage clocks cost about 50 ns per stage and step (two clock reads), which a
+  // run that is not profiled does not pay; with them off, the loop's time minus the backend's
+  // is the framework's own cost as a plain run has it.
+  bool backend_only = false;
   std::vector<StageTiming> stages;  // in the order they were first timed
   std::size_t steps = 0;            // steps the loop ran
   double loop_seconds = 0;          // the step loop's wall time
