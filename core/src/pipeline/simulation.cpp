@@ -164,6 +164,7 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
   JointCommand command;
   command.mode = JointCommand::Mode::PositionServo;
   std::vector<bool> leg_unreachable(robot.leg_count(), false);
+  const FallCheck fall_check(robot, run.terrain);
   std::vector<LegFrames> leg_frames;  // the measured posture's, for the analysers
   // A kinematic run ends on arrival; a simulated one runs its whole duration unless told.
   const bool stop_at_arrival = !stepper->sensed() || config.task.stop_on_arrival;
@@ -206,7 +207,7 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
       }
       if (stepper->sensed() && !record.fell) {
         const auto timing = stage_clock.time(timed.fall);
-        if (const auto fall = find_fall(robot, state, run.terrain)) {
+        if (const auto fall = fall_check.find(state)) {
           record.fell = true;
           sink.raise({t, "fell", "", fall->what});
         }

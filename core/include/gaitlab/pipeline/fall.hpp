@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_state.hpp"
@@ -19,9 +20,24 @@ struct FallLimits {
   double ground_margin = 0.0;  // m: a body corner lower than this above the ground touches it
 };
 
-// Checks the body's collision shapes (a box's corners, ...) against the terrain (geometry, so every
-// backend gives the same answer) and its tilt.
-std::optional<FallReport> find_fall(const RobotModel& robot, const RobotState& state,
-                                    const Heightfield& terrain, const FallLimits& limits = {});
+// Checks the body's collision shapes (a box's corners, ...) against the terrain (geometry, so
+// every backend gives the same answer) and its tilt. Built once per run: the shapes' points
+// that can touch the ground first are found once, in the body frame, not at every step.
+class FallCheck {
+ public:
+  FallCheck(const RobotModel& robot, const Heightfield& terrain, FallLimits limits = {});
+  std::optional<FallReport> find(const RobotState& state) const;
+
+ private:
+  // A point of the body frame that can touch the ground first: a box's corner, a cylinder's
+  // rim point, or (sphere_radius > 0) a sphere's centre, whose lowest point turns with the body.
+  struct Candidate {
+    Eigen::Vector3d point;
+    double sphere_radius = 0;
+  };
+  std::vector<Candidate> candidates_;
+  const Heightfield& terrain_;
+  FallLimits limits_;
+};
 
 }  // namespace gaitlab
