@@ -75,41 +75,37 @@ class ReactionTorques : public gaitlab::Analyser {
       const Eigen::Index first = model.first_joint;
       const int n = model.joint_count();
       const gaitlab::LegFrames& frames = step.frames[leg];
-      const auto world = [&](const Eigen::Vector3d& p_leg) {
-        return Eigen::Vector3d(s.body.position + R * gaitlab::leg_to_body(model, p_leg));
-      };
-      const Eigen::Matrix3d leg_to_world = R * gaitlab::leg_rotation(model);
+      // The moments in the leg frame, where the shared frames are: the force, the contact
+      // point and gravity brought there once (a moment's component along an axis is the
+      // same in any frame).
+      const Eigen::Matrix3d world_to_leg = (R * gaitlab::leg_rotation(model)).transpose();
+      const Eigen::Vector3d g = gaitlab::gravity_in_leg_frame(model, R, gravity);
       const gaitlab::FootContact& foot = s.feet[leg];
-      const Eigen::Vector3d force = foot.in_contact
-                                        ? Eigen::Vector3d(foot.normal_force + foot.friction_force)
-                                        : Eigen::Vector3d::Zero();
-      const Eigen::Vector3d foot_point = foot.in_contact ? foot.point : world(frames.foot);
-      // Each joint's point, each link's centre and weight in the world once, not once for
-      // every joint whose moment needs them.
-      std::array<Eigen::Vector3d, gaitlab::kMaxLegJoints> p_world, weight, com_world;
-      for (int i = 0; i < n; ++i) {
-        p_world[i] = world(frames.joint_position[i]);
-        com_world[i] = world(frames.link_com[i]);
-        weight[i] = model.joints[static_cast<std::size_t>(i)].link.mass * gravity;
-      }
+      const Eigen::Vector3d force =
+          foot.in_contact
+              ? Eigen::Vector3d(world_to_leg * (foot.normal_force + foot.friction_force))
+              : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d foot_point =
+          foot.in_contact
+              ? Eigen::Vector3d(world_to_leg * (foot.point - s.body.position - R * model.mount))
+              : frames.foot;
       gaitlab::LegVector reaction(n), contact_term(n);
       for (int j = 0; j < n; ++j) {
-        const Eigen::Vector3d& p_j = p_world[j];
-        const Eigen::Vector3d n_j = leg_to_world * frames.joint_axis[j];
+        const Eigen::Vector3d& p_j = frames.joint_position[j];
         const Eigen::Vector3d contact_moment = (foot_point - p_j).cross(force);
         Eigen::Vector3d moment = contact_moment;
         for (int i = j; i < (chapter_form_ ? j + 1 : n); ++i) {
-          moment += (com_world[i] - p_j).cross(weight[i]);
+          const double mass = model.joints[static_cast<std::size_t>(i)].link.mass;
+          moment += (frames.link_com[i] - p_j).cross(mass * g);
         }
-        reaction[j] = -n_j.dot(moment);
-        contact_term[j] = -n_j.dot(contact_moment);
+        reaction[j] = -frames.joint_axis[j].dot(moment);
+        contact_term[j] = -frames.joint_axis[j].dot(contact_moment);
       }
       // M q̈ + H + G, and the contact force's moment taken at the contact point, where the
       // engine applies it: J at the foot centre misses r x F_R, 0.02 N m per joint in a
       // plain static stance (the feet push outward against friction).
       const gaitlab::LegVector model_torque =
-          gaitlab::inverse_dynamics(model, frames, s.leg_qd(leg), s.leg_qdd(leg),
-                                    gaitlab::gravity_in_leg_frame(model, R, gravity),
+          gaitlab::inverse_dynamics(model, frames, s.leg_qd(leg), s.leg_qdd(leg), g,
                                     Eigen::Vector3d::Zero()) +
           contact_term;
       const bool stance = foot.in_contact;
