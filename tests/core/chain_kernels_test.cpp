@@ -185,6 +185,26 @@ TEST(ChainKernels, AgreeWithIndependentOraclesOnEverySampleLeg) {
   }
 }
 
+// The planner's shared Jacobian (sines and cosines or frames computed once for J and J-dot)
+// gives the separate kernels' answers exactly, on chapter legs and on chains.
+TEST(ChainKernels, TheSharedJacobianAndItsDerivativeEqualTheSeparateKernels) {
+  Sampler s;
+  std::vector<const LegModel*> legs{&test::reference_hexapod().leg(2)};
+  const std::vector<RobotModel> robots = sample_robots();
+  for (const RobotModel& robot : robots)
+    for (const LegModel& leg : robot.legs()) legs.push_back(&leg);
+  for (const LegModel* leg : legs) {
+    for (int k = 0; k < 50; ++k) {
+      const LegVector q = s.q(*leg), qd = s.qd(leg->joint_count());
+      const LegJacobianAt at(*leg, q);
+      EXPECT_EQ(Eigen::MatrixXd(at.jacobian()), Eigen::MatrixXd(leg_jacobian(*leg, q)))
+          << leg->name;
+      EXPECT_EQ(Eigen::MatrixXd(at.derivative(qd)), Eigen::MatrixXd(leg_jacobian_dot(*leg, q, qd)))
+          << leg->name;
+    }
+  }
+}
+
 TEST(ChainKernels, DoNotAllocate) {
   const RobotModel robot = load_robot_file(test::source_path("configs/robots/quadruped.urdf"));
   const LegModel& leg = robot.leg(0);
@@ -198,6 +218,7 @@ TEST(ChainKernels, DoNotAllocate) {
            leg_jacobian_dot(leg, q, qd).sum() + mass_matrix(leg, q).sum() +
            coriolis_torque(leg, q, qd).sum() + gravity_torque(leg, q, kGravity).sum() +
            inverse_dynamics(leg, q, qd, qdd, kGravity, f).sum() +
+           LegJacobianAt(leg, q).derivative(qd).sum() +
            leg_inverse_kinematics(leg, target, q).q.sum() +
            joint_rates_for(leg_jacobian(leg, q), Eigen::Vector3d(0.1, 0, 0)).sum();
   }

@@ -415,7 +415,8 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
     LegVector qd = LegVector::Zero(joints), qdd = LegVector::Zero(joints);
     if (ik.ok()) {
       const Eigen::Matrix3d Rl = leg_rotation(model);
-      const LegJacobian J = leg_jacobian(model, ik.q);
+      const LegJacobianAt at(model, ik.q);
+      const LegJacobian& J = at.jacobian();
       const Eigen::Vector3d v = Rl.transpose() * r_v;
       if (joints == 3) {
         // The closed-form inverse (this runs for every leg at every step); singular only
@@ -428,12 +429,12 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
         J3.computeInverseWithCheck(inverse, invertible, 1e-12 * scale * scale * scale);
         if (invertible) {
           qd = inverse * v;
-          qdd = inverse * (Rl.transpose() * r_a - leg_jacobian_dot(model, ik.q, qd) * qd);
+          qdd = inverse * (Rl.transpose() * r_a - at.derivative(qd) * qd);
         }
       } else {
         // A redundant or short chain: the least-squares, minimum-norm rates.
         qd = joint_rates_for(J, v);
-        qdd = joint_rates_for(J, Rl.transpose() * r_a - leg_jacobian_dot(model, ik.q, qd) * qd);
+        qdd = joint_rates_for(J, Rl.transpose() * r_a - at.derivative(qd) * qd);
       }
       // Near a singular posture the rates are bounded by what the actuators can do.
       for (int j = 0; j < joints; ++j) {

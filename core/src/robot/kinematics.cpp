@@ -132,26 +132,35 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot) {
   return result;
 }
 
-Eigen::Matrix3d jacobian(const LegModel& leg, const Eigen::Vector3d& q) {
+namespace {
+
+// sin and cos of the coxa angle, the femur angle and their sum with the tibia's: all the
+// Jacobian and its derivative need of q.
+struct Trig {
+  double sc, cc, sf, cf, s12, c12;
+};
+Trig trig_of(const Eigen::Vector3d& q) {
+  return {std::sin(q[0]), std::cos(q[0]),        std::sin(q[1]),
+          std::cos(q[1]), std::sin(q[1] + q[2]), std::cos(q[1] + q[2])};
+}
+
+Eigen::Matrix3d jacobian_at(const LegModel& leg, const Trig& t) {
   const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
-  const double sc = std::sin(q[0]), cc = std::cos(q[0]);
-  const double s12 = std::sin(q[1] + q[2]), c12 = std::cos(q[1] + q[2]);
-  const double r = lc + lf * std::cos(q[1]) + lt * c12;
-  const double s = lf * std::sin(q[1]) + lt * s12;
+  const double sc = t.sc, cc = t.cc, s12 = t.s12, c12 = t.c12;
+  const double r = lc + lf * t.cf + lt * c12;
+  const double s = lf * t.sf + lt * s12;
   Eigen::Matrix3d j;
   j << -sc * r, -cc * s, -cc * lt * s12,  //
       cc * r, -sc * s, -sc * lt * s12,    //
-      0.0, lf * std::cos(q[1]) + lt * c12, lt * c12;
+      0.0, lf * t.cf + lt * c12, lt * c12;
   return j;
 }
 
-Eigen::Matrix3d jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
-                             const Eigen::Vector3d& qd) {
+Eigen::Matrix3d jacobian_dot_at(const LegModel& leg, const Trig& t, const Eigen::Vector3d& qd) {
   const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
-  const double sc = std::sin(q[0]), cc = std::cos(q[0]);
-  const double sf = std::sin(q[1]), cf = std::cos(q[1]);
-  const double u = lt * std::sin(q[1] + q[2]);  // tibia's rise
-  const double w = lt * std::cos(q[1] + q[2]);  // tibia's reach
+  const double sc = t.sc, cc = t.cc, sf = t.sf, cf = t.cf;
+  const double u = lt * t.s12;  // tibia's rise
+  const double w = lt * t.c12;  // tibia's reach
   const double r = lc + lf * cf + w;
   const double s = lf * sf + u;
   const double c = lf * cf + w;
@@ -166,6 +175,17 @@ Eigen::Matrix3d jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
       -sc * qd[0] * r + cc * r_dot, -cc * qd[0] * s - sc * s_dot, -cc * qd[0] * u - sc * u_dot, 0.0,
       r_dot, w_dot;
   return jd;
+}
+
+}  // namespace
+
+Eigen::Matrix3d jacobian(const LegModel& leg, const Eigen::Vector3d& q) {
+  return jacobian_at(leg, trig_of(q));
+}
+
+Eigen::Matrix3d jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
+                             const Eigen::Vector3d& qd) {
+  return jacobian_dot_at(leg, trig_of(q), qd);
 }
 
 // Three sines and cosines for the whole leg: the link frames are Rz(coxa) Ry(-a) for the
@@ -397,6 +417,23 @@ LegJacobian leg_jacobian(const LegModel& leg, const LegVector& q) {
 LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd) {
   if (leg.chapter) return chapter::jacobian_dot(leg, head3(q), head3(qd));
   return chain::jacobian_dot(leg, q, qd);
+}
+
+LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q) : leg_(leg) {
+  if (leg.chapter) {
+    const chapter::Trig t = chapter::trig_of(head3(q));
+    trig_ = {t.sc, t.cc, t.sf, t.cf, t.s12, t.c12};
+    jacobian_ = chapter::jacobian_at(leg, t);
+  } else {
+    frames_ = chain::frames(leg, q);
+    jacobian_ = gaitlab::jacobian(frames_);
+  }
+}
+
+LegJacobian LegJacobianAt::derivative(const LegVector& qd) const {
+  if (!leg_.chapter) return gaitlab::jacobian_dot(frames_, qd);
+  const auto& t = trig_;
+  return chapter::jacobian_dot_at(leg_, {t[0], t[1], t[2], t[3], t[4], t[5]}, head3(qd));
 }
 
 IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,

@@ -70,6 +70,22 @@ LegFrames leg_frames(const LegModel& leg, const LegVector& q);
 // Foot Jacobian d(foot_leg)/dq (3 x joints) and its time derivative along qd.
 LegJacobian leg_jacobian(const LegModel& leg, const LegVector& q);
 LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd);
+// The foot Jacobian at a posture and its derivative along joint rates found from it (the
+// planner solves J qd = v, then needs J-dot qd): the leg's sines and cosines (chapter legs)
+// or its frames (other chains) computed once for both. The same answers as leg_jacobian and
+// leg_jacobian_dot.
+class LegJacobianAt {
+ public:
+  LegJacobianAt(const LegModel& leg, const LegVector& q);
+  const LegJacobian& jacobian() const { return jacobian_; }
+  LegJacobian derivative(const LegVector& qd) const;
+
+ private:
+  const LegModel& leg_;
+  std::array<double, 6> trig_{};  // chapter legs: sin, cos of coxa, femur, femur + tibia
+  LegFrames frames_;              // other chains
+  LegJacobian jacobian_;
+};
 // Inverse kinematics. Never returns NaN: an unreachable target or a limit violation is
 // reported in `status`, with `q` clamped. `seed` (chain legs; empty: the leg's stance) is
 // where the iterative solve starts: the last solution, so a walk stays on one branch.
