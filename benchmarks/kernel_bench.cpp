@@ -258,14 +258,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::Finalize();
     const auto base = ns_per_leg_.find("BM_ForwardKinematics");
     if (base == ns_per_leg_.end()) return;
-    std::printf("\n%-24s %12s %12s %10s %14s\n", "kernel (one leg)", "ns per call", "6 legs, ns",
+    std::printf("\n%-32s %12s %12s %10s %14s\n", "kernel (one leg)", "ns per call", "6 legs, ns",
                 "x FK", "x analytic");
     for (const std::string& name : order_) {
       const double ns = ns_per_leg_[name];
       // A chain kernel beside its analytic twin: BM_ChainX against BM_X.
       const bool chain = name.rfind("BM_Chain", 0) == 0;
       const auto twin = ns_per_leg_.find("BM_" + name.substr(8));
-      std::printf("%-24s %12.1f %12.1f %10.2f", name.substr(3).c_str(), ns, 6 * ns,
+      std::printf("%-32s %12.1f %12.1f %10.2f", name.substr(3).c_str(), ns, 6 * ns,
                   ns / base->second);
       if (chain && twin != ns_per_leg_.end()) std::printf(" %14.2f", ns / twin->second);
       std::printf("\n");
@@ -277,6 +277,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
           "\ncontrol step, six legs (frames, J, J-dot, M, H + G): %.0f ns (target <= 1000); "
           "chain path %.0f ns = %.2f x the analytic (target <= 1.5)\n",
           6 * step->second, 6 * chain_step->second, chain_step->second / step->second);
+    }
+    const auto by_id = ns_per_leg_.find("BM_ControlStepInverseDynamics");
+    const auto chain_by_id = ns_per_leg_.find("BM_ChainControlStepInverseDynamics");
+    if (by_id != ns_per_leg_.end() && chain_by_id != ns_per_leg_.end()) {
+      std::printf(
+          "control step, six legs, as computed torque takes it (frames, J, inverse dynamics): "
+          "%.0f ns (target <= 1000); chain path %.0f ns = %.2f x the analytic (target <= 1.5)\n",
+          6 * by_id->second, 6 * chain_by_id->second, chain_by_id->second / by_id->second);
     }
   }
 

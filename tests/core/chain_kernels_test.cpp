@@ -185,6 +185,41 @@ TEST(ChainKernels, AgreeWithIndependentOraclesOnEverySampleLeg) {
   }
 }
 
+// The chain's frames as the plain product of each joint's origin, origin rotation and
+// AngleAxis rotation: the kernels' shortcut for joints about a frame axis (and their sign)
+// gives the same numbers, and the general path serves tilted axes and rotated origins.
+TEST(ChainKernels, FramesEqualThePlainProductOfTheJointsRotations) {
+  std::vector<LegModel> legs;
+  for (const RobotModel& robot : sample_robots())
+    for (const LegModel& leg : robot.legs()) legs.push_back(leg);
+  LegModel tilted = legs.front();
+  tilted.joints[0].axis = Eigen::Vector3d(0.2, -0.3, 1).normalized();
+  tilted.joints[1].origin_rotation = rpy_to_matrix(0.1, 0.2, -0.3);
+  tilted.joints[1].axis = -tilted.joints[1].axis;
+  tilted.joints[2].axis = Eigen::Vector3d(0, -1, 0);
+  legs.push_back(tilted);
+  Sampler s;
+  for (const LegModel& leg : legs) {
+    for (int k = 0; k < 20; ++k) {
+      const LegVector q = s.q(leg);
+      const LegFrames f = chain::frames(leg, q);
+      Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      for (int i = 0; i < leg.joint_count(); ++i) {
+        const JointModel& joint = leg.joints[static_cast<std::size_t>(i)];
+        p += r * joint.origin;
+        r = r * joint.origin_rotation;
+        EXPECT_EQ(f.joint_axis[i], r * joint.axis) << leg.name << " joint " << i;
+        r = r * Eigen::AngleAxisd(q[i], joint.axis).toRotationMatrix();
+        EXPECT_EQ(f.joint_position[i], p) << leg.name << " joint " << i;
+        EXPECT_EQ(f.link_rotation[i], r) << leg.name << " joint " << i;
+      }
+      EXPECT_EQ(f.foot, p + r * leg.foot) << leg.name;
+      EXPECT_EQ(chain::forward_kinematics(leg, q), f.foot) << leg.name;
+    }
+  }
+}
+
 // The planner's shared Jacobian (sines and cosines or frames computed once for J and J-dot)
 // gives the separate kernels' answers exactly, on chapter legs and on chains.
 TEST(ChainKernels, TheSharedJacobianAndItsDerivativeEqualTheSeparateKernels) {

@@ -254,6 +254,55 @@ LegJacobian jacobian_dot(const LegFrames& f, const LegVector& qd) {
 
 namespace chain {
 
+namespace {
+
+// The frame r carried through a joint's fixed origin rotation and then its rotation by q.
+// Most joints (every sample robot's, most URDFs') have no origin rotation and turn about one
+// of their frame's own axes: then the product touches two of r's columns (the rotation's
+// 2 x 2 block, its entries as Eigen's AngleAxis gives them, so the same bits as the full
+// 3 x 3 products) instead of two full matrix products.
+struct JointTurn {
+  bool plain_origin = false;  // origin_rotation is the identity
+  int axis = -1;              // the frame axis the joint turns about, or -1: any other axis
+  double sign = 1;            // +1 or -1: along or against it
+};
+
+JointTurn joint_turn(const JointModel& joint) {
+  JointTurn t;
+  t.plain_origin = joint.origin_rotation == Eigen::Matrix3d::Identity();
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d a = joint.axis;
+    if (std::abs(a[k]) == 1 && a[(k + 1) % 3] == 0 && a[(k + 2) % 3] == 0) {
+      t.axis = k;
+      t.sign = a[k];
+    }
+  }
+  return t;
+}
+
+// r := r * origin_rotation; returns the joint's axis in r's new frame.
+Eigen::Vector3d to_joint_frame(Eigen::Matrix3d& r, const JointModel& joint, const JointTurn& t) {
+  if (!t.plain_origin) r = r * joint.origin_rotation;
+  return t.axis >= 0 ? Eigen::Vector3d(t.sign * r.col(t.axis)) : Eigen::Vector3d(r * joint.axis);
+}
+
+// r := r * (the joint's rotation by angle).
+void turn(Eigen::Matrix3d& r, const JointModel& joint, const JointTurn& t, double angle) {
+  if (t.axis < 0) {
+    r = r * Eigen::AngleAxisd(angle, joint.axis).toRotationMatrix();
+    return;
+  }
+  const double s = t.sign * std::sin(angle), c = std::cos(angle);
+  // AngleAxis's entries: c on the block's diagonal, -s and s off it, (1 - c) + c on the axis.
+  const int a = (t.axis + 1) % 3, b = (t.axis + 2) % 3;
+  const Eigen::Vector3d ra = r.col(a), rb = r.col(b);
+  r.col(a) = ra * c + rb * s;
+  r.col(b) = ra * -s + rb * c;
+  r.col(t.axis) *= (1 - c) + c;
+}
+
+}  // namespace
+
 LegFrames frames(const LegModel& leg, const LegVector& q) {
   LegFrames f;
   f.count = leg.joint_count();
@@ -261,11 +310,11 @@ LegFrames frames(const LegModel& leg, const LegVector& q) {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int i = 0; i < f.count; ++i) {
     const JointModel& joint = leg.joints[static_cast<std::size_t>(i)];
+    const JointTurn t = joint_turn(joint);
     p += r * joint.origin;
-    r = r * joint.origin_rotation;
     f.joint_position[i] = p;
-    f.joint_axis[i] = r * joint.axis;
-    r = r * Eigen::AngleAxisd(q[i], joint.axis).toRotationMatrix();
+    f.joint_axis[i] = to_joint_frame(r, joint, t);
+    turn(r, joint, t, q[i]);
     f.link_rotation[i] = r;
     f.link_com[i] = p + r * joint.link.com;
   }
@@ -278,8 +327,10 @@ Eigen::Vector3d forward_kinematics(const LegModel& leg, const LegVector& q) {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int i = 0; i < leg.joint_count(); ++i) {
     const JointModel& joint = leg.joints[static_cast<std::size_t>(i)];
+    const JointTurn t = joint_turn(joint);
     p += r * joint.origin;
-    r = r * joint.origin_rotation * Eigen::AngleAxisd(q[i], joint.axis).toRotationMatrix();
+    if (!t.plain_origin) r = r * joint.origin_rotation;
+    turn(r, joint, t, q[i]);
   }
   return p + r * leg.foot;
 }
