@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -133,7 +134,7 @@ void startup() {
                                 " --set task.duration=1 --no-plots --out " + out.string() +
                                 " > /dev/null 2>&1";
     const auto start = std::chrono::steady_clock::now();
-    if (std::system(command.c_str()) != 0) std::abort();
+    if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
     process_s = std::min(process_s, seconds_since(start));
   }
   fs::remove_all(out);
@@ -157,8 +158,35 @@ void startup() {
       process_s / profile.loop_seconds);
 }
 
+// The machine's own ceiling for two runs at once: the same 3 s run as a command, four times
+// one after another and four times two side by side (independent processes, nothing shared
+// but the machine): the ratio of their throughputs. A study on two cores can reach this,
+// not 2: two busy cores of this machine share its caches, memory and clock.
+double side_by_side_ceiling(const fs::path& dir) {
+  const std::string run = std::string(GAITLAB_CLI) + " run " + GAITLAB_SOURCE_DIR +
+                          "/configs/default.yaml --set task.duration=3 --no-plots";
+  const auto command = [&](const std::string& folder) {
+    return "rm -rf " + (dir / folder).string() + " && " + run + " --out " +
+           (dir / folder).string() + " > /dev/null 2>&1";
+  };
+  const auto timed = [](const std::string& shell) {
+    const auto start = std::chrono::steady_clock::now();
+    if (std::system(shell.c_str()) != 0) throw std::runtime_error("failed: " + shell);
+    return seconds_since(start);
+  };
+  std::string alone, pairs;
+  for (int i = 0; i < 4; ++i) {
+    alone += (i > 0 ? " && " : "") + command("alone");
+    pairs +=
+        std::string(i > 0 ? " && " : "") + "(" + command("a") + " & " + command("b") + " & wait)";
+  }
+  const double alone_s = timed(alone), pairs_s = timed(pairs);
+  return 2 * alone_s / pairs_s;
+}
+
 // A study of 12 runs (three gaits x four seeds, 3 s each on flat ground) with -j 1 and with
-// -j 2: runs per second of each, and their ratio (target >= 1.9 on two cores).
+// -j 2: runs per second of each, and their ratio (target >= 1.9 on two cores), beside the
+// machine's ceiling for two runs at once measured in the same run.
 void study_scaling() {
   const fs::path dir = fs::temp_directory_path() / "gaitlab_pipeline_bench_study";
   fs::remove_all(dir);
@@ -177,25 +205,47 @@ void study_scaling() {
                                 std::to_string(jobs) + " --no-plots --out " + out.string() +
                                 " > /dev/null 2>&1";
     const auto start = std::chrono::steady_clock::now();
-    if (std::system(command.c_str()) != 0) std::abort();
+    if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
     rate[jobs] = 12 / seconds_since(start);
   }
+  const double ceiling = side_by_side_ceiling(dir);
   fs::remove_all(dir);
+  const double ratio = rate[2] / rate[1];
   std::printf(
       "\nstudy of 12 runs: -j 1 %.2f runs/s, -j 2 %.2f runs/s: %.2f x (target >= 1.9 on 2 "
-      "cores)\n",
-      rate[1], rate[2], rate[2] / rate[1]);
+      "cores); two runs side by side, as independent commands: %.2f x; the study reaches "
+      "%.0f %% of that\n",
+      rate[1], rate[2], ratio, ceiling, 100 * ratio / ceiling);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double duration = argc > 1 ? std::atof(argv[1]) : 10.0;
-  for (const char* backend : {"physics.ode", "physics.bullet", "physics.mujoco"}) {
-    profile_walk(backend, duration);
+  constexpr const char* kUsage = "usage: gaitlab_pipeline_bench [seconds simulated per walk]\n";
+  double duration = 10.0;
+  if (argc > 2) {
+    std::fputs(kUsage, stderr);
+    return 2;
   }
-  recording_rate();
-  startup();
-  study_scaling();
+  if (argc == 2) {
+    char* end = nullptr;
+    duration = std::strtod(argv[1], &end);
+    if (end == argv[1] || *end != '\0' || !std::isfinite(duration) || duration <= 0) {
+      std::fprintf(stderr, "gaitlab_pipeline_bench: '%s' is not a positive number of seconds\n%s",
+                   argv[1], kUsage);
+      return 2;
+    }
+  }
+  try {
+    for (const char* backend : {"physics.ode", "physics.bullet", "physics.mujoco"}) {
+      profile_walk(backend, duration);
+    }
+    recording_rate();
+    startup();
+    study_scaling();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gaitlab_pipeline_bench: %s\n", e.what());
+    return 1;
+  }
   return 0;
 }
