@@ -270,8 +270,8 @@ struct JointTurn {
 JointTurn joint_turn(const JointModel& joint) {
   JointTurn t;
   t.plain_origin = joint.origin_rotation == Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d& a = joint.axis;
   for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d a = joint.axis;
     if (std::abs(a[k]) == 1 && a[(k + 1) % 3] == 0 && a[(k + 2) % 3] == 0) {
       t.axis = k;
       t.sign = a[k];
