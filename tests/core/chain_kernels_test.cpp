@@ -240,6 +240,44 @@ TEST(ChainKernels, TheSharedJacobianAndItsDerivativeEqualTheSeparateKernels) {
   }
 }
 
+// A walk's IK: each solve from the last solution and the frames kept there (IkWarmStart)
+// gives the same postures and statuses as the plain solve from that posture, and keeps the
+// frames of the posture it returns, to the bit (those of a failed solve too).
+TEST(ChainKernels, IkFromAWarmStartEqualsThePlainSolve) {
+  Sampler s;
+  for (const RobotModel& robot : sample_robots()) {
+    for (const LegModel& leg : robot.legs()) {
+      IkWarmStart warm{leg.stance, {}};
+      Eigen::Vector3d target = leg_forward_kinematics(leg, leg.stance);
+      for (int k = 0; k < 300; ++k) {
+        // Small steps as a walk takes them, and now and then a jump out of reach.
+        target += 1e-3 * Eigen::Vector3d(s.rate(s.rng), s.rate(s.rng), s.rate(s.rng)) / 6;
+        const Eigen::Vector3d asked = k % 50 == 49 ? Eigen::Vector3d(10 * target) : target;
+        const IkResult plain = leg_inverse_kinematics(leg, asked, warm.q);
+        const IkResult warm_started = leg_inverse_kinematics(leg, asked, warm);
+        ASSERT_EQ(warm_started.q, plain.q) << leg.name << " step " << k;
+        ASSERT_EQ(warm_started.status, plain.status) << leg.name << " step " << k;
+        ASSERT_EQ(warm.q, plain.q) << leg.name << " step " << k;
+        const LegFrames expected = chain::frames(leg, plain.q);
+        ASSERT_EQ(warm.frames.count, leg.joint_count());
+        for (int i = 0; i < warm.frames.count; ++i) {
+          ASSERT_EQ(warm.frames.joint_position[i], expected.joint_position[i]) << leg.name;
+          ASSERT_EQ(warm.frames.link_rotation[i], expected.link_rotation[i]) << leg.name;
+        }
+        ASSERT_EQ(warm.frames.foot, expected.foot) << leg.name;
+        if (!plain.ok()) target = leg_forward_kinematics(leg, warm.q);  // back within reach
+      }
+    }
+  }
+  const LegModel& chapter_leg = test::reference_hexapod().leg(0);
+  IkWarmStart warm{chapter_leg.stance, {}};
+  warm.frames.count = 3;
+  const IkResult ik = leg_inverse_kinematics(
+      chapter_leg, leg_forward_kinematics(chapter_leg, chapter_leg.stance), warm);
+  EXPECT_EQ(warm.q, ik.q);
+  EXPECT_EQ(warm.frames.count, 0) << "a chapter leg's closed form keeps no frames";
+}
+
 TEST(ChainKernels, DoNotAllocate) {
   const RobotModel robot = load_robot_file(test::source_path("configs/robots/quadruped.urdf"));
   const LegModel& leg = robot.leg(0);
@@ -247,6 +285,7 @@ TEST(ChainKernels, DoNotAllocate) {
   const Eigen::Vector3d f(0, 0, 30),
       target = leg_forward_kinematics(leg, q) + Eigen::Vector3d(0.01, 0, 0.01);
   volatile double sink = 0;
+  IkWarmStart warm{q, {}};
   const long before = test::allocation_count();
   for (int i = 0; i < 10; ++i) {
     sink = sink + leg_forward_kinematics(leg, q).sum() + leg_jacobian(leg, q).sum() +
@@ -255,6 +294,7 @@ TEST(ChainKernels, DoNotAllocate) {
            inverse_dynamics(leg, q, qd, qdd, kGravity, f).sum() +
            LegJacobianAt(leg, q).derivative(qd).sum() +
            leg_inverse_kinematics(leg, target, q).q.sum() +
+           leg_inverse_kinematics(leg, target, warm).q.sum() +
            joint_rates_for(leg_jacobian(leg, q), Eigen::Vector3d(0.1, 0, 0)).sum();
   }
   EXPECT_EQ(test::allocation_count() - before, 0);

@@ -133,7 +133,7 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
   for (std::size_t i = 0; i < legs_.size(); ++i) {
     const LegModel& leg = robot_.leg(i);
     legs_[i].nominal = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance)).head<2>();
-    legs_[i].last_q = leg.stance;
+    legs_[i].ik.q = leg.stance;
   }
   body_height_ = settings_.body_height > 0 ? settings_.body_height : stance_body_height(robot_);
   swaying_ = gait_ != nullptr &&
@@ -408,14 +408,14 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
     const Eigen::Vector3d r_v = R.transpose() * (foot_v - body_v) - omega_b.cross(r);
     const Eigen::Vector3d r_a =
         R.transpose() * foot_a - 2 * omega_b.cross(r_v) - omega_b.cross(omega_b.cross(r));
-    const IkResult ik = leg_inverse_kinematics(model, body_to_leg(model, r), legs_[i].last_q);
+    IkWarmStart& warm = legs_[i].ik;
+    const IkResult ik = leg_inverse_kinematics(model, body_to_leg(model, r), warm);
     out.ik[i] = ik;
-    legs_[i].last_q = ik.q;
     out.targets.q.segment(first, joints) = ik.q;
     LegVector qd = LegVector::Zero(joints), qdd = LegVector::Zero(joints);
     if (ik.ok()) {
       const Eigen::Matrix3d Rl = leg_rotation(model);
-      const LegJacobianAt at(model, ik.q);
+      const LegJacobianAt at(model, ik.q, warm.frames);
       const LegJacobian& J = at.jacobian();
       const Eigen::Vector3d v = Rl.transpose() * r_v;
       if (joints == 3) {

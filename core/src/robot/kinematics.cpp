@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <tuple>
 
 namespace gaitlab {
 namespace {
@@ -345,12 +344,20 @@ LegJacobian jacobian_dot(const LegModel& leg, const LegVector& q, const LegVecto
 
 namespace {
 
-// One damped-least-squares solve from `start`; returns the posture and the foot's error.
-std::pair<LegVector, double> solve_from(const LegModel& leg, const Eigen::Vector3d& target,
-                                        LegVector start, double tolerance) {
+// One damped-least-squares solve's end: the posture, the foot's error and the frames there.
+struct Solve {
+  LegVector q;
+  double error = 0;
+  LegFrames frames;
+};
+
+// One damped-least-squares solve from `start`; `start_frames` (may be null) are the frames at
+// `start`, used if clamping into the limits leaves it unchanged.
+Solve solve_from(const LegModel& leg, const Eigen::Vector3d& target, const LegVector& start,
+                 const LegFrames* start_frames, double tolerance) {
   const int n = leg.joint_count();
   IkResult result;
-  result.q = std::move(start);
+  result.q = start;
   clamp_to_limits(leg, result.q);
   const double reach = leg_reach(leg);
   // Levenberg-Marquardt damping, lambda^2 in m^2: small against a healthy J J^T (singular
@@ -361,7 +368,8 @@ std::pair<LegVector, double> solve_from(const LegModel& leg, const Eigen::Vector
   double lambda2 = 1e3 * lambda_min;
   constexpr int kIterations = 200;
   constexpr double kMaxStep = 0.5;  // rad per iteration: keeps the solve on its branch
-  LegFrames f = frames(leg, result.q);
+  LegFrames f =
+      start_frames != nullptr && result.q == start ? *start_frames : frames(leg, result.q);
   double error = (target - f.foot).norm();
   for (int it = 0; it < kIterations && error > tolerance; ++it) {
     const Eigen::Vector3d e = target - f.foot;
@@ -388,20 +396,27 @@ std::pair<LegVector, double> solve_from(const LegModel& leg, const Eigen::Vector
       if (lambda2 > 1e6 * reach * reach) break;  // no step helps: a local minimum
     }
   }
-  return {result.q, error};
+  return {result.q, error, f};
 }
 
 }  // namespace
 
 IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
-                            const LegVector& seed) {
+                            IkWarmStart& start_state) {
   const int n = leg.joint_count();
+  const LegVector& seed = start_state.q;
+  const LegFrames& frames = start_state.frames;
   IkResult result;
-  result.q = seed.size() == n ? seed : leg.stance;
+  const bool seeded = seed.size() == n;
+  result.q = seeded ? seed : leg.stance;
   if (result.q.size() != n) result.q = LegVector::Zero(n);
   clamp_to_limits(leg, result.q);
+  // The kept frames are the seed's; the solve starts from them where it starts there.
+  const LegFrames* seed_frames =
+      seeded && frames.count == n && result.q == seed ? &frames : nullptr;
   if (!target.allFinite()) {
     result.status = IkStatus::NotFinite;
+    start_state = {result.q, {}};
     return result;
   }
   const double reach = leg_reach(leg);
@@ -409,9 +424,8 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
   // near the rounding of the forward kinematics.
   const double tolerance = 1e-12 * std::max(1.0, reach) + 1e-13;
   const LegVector start = result.q;
-  double error = 0;
-  std::tie(result.q, error) = solve_from(leg, target, start, tolerance);
-  if (error > 1e3 * tolerance) {
+  Solve solution = solve_from(leg, target, start, seed_frames, tolerance);
+  if (solution.error > 1e3 * tolerance) {
     // A local solve can end on a joint limit or in a fold of the workspace: start again from
     // the stance and from each knee-bend combination, and keep the converged posture nearest
     // the warm start (so a walk stays on its branch). Only failures pay for this.
@@ -419,15 +433,16 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
     for (int signs = -1; signs < (1 << (n - 1)); ++signs) {
       LegVector restart = leg.stance.size() == n ? leg.stance : LegVector(LegVector::Zero(n));
       for (int j = 1; signs >= 0 && j < n; ++j) restart[j] = (signs >> (j - 1)) & 1 ? -0.6 : 0.6;
-      auto [q, e] = solve_from(leg, target, restart, tolerance);
-      if (e <= 1e3 * tolerance && (q - start).norm() < nearest) {
-        nearest = (q - start).norm();
-        result.q = q;
-        error = e;
+      Solve s = solve_from(leg, target, restart, nullptr, tolerance);
+      if (s.error <= 1e3 * tolerance && (s.q - start).norm() < nearest) {
+        nearest = (s.q - start).norm();
+        solution = std::move(s);
       }
     }
   }
-  if (error <= 1e3 * tolerance) return result;
+  result.q = solution.q;
+  start_state = {solution.q, solution.frames};
+  if (solution.error <= 1e3 * tolerance) return result;
   // Not there: out of reach, or held off by a joint limit.
   const Eigen::Vector3d first = leg.joints.front().origin;
   if ((target - first).norm() > reach) {
@@ -444,6 +459,12 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
   }
   result.status = IkStatus::NotConverged;
   return result;
+}
+
+IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
+                            const LegVector& seed) {
+  IkWarmStart start{seed, {}};
+  return inverse_kinematics(leg, target, start);
 }
 
 }  // namespace chain
@@ -470,19 +491,31 @@ LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegV
   return chain::jacobian_dot(leg, q, qd);
 }
 
-LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q) : leg_(leg) {
+LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q, const LegFrames* frames)
+    : leg_(leg) {
   if (leg.chapter) {
     const chapter::Trig t = chapter::trig_of(head3(q));
     trig_ = {t.sc, t.cc, t.sf, t.cf, t.s12, t.c12};
     jacobian_ = chapter::jacobian_at(leg, t);
-  } else {
-    frames_ = chain::frames(leg, q);
-    jacobian_ = gaitlab::jacobian(frames_);
+    return;
   }
+  if (frames != nullptr && frames->count == leg.joint_count()) {
+    frames_ = frames;
+  } else {
+    own_frames_ = chain::frames(leg, q);
+    frames_ = &own_frames_;
+  }
+  jacobian_ = gaitlab::jacobian(*frames_);
 }
 
+LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q)
+    : LegJacobianAt(leg, q, nullptr) {}
+
+LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q, const LegFrames& frames)
+    : LegJacobianAt(leg, q, &frames) {}
+
 LegJacobian LegJacobianAt::derivative(const LegVector& qd) const {
-  if (!leg_.chapter) return gaitlab::jacobian_dot(frames_, qd);
+  if (!leg_.chapter) return gaitlab::jacobian_dot(*frames_, qd);
   const auto& t = trig_;
   return chapter::jacobian_dot_at(leg_, {t[0], t[1], t[2], t[3], t[4], t[5]}, head3(qd));
 }
@@ -491,6 +524,14 @@ IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot
                                 const LegVector& seed) {
   if (leg.chapter) return chapter::inverse_kinematics(leg, foot_leg);
   return chain::inverse_kinematics(leg, foot_leg, seed);
+}
+
+IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
+                                IkWarmStart& start) {
+  if (!leg.chapter) return chain::inverse_kinematics(leg, foot_leg, start);
+  IkResult result = chapter::inverse_kinematics(leg, foot_leg);
+  start = {result.q, {}};  // the closed form needs no frames and no start
+  return result;
 }
 
 double leg_reach(const LegModel& leg) {

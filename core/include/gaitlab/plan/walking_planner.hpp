@@ -108,7 +108,7 @@ class WalkingPlanner {
     Eigen::Vector3d liftoff{0, 0, 0};
     Eigen::Vector3d stance{0, 0, 0};  // where the foot is (stance) or will land (swing)
     Eigen::Vector2d nominal{0, 0};    // body frame, m
-    LegVector last_q;                 // the last joint targets: where IK starts next
+    IkWarmStart ik;                   // the last joint targets (and frames): where IK starts next
   };
 
   // The ground under a point of the plan: the plan's frame is the reference body's, which

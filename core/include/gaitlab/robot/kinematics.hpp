@@ -72,18 +72,24 @@ LegJacobian leg_jacobian(const LegModel& leg, const LegVector& q);
 LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd);
 // The foot Jacobian at a posture and its derivative along joint rates found from it (the
 // planner solves J qd = v, then needs J-dot qd): the leg's sines and cosines (chapter legs)
-// or its frames (other chains) computed once for both. The same answers as leg_jacobian and
-// leg_jacobian_dot.
+// or its frames (other chains) computed once for both, or (chain legs) taken from `frames`,
+// the leg's frames at q, where they are known already (count 0: not known); they must
+// outlive this. The same answers as leg_jacobian and leg_jacobian_dot.
 class LegJacobianAt {
  public:
   LegJacobianAt(const LegModel& leg, const LegVector& q);
+  LegJacobianAt(const LegModel& leg, const LegVector& q, const LegFrames& frames);
+  LegJacobianAt(const LegJacobianAt&) = delete;  // may point at its own frames
+  LegJacobianAt& operator=(const LegJacobianAt&) = delete;
   const LegJacobian& jacobian() const { return jacobian_; }
   LegJacobian derivative(const LegVector& qd) const;
 
  private:
+  LegJacobianAt(const LegModel& leg, const LegVector& q, const LegFrames* frames);
   const LegModel& leg_;
-  std::array<double, 6> trig_{};  // chapter legs: sin, cos of coxa, femur, femur + tibia
-  LegFrames frames_;              // other chains
+  std::array<double, 6> trig_{};       // chapter legs: sin, cos of coxa, femur, femur + tibia
+  LegFrames own_frames_;               // other chains, where not given
+  const LegFrames* frames_ = nullptr;  // other chains: the frames at q
   LegJacobian jacobian_;
 };
 // Inverse kinematics. Never returns NaN: an unreachable target or a limit violation is
@@ -91,6 +97,19 @@ class LegJacobianAt {
 // where the iterative solve starts: the last solution, so a walk stays on one branch.
 IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
                                 const LegVector& seed = LegVector());
+// A leg solved again and again from its last solution, as a walk does: what the solve keeps
+// for the next one. Filled by leg_inverse_kinematics only (start with q the seed, frames
+// empty).
+struct IkWarmStart {
+  LegVector q;       // the last solution: where the next solve starts (empty: the stance)
+  LegFrames frames;  // chain legs: the leg's frames at q (count 0: not known)
+};
+// The same solve from `start.q`, leaving `start` at the returned q: a chain leg's iterative
+// solve starts from the frames kept there and keeps the solution's, so neither the solve's
+// start nor a Jacobian at its end (LegJacobianAt) computes them again. The same answers as
+// leg_inverse_kinematics(leg, foot_leg, start.q).
+IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
+                                IkWarmStart& start);
 
 // The foot Jacobian and its derivative from frames computed once: a control step computes a
 // leg's sines, cosines and frames once (leg_frames) and every kernel it needs from them (as
@@ -104,9 +123,11 @@ Eigen::Vector3d forward_kinematics(const LegModel& leg, const LegVector& q);
 LegFrames frames(const LegModel& leg, const LegVector& q);
 LegJacobian jacobian(const LegModel& leg, const LegVector& q);
 LegJacobian jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd);
-// Damped least squares, joint limits enforced at every step, from `seed`.
+// Damped least squares, joint limits enforced at every step, from `seed` (or from `start`, as
+// leg_inverse_kinematics with an IkWarmStart).
 IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
                             const LegVector& seed);
+IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target, IkWarmStart& start);
 }  // namespace chain
 
 namespace chapter {
