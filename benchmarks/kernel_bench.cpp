@@ -270,25 +270,24 @@ class RatioReporter : public benchmark::ConsoleReporter {
       if (chain && twin != ns_per_leg_.end()) std::printf(" %14.2f", ns / twin->second);
       std::printf("\n");
     }
-    const auto step = ns_per_leg_.find("BM_ControlStep");
-    const auto chain_step = ns_per_leg_.find("BM_ChainControlStep");
-    if (step != ns_per_leg_.end() && chain_step != ns_per_leg_.end()) {
-      std::printf(
-          "\ncontrol step, six legs (frames, J, J-dot, M, H + G): %.0f ns (target <= 1000); "
-          "chain path %.0f ns = %.2f x the analytic (target <= 1.5)\n",
-          6 * step->second, 6 * chain_step->second, chain_step->second / step->second);
-    }
-    const auto by_id = ns_per_leg_.find("BM_ControlStepInverseDynamics");
-    const auto chain_by_id = ns_per_leg_.find("BM_ChainControlStepInverseDynamics");
-    if (by_id != ns_per_leg_.end() && chain_by_id != ns_per_leg_.end()) {
-      std::printf(
-          "control step, six legs, as computed torque takes it (frames, J, inverse dynamics): "
-          "%.0f ns (target <= 1000); chain path %.0f ns = %.2f x the analytic (target <= 1.5)\n",
-          6 * by_id->second, 6 * chain_by_id->second, chain_by_id->second / by_id->second);
-    }
+    print_control_step("\ncontrol step, six legs (frames, J, J-dot, M, H + G)", "ControlStep");
+    print_control_step(
+        "control step, six legs, as computed torque takes it (frames, J, inverse dynamics)",
+        "ControlStepInverseDynamics");
   }
 
  private:
+  // A control step's six legs against the microsecond, and its chain twin against the analytic.
+  void print_control_step(const char* label, const std::string& name) {
+    const auto step = ns_per_leg_.find("BM_" + name);
+    const auto chain_step = ns_per_leg_.find("BM_Chain" + name);
+    if (step == ns_per_leg_.end() || chain_step == ns_per_leg_.end()) return;
+    std::printf(
+        "%s: %.0f ns (target <= 1000); chain path %.0f ns = %.2f x the analytic "
+        "(target <= 1.5)\n",
+        label, 6 * step->second, 6 * chain_step->second, chain_step->second / step->second);
+  }
+
   std::map<std::string, double> ns_per_leg_;
   std::vector<std::string> order_;
 };

@@ -35,6 +35,13 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// A shell command's wall time, s; a command that fails is an error.
+double timed_command(const std::string& command) {
+  const auto start = std::chrono::steady_clock::now();
+  if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
+  return seconds_since(start);
+}
+
 // One run of the walk, profiled; `backend_only`: only the backend's calls timed.
 gaitlab::RunProfile profiled_run(const gaitlab::PipelineConfig& config, const std::string& backend,
                                  bool backend_only) {
@@ -133,9 +140,7 @@ void startup() {
     const std::string command = std::string(GAITLAB_CLI) + " run " + config +
                                 " --set task.duration=1 --no-plots --out " + out.string() +
                                 " > /dev/null 2>&1";
-    const auto start = std::chrono::steady_clock::now();
-    if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
-    process_s = std::min(process_s, seconds_since(start));
+    process_s = std::min(process_s, timed_command(command));
   }
   fs::remove_all(out);
   const auto load_start = std::chrono::steady_clock::now();
@@ -169,18 +174,13 @@ double side_by_side_ceiling(const fs::path& dir) {
     return "rm -rf " + (dir / folder).string() + " && " + run + " --out " +
            (dir / folder).string() + " > /dev/null 2>&1";
   };
-  const auto timed = [](const std::string& shell) {
-    const auto start = std::chrono::steady_clock::now();
-    if (std::system(shell.c_str()) != 0) throw std::runtime_error("failed: " + shell);
-    return seconds_since(start);
-  };
   std::string alone, pairs;
   for (int i = 0; i < 4; ++i) {
     alone += (i > 0 ? " && " : "") + command("alone");
     pairs +=
         std::string(i > 0 ? " && " : "") + "(" + command("a") + " & " + command("b") + " & wait)";
   }
-  const double alone_s = timed(alone), pairs_s = timed(pairs);
+  const double alone_s = timed_command(alone), pairs_s = timed_command(pairs);
   return 2 * alone_s / pairs_s;
 }
 
@@ -204,9 +204,7 @@ void study_scaling() {
     const std::string command = std::string(GAITLAB_CLI) + " study " + study.string() + " -j " +
                                 std::to_string(jobs) + " --no-plots --out " + out.string() +
                                 " > /dev/null 2>&1";
-    const auto start = std::chrono::steady_clock::now();
-    if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
-    rate[jobs] = 12 / seconds_since(start);
+    rate[jobs] = 12 / timed_command(command);
   }
   const double ceiling = side_by_side_ceiling(dir);
   fs::remove_all(dir);
