@@ -352,7 +352,7 @@ struct Solve {
 };
 
 // One damped-least-squares solve from `start`; `start_frames` (may be null) are the frames at
-// `start`, used if clamping into the limits leaves it unchanged.
+// `start`, which the caller has within the limits (inverse_kinematics checks it of the seed).
 Solve solve_from(const LegModel& leg, const Eigen::Vector3d& target, const LegVector& start,
                  const LegFrames* start_frames, double tolerance) {
   const int n = leg.joint_count();
@@ -368,8 +368,7 @@ Solve solve_from(const LegModel& leg, const Eigen::Vector3d& target, const LegVe
   double lambda2 = 1e3 * lambda_min;
   constexpr int kIterations = 200;
   constexpr double kMaxStep = 0.5;  // rad per iteration: keeps the solve on its branch
-  LegFrames f =
-      start_frames != nullptr && result.q == start ? *start_frames : frames(leg, result.q);
+  LegFrames f = start_frames != nullptr ? *start_frames : frames(leg, result.q);
   double error = (target - f.foot).norm();
   for (int it = 0; it < kIterations && error > tolerance; ++it) {
     const Eigen::Vector3d e = target - f.foot;
