@@ -10,7 +10,9 @@ terrain:
 physics: {type: physics.ode}
 gait:
   type: gait.wave
-  params: {stride_length: 0.15, step_height: 0.05}
+  # Duty 0.9, not the hexapod's 5/6: the body sways across the diagonal between two carrying
+  # triangles while all four feet are down, and 5/6 leaves it 0.2 s of each 0.6 s for that.
+  params: {stride_length: 0.15, step_height: 0.05, duty_factor: 0.9}
 controller: {type: controller.joint_servo}
 analysers:
   - {type: analyser.trajectory}

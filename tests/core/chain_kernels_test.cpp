@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <optional>
 #include <random>
 
 #include "alloc_counter.hpp"
@@ -276,6 +277,128 @@ TEST(ChainKernels, IkFromAWarmStartEqualsThePlainSolve) {
       chapter_leg, leg_forward_kinematics(chapter_leg, chapter_leg.stance), warm);
   EXPECT_EQ(warm.q, ik.q);
   EXPECT_EQ(warm.frames.count, 0) << "a chapter leg's closed form keeps no frames";
+}
+
+// A leg of the parallel-pair shape with nothing lined up: the hip tilted and set off, the
+// thigh's origin rotated about a slanted axis, the knee's axis given against the thigh's in a
+// frame rotated again, links leaving the plane; every joint free over a full turn.
+LegModel slanted_parallel_pair_leg() {
+  LegModel leg = test::reference_hexapod().leg(0);
+  leg.chapter.reset();
+  const auto turn = [](double angle, const Eigen::Vector3d& axis) {
+    return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  };
+  JointModel& hip = leg.joints[0];
+  JointModel& thigh = leg.joints[1];
+  JointModel& knee = leg.joints[2];
+  hip.origin = {0.01, -0.02, 0.03};
+  hip.origin_rotation = turn(0.3, {1, 2, 0});
+  hip.axis = Eigen::Vector3d(0.2, 0.1, 1).normalized();
+  thigh.origin = {0.06, 0.015, -0.01};
+  thigh.origin_rotation = turn(0.7, {0.3, -1, 0.5});
+  thigh.axis = Eigen::Vector3d(0.1, -1, 0.2).normalized();
+  knee.origin = {0.12, 0.02, 0.01};
+  knee.origin_rotation = turn(-0.4, {1, 1, 1});
+  knee.axis = -(knee.origin_rotation.transpose() * thigh.axis);  // against the thigh's
+  leg.foot = {0.15, -0.01, 0.02};
+  for (JointModel& j : leg.joints) {
+    j.lower = -M_PI;
+    j.upper = M_PI;
+  }
+  leg.stance = LegVector::Zero(3);
+  leg.parallel_pair = parallel_pair_topology(leg);
+  return leg;
+}
+
+// The legs the closed form solves: every three-joint sample leg, the chapter's leg taken as
+// a chain, and the slanted one.
+std::vector<LegModel> parallel_pair_legs() {
+  std::vector<LegModel> legs;
+  for (const RobotModel& robot : sample_robots()) {
+    for (const LegModel& leg : robot.legs()) {
+      if (leg.joint_count() == 3) legs.push_back(leg);
+    }
+  }
+  LegModel chapter_leg = test::reference_hexapod().leg(0);
+  chapter_leg.chapter.reset();
+  legs.push_back(chapter_leg);
+  legs.push_back(slanted_parallel_pair_leg());
+  return legs;
+}
+
+TEST(ChainKernels, ParallelPairShapeIsFoundWhereTheThighAndKneeAxesAreParallel) {
+  for (const LegModel& leg : parallel_pair_legs()) {
+    EXPECT_TRUE(leg.parallel_pair.has_value()) << leg.name;
+  }
+  EXPECT_EQ(slanted_parallel_pair_leg().parallel_pair->knee_sign, -1);
+  LegModel tilted = slanted_parallel_pair_leg();
+  tilted.joints[2].axis =
+      (tilted.joints[2].axis + Eigen::Vector3d(1e-3, 0, 0)).normalized();  // a mrad off
+  EXPECT_FALSE(parallel_pair_topology(tilted).has_value());
+  LegModel flat = test::reference_hexapod().leg(0);
+  flat.joints[0].axis = -Eigen::Vector3d::UnitY();  // the hip about the thigh's own axis
+  EXPECT_FALSE(parallel_pair_topology(flat).has_value());
+  for (const RobotModel& robot : sample_robots()) {
+    for (const LegModel& leg : robot.legs()) {
+      if (leg.joint_count() != 3) {
+        EXPECT_FALSE(leg.parallel_pair.has_value()) << leg.name;
+      }
+    }
+  }
+}
+
+// Every posture within the limits is recovered from its own foot (seeded there): the foot on
+// the target to rounding, the posture to the precision the law of cosines leaves near a
+// straight knee.
+TEST(ChainKernels, ParallelPairClosedFormRecoversEveryPostureFromItsFoot) {
+  Sampler s;
+  for (const LegModel& leg : parallel_pair_legs()) {
+    double worst_foot = 0, worst_q = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const LegVector q = s.q(leg);
+      const Eigen::Vector3d target = chain::forward_kinematics(leg, q);
+      const std::optional<LegVector> solved =
+          chain::parallel_pair_inverse_kinematics(leg, target, q);
+      ASSERT_TRUE(solved.has_value()) << leg.name << " q " << q.transpose();
+      worst_foot = std::max(worst_foot, (chain::forward_kinematics(leg, *solved) - target).norm());
+      worst_q = std::max(worst_q, max_abs(*solved - q));
+    }
+    // An order below the iterative solve's own tolerance (1e-12 m); measured 1.8e-14 at worst.
+    EXPECT_LT(worst_foot, 1e-13) << leg.name << ", m";
+    EXPECT_LT(worst_q, 1e-6) << leg.name << ", rad";
+  }
+}
+
+// A walk's solves, warm-started as the planner runs them: the closed form gives the postures
+// and statuses of the iterative solve (the same leg without its parallel pair) from the same
+// last solution, through small steps and jumps out of reach.
+TEST(ChainKernels, ParallelPairClosedFormEqualsTheIterativeSolveOverAWalk) {
+  Sampler s;
+  for (const LegModel& leg : parallel_pair_legs()) {
+    LegModel iterative = leg;
+    iterative.parallel_pair.reset();
+    IkWarmStart closed{leg.stance, {}}, plain{leg.stance, {}};
+    Eigen::Vector3d target = chain::forward_kinematics(leg, leg.stance);
+    double worst = 0;
+    for (int k = 0; k < 500; ++k) {
+      target += 2e-3 * Eigen::Vector3d(s.rate(s.rng), s.rate(s.rng), s.rate(s.rng)) / 6;
+      const Eigen::Vector3d asked = k % 50 == 49 ? Eigen::Vector3d(10 * target) : target;
+      const IkResult a = chain::inverse_kinematics(leg, asked, closed);
+      const IkResult b = chain::inverse_kinematics(iterative, asked, plain);
+      ASSERT_EQ(a.status, b.status) << leg.name << " step " << k;
+      worst = std::max(worst, max_abs(a.q - b.q));
+      // Equal seeds from here: a difference does not carry on.
+      plain = closed;
+      if (!a.ok()) {
+        // Back to the stance: an out-of-reach answer is the leg stretched straight, where the
+        // two knee bends are equally near and either solve may take either.
+        target = chain::forward_kinematics(leg, leg.stance);
+        closed = plain = {leg.stance, {}};
+      }
+    }
+    // The iterative solve stops within 1e-12 m of the target; its posture is that close.
+    EXPECT_LT(worst, 1e-9) << leg.name << ", rad";
+  }
 }
 
 TEST(ChainKernels, DoNotAllocate) {

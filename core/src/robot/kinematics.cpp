@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 namespace gaitlab {
 namespace {
@@ -398,7 +399,124 @@ Solve solve_from(const LegModel& leg, const Eigen::Vector3d& target, const LegVe
   return {result.q, error, f};
 }
 
+// `angle` or a turn of it (+-2 pi) within the joint's limits, the one nearest `near`; none
+// when no turn fits.
+std::optional<double> within_limits(const JointModel& joint, double angle, double near) {
+  std::optional<double> best;
+  for (const double a : {angle, angle - 2 * std::numbers::pi, angle + 2 * std::numbers::pi}) {
+    if (a < joint.lower || a > joint.upper) continue;
+    if (!best || std::abs(a - near) < std::abs(*best - near)) best = a;
+  }
+  return best;
+}
+
+// The two angles q with x cos q + y sin q = ratio * hypot(x, y), |ratio| <= 1: atan2(y, x)
+// +- acos(ratio). Their cosines and sines come from the angle sum, not from further calls.
+struct AngleChoice {
+  double angle[2], cos[2], sin[2];
+};
+AngleChoice angle_choice(double x, double y, double ratio) {
+  const double r = std::hypot(x, y);
+  const double centre = std::atan2(y, x), spread = std::acos(ratio);
+  const double cc = x / r, sc = y / r, cs = ratio, ss = std::sqrt(std::max(0.0, 1 - ratio * ratio));
+  AngleChoice c{};
+  for (int k = 0; k < 2; ++k) {
+    const double side = k == 0 ? 1 : -1;
+    c.angle[k] = wrap_angle(centre + side * spread);
+    c.cos[k] = cc * cs - side * sc * ss;
+    c.sin[k] = sc * cs + side * cc * ss;
+  }
+  return c;
+}
+
+// Of an AngleChoice for `joint` (scaled by `sign` first), the order to try them in: the one
+// nearer `near` within the limits first; -1 where neither or only one fits.
+struct Tried {
+  int order[2] = {-1, -1};
+  double angle[2] = {0, 0};  // within the limits, by order
+};
+Tried try_order(const JointModel& joint, const AngleChoice& c, double sign, double near) {
+  Tried t;
+  std::optional<double> fit[2];
+  for (int k = 0; k < 2; ++k) fit[k] = within_limits(joint, wrap_angle(sign * c.angle[k]), near);
+  const bool second_first =
+      fit[1] && (!fit[0] || std::abs(*fit[1] - near) < std::abs(*fit[0] - near));
+  int n = 0;
+  for (const int k : {second_first ? 1 : 0, second_first ? 0 : 1}) {
+    if (fit[k]) {
+      t.order[n] = k;
+      t.angle[n++] = *fit[k];
+    }
+  }
+  return t;
+}
+
+// The closed form of a parallel-pair leg's inverse kinematics. The thigh and knee keep the
+// foot at plane_offset along their axis, which fixes the hip angle up to two choices; the
+// foot's distance from the thigh's axis fixes the knee bend (two choices, the law of
+// cosines); the thigh angle then turns the bent leg onto the target. The hip angle nearest
+// the seed's within the limits, and with it the knee bend nearest the seed's (a walk's last
+// posture: it stays on its branch); the other choices where those find no posture. None
+// where the target is out of reach, on the hip's axis (every hip angle fits), or within
+// reach only beyond a limit: the iterative solve answers those, with the nearest posture and
+// a status.
+std::optional<LegVector> parallel_pair_solution(const LegModel& leg, const ParallelPairLeg& pair,
+                                                const Eigen::Vector3d& target,
+                                                const LegVector& seed) {
+  const JointModel& hip = leg.joints[0];
+  const Eigen::Vector3d& a = hip.axis;
+  const Eigen::Vector3d& u = pair.axis;
+  const Eigen::Vector3d v = hip.origin_rotation.transpose() * (target - hip.origin);
+  // (Rot(a, q1) u) . v = plane_offset, as A cos q1 + B sin q1 = -C (Rodrigues' formula).
+  const double au = a.dot(u), av = a.dot(v);
+  const double A = u.dot(v) - au * av, B = a.cross(u).dot(v), C = au * av - pair.plane_offset;
+  const double R = std::hypot(A, B);
+  const Eigen::Vector3d& k = pair.to_knee;
+  const Eigen::Vector3d& f = pair.to_foot;
+  if (R <= 1e-12 * (k.norm() + f.norm() + v.norm()) || std::abs(C) > R) return std::nullopt;
+  const AngleChoice hips = angle_choice(A, B, -C / R);
+  const Tried hip_order = try_order(hip, hips, 1, seed[0]);
+  // The knee: |to_knee + Rot(u, theta) to_foot|^2 = (the target's distance from the axis)^2,
+  // as alpha cos theta + beta sin theta = (distance^2 - |to_knee|^2 - |to_foot|^2) / 2.
+  const Eigen::Vector3d u_f = u.cross(f);
+  const double alpha = k.dot(f), beta = k.dot(u_f), K = std::hypot(alpha, beta);
+  const double k2f2 = k.squaredNorm() + f.squaredNorm();
+  const JointModel& knee = leg.joints[2];
+  for (int h = 0; h < 2 && hip_order.order[h] >= 0; ++h) {
+    const int side = hip_order.order[h];
+    const double c1 = hips.cos[side], s1 = hips.sin[side];
+    // The target in the hip's link frame (v turned back by q1 about a), from the thigh joint,
+    // across the axis.
+    const Eigen::Vector3d in_hip = v * c1 - a.cross(v) * s1 + (1 - c1) * av * a - pair.thigh;
+    const Eigen::Vector3d across = in_hip - u.dot(in_hip) * u;
+    const double bend = (across.squaredNorm() - k2f2) / (2 * K);
+    if (std::abs(bend) > 1) continue;
+    const AngleChoice knees = angle_choice(alpha, beta, bend);
+    const Tried knee_order = try_order(knee, knees, pair.knee_sign, seed[2]);
+    for (int b = 0; b < 2 && knee_order.order[b] >= 0; ++b) {
+      const int bent_side = knee_order.order[b];
+      const Eigen::Vector3d bent = k + knees.cos[bent_side] * f + knees.sin[bent_side] * u_f;
+      const std::optional<double> q2 = within_limits(
+          leg.joints[1], std::atan2(u.dot(bent.cross(across)), bent.dot(across)), seed[1]);
+      if (!q2) continue;
+      LegVector q(3);
+      q << hip_order.angle[h], *q2, knee_order.angle[b];
+      return q;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+std::optional<LegVector> parallel_pair_inverse_kinematics(const LegModel& leg,
+                                                          const Eigen::Vector3d& target,
+                                                          const LegVector& seed) {
+  if (!leg.parallel_pair || leg.joint_count() != 3 || seed.size() != 3 || !target.allFinite()) {
+    return std::nullopt;
+  }
+  return parallel_pair_solution(leg, *leg.parallel_pair, target, seed);
+}
 
 IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
                             IkWarmStart& start_state) {
@@ -423,6 +541,18 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
   // near the rounding of the forward kinematics.
   const double tolerance = 1e-12 * std::max(1.0, reach) + 1e-13;
   const LegVector start = result.q;
+  if (leg.parallel_pair) {
+    // The closed form where it has an answer (the foot checked on the target, as the
+    // iterative solve's end is); everything else goes on to the iterative solve.
+    if (const std::optional<LegVector> q = parallel_pair_inverse_kinematics(leg, target, start)) {
+      LegFrames at = chain::frames(leg, *q);
+      if ((target - at.foot).norm() <= tolerance) {
+        result.q = *q;
+        start_state = {*q, at};
+        return result;
+      }
+    }
+  }
   Solve solution = solve_from(leg, target, start, seed_frames, tolerance);
   if (solution.error > 1e3 * tolerance) {
     // A local solve can end on a joint limit or in a fold of the workspace: start again from

@@ -168,6 +168,7 @@ RobotModel::RobotModel(std::string name, BodyModel body, std::vector<LegModel> l
     }
     joint_count_ += static_cast<std::size_t>(n);
     leg.chapter = chapter_topology(leg);
+    leg.parallel_pair = parallel_pair_topology(leg);
     derive_servo_gains(leg);
   }
   standing_q_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(joint_count_));
@@ -209,6 +210,38 @@ std::optional<ChapterLeg> chapter_topology(const LegModel& leg) {
                     near(tibia.axis, pitch) && along_x(leg.foot);
   if (!fits) return std::nullopt;
   return ChapterLeg{femur.origin.x(), tibia.origin.x(), leg.foot.x()};
+}
+
+std::optional<ParallelPairLeg> parallel_pair_topology(const LegModel& leg) {
+  if (leg.joints.size() != 3) return std::nullopt;
+  const JointModel& hip = leg.joints[0];
+  const JointModel& thigh = leg.joints[1];
+  const JointModel& knee = leg.joints[2];
+  ParallelPairLeg pair;
+  pair.axis = thigh.origin_rotation * thigh.axis;
+  // The knee's axis in the thigh's link frame is the thigh's axis there (a turn about an axis
+  // keeps it): parallel up to the rounding of a URDF's decimals.
+  const Eigen::Vector3d knee_axis = knee.origin_rotation * knee.axis;
+  if (knee_axis.cross(thigh.axis).norm() > 1e-12) return std::nullopt;
+  pair.knee_sign = knee_axis.dot(thigh.axis) > 0 ? 1 : -1;
+  // A hip turning about the thigh's axis would leave the plane where it is: no closed form.
+  if (hip.axis.cross(pair.axis).norm() < 1e-6) return std::nullopt;
+  pair.thigh = thigh.origin;
+  const Eigen::Vector3d to_knee = thigh.origin_rotation * knee.origin;
+  const Eigen::Vector3d to_foot = thigh.origin_rotation * knee.origin_rotation * leg.foot;
+  const auto across = [&](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(v - pair.axis.dot(v) * pair.axis);
+  };
+  pair.plane_offset = pair.axis.dot(thigh.origin + to_knee + to_foot);
+  pair.to_knee = across(to_knee);
+  pair.to_foot = across(to_foot);
+  // Links along the axis (the knee on the thigh's axis, or the foot on the knee's) leave a
+  // joint without effect on the foot: not a leg the closed form solves.
+  const double reach = to_knee.norm() + to_foot.norm();
+  if (pair.to_knee.norm() <= 1e-9 * reach || pair.to_foot.norm() <= 1e-9 * reach) {
+    return std::nullopt;
+  }
+  return pair;
 }
 
 RobotModel load_robot_file(const std::string& path) {

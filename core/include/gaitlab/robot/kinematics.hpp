@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -94,7 +95,8 @@ class LegJacobianAt {
 };
 // Inverse kinematics. Never returns NaN: an unreachable target or a limit violation is
 // reported in `status`, with `q` clamped. `seed` (chain legs; empty: the leg's stance) is
-// where the iterative solve starts: the last solution, so a walk stays on one branch.
+// the last solution, so a walk stays on one branch: the closed form's choice among postures
+// is the one nearest it, and the iterative solve starts there.
 IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
                                 const LegVector& seed = LegVector());
 // A leg solved again and again from its last solution, as a walk does: what the solve keeps
@@ -123,11 +125,19 @@ Eigen::Vector3d forward_kinematics(const LegModel& leg, const LegVector& q);
 LegFrames frames(const LegModel& leg, const LegVector& q);
 LegJacobian jacobian(const LegModel& leg, const LegVector& q);
 LegJacobian jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd);
-// Damped least squares, joint limits enforced at every step, from `seed` (or from `start`, as
-// leg_inverse_kinematics with an IkWarmStart).
+// A parallel-pair leg's closed form where it has an answer; otherwise (and for any other
+// chain) damped least squares, joint limits enforced at every step, from `seed` (or from
+// `start`, as leg_inverse_kinematics with an IkWarmStart).
 IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
                             const LegVector& seed);
 IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target, IkWarmStart& start);
+// A parallel-pair leg's closed form (leg.parallel_pair set), which inverse_kinematics tries
+// first: the hip angle nearest seed's within the limits, with it the knee bend nearest seed's.
+// None where the target is out of reach, on the hip's axis or reachable only beyond a limit
+// (inverse_kinematics then solves iteratively).
+std::optional<LegVector> parallel_pair_inverse_kinematics(const LegModel& leg,
+                                                          const Eigen::Vector3d& target,
+                                                          const LegVector& seed);
 }  // namespace chain
 
 namespace chapter {

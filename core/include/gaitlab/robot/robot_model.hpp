@@ -68,6 +68,19 @@ struct ChapterLeg {
   double coxa = 0, femur = 0, tibia = 0;  // m
 };
 
+// A three-joint leg whose second and third joints turn about parallel axes: a hip, then a
+// thigh and a knee that move the foot in one plane (most legged robots' legs, both sample
+// URDFs'). Its inverse kinematics has a closed form; these are the constants it needs, all
+// in the hip's link frame (the first joint's, after its rotation), at zero thigh and knee angles.
+struct ParallelPairLeg {
+  Eigen::Vector3d axis{0, 1, 0};     // unit, the thigh's axis; the knee's is knee_sign * axis
+  double knee_sign = 1;              // +1 or -1
+  Eigen::Vector3d thigh{0, 0, 0};    // m, the thigh joint's point
+  double plane_offset = 0;           // m, axis . the foot: the same at every thigh and knee angle
+  Eigen::Vector3d to_knee{0, 0, 0};  // m, thigh joint to knee joint, across the axis
+  Eigen::Vector3d to_foot{0, 0, 0};  // m, knee joint to foot, across the axis
+};
+
 // The largest foot friction factor a robot file may give (terrains cap their coefficient at 10).
 inline constexpr double kMaxFootFriction = 10;
 
@@ -85,6 +98,8 @@ struct LegModel {
   Eigen::Index first_joint = 0;  // this leg's first entry in the robot's joint vectors
   // Set when the chain has the chapter's topology: the analytic kernels then apply.
   std::optional<ChapterLeg> chapter;
+  // Set when the chain has a parallel thigh and knee: the closed-form inverse kinematics applies.
+  std::optional<ParallelPairLeg> parallel_pair;
 
   int joint_count() const { return static_cast<int>(joints.size()); }
 };
@@ -147,6 +162,9 @@ class RobotModel {
 
 // Whether a leg is the chapter's chain; its link lengths if so.
 std::optional<ChapterLeg> chapter_topology(const LegModel& leg);
+// Whether a leg's thigh and knee turn about parallel axes (with a hip that moves their plane);
+// its constants if so.
+std::optional<ParallelPairLeg> parallel_pair_topology(const LegModel& leg);
 
 // Reads a robot file: gaitlab's YAML (see configs/robots/hexapod.yaml) or, for a file ending
 // in .urdf, a URDF with an optional overlay beside it (see urdf_import.hpp). Throws
