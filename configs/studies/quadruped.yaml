@@ -8,7 +8,7 @@ set:
   task.duration: 80
 vary:
   gait:
-    crawl: {type: gait.wave, params: {stride_length: 0.15, step_height: 0.05}}
+    crawl: {type: gait.wave, params: {stride_length: 0.15, step_height: 0.05, duty_factor: 0.9}}
     trot: {type: gait.trot}
   terrain:
     flat: {type: terrain.flat}

@@ -9,6 +9,7 @@
 #include "file_checks.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/study/study.hpp"
+#include "gaitlab/study/study_folder.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -129,6 +130,15 @@ TEST(StudyTable, MeanAndSpreadOverTheRepeatedAxis) {
   const std::string md = study_markdown(study, outcomes, "gaitlab study x");
   // Speeds 1 and 3: mean 2, sample standard deviation sqrt(2).
   EXPECT_NE(md.find("| gait.wave | 2 | 2 ± 1.414 | 0 ± 0 |"), std::string::npos) << md;
+  // The command writes study.md from the plan it reads back from study.json (which keeps each
+  // axis's labels, not its values): the same grid line.
+  EXPECT_NE(md.find("grid gait.type (1) × task.seed (2) = 2 runs."), std::string::npos) << md;
+  const fs::path json = test::fresh_temp_folder("study_table_plan") / "study.json";
+  std::ofstream(json) << study_json(study, outcomes, "gaitlab study x");
+  const StudyPlan plan = read_study_json(json.string());
+  const std::string from_plan = study_markdown(plan.study, outcomes, "gaitlab study x");
+  EXPECT_NE(from_plan.find("grid gait.type (1) × task.seed (2) = 2 runs."), std::string::npos)
+      << from_plan;
   // index.html: the same rows, each run's name linking its replay.
   const std::string index = study_index_html(study, outcomes);
   EXPECT_NE(index.find("<tr><td><a href=\"runs/2_gait.wave_2/replay.html\">2_gait.wave_2</a></td>"

@@ -368,7 +368,8 @@ std::string study_markdown(const StudyConfig& study, const std::vector<StudyOutc
   out += "Base config `" + study.base + "`; ";
   std::string grid;
   for (const StudyAxis& a : study.axes) {
-    grid += (grid.empty() ? "" : " × ") + a.key + " (" + std::to_string(a.values.size()) + ")";
+    // Labels, one per value: a plan read back from study.json keeps them and not the values.
+    grid += (grid.empty() ? "" : " × ") + a.key + " (" + std::to_string(a.labels.size()) + ")";
   }
   out += "grid " + grid + " = " + std::to_string(outcomes.size()) + " runs.\n";
   out += "Made by `" + command + "`.\n\n## Runs\n\n| run |";
