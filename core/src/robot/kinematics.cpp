@@ -451,6 +451,8 @@ Tried try_order(const JointModel& joint, const AngleChoice& c, double sign, doub
   return t;
 }
 
+}  // namespace
+
 // The closed form of a parallel-pair leg's inverse kinematics. The thigh and knee keep the
 // foot at plane_offset along their axis, which fixes the hip angle up to two choices; the
 // foot's distance from the thigh's axis fixes the knee bend (two choices, the law of
@@ -460,9 +462,13 @@ Tried try_order(const JointModel& joint, const AngleChoice& c, double sign, doub
 // where the target is out of reach, on the hip's axis (every hip angle fits), or within
 // reach only beyond a limit: the iterative solve answers those, with the nearest posture and
 // a status.
-std::optional<LegVector> parallel_pair_solution(const LegModel& leg, const ParallelPairLeg& pair,
-                                                const Eigen::Vector3d& target,
-                                                const LegVector& seed) {
+std::optional<LegVector> parallel_pair_inverse_kinematics(const LegModel& leg,
+                                                          const Eigen::Vector3d& target,
+                                                          const LegVector& seed) {
+  if (!leg.parallel_pair || leg.joint_count() != 3 || seed.size() != 3 || !target.allFinite()) {
+    return std::nullopt;
+  }
+  const ParallelPairLeg& pair = *leg.parallel_pair;
   const JointModel& hip = leg.joints[0];
   const Eigen::Vector3d& a = hip.axis;
   const Eigen::Vector3d& u = pair.axis;
@@ -507,17 +513,6 @@ std::optional<LegVector> parallel_pair_solution(const LegModel& leg, const Paral
   return std::nullopt;
 }
 
-}  // namespace
-
-std::optional<LegVector> parallel_pair_inverse_kinematics(const LegModel& leg,
-                                                          const Eigen::Vector3d& target,
-                                                          const LegVector& seed) {
-  if (!leg.parallel_pair || leg.joint_count() != 3 || seed.size() != 3 || !target.allFinite()) {
-    return std::nullopt;
-  }
-  return parallel_pair_solution(leg, *leg.parallel_pair, target, seed);
-}
-
 IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
                             IkWarmStart& start_state) {
   const int n = leg.joint_count();
@@ -541,16 +536,14 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
   // near the rounding of the forward kinematics.
   const double tolerance = 1e-12 * std::max(1.0, reach) + 1e-13;
   const LegVector start = result.q;
-  if (leg.parallel_pair) {
-    // The closed form where it has an answer (the foot checked on the target, as the
-    // iterative solve's end is); everything else goes on to the iterative solve.
-    if (const std::optional<LegVector> q = parallel_pair_inverse_kinematics(leg, target, start)) {
-      LegFrames at = chain::frames(leg, *q);
-      if ((target - at.foot).norm() <= tolerance) {
-        result.q = *q;
-        start_state = {*q, at};
-        return result;
-      }
+  // The closed form where the leg has one and it has an answer (the foot checked on the
+  // target, as the iterative solve's end is); everything else goes on to the iterative solve.
+  if (const std::optional<LegVector> q = parallel_pair_inverse_kinematics(leg, target, start)) {
+    LegFrames at = chain::frames(leg, *q);
+    if ((target - at.foot).norm() <= tolerance) {
+      result.q = *q;
+      start_state = {*q, at};
+      return result;
     }
   }
   Solve solution = solve_from(leg, target, start, seed_frames, tolerance);

@@ -106,9 +106,9 @@ struct IkWarmStart {
   LegVector q;       // the last solution: where the next solve starts (empty: the stance)
   LegFrames frames;  // chain legs: the leg's frames at q (count 0: not known)
 };
-// The same solve from `start.q`, leaving `start` at the returned q: a chain leg's iterative
-// solve starts from the frames kept there and keeps the solution's, so neither the solve's
-// start nor a Jacobian at its end (LegJacobianAt) computes them again. The same answers as
+// The same solve from `start.q`, leaving `start` at the returned q: a chain leg's solve keeps
+// the solution's frames (the iterative solve also starts from the kept ones), so neither the
+// solve's start nor a Jacobian at its end (LegJacobianAt) computes them again. The same answers as
 // leg_inverse_kinematics(leg, foot_leg, start.q).
 IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
                                 IkWarmStart& start);
