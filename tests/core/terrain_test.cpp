@@ -81,6 +81,52 @@ TEST(Heightfield, HolesFillFromTheNearestMeasurements) {
   EXPECT_THROW(fill_unmeasured(2, 2, none, std::vector<std::uint8_t>(4, 0)), std::invalid_argument);
 }
 
+// The rest height the plain way: every sample of the 9 x 9 footprint grid through height().
+double plain_sphere_rest_height(const Heightfield& t, double x, double y, double r) {
+  double best = t.height(x, y) + r;
+  for (int i = -4; i <= 4; ++i) {
+    for (int j = -4; j <= 4; ++j) {
+      const double dx = r * i / 4, dy = r * j / 4;
+      const double d2 = dx * dx + dy * dy;
+      if (d2 <= r * r) best = std::max(best, t.height(x + dx, y + dy) + std::sqrt(r * r - d2));
+    }
+  }
+  return best;
+}
+
+TEST(Heightfield, SphereRestsOnTheHighestPointUnderItsFootprint) {
+  // Flat ground: the centre sits one radius up.
+  const Heightfield flat = Heightfield::flat(1.0, 0.02, 0.25, 0.8);
+  EXPECT_DOUBLE_EQ(flat.sphere_rest_height(0.1, -0.2, 0.012), 0.25 + 0.012);
+  // A V-shaped groove along y, z = |x|: a sphere centred over it rests on its flanks, higher
+  // than one radius above the groove's bottom (sqrt(2) r for walls at 45 degrees, less the
+  // sampling's shortfall).
+  std::vector<double> v;
+  for (int iy = 0; iy < 11; ++iy)
+    for (int ix = 0; ix < 11; ++ix) v.push_back(std::abs(ix - 5) * 0.01);
+  const Heightfield groove(11, 11, 0.01, {-0.05, -0.05}, v, 0.8);
+  const double over_groove = groove.sphere_rest_height(0, 0, 0.012);
+  EXPECT_GT(over_groove, 0.012 * 1.3);
+  EXPECT_LE(over_groove, 0.012 * std::sqrt(2.0) + 1e-15);
+
+  // Rough ground, a foot of 12 mm on grids of 2 cm, 5 mm (up to six grid rows under the
+  // footprint) and 4 mm (more: the plain blend of four corners) and footprints reaching over
+  // the edge (the outside policy's way): the same bits as the plain evaluation.
+  for (const double resolution : {0.02, 0.005, 0.004}) {
+    const int n = 60;
+    std::vector<double> h;
+    for (int iy = 0; iy < n; ++iy)
+      for (int ix = 0; ix < n; ++ix) h.push_back(0.03 * std::sin(1.7 * ix + 0.3 * iy * iy));
+    const Heightfield rough(n, n, resolution, {-0.3, 0.1}, h, 0.8);
+    const double side = (n - 1) * resolution;
+    for (int k = 0; k < 4000; ++k) {
+      const double x = -0.3 - 0.02 + (side + 0.04) * std::fmod(k * 0.6180339887498949, 1.0);
+      const double y = 0.1 - 0.02 + (side + 0.04) * std::fmod(k * 0.7548776662466927, 1.0);
+      ASSERT_EQ(rough.sphere_rest_height(x, y, 0.012), plain_sphere_rest_height(rough, x, y, 0.012))
+          << "resolution " << resolution << " at (" << x << ", " << y << ")";
+    }
+  }
+}
 TEST(TerrainHeightmap, ReadsThe16BitSamplePng) {
   const Heightfield t =
       produce("heightmap", "{file: " + test::source_path("terrains/rough_16bit.png") +

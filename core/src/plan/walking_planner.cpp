@@ -134,6 +134,7 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
     const LegModel& leg = robot_.leg(i);
     legs_[i].nominal = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance)).head<2>();
     legs_[i].ik.q = leg.stance;
+    legs_[i].footprint = SphereFootprint(leg.foot_radius);
   }
   body_height_ = settings_.body_height > 0 ? settings_.body_height : stance_body_height(robot_);
   swaying_ = gait_ != nullptr &&
@@ -158,9 +159,10 @@ double WalkingPlanner::contact_height(const FootContact& foot, std::size_t leg) 
   return foot.point.z() + robot_.leg(leg).foot_radius * foot.normal.z();
 }
 
-double WalkingPlanner::foot_height(const Eigen::Vector2d& plan_xy, double radius) const {
+double WalkingPlanner::foot_height(const Eigen::Vector2d& plan_xy,
+                                   const SphereFootprint& footprint) const {
   const Eigen::Vector2d world = map_rotation_ * plan_xy + map_offset_;
-  return terrain_.sphere_rest_height(world.x(), world.y(), radius);
+  return terrain_.sphere_rest_height(world.x(), world.y(), footprint);
 }
 
 // Where leg `leg` should land at t_touchdown: its nominal stance point, shifted by half the
@@ -175,8 +177,8 @@ Eigen::Vector3d WalkingPlanner::foothold(std::size_t leg, double t_touchdown, do
   const Eigen::Vector2d offset =
       rot2(0.5 * command_.yaw_rate * stance_time) * legs_[leg].nominal + 0.5 * stance_time * v_body;
   const Eigen::Vector2d xy = body_xy + rot2(yaw) * offset;
-  const double z = settings_.terrain_known ? foot_height(xy, robot_.leg(leg).foot_radius)
-                                           : legs_[leg].liftoff.z();
+  const double z =
+      settings_.terrain_known ? foot_height(xy, legs_[leg].footprint) : legs_[leg].liftoff.z();
   return {xy.x(), xy.y(), z};
 }
 
@@ -261,9 +263,9 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
     // Every foot at its nominal point around the start pose, on the ground.
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector2d xy = ref_xy_ + rot2(ref_yaw_) * legs_[i].nominal;
-      legs_[i].stance = {xy.x(), xy.y(), foot_height(xy, robot_.leg(i).foot_radius)};
+      legs_[i].stance = {xy.x(), xy.y(), foot_height(xy, legs_[i].footprint)};
     }
-    ref_z_ = foot_height(ref_xy_, 0.0) + body_height_;
+    ref_z_ = foot_height(ref_xy_, SphereFootprint(0.0)) + body_height_;
     started_ = true;
   }
 

@@ -129,34 +129,74 @@ double Heightfield::friction(double x, double y) const {
   return friction_at(ix, iy);
 }
 
+SphereFootprint::SphereFootprint(double r) : radius(r) {
+  for (int k = -4; k <= 4; ++k) offsets[k + 4] = radius * k / 4;
+  std::size_t n = 0;
+  for (int i = -4; i <= 4; ++i) {
+    for (int j = -4; j <= 4; ++j) {
+      if (i * i + j * j > 16) continue;
+      const double dx = offsets[i + 4], dy = offsets[j + 4];
+      samples[n++] = {i, j, std::sqrt(radius * radius - (dx * dx + dy * dy))};
+    }
+  }
+}
+
 double Heightfield::sphere_rest_height(double x, double y, double radius) const {
-  // A 9 x 9 grid of samples over the footprint (those within the radius). The planner asks
-  // this of every swinging foot at every step: a footprint wholly inside the grid (the usual
-  // case) is sampled without the outside policy's checks, each sample column's and row's
-  // cell and weight found once rather than once per sample, by the arithmetic interpolate()
-  // does, so the answer is the same to the bit as height()'s.
-  constexpr int kSteps = 4;
-  const auto offset = [&](int i) { return radius * i / kSteps; };
-  const bool inside_grid = inside(x - radius, y - radius) && inside(x + radius, y + radius);
-  std::array<GridAxis, 2 * kSteps + 1> columns{}, rows{};
-  if (inside_grid) {
-    for (int i = -kSteps; i <= kSteps; ++i) {
-      columns[i + kSteps] = grid_axis(x + offset(i), origin_.x(), resolution_, nx_);
-      rows[i + kSteps] = grid_axis(y + offset(i), origin_.y(), resolution_, ny_);
+  return sphere_rest_height(x, y, SphereFootprint(radius));
+}
+
+double Heightfield::sphere_rest_height(double x, double y, const SphereFootprint& foot) const {
+  // The planner asks this of every swinging foot at every step. A footprint wholly inside the
+  // grid (the usual case) is sampled without the outside policy's checks, by the arithmetic
+  // interpolate() does, so the answer is the same to the bit as height()'s: each sample
+  // column's cell and weight are found once, and so is its blend along x on each grid row
+  // the footprint touches (the nine sample rows fall on a few grid rows: samples are
+  // radius / 4 apart, cells a resolution), leaving each sample the blend of two of those
+  // along y.
+  const double r = foot.radius;
+  if (!(inside(x - r, y - r) && inside(x + r, y + r))) {
+    double best = height(x, y) + r;
+    for (const SphereFootprint::Sample& s : foot.samples) {
+      best = std::max(best, height(x + foot.offsets[s.i + 4], y + foot.offsets[s.j + 4]) + s.lift);
+    }
+    return best;
+  }
+  std::array<GridAxis, 9> columns{}, rows{};
+  for (std::size_t k = 0; k < 9; ++k) {
+    columns[k] = grid_axis(x + foot.offsets[k], origin_.x(), resolution_, nx_);
+    rows[k] = grid_axis(y + foot.offsets[k], origin_.y(), resolution_, ny_);
+  }
+  // The grid rows touched run from the first sample row's cell to the last one's + 1: at most
+  // kMaxRows while the radius is below 2.5 cells (a 12 mm foot on a 5 mm grid: 2.4); a
+  // larger footprint blends each sample from its four corners.
+  constexpr int kMaxRows = 6;
+  const int first_row = rows.front().cell;
+  const int row_count = rows.back().cell + 2 - first_row;
+  if (row_count > kMaxRows) {
+    double best = bilinear(*this, columns[4], rows[4]) + r;
+    for (const SphereFootprint::Sample& s : foot.samples) {
+      best = std::max(best, bilinear(*this, columns[s.i + 4], rows[s.j + 4]) + s.lift);
+    }
+    return best;
+  }
+  std::array<std::array<double, kMaxRows>, 9> along_x;  // [sample column][grid row - first]
+  for (std::size_t k = 0; k < 9; ++k) {
+    const int ix = columns[k].cell;
+    const double tx = columns[k].weight;
+    for (int row = 0; row < row_count; ++row) {
+      const int iy = first_row + row;
+      along_x[k][row] = (1 - tx) * at(ix, iy) + tx * at(ix + 1, iy);
     }
   }
   const auto sample = [&](int i, int j) {
-    return inside_grid ? bilinear(*this, columns[i + kSteps], rows[j + kSteps])
-                       : height(x + offset(i), y + offset(j));
+    const GridAxis& row = rows[j + 4];
+    const std::array<double, kMaxRows>& blends = along_x[i + 4];
+    const int below = row.cell - first_row;
+    return (1 - row.weight) * blends[below] + row.weight * blends[below + 1];
   };
-  double best = sample(0, 0) + radius;
-  for (int i = -kSteps; i <= kSteps; ++i) {
-    for (int j = -kSteps; j <= kSteps; ++j) {
-      const double dx = offset(i), dy = offset(j);
-      const double d2 = dx * dx + dy * dy;
-      if (d2 > radius * radius) continue;
-      best = std::max(best, sample(i, j) + std::sqrt(radius * radius - d2));
-    }
+  double best = sample(0, 0) + r;
+  for (const SphereFootprint::Sample& s : foot.samples) {
+    best = std::max(best, sample(s.i, s.j) + s.lift);
   }
   return best;
 }

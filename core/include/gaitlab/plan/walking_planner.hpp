@@ -109,12 +109,13 @@ class WalkingPlanner {
     Eigen::Vector3d stance{0, 0, 0};  // where the foot is (stance) or will land (swing)
     Eigen::Vector2d nominal{0, 0};    // body frame, m
     IkWarmStart ik;                   // the last joint targets (and frames): where IK starts next
+    SphereFootprint footprint{0.0};   // the foot's, for its footholds' heights
   };
 
   // The ground under a point of the plan: the plan's frame is the reference body's, which
   // slips away from the world as the robot does; map_from_plan_ is that drift, measured.
-  // The height of a foot sphere of `radius` resting on the ground under a point of the plan.
-  double foot_height(const Eigen::Vector2d& plan_xy, double radius) const;
+  // The height of a foot sphere resting on the ground under a point of the plan.
+  double foot_height(const Eigen::Vector2d& plan_xy, const SphereFootprint& footprint) const;
   Eigen::Vector2d sway_target(std::span<const LegPhase> phases) const;
   double contact_height(const FootContact& foot, std::size_t leg) const;
   Eigen::Vector3d foothold(std::size_t leg, double t_touchdown, double t) const;

@@ -3,11 +3,27 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace gaitlab {
+
+// The footprint of a sphere resting on the ground, as Heightfield::sphere_rest_height
+// samples it: a 9 x 9 grid of points radius / 4 apart, those within the radius, each with
+// its lift (how far above that point the sphere's centre is when the sphere touches it).
+// Made once per radius: the lifts' square roots are most of the sampling's cost.
+struct SphereFootprint {
+  explicit SphereFootprint(double radius);
+  struct Sample {
+    int i, j;     // the offset from the centre, in radius / 4
+    double lift;  // sqrt(radius^2 - distance^2), m
+  };
+  double radius;
+  std::array<double, 9> offsets;   // radius * k / 4 for k = -4 ... 4, m
+  std::array<Sample, 49> samples;  // in rows of i, then j, from -4 to 4
+};
 
 // What height(x, y) and friends answer outside the grid.
 enum class OutsidePolicy { Clamp, Flat, Error };
@@ -51,6 +67,7 @@ class Heightfield {
   // above (x, y), m: the highest point of the surface under it lifts it, not the one at its
   // centre (a foot in a dip rests on the dip's sides). Sampled every radius / 4.
   double sphere_rest_height(double x, double y, double radius) const;
+  double sphere_rest_height(double x, double y, const SphereFootprint& footprint) const;
 
  private:
   std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx_ + ix; }
