@@ -241,6 +241,48 @@ TEST(ChainKernels, TheSharedJacobianAndItsDerivativeEqualTheSeparateKernels) {
   }
 }
 
+// The Jacobian at a solve's end, from what the solve kept (a chain's frames, a chapter leg's
+// sines and cosines), equals the one computed afresh from the solved posture, to the bit:
+// over a walk that now and then asks beyond reach and beyond the joint limits.
+TEST(ChainKernels, TheJacobianAtASolveEqualsTheOneAtItsPosture) {
+  Sampler s;
+  std::vector<const LegModel*> legs{&test::reference_hexapod().leg(0),
+                                    &test::reference_hexapod().leg(3)};
+  const std::vector<RobotModel> robots = sample_robots();
+  for (const RobotModel& robot : robots) legs.push_back(&robot.leg(0));
+  for (const LegModel* leg : legs) {
+    IkWarmStart warm{leg->stance, {}};
+    Eigen::Vector3d target = leg_forward_kinematics(*leg, leg->stance);
+    int kept = 0;
+    for (int k = 0; k < 400; ++k) {
+      target += 2e-3 * Eigen::Vector3d(s.rate(s.rng), s.rate(s.rng), s.rate(s.rng)) / 6;
+      const Eigen::Vector3d asked = k % 40 == 39 ? Eigen::Vector3d(10 * target) : target;
+      const IkResult ik = leg_inverse_kinematics(*leg, asked, warm);
+      const LegVector qd = s.qd(leg->joint_count());
+      const LegJacobianAt from_solve(*leg, warm), afresh(*leg, ik.q);
+      ASSERT_EQ(Eigen::MatrixXd(from_solve.jacobian()), Eigen::MatrixXd(afresh.jacobian()))
+          << leg->name << " step " << k;
+      ASSERT_EQ(Eigen::MatrixXd(from_solve.derivative(qd)), Eigen::MatrixXd(afresh.derivative(qd)))
+          << leg->name << " step " << k;
+      if (leg->chapter) {
+        // Kept where the coxa and femur angles are the closed form's own, not a limit's.
+        const bool has = warm.chapter_trig.has_value();
+        if (ik.status == IkStatus::Ok) {
+          EXPECT_TRUE(has) << leg->name << " step " << k;
+        }
+        if (ik.status == IkStatus::JointLimit) {
+          EXPECT_EQ(has, ik.joint == 2) << leg->name << " step " << k;
+        }
+        kept += has;
+      }
+      if (!ik.ok()) target = leg_forward_kinematics(*leg, warm.q);  // back within reach
+    }
+    if (leg->chapter) {
+      EXPECT_GT(kept, 300) << leg->name;
+    }
+  }
+}
+
 // A walk's IK: each solve from the last solution and the frames kept there (IkWarmStart)
 // gives the same postures and statuses as the plain solve from that posture, and keeps the
 // frames of the posture it returns, to the bit (those of a failed solve too).

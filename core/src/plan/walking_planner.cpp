@@ -417,7 +417,7 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
     LegVector qd = LegVector::Zero(joints), qdd = LegVector::Zero(joints);
     if (ik.ok()) {
       const Eigen::Matrix3d Rl = leg_rotation(model);
-      const LegJacobianAt at(model, ik.q, warm.frames);
+      const LegJacobianAt at(model, warm);
       const LegJacobian& J = at.jacobian();
       const Eigen::Vector3d v = Rl.transpose() * r_v;
       if (joints == 3) {

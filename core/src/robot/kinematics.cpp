@@ -79,8 +79,13 @@ Eigen::Vector3d forward_kinematics(const LegModel& leg, const Eigen::Vector3d& q
   return {std::cos(q[0]) * r, std::sin(q[0]) * r, lf * std::sin(q[1]) + lt * std::sin(q[1] + q[2])};
 }
 
-IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot) {
+namespace {
+// The closed form, and where `trig` is given the sines and cosines of the coxa and femur
+// angles it found (none where a limit moved them, or there are no angles).
+IkResult solve(const LegModel& leg, const Eigen::Vector3d& foot,
+               std::optional<std::array<double, 4>>* trig) {
   const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
+  if (trig != nullptr) trig->reset();
   IkResult result;
   result.q = LegVector::Zero(3);
 
@@ -98,7 +103,8 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot) {
     return result;
   }
   const double coxa = std::atan2(foot.y(), foot.x());  // eq. 12
-  double a = foot.x() * std::cos(coxa) + foot.y() * std::sin(coxa) - lc;
+  const double cc = std::cos(coxa), sc = std::sin(coxa);
+  double a = foot.x() * cc + foot.y() * sc - lc;
   double z = foot.z();
 
   // Reachable iff |lf - lt| <= distance <= lf + lt; otherwise aim at the nearest point.
@@ -120,8 +126,8 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot) {
   // A reachable target gives a non-negative radicand up to rounding.
   const double root = std::sqrt(std::max(0.0, a * a + z * z - g * g));
   const double femur = wrap_angle(std::atan2(z, a) + std::atan2(root, g));  // eq. 20
-  const double tibia = std::atan2(z * std::cos(femur) - a * std::sin(femur),
-                                  a * std::cos(femur) - lf + z * std::sin(femur));  // eq. 22
+  const double cf = std::cos(femur), sf = std::sin(femur);
+  const double tibia = std::atan2(z * cf - a * sf, a * cf - lf + z * sf);  // eq. 22
   result.q << coxa, femur, tibia;
 
   const int violated = clamp_to_limits(leg, result.q);
@@ -129,7 +135,16 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot) {
     result.status = IkStatus::JointLimit;
     result.joint = violated;
   }
+  if (trig != nullptr && result.q[0] == coxa && result.q[1] == femur) {
+    *trig = std::array<double, 4>{sc, cc, sf, cf};
+  }
   return result;
+}
+
+}  // namespace
+
+IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot) {
+  return solve(leg, foot, nullptr);
 }
 
 namespace {
@@ -613,16 +628,22 @@ LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegV
   return chain::jacobian_dot(leg, q, qd);
 }
 
-LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q, const LegFrames* frames)
+LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q, const IkWarmStart* solved)
     : leg_(leg) {
   if (leg.chapter) {
-    const chapter::Trig t = chapter::trig_of(head3(q));
+    chapter::Trig t;
+    if (solved != nullptr && solved->chapter_trig) {
+      const std::array<double, 4>& known = *solved->chapter_trig;
+      t = {known[0], known[1], known[2], known[3], std::sin(q[1] + q[2]), std::cos(q[1] + q[2])};
+    } else {
+      t = chapter::trig_of(head3(q));
+    }
     trig_ = {t.sc, t.cc, t.sf, t.cf, t.s12, t.c12};
     jacobian_ = chapter::jacobian_at(leg, t);
     return;
   }
-  if (frames != nullptr && frames->count == leg.joint_count()) {
-    frames_ = frames;
+  if (solved != nullptr && solved->frames.count == leg.joint_count()) {
+    frames_ = &solved->frames;
   } else {
     own_frames_ = chain::frames(leg, q);
     frames_ = &own_frames_;
@@ -633,8 +654,8 @@ LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q, const LegF
 LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q)
     : LegJacobianAt(leg, q, nullptr) {}
 
-LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q, const LegFrames& frames)
-    : LegJacobianAt(leg, q, &frames) {}
+LegJacobianAt::LegJacobianAt(const LegModel& leg, const IkWarmStart& solved)
+    : LegJacobianAt(leg, solved.q, &solved) {}
 
 LegJacobian LegJacobianAt::derivative(const LegVector& qd) const {
   if (!leg_.chapter) return gaitlab::jacobian_dot(*frames_, qd);
@@ -651,8 +672,10 @@ IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot
 IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
                                 IkWarmStart& start) {
   if (!leg.chapter) return chain::inverse_kinematics(leg, foot_leg, start);
-  IkResult result = chapter::inverse_kinematics(leg, foot_leg);
-  start = {result.q, {}};  // the closed form needs no frames and no start
+  // The closed form needs no frames and no start; it keeps the sines and cosines it found.
+  start.frames.count = 0;
+  IkResult result = chapter::solve(leg, foot_leg, &start.chapter_trig);
+  start.q = result.q;
   return result;
 }
 

@@ -71,22 +71,33 @@ LegFrames leg_frames(const LegModel& leg, const LegVector& q);
 // Foot Jacobian d(foot_leg)/dq (3 x joints) and its time derivative along qd.
 LegJacobian leg_jacobian(const LegModel& leg, const LegVector& q);
 LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd);
+// A leg solved again and again from its last solution, as a walk does: what the solve keeps
+// for the next one. Filled by leg_inverse_kinematics only (start with q the seed, frames
+// empty).
+struct IkWarmStart {
+  LegVector q;       // the last solution: where the next solve starts (empty: the stance)
+  LegFrames frames;  // chain legs: the leg's frames at q (count 0: not known)
+  // Chapter legs: sin and cos of q's coxa angle, then of its femur angle, as the closed form
+  // computed them (none where a limit moved q off the angles it found).
+  std::optional<std::array<double, 4>> chapter_trig = std::nullopt;
+};
 // The foot Jacobian at a posture and its derivative along joint rates found from it (the
 // planner solves J qd = v, then needs J-dot qd): the leg's sines and cosines (chapter legs)
-// or its frames (other chains) computed once for both, or (chain legs) taken from `frames`,
-// the leg's frames at q, where they are known already (count 0: not known); they must
-// outlive this. The same answers as leg_jacobian and leg_jacobian_dot.
+// or its frames (other chains) computed once for both, or taken from a solve's warm start
+// at its solution, where the solve found them already (a chain's frames, a chapter leg's
+// coxa and femur sines and cosines); the warm start must outlive this. The same answers as
+// leg_jacobian and leg_jacobian_dot.
 class LegJacobianAt {
  public:
   LegJacobianAt(const LegModel& leg, const LegVector& q);
-  LegJacobianAt(const LegModel& leg, const LegVector& q, const LegFrames& frames);
+  LegJacobianAt(const LegModel& leg, const IkWarmStart& solved);
   LegJacobianAt(const LegJacobianAt&) = delete;  // may point at its own frames
   LegJacobianAt& operator=(const LegJacobianAt&) = delete;
   const LegJacobian& jacobian() const { return jacobian_; }
   LegJacobian derivative(const LegVector& qd) const;
 
  private:
-  LegJacobianAt(const LegModel& leg, const LegVector& q, const LegFrames* frames);
+  LegJacobianAt(const LegModel& leg, const LegVector& q, const IkWarmStart* solved);
   const LegModel& leg_;
   std::array<double, 6> trig_{};       // chapter legs: sin, cos of coxa, femur, femur + tibia
   LegFrames own_frames_;               // other chains, where not given
@@ -99,13 +110,6 @@ class LegJacobianAt {
 // is the one nearest it, and the iterative solve starts there.
 IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
                                 const LegVector& seed = LegVector());
-// A leg solved again and again from its last solution, as a walk does: what the solve keeps
-// for the next one. Filled by leg_inverse_kinematics only (start with q the seed, frames
-// empty).
-struct IkWarmStart {
-  LegVector q;       // the last solution: where the next solve starts (empty: the stance)
-  LegFrames frames;  // chain legs: the leg's frames at q (count 0: not known)
-};
 // The same solve from `start.q`, leaving `start` at the returned q: a chain leg's solve keeps
 // the solution's frames (the iterative solve also starts from the kept ones), so neither the
 // solve's start nor a Jacobian at its end (LegJacobianAt) computes them again. The same answers as
