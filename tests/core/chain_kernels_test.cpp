@@ -443,6 +443,55 @@ TEST(ChainKernels, ParallelPairClosedFormEqualsTheIterativeSolveOverAWalk) {
   }
 }
 
+// Targets the leg reaches only with a joint beyond its limit: where the closed form finds no
+// posture within the limits it says the target is ruled out, and the solve then skips its
+// restarts (none could converge), with the same answer as the iterative solve that makes
+// them, to the bit; where it finds one, it is within the limits and on the target.
+TEST(ChainKernels, ParallelPairRulesOutWhatOnlyABrokenLimitReaches) {
+  Sampler s;
+  int ruled_out_count = 0, found_count = 0;
+  for (const RobotModel& robot : sample_robots()) {
+    for (const LegModel& leg : robot.legs()) {
+      if (!leg.parallel_pair) continue;
+      LegModel iterative = leg;
+      iterative.parallel_pair.reset();
+      for (int k = 0; k < 200; ++k) {
+        LegVector q = s.q(leg);
+        const int broken = k % 3;  // the joint set beyond its limit
+        const JointModel& joint = leg.joints[static_cast<std::size_t>(broken)];
+        if (!std::isfinite(joint.upper) || !std::isfinite(joint.lower)) continue;
+        q[broken] = k % 2 ? joint.upper + 0.05 + 0.3 * s.unit(s.rng)
+                          : joint.lower - 0.05 - 0.3 * s.unit(s.rng);
+        const Eigen::Vector3d target = chain::forward_kinematics(leg, q);
+        bool ruled_out = false;
+        const LegVector seed = s.q(leg);
+        const std::optional<LegVector> closed =
+            chain::parallel_pair_inverse_kinematics(leg, target, seed, &ruled_out);
+        if (closed) {
+          ++found_count;
+          EXPECT_FALSE(ruled_out);
+          EXPECT_LT((chain::forward_kinematics(leg, *closed) - target).norm(), 1e-12);
+          for (int j = 0; j < 3; ++j) {
+            EXPECT_GE((*closed)[j], leg.joints[static_cast<std::size_t>(j)].lower);
+            EXPECT_LE((*closed)[j], leg.joints[static_cast<std::size_t>(j)].upper);
+          }
+          continue;
+        }
+        EXPECT_TRUE(ruled_out) << leg.name << " q " << q.transpose();
+        ++ruled_out_count;
+        IkWarmStart a{seed, {}}, b{seed, {}};
+        const IkResult with_closed_form = chain::inverse_kinematics(leg, target, a);
+        const IkResult with_restarts = chain::inverse_kinematics(iterative, target, b);
+        ASSERT_EQ(with_closed_form.status, with_restarts.status) << leg.name << " case " << k;
+        ASSERT_EQ(with_closed_form.q, with_restarts.q) << leg.name << " case " << k;
+        EXPECT_NE(with_closed_form.status, IkStatus::Ok) << leg.name << " case " << k;
+      }
+    }
+  }
+  EXPECT_GT(ruled_out_count, 100);
+  EXPECT_GT(found_count, 10);
+}
+
 TEST(ChainKernels, DoNotAllocate) {
   const RobotModel robot = load_robot_file(test::source_path("configs/robots/quadruped.urdf"));
   const LegModel& leg = robot.leg(0);

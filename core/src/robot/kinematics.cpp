@@ -479,7 +479,8 @@ Tried try_order(const JointModel& joint, const AngleChoice& c, double sign, doub
 // a status.
 std::optional<LegVector> parallel_pair_inverse_kinematics(const LegModel& leg,
                                                           const Eigen::Vector3d& target,
-                                                          const LegVector& seed) {
+                                                          const LegVector& seed, bool* ruled_out) {
+  if (ruled_out != nullptr) *ruled_out = false;
   if (!leg.parallel_pair || leg.joint_count() != 3 || seed.size() != 3 || !target.allFinite()) {
     return std::nullopt;
   }
@@ -494,7 +495,11 @@ std::optional<LegVector> parallel_pair_inverse_kinematics(const LegModel& leg,
   const double R = std::hypot(A, B);
   const Eigen::Vector3d& k = pair.to_knee;
   const Eigen::Vector3d& f = pair.to_foot;
-  if (R <= 1e-12 * (k.norm() + f.norm() + v.norm()) || std::abs(C) > R) return std::nullopt;
+  if (R <= 1e-12 * (k.norm() + f.norm() + v.norm())) return std::nullopt;  // on the hip's axis
+  // From here every posture that puts the foot on the target is looked at: at most two hip
+  // angles, with each at most two knee bends, each with its one thigh angle.
+  if (ruled_out != nullptr) *ruled_out = true;
+  if (std::abs(C) > R) return std::nullopt;
   const AngleChoice hips = angle_choice(A, B, -C / R);
   const Tried hip_order = try_order(hip, hips, 1, seed[0]);
   // The knee: |to_knee + Rot(u, theta) to_foot|^2 = (the target's distance from the axis)^2,
@@ -522,6 +527,7 @@ std::optional<LegVector> parallel_pair_inverse_kinematics(const LegModel& leg,
       if (!q2) continue;
       LegVector q(3);
       q << hip_order.angle[h], *q2, knee_order.angle[b];
+      if (ruled_out != nullptr) *ruled_out = false;
       return q;
     }
   }
@@ -553,7 +559,9 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
   const LegVector start = result.q;
   // The closed form where the leg has one and it has an answer (the foot checked on the
   // target, as the iterative solve's end is); everything else goes on to the iterative solve.
-  if (const std::optional<LegVector> q = parallel_pair_inverse_kinematics(leg, target, start)) {
+  bool ruled_out = false;
+  if (const std::optional<LegVector> q =
+          parallel_pair_inverse_kinematics(leg, target, start, &ruled_out)) {
     LegFrames at = chain::frames(leg, *q);
     if ((target - at.foot).norm() <= tolerance) {
       result.q = *q;
@@ -562,7 +570,9 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
     }
   }
   Solve solution = solve_from(leg, target, start, seed_frames, tolerance);
-  if (solution.error > 1e3 * tolerance) {
+  // Where the closed form found no posture within the limits at all, restarts cannot find one
+  // either: the answer is the warm start's nearest posture (the walk's branch).
+  if (solution.error > 1e3 * tolerance && !ruled_out) {
     // A local solve can end on a joint limit or in a fold of the workspace: start again from
     // the stance and from each knee-bend combination, and keep the converged posture nearest
     // the warm start (so a walk stays on its branch). Only failures pay for this.

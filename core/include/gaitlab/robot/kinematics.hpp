@@ -138,10 +138,13 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target, 
 // A parallel-pair leg's closed form (leg.parallel_pair set), which inverse_kinematics tries
 // first: the hip angle nearest seed's within the limits, with it the knee bend nearest seed's.
 // None where the target is out of reach, on the hip's axis or reachable only beyond a limit
-// (inverse_kinematics then solves iteratively).
+// (inverse_kinematics then solves iteratively). `ruled_out`, where given, says whether the
+// answer is none because no posture within the limits puts the foot on the target (all of
+// them were looked at: not on the hip's axis).
 std::optional<LegVector> parallel_pair_inverse_kinematics(const LegModel& leg,
                                                           const Eigen::Vector3d& target,
-                                                          const LegVector& seed);
+                                                          const LegVector& seed,
+                                                          bool* ruled_out = nullptr);
 }  // namespace chain
 
 namespace chapter {
