@@ -187,15 +187,28 @@ Eigen::Vector3d WalkingPlanner::foothold(std::size_t leg, double t_touchdown, do
 // the coming swing (a leg counts as lifted from `lead` before its lift-off until it lands),
 // from their nominal footholds. With fewer than three carrying feet there is no polygon to
 // stand in (a trot's diagonal pair): no sway.
-Eigen::Vector2d WalkingPlanner::sway_target(std::span<const LegPhase> phases) const {
+Eigen::Vector2d WalkingPlanner::sway_target(std::span<const LegPhase> phases) {
   const double cycle = gait_->cycle_time();
   const double swing_share = 1 - gait_->duty_factor();
   const double lead = swing_share * cycle;
-  std::vector<Eigen::Vector2d> carrying;
+  // The carrying feet change a few times a cycle; the polygon and its nearest point need
+  // finding only then.
+  bool changed = carrying_.size() != legs_.size();
+  carrying_.resize(legs_.size());
   for (std::size_t i = 0; i < legs_.size(); ++i) {
     const LegPhase& p = phases[i];
-    if (p.swing || (1 - p.cycle) * cycle < lead) continue;
-    carrying.push_back(legs_[i].nominal - nominal_centre_);
+    const bool carrying = !p.swing && (1 - p.cycle) * cycle >= lead;
+    if (carrying != carrying_[i]) changed = true;
+    carrying_[i] = carrying;
+  }
+  if (changed) carrying_target_ = sway_target_for(carrying_);
+  return carrying_target_;
+}
+
+Eigen::Vector2d WalkingPlanner::sway_target_for(const std::vector<bool>& carrying_legs) const {
+  std::vector<Eigen::Vector2d> carrying;
+  for (std::size_t i = 0; i < legs_.size(); ++i) {
+    if (carrying_legs[i]) carrying.push_back(legs_[i].nominal - nominal_centre_);
   }
   const std::vector<Eigen::Vector2d> hull = convex_hull(carrying);
   if (hull.size() < 3) return Eigen::Vector2d::Zero();

@@ -116,7 +116,9 @@ class WalkingPlanner {
   // slips away from the world as the robot does; map_from_plan_ is that drift, measured.
   // The height of a foot sphere resting on the ground under a point of the plan.
   double foot_height(const Eigen::Vector2d& plan_xy, const SphereFootprint& footprint) const;
-  Eigen::Vector2d sway_target(std::span<const LegPhase> phases) const;
+  // The sway target for the carrying feet of `phases`, found anew only when they change.
+  Eigen::Vector2d sway_target(std::span<const LegPhase> phases);
+  Eigen::Vector2d sway_target_for(const std::vector<bool>& carrying) const;
   double contact_height(const FootContact& foot, std::size_t leg) const;
   Eigen::Vector3d foothold(std::size_t leg, double t_touchdown, double t) const;
 
@@ -131,9 +133,11 @@ class WalkingPlanner {
   double body_height_ = 0;
   bool started_ = false;
   bool swaying_ = false;
-  Eigen::Vector2d nominal_centre_{0, 0};  // body frame: the mean of the nominal footholds
-  Eigen::Vector2d sway_{0, 0};            // body frame: the sway of the last plan
-  Eigen::Vector2d sway_rate_{0, 0};       // body frame, m/s
+  Eigen::Vector2d nominal_centre_{0, 0};   // body frame: the mean of the nominal footholds
+  Eigen::Vector2d sway_{0, 0};             // body frame: the sway of the last plan
+  Eigen::Vector2d sway_rate_{0, 0};        // body frame, m/s
+  std::vector<bool> carrying_;             // per leg: counted as carrying by the last sway target
+  Eigen::Vector2d carrying_target_{0, 0};  // the sway target for carrying_
   // The reference body: position, yaw, height above the ground, and the corrections.
   Eigen::Vector2d ref_xy_{0, 0};
   double ref_yaw_ = 0;
