@@ -98,6 +98,8 @@ TEST(Heightfield, SphereRestsOnTheHighestPointUnderItsFootprint) {
   // Flat ground: the centre sits one radius up.
   const Heightfield flat = Heightfield::flat(1.0, 0.02, 0.25, 0.8);
   EXPECT_DOUBLE_EQ(flat.sphere_rest_height(0.1, -0.2, 0.012), 0.25 + 0.012);
+  EXPECT_THROW(SphereFootprint(-0.01), std::invalid_argument);
+  EXPECT_THROW(SphereFootprint(std::nan("")), std::invalid_argument);
   // A V-shaped groove along y, z = |x|: a sphere centred over it rests on its flanks, higher
   // than one radius above the groove's bottom (sqrt(2) r for walls at 45 degrees, less the
   // sampling's shortfall).

@@ -130,6 +130,9 @@ double Heightfield::friction(double x, double y) const {
 }
 
 SphereFootprint::SphereFootprint(double r) : radius(r) {
+  if (!(r >= 0) || !std::isfinite(r)) {
+    throw std::invalid_argument("a sphere's radius must be a finite non-negative number");
+  }
   for (int k = -4; k <= 4; ++k) offsets[k + 4] = radius * k / 4;
   std::size_t n = 0;
   for (int i = -4; i <= 4; ++i) {

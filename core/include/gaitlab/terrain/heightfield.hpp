@@ -15,7 +15,7 @@ namespace gaitlab {
 // its lift (how far above that point the sphere's centre is when the sphere touches it).
 // Made once per radius: the lifts' square roots are most of the sampling's cost.
 struct SphereFootprint {
-  explicit SphereFootprint(double radius);
+  explicit SphereFootprint(double radius);  // throws std::invalid_argument unless >= 0, finite
   struct Sample {
     int i, j;     // the offset from the centre, in radius / 4
     double lift;  // sqrt(radius^2 - distance^2), m
