@@ -13,7 +13,7 @@ namespace gaitlab {
 // The footprint of a sphere resting on the ground, as Heightfield::sphere_rest_height
 // samples it: a 9 x 9 grid of points radius / 4 apart, those within the radius, each with
 // its lift (how far above that point the sphere's centre is when the sphere touches it).
-// Made once per radius: the lifts' square roots are most of the sampling's cost.
+// Made once per radius, so the lifts' square roots are not taken again at every call.
 struct SphereFootprint {
   explicit SphereFootprint(double radius);  // throws std::invalid_argument unless >= 0, finite
   struct Sample {
