@@ -156,13 +156,19 @@ double Heightfield::sphere_rest_height(double x, double y, const SphereFootprint
   // the footprint touches (the nine sample rows fall on a few grid rows: samples are
   // radius / 4 apart, cells a resolution), leaving each sample the blend of two of those
   // along y.
-  const double r = foot.radius;
-  if (!(inside(x - r, y - r) && inside(x + r, y + r))) {
-    double best = height(x, y) + r;
+  // The highest of the centre and every sample lifted, the surface's height at sample (i, j)
+  // from `surface`, in one order whichever way it is found.
+  const auto resting = [&](const auto& surface) {
+    double best = surface(0, 0) + foot.radius;
     for (const SphereFootprint::Sample& s : foot.samples) {
-      best = std::max(best, height(x + foot.offsets[s.i + 4], y + foot.offsets[s.j + 4]) + s.lift);
+      best = std::max(best, surface(s.i, s.j) + s.lift);
     }
     return best;
+  };
+  const double r = foot.radius;
+  if (!(inside(x - r, y - r) && inside(x + r, y + r))) {
+    return resting(
+        [&](int i, int j) { return height(x + foot.offsets[i + 4], y + foot.offsets[j + 4]); });
   }
   std::array<GridAxis, 9> columns{}, rows{};
   for (std::size_t k = 0; k < 9; ++k) {
@@ -176,11 +182,7 @@ double Heightfield::sphere_rest_height(double x, double y, const SphereFootprint
   const int first_row = rows.front().cell;
   const int row_count = rows.back().cell + 2 - first_row;
   if (row_count > kMaxRows) {
-    double best = bilinear(*this, columns[4], rows[4]) + r;
-    for (const SphereFootprint::Sample& s : foot.samples) {
-      best = std::max(best, bilinear(*this, columns[s.i + 4], rows[s.j + 4]) + s.lift);
-    }
-    return best;
+    return resting([&](int i, int j) { return bilinear(*this, columns[i + 4], rows[j + 4]); });
   }
   std::array<std::array<double, kMaxRows>, 9> along_x;  // [sample column][grid row - first]
   for (std::size_t k = 0; k < 9; ++k) {
@@ -191,17 +193,12 @@ double Heightfield::sphere_rest_height(double x, double y, const SphereFootprint
       along_x[k][row] = (1 - tx) * at(ix, iy) + tx * at(ix + 1, iy);
     }
   }
-  const auto sample = [&](int i, int j) {
+  return resting([&](int i, int j) {
     const GridAxis& row = rows[j + 4];
     const std::array<double, kMaxRows>& blends = along_x[i + 4];
     const int below = row.cell - first_row;
     return (1 - row.weight) * blends[below] + row.weight * blends[below + 1];
-  };
-  double best = sample(0, 0) + r;
-  for (const SphereFootprint::Sample& s : foot.samples) {
-    best = std::max(best, sample(s.i, s.j) + s.lift);
-  }
-  return best;
+  });
 }
 
 }  // namespace gaitlab
