@@ -192,7 +192,8 @@ double bare_mujoco_rate(const RecordedTargets& walk) {
   const int joints = static_cast<int>(robot.joint_count());
   std::vector<double> kp(joints), kd(joints), max_torque(joints);
   for (int j = 0; j < joints; ++j) {
-    const gaitlab::ServoGains g = gaitlab::servo_gains(robot.joint(j), config.physics->params);
+    const gaitlab::ServoGains g =
+        gaitlab::servo_gains(robot.joint(j), config.physics->params, m->opt.timestep);
     kp[j] = g.kp;
     kd[j] = g.kd;
     max_torque[j] = robot.joint(j).max_torque;

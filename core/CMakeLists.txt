@@ -4,6 +4,8 @@
 file(GLOB_RECURSE GAITLAB_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(gaitlab_core SHARED ${GAITLAB_CORE_SOURCES})
 add_library(gaitlab::core ALIAS gaitlab_core)
+# The installed headers use C++20 (std::span, concepts): a plugin built against them must be too.
+target_compile_features(gaitlab_core PUBLIC cxx_std_20)
 set_target_properties(gaitlab_core PROPERTIES OUTPUT_NAME gaitlab_core EXPORT_NAME core
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_include_directories(gaitlab_core PUBLIC

@@ -6,13 +6,16 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <csignal>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gaitlab/config/diagnostics.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
@@ -190,12 +193,22 @@ PYBIND11_MODULE(_core, m) {
          const std::function<void(double, double, double)>& progress) {
         RunOptions options;
         options.out_dir = out_dir;
-        // Every 500 steps: Python's signals (Ctrl-C ends the run with KeyboardInterrupt, as
-        // anywhere in Python), then the caller's callback. The GIL is held only for that.
-        options.progress = [&progress](const RunProgress& p) {
+        // Every 500 steps: Python's signals, then the caller's callback. The GIL is held only
+        // for that. Ctrl-C (KeyboardInterrupt), or any exception a signal handler or the
+        // callback raises, stops the run at its next step with its record written, as a
+        // signal does on the command line; the exception is handed back to be raised with
+        // the run attached (gaitlab.run).
+        std::optional<py::error_already_set> raised;
+        options.progress = [&progress, &raised](const RunProgress& p) {
           const py::gil_scoped_acquire gil;
-          if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-          if (progress) progress(p.sim_time, p.duration, p.wall_time);
+          if (raised) return;
+          try {
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            if (progress) progress(p.sim_time, p.duration, p.wall_time);
+          } catch (py::error_already_set& e) {
+            raised = std::move(e);
+            request_stop(SIGINT);
+          }
         };
         RunResult result;
         {
@@ -205,14 +218,18 @@ PYBIND11_MODULE(_core, m) {
           // Parallel runs are processes (gaitlab study); other Python threads run meanwhile.
           static std::mutex one_run_at_a_time;
           const std::lock_guard<std::mutex> lock(one_run_at_a_time);
+          clear_stop_requests();
           result = run_pipeline(config, options);
+          clear_stop_requests();
         }
-        return py::make_tuple(result.folder, result.completed, result.error);
+        py::object pending = py::none();
+        if (raised) pending = raised->value();
+        return py::make_tuple(result.folder, result.completed, result.error, pending);
       },
       py::arg("config"), py::arg("out_dir") = std::string(),
       py::arg("progress") = std::function<void(double, double, double)>(),
       "Runs a loaded config, the GIL released while it steps; returns (folder, completed, "
-      "error).");
+      "error, the exception that stopped it or None).");
 
   py::class_<RobotModel>(m, "RobotModel",
                          "A robot model (gaitlab YAML, or URDF with its overlay): "

@@ -212,6 +212,29 @@ def test_robots():
                                          "Two legs whose feet have no sphere collision.")
     out["bad_inertia.urdf"] = robot("bad_inertia", biped_base(root_inertia=(0.001, 0.001, 0.01)),
                                     "The body's moments break the triangle inequality.")
+    # What real files are full of, on fixed joints only: a massless end cap on each shank, an
+    # IMU whose inertia is 1e-6 on every entry (not positive definite), a camera whose moments
+    # break the triangle inequality. Merged into their parents, nothing is wrong.
+    sloppy = biped_base()
+    sloppy.append(link("imu_link", '    <inertial>\n      <mass value="0.01"/>\n'
+                       '      <inertia ixx="1e-6" ixy="1e-6" ixz="1e-6" iyy="1e-6" iyz="1e-6" '
+                       'izz="1e-6"/>\n    </inertial>\n'))
+    sloppy.append(joint("imu_fixed", "body", "imu_link", (0, 0, 0.02), (0, 0, 1), kind="fixed"))
+    sloppy.append(link("camera_link", inertial(0.02, (0, 0, 0), (1e-4, 1e-5, 1e-5))))
+    sloppy.append(joint("camera_fixed", "body", "camera_link", (0.1, 0, 0), (0, 0, 1),
+                        kind="fixed"))
+    for leg in ("left", "right"):
+        sloppy.append(link(f"{leg}_cap", '    <inertial>\n      <mass value="0"/>\n'
+                           '      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>\n'
+                           '    </inertial>\n'))
+        sloppy.append(joint(f"{leg}_cap_fixed", f"{leg}_shank", f"{leg}_cap", (0, 0, -0.1),
+                            (0, 0, 1), kind="fixed"))
+    out["sloppy_fixed_links.urdf"] = robot("sloppy_fixed_links", sloppy,
+                                           "Massless caps and sensors with placeholder inertias "
+                                           "on fixed joints.")
+    out["placeholder_body_inertia.urdf"] = robot(
+        "placeholder_body_inertia", biped_base(root_inertia=(1e-6, 1e-6, 1e-6)),
+        "The body's own inertia a placeholder, far too small for a 0.2 m, 1 kg body.")
     out["mimic.urdf"] = robot("mimic", biped_base(mimic=True), "A mimic joint.")
     out["prismatic.urdf"] = robot("prismatic", biped_base(prismatic=True),
                                   "A prismatic joint inside a leg.")

@@ -278,7 +278,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
         Joint joint;
         joint.max_torque = jm.max_torque;
         joint.damping = jm.damping;
-        joint.servo = gaitlab::servo_gains(jm, params_);
+        joint.servo = gaitlab::servo_gains(jm, params_, timestep_);
         joints_.push_back(joint);
         parent_axes = axes;
       }

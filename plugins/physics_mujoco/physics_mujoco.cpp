@@ -218,7 +218,7 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
       joint.qpos = model_->jnt_qposadr[joint.id];
       joint.dof = model_->jnt_dofadr[joint.id];
       joint.max_torque = jm.max_torque;
-      joint.servo = gaitlab::servo_gains(jm, params_);
+      joint.servo = gaitlab::servo_gains(jm, params_, options_.timestep);
       joints_.push_back(joint);
       dof_joint_[static_cast<std::size_t>(joint.dof)] = static_cast<int>(j);
     }

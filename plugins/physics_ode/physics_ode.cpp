@@ -283,7 +283,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         joint.upper = jm.upper;
         joint.max_torque = jm.max_torque;
         joint.damping = jm.damping;
-        joint.servo = gaitlab::servo_gains(jm, params_);
+        joint.servo = gaitlab::servo_gains(jm, params_, timestep_);
         // ODE's stops must lie within [-pi, pi] of the build posture; a continuous joint has none.
         if (std::isfinite(joint.lower)) {
           dJointSetHingeParam(joint.hinge, dParamLoStop, std::max(-M_PI, joint.lower - joint.q0));

@@ -79,14 +79,20 @@ def run(
 
     `config` is a config file or a dict (see load_config); `out` the run folder (default: a
     new one under the config's output.folder); `progress(sim_time, duration, wall_time)` is
-    called every 500 steps. The GIL is released while the run steps; Ctrl-C stops it with
-    KeyboardInterrupt. A run that stops early (a fall-over is not that, a divergence is) is
-    returned too: check ``run.summary["run"]["completed"]``. Writes the same files as
-    ``gaitlab run --no-plots --no-replay``.
+    called every 500 steps. The GIL is released while the run steps. Ctrl-C (or an exception
+    `progress` raises) stops the run at its next step, writes its record (status
+    ``interrupted``) and then raises KeyboardInterrupt (or that exception) with the loaded run
+    as its ``run`` attribute. Every other ending is returned: ``run.status`` says which
+    (arrived, completed, fell, left_terrain, sank, diverged, plugin_failed). Writes the same
+    files as ``gaitlab run --no-plots --no-replay``.
     """
     loaded = load_config(config, set, plugin_paths, base_dir)
-    folder, _completed, _error = _core.run(loaded, os.fspath(out) if out else "", progress)
-    return load_run(folder)
+    folder, _completed, _error, raised = _core.run(loaded, os.fspath(out) if out else "", progress)
+    result = load_run(folder)
+    if raised is not None:
+        raised.run = result
+        raise raised
+    return result
 
 
 def plugins(plugin_paths: Sequence[str] = ()) -> List[Dict[str, object]]:

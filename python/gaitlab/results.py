@@ -57,6 +57,17 @@ class Run:
         """summary.json: the run's outcome and each analyser's section."""
         return json.loads((self.folder / "summary.json").read_text())
 
+    @property
+    def status(self) -> str:
+        """How the run ended: arrived, completed, fell, left_terrain, sank, diverged,
+        interrupted or plugin_failed (summary.json's run.status)."""
+        return self.summary.get("run", {}).get("status", "unknown")
+
+    @property
+    def status_detail(self) -> str:
+        """The ending in a sentence, with its time and, where there is one, the place."""
+        return self.summary.get("run", {}).get("status_detail", "")
+
     @cached_property
     def timeseries(self) -> pd.DataFrame:
         """Every recorded channel, indexed by time (s); names without their units, which are
@@ -93,7 +104,7 @@ class Run:
         run = self.summary.get("run", {})
         return (
             f"<gaitlab.Run {self.folder.name}: {run.get('gait', '?')} on "
-            f"{run.get('backend', '?')}, {'completed' if run.get('completed') else 'stopped'}>"
+            f"{run.get('backend', '?')}, {self.status}>"
         )
 
 

@@ -25,7 +25,7 @@ TWO_RUN_PAGE="$work/two.html" VISUALS_PAGE="$work/visuals/replay.html" \
   node "$here/replay_test.mjs" "$work/run" ${GAITLAB_REPLAY_SCREENSHOT:-}
 
 "$gaitlab" run "$root/configs/seed/test3_rough_ripple.yaml" --set terrain.params.size=5.1 \
-  --set task.duration=60 --set output.record_rate=50 --set 'task.waypoints=[[-2.4,0],[2.4,0]]' \
+  --set task.duration=60 --set output.record_rate=50 --set 'task.waypoints=[[-2.2,0],[2.2,0]]' \
   --no-plots --out "$work/long" --log-level warn
 grep -q '"cells":\[256,256\]' "$work/long/replay.html" || { echo "FAIL the long run's terrain is not 256 x 256" >&2; exit 1; }
 bytes=$(stat -c %s "$work/long/replay.html")

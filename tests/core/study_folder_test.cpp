@@ -316,9 +316,9 @@ TEST(StudySlurm, AGridLargerThanMaxArraySizeIsSplitAndResumedAroundWhatIsQueued)
   std::ofstream(folder / "fake" / "squeue.txt") << "2_5 R\n3_[0-497%4] PD\n99_1 R\n4 PD\n";
   ASSERT_EQ(test::run_cli("study status " + out.string(), &log, path), 0) << log;
   // 2005 is complete and queued both: complete counts first.
-  EXPECT_NE(
-      log.find("  done     11\n  failed   0\n  running  1\n  pending  497\n  not run  1991\n"),
-      std::string::npos)
+  EXPECT_NE(log.find("  done     11\n  failed   0\n  stopped  0\n  running  1\n  pending  497\n"
+                     "  not run  1991\n"),
+            std::string::npos)
       << log;
   EXPECT_NE(log.find("... 1971 more not run"), std::string::npos) << log;
   ASSERT_EQ(

@@ -102,32 +102,35 @@ TEST(Urdf, FixedJointsAreMergedByTheParallelAxisTheorem) {
   EXPECT_NEAR(q.total_mass(), 12.6, 1e-12);
 }
 
+// The derived stance (docs/robots.md, "Stance and stride"): every foot at one height below
+// its mount, every joint a margin inside its limits, and the step room it claims real: each
+// foot reaches the room ahead and behind from its stance within the limits.
 TEST(Urdf, SampleRobotsStandOnADerivedStance) {
   for (const char* file :
        {"configs/robots/quadruped.urdf", "configs/robots/hexapod_sideways.urdf"}) {
     const RobotModel r = load(file);
     EXPECT_TRUE(r.warnings().empty()) << file;
+    EXPECT_GT(r.step_room(), 0.03 * leg_reach(r.leg(0))) << file;
     double foot_z = 0;
     for (const LegModel& leg : r.legs()) {
       EXPECT_FALSE(leg.chapter.has_value()) << file << " " << leg.name;
       const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
       if (&leg == &r.legs().front()) foot_z = foot.z();
-      // Every foot at one height, below its first joint by about three quarters of the reach
-      // (the target's depth is sqrt(0.75^2 - 0.25^2) of it), outside the mount.
       EXPECT_NEAR(foot.z(), foot_z, 1e-9) << leg.name;
-      EXPECT_LT(foot.z(), leg.mount.z() - 0.6 * leg_reach(leg)) << leg.name;
-      EXPECT_GT(std::abs(foot.y()), std::abs(leg.mount.y())) << leg.name;
+      EXPECT_LT(foot.z(), leg.mount.z() - 0.3 * leg_reach(leg)) << leg.name;
+      EXPECT_GE(std::abs(foot.y()), std::abs(leg.mount.y())) << leg.name;
       for (int j = 0; j < leg.joint_count(); ++j) {
         const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
-        EXPECT_GE(leg.stance[j], joint.lower) << joint.name;
-        EXPECT_LE(leg.stance[j], joint.upper) << joint.name;
+        EXPECT_GE(leg.stance[j], joint.lower + 0.05) << joint.name;
+        EXPECT_LE(leg.stance[j], joint.upper - 0.05) << joint.name;
+      }
+      for (const double dx : {r.step_room(), -r.step_room()}) {
+        const Eigen::Vector3d target = body_to_leg(leg, foot + Eigen::Vector3d(dx, 0, 0));
+        const IkResult ik = leg_inverse_kinematics(leg, target, leg.stance);
+        EXPECT_TRUE(ik.ok()) << file << " " << leg.name << " " << dx;
       }
     }
   }
-  // The thigh's range is -0.5..4.2 rad: its mid-range (1.85) would point the leg backward and
-  // up; the derived stance is not it.
-  const RobotModel q = load("configs/robots/quadruped.urdf");
-  EXPECT_GT(std::abs(q.leg(0).stance[1] - 1.85), 0.5);
 }
 
 TEST(Urdf, ForwardOfInverseKinematicsOverRandomReachableTargets) {
@@ -178,18 +181,43 @@ TEST(Urdf, WarningsForFeetWithoutSpheresAndRepairedInertias) {
   EXPECT_NE(r.warnings()[0].find("no sphere collision, so the foot is the link's origin"),
             std::string::npos)
       << r.warnings()[0];
-  // The same robot with a bad inertia: refused, or repaired when the overlay asks.
-  EXPECT_NE(refusal("tests/robots/bad_inertia.urdf").find("triangle inequality"),
-            std::string::npos);
-  const RobotModel repaired = load_robot(
-      {test::source_path("tests/robots/bad_inertia.urdf"),
-       std::make_shared<const YAML::Node>(load_yaml_text("{inertia: repair}", "overlay")),
-       "overlay"});
+  // The same robot with a bad inertia: repaired by default (its moments' mean, as MuJoCo's
+  // balanceinertia), with a warning naming the link; refused with `inertia: check`.
+  const RobotModel repaired = load("tests/robots/bad_inertia.urdf");
   ASSERT_EQ(repaired.warnings().size(), 1u);
-  EXPECT_NE(repaired.warnings()[0].find("repaired"), std::string::npos);
+  EXPECT_NE(repaired.warnings()[0].find("link 'body': the inertia breaks the triangle"),
+            std::string::npos)
+      << repaired.warnings()[0];
   EXPECT_NEAR(repaired.body().inertial.inertia(0, 0), 0.012 / 3, 1e-15);
+  const YAML::Node check = load_yaml_text("{inertia: check}", "overlay");
+  EXPECT_NE(refusal("tests/robots/bad_inertia.urdf", check)
+                .find("bad_inertia.urdf:4: link 'body' <inertia>: the inertia breaks the triangle"),
+            std::string::npos);
   // A xacro namespace on <robot> is what generated URDFs carry: fine.
   EXPECT_EQ(refusal("tests/robots/xacro_namespace_only.urdf"), "");
+}
+
+// Only merged bodies must be physical: massless caps and sensors with placeholder inertias on
+// fixed joints load without a word, even under `inertia: check`, and add their masses.
+TEST(Urdf, FixedChildrenAreCheckedOnlyOnceMerged) {
+  const RobotModel plain = load("tests/robots/biped.urdf");
+  const YAML::Node check = load_yaml_text("{inertia: check}", "overlay");
+  EXPECT_EQ(refusal("tests/robots/sloppy_fixed_links.urdf", check), "");
+  const RobotModel sloppy = load("tests/robots/sloppy_fixed_links.urdf");
+  EXPECT_TRUE(sloppy.warnings().empty()) << sloppy.warnings()[0];
+  EXPECT_NEAR(sloppy.body().inertial.mass, plain.body().inertial.mass + 0.03, 1e-12);
+  // A body whose own tensor is a placeholder (1e-6 kg m^2 on a 1 kg body 0.2 m long) is
+  // repaired from its extent, with a warning naming it; `inertia: check` refuses it.
+  const RobotModel placeholder = load("tests/robots/placeholder_body_inertia.urdf");
+  ASSERT_EQ(placeholder.warnings().size(), 1u);
+  EXPECT_NE(placeholder.warnings()[0].find("link 'body': the inertia is far smaller than a solid"),
+            std::string::npos)
+      << placeholder.warnings()[0];
+  const Eigen::Matrix3d& i = placeholder.body().inertial.inertia;
+  EXPECT_GT(i(0, 0), 1e-4);  // a box over the hips and the 0.2 x 0.1 x 0.05 m collision
+  EXPECT_LE(i(2, 2), i(0, 0) + i(1, 1));
+  EXPECT_NE(refusal("tests/robots/placeholder_body_inertia.urdf", check).find("far smaller"),
+            std::string::npos);
 }
 
 // A mesh collision on the body is its bounding box, placed by the collision's origin and
@@ -302,7 +330,6 @@ TEST(Urdf, EveryRefusedFileNamesItsPlaceAndWhatToDo) {
       {"no_legs.urdf", "no_legs.urdf:4: link 'body': no legs"},
       {"one_joint_leg.urdf",
        "one_joint_leg.urdf:22: joint 'left_hip': leads to a leaf after 1 joint"},
-      {"bad_inertia.urdf", "bad_inertia.urdf:4: link 'body' <inertia>: the inertia breaks"},
       {"self_joint.urdf",
        "self_joint.urdf:40:3: joint 'left_knee': its parent and child are "
        "the same link 'left_shank'"},

@@ -153,10 +153,12 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsAnEventOfTheRun) {
   const fs::path dir = test::fresh_temp_folder("pit_walk");
   {
     std::ofstream asc(dir / "pit.asc");
-    asc << "ncols 101\nnrows 101\nxllcorner -1\nyllcorner -1\ncellsize 0.02\n"
+    // 4 x 4 m, so that the walk's goal and the robot's footprint are on the grid; the pit
+    // from x = 0.2 m.
+    asc << "ncols 201\nnrows 201\nxllcorner -2\nyllcorner -2\ncellsize 0.02\n"
            "NODATA_value -9999\n";
-    for (int row = 0; row < 101; ++row) {
-      for (int ix = 0; ix < 101; ++ix) asc << (ix >= 60 ? "-0.4 " : "0 ");
+    for (int row = 0; row < 201; ++row) {
+      for (int ix = 0; ix < 201; ++ix) asc << (ix >= 110 ? "-0.4 " : "0 ");
       asc << "\n";
     }
   }
@@ -201,15 +203,15 @@ TEST(Walking, AShortSimulatedWalkArrives) {
   EXPECT_EQ(s["run"]["arrived"], s["analyser.trajectory"]["arrived"]);
   EXPECT_FALSE(s["run"]["fell"].get<bool>());
   EXPECT_LT(s["analyser.trajectory"]["max_lateral_deviation"].get<double>(), 0.02);
-  // The time column is the step index times the timestep (row k is step 10 k), in the
-  // shortest form that reads back exactly.
+  // The time column is the step index over the rate (row k is step 10 k of 1000 a second),
+  // in the shortest form that reads back exactly.
   const std::string csv = test::read_file(out / "timeseries.csv");
   std::istringstream lines(csv);
   std::string line;
   std::getline(lines, line);
   for (int k = 0; std::getline(lines, line); ++k) {
     const std::string cell = line.substr(0, line.find(','));
-    const double t = static_cast<double>(10 * k) * 0.001;
+    const double t = static_cast<double>(10 * k) / 1000.0;
     ASSERT_EQ(cell, format_number(t)) << "row " << k;
     ASSERT_EQ(std::stod(cell), t) << "row " << k;
   }

@@ -76,17 +76,40 @@ def test_a_bad_override_and_a_bad_dict_are_config_errors_too(tmp_path):
         gaitlab.load_config({"gait": {"type": "gait.nothing"}}, base_dir=tmp_path)
 
 
-def test_a_progress_callback_that_raises_stops_the_run(tmp_path):
+def test_a_progress_callback_that_raises_stops_the_run_and_keeps_its_record(tmp_path):
     def stop(sim, duration, wall):
         if sim > 0.6:
             raise RuntimeError("enough")
 
-    with pytest.raises(RuntimeError, match="enough"):
+    with pytest.raises(RuntimeError, match="enough") as raised:
         gaitlab.run(SOURCE / "configs/default.yaml", set={"task.duration": 2},
                     out=tmp_path / "stopped", progress=stop)
-    # Stopped before the end: no summary, nothing half-written.
-    assert not (tmp_path / "stopped" / "summary.json").exists()
-    assert not (tmp_path / "stopped" / "timeseries.csv").exists()
+    # Stopped at the step after the callback, its record written whole and attached.
+    run = raised.value.run
+    assert run.status == "interrupted"
+    assert 0.6 < run.summary["run"]["sim_time"] < 2
+    assert len(run.timeseries) == round(run.summary["run"]["sim_time"] * 50) + 1
+
+
+def test_ctrl_c_stops_a_python_run_with_keyboard_interrupt_and_the_run_attached(tmp_path):
+    # A real SIGINT to this process, from another thread, while the run steps.
+    def interrupt():
+        import os
+        import signal
+        import time
+        time.sleep(1.0)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=interrupt).start()
+    with pytest.raises(KeyboardInterrupt) as raised:
+        gaitlab.run(SOURCE / "configs/default.yaml",
+                    set={"task.duration": 600, "gait.type": "gait.wave",
+                         "task.waypoints": [[0, 0], [4, 0]]},
+                    out=tmp_path / "ctrl_c")
+    run = raised.value.run
+    assert run.status == "interrupted"
+    assert 0 < run.summary["run"]["sim_time"] < 600
+    assert (tmp_path / "ctrl_c" / "events.csv").read_text().count(",interrupted,") == 1
 
 
 def test_other_threads_run_while_a_run_steps_and_runs_in_threads_go_one_at_a_time(tmp_path):

@@ -6,6 +6,7 @@ marked killed, and `--resume` runs it alone, after which the collect job shows e
 ctest sets GAITLAB_CLI and GAITLAB_SOURCE_DIR (tests/CMakeLists.txt)."""
 
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -77,16 +78,19 @@ def test_the_quick_study_through_slurm_is_the_local_study_and_resumes_a_cancelle
              120, "task 1 did not start", slurm)
     subprocess.run(["scancel", f"{array}_1"], env=slurm.env, check=True)
     slurm.wait_until_empty(300)  # the other runs, then the collect job
-    # Slurm's SIGTERM ended the run; its task lived on to say so and keep the run's log.
+    # Slurm's SIGTERM stopped the run at its next step: it wrote its record (status
+    # interrupted) and its task lived on to say so and keep the run's log.
     rows = {row[0]: row for row in table(out)[1:]}
     status = table(out)[0].index("status")
-    assert rows["2_gait.wave_physics.bullet"][status] == "killed (signal 15)", rows
-    assert sorted(row[status] for row in rows.values()) == ["completed"] * 5 + ["killed (signal 15)"]
-    assert (cancelled / "run.log").is_file() and not (cancelled / "summary.json").exists()
+    assert rows["2_gait.wave_physics.bullet"][status] == "interrupted", rows
+    assert sorted(row[status] for row in rows.values()) == ["completed"] * 5 + ["interrupted"]
+    assert (cancelled / "run.log").is_file()
+    assert json.loads((cancelled / "summary.json").read_text())["run"]["status"] == "interrupted"
     assert "CANCELLED" in (out / "slurm" / f"{array}_1.out").read_text()
     counts = gaitlab(slurm, "study", "status", out).stdout
-    assert "  done     5\n  failed   1\n  running  0\n  pending  0\n  not run  0\n" in counts, counts
-    assert "failed: 2_gait.wave_physics.bullet: killed (signal 15)" in counts, counts
+    assert ("  done     5\n  failed   0\n  stopped  1\n  running  0\n  pending  0\n"
+            "  not run  0\n") in counts, counts
+    assert "stopped: 2_gait.wave_physics.bullet" in counts, counts
 
     resumed = gaitlab(slurm, "study", "--resume", out, "--executor", "slurm", "--no-plots")
     assert "5 of 6 runs complete, 0 still queued in Slurm, 1 to run" in resumed.stderr, resumed.stderr
@@ -96,7 +100,7 @@ def test_the_quick_study_through_slurm_is_the_local_study_and_resumes_a_cancelle
     # Every run now, and the study as the local executor made it, number for number.
     assert table(out) == table(local)
     counts = gaitlab(slurm, "study", "status", out).stdout
-    assert "  done     6\n  failed   0\n" in counts, counts
+    assert "  done     6\n  failed   0\n  stopped  0\n" in counts, counts
     assert (out / "runs.tsv").read_text() == (local / "runs.tsv").read_text()
     for run in rows:
         assert (out / "runs" / run / "run.status").read_text() == "completed\n"

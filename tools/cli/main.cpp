@@ -11,6 +11,7 @@
 
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
@@ -352,18 +353,30 @@ int main(int argc, char** argv) {
       return describe->parsed() ? describe_plugin(describe_type) : list_plugins();
     const auto config = gaitlab::load_pipeline_config(config_path, parse_overrides(sets),
                                                       gaitlab::default_plugin_folders());
+    // What the robot's import warned of (repaired inertias, missing meshes, ...), before
+    // anything runs; summary.json lists them too.
+    if (config.robot_model) {
+      for (const std::string& w : config.robot_model->warnings())
+        std::cerr << "warning: " << w << "\n";
+    }
     if (validate->parsed()) {
       std::cout << gaitlab::to_yaml_text(config.resolved);
       return 0;
     }
     gaitlab::RunProfile profile;
+    // SIGINT, SIGTERM, SIGHUP stop the run at its next step, its record written; a second
+    // one skips the plots and the replay page; a third ends the process at once.
+    const gaitlab::StopOnSignals stop_on_signals;
     const auto result =
         gaitlab::run_pipeline(config, {out_dir, progress_line(), profile_run ? &profile : nullptr});
     clear_progress_line();
     if (profile_run) std::cerr << profile.table();
-    if (!no_plots) gaitlab::cli::run_plot_script("plot_run.py", result.folder);
-    if (!no_replay) write_run_replay(result.folder);
+    const bool hurry = gaitlab::stop_requests() >= 2;
+    if (!no_plots && !hurry) gaitlab::cli::run_plot_script("plot_run.py", result.folder);
+    if (!no_replay && !hurry) write_run_replay(result.folder);
     std::cout << result.folder << "\n";
+    // As shells expect of a process a signal stopped: 128 + the signal.
+    if (result.status == "interrupted") return 128 + gaitlab::stop_signal();
     return result.completed ? 0 : 1;
   } catch (const gaitlab::InputError& e) {
     for (const auto& d : e.diagnostics().items()) std::cerr << d.str() << "\n";

@@ -55,8 +55,16 @@ std::string robot_info(const RobotModel& robot) {
           << angle(j.lower) << ", " << angle(j.upper) << "] rad, stance " << angle(leg.stance[k])
           << " rad, peak " << format("%.3g", j.max_torque) << " N m, "
           << (std::isfinite(j.max_speed) ? format("%.3g", j.max_speed) : std::string("inf"))
-          << " rad/s, servo kp " << format("%.4g", j.servo_kp) << " kd "
-          << format("%.4g", j.servo_kd) << ", link mass " << format("%.4f", j.link.mass) << " kg\n";
+          << " rad/s, link mass " << format("%.4f", j.link.mass) << " kg\n"
+          << "      servo kp " << format("%.4g", j.servo_kp)
+          << (j.servo.kp_derived ? " (derived)" : "") << " kd " << format("%.4g", j.servo_kd)
+          << (j.servo.kd_derived ? " (derived)" : "") << ": bandwidth "
+          << format("%.3g", std::sqrt(j.servo_kp / j.servo.swing_inertia)) << " rad/s in swing ("
+          << format("%.3g", j.servo.swing_inertia) << " kg m^2), "
+          << format("%.3g", std::sqrt(j.servo_kp / j.servo.stance_inertia)) << " in stance ("
+          << format("%.3g", j.servo.stance_inertia) << "), sag "
+          << format("%.3g", j.servo.stance_load / j.servo_kp) << " rad under "
+          << format("%.3g", j.servo.stance_load) << " N m of load\n";
     }
   }
   if (robot.warnings().empty()) {

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/study/study.hpp"
@@ -98,6 +99,8 @@ std::string status_of(int wait_status) {
     const int code = WEXITSTATUS(wait_status);
     if (code == 0) return "completed";
     if (code == 1) return "stopped early";  // diverged, or a plugin failed: see run.log
+    // A signal stopped it; it wrote its record (`gaitlab study --resume` runs it again).
+    if (code == 128 + SIGINT || code == 128 + SIGTERM || code == 128 + SIGHUP) return "interrupted";
     return "failed (exit " + std::to_string(code) + ")";
   }
   if (WIFSIGNALED(wait_status))
@@ -179,12 +182,24 @@ void carry_out_runs(const std::string& dir, const std::vector<PlannedRun>& runs,
                     const std::vector<std::size_t>& indices, unsigned jobs, bool plots) {
   const auto wall_start = std::chrono::steady_clock::now();
   const ChildSignalsHeld held;  // until the last run has ended: the plots start unmasked
+  // SIGINT, SIGTERM, SIGHUP: no run is started after it, each running one is passed the
+  // signal (it stops at its next step and writes its record), and the tables are written
+  // with them marked interrupted; `--resume` completes them.
+  const StopOnSignals stop_on_signals;
+  bool passed_on = false;
   const bool tty = isatty(fileno(stderr)) != 0;
   std::vector<Child> running;
   std::size_t next = 0, done = 0, not_completed = 0;
   double last_progress = -1;
   while (done < indices.size()) {
-    while (running.size() < jobs && next < indices.size()) {
+    if (stop_requests() > 0) {
+      if (!passed_on) {
+        for (const Child& c : running) ::kill(c.pid, stop_signal());
+        passed_on = true;
+      }
+      if (running.empty()) break;
+    }
+    while (stop_requests() == 0 && running.size() < jobs && next < indices.size()) {
       const PlannedRun& run = runs[indices[next++]];
       const std::string folder = run_folder_of(dir, run.name);
       const Readiness readiness = prepare_run_folder(folder);
@@ -235,7 +250,9 @@ void carry_out_runs(const std::string& dir, const std::vector<PlannedRun>& runs,
 int run_locally(const std::string& dir, const std::vector<PlannedRun>& runs,
                 const std::vector<std::size_t>& indices, unsigned jobs, bool plots) {
   carry_out_runs(dir, runs, indices, jobs, plots);
-  return collect_study(dir, plots);
+  const int collected = collect_study(dir, plots);
+  // Stopped by a signal: as shells expect, 128 + the signal, the tables written all the same.
+  return stop_signal() != 0 ? 128 + stop_signal() : collected;
 }
 
 unsigned jobs_of(const StudyOptions& options) {
@@ -426,7 +443,7 @@ int print_study_status(const std::string& dir_arg) {
     queue_note = std::string(" (Slurm's queue unread: ") + e.what() + ")";
   }
   std::size_t done = 0, running = 0, pending = 0;
-  std::vector<std::string> failed, not_run;
+  std::vector<std::string> failed, interrupted, not_run;
   for (const PlannedRun& run : runs) {
     const std::string folder = run_folder_of(dir, run.name);
     const auto in_queue = queued.find(run.index);
@@ -443,14 +460,18 @@ int print_study_status(const std::string& dir_arg) {
       const std::string status = outcome_of(named, folder).status;
       if (status == "not run" || status == "did not finish") {
         not_run.push_back(status == "not run" ? run.name : run.name + " (" + status + ")");
+      } else if (status == "interrupted") {
+        interrupted.push_back(run.name);
       } else {
         failed.push_back(run.name + ": " + status);
       }
     }
   }
   std::printf("%s: %zu runs%s\n", dir.c_str(), runs.size(), queue_note.c_str());
-  std::printf("  done     %zu\n  failed   %zu\n  running  %zu\n  pending  %zu\n  not run  %zu\n",
-              done, failed.size(), running, pending, not_run.size());
+  std::printf(
+      "  done     %zu\n  failed   %zu\n  stopped  %zu\n  running  %zu\n  pending  %zu\n"
+      "  not run  %zu\n",
+      done, failed.size(), interrupted.size(), running, pending, not_run.size());
   // The first few of each by name: a grid of thousands would bury the counts.
   const auto list = [](const char* what, const std::vector<std::string>& names) {
     for (std::size_t i = 0; i < names.size() && i < 20; ++i) {
@@ -459,9 +480,11 @@ int print_study_status(const std::string& dir_arg) {
     if (names.size() > 20) std::printf("  ... %zu more %s\n", names.size() - 20, what);
   };
   list("failed", failed);
+  list("stopped", interrupted);
   list("not run", not_run);
-  if (!failed.empty() || !not_run.empty()) {
-    std::printf("`gaitlab study --resume %s` runs the failed and the not run again\n", dir.c_str());
+  if (!failed.empty() || !interrupted.empty() || !not_run.empty()) {
+    std::printf("`gaitlab study --resume %s` runs the failed, the stopped and the not run again\n",
+                dir.c_str());
   }
   return 0;
 }

@@ -1,5 +1,7 @@
 #include "gaitlab/config/pipeline_config.hpp"
 
+#include <cstdio>
+
 #include <filesystem>
 #include <memory>
 #include <sstream>
@@ -13,6 +15,8 @@
 #include "gaitlab/plugin/gait.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
+#include "gaitlab/plugin/terrain_source.hpp"
+#include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_search.hpp"
 #include "gaitlab/robot/urdf_import.hpp"
@@ -30,6 +34,9 @@ constexpr ParamSpec kTaskSchema[] = {
     bool_param("stop_on_arrival", "false",
                "a simulated run ends when the robot arrives, so its statistics are of the walk "
                "only (a kinematic run always does)"),
+    choice_param("on_fall", "stop", "stop|continue",
+                 "a fall (held for 0.25 s) ends the run, so no metric is of a fallen robot; "
+                 "continue: it is recorded and the run goes on"),
 };
 
 constexpr ParamSpec kOutputSchema[] = {
@@ -278,6 +285,7 @@ class ConfigReader {
     if (p.has("seed")) config.task.seed = static_cast<std::uint64_t>(p.integer("seed"));
     if (p.has("control_rate")) config.task.control_rate = p.real("control_rate");
     if (p.has("stop_on_arrival")) config.task.stop_on_arrival = p.boolean("stop_on_arrival");
+    if (p.has("on_fall")) config.task.stop_on_fall = p.text("on_fall") == "stop";
     YAML::Node resolved_task(YAML::NodeType::Map);
     resolved_task["waypoints"] = waypoints_out;
     for (const auto& kv : params_to_yaml(kTaskSchema, p)) resolved_task[kv.first] = kv.second;
@@ -331,6 +339,33 @@ class ConfigReader {
     resolved_["filters"] = resolved_filters;
   }
 
+  // A gait's stride and step height, where the config leaves them to their defaults, fit the
+  // robot: at most three quarters of the largest step every leg can make about its stance
+  // foot (RobotModel::step_room, found with the derived stance), the foot lifted by at most
+  // half that room (docs/robots.md, "Stance and stride"). Never longer than the gait's own
+  // defaults, which are timed for them. A stance the robot file gives has no room found, and
+  // the gait's own defaults hold (the reference hexapod's are the chapter's).
+  void fit_gait_to_robot(PipelineConfig& config) {
+    if (!config.gait || !config.robot_model || !d_.empty()) return;
+    const double room = config.robot_model->step_room();
+    if (room <= 0) return;
+    // The params the config itself gives (yaml-cpp's const lookups: nothing is added).
+    const YAML::Node& root = root_;
+    YAML::Node given;
+    if (const YAML::Node gait = root["gait"]; gait.IsDefined() && gait.IsMap()) {
+      if (const YAML::Node params = gait["params"]; params.IsDefined()) given = params;
+    }
+    const std::pair<const char*, double> fits[] = {{"stride_length", 1.5 * room},
+                                                   {"step_height", 0.5 * room}};
+    for (const auto& [key, value] : fits) {
+      if (!config.gait->params.has(key)) continue;  // not a parameter of this gait
+      if (given.IsMap() && given[key].IsDefined()) continue;
+      const double fit = std::min(value, config.gait->params.real(key));
+      config.gait->params.set(key, fit);
+      resolved_["gait"]["params"][key] = format_number(fit);
+    }
+  }
+
   // A gait that cannot drive this robot (tripod on four legs) is refused here, not mid-run.
   // Only the gait's own code can tell, so this is the one plugin object validation makes;
   // checked once the robot and the stages are valid (a gait with invalid params cannot be
@@ -343,6 +378,49 @@ class ConfigReader {
       d_.error(config.gait->where, "gait",
                config.gait->type + " cannot drive robot " + config.robot_model->name() + ": " +
                    e.what());
+    }
+  }
+
+  // Every waypoint (the first is the start) of a walk must lie on the terrain, the robot's
+  // footprint (its standing feet, with their radius) inside the grid: a walk off its edge would
+  // fall off the known ground (the run would end as left_terrain). The terrain is produced for the
+  // task's seed, as the run will, once the rest is valid; one that fails to produce is the
+  // run's to report, naming it.
+  void check_waypoints_on_terrain(const PipelineConfig& config) {
+    if (!config.terrain || !config.robot_model || !d_.empty()) return;
+    std::optional<Heightfield> terrain;
+    try {
+      terrain = create_plugin<TerrainSource>(config.terrain->module, config.terrain->params)
+                    ->produce({config.task.seed});
+    } catch (const std::exception&) {
+      return;
+    }
+    double footprint = 0;
+    for (const LegModel& leg : config.robot_model->legs()) {
+      const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
+      footprint = std::max(footprint, foot.head<2>().norm() + leg.foot_radius);
+    }
+    const Eigen::Vector2d lo = terrain->extent_min().array() + footprint;
+    const Eigen::Vector2d hi = terrain->extent_max().array() - footprint;
+    const YAML::Node& root = root_;
+    YAML::Node list;
+    if (const YAML::Node task = root["task"]; task.IsDefined() && task.IsMap())
+      list = task["waypoints"];
+    // A robot without a gait stands where it starts: only the start must be on the ground.
+    const std::size_t checked = config.gait ? config.task.waypoints.size() : 1;
+    for (std::size_t i = 0; i < std::min(checked, config.task.waypoints.size()); ++i) {
+      const Eigen::Vector2d& p = config.task.waypoints[i];
+      if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) continue;
+      const SourceLocation where = list.IsDefined() && list.IsSequence() && i < list.size()
+                                       ? location_of(file_, list[i])
+                                       : location_of(file_, root);
+      char text[320];
+      std::snprintf(text, sizeof text,
+                    "(%g, %g) is off the terrain %s: waypoints must lie within x %.3f..%.3f m, "
+                    "y %.3f..%.3f m (the grid less the robot's %.3f m footprint)",
+                    p.x(), p.y(), config.terrain->type.c_str(), lo.x(), hi.x(), lo.y(), hi.y(),
+                    footprint);
+      d_.error(where, "task.waypoints[" + std::to_string(i) + "]", text);
     }
   }
 
@@ -507,7 +585,8 @@ Diagnostics point_at_overrides(const Diagnostics& d, const std::vector<Override>
   Diagnostics remapped;
   for (Diagnostic diag : items) {
     for (const Override& o : overrides) {
-      if (diag.key_path == o.key_path || diag.key_path.rfind(o.key_path + ".", 0) == 0) {
+      if (diag.key_path == o.key_path || diag.key_path.rfind(o.key_path + ".", 0) == 0 ||
+          diag.key_path.rfind(o.key_path + "[", 0) == 0) {
         diag.where = {"--set " + o.key_path + "=" + o.value, 0, 0};
       }
     }
@@ -558,7 +637,9 @@ PipelineConfig read_pipeline_config(YAML::Node root, const std::string& source,
   reader.read_planner(config);
   reader.read_output(config);
   reader.read_filters(config);
+  reader.fit_gait_to_robot(config);
   reader.check_gait(config);
+  reader.check_waypoints_on_terrain(config);
   reader.check_capabilities(config);
   reader.check_channels(config);
 

@@ -25,7 +25,7 @@ void set_up(const StageConfig& stage, const char* what, Call&& call) {
 RunClock make_clock(const PipelineConfig& config, const PhysicsBackend* physics) {
   RunClock clock;
   // Without physics the clock is the controller's; with it, the backend's step.
-  clock.dt = physics != nullptr ? physics->timestep() : 1.0 / config.task.control_rate;
+  clock.set_step(physics != nullptr ? physics->timestep() : 1.0 / config.task.control_rate);
   clock.steps = static_cast<std::size_t>(std::floor(config.task.duration / clock.dt + 1e-9));
   const auto every = [&](double rate) {
     return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(1.0 / (rate * clock.dt))));

@@ -3,6 +3,7 @@
 // DiagramBuilder::Build(), before the Simulator).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -21,13 +22,23 @@ namespace gaitlab {
 // physics); the planner and controller run every control_every steps, a row is recorded
 // every record_every steps.
 struct RunClock {
+  // A step of dt s, at `rate` steps a second: the nearest whole rate when 1 / dt is one to
+  // rounding (1 / 0.001 = 1000), so that times are exact decimals.
+  void set_step(double step_seconds) {
+    dt = step_seconds;
+    const double per_second = 1.0 / step_seconds;
+    const double whole = std::round(per_second);
+    rate = std::abs(per_second - whole) <= 1e-9 * whole ? whole : per_second;
+  }
   double dt = 0;          // s
+  double rate = 0;        // steps per second
   std::size_t steps = 0;  // the last step index; the run covers steps 0..steps
   std::size_t control_every = 1;
   std::size_t record_every = 1;
-  // The time of a step: its index times the timestep, so no rounding accumulates (an engine's
-  // own clock, summed step by step, read 72.01999999997983 s).
-  double time(std::size_t step) const { return static_cast<double>(step) * dt; }
+  // The time of a step: its index over the rate, so no rounding accumulates (an engine's own
+  // clock, summed step by step, read 72.01999999997983 s) and none is multiplied in (step
+  // 700 times 0.001 is 0.7000000000000001; 700 / 1000 is 0.7).
+  double time(std::size_t step) const { return static_cast<double>(step) / rate; }
 };
 
 // Objects and wiring. Not movable: the planner and the plugins hold references into it.

@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <vector>
 
+#include "gaitlab/robot/kinematics.hpp"
+
 namespace gaitlab {
 
 // The points of each body shape (body frame) that can touch the ground first: a box's
 // corners, a sphere's lowest point, a cylinder's rims (16 points each).
 FallCheck::FallCheck(const RobotModel& robot, const Heightfield& terrain, FallLimits limits)
-    : terrain_(terrain), limits_(limits) {
+    : robot_(robot), terrain_(terrain), limits_(limits) {
   for (const BodyShape& shape : robot.body().shapes) {
     switch (shape.kind) {
       case BodyShape::Kind::Box: {
@@ -65,6 +67,55 @@ std::optional<FallReport> FallCheck::find(const RobotState& state) const {
     }
   }
   return std::nullopt;
+}
+
+std::optional<FallReport> FallCheck::sunk(const RobotState& state) const {
+  const Eigen::Matrix3d R = state.body.orientation.toRotationMatrix();
+  char text[200];
+  for (const Candidate& c : candidates_) {
+    const Eigen::Vector3d p = state.body.position + R * c.point;
+    if (!over_terrain(p)) continue;
+    const double depth = terrain_.height(p.x(), p.y()) - (p.z() - c.sphere_radius);
+    if (depth > kSinkDepth) {
+      std::snprintf(text, sizeof text, "the body sank %.3f m into the ground at (%.3f, %.3f) m",
+                    depth, p.x(), p.y());
+      return FallReport{text};
+    }
+  }
+  for (const LegModel& leg : robot_.legs()) {
+    const Eigen::Vector3d foot = foot_position(leg, state, R);
+    if (!over_terrain(foot)) continue;  // off the grid: off_terrain's to say
+    const double depth = terrain_.height(foot.x(), foot.y()) - (foot.z() - leg.foot_radius);
+    if (depth > kSinkDepth) {
+      std::snprintf(text, sizeof text, "foot %s sank %.3f m into the ground at (%.3f, %.3f) m",
+                    leg.name.c_str(), depth, foot.x(), foot.y());
+      return FallReport{text};
+    }
+  }
+  return std::nullopt;
+}
+
+bool FallCheck::over_terrain(const Eigen::Vector3d& p) const {
+  return (p.head<2>().array() >= terrain_.extent_min().array()).all() &&
+         (p.head<2>().array() <= terrain_.extent_max().array()).all();
+}
+
+std::optional<Eigen::Vector3d> FallCheck::off_terrain(const RobotState& state) const {
+  if (!over_terrain(state.body.position)) return state.body.position;
+  const Eigen::Matrix3d R = state.body.orientation.toRotationMatrix();
+  for (const LegModel& leg : robot_.legs()) {
+    const Eigen::Vector3d foot = foot_position(leg, state, R);
+    if (!over_terrain(foot)) return foot;
+  }
+  return std::nullopt;
+}
+
+Eigen::Vector3d FallCheck::foot_position(const LegModel& leg, const RobotState& state,
+                                         const Eigen::Matrix3d& body_to_world) {
+  return state.body.position +
+         body_to_world *
+             leg_to_body(leg, leg_forward_kinematics(
+                                  leg, state.q.segment(leg.first_joint, leg.joint_count())));
 }
 
 }  // namespace gaitlab

@@ -45,8 +45,10 @@ RunResult run_pipeline(const PipelineConfig& config, const RunOptions& options) 
   write_run_folder(result.folder, *run, record, stage_clock);
   result.completed = record.error.empty();
   result.error = record.error;
+  result.status = record.ending.status;
+  result.status_detail = record.ending.detail;
   if (result.completed) {
-    spdlog::info("run written to {}", result.folder);
+    spdlog::info("run {} ({}); written to {}", result.status, result.status_detail, result.folder);
   } else {
     spdlog::error("{}; what was recorded until then is in {}", result.error, result.folder);
   }

@@ -68,8 +68,13 @@ nlohmann::json summary_json(const BuiltRun& run, const RunRecord& record) {
     summary[config.controller->type] = section_json(*record.controller_section);
   }
   const double sim_time = run.clock.time(record.last_step);
-  const bool completed = record.error.empty();
+  // `completed`: ran its duration or arrived; never with a fall, an early end or an error.
+  const std::string& status = record.ending.status;
+  const bool completed = status == "completed" || status == "arrived";
   summary["run"] = {
+      {"status", status},
+      {"status_detail", record.ending.detail},
+      {"status_time", record.ending.time},
       {"mode", run.physics ? "simulated" : "kinematic"},
       {"backend", config.physics ? config.physics->type : "none"},
       {"gait", config.gait ? config.gait->type : "none (standing)"},
@@ -84,7 +89,12 @@ nlohmann::json summary_json(const BuiltRun& run, const RunRecord& record) {
       {"distance_to_goal", record.distance_to_goal},
       {"speed_command", run.planner->speed()},
       {"events", record.events.size()}};
-  if (!completed) summary["run"]["error"] = record.error;
+  if (!record.error.empty()) summary["run"]["error"] = record.error;
+  // What the robot's import warned of: a repaired inertia or a missing mesh belongs to the
+  // run's record.
+  summary["robot"] = {{"name", config.robot_model ? config.robot_model->name() : ""},
+                      {"warnings", config.robot_model ? config.robot_model->warnings()
+                                                      : std::vector<std::string>{}}};
   if (record.failure) {
     const PluginFailure& f = *record.failure;
     summary["run"]["failure"] = {{"plugin", f.type},

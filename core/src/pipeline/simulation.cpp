@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
 #include <stdexcept>
 
 #include "gaitlab/config/format.hpp"
 #include "gaitlab/pipeline/channel_filters.hpp"
 #include "gaitlab/pipeline/divergence.hpp"
 #include "gaitlab/pipeline/fall.hpp"
+#include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/pipeline/recorded_channels.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "stage_clock.hpp"
@@ -110,6 +113,31 @@ void record_failure(RunRecord& record, const StageConfig* stage, std::size_t ste
   record.failure = std::move(f);
 }
 
+// A fall is a fall once its check has held this long (s): a stumble that scrapes the body
+// and recovers is not one.
+constexpr double kFallSettleTime = 0.25;
+
+std::string signal_name(int signal) {
+  switch (signal) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    default: return "signal " + std::to_string(signal);
+  }
+}
+
+std::string position_text(const Eigen::Vector3d& p) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f) m", p.x(), p.y(), p.z());
+  return text;
+}
+
+std::string metres(double m) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f m", m);
+  return text;
+}
+
 }  // namespace
 
 // The loop's stages in the profile, registered in the order a step meets them.
@@ -169,6 +197,8 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
   // A kinematic run ends on arrival; a simulated one runs its whole duration unless told.
   const bool stop_at_arrival = !stepper->sensed() || config.task.stop_on_arrival;
   double last_plan_time = 0;
+  double falling_since = -1;        // s: the fall check has held since (-1: it does not hold)
+  std::optional<RunEnding> ending;  // set by whatever ends the run first
   std::size_t step = 0;
   try {
     for (std::size_t i = 0; i < run.analysers.size(); ++i) {
@@ -203,13 +233,43 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
         record.error = "the simulation diverged at step " + std::to_string(step) +
                        " (t = " + format_number(t) + " s): " + *diverged;
         sink.raise({t, "divergence", "", *diverged});
+        ending = RunEnding{"diverged", t, record.error};
         break;
       }
-      if (stepper->sensed() && !record.fell) {
+      if (const int signal = stop_signal(); signal != 0) {
+        ending =
+            RunEnding{"interrupted", t,
+                      "stopped by " + signal_name(signal) + " at t = " + format_number(t) + " s"};
+        sink.raise({t, "interrupted", "", signal_name(signal)});
+        break;
+      }
+      if (stepper->sensed()) {
         const auto timing = stage_clock.time(timed.fall);
-        if (const auto fall = fall_check.find(state)) {
-          record.fell = true;
-          sink.raise({t, "fell", "", fall->what});
+        if (const auto off = fall_check.off_terrain(state)) {
+          const std::string where = position_text(*off);
+          ending = RunEnding{"left_terrain", t, "the robot left the terrain at " + where};
+          sink.raise({t, "left_terrain", "", where});
+          break;
+        }
+        if (const auto sunk = fall_check.sunk(state)) {
+          ending = RunEnding{"sank", t, sunk->what};
+          sink.raise({t, "sank", "", sunk->what});
+          break;
+        }
+        if (!record.fell) {
+          if (const auto fall = fall_check.find(state)) {
+            if (falling_since < 0) falling_since = t;
+            if (t - falling_since >= kFallSettleTime - 1e-12) {
+              record.fell = true;
+              sink.raise({falling_since, "fell", "", fall->what});
+              if (config.task.stop_on_fall) {
+                ending = RunEnding{"fell", falling_since, fall->what};
+                break;
+              }
+            }
+          } else {
+            falling_since = -1;
+          }
         }
       }
       const bool control = step % clock.control_every == 0;
@@ -276,6 +336,7 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
           record.error = "the simulation diverged at step " + std::to_string(step + 1) +
                          " (t = " + format_number(failed_at) + " s): " + *engine_diverged;
           sink.raise({failed_at, "divergence", "", *engine_diverged});
+          ending = RunEnding{"diverged", failed_at, record.error};
           break;
         }
       }
@@ -303,7 +364,8 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   }
   const auto finishing = stage_clock.time(stage_clock.stage("analysers finish", false));
-  record.arrived = plan.arrived;
+  // A fallen robot has not arrived, whatever its planner says.
+  record.arrived = plan.arrived && !record.fell;
   record.distance_to_goal = plan.distance_to_goal;
 
   // The sections of summary.json; a plugin failing here fails the run too.
@@ -327,6 +389,24 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
       record_failure(record, &*config.controller, record.last_step, clock.time(record.last_step),
                      "in summary()", e.what());
     }
+  }
+  // The ending: a plugin's failure (in the loop or after it) above all; then what ended the
+  // loop; else a fall the run went on after, the arrival, or the duration run out.
+  const double end_time = clock.time(record.last_step);
+  if (record.failure) {
+    record.ending = RunEnding{"plugin_failed", record.failure->time, record.error};
+  } else if (ending) {
+    record.ending = *ending;
+  } else if (record.fell) {
+    record.ending = RunEnding{"fell", end_time, "fell, and the run went on (on_fall: continue)"};
+  } else if (record.arrived) {
+    record.ending =
+        RunEnding{"arrived", end_time,
+                  "arrived within " + metres(plan.distance_to_goal) + " of the last waypoint"};
+  } else {
+    record.ending = RunEnding{
+        "completed", end_time,
+        "ran its duration; " + metres(plan.distance_to_goal) + " short of the last waypoint"};
   }
   // In time order: an analyser raises some events when they end (a slip, an unstable spell).
   record.events = std::move(sink.events);

@@ -23,6 +23,15 @@ struct PluginFailure {
   std::string message;
 };
 
+// How a run ended: the first of these to happen ends it (docs/outputs.md, "How a run ends").
+//   arrived, completed (ran to its duration), fell, left_terrain, sank, diverged,
+//   interrupted, plugin_failed
+struct RunEnding {
+  std::string status = "completed";
+  double time = 0;     // s, when it happened
+  std::string detail;  // a sentence
+};
+
 // What a run leaves, before it is written. Its rows are on their way to `csv_path` already.
 struct RunRecord {
   explicit RunRecord(std::string csv_path) : series(std::move(csv_path)) {}
@@ -38,13 +47,15 @@ struct RunRecord {
   bool fell = false;
   bool arrived = false;
   double distance_to_goal = 0;  // m
-  std::string error;            // why the run stopped early; empty: it completed
+  std::string error;            // a divergence or a plugin failure; empty: none
   std::optional<PluginFailure> failure;
+  RunEnding ending;
   double wall_time = 0;  // s, the step loop's
 };
 
-// Runs the loop. Never throws for what a plugin does: a failure ends the run like a
-// divergence, with what was recorded until then kept. With a profile, times every stage.
+// Runs the loop until the run ends (RunEnding). Never throws for what a plugin does: a
+// failure ends the run like a divergence, with what was recorded until then kept. A stop
+// request (interrupt.hpp) ends it at the next step. With a profile, times every stage.
 void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress,
               RunProfile* profile);
 

@@ -4,10 +4,22 @@
 
 namespace gaitlab {
 
-ServoGains servo_gains(const JointModel& joint, const Params& backend_params) {
+ServoGains servo_gains(const JointModel& joint, const Params& backend_params, double timestep) {
   const double kp = backend_params.real("servo_kp");
   if (kp > 0) return {kp, backend_params.real("servo_kd")};
-  return {joint.servo_kp, joint.servo_kd};
+  ServoGains gains{joint.servo_kp, joint.servo_kd};
+  // Derived gains are made for kServoReferenceStep; a longer step lowers them by the same
+  // rule (robot_model.cpp, derive_servo_gains).
+  if (timestep > kServoReferenceStep) {
+    const double inertia = joint.servo.swing_inertia;
+    const double omega = kServoStepBandwidth / timestep;
+    if (joint.servo.kp_derived) gains.kp = std::min(gains.kp, inertia * omega * omega);
+    if (joint.servo.kd_derived) {
+      gains.kd =
+          std::min(gains.kd, std::max(0.0, kServoStepDamping * inertia / timestep - joint.damping));
+    }
+  }
+  return gains;
 }
 
 void FiniteDifferences::start(const BodyState& body, const Eigen::VectorXd& qd) {

@@ -740,7 +740,9 @@ Eigen::Vector3d robot_centre_of_mass(const RobotModel& robot, const Eigen::Vecto
 }
 
 double stance_body_height(const RobotModel& robot) {
-  double height = 0;
+  // Any sign: a body frame at the top plate stands above its feet, one at the bottom of a
+  // tall body may stand below the level of the foot centres.
+  double height = -std::numeric_limits<double>::infinity();
   for (const LegModel& leg : robot.legs()) {
     const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
     height = std::max(height, -foot.z() + leg.foot_radius);

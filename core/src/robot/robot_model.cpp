@@ -9,6 +9,7 @@
 
 #include "gaitlab/config/yaml_source.hpp"
 #include "gaitlab/robot/dynamics.hpp"
+#include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/robot_state.hpp"
 #include "gaitlab/robot/urdf_import.hpp"
 
@@ -123,16 +124,83 @@ RobotModel robot_from_yaml(const YAML::Node& root, const std::string& path);
 
 namespace {
 
-void derive_servo_gains(LegModel& leg) {
+// Servo gains for the joints the robot file leaves without (docs/robots.md, "Servo gains").
+// The servo is a PD law on the joint's angle, applied as a torque at every physics step h.
+// For the integration to follow it, its natural frequency sqrt(kp / I) must stay well inside
+// 1 / h on the least inertia I the joint ever moves: its leg in the air, the other joints
+// free, the body free to turn back (1 / ((M^-1)_jj + n a^T J_body^-1 a), J_body the body's
+// inertia about the joint, n the legs), plus armature (kServoStepBandwidth). Stiffer than the
+// actuator's peak torque at 0.1 rad of error it need not be: past that the servo saturates (a
+// servo's saturation band; the reference hexapod's hand-tuned 40 N m/rad is 4 N m at 0.1 rad). The
+// damping is critical for the most it moves, the leg carrying its share of the body about
+// the planted foot, within what an explicit step can damp on the least (kServoStepDamping).
+// The URDF's effort stays the torque's saturation. The share: the robot's weight on half its
+// legs (the fewest a trot or tripod stands on).
+//
+// The joint's own viscous damping (URDF <dynamics damping>) is applied as explicitly as the
+// servo in ODE and Bullet, and adds to its kd: the two together are held to that bound,
+// kServoStepDamping I_swing / h, the joint's damping first (a damping of 0.06 N m s/rad on a
+// link of 6e-6 kg m^2 would make every step overshoot tenfold; clamped, with a warning), the
+// derived kd getting what it leaves.
+void derive_servo_gains(std::vector<LegModel>& legs, const Inertial& body, double total_mass,
+                        std::vector<std::string>& warnings) {
   constexpr double kSaturationBand = 0.1;  // rad of error that asks for the peak torque
-  constexpr double kDampingRatio = 0.5;
-  const LegMatrix m = mass_matrix(leg, leg.stance);
-  for (int j = 0; j < leg.joint_count(); ++j) {
-    JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
-    const double inertia = m(j, j) + joint.armature;
-    if (joint.servo_kp <= 0) joint.servo_kp = joint.max_torque / kSaturationBand;
-    if (joint.servo_kd <= 0)
-      joint.servo_kd = 2 * kDampingRatio * std::sqrt(joint.servo_kp * inertia);
+  constexpr double kGravity = 9.80665;
+  const double share = total_mass / std::max(1.0, static_cast<double>(legs.size()) / 2);
+  const double omega_max = kServoStepBandwidth / kServoReferenceStep;
+  std::string clamped;  // the first joint whose damping was clamped
+  int clamped_count = 0;
+  for (LegModel& leg : legs) {
+    const LegFrames frames = leg_frames(leg, leg.stance);
+    const LegMatrix m = mass_matrix(leg, frames);
+    const LegMatrix m_inverse = m.inverse();  // a mass matrix is positive definite
+    const Eigen::Matrix3d to_body = leg_rotation(leg);
+    for (int j = 0; j < leg.joint_count(); ++j) {
+      JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+      ServoDerivation& d = joint.servo;
+      const Eigen::Vector3d axis = to_body * frames.joint_axis[static_cast<std::size_t>(j)];
+      // The body turns back as the leg turns (a floating base), and every leg's like joint
+      // pushes on it at once: its compliance about the joint, times the legs, adds to the
+      // leg's. Small robots' bodies are light enough for this to halve what a joint moves.
+      const Eigen::Vector3d r =
+          leg.mount + to_body * frames.joint_position[static_cast<std::size_t>(j)] - body.com;
+      const Eigen::Matrix3d body_about_joint =
+          body.inertia +
+          body.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+      const double body_compliance =
+          static_cast<double>(legs.size()) * axis.dot(body_about_joint.ldlt().solve(axis));
+      d.swing_inertia = 1 / (m_inverse(j, j) + body_compliance) + joint.armature;
+      const Eigen::Vector3d lever =
+          to_body * (frames.foot - frames.joint_position[static_cast<std::size_t>(j)]);
+      const double arm = axis.cross(lever).norm();
+      d.stance_inertia = d.swing_inertia + share * arm * arm;
+      d.stance_load = std::abs(axis.dot(lever.cross(Eigen::Vector3d(0, 0, share * kGravity))));
+      const double damping_bound = kServoStepDamping * d.swing_inertia / kServoReferenceStep;
+      if (joint.damping > damping_bound) {
+        if (clamped.empty()) {
+          clamped = "joint '" + joint.name + "': damping " + std::to_string(joint.damping) +
+                    " N m s/rad, applied as " + std::to_string(damping_bound);
+        }
+        ++clamped_count;
+        joint.damping = damping_bound;
+      }
+      if (joint.servo_kp <= 0) {
+        d.kp_derived = true;
+        joint.servo_kp =
+            std::min(joint.max_torque / kSaturationBand, d.swing_inertia * omega_max * omega_max);
+      }
+      if (joint.servo_kd <= 0) {
+        d.kd_derived = true;
+        joint.servo_kd = std::min(2 * std::sqrt(joint.servo_kp * d.stance_inertia),
+                                  damping_bound - joint.damping);
+      }
+    }
+  }
+  if (clamped_count > 0) {
+    warnings.push_back("the damping of " + std::to_string(clamped_count) +
+                       " joint(s) is more than a 1 ms step can integrate on what they move "
+                       "(0.5 I_swing / h), and is applied clamped to it: " +
+                       clamped + (clamped_count > 1 ? ", ..." : ""));
   }
 }
 
@@ -169,8 +237,8 @@ RobotModel::RobotModel(std::string name, BodyModel body, std::vector<LegModel> l
     joint_count_ += static_cast<std::size_t>(n);
     leg.chapter = chapter_topology(leg);
     leg.parallel_pair = parallel_pair_topology(leg);
-    derive_servo_gains(leg);
   }
+  derive_servo_gains(legs_, body_.inertial, total_mass_, warnings_);
   standing_q_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(joint_count_));
   for (const LegModel& leg : legs_)
     standing_q_.segment(leg.first_joint, leg.joint_count()) = leg.stance;

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <variant>
@@ -274,13 +275,16 @@ struct LegSettings {
 struct Overlay {
   std::string file;  // for messages
   std::string name;
-  bool repair_inertia = false;
+  bool repair_inertia = true;  // `inertia: repair` (default) or `check`
   std::optional<double> foot_radius;
   std::optional<double> foot_friction;
   std::map<std::string, std::string> package_paths;  // absolute
   std::set<std::string> fixed_joints;
   std::map<std::string, LegSettings> legs;  // by the leg's first joint
   std::map<std::string, double> stance;     // rad, by joint
+  // The root link's axis the robot walks along (`forward: +y`); gaitlab's body frame is the
+  // root's turned about z so that its x is that axis.
+  Matrix3d forward = Matrix3d::Identity();
   JointSettings joint_defaults;
   std::map<std::string, JointSettings> joints;
   // Where the overlay's sections are, for errors found against the URDF.
@@ -321,13 +325,25 @@ Overlay read_overlay(const YAML::Node& node, const std::string& file, const std:
   o.where_stance = top.where("stance");
   o.where_joints = top.where("joints");
   o.name = top.text("name", std::string()).value_or("");
-  const std::string inertia = top.text("inertia", std::string("check")).value_or("check");
+  const std::string inertia = top.text("inertia", std::string("repair")).value_or("repair");
   if (inertia != "check" && inertia != "repair") {
-    d.error(top.where("inertia"), top.path_of("inertia"), "must be check or repair");
+    d.error(top.where("inertia"), top.path_of("inertia"), "must be repair or check");
   }
   o.repair_inertia = inertia == "repair";
   o.foot_radius = optional_real(top, "foot_radius", 1e-6, 10);
   o.foot_friction = optional_real(top, "foot_friction", 0, kMaxFootFriction);
+  {
+    const std::string forward = top.text("forward", std::string("+x")).value_or("+x");
+    const std::map<std::string, double> yaw{{"+x", 0.0},
+                                            {"+y", -std::numbers::pi / 2},
+                                            {"-x", std::numbers::pi},
+                                            {"-y", std::numbers::pi / 2}};
+    if (auto it = yaw.find(forward); it != yaw.end()) {
+      o.forward = Eigen::AngleAxisd(it->second, Vector3d::UnitZ()).toRotationMatrix();
+    } else {
+      d.error(top.where("forward"), top.path_of("forward"), "must be +x, -x, +y or -y");
+    }
+  }
   {
     YamlMap paths = top.map("package_paths", false);
     if (paths.is_map()) {
@@ -455,7 +471,7 @@ class Importer {
     const urdf::LinkConstSharedPtr root = model_.getRoot();
     if (!root) fail_at(1, "robot", "the URDF has no root link");
     MergedBody base = merge(root);
-    check_inertials(base);
+    merge_inertials(base);
     if (base.inertial.mass <= 0) {
       error(link_line(base.root), "link '" + base.root + "'",
             "the body (the root link and the links fixed to it) has no mass; give its "
@@ -494,6 +510,7 @@ class Importer {
     }
     if (!diagnostics_.empty()) throw InputError(std::move(diagnostics_));
 
+    face_forward(body, legs);
     // The stance: the overlay's, or derived from the geometry (all feet at one height).
     set_stances(legs, body.inertial.com);
     if (!diagnostics_.empty()) throw InputError(std::move(diagnostics_));
@@ -501,6 +518,7 @@ class Importer {
     try {
       RobotModel robot(name, std::move(body), std::move(legs), path_);
       for (std::string& w : warnings_) robot.add_warning(std::move(w));
+      robot.set_step_room(step_room_);
       return robot;
     } catch (const std::invalid_argument& e) {
       throw InputError(SourceLocation{path_, 0, 0}, "", e.what());
@@ -524,12 +542,35 @@ class Importer {
   }
   void warn(const std::string& text) { warnings_.push_back(text); }
 
+  // Turns the body frame about z so that its x is the overlay's forward axis: the body's
+  // inertial, shapes and visuals and the legs' mounts are expressed in the turned frame, and
+  // everything downstream (gaits ordering legs front to back, the planner heading along x)
+  // sees a robot facing +x.
+  void face_forward(BodyModel& body, std::vector<LegModel>& legs) const {
+    const Matrix3d& r = overlay_.forward;
+    if (r.isIdentity(0)) return;
+    body.inertial.com = r * body.inertial.com;
+    body.inertial.inertia = r * body.inertial.inertia * r.transpose();
+    for (BodyShape& shape : body.shapes) {
+      shape.position = r * shape.position;
+      shape.rotation = r * shape.rotation;
+    }
+    for (Visual& visual : body.visuals) {
+      visual.position = r * visual.position;
+      visual.rotation = r * visual.rotation;
+    }
+    for (LegModel& leg : legs) {
+      leg.mount = r * leg.mount;
+      leg.mount_rotation = r * leg.mount_rotation;
+    }
+  }
+
   bool is_fixed(const urdf::Joint& j) const {
     return j.type == urdf::Joint::FIXED || overlay_.fixed_joints.count(j.name) > 0;
   }
 
   // The link and everything fixed to it, in its frame. The merged inertial is lumped by
-  // check_inertials, which every merged body goes through.
+  // merge_inertials, which every merged body goes through.
   MergedBody merge(const urdf::LinkConstSharedPtr& root) const {
     MergedBody body;
     body.root = root->name;
@@ -558,48 +599,126 @@ class Importer {
     return body;
   }
 
-  // Mass and inertia of every link of a body: positive definite, a rigid body's moments.
-  void check_inertials(MergedBody& body) {
+  // A body's inertial: its links lumped first (fixed children merged, whatever each
+  // carries: a massless end cap, a sensor's placeholder tensor only count once merged, as in
+  // MuJoCo and Pinocchio), then the sum checked as one rigid body (check_inertia). A negative
+  // mass is an error wherever it is.
+  void merge_inertials(MergedBody& body) {
     Inertial merged;
     for (const auto& [name, frame] : body.links) {
       const urdf::LinkConstSharedPtr link = model_.getLink(name);
-      Inertial in = link_inertial(*link);
+      const Inertial in = link_inertial(*link);
       if (link->inertial && in.mass < 0) {
         error(link_line(name), "link '" + name + "' <inertial>",
               "mass " + std::to_string(in.mass) + " is negative");
+        continue;
       }
-      if (link->inertial && in.mass > 0) check_inertia(name, in);
       lump(merged, in, frame);
     }
+    if (merged.mass > 0) check_inertia(body, merged);
     body.inertial = merged;
   }
 
-  void check_inertia(const std::string& link, Inertial& in) {
+  // The box (in the body's frame, centred on its centre of mass) that holds what a body's
+  // links say of their size: their frames' origins, the joints out of it and their collision
+  // shapes; each side at least a tenth of the longest. Zero when the body says nothing.
+  Vector3d body_extent(const MergedBody& body, const Vector3d& com) const {
+    Eigen::AlignedBox3d box;
+    box.extend(com);
+    for (const auto& [name, frame] : body.links) {
+      box.extend(frame.translation());
+      for (const urdf::CollisionSharedPtr& c : model_.getLink(name)->collision_array) {
+        if (!c || !c->geometry) continue;
+        const Isometry3d at = frame * to_isometry(c->origin);
+        Vector3d half = Vector3d::Zero();
+        if (c->geometry->type == urdf::Geometry::BOX) {
+          const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+          half = Vector3d(b.dim.x, b.dim.y, b.dim.z) / 2;
+        } else if (c->geometry->type == urdf::Geometry::SPHERE) {
+          half.setConstant(static_cast<const urdf::Sphere&>(*c->geometry).radius);
+        } else if (c->geometry->type == urdf::Geometry::CYLINDER) {
+          const auto& cy = static_cast<const urdf::Cylinder&>(*c->geometry);
+          half.setConstant(std::max(cy.radius, cy.length / 2));
+        }
+        for (int corner = 0; corner < 8; ++corner) {
+          const Vector3d sign((corner & 1) ? 1 : -1, (corner & 2) ? 1 : -1, (corner & 4) ? 1 : -1);
+          box.extend(at * Vector3d(half.cwiseProduct(sign)));
+        }
+      }
+    }
+    for (const urdf::JointConstSharedPtr& j : body.movable) {
+      box.extend(frame_in(body, j->parent_link_name) *
+                 to_isometry(j->parent_to_joint_origin_transform).translation());
+    }
+    // Centred on the centre of mass: the box reaches as far as the farthest point each way.
+    const Vector3d half = (box.max() - com).cwiseMax(com - box.min());
+    Vector3d size = 2 * half;
+    const double longest = size.maxCoeff();
+    return size.cwiseMax(Vector3d::Constant(0.1 * longest));
+  }
+
+  // A body's merged inertia must be a rigid body's: positive definite, its principal moments
+  // obeying the triangle inequality, and not far smaller than any solid of its size could
+  // have (largest moment below its mass times (size / 100)^2: a placeholder such as 1e-6 on
+  // a 5 kg body). By default a bad one is repaired, as MuJoCo's compiler does, with a
+  // warning naming the link and the values: moments that break the triangle inequality
+  // become their mean (MuJoCo's balanceinertia); a tensor that is not positive definite or is
+  // tiny becomes that of a uniform box of the body's mass over its extent (body_extent; as
+  // MuJoCo's inertiafromgeom). `inertia: check` refuses it instead.
+  void check_inertia(const MergedBody& body, Inertial& in) {
     const Eigen::SelfAdjointEigenSolver<Matrix3d> solver(in.inertia);
     const Vector3d& m = solver.eigenvalues();  // ascending
     const double scale = std::max(m.cwiseAbs().maxCoeff(), 1e-300);
+    const Vector3d extent = body_extent(body, in.com);
+    const double size = extent.maxCoeff();
     const bool positive = m[0] > 1e-12 * scale;
     const bool triangle = m[2] <= m[0] + m[1] + 1e-9 * scale;
-    if (positive && triangle) return;
+    const bool tiny = m[2] < in.mass * (size / 100) * (size / 100);
+    if (positive && triangle && !tiny) return;
+    std::string link = "link '" + body.root + "'";
+    if (body.links.size() > 1) {
+      link += " (with";
+      for (std::size_t i = 1; i < body.links.size(); ++i)
+        link += (i > 1 ? ", '" : " '") + body.links[i].first + "'";
+      link += " fixed to it)";
+    }
     std::ostringstream values;
     values.precision(6);
-    values << "ixx " << in.inertia(0, 0) << ", iyy " << in.inertia(1, 1) << ", izz "
-           << in.inertia(2, 2) << ", ixy " << in.inertia(0, 1) << ", ixz " << in.inertia(0, 2)
-           << ", iyz " << in.inertia(1, 2) << " (principal moments " << m[0] << ", " << m[1] << ", "
-           << m[2] << ")";
-    const std::string what = positive ? "breaks the triangle inequality (no rigid body has it)"
-                                      : "is not positive definite";
+    values << "mass " << in.mass << " kg, ixx " << in.inertia(0, 0) << ", iyy " << in.inertia(1, 1)
+           << ", izz " << in.inertia(2, 2) << ", ixy " << in.inertia(0, 1) << ", ixz "
+           << in.inertia(0, 2) << ", iyz " << in.inertia(1, 2) << " (principal moments " << m[0]
+           << ", " << m[1] << ", " << m[2] << ")";
+    const std::string what = !positive   ? "is not positive definite"
+                             : !triangle ? "breaks the triangle inequality (no rigid body has it)"
+                                         : "is far smaller than a solid of its size (" +
+                                               std::to_string(size) + " m) could have";
     if (!overlay_.repair_inertia) {
-      error(link_line(link), "link '" + link + "' <inertia>",
+      error(link_line(body.root), link + " <inertia>",
             "the inertia " + what + ": " + values.str() +
-                "; fix the URDF, or set `inertia: repair` in the overlay");
+                "; fix the URDF, or leave out `inertia: check` to have it repaired");
       return;
     }
-    // MuJoCo's balanceinertia: moments that cannot belong to a body become their mean.
-    const double mean = std::max(m.sum() / 3, 1e-9 * in.mass);
-    in.inertia = mean * Matrix3d::Identity();
-    warn("link '" + link + "': the inertia " + what + " (" + values.str() + "); repaired to " +
-         std::to_string(mean) + " kg m^2 about every axis");
+    std::ostringstream repaired;
+    repaired.precision(6);
+    if (positive && !tiny) {
+      const double mean = m.sum() / 3;
+      in.inertia = mean * Matrix3d::Identity();
+      repaired << mean << " kg m^2 about every axis (the moments' mean)";
+    } else if (size > 0) {
+      const Vector3d sq = extent.cwiseProduct(extent);
+      const Vector3d moments =
+          in.mass / 12 * Vector3d(sq.y() + sq.z(), sq.x() + sq.z(), sq.x() + sq.y());
+      in.inertia = moments.asDiagonal();
+      repaired << "a uniform box's of " << extent.x() << " x " << extent.y() << " x " << extent.z()
+               << " m (ixx " << moments.x() << ", iyy " << moments.y() << ", izz " << moments.z()
+               << ")";
+    } else {
+      const double mean = std::max(m.sum() / 3, 1e-9 * in.mass);
+      in.inertia = mean * Matrix3d::Identity();
+      repaired << mean << " kg m^2 about every axis";
+    }
+    warn(link + ": the inertia " + what + " (" + values.str() + "); repaired to " + repaired.str() +
+         "; `inertia: check` in the overlay refuses it instead");
   }
 
   std::vector<BodyShape> body_shapes(const MergedBody& body) {
@@ -779,7 +898,7 @@ class Importer {
     std::vector<MergedBody> bodies;
     bool ok = true;
     while (true) {
-      check_inertials(tip);
+      merge_inertials(tip);
       bodies.push_back(tip);
       if (tip.movable.empty()) break;
       if (tip.movable.size() > 1) {
@@ -982,17 +1101,11 @@ class Importer {
       derive[l] = given == 0;
     }
     if (std::none_of(derive.begin(), derive.end(), [](bool b) { return b; })) return;
-    // One foot height for every derived leg: the shortest leg's three-quarter span decides.
-    double foot_z = -kInf;
-    for (std::size_t l = 0; l < legs.size(); ++l) {
-      if (!derive[l]) continue;
-      const double reach = leg_reach(legs[l]);
-      foot_z = std::max(foot_z, legs[l].mount.z() - std::sqrt(0.75 * 0.75 - 0.25 * 0.25) * reach);
-    }
+    const StanceChoice choice = choose_stance(legs, derive, centre);
     for (std::size_t l = 0; l < legs.size(); ++l) {
       if (!derive[l]) continue;
       LegModel& leg = legs[l];
-      leg.stance = derive_stance_at(leg, centre, foot_z);
+      leg.stance = choice.postures[l];
       if (leg.stance.size() == 0) {
         error(joint_line(leg.joints.front().name), "leg " + leg.name,
               "no standing posture within the joint limits puts the foot under the leg; set "
@@ -1000,13 +1113,122 @@ class Importer {
         leg.stance = LegVector::Zero(leg.joint_count());
       }
     }
+    step_room_ = choice.step_room;
   }
 
  public:
-  // The stance for a foot at height foot_z (body frame): a quarter of the reach outward from
-  // the body's centre, else along the leg's own neutral direction (its foot at zero angles),
-  // else straight below the first joint; the first of them that IK reaches within limits.
+  // The standing posture from each leg's workspace (docs/robots.md, "Stance and stride").
+  // For one foot height common to all legs (candidates from a third of the shortest reach
+  // to all of it below the highest mount), each leg's foot is tried under its first joint
+  // and outward of it (away from the body's centre, or along the leg's own direction at zero
+  // angles) up to half its reach, in every knee bend IK finds within the limits; a
+  // foothold's worth is the step it leaves (step_room_at), ties going to the posture farther
+  // from its limits. The height whose worst leg has the most room wins.
+  struct StanceChoice {
+    std::vector<LegVector> postures;  // per leg; empty where none was found
+    double step_room = 0;             // m, the least half stride over the legs
+  };
+  static StanceChoice choose_stance(const std::vector<LegModel>& legs,
+                                    const std::vector<bool>& derive, const Vector3d& centre) {
+    double top = -kInf, shortest = kInf;
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+      if (!derive[l]) continue;
+      top = std::max(top, legs[l].mount.z());
+      shortest = std::min(shortest, leg_reach(legs[l]));
+    }
+    StanceChoice best;
+    best.postures.resize(legs.size());  // empty postures: none found at any height
+    double best_room = -1;
+    // Heights from the middle outward: among heights of equal room the first wins, the
+    // one nearest 0.7 of the reach (a leg spanning three quarters of its reach, a quarter of
+    // it outward), which keeps the body clear of the ground. Last, the straight leg: no room
+    // to step, but a stance for a leg that has no other (a knee on the foot's point).
+    for (const double depth : {0.7, 0.6, 0.8, 0.5, 0.9, 0.4, 0.35, 1.0}) {
+      const double foot_z = top - depth * shortest;
+      StanceChoice here;
+      here.postures.resize(legs.size());
+      double room = kInf;
+      for (std::size_t l = 0; l < legs.size() && room > best_room - 1e-12; ++l) {
+        if (!derive[l]) continue;
+        const Foothold f = best_foothold(legs[l], centre, foot_z);
+        room = std::min(room, f.room);
+        here.postures[l] = f.q;
+      }
+      if (room > best_room + 1e-9 && room >= 0) {
+        best_room = room;
+        here.step_room = std::max(room, 0.0);
+        best = std::move(here);
+      }
+    }
+    return best;
+  }
+
+  // The stance for a foot at height foot_z (body frame), as choose_stance finds it for one leg.
   static LegVector derive_stance_at(const LegModel& leg, const Vector3d& centre, double foot_z) {
+    return best_foothold(leg, centre, foot_z).q;
+  }
+
+ private:
+  struct Foothold {
+    LegVector q;               // empty: no posture reaches a foothold at this height
+    double room = -1;          // m, the half stride it leaves (step_room_at)
+    double clearance = -kInf;  // rad, its least distance from a joint limit
+  };
+
+  static double clearance_of(const LegModel& leg, const LegVector& q) {
+    double c = kInf;
+    for (int j = 0; j < leg.joint_count(); ++j) {
+      const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+      c = std::min({c, q[j] - joint.lower, joint.upper - q[j]});
+    }
+    return c;
+  }
+
+  // Whether IK reached the target (leg frame): exactly, or, for a chain that cannot move its
+  // foot in every direction (a planar leg of two joints), to a thousandth of its reach.
+  static bool reached(const LegModel& leg, const IkResult& ik, const Vector3d& target_leg) {
+    if (ik.ok()) return true;
+    if (ik.status != IkStatus::NotConverged || ik.q.size() == 0) return false;
+    return (chain::forward_kinematics(leg, ik.q) - target_leg).norm() <= 1e-3 * leg_reach(leg);
+  }
+
+  // The margin a planned posture keeps from every joint limit: a tenth of a radian, or a
+  // tenth of a narrow range.
+  static double limit_margin(const JointModel& joint) {
+    return std::min(0.1, 0.1 * (joint.upper - joint.lower));
+  }
+
+  static bool within_margin(const LegModel& leg, const LegVector& q) {
+    for (int j = 0; j < leg.joint_count(); ++j) {
+      const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+      const double m = limit_margin(joint);
+      if (q[j] < joint.lower + m || q[j] > joint.upper - m) return false;
+    }
+    return true;
+  }
+
+  // The step a leg can make about foot p (body frame) from posture q: the largest half
+  // stride s (a growing share of the reach) such that the feet at p - s x, p + s x (front
+  // and back of the stride) and p + s z / 2 (the lifted foot) are each reached by IK from q
+  // (the same knee bend) with every joint inside its limits by limit_margin. 0 when even the
+  // smallest step is not.
+  static double step_room_at(const LegModel& leg, const Vector3d& p, const LegVector& q) {
+    const double reach = leg_reach(leg);
+    double room = 0;
+    for (const double share : {0.03, 0.06, 0.1, 0.15, 0.2, 0.25, 0.3}) {
+      const double s = share * reach;
+      for (const Vector3d& d : {Vector3d(s, 0, 0), Vector3d(-s, 0, 0), Vector3d(0, 0, s / 2)}) {
+        const Vector3d target = body_to_leg(leg, p + d);
+        const IkResult ik = chain::inverse_kinematics(leg, target, q);
+        if (!reached(leg, ik, target) || !within_margin(leg, ik.q)) return room;
+      }
+      room = s;
+    }
+    return room;
+  }
+
+  // The leg's best foothold at height foot_z: see choose_stance.
+  static Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_z) {
     const double reach = leg_reach(leg);
     LegVector zero = LegVector::Zero(leg.joint_count());
     for (int j = 0; j < leg.joint_count(); ++j) {
@@ -1014,37 +1236,33 @@ class Importer {
       zero[j] = std::clamp(0.0, joint.lower, joint.upper);
     }
     const Vector3d neutral = leg_to_body(leg, chain::forward_kinematics(leg, zero)) - leg.mount;
-    const Vector3d directions[] = {leg.mount - centre, neutral, Vector3d::Zero()};
-    LegVector closest;
-    double closest_error = kInf;
-    for (std::size_t d = 0; d < std::size(directions); ++d) {
-      Vector3d out = directions[d];
+    Foothold best;
+    for (Vector3d out : {Vector3d(leg.mount - centre), neutral}) {
       out.z() = 0;
       const double length = out.norm();
-      const bool below = d + 1 == std::size(directions);
-      if (length <= 1e-9 && !below) continue;  // no outward direction to speak of
-      Vector3d target =
-          leg.mount + (below ? Vector3d::Zero() : Vector3d(0.25 * reach * out / length));
-      target.z() = foot_z;
-      LegVector q = stance_for(leg, body_to_leg(leg, target), closest, closest_error);
-      if (q.size() > 0) return q;
+      if (length > 1e-9) out /= length;
+      for (const double share : {0.0, 0.1, 0.2, 0.3, 0.4, 0.5}) {
+        if (share > 0 && length <= 1e-9) break;  // no outward direction to speak of
+        Vector3d target = leg.mount + share * reach * out;
+        target.z() = foot_z;
+        for (const LegVector& q : postures_for(leg, body_to_leg(leg, target))) {
+          if (!within_margin(leg, q)) continue;
+          Foothold f{q, step_room_at(leg, target, q), clearance_of(leg, q)};
+          if (f.room > best.room + 1e-9 ||
+              (f.room > best.room - 1e-9 && f.clearance > best.clearance + 1e-9)) {
+            best = std::move(f);
+          }
+        }
+      }
     }
-    // No direction reachable exactly (a planar leg cannot step sideways): the nearest
-    // posture found, if it has the foot below the leg.
-    if (closest.size() > 0) {
-      const Vector3d foot = leg_to_body(leg, chain::forward_kinematics(leg, closest));
-      if (foot.z() < leg.mount.z() - 0.5 * (leg.mount.z() - foot_z)) return closest;
-    }
-    return LegVector();
+    return best;
   }
 
-  // IK from several knee-bend seeds; the solution farthest from its limits, or empty. Keeps
-  // the nearest miss in `closest`.
-  static LegVector stance_for(const LegModel& leg, const Vector3d& target_leg, LegVector& closest,
-                              double& closest_error) {
+  // The postures IK finds for a foot target (leg frame) from seeds bending each joint after
+  // the first either way: every knee bend within the limits, or none.
+  static std::vector<LegVector> postures_for(const LegModel& leg, const Vector3d& target_leg) {
     const int n = leg.joint_count();
-    LegVector best;
-    double best_clearance = -kInf;
+    std::vector<LegVector> found;
     for (int signs = 0; signs < (1 << (n - 1)); ++signs) {
       LegVector seed = LegVector::Zero(n);
       for (int j = 0; j < n; ++j) {
@@ -1053,27 +1271,16 @@ class Importer {
         seed[j] = std::clamp(want, joint.lower, joint.upper);
       }
       const IkResult ik = chain::inverse_kinematics(leg, target_leg, seed);
-      if (!ik.ok()) {
-        const double error = (chain::forward_kinematics(leg, ik.q) - target_leg).norm();
-        if (error < closest_error) {
-          closest_error = error;
-          closest = ik.q;
-        }
-        continue;
-      }
-      double clearance = kInf;
-      for (int j = 0; j < n; ++j) {
-        const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
-        clearance = std::min({clearance, ik.q[j] - joint.lower, joint.upper - ik.q[j]});
-      }
-      if (clearance > best_clearance + 1e-9) {
-        best_clearance = clearance;
-        best = ik.q;
-      }
+      if (!reached(leg, ik, target_leg)) continue;
+      const bool seen = std::any_of(found.begin(), found.end(), [&](const LegVector& q) {
+        return (q - ik.q).cwiseAbs().maxCoeff() < 1e-6;
+      });
+      if (!seen) found.push_back(ik.q);
     }
-    return best;
+    return found;
   }
 
+ public:
  private:
   std::string path_;
   const urdf::ModelInterface& model_;
@@ -1082,6 +1289,7 @@ class Importer {
   Diagnostics diagnostics_;
   std::vector<std::string> warnings_;
   std::set<std::string> seen_first_joints_, seen_joints_;
+  double step_room_ = 0;  // m, set by set_stances
 };
 
 RobotModel load_urdf(const std::string& path, const YAML::Node& overlay_node,

@@ -173,8 +173,11 @@ bool run_is_complete(const std::string& run_folder) {
   std::error_code ec;
   if (!fs::is_regular_file(summary, ec)) return false;
   try {
-    flatten_summary(read_text(summary));
-    return true;
+    const std::string text = read_text(summary);
+    flatten_summary(text);
+    // A run a signal stopped kept its record, but did not run its course.
+    const nlohmann::json parsed = nlohmann::json::parse(text);
+    return parsed.value("/run/status"_json_pointer, std::string()) != "interrupted";
   } catch (const std::exception&) {
     return false;
   }

@@ -53,6 +53,7 @@ struct TaskConfig {
   std::uint64_t seed = 0;
   double control_rate = 0;       // Hz
   bool stop_on_arrival = false;  // simulated runs; a kinematic run always stops there
+  bool stop_on_fall = true;      // `on_fall: stop` (default) or `continue`
 };
 
 struct OutputConfig {

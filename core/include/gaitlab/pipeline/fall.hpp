@@ -1,4 +1,5 @@
-// Whether the robot has fallen: its body touched the ground or tipped over.
+// Whether the robot has fallen (its body touched the ground or tipped over), sunk into the
+// ground, or left the terrain.
 #pragma once
 
 #include <optional>
@@ -27,6 +28,14 @@ class FallCheck {
  public:
   FallCheck(const RobotModel& robot, const Heightfield& terrain, FallLimits limits = {});
   std::optional<FallReport> find(const RobotState& state) const;
+  // Deeper than any contact lets a body sink: a point of the body's shapes, or a foot's
+  // lowest point, more than kSinkDepth below the ground (an engine's soft contact
+  // penetrates millimetres).
+  static constexpr double kSinkDepth = 0.05;  // m
+  std::optional<FallReport> sunk(const RobotState& state) const;
+  // The body's origin or a foot outside the terrain's grid (where the ground is not known),
+  // if one is: where it is.
+  std::optional<Eigen::Vector3d> off_terrain(const RobotState& state) const;
 
  private:
   // A point of the body frame that can touch the ground first: a box's corner, a cylinder's
@@ -35,7 +44,11 @@ class FallCheck {
     Eigen::Vector3d point;
     double sphere_radius = 0;
   };
+  bool over_terrain(const Eigen::Vector3d& p) const;
+  static Eigen::Vector3d foot_position(const LegModel& leg, const RobotState& state,
+                                       const Eigen::Matrix3d& body_to_world);
   std::vector<Candidate> candidates_;
+  const RobotModel& robot_;
   const Heightfield& terrain_;
   FallLimits limits_;
 };

@@ -28,8 +28,10 @@ struct RunOptions {
 
 struct RunResult {
   std::string folder;
-  bool completed = false;  // ran to its end (arrival or duration) without an error
-  std::string error;       // why it stopped early, if it did
+  bool completed = false;  // ran without an error (a divergence, a plugin failure)
+  std::string error;       // the error, if there was one
+  std::string status;      // how it ended: summary.json's run.status
+  std::string status_detail;
 };
 
 // Builds and runs the pipeline, and writes config.resolved.yaml, timeseries.csv,

@@ -34,7 +34,9 @@ inline constexpr std::uint32_t kPluginMagic = 0x4C544147u;  // "GATL" in memory 
 // 4: JointModel and BodyModel carry the robot file's visuals (for the replay page).
 // 5: StepView carries the measured posture's leg frames and centre of mass.
 // 6: LegModel carries the closed-form inverse kinematics' constants (parallel_pair).
-inline constexpr std::uint32_t kPluginAbiVersion = 6;
+// 7: JointModel carries the servo's inertias and load (ServoDerivation); servo_gains takes
+// the physics step.
+inline constexpr std::uint32_t kPluginAbiVersion = 7;
 
 #define GAITLAB_ABI_STRING_(x) #x
 #define GAITLAB_ABI_STRING(x) GAITLAB_ABI_STRING_(x)

@@ -42,6 +42,16 @@ struct Visual {
   std::string mesh;               // mesh: the file, resolved (absolute)
 };
 
+// What a joint's servo moves and holds in the standing posture, from which its gains are
+// derived (RobotModel; docs/robots.md, "Servo gains").
+struct ServoDerivation {
+  double swing_inertia = 0;   // kg m^2, the least the joint moves (leg in the air, body free)
+  double stance_inertia = 0;  // kg m^2, the most: swing plus the body's share about the foot
+  double stance_load = 0;     // N m, the gravity torque of that share in the stance
+  bool kp_derived = false;    // servo_kp derived (the robot file gave none)
+  bool kd_derived = false;    // servo_kd derived
+};
+
 // One revolute joint of a leg and the link it moves.
 struct JointModel {
   std::string name;                 // "L1_coxa", a URDF joint's name
@@ -58,6 +68,7 @@ struct JointModel {
   // derived (see RobotModel).
   double servo_kp = 0;
   double servo_kd = 0;
+  ServoDerivation servo;
   Inertial link;                // the link this joint moves, in this joint's frame
   std::vector<Visual> visuals;  // how that link looks, in this joint's frame; may be empty
 };
@@ -114,6 +125,17 @@ struct BodyShape {
                                   // length along its z, -)
 };
 
+// The physics step the derived servo gains are made for, s (the backends' default); a
+// backend with a longer step lowers them to its own (servo_gains in backend_support.hpp).
+inline constexpr double kServoReferenceStep = 0.001;
+// A derived servo's natural frequency times the step, at most, on the least inertia the joint
+// moves: a PD applied explicitly is stable below about 1 (semi-implicit Euler at critical
+// damping); 0.2 leaves the margin of its inertia being smaller than the model says.
+inline constexpr double kServoStepBandwidth = 0.2;
+// A derived servo's damping times the step over that inertia, at most (explicit damping is
+// stable below 2).
+inline constexpr double kServoStepDamping = 0.5;
+
 struct BodyModel {
   Inertial inertial;              // in the body frame
   std::vector<BodyShape> shapes;  // collision; may be empty
@@ -124,10 +146,7 @@ class RobotModel {
  public:
   // Checks the chains (2..kMaxLegJoints joints, unit axes, stance within limits), sets each
   // leg's first_joint, detects the chapter's topology and derives the servo gains a joint
-  // lacks: kp puts the actuator's peak torque at 0.1 rad of error (a servo's saturation
-  // band, which is what the hand-tuned 40 N m/rad of the reference hexapod is), and kd
-  // damps the joint's reflected inertia (M_jj in the stance, plus armature) at a damping
-  // ratio of 0.5. Throws std::invalid_argument.
+  // lacks (derive_servo_gains). Throws std::invalid_argument.
   RobotModel(std::string name, BodyModel body, std::vector<LegModel> legs, std::string source_file);
 
   const std::string& name() const { return name_; }
@@ -147,6 +166,11 @@ class RobotModel {
   // Warnings the loader had (a foot without a sphere, a repaired inertia, ...).
   const std::vector<std::string>& warnings() const { return warnings_; }
   void add_warning(std::string warning) { warnings_.push_back(std::move(warning)); }
+  // The largest half stride every leg can make about its derived stance foot within its
+  // joint limits (m; the URDF importer's stance search), or 0 when the stance was given. A
+  // gait's stride and step height default to it (docs/robots.md, "Stance and stride").
+  double step_room() const { return step_room_; }
+  void set_step_room(double metres) { step_room_ = metres; }
 
  private:
   std::string name_;
@@ -158,6 +182,7 @@ class RobotModel {
   double total_mass_ = 0;
   std::string source_file_;
   std::vector<std::string> warnings_;
+  double step_room_ = 0;
 };
 
 // Whether a leg is the chapter's chain; its link lengths if so.
