@@ -153,6 +153,20 @@ if(NOT GAITLAB_SANITIZE AND GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET)
     ENVIRONMENT "GAITLAB_CLI=$<TARGET_FILE:gaitlab>;GAITLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
 
+# The robot zoo (tools/make_zoo_robots.py): 20 legged robots gaitlab has never seen, from
+# the URDF alone, each stands 3 s on flat and on rough ground in ODE and MuJoCo with its
+# derived stance and servo gains (tools/zoo_walk.py --stand). Walking them is the zoo bench
+# (docs/robots.md). Not under the sanitizers: it checks the derivation, not memory.
+if(NOT GAITLAB_SANITIZE AND GAITLAB_WITH_ODE AND GAITLAB_WITH_MUJOCO)
+  if(NOT DEFINED GAITLAB_PYTHON)
+    set(GAITLAB_PYTHON /usr/bin/python3)
+  endif()
+  add_test(NAME robot_zoo_stands
+    COMMAND ${GAITLAB_PYTHON} ${PROJECT_SOURCE_DIR}/tools/zoo_walk.py --stand --count 20
+            --require-all --gaitlab $<TARGET_FILE:gaitlab>)
+  set_tests_properties(robot_zoo_stands PROPERTIES LABELS no_asan TIMEOUT 600 COST 300)
+endif()
+
 # The walking outcomes on full-length runs: not under the sanitizers (a minute of simulated
 # walking per case is ten there), so not built there either;
 # tests/core/walking_smoke_test.cpp walks a short way in every build.
