@@ -12,8 +12,8 @@ Prints a line per run (robot, engine, terrain, how it ended (summary.json's run.
 simulated time, the distance travelled and the largest lateral deviation) and the share that
 walked: ended as `arrived`. With
 --require-all it exits 1 when any run did not (tools/test runs it so, on 20 robots); without,
-it is the zoo bench (`tools/zoo_walk.py --count 100`). Gaits: trot on four legs, ripple on
-six, wave on eight, each on its defaults.
+it is the zoo bench (`tools/zoo_walk.py --count 100`). Gaits: trot on four legs (or
+--quadruped-gait), ripple on six, wave on eight, each on its defaults.
 """
 import argparse
 import json
@@ -90,11 +90,14 @@ def main():
     parser.add_argument("--duration", type=float)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--require-all", action="store_true")
+    parser.add_argument("--quadruped-gait", default="gait.trot",
+                        help="the gait of the four-legged robots (gait.trot, or gait.wave: the crawl)")
     parser.add_argument("--stand", action="store_true",
                         help="no gait: each robot stands for --duration (default 3 s) and must "
                              "end as completed (not fallen, sunk or diverged)")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
+    GAITS[4] = args.quadruped_gait
     if args.duration is None:
         args.duration = 3.0 if args.stand else 40.0
     with tempfile.TemporaryDirectory(prefix="gaitlab_zoo_") as temp:

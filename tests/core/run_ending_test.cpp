@@ -19,6 +19,7 @@
 #include "gaitlab/pipeline/fall.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plugin/loader.hpp"
+#include "summary_checks.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -39,18 +40,8 @@ std::size_t rows_of(const fs::path& csv) {
   return lines - 1;  // the header
 }
 
-// What every summary must say consistently: arrived and completed only where the status
-// says so, never with a fall; the status time within the simulated time.
 void expect_consistent(const nlohmann::json& s) {
-  const auto& run = s["run"];
-  const std::string status = run["status"];
-  EXPECT_EQ(run["completed"].get<bool>(), status == "completed" || status == "arrived") << run;
-  EXPECT_EQ(run["arrived"].get<bool>(), status == "arrived") << run;
-  if (run["fell"].get<bool>()) {
-    EXPECT_EQ(status, "fell") << run;
-  }
-  EXPECT_LE(run["status_time"].get<double>(), run["sim_time"].get<double>() + 1e-12) << run;
-  EXPECT_FALSE(run["status_detail"].get<std::string>().empty()) << run;
+  test::expect_consistent_ending(s);
 }
 
 // SIGINT, SIGTERM and SIGHUP stop the run at its next step: the time series, events and

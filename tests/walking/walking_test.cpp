@@ -21,6 +21,7 @@
 #include <sstream>
 #include <string>
 
+#include "../core/summary_checks.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plugin/loader.hpp"
@@ -60,7 +61,9 @@ nlohmann::json walk(const std::string& config, const std::vector<std::string>& s
       (*last_row)[name] = std::stod(value);
   }
   fs::remove_all(out);
-  return nlohmann::json::parse(text.str());
+  const nlohmann::json summary = nlohmann::json::parse(text.str());
+  test::expect_consistent_ending(summary);  // every walk's summary, whatever the test asks
+  return summary;
 }
 
 struct FlatCase {
