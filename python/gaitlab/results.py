@@ -7,6 +7,7 @@ run: the grid's values, the status and every summary number), study.json and run
 
 from __future__ import annotations
 
+import io
 import json
 import os
 from functools import cached_property
@@ -30,7 +31,12 @@ def _split_unit(header: str) -> tuple[str, str]:
 def _read_channels(path: Path) -> tuple[pd.DataFrame, Dict[str, str]]:
     # float_precision="round_trip": the numbers exactly as written (gaitlab writes the
     # shortest text that reads back to the same double), not pandas' faster approximation.
-    frame = pd.read_csv(path, float_precision="round_trip")
+    source = path
+    if path.name.endswith(".partial.csv"):
+        # A killed run's rows: whole lines only (the last may have been cut by the kill).
+        text = path.read_text()
+        source = io.StringIO(text[: text.rfind("\n") + 1])
+    frame = pd.read_csv(source, float_precision="round_trip")
     units: Dict[str, str] = {}
     names = []
     for header in frame.columns:
@@ -46,15 +52,25 @@ class Run:
 
     def __init__(self, folder: os.PathLike | str):
         self.folder = Path(folder).resolve()
-        if not (self.folder / "summary.json").is_file():
+        # A run killed outright (SIGKILL) wrote no summary, only the rows it had flushed.
+        self.killed = (not (self.folder / "summary.json").is_file()
+                       and (self.folder / "timeseries.partial.csv").is_file())
+        if not (self.folder / "summary.json").is_file() and not self.killed:
             raise FileNotFoundError(
-                f"{self.folder}: not a finished run folder (no summary.json); a run that was "
-                "stopped early keeps only its complete files"
+                f"{self.folder}: not a run folder (no summary.json, no timeseries.partial.csv)"
             )
 
     @cached_property
     def summary(self) -> dict:
-        """summary.json: the run's outcome and each analyser's section."""
+        """summary.json: the run's outcome and each analyser's section. A killed run's is
+        only its ending: interrupted, at the last row it flushed."""
+        if self.killed:
+            rows = self.timeseries
+            reached = float(rows.index[-1]) if len(rows) else 0.0
+            return {"run": {"status": "interrupted", "status_time": reached, "sim_time": reached,
+                            "completed": False, "arrived": False, "fell": False,
+                            "status_detail": "killed before it wrote its summary; the rows it "
+                                             "had flushed are in timeseries.partial.csv"}}
         return json.loads((self.folder / "summary.json").read_text())
 
     @property
@@ -72,7 +88,8 @@ class Run:
     def timeseries(self) -> pd.DataFrame:
         """Every recorded channel, indexed by time (s); names without their units, which are
         in ``.units`` and in the frame's ``attrs["units"]``."""
-        frame, units = _read_channels(self.folder / "timeseries.csv")
+        name = "timeseries.partial.csv" if self.killed else "timeseries.csv"
+        frame, units = _read_channels(self.folder / name)
         frame = frame.set_index("time")
         frame.attrs["units"] = {k: v for k, v in units.items() if k != "time"}
         return frame
@@ -84,7 +101,10 @@ class Run:
 
     @cached_property
     def events(self) -> pd.DataFrame:
-        """events.csv: time (s), type (slip, unreachable, fall, ...), subject, detail."""
+        """events.csv: time (s), type (slip, unreachable, fall, ...), subject, detail (none for a
+        killed run: events are written at the end)."""
+        if self.killed and not (self.folder / "events.csv").is_file():
+            return pd.DataFrame(columns=["time", "type", "subject", "detail"])
         frame, units = _read_channels(self.folder / "events.csv")
         frame.attrs["units"] = units
         return frame

@@ -48,6 +48,18 @@ inline ::testing::AssertionResult complete(const fs::path& path) {
       if (name == "timeseries.csv" && std::count(line.begin(), line.end(), ',') != commas)
         return ::testing::AssertionFailure() << path << ":" << n << " is a short row";
     }
+  } else if (name == "timeseries.partial.csv") {
+    // What a run killed outright leaves: its header and the rows written, each whole but
+    // perhaps the last (which the readers leave out).
+    std::stringstream lines(text);
+    std::string line;
+    if (!std::getline(lines, line) || lines.eof())
+      return ::testing::AssertionFailure() << path << " has no whole header";
+    const auto commas = std::count(line.begin(), line.end(), ',');
+    for (int n = 2; std::getline(lines, line); ++n) {
+      if (!lines.eof() && std::count(line.begin(), line.end(), ',') != commas)
+        return ::testing::AssertionFailure() << path << ":" << n << " is a short row";
+    }
   } else if (name == "run.log" || name == "run.status" || name == "study.md" ||
              name == "study.csv" || name == "runs.tsv") {
     if (text.empty()) return ::testing::AssertionFailure() << path << " is empty";

@@ -171,7 +171,10 @@ TEST(RunOutputs, TheTimeSeriesStreamsItsRowsAndAppendsColumnsAtTheEnd) {
   EXPECT_EQ(series.rows(), static_cast<std::size_t>(kRows));
   EXPECT_EQ(series.column(static_cast<std::size_t>(a)).size(), static_cast<std::size_t>(kRows));
   EXPECT_THROW(series.column(static_cast<std::size_t>(b)), std::logic_error);  // not kept
-  EXPECT_TRUE(fs::is_empty(folder)) << "rows are on disk but nothing is named yet";
+  // While recording, the rows are in timeseries.partial.csv, under the declared columns.
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
+  EXPECT_EQ(test::read_file(folder / "timeseries.partial.csv").substr(0, 30),
+            std::string("time[s],a[N],b, with a comma[m]\n").substr(0, 30));
   series.release(static_cast<std::size_t>(a));
   series.write_csv({extra});
   std::ifstream in(csv);
@@ -179,6 +182,7 @@ TEST(RunOutputs, TheTimeSeriesStreamsItsRowsAndAppendsColumnsAtTheEnd) {
   const std::string header = "time[s],a[N],b, with a comma[m],minus_a[N]\n";
   ASSERT_EQ(text.substr(0, header.size()), header);
   EXPECT_TRUE(text.substr(header.size()) == expected_rows) << "the rows differ";
+  // The partial file is gone: the folder holds the CSV alone.
   EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
 }
 
@@ -192,16 +196,19 @@ TEST(RunOutputs, WithoutAppendedColumnsTheRowsGoStraightToTheCsv) {
     series.commit_row();
     expected += format_number(r / 7.0) + "\n";
   }
-  EXPECT_TRUE(fs::is_empty(folder));
+  EXPECT_FALSE(fs::exists(folder / "timeseries.csv"));
+  EXPECT_TRUE(fs::exists(folder / "timeseries.partial.csv"));
   EXPECT_THROW(series.write_csv({std::vector<double>(200000)}), std::invalid_argument);
   series.write_csv({});
   std::ifstream in(folder / "timeseries.csv");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_TRUE(text == expected);
+  EXPECT_FALSE(fs::exists(folder / "timeseries.partial.csv")) << "renamed to the CSV";
 }
 
 // A write that fails on the writer's thread (here the file-size limit, as a full disk would)
-// comes back to the step loop as an error naming the file, and nothing is named.
+// comes back to the step loop as an error naming the file; no CSV is named, and what was
+// written stays in the partial file.
 TEST(RunOutputs, AFailedWriteOfTheTimeSeriesIsAnErrorNamingTheFile) {
   const fs::path folder = test::fresh_temp_folder("outputs_full");
   const fs::path csv = folder / "timeseries.csv";
@@ -227,8 +234,11 @@ TEST(RunOutputs, AFailedWriteOfTheTimeSeriesIsAnErrorNamingTheFile) {
   }
   setrlimit(RLIMIT_FSIZE, &saved);
   std::signal(SIGXFSZ, old_handler);
-  EXPECT_NE(error.find(csv.string() + ": write failed"), std::string::npos) << error;
-  EXPECT_TRUE(fs::is_empty(folder));
+  EXPECT_NE(error.find((folder / "timeseries.partial.csv").string() + ": write failed"),
+            std::string::npos)
+      << error;
+  EXPECT_FALSE(fs::exists(csv));
+  EXPECT_TRUE(fs::exists(folder / "timeseries.partial.csv"));
 }
 
 // A profiled run times every stage of its loop once per step (the planner, the controller

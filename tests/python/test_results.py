@@ -67,3 +67,31 @@ def test_a_study_is_one_row_per_run_with_the_grid_and_every_summary_number(study
     assert run.config["gait"]["type"] == study.loc[name, "gait.type"]
     assert len(list(study.gaitlab.runs())) == 8
     assert not any(math.isnan(v) for v in study["analyser.trajectory.mean_speed"])
+
+
+def test_a_run_killed_outright_reads_as_interrupted_with_the_rows_it_flushed(tmp_path):
+    # SIGKILL mid-run: nothing can be written then, but the rows flushed survive whole under
+    # timeseries.partial.csv, and load_run reads the folder as an interrupted run.
+    import signal
+    import subprocess
+    import time
+
+    import gaitlab
+    from conftest import CLI, SOURCE
+    out = tmp_path / "killed"
+    proc = subprocess.Popen([CLI, "run", str(SOURCE / "configs/default.yaml"), "--set",
+                             "task.duration=600", "--set", "gait.type=gait.wave", "--set",
+                             "task.waypoints=[[0, 0], [4, 0]]", "--out", str(out),
+                             "--no-plots", "--no-replay"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    partial = out / "timeseries.partial.csv"
+    deadline = time.time() + 120
+    while (not partial.exists() or partial.stat().st_size < 200_000) and time.time() < deadline:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not (out / "summary.json").exists()
+    run = gaitlab.load_run(out)
+    assert run.status == "interrupted"
+    assert len(run.timeseries) > 10
+    assert run.summary["run"]["sim_time"] == run.timeseries.index[-1] > 0

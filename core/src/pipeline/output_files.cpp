@@ -203,15 +203,6 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 
 namespace {
 
-// The scratch file that holds a CSV's rows until its appended columns are known: unnamed,
-// read back once (a fallback name is removed at once, nothing to rename it to).
-int open_scratch(const std::string& csv_path) {
-  std::string fallback;
-  const int fd = open_unnamed(csv_path, O_RDWR, 0600, ".rows", fallback);
-  if (!fallback.empty()) ::unlink(fallback.c_str());
-  return fd;
-}
-
 constexpr std::size_t kFlushBytes = std::size_t{1} << 20;
 // Rows in batches of about 64 KiB; at most 32 MiB of them waiting, so a slow disk holds the
 // step loop back rather than filling memory.
@@ -361,6 +352,15 @@ void TimeSeries::announce_appended(std::vector<std::string> names, std::vector<s
   appended_units_ = std::move(units);
 }
 
+std::string TimeSeries::declared_header() const {
+  std::string out;
+  for (std::size_t c = 0; c < names_.size(); ++c) {
+    if (c > 0) out += ',';
+    out += names_[c] + '[' + units_[c] + ']';
+  }
+  return out + '\n';
+}
+
 std::string TimeSeries::header() const {
   std::string out;
   const std::size_t own = names_.size();
@@ -374,19 +374,24 @@ std::string TimeSeries::header() const {
   return out + '\n';
 }
 
+std::string partial_csv_path(const std::string& csv_path) {
+  const std::string suffix = ".csv";
+  const bool csv = csv_path.size() >= suffix.size() &&
+                   csv_path.compare(csv_path.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return (csv ? csv_path.substr(0, csv_path.size() - suffix.size()) : csv_path) + ".partial.csv";
+}
+
 void TimeSeries::start_writer() {
-  if (appended_names_.empty()) {
-    file_ = std::make_unique<UnnamedFile>(csv_path_);
-    file_->write(header());
-  } else {
-    scratch_fd_ = open_scratch(csv_path_);
-  }
+  // The rows go to NAME.partial.csv as they are recorded, under the declared columns'
+  // header: a run killed outright (SIGKILL) leaves what was written, in whole rows but
+  // perhaps the last, under a name that says it is not the whole run.
+  partial_path_ = partial_csv_path(csv_path_);
+  scratch_fd_ = ::open(partial_path_.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (scratch_fd_ < 0) throw file_error(partial_path_, "cannot be created");
+  header_bytes_ = declared_header().size();
+  write_all(scratch_fd_, declared_header(), partial_path_);
   writer_ = std::make_unique<RowWriter>(names_.size(), [this](std::string_view text) {
-    if (file_) {
-      file_->write(text);
-    } else {
-      write_all(scratch_fd_, text, csv_path_);
-    }
+    write_all(scratch_fd_, text, partial_path_);
   });
   batch_.reserve(std::max(kBatchBytes / sizeof(double), names_.size()));
 }
@@ -434,12 +439,14 @@ void TimeSeries::write_csv(const std::vector<std::vector<double>>& appended) {
   batch_ = {};
   writer_->finish();
   writer_.reset();
-  if (file_) {
-    file_->publish();
-    file_.reset();
+  if (appended_names_.empty()) {
+    // The partial file is the whole CSV now: on disk, then named.
+    if (::fsync(scratch_fd_) != 0) throw file_error(partial_path_, "cannot be written to disk");
+    if (::rename(partial_path_.c_str(), csv_path_.c_str()) != 0)
+      throw file_error(csv_path_, "cannot be named");
     return;
   }
-  // The rows back from the scratch file, each line with its appended cells.
+  // The rows back from the partial file, each line with its appended cells.
   UnnamedFile file(csv_path_);
   std::string out = header();
   std::vector<char> chunk(kFlushBytes);
@@ -456,6 +463,7 @@ void TimeSeries::write_csv(const std::vector<std::vector<double>>& appended) {
     out += '\n';
     ++row;
   };
+  offset = static_cast<off_t>(header_bytes_);  // past the declared columns' header
   while (true) {
     const ssize_t n = ::pread(scratch_fd_, chunk.data(), chunk.size(), offset);
     if (n < 0) {
@@ -491,6 +499,7 @@ void TimeSeries::write_csv(const std::vector<std::vector<double>>& appended) {
   }
   file.write(out);
   file.publish();
+  ::unlink(partial_path_.c_str());
 }
 
 std::string csv_cell(const std::string& s) {

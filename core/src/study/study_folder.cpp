@@ -197,9 +197,12 @@ StudyOutcome outcome_of(const StudyRun& run, const std::string& run_folder) {
   const fs::path summary = folder / "summary.json";
   if (!fs::is_regular_file(summary, ec)) {
     if (outcome.status == "completed") outcome.status = "no summary";
-    // Started (it wrote its resolved config), then killed or cancelled with its process.
+    // Started (it wrote its resolved config), then killed or cancelled with its process;
+    // killed while stepping, it left the rows it had flushed (timeseries.partial.csv).
     if (!has_status && fs::is_directory(folder, ec) && !fs::is_empty(folder, ec)) {
-      outcome.status = "did not finish";
+      outcome.status = fs::is_regular_file(folder / "timeseries.partial.csv", ec)
+                           ? "interrupted (killed)"
+                           : "did not finish";
     }
     return outcome;
   }

@@ -94,6 +94,8 @@ class TimeSeries {
   // Frees a kept channel's values (once its filtered copy is made).
   void release(std::size_t channel);
 
+  // Rows are written as they come to NAME.partial.csv (partial_csv_path), which this renames
+  // to NAME.csv when no column is appended, or reads back and removes when one is.
   // Completes and names the CSV: a header of "name[unit]" cells, then one line per row,
   // numbers round-trip exact, each line followed by the announced columns' values
   // (`appended`: one column per announced name, one value per row). Throws
@@ -113,11 +115,17 @@ class TimeSeries {
   std::vector<int> kept_index_;  // per channel: its index in kept_, or -1
   std::vector<std::vector<double>> kept_;
   std::size_t rows_ = 0;
-  std::vector<double> batch_;          // rows not yet handed to the writer
-  std::unique_ptr<RowWriter> writer_;  // from the first row to write_csv()
-  std::unique_ptr<UnnamedFile> file_;  // the CSV, when no column is appended
-  int scratch_fd_ = -1;                // the rows, when columns are appended
+  std::vector<double> batch_;           // rows not yet handed to the writer
+  std::string declared_header() const;  // header(), without the appended columns
+  std::unique_ptr<RowWriter> writer_;   // from the first row to write_csv()
+  std::string partial_path_;            // NAME.partial.csv: the rows as they are recorded
+  std::size_t header_bytes_ = 0;        // its header's
+  int scratch_fd_ = -1;                 // open on it
 };
+
+// The file a time series' rows are written to while it is recorded (NAME.partial.csv for
+// NAME.csv); a run killed outright leaves it.
+std::string partial_csv_path(const std::string& csv_path);
 
 // A CSV cell: quoted (quotes doubled) when it holds a comma, a quote or a newline.
 std::string csv_cell(const std::string& s);
