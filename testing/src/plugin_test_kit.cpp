@@ -109,7 +109,10 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
                             const std::vector<std::vector<LegPhase>>& phases,
                             std::optional<std::size_t> arrived_from) {
   RecordingSink sink;
-  analyser.prepare({robot, waypoints, terrain}, sink);
+  // The context lives until after finish(), as in a run (analyser.hpp): an analyser may keep
+  // a pointer to it and read it in observe() and finish().
+  const AnalysisContext context{robot, waypoints, terrain};
+  analyser.prepare(context, sink);
   AnalyserOutput out;
   const JointTargets desired{Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count())),
                              Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.joint_count())),
@@ -164,9 +167,14 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
       const LegPhase& p = now[i];
       const std::string where =
           "leg " + robot.leg(i).name + " at t = " + std::to_string(t) + " s: ";
-      if (!(p.cycle >= 0 && p.cycle < 1) || !(p.progress >= 0 && p.progress < 1)) {
-        return ::testing::AssertionFailure() << where << "cycle " << p.cycle << " or progress "
-                                             << p.progress << " is outside [0, 1)";
+      const bool cycle_outside = !(p.cycle >= 0 && p.cycle < 1);
+      if (cycle_outside || !(p.progress >= 0 && p.progress < 1)) {
+        std::ostringstream value;
+        value.precision(17);
+        value << (cycle_outside ? p.cycle : p.progress);
+        return ::testing::AssertionFailure()
+               << where << (cycle_outside ? "the cycle phase " : "the progress ") << value.str()
+               << " is outside [0, 1): a phase wraps to 0 where it reaches 1";
       }
       // Exactly at a switch a rounding may put the leg on either side: only judge away from it.
       const double to_switch =

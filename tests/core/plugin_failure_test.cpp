@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "file_checks.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "test_util.hpp"
@@ -74,6 +75,10 @@ INSTANTIATE_TEST_SUITE_P(
     EachKind, PluginFailure,
     ::testing::Values(
         FailureCase{"gait", kGait, "gait.throwing", "gait", "thrown at call 100", 100},
+        // The gait's contract held at run time: a phase outside [0, 1), named with its value.
+        FailureCase{"gait_bad_phase", "gait: {type: gait.throwing, params: {fault: bad_phase}}\n",
+                    "gait.throwing", "gait",
+                    "leg L1's cycle phase is 1 at t = 1 s: a phase lies in [0, 1)", 100},
         FailureCase{"controller",
                     "gait: {type: gait.wave}\ncontroller: {type: controller.throwing}\n",
                     "controller.throwing", "controller", "thrown at call 100", 100},
@@ -88,6 +93,35 @@ INSTANTIATE_TEST_SUITE_P(
         FailureCase{"physics", "physics: {type: physics.throwing}\n", "physics.throwing", "physics",
                     "thrown at call 100", 10}),
     [](const auto& info) { return info.param.name; });
+
+// A gait that crashes the process (a null pointer on a robot it did not expect): the crash
+// report names the signal and the gait on stderr, and the rows flushed before it survive in
+// timeseries.partial.csv.
+TEST(PluginCrash, IsReportedWithTheRunningStageAndTheRowsSurvive) {
+  GAITLAB_SKIP_UNDER_SANITIZERS("the sanitizer's own report takes the crash");
+  const fs::path folder = test::fresh_temp_folder("failure_crash");
+  const fs::path config = folder / "walk.yaml";
+  std::ofstream(config) << "robot: " << test::source_path("configs/robots/quadruped.urdf") << "\n"
+                        << "plugin_paths: [" << GAITLAB_FIXTURE_DIR << "/throwing]\n"
+                        << "gait: {type: gait.throwing, params: {fault: crash_unless_six, "
+                           "at_call: 2900}}\n"
+                        << "task: {duration: 30, control_rate: 100}\noutput: {record_rate: 100}\n";
+  std::string out;
+  EXPECT_EQ(test::run_cli("run " + config.string() + " --out " + (folder / "run").string() +
+                              " --no-plots --no-replay",
+                          &out),
+            128 + SIGSEGV)
+      << out;  // ended by the signal (as the shell reports it)
+  EXPECT_NE(out.find("gaitlab: the process crashed (SIGSEGV) while running gait.throwing"),
+            std::string::npos)
+      << out;
+  const std::string partial = test::read_file(folder / "run" / "timeseries.partial.csv");
+  // Of the 2900 rows recorded, those the writer's thread had reached (it runs behind a fast
+  // kinematic loop), each whole.
+  EXPECT_GE(std::count(partial.begin(), partial.end(), '\n'), 2) << "the header and a row";
+  test::expect_only_complete_files(folder / "run");
+  EXPECT_FALSE(fs::exists(folder / "run" / "summary.json"));
+}
 
 // A divergence the engine finds in its step (gaitlab::DivergenceError) ends the run as a
 // divergence, not as a plugin failure: the error names the step it failed to reach.

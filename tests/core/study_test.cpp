@@ -126,7 +126,8 @@ TEST(StudyTable, MeanAndSpreadOverTheRepeatedAxis) {
   const std::string csv = study_csv(study, outcomes);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "run,gait.type,task.seed,status,analyser.trajectory.mean_speed,run.fell");
-  EXPECT_NE(csv.find("\n2_gait.wave_2,gait.wave,2,completed,3.0,0.0\n"), std::string::npos) << csv;
+  // Whole numbers and flags as integers (3 m/s here, fell 0), not 3.0 and 0.0.
+  EXPECT_NE(csv.find("\n2_gait.wave_2,gait.wave,2,completed,3,0\n"), std::string::npos) << csv;
   const std::string md = study_markdown(study, outcomes, "gaitlab study x");
   // Speeds 1 and 3: mean 2, sample standard deviation sqrt(2).
   EXPECT_NE(md.find("| gait.wave | 2 | 2 ± 1.414 | 0 ± 0 |"), std::string::npos) << md;

@@ -29,6 +29,8 @@ TEST(TestKit, RunsAnAnalyserOverHandMadeStates) {
   EXPECT_EQ(out.events[0].subject, "L3");
   EXPECT_DOUBLE_EQ(out.events[0].time, 0.1);
   EXPECT_EQ(std::get<std::int64_t>(out.summary.at("steps")), 3);
+  // Read through the context the analyser kept from prepare(): it outlives finish().
+  EXPECT_GT(std::get<double>(out.summary.at("terrain_width")), 0.0);
 }
 
 TEST(TestKit, RunsAControllerOnAGivenState) {

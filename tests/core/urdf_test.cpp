@@ -412,6 +412,24 @@ TEST(Urdf, ValidateRefusesAGaitThatCannotDriveTheRobot) {
       << out;
 }
 
+// robot info takes a pipeline config (its robot, with the config's overlay) or a URDF with
+// an inline overlay; the overlay's forward axis turns the body frame (the first leg's mount
+// at (x, y) in the root's frame is at (y, -x) when the robot walks along +y).
+TEST(Urdf, RobotInfoTakesAConfigOrAnInlineOverlay) {
+  std::string out;
+  ASSERT_EQ(
+      test::run_cli(
+          "robot info " + test::source_path("configs/examples/hexapod_sideways_ripple.yaml"), &out),
+      0)
+      << out;
+  EXPECT_NE(out.find("robot sample_hexapod_sideways"), std::string::npos) << out;
+  const std::string urdf = test::source_path("configs/robots/hexapod_sideways.urdf");
+  ASSERT_EQ(test::run_cli("robot info " + urdf + " --overlay '{forward: +y}'", &out), 0) << out;
+  EXPECT_NE(out.find("mount [0.0700, -0.1100, 0.0000]"), std::string::npos) << out;
+  EXPECT_EQ(test::run_cli("robot info " + urdf + " --overlay '{forward: +z}'", &out), 2) << out;
+  EXPECT_NE(out.find("forward: must be +x, -x, +y or -y"), std::string::npos) << out;
+}
+
 TEST(Urdf, RobotInfoPrintsLegsJointsStanceAndWarnings) {
   std::string out;
   ASSERT_EQ(

@@ -2,8 +2,7 @@
 # This is what the README's "Write your own plugin" section walks through.
 cmake_minimum_required(VERSION 3.25)
 project(tetrapod_gait LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# No C++ standard set here: gaitlab::core asks for the C++20 its headers need.
 
 find_package(gaitlab REQUIRED)
 

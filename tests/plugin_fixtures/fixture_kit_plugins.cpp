@@ -7,7 +7,8 @@
 namespace {
 
 // Records the largest foot normal force each step and raises an event when a foot leaves
-// the ground; summarises the number of steps seen.
+// the ground; summarises the number of steps seen and the terrain's width, read through the
+// context it keeps (which lives until after finish(), in a run and under the kit).
 class FixtureAnalyser : public gaitlab::Analyser {
  public:
   explicit FixtureAnalyser(const gaitlab::Params&) {}
@@ -18,6 +19,7 @@ class FixtureAnalyser : public gaitlab::Analyser {
   void prepare(const gaitlab::AnalysisContext& context, gaitlab::AnalysisSink& sink) override {
     const gaitlab::RobotModel& robot = context.robot;
     robot_ = &robot;
+    context_ = &context;
     channel_ = sink.declare_channel("max_normal_force", "N");
     was_in_contact_.assign(robot.leg_count(), true);
   }
@@ -33,13 +35,16 @@ class FixtureAnalyser : public gaitlab::Analyser {
     }
     sink.set(channel_, largest);
     ++steps_;
+    width_ = context_->terrain.extent_max().x() - context_->terrain.extent_min().x();
   }
   gaitlab::SummarySection finish(gaitlab::AnalysisSink& /*sink*/) override {
-    return {{"steps", steps_}};
+    return {{"steps", steps_}, {"terrain_width", width_}};
   }
 
  private:
   const gaitlab::RobotModel* robot_ = nullptr;
+  const gaitlab::AnalysisContext* context_ = nullptr;
+  double width_ = 0;
   int channel_ = 0;
   std::vector<bool> was_in_contact_;
   std::int64_t steps_ = 0;

@@ -56,22 +56,36 @@ class ThrowingPhysics : public gaitlab::PhysicsBackend {
 };
 
 // Every leg in stance: the robot stands.
+// With `fault: bad_phase` it returns a cycle phase of 1 at at_call instead of throwing; with
+// `fault: crash_unless_six` it dereferences a null pointer at at_call on a robot without six
+// legs (the undefined behaviour of a gait written for hexapods only).
 class ThrowingGait : public gaitlab::Gait {
  public:
-  explicit ThrowingGait(const gaitlab::Params& p) : at_(p.integer("at_call")) {}
-  void prepare(const gaitlab::RobotModel&) override {}
+  explicit ThrowingGait(const gaitlab::Params& p)
+      : at_(p.integer("at_call")), fault_(p.text("fault")) {}
+  void prepare(const gaitlab::RobotModel& robot) override { legs_ = robot.leg_count(); }
   double cycle_time() const override { return 1.0; }
   double duty_factor() const override { return 1.0; }
   gaitlab::StepShape step_shape() const override { return {0.02, 0.0}; }
   bool statically_stable() const override { return true; }
   void phases(double, gaitlab::OptionalRef<const gaitlab::RobotState>,
               std::span<gaitlab::LegPhase> out) override {
-    count_or_throw(calls_, at_);
     for (auto& p : out) p = {false, 0.5, 0.5};
+    if (fault_ == "throw") {
+      count_or_throw(calls_, at_);
+    } else if (calls_++ == at_) {
+      if (fault_ == "bad_phase") out[0].cycle = 1.0;
+      if (fault_ == "crash_unless_six" && legs_ != 6) {
+        volatile int* nowhere = nullptr;
+        *nowhere = 1;
+      }
+    }
   }
 
  private:
   std::int64_t at_;
+  std::string fault_;
+  std::size_t legs_ = 0;
   std::int64_t calls_ = 0;
 };
 
@@ -125,6 +139,10 @@ constexpr gaitlab::ParamSpec kParams[] = {
 #if FIXTURE_KIND == 1
     gaitlab::bool_param("diverge", "false",
                         "throw DivergenceError from step() at_call instead of failing in read()"),
+#endif
+#if FIXTURE_KIND == 3
+    gaitlab::choice_param("fault", "throw", "throw|bad_phase|crash_unless_six",
+                          "what goes wrong at at_call"),
 #endif
 #if FIXTURE_KIND == 5
     gaitlab::bool_param("nan", "false", "record a NaN instead of throwing"),

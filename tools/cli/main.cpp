@@ -11,6 +11,7 @@
 
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/pipeline/crash_report.hpp"
 #include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plugin/loader.hpp"
@@ -273,7 +274,16 @@ int main(int argc, char** argv) {
   std::string robot_file, export_format = "urdf", export_out;
   auto* robot_info = robot->add_subcommand(
       "info", "legs, joints (axes, limits, gains), masses, foot radii, stance, warnings");
-  robot_info->add_option("FILE", robot_file, "a robot file (.yaml or .urdf)")->required();
+  std::string robot_overlay;
+  std::vector<std::string> robot_sets;
+  robot_info
+      ->add_option("FILE", robot_file,
+                   "a robot file (.yaml or .urdf), or a pipeline config (its robot)")
+      ->required();
+  robot_info->add_option("--overlay", robot_overlay,
+                         "for a URDF: overlay keys as YAML, e.g. '{forward: +y}' (instead of the "
+                         "overlay file beside it)");
+  robot_info->add_option("--set", robot_sets, "for a config: override key.path=value (repeatable)");
   auto* robot_export = robot->add_subcommand(
       "export",
       "write the robot as URDF (with the overlay for what URDF cannot hold) or as the MJCF "
@@ -307,7 +317,21 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (robot_info->parsed()) {
-      std::cout << gaitlab::cli::robot_info(gaitlab::load_robot_file(robot_file));
+      // A pipeline config names its robot (with its overlay) under `robot:`.
+      const bool is_yaml =
+          robot_file.size() > 5 && (robot_file.ends_with(".yaml") || robot_file.ends_with(".yml"));
+      if (is_yaml && gaitlab::load_yaml_file(robot_file)["robot"].IsDefined()) {
+        const auto config = gaitlab::load_pipeline_config(robot_file, parse_overrides(robot_sets),
+                                                          gaitlab::default_plugin_folders());
+        std::cout << gaitlab::cli::robot_info(*config.robot_model);
+      } else if (!robot_overlay.empty()) {
+        const auto overlay =
+            std::make_shared<const YAML::Node>(gaitlab::load_yaml_text(robot_overlay, "--overlay"));
+        std::cout << gaitlab::cli::robot_info(
+            gaitlab::load_robot({robot_file, overlay, "--overlay"}));
+      } else {
+        std::cout << gaitlab::cli::robot_info(gaitlab::load_robot_file(robot_file));
+      }
       return 0;
     }
     if (robot_export->parsed()) {
@@ -367,6 +391,7 @@ int main(int argc, char** argv) {
     // SIGINT, SIGTERM, SIGHUP stop the run at its next step, its record written; a second
     // one skips the plots and the replay page; a third ends the process at once.
     const gaitlab::StopOnSignals stop_on_signals;
+    gaitlab::install_crash_report();
     const auto result =
         gaitlab::run_pipeline(config, {out_dir, progress_line(), profile_run ? &profile : nullptr});
     clear_progress_line();

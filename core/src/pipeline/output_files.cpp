@@ -283,6 +283,12 @@ class TimeSeries::RowWriter {
             used = 0;
           }
         }
+        // Each batch to the file once formatted: a run killed outright keeps every batch
+        // the writer had (timeseries.partial.csv), not only whole megabytes of them.
+        if (used > 0) {
+          sink_(std::string_view(text.data(), used));
+          used = 0;
+        }
       } catch (...) {
         fail();
       }

@@ -9,6 +9,7 @@
 
 #include "gaitlab/config/format.hpp"
 #include "gaitlab/pipeline/channel_filters.hpp"
+#include "gaitlab/pipeline/crash_report.hpp"
 #include "gaitlab/pipeline/divergence.hpp"
 #include "gaitlab/pipeline/fall.hpp"
 #include "gaitlab/pipeline/interrupt.hpp"
@@ -26,13 +27,18 @@ struct StageError {
   std::string message;
 };
 
+// Runs a plugin's call: its exception becomes the stage's error, and while it runs the
+// crash report (crash_report.hpp) can name it.
 template <class Call>
 void guarded(const StageConfig* stage, Call&& call) {
+  set_running_stage(stage != nullptr ? stage->type.c_str() : nullptr);
   try {
     call();
   } catch (const std::exception& e) {
+    set_running_stage(nullptr);
     throw StageError{stage, e.what()};
   }
+  set_running_stage(nullptr);
 }
 
 // Collects the analysers' channels into the time series and their events into one list,
@@ -100,6 +106,24 @@ void raise_unreachable(const RobotModel& robot, const MotionPlan& plan, double t
     }
     unreachable[leg] = !ik.ok();
   }
+}
+
+// A controller's command must be numbers: a NaN torque or target would reach the engine.
+void check_command(const RobotModel& robot, const JointCommand& command) {
+  const auto check = [&](const Eigen::VectorXd& values, const char* what) {
+    for (Eigen::Index j = 0; j < values.size(); ++j) {
+      if (!std::isfinite(values[j])) {
+        const std::string joint = static_cast<std::size_t>(j) < robot.joint_count()
+                                      ? robot.joint(static_cast<std::size_t>(j)).name
+                                      : std::to_string(j);
+        throw std::runtime_error(std::string("commanded ") + what + " " + format_number(values[j]) +
+                                 " for joint " + joint);
+      }
+    }
+  };
+  check(command.torque, "torque");
+  check(command.target_position, "target angle");
+  check(command.target_velocity, "target rate");
 }
 
 // Records the run's first plugin failure; `during` says when ("at step 12 (t = 0.012 s)",
@@ -275,6 +299,8 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
       const bool control = step % clock.control_every == 0;
       if (control) {
         const auto timing = stage_clock.time(timed.planner);
+        // The planner calls the gait: a crash in there is most likely the gait's.
+        set_running_stage(config.gait ? config.gait->type.c_str() : "the planner");
         try {
           run.planner->plan(t, step == 0 ? 0.0 : t - last_plan_time,
                             stepper->sensed() ? &state : nullptr, plan);
@@ -283,6 +309,7 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
         } catch (const std::exception& e) {
           throw StageError{nullptr, e.what()};
         }
+        set_running_stage(nullptr);
         last_plan_time = t;
         raise_unreachable(robot, plan, t, leg_unreachable, sink);
       }
@@ -291,8 +318,10 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
         {
           const auto timing = stage_clock.time(timed.controller);
           if (run.controller) {
-            guarded(&*config.controller,
-                    [&] { run.controller->compute(state, plan.targets, command); });
+            guarded(&*config.controller, [&] {
+              run.controller->compute(state, plan.targets, command);
+              check_command(robot, command);
+            });
           } else {
             command.mode = JointCommand::Mode::PositionServo;
             command.target_position = plan.targets.q;
@@ -347,6 +376,7 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
       }
     }
   } catch (const StageError& e) {
+    set_running_stage(nullptr);
     const std::size_t at = std::min(step, clock.steps);
     const double time = clock.time(at);
     record_failure(record, e.stage, at, time,

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -323,6 +324,21 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
                     out.phases);
     } catch (const std::exception& e) {
       throw GaitError(e.what());
+    }
+    // The gait's contract, held at run time too: a phase outside [0, 1) (or not a number)
+    // would put a foot anywhere along its path; the run ends as the gait's failure, named.
+    for (std::size_t i = 0; i < out.phases.size(); ++i) {
+      const LegPhase& p = out.phases[i];
+      const auto outside = [](double v) { return !(v >= 0 && v < 1); };
+      if (outside(p.cycle) || outside(p.progress)) {
+        const bool cycle = outside(p.cycle);
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      "leg %s's %s phase is %.17g at t = %g s: a phase lies in [0, 1)",
+                      robot_.leg(i).name.c_str(), cycle ? "cycle" : "progress",
+                      cycle ? p.cycle : p.progress, t);
+        throw GaitError(text);
+      }
     }
   } else {
     std::fill(out.phases.begin(), out.phases.end(), LegPhase{false, 0.5, 0.5});

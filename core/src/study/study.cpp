@@ -355,7 +355,12 @@ std::string study_csv(const StudyConfig& study, const std::vector<StudyOutcome>&
     for (const std::string& k : keys) {
       const double* v = find_value(o, k);
       out += ",";
-      if (v) out += format_number(*v);
+      // Counts, flags and whole numbers as integers (8, not 8.0): the same value read back.
+      if (v && std::floor(*v) == *v && std::abs(*v) < 9.0e15) {
+        out += std::to_string(static_cast<long long>(*v));
+      } else if (v) {
+        out += format_number(*v);
+      }
     }
     out += "\n";
   }
