@@ -111,6 +111,10 @@ install(EXPORT gaitlabTargets NAMESPACE gaitlab::
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab/configs
   PATTERN robots EXCLUDE)
 install(DIRECTORY configs/robots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab/robots)
+# The worked plugin example (a gait, its kit test, its CMakeLists), as docs/plugins.md walks
+# through it; the downstream test builds this installed copy.
+install(DIRECTORY tests/external_plugin/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab/examples/plugin
+  PATTERN downstream_test.sh EXCLUDE)
 install(CODE "file(CREATE_LINK ../robots
   \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/gaitlab/configs/robots SYMBOLIC)")
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/gaitlab)

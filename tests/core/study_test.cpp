@@ -3,8 +3,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "file_checks.hpp"
 #include "gaitlab/plugin/loader.hpp"
@@ -117,7 +123,7 @@ TEST(StudyTable, MeanAndSpreadOverTheRepeatedAxis) {
   const auto runs = expand_study(study, {});
   std::vector<StudyOutcome> outcomes;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    StudyOutcome o{runs[i], "/x", "completed", {}};
+    StudyOutcome o{runs[i], "/x", "completed", {}, "arrived"};
     o.values = flatten_summary(R"({"analyser.trajectory": {"mean_speed": )" +
                                std::to_string(1.0 + 2.0 * static_cast<double>(i)) +
                                R"(}, "run": {"fell": false}, "plugins": {"gait": {"type": "g"}}})");
@@ -125,9 +131,10 @@ TEST(StudyTable, MeanAndSpreadOverTheRepeatedAxis) {
   }
   const std::string csv = study_csv(study, outcomes);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "run,gait.type,task.seed,status,analyser.trajectory.mean_speed,run.fell");
+            "run,gait.type,task.seed,status,ending,analyser.trajectory.mean_speed,run.fell");
   // Whole numbers and flags as integers (3 m/s here, fell 0), not 3.0 and 0.0.
-  EXPECT_NE(csv.find("\n2_gait.wave_2,gait.wave,2,completed,3,0\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n2_gait.wave_2,gait.wave,2,completed,arrived,3,0\n"), std::string::npos)
+      << csv;
   const std::string md = study_markdown(study, outcomes, "gaitlab study x");
   // Speeds 1 and 3: mean 2, sample standard deviation sqrt(2).
   EXPECT_NE(md.find("| gait.wave | 2 | 2 ± 1.414 | 0 ± 0 |"), std::string::npos) << md;
@@ -228,6 +235,51 @@ TEST(StudyCommand, AStudyKilledAtAnyMomentLeavesOnlyCompleteFiles) {
                                        "  task.seed: [1, 2]\n");
   const fs::path folder = fs::path(path).parent_path();
   EXPECT_EQ(test::kill_at_moments({"study", path, "-j", "2"}, folder, 6, "plots/tracks.png"), 6);
+}
+
+// SIGINT to a study's parent: it starts no further run, passes the signal to the running ones
+// (each stops at its next step and writes its record), writes its tables with them marked
+// interrupted and exits 130; `--resume` then completes the study.
+TEST(StudyCommand, ASignalToTheStudyStopsItsRunsAndResumeCompletesThem) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
+  const fs::path folder = test::fresh_temp_folder("study_signal");
+  const fs::path path = folder / "study.yaml";
+  std::ofstream(path) << "base: " << test::source_path("configs/default.yaml") << "\n"
+                      << "set: {gait.type: gait.wave, task.duration: 600, "
+                         "task.waypoints: [[0, 0], [4, 0]], task.stop_on_arrival: true}\n"
+                      << "vary:\n  task.seed: [1, 2, 3]\n";
+  const fs::path out = folder / "out";
+  const pid_t pid = test::start_in_own_group(
+      {"study", path.string(), "-j", "2", "--no-plots", "--out", out.string()});
+  // Both first runs have started (each writes its resolved config once built).
+  const auto started = [&] {
+    int n = 0;
+    std::error_code ec;
+    for (const char* run : {"1_1", "2_2"})
+      n += fs::exists(out / "runs" / run / "config.resolved.yaml", ec);
+    return n;
+  };
+  int status = 0;
+  while (started() < 2 && waitpid(pid, &status, WNOHANG) == 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(pid, SIGINT);  // the parent alone, as `kill -INT` would
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+  test::expect_only_complete_files(out);
+  const std::string csv = test::read_file(out / "study.csv");
+  EXPECT_NE(csv.find("\n1_1,1,interrupted,interrupted,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n2_2,2,interrupted,interrupted,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n3_3,3,not run,"), std::string::npos) << csv;
+  std::string log;
+  EXPECT_EQ(test::run_cli("study --resume " + out.string() + " --no-plots", &log), 0) << log;
+  const std::string resumed = test::read_file(out / "study.csv");
+  EXPECT_EQ(std::count(resumed.begin(), resumed.end(), '\n'), 4) << resumed;
+  for (const char* run :
+       {"1_1,1,completed,arrived,", "2_2,2,completed,arrived,", "3_3,3,completed,arrived,"}) {
+    EXPECT_NE(resumed.find(run), std::string::npos) << run << "\n" << resumed;
+  }
 }
 
 }  // namespace

@@ -6,14 +6,16 @@
 # Usage: downstream_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
-here=$2/tests/external_plugin
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
+# The example as installed (share/gaitlab/examples/plugin), copied out as a user would.
+cp -r "$work/prefix/share/gaitlab/examples/plugin" "$work/example"
+here_installed=$work/example
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-cmake -S "$here" -B "$work/ext" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+cmake -S "$here_installed" -B "$work/ext" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
   "${launcher[@]}" >/dev/null
 cmake --build "$work/ext" -j2 >/dev/null
 ctest --test-dir "$work/ext" --output-on-failure
@@ -33,7 +35,7 @@ fi
 "$gaitlab" plugins describe gait.tetrapod | grep -q "cycle_time (real, s)  default: 1.5"
 
 sed "s|@ROBOT@|$work/prefix/share/gaitlab/configs/robots/hexapod.yaml|" \
-  "$here/walk_tetrapod.yaml.in" >"$work/walk_tetrapod.yaml"
+  "$here_installed/walk_tetrapod.yaml.in" >"$work/walk_tetrapod.yaml"
 "$gaitlab" validate "$work/walk_tetrapod.yaml" | grep -q "type: gait.tetrapod"
 "$gaitlab" run "$work/walk_tetrapod.yaml" --out "$work/run"
 # It walked the 2 m: the trajectory analyser saw the centre of gravity arrive, upright.

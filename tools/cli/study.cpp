@@ -360,7 +360,7 @@ int run_study(const StudyOptions& options) {
   std::vector<StudyOutcome> not_run;
   not_run.reserve(grid.size());
   for (const StudyRun& run : grid)
-    not_run.push_back({run, run_folder_of(dir, run.name), "not run", {}});
+    not_run.push_back({run, run_folder_of(dir, run.name), "not run", {}, ""});
   write_file_atomically((out / "study.json").string(),
                         study_json(study, not_run, command_text(options)));
   const std::vector<PlannedRun> runs = read_runs_tsv((out / "runs.tsv").string());

@@ -338,7 +338,7 @@ std::string study_csv(const StudyConfig& study, const std::vector<StudyOutcome>&
     out += ',';
     out += csv_cell(a.key);
   }
-  out += ",status";
+  out += ",status,ending";
   for (const std::string& k : keys) {
     out += ',';
     out += csv_cell(k);
@@ -352,6 +352,8 @@ std::string study_csv(const StudyConfig& study, const std::vector<StudyOutcome>&
     }
     out += ',';
     out += csv_cell(o.status);
+    out += ',';
+    out += csv_cell(o.ending);
     for (const std::string& k : keys) {
       const double* v = find_value(o, k);
       out += ",";

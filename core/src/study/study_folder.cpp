@@ -184,7 +184,7 @@ bool run_is_complete(const std::string& run_folder) {
 }
 
 StudyOutcome outcome_of(const StudyRun& run, const std::string& run_folder) {
-  StudyOutcome outcome{run, run_folder, "not run", {}};
+  StudyOutcome outcome{run, run_folder, "not run", {}, ""};
   const fs::path folder(run_folder);
   std::error_code ec;
   const bool has_status = fs::is_regular_file(folder / "run.status", ec);
@@ -207,7 +207,9 @@ StudyOutcome outcome_of(const StudyRun& run, const std::string& run_folder) {
     return outcome;
   }
   try {
-    outcome.values = flatten_summary(read_text(summary.string()));
+    const std::string text = read_text(summary.string());
+    outcome.values = flatten_summary(text);
+    outcome.ending = nlohmann::json::parse(text).value("/run/status"_json_pointer, std::string());
   } catch (const std::exception&) {
     outcome.status = "unreadable summary";
     return outcome;

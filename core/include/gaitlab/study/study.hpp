@@ -84,10 +84,11 @@ struct StudyOutcome {
   std::string folder;
   std::string status;  // "completed", "failed (exit N)", "no summary"
   std::vector<std::pair<std::string, double>> values;  // flatten_summary of its summary.json
+  std::string ending;  // its summary's run.status (arrived, fell, ...); empty without one
 };
 
-// study.csv: a row per run: name, one column per axis, status, then every flattened value
-// any run has (empty where a run lacks it).
+// study.csv: a row per run: name, one column per axis, status, ending (the run's
+// run.status), then every flattened value any run has (empty where a run lacks it).
 std::string study_csv(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes);
 // study.md: the metrics per run, and with repeat_over their mean ± sd per other point.
 std::string study_markdown(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes,
