@@ -1,6 +1,11 @@
 # gaitlab::testing: the plugin test kit, installed for third parties' unit tests.
 # The reference hexapod's robot file is compiled in, so tests need no paths.
 file(READ ${PROJECT_SOURCE_DIR}/configs/robots/hexapod.yaml GAITLAB_REFERENCE_HEXAPOD_YAML)
+# And the robots a plugin should meet besides it: the sample quadruped, the hexapod whose legs
+# extend along +-y, and a robot of the zoo (8 legs, turned joint frames).
+file(READ ${PROJECT_SOURCE_DIR}/configs/robots/quadruped.urdf GAITLAB_SAMPLE_QUADRUPED_URDF)
+file(READ ${PROJECT_SOURCE_DIR}/configs/robots/hexapod_sideways.urdf GAITLAB_SIDEWAYS_HEXAPOD_URDF)
+file(READ ${PROJECT_SOURCE_DIR}/configs/robots/zoo_octopod.urdf GAITLAB_ZOO_OCTOPOD_URDF)
 configure_file(src/reference_hexapod.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/reference_hexapod.cpp @ONLY)
 
 add_library(gaitlab_testing SHARED src/plugin_test_kit.cpp ${CMAKE_CURRENT_BINARY_DIR}/reference_hexapod.cpp)

@@ -8,6 +8,8 @@ configs/robots/quadruped.urdf    a 12.6 kg quadruped: hips about x, thighs and k
 configs/robots/hexapod_sideways.urdf
                                  a hexapod whose legs extend along +-y, femur and tibia
                                  turning about x (the PhantomX layout), no overlay
+configs/robots/zoo_octopod.urdf  the robot zoo's fifth of seed 1 (tools/make_zoo_robots.py): 8
+                                 spread legs, 22.8 kg, joint frames turned at random
 tests/robots/*.urdf              small robots for the import tests: good ones and one per
                                  refusal of the importer
 tests/robots/meshes/             the meshes tests/robots/biped_mesh.urdf and
@@ -277,10 +279,25 @@ def test_robots():
     return out
 
 
+def zoo_octopod():
+    """A robot of the zoo (tools/make_zoo_robots.py, seed 1, its fifth): eight spread legs,
+    joint frames turned at random, massless foot caps, sensors with placeholder inertias.
+    The plugin test kit offers it, so a plugin meets a robot unlike the samples."""
+    import random
+    import sys
+    sys.path.insert(0, str(ROOT / "tools"))
+    import make_zoo_robots
+    rng = random.Random(1)
+    for index in range(5):
+        name, text, _ = make_zoo_robots.make_robot(rng, index, 1)
+    return text
+
+
 def main():
     robots = ROOT / "configs" / "robots"
     (robots / "quadruped.urdf").write_text(quadruped())
     (robots / "hexapod_sideways.urdf").write_text(hexapod_sideways())
+    (robots / "zoo_octopod.urdf").write_text(zoo_octopod())
     tests = ROOT / "tests" / "robots"
     (tests / "meshes").mkdir(parents=True, exist_ok=True)
     for name, text in test_robots().items():

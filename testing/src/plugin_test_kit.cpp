@@ -1,4 +1,5 @@
 #include "gaitlab/testing/plugin_test_kit.hpp"
+#include "gaitlab/robot/urdf_import.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -10,7 +11,12 @@
 
 namespace gaitlab::testing {
 
-extern const char* const kReferenceHexapodYaml;  // generated from configs/robots/hexapod.yaml
+// Generated from configs/robots/: hexapod.yaml, quadruped.urdf, hexapod_sideways.urdf,
+// zoo_octopod.urdf.
+extern const char* const kReferenceHexapodYaml;
+extern const char* const kSampleQuadrupedUrdf;
+extern const char* const kSidewaysHexapodUrdf;
+extern const char* const kZooOctopodUrdf;
 
 namespace {
 
@@ -65,6 +71,21 @@ Params validated_params(const PluginModule& module, const std::string& params_ya
 
 const RobotModel& reference_hexapod() {
   static const RobotModel model = load_robot_text(kReferenceHexapodYaml, "reference_hexapod.yaml");
+  return model;
+}
+
+const RobotModel& sample_quadruped() {
+  static const RobotModel model = load_urdf_text(kSampleQuadrupedUrdf, "quadruped.urdf");
+  return model;
+}
+
+const RobotModel& sideways_hexapod() {
+  static const RobotModel model = load_urdf_text(kSidewaysHexapodUrdf, "hexapod_sideways.urdf");
+  return model;
+}
+
+const RobotModel& zoo_octopod() {
+  static const RobotModel model = load_urdf_text(kZooOctopodUrdf, "zoo_octopod.urdf");
   return model;
 }
 

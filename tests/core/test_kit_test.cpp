@@ -33,6 +33,22 @@ TEST(TestKit, RunsAnAnalyserOverHandMadeStates) {
   EXPECT_GT(std::get<double>(out.summary.at("terrain_width")), 0.0);
 }
 
+// The kit's robots besides the reference hexapod: the sample URDFs and a zoo robot, loaded
+// as a run loads them (derived stance and gains), and a gait's contract checked on each.
+TEST(TestKit, OffersTheSampleRobotsAndAZooRobot) {
+  EXPECT_EQ(kit::sample_quadruped().leg_count(), 4u);
+  EXPECT_EQ(kit::sideways_hexapod().leg_count(), 6u);
+  const RobotModel& octopod = kit::zoo_octopod();
+  EXPECT_EQ(octopod.leg_count(), 8u);
+  EXPECT_GT(octopod.step_room(), 0.0);
+  for (const RobotModel* robot : {&kit::sample_quadruped(), &kit::zoo_octopod()}) {
+    auto wave = kit::create<Gait>(
+        kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-wave.so"));
+    wave->prepare(*robot);
+    EXPECT_TRUE(kit::check_gait_contract(*wave, *robot)) << robot->name();
+  }
+}
+
 TEST(TestKit, RunsAControllerOnAGivenState) {
   auto controller =
       kit::create<Controller>(kit::load_module(kit_fixture("controller-kitcontroller")), "{kp: 3}");

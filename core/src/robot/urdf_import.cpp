@@ -1292,9 +1292,9 @@ class Importer {
   double step_room_ = 0;  // m, set by set_stances
 };
 
-RobotModel load_urdf(const std::string& path, const YAML::Node& overlay_node,
-                     const std::string& overlay_file) {
-  const std::string text = read_whole_file(path);
+// `path` names the text in messages and is where relative mesh paths start.
+RobotModel urdf_from_text(const std::string& text, const std::string& path,
+                          const YAML::Node& overlay_node, const std::string& overlay_file) {
   ElementLines lines = check_xml(text, path);
   Diagnostics d;
   const std::string base_dir = fs::path(overlay_file.empty() ? path : overlay_file).parent_path();
@@ -1314,7 +1314,16 @@ RobotModel load_urdf(const std::string& path, const YAML::Node& overlay_node,
   return Importer(path, *model, std::move(lines), std::move(overlay)).build();
 }
 
+RobotModel load_urdf(const std::string& path, const YAML::Node& overlay_node,
+                     const std::string& overlay_file) {
+  return urdf_from_text(read_whole_file(path), path, overlay_node, overlay_file);
+}
+
 }  // namespace
+
+RobotModel load_urdf_text(const std::string& text, const std::string& source_name) {
+  return urdf_from_text(text, source_name, YAML::Node(), "");
+}
 
 std::string overlay_path_for(const std::string& urdf_path) {
   fs::path p(urdf_path);

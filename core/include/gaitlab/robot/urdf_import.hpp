@@ -32,14 +32,16 @@ struct RobotSource {
 // Loads a robot from gaitlab's YAML or a URDF. Throws InputError.
 RobotModel load_robot(const RobotSource& source);
 
+// A URDF held as text (no overlay; `source_name` names it in messages). Throws InputError.
+RobotModel load_urdf_text(const std::string& text, const std::string& source_name);
+
 // The overlay file that belongs beside a URDF: robots/quad.urdf -> robots/quad.overlay.yaml.
 std::string overlay_path_for(const std::string& urdf_path);
 
-// The standing posture of a leg from its geometry: the foot below and a little outside its
-// first joint (a quarter of the leg's reach outward, away from the body's centre), the leg
-// spanning about three quarters of its reach, solved by IK within the joint limits from
-// several knee-bend seeds, keeping the solution farthest from its limits. Empty when no
-// seed converges.
+// The standing posture of one leg from its workspace, with its foot 0.71 of its reach below
+// its first joint: the foothold under or outward of the joint (away from the body's centre)
+// that leaves the most room for a step within the joint limits (docs/robots.md, "Stance and
+// stride"; a robot's stance chooses one height for all legs). Empty when none is reached.
 LegVector derive_stance(const LegModel& leg, const Eigen::Vector3d& body_centre);
 
 // The robot as URDF text (17 significant digits, so importing it gives the same numbers) and

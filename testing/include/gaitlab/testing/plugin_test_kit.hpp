@@ -45,6 +45,13 @@ PluginPtr<Interface> create(const std::shared_ptr<const PluginModule>& module,
 // The chapter's reference hexapod (the same file as configs/robots/hexapod.yaml,
 // compiled into the kit).
 const RobotModel& reference_hexapod();
+// The robots a plugin should meet besides it, from URDF with derived stance and gains, also
+// compiled in: the sample quadruped (configs/robots/quadruped.urdf), the hexapod whose legs
+// extend along +-y (hexapod_sideways.urdf) and a robot of the zoo with eight spread legs and
+// joint frames turned at random (zoo_octopod.urdf, tools/make_zoo_robots.py).
+const RobotModel& sample_quadruped();
+const RobotModel& sideways_hexapod();
+const RobotModel& zoo_octopod();
 
 // A state of `robot` standing in its nominal stance, body level at the origin, every foot
 // in contact, at time t.
