@@ -4,7 +4,8 @@
   tools/plot_run.py RUN_FOLDER
 
 Reads timeseries.csv (header cells name[unit]), events.csv and summary.json; draws what the
-recorded channels allow (a figure whose channels are missing is skipped):
+recorded channels allow (a figure whose channels are missing is skipped), for any robot: its
+legs and joints are read from the channel names (legs_and_joints):
   joints.png        desired vs actual joint angles (Fig. 8A-C)
   torques.png       sensed vs model vs reaction torques (Fig. 8D, 12A, 16A)
   foot_forces.png   normal vs friction force per foot, slip events marked (Fig. 12B, 16B)
@@ -25,8 +26,20 @@ from plotkit import read_timeseries, save  # first: it selects matplotlib's head
 
 import matplotlib.pyplot as plt  # noqa: E402
 
-LEGS = ["L1", "L2", "L3", "R1", "R2", "R3"]
-JOINTS = ["coxa", "femur", "tibia"]
+
+
+def legs_and_joints(d):
+    """The robot's legs, from their `LEG_swing` channels, and each leg's joints, from the
+    `JOINT_q_desired` channels that follow it, in the time series' order: the figures are
+    drawn for any robot, and no robot's names are written here."""
+    legs, joints = [], {}
+    for name in d:
+        if name.endswith("_swing"):
+            legs.append(name[: -len("_swing")])
+            joints[legs[-1]] = []
+        elif name.endswith("_q_desired") and legs:
+            joints[legs[-1]].append(name[: -len("_q_desired")])
+    return legs, joints
 
 
 def load(folder):
@@ -53,11 +66,17 @@ def title(summary, what):
 
 def joint_grid(d, s, folder, name, what, unit, curves):
     """One panel per joint (legs down, joints across); curves: (channel suffix, label, style)."""
-    fig, axes = plt.subplots(6, 3, figsize=(13, 12), sharex=True)
-    for i, leg in enumerate(LEGS):
-        for j, joint in enumerate(JOINTS):
+    legs, joints = legs_and_joints(d)
+    columns = max(len(j) for j in joints.values())
+    fig, axes = plt.subplots(len(legs), columns, figsize=(4.3 * columns, 2 * len(legs)),
+                             sharex=True, squeeze=False)
+    for i, leg in enumerate(legs):
+        for j in range(columns):
             ax = axes[i][j]
-            n = "%s_%s" % (leg, joint)
+            if j >= len(joints[leg]):
+                ax.set_visible(False)
+                continue
+            n = joints[leg][j]
             for suffix, label, style in curves:
                 if n + suffix in d:
                     ax.plot(d["time"], d[n + suffix], label=label, lw=1, ls=style)
@@ -70,15 +89,20 @@ def joint_grid(d, s, folder, name, what, unit, curves):
     return save(fig, folder, name)
 
 
+def has_joint_channel(d, suffix):
+    legs, joints = legs_and_joints(d)
+    return bool(legs) and any(j + suffix in d for js in joints.values() for j in js)
+
+
 def joints(d, s, folder):
-    if "L1_coxa_q" not in d:
+    if not has_joint_channel(d, "_q"):
         return None
     return joint_grid(d, s, folder, "joints.png", "joint motion, desired vs actual", "rad",
                       [("_q_desired", "desired", "-"), ("_q", "actual", "--")])
 
 
 def torques(d, s, folder):
-    if "L1_coxa_torque" not in d:
+    if not has_joint_channel(d, "_torque"):
         return None
     return joint_grid(d, s, folder, "torques.png", "joint torques, sensed vs model", "N m",
                       [("_torque", "sensed", "-"), ("_model_torque", "model", "--"),
@@ -87,10 +111,13 @@ def torques(d, s, folder):
 
 
 def foot_forces(d, events, s, folder):
-    if "L1_normal_force" not in d:
+    legs, _ = legs_and_joints(d)
+    if not legs or legs[0] + "_normal_force" not in d:
         return None
-    fig, axes = plt.subplots(6, 1, figsize=(12, 12), sharex=True)
-    for i, leg in enumerate(LEGS):
+    fig, axes = plt.subplots(len(legs), 1, figsize=(12, 2 * len(legs)), sharex=True,
+                             squeeze=False)
+    axes = [row[0] for row in axes]
+    for i, leg in enumerate(legs):
         ax = axes[i]
         ax.plot(d["time"], d[leg + "_normal_force"], label="normal", lw=1)
         ax.plot(d["time"], d[leg + "_friction_force"], label="friction", lw=1)
@@ -142,11 +169,12 @@ def trajectory(d, s, folder):
 
 
 def gait(d, s, folder):
-    if "L1_swing" not in d:
+    legs, _ = legs_and_joints(d)
+    if not legs:
         return None
-    fig, ax = plt.subplots(figsize=(12, 3.5))
+    fig, ax = plt.subplots(figsize=(12, 1.2 + 0.4 * len(legs)))
     t = d["time"]
-    for i, leg in enumerate(LEGS):
+    for i, leg in enumerate(legs):
         sw = d[leg + "_swing"]
         start = None
         for k in range(len(t)):
@@ -155,8 +183,8 @@ def gait(d, s, folder):
             if (sw[k] <= 0.5 or k == len(t) - 1) and start is not None:
                 ax.broken_barh([(start, t[k] - start)], (i - 0.4, 0.8), color="black")
                 start = None
-    ax.set_yticks(range(len(LEGS)))
-    ax.set_yticklabels(LEGS)
+    ax.set_yticks(range(len(legs)))
+    ax.set_yticklabels(legs)
     ax.set_xlabel("time [s] (black: in the air)")
     ax.set_title(title(s, "gait diagram"))
     fig.tight_layout()
@@ -167,7 +195,7 @@ def power(d, s, folder):
     if "total_power" not in d:
         return None
     fig, axes = plt.subplots(2, 1, figsize=(12, 7), sharex=True)
-    for leg in LEGS:
+    for leg in legs_and_joints(d)[0]:
         if leg + "_power" in d:
             axes[0].plot(d["time"], d[leg + "_power"], label=leg, lw=0.8)
     axes[0].set_ylabel("leg power τq̇ [W]")
