@@ -153,6 +153,37 @@ TEST(RunEnding, AFallEndsTheRunUnlessToldToContinue) {
   EXPECT_DOUBLE_EQ(c["run"]["sim_time"].get<double>(), 8.0);
 }
 
+// A robot driven off a cliff in a height map (the ground drops 0.6 m at x = 0.8 m) falls, and
+// the fall ends the run there: fell, not arrived, long before the duration.
+TEST(RunEnding, ARobotDrivenOffACliffFalls) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
+  const fs::path dir = test::fresh_temp_folder("ending_cliff");
+  {
+    std::ofstream asc(dir / "cliff.asc");
+    asc << "ncols 201\nnrows 201\nxllcorner -2\nyllcorner -2\ncellsize 0.02\n"
+           "NODATA_value -9999\n";
+    for (int row = 0; row < 201; ++row) {
+      for (int ix = 0; ix < 201; ++ix) asc << (ix >= 140 ? "-0.6 " : "0 ");
+      asc << "\n";
+    }
+  }
+  std::ofstream(dir / "cliff.yaml")
+      << "robot: " << test::source_path("configs/robots/hexapod.yaml") << "\n"
+      << "terrain: {type: terrain.heightmap, params: {file: " << (dir / "cliff.asc").string()
+      << "}}\nphysics: {type: physics.ode}\ngait: {type: gait.ripple}\n"
+      << "analysers: [{type: analyser.trajectory}]\n"
+      << "task: {waypoints: [[0, 0], [1.5, 0]], duration: 60}\n";
+  const PipelineConfig config =
+      load_pipeline_config((dir / "cliff.yaml").string(), {}, default_plugin_folders());
+  const RunResult r = run_pipeline(config, {(dir / "run").string(), {}});
+  EXPECT_EQ(r.status, "fell") << r.status_detail;
+  const auto s = summary_of(dir / "run");
+  expect_consistent(s);
+  EXPECT_TRUE(s["run"]["fell"].get<bool>());
+  EXPECT_LT(s["run"]["sim_time"].get<double>(), 40.0);
+  EXPECT_GT(s["run"]["status_time"].get<double>(), 5.0);  // it walked to the edge first
+}
+
 // Deeper than any contact allows: a body sunk 10 cm into the ground, or a foot.
 TEST(RunEnding, TheSinkCheckSeesTheBodyOrAFootDeepInTheGround) {
   const RobotModel& robot = test::reference_hexapod();
