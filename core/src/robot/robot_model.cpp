@@ -145,7 +145,6 @@ namespace {
 void derive_servo_gains(std::vector<LegModel>& legs, const Inertial& body, double total_mass,
                         std::vector<std::string>& warnings) {
   constexpr double kSaturationBand = 0.1;  // rad of error that asks for the peak torque
-  constexpr double kGravity = 9.80665;
   const double share = total_mass / std::max(1.0, static_cast<double>(legs.size()) / 2);
   const double omega_max = kServoStepBandwidth / kServoReferenceStep;
   std::string clamped;  // the first joint whose damping was clamped
@@ -161,7 +160,7 @@ void derive_servo_gains(std::vector<LegModel>& legs, const Inertial& body, doubl
       const Eigen::Vector3d axis = to_body * frames.joint_axis[static_cast<std::size_t>(j)];
       // The body turns back as the leg turns (a floating base), and every leg's like joint
       // pushes on it at once: its compliance about the joint, times the legs, adds to the
-      // leg's. Small robots' bodies are light enough for this to halve what a joint moves.
+      // leg's. On a small robot, whose body is light, it is what bounds the hip's gains.
       const Eigen::Vector3d r =
           leg.mount + to_body * frames.joint_position[static_cast<std::size_t>(j)] - body.com;
       const Eigen::Matrix3d body_about_joint =
@@ -174,7 +173,8 @@ void derive_servo_gains(std::vector<LegModel>& legs, const Inertial& body, doubl
           to_body * (frames.foot - frames.joint_position[static_cast<std::size_t>(j)]);
       const double arm = axis.cross(lever).norm();
       d.stance_inertia = d.swing_inertia + share * arm * arm;
-      d.stance_load = std::abs(axis.dot(lever.cross(Eigen::Vector3d(0, 0, share * kGravity))));
+      d.stance_load =
+          std::abs(axis.dot(lever.cross(Eigen::Vector3d(0, 0, share * kStandardGravity))));
       const double damping_bound = kServoStepDamping * d.swing_inertia / kServoReferenceStep;
       if (joint.damping > damping_bound) {
         if (clamped.empty()) {
