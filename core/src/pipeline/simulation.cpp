@@ -223,6 +223,7 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
   double last_plan_time = 0;
   double falling_since = -1;        // s: the fall check has held since (-1: it does not hold)
   std::optional<RunEnding> ending;  // set by whatever ends the run first
+  RunEnding this_fall;              // the fall, when there was one
   std::size_t step = 0;
   try {
     for (std::size_t i = 0; i < run.analysers.size(); ++i) {
@@ -286,8 +287,9 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
             if (t - falling_since >= kFallSettleTime - 1e-12) {
               record.fell = true;
               sink.raise({falling_since, "fell", "", fall->what});
+              this_fall = RunEnding{"fell", falling_since, fall->what};
               if (config.task.stop_on_fall) {
-                ending = RunEnding{"fell", falling_since, fall->what};
+                ending = this_fall;
                 break;
               }
             }
@@ -428,7 +430,8 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
   } else if (ending) {
     record.ending = *ending;
   } else if (record.fell) {
-    record.ending = RunEnding{"fell", end_time, "fell, and the run went on (on_fall: continue)"};
+    record.ending = this_fall;  // and the run went on (on_fall: continue)
+    record.ending.detail += "; the run went on to t = " + format_number(end_time) + " s";
   } else if (record.arrived) {
     record.ending =
         RunEnding{"arrived", end_time,
