@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -129,6 +130,7 @@ class Energetics : public gaitlab::Analyser {
     if (electrical_) actuators_ = actuators(params_, *robot_);
     joints_.assign(robot_->joint_count(), {});
     channels_ = gaitlab::declare_channels(sink, channel_list(electrical_, *robot_));
+    if (electrical_) warn_of_default_servo(sink);
   }
 
   void observe(const gaitlab::StepView& step, gaitlab::AnalysisSink& sink) override {
@@ -190,6 +192,7 @@ class Energetics : public gaitlab::Analyser {
 
   gaitlab::SummarySection finish(gaitlab::AnalysisSink& /*sink*/) override {
     gaitlab::SummarySection out;
+    if (!warning_.empty()) out["actuator_model_warning"] = warning_;
     const auto put = [&](const std::string& prefix, const Energy& e) {
       out[prefix + "positive_work"] = e.positive;
       out[prefix + "negative_work"] = e.negative;
@@ -237,6 +240,33 @@ class Energetics : public gaitlab::Analyser {
   }
 
  private:
+  // The default actuator is a hobby servo (6 N m stall, 6.6 rad/s no load): on a robot whose
+  // joints the URDF gives far more (or far less) torque or speed, its electrical figures are
+  // not that robot's. Said once, as an event at the start and in the summary, naming the
+  // first such joint; the run goes on.
+  void warn_of_default_servo(gaitlab::AnalysisSink& sink) {
+    constexpr double kStall = 6.0, kNoLoadSpeed = 6.6;  // the MX-64's, N m and rad/s
+    const bool defaults = params_.reals("torque_constant") == std::vector<double>{0.0091} &&
+                          params_.reals("resistance") == std::vector<double>{2.93} &&
+                          params_.reals("gear_ratio") == std::vector<double>{200};
+    if (!defaults) return;
+    for (std::size_t j = 0; j < robot_->joint_count(); ++j) {
+      const gaitlab::JointModel& joint = robot_->joint(j);
+      const bool torque = joint.max_torque > 2 * kStall || joint.max_torque < kStall / 4;
+      const bool speed = std::isfinite(joint.max_speed) && joint.max_speed > 2 * kNoLoadSpeed;
+      if (!torque && !speed) continue;
+      char text[320];
+      std::snprintf(text, sizeof text,
+                    "the default actuator model (a 6 N m, 6.6 rad/s hobby servo) is outside joint "
+                    "%s's %.3g N m, %.3g rad/s: the electrical figures are not this robot's; give "
+                    "torque_constant, resistance and gear_ratio, or electrical: false",
+                    joint.name.c_str(), joint.max_torque, joint.max_speed);
+      warning_ = text;
+      sink.raise({0.0, "warning", "analyser.energetics", warning_});
+      return;
+    }
+  }
+
   // Power, and with the actuator model electrical power, per joint, per leg and in all.
   static std::vector<gaitlab::ChannelSpec> channel_list(bool electrical,
                                                         const gaitlab::RobotModel& robot) {
@@ -279,6 +309,7 @@ class Energetics : public gaitlab::Analyser {
   double arrival_time_ = 0, arrival_distance_ = 0;
   Eigen::Vector2d last_cog_{0, 0};
   Energy at_arrival_;
+  std::string warning_;  // the default actuator model does not fit the robot
 };
 
 // The defaults are a hobby-robotics smart servo of the reference hexapod's class (4 N m peak,

@@ -276,5 +276,28 @@ TEST(EnergeticsAnalyser, ActuatorGroupsThatDoNotFitTheRobotAreConfigErrors) {
   EXPECT_EQ(message("{groups: '*_coxa *_femur *_tibia', gear_ratio: [100, 200, 300]}"), "no error");
 }
 
+// The default actuator (a 6 N m hobby servo) fits the reference hexapod's 4 N m joints; on the
+// sample quadruped's 25-35 N m joints it does not, and the analyser says so, once, as an
+// event at the start and in its summary, naming the joint.
+TEST(Energetics, WarnsWhenTheDefaultActuatorDoesNotFitTheRobot) {
+  auto fits = kit::create<Analyser>(module());
+  const kit::AnalyserOutput hexapod =
+      kit::run_analyser(*fits, kit::reference_hexapod(), standing(3));
+  EXPECT_EQ(hexapod.summary.count("actuator_model_warning"), 0u);
+  EXPECT_TRUE(hexapod.events.empty());
+
+  const RobotModel& quadruped = kit::sample_quadruped();
+  std::vector<RobotState> states(3, kit::standing_state(quadruped));
+  auto misfit = kit::create<Analyser>(module());
+  const kit::AnalyserOutput out = kit::run_analyser(*misfit, quadruped, states);
+  ASSERT_EQ(out.events.size(), 1u);
+  EXPECT_EQ(out.events[0].type, "warning");
+  const auto& warning = std::get<std::string>(out.summary.at("actuator_model_warning"));
+  EXPECT_NE(warning.find("outside joint FL_hip_joint's 25 N m"), std::string::npos) << warning;
+  // Given the robot's own actuators, nothing to say.
+  auto own = kit::create<Analyser>(module(), "{torque_constant: [0.05], gear_ratio: [100]}");
+  EXPECT_EQ(kit::run_analyser(*own, quadruped, states).summary.count("actuator_model_warning"), 0u);
+}
+
 }  // namespace
 }  // namespace gaitlab
