@@ -202,18 +202,23 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
           std::min(circular_distance(p.cycle, 0.0), circular_distance(p.cycle, 1 - duty));
       if (to_switch > 1e-9 && p.swing != (p.cycle < 1 - duty)) {
         return ::testing::AssertionFailure()
-               << where << "swing is " << p.swing << " at cycle phase " << p.cycle
-               << " with duty factor " << duty;
+               << where << "swing is " << (p.swing ? "true" : "false") << " at cycle phase "
+               << p.cycle << ", but with duty factor " << duty << " a leg swings exactly while "
+               << "its cycle phase is below 1 - duty = " << 1 - duty;
       }
       if (circular_distance(later[i].cycle, p.cycle) > 1e-9 ||
           (to_switch > 1e-9 && later[i].swing != p.swing)) {
         return ::testing::AssertionFailure()
-               << where << "the pattern does not repeat after " << period << " s";
+               << where << "one cycle_time (" << period << " s) later the cycle phase is "
+               << later[i].cycle << " and swing " << (later[i].swing ? "true" : "false")
+               << " where they were " << p.cycle << " and " << (p.swing ? "true" : "false")
+               << ": a gait's pattern repeats every cycle_time";
       }
       if (!previous.empty() &&
           std::abs(circular_distance(p.cycle, previous[i].cycle) - dt / period) > 1e-9) {
         return ::testing::AssertionFailure()
-               << where << "the cycle phase jumps from " << previous[i].cycle << " to " << p.cycle;
+               << where << "the cycle phase goes from " << previous[i].cycle << " to " << p.cycle
+               << " in " << dt << " s, where it advances by dt / cycle_time = " << dt / period;
       }
       if (!p.swing) {
         ++stance_samples[i];
