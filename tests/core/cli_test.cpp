@@ -50,6 +50,12 @@ TEST(Cli, DescribesASchema) {
   EXPECT_NE(r.out.find("friction (real)  default: 0.8  [min 0.0, max 10.0]"), std::string::npos)
       << r.out;
   EXPECT_EQ(gaitlab_cli("plugins describe gait.none").exit_code, 1);
+  // An analyser's description lists its channels, as timeseries.csv names them.
+  const Result slip = gaitlab_cli("plugins describe analyser.slip");
+  EXPECT_EQ(slip.exit_code, 0) << slip.out;
+  EXPECT_NE(slip.out.find("channels (default params, on the reference hexapod"), std::string::npos)
+      << slip.out;
+  EXPECT_NE(slip.out.find("  L1_slipping [bool]\n"), std::string::npos) << slip.out;
 }
 
 TEST(Cli, ValidatePrintsEveryErrorAndFails) {

@@ -99,10 +99,14 @@ INSTANTIATE_TEST_SUITE_P(
 // timeseries.partial.csv.
 TEST(PluginCrash, IsReportedWithTheRunningStageAndTheRowsSurvive) {
   GAITLAB_SKIP_UNDER_SANITIZERS("the sanitizer's own report takes the crash");
+  // Simulated (ODE), so the step loop is not far ahead of the row writer's thread when the
+  // gait crashes 29 s in: a kinematic loop could outrun it by every row.
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   const fs::path folder = test::fresh_temp_folder("failure_crash");
   const fs::path config = folder / "walk.yaml";
   std::ofstream(config) << "robot: " << test::source_path("configs/robots/quadruped.urdf") << "\n"
                         << "plugin_paths: [" << GAITLAB_FIXTURE_DIR << "/throwing]\n"
+                        << "physics: {type: physics.ode}\n"
                         << "gait: {type: gait.throwing, params: {fault: crash_unless_six, "
                            "at_call: 2900}}\n"
                         << "task: {duration: 30, control_rate: 100}\noutput: {record_rate: 100}\n";
@@ -116,9 +120,8 @@ TEST(PluginCrash, IsReportedWithTheRunningStageAndTheRowsSurvive) {
             std::string::npos)
       << out;
   const std::string partial = test::read_file(folder / "run" / "timeseries.partial.csv");
-  // Of the 2900 rows recorded, those the writer's thread had reached (it runs behind a fast
-  // kinematic loop), each whole.
-  EXPECT_GE(std::count(partial.begin(), partial.end(), '\n'), 2) << "the header and a row";
+  // Of the 2900 rows recorded, those the writer's thread had reached, each whole.
+  EXPECT_GE(std::count(partial.begin(), partial.end(), '\n'), 1000) << "the header and rows";
   test::expect_only_complete_files(folder / "run");
   EXPECT_FALSE(fs::exists(folder / "run" / "summary.json"));
 }

@@ -17,6 +17,7 @@
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
+#include "gaitlab/robot/robot_search.hpp"
 #include "gaitlab/robot/urdf_import.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 #include "gaitlab/version.hpp"
@@ -60,6 +61,23 @@ int describe_plugin(const std::string& type) {
   std::cout << d.type_name << " " << d.version << " (" << gaitlab::to_string(d.kind) << ")\n  "
             << d.summary << "\n  file: " << module->path() << "\nparameters:\n"
             << gaitlab::describe_schema(gaitlab::schema_of(d));
+  // An analyser's channels depend on its params and the robot: those of its defaults on the
+  // reference hexapod (the installed robot), as timeseries.csv would name them.
+  if (d.kind == gaitlab::PluginKind::Analyser && d.declare_channels != nullptr) {
+    std::vector<std::string> searched;
+    const std::string robot_file = gaitlab::find_robot_file("hexapod.yaml", "", searched);
+    if (!robot_file.empty()) {
+      gaitlab::Diagnostics diagnostics;
+      const gaitlab::Params defaults = gaitlab::validate_params(
+          gaitlab::schema_of(d), YAML::Node(), {"<defaults>", "params", ""}, diagnostics);
+      const gaitlab::RobotModel robot = gaitlab::load_robot_file(robot_file);
+      const auto channels = d.declare_channels(defaults, robot);
+      std::cout << "channels (default params, on the reference hexapod; per joint or leg for "
+                   "another robot):\n";
+      for (const gaitlab::ChannelSpec& c : channels)
+        std::cout << "  " << c.name << " [" << c.unit << "]\n";
+    }
+  }
   return 0;
 }
 
