@@ -293,6 +293,26 @@ TEST(Urdf, VisualsAreKeptInTheirLinksFrames) {
   EXPECT_EQ(leg.joints[2].visuals[0].kind, Visual::Kind::Box);
   EXPECT_EQ(leg.joints[2].visuals[0].size, Eigen::Vector3d(0.22, 0.03, 0.03));
   EXPECT_TRUE(load("tests/robots/biped_mesh.urdf").body().visuals.empty());
+
+  // An export keeps them: read back, every link looks as it did.
+  const auto dir = test::fresh_temp_folder("visuals_export");
+  const std::string exported = (dir / "q.urdf").string();
+  std::ofstream(exported) << export_urdf(r);
+  const RobotModel back = load_robot({exported, nullptr, ""});
+  ASSERT_EQ(back.body().visuals.size(), 1u);
+  EXPECT_EQ(back.body().visuals[0].mesh, trunk.mesh);
+  EXPECT_LT((back.body().visuals[0].position - trunk.position).norm(), 1e-12);
+  // Without the overlay beside it, the legs are named after the exported foot links; their
+  // order is the joints', as before.
+  const LegModel& back_leg = back.leg(static_cast<std::size_t>(r.leg_index("FL_foot")));
+  EXPECT_EQ(back_leg.joints[0].name, leg.joints[0].name);
+  for (std::size_t j = 0; j < 3; ++j) {
+    ASSERT_EQ(back_leg.joints[j].visuals.size(), leg.joints[j].visuals.size()) << j;
+    for (std::size_t v = 0; v < leg.joints[j].visuals.size(); ++v) {
+      EXPECT_EQ(back_leg.joints[j].visuals[v].kind, leg.joints[j].visuals[v].kind);
+      EXPECT_LT((back_leg.joints[j].visuals[v].size - leg.joints[j].visuals[v].size).norm(), 1e-12);
+    }
+  }
 }
 
 // A foot's friction factor, for all feet or one, from the overlay (and YAML's legs).

@@ -1,5 +1,6 @@
-// A RobotModel written as URDF: one link per joint's moving body, a fixed foot link with
-// the foot's sphere, the body's collision shapes; and the overlay with what URDF cannot say.
+// A RobotModel written as URDF: one link per joint's moving body (with its visuals), a fixed
+// foot link with the foot's sphere, the body's collision shapes and visuals; and the overlay
+// with what URDF cannot say.
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -40,6 +41,24 @@ std::string shape(const BodyShape& s) {
          geometry + "</geometry>\n    </collision>\n";
 }
 
+// How a link looks, as the robot file said (the replay page's, and a viewer's elsewhere).
+std::string visual(const Visual& v) {
+  std::string geometry;
+  switch (v.kind) {
+    case Visual::Kind::Box: geometry = "<box size=\"" + triple(v.size) + "\"/>"; break;
+    case Visual::Kind::Sphere: geometry = "<sphere radius=\"" + num(v.size.x()) + "\"/>"; break;
+    case Visual::Kind::Cylinder:
+      geometry =
+          "<cylinder radius=\"" + num(v.size.x()) + "\" length=\"" + num(v.size.y()) + "\"/>";
+      break;
+    case Visual::Kind::Mesh:
+      geometry = "<mesh filename=\"" + v.mesh + "\" scale=\"" + triple(v.size) + "\"/>";
+      break;
+  }
+  return "    <visual>\n      " + origin(v.position, v.rotation) + "\n      <geometry>" + geometry +
+         "</geometry>\n    </visual>\n";
+}
+
 }  // namespace
 
 std::string export_urdf(const RobotModel& robot) {
@@ -50,6 +69,7 @@ std::string export_urdf(const RobotModel& robot) {
       << "<robot name=\"" << robot.name() << "\">\n";
   out << "  <link name=\"body\">\n" << inertial(robot.body().inertial);
   for (const BodyShape& s : robot.body().shapes) out << shape(s);
+  for (const Visual& v : robot.body().visuals) out << visual(v);
   out << "  </link>\n";
   for (const LegModel& leg : robot.legs()) {
     std::string parent = "body";
@@ -57,7 +77,9 @@ std::string export_urdf(const RobotModel& robot) {
       const JointModel& j = leg.joints[i];
       const std::string link = j.name + "_link";
       const bool continuous = !std::isfinite(j.lower) || !std::isfinite(j.upper);
-      out << "  <link name=\"" << link << "\">\n" << inertial(j.link) << "  </link>\n";
+      out << "  <link name=\"" << link << "\">\n" << inertial(j.link);
+      for (const Visual& v : j.visuals) out << visual(v);
+      out << "  </link>\n";
       out << "  <joint name=\"" << j.name << "\" type=\""
           << (continuous ? "continuous" : "revolute") << "\">\n    <parent link=\"" << parent
           << "\"/>\n    <child link=\"" << link << "\"/>\n    "
