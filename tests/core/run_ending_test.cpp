@@ -158,15 +158,7 @@ TEST(RunEnding, AFallEndsTheRunUnlessToldToContinue) {
 TEST(RunEnding, ARobotDrivenOffACliffFalls) {
   GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   const fs::path dir = test::fresh_temp_folder("ending_cliff");
-  {
-    std::ofstream asc(dir / "cliff.asc");
-    asc << "ncols 201\nnrows 201\nxllcorner -2\nyllcorner -2\ncellsize 0.02\n"
-           "NODATA_value -9999\n";
-    for (int row = 0; row < 201; ++row) {
-      for (int ix = 0; ix < 201; ++ix) asc << (ix >= 140 ? "-0.6 " : "0 ");
-      asc << "\n";
-    }
-  }
+  test::write_drop_heightmap(dir / "cliff.asc", 140, 0.6);  // from x = 0.8 m
   std::ofstream(dir / "cliff.yaml")
       << "robot: " << test::source_path("configs/robots/hexapod.yaml") << "\n"
       << "terrain: {type: terrain.heightmap, params: {file: " << (dir / "cliff.asc").string()
@@ -184,31 +176,36 @@ TEST(RunEnding, ARobotDrivenOffACliffFalls) {
   EXPECT_GT(s["run"]["status_time"].get<double>(), 5.0);  // it walked to the edge first
 }
 
-// Deeper than any contact allows: a body sunk 10 cm into the ground, or a foot.
-TEST(RunEnding, TheSinkCheckSeesTheBodyOrAFootDeepInTheGround) {
+// Deeper than any contact allows: a body sunk 10 cm into the ground, or a foot; off the
+// terrain's grid, where the ground is not known, not sunk but off the terrain.
+TEST(RunEnding, TheGroundCheckSeesSinkingAndLeavingTheTerrain) {
   const RobotModel& robot = test::reference_hexapod();
   const Heightfield ground = Heightfield::flat(4.0, 0.05, 0.0, 1.0);
-  const FallCheck check(robot, ground);
+  FallCheck check(robot, ground);
+  const auto sunk = [](const std::optional<GroundReport>& g) {
+    return g.has_value() && g->kind == GroundReport::Kind::Sank;
+  };
   RobotState s(robot);
   s.q = robot.standing_q();
   s.body.position = {0, 0, 0.12};
-  EXPECT_FALSE(check.sunk(s).has_value());
+  EXPECT_FALSE(sunk(check.check(s)));
   s.body.position.z() = -0.1;
-  const auto body = check.sunk(s);
-  ASSERT_TRUE(body.has_value());
+  const auto body = check.check(s);
+  ASSERT_TRUE(sunk(body));
   EXPECT_NE(body->what.find("the body sank"), std::string::npos) << body->what;
   // Legs stretched straight down far below a body still above the ground: the feet sink.
   s.body.position.z() = 0.12;
   s.q.setZero();
   for (const LegModel& leg : robot.legs()) s.q[leg.first_joint + 1] = -1.4;
-  const auto foot = check.sunk(s);
-  ASSERT_TRUE(foot.has_value());
+  const auto foot = check.check(s);
+  ASSERT_TRUE(sunk(foot));
   EXPECT_NE(foot->what.find("foot"), std::string::npos) << foot->what;
-  // Off the grid, the ground is not known: not sunk, but off the terrain.
   s.q = robot.standing_q();
   s.body.position = {2.5, 0, -0.5};
-  EXPECT_FALSE(check.sunk(s).has_value());
-  EXPECT_TRUE(check.off_terrain(s).has_value());
+  const auto off = check.check(s);
+  ASSERT_TRUE(off.has_value());
+  EXPECT_EQ(off->kind, GroundReport::Kind::LeftTerrain);
+  EXPECT_EQ(off->where, s.body.position);
 }
 
 // Times are the step over the rate: row 36 of the default walk at 50 Hz is 0.7 s, not

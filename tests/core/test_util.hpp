@@ -104,6 +104,26 @@ inline std::string temp_path(const std::string& tag, const std::string& name) {
       .string();
 }
 
+// An ASCII-grid height map of 4 x 4 m at 2 cm, centred on the origin (so a walk's goal and a
+// robot's footprint are on the grid): flat at 0, then `depth` m lower from grid column
+// `first_low_column` on (x = -2 + 0.02 column).
+inline void write_drop_heightmap(const std::filesystem::path& path, int first_low_column,
+                                 double depth) {
+  std::ofstream asc(path);
+  asc << "ncols 201\nnrows 201\nxllcorner -2\nyllcorner -2\ncellsize 0.02\n"
+         "NODATA_value -9999\n";
+  for (int row = 0; row < 201; ++row) {
+    for (int ix = 0; ix < 201; ++ix) {
+      if (ix >= first_low_column) {
+        asc << -depth << " ";
+      } else {
+        asc << "0 ";
+      }
+    }
+    asc << "\n";
+  }
+}
+
 inline std::filesystem::path fresh_temp_folder(const std::string& tag) {
   const std::filesystem::path p = std::filesystem::temp_directory_path() /
                                   ("gaitlab_" + tag + "_" + std::to_string(::getpid()));

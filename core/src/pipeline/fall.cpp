@@ -44,7 +44,10 @@ FallCheck::FallCheck(const RobotModel& robot, const Heightfield& terrain, FallLi
 }
 
 std::optional<FallReport> FallCheck::find(const RobotState& state) const {
-  const Eigen::Matrix3d R = state.body.orientation.toRotationMatrix();
+  return find(state, state.body.orientation.toRotationMatrix());
+}
+
+std::optional<FallReport> FallCheck::find(const RobotState& state, const Eigen::Matrix3d& R) const {
   // The angle between the body's z axis and the world's: roll and pitch together.
   const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
   char text[160];
@@ -69,8 +72,7 @@ std::optional<FallReport> FallCheck::find(const RobotState& state) const {
   return std::nullopt;
 }
 
-std::optional<FallReport> FallCheck::sunk(const RobotState& state) const {
-  const Eigen::Matrix3d R = state.body.orientation.toRotationMatrix();
+std::optional<FallReport> FallCheck::sunk(const RobotState& state, const Eigen::Matrix3d& R) const {
   char text[200];
   for (const Candidate& c : candidates_) {
     const Eigen::Vector3d p = state.body.position + R * c.point;
@@ -82,9 +84,9 @@ std::optional<FallReport> FallCheck::sunk(const RobotState& state) const {
       return FallReport{text};
     }
   }
-  for (const LegModel& leg : robot_.legs()) {
-    const Eigen::Vector3d foot = foot_position(leg, state, R);
-    if (!over_terrain(foot)) continue;  // off the grid: off_terrain's to say
+  for (std::size_t l = 0; l < feet_.size(); ++l) {
+    const LegModel& leg = robot_.leg(l);
+    const Eigen::Vector3d& foot = feet_[l];
     const double depth = terrain_.height(foot.x(), foot.y()) - (foot.z() - leg.foot_radius);
     if (depth > kSinkDepth) {
       std::snprintf(text, sizeof text, "foot %s sank %.3f m into the ground at (%.3f, %.3f) m",
@@ -100,22 +102,24 @@ bool FallCheck::over_terrain(const Eigen::Vector3d& p) const {
          (p.head<2>().array() <= terrain_.extent_max().array()).all();
 }
 
-std::optional<Eigen::Vector3d> FallCheck::off_terrain(const RobotState& state) const {
-  if (!over_terrain(state.body.position)) return state.body.position;
-  const Eigen::Matrix3d R = state.body.orientation.toRotationMatrix();
-  for (const LegModel& leg : robot_.legs()) {
-    const Eigen::Vector3d foot = foot_position(leg, state, R);
-    if (!over_terrain(foot)) return foot;
+std::optional<GroundReport> FallCheck::check(const RobotState& state) {
+  if (!over_terrain(state.body.position)) {
+    return GroundReport{GroundReport::Kind::LeftTerrain, "", state.body.position};
   }
+  const Eigen::Matrix3d R = state.body.orientation.toRotationMatrix();
+  feet_.resize(robot_.leg_count());
+  for (std::size_t l = 0; l < feet_.size(); ++l) {
+    const LegModel& leg = robot_.leg(l);
+    feet_[l] = state.body.position +
+               R * leg_to_body(leg, leg_forward_kinematics(
+                                        leg, state.q.segment(leg.first_joint, leg.joint_count())));
+    if (!over_terrain(feet_[l])) return GroundReport{GroundReport::Kind::LeftTerrain, "", feet_[l]};
+  }
+  if (auto s = sunk(state, R))
+    return GroundReport{GroundReport::Kind::Sank, std::move(s->what), Eigen::Vector3d::Zero()};
+  if (auto f = find(state, R))
+    return GroundReport{GroundReport::Kind::Fell, std::move(f->what), Eigen::Vector3d::Zero()};
   return std::nullopt;
-}
-
-Eigen::Vector3d FallCheck::foot_position(const LegModel& leg, const RobotState& state,
-                                         const Eigen::Matrix3d& body_to_world) {
-  return state.body.position +
-         body_to_world *
-             leg_to_body(leg, leg_forward_kinematics(
-                                  leg, state.q.segment(leg.first_joint, leg.joint_count())));
 }
 
 }  // namespace gaitlab

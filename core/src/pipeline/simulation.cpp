@@ -216,7 +216,7 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
   JointCommand command;
   command.mode = JointCommand::Mode::PositionServo;
   std::vector<bool> leg_unreachable(robot.leg_count(), false);
-  const FallCheck fall_check(robot, run.terrain);
+  FallCheck fall_check(robot, run.terrain);
   std::vector<LegFrames> leg_frames;  // the measured posture's, for the analysers
   // A kinematic run ends on arrival; a simulated one runs its whole duration unless told.
   const bool stop_at_arrival = !stepper->sensed() || config.task.stop_on_arrival;
@@ -270,31 +270,31 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
       }
       if (stepper->sensed()) {
         const auto timing = stage_clock.time(timed.fall);
-        if (const auto off = fall_check.off_terrain(state)) {
-          const std::string where = position_text(*off);
+        const std::optional<GroundReport> ground = fall_check.check(state);
+        using Kind = GroundReport::Kind;
+        if (ground && ground->kind == Kind::LeftTerrain) {
+          const std::string where = position_text(ground->where);
           ending = RunEnding{"left_terrain", t, "the robot left the terrain at " + where};
           sink.raise({t, "left_terrain", "", where});
           break;
         }
-        if (const auto sunk = fall_check.sunk(state)) {
-          ending = RunEnding{"sank", t, sunk->what};
-          sink.raise({t, "sank", "", sunk->what});
+        if (ground && ground->kind == Kind::Sank) {
+          ending = RunEnding{"sank", t, ground->what};
+          sink.raise({t, "sank", "", ground->what});
           break;
         }
-        if (!record.fell) {
-          if (const auto fall = fall_check.find(state)) {
-            if (falling_since < 0) falling_since = t;
-            if (t - falling_since >= kFallSettleTime - 1e-12) {
-              record.fell = true;
-              sink.raise({falling_since, "fell", "", fall->what});
-              this_fall = RunEnding{"fell", falling_since, fall->what};
-              if (config.task.stop_on_fall) {
-                ending = this_fall;
-                break;
-              }
+        if (!ground) {
+          falling_since = -1;
+        } else if (!record.fell) {  // fallen
+          if (falling_since < 0) falling_since = t;
+          if (t - falling_since >= kFallSettleTime - 1e-12) {
+            record.fell = true;
+            sink.raise({falling_since, "fell", "", ground->what});
+            this_fall = RunEnding{"fell", falling_since, ground->what};
+            if (config.task.stop_on_fall) {
+              ending = this_fall;
+              break;
             }
-          } else {
-            falling_since = -1;
           }
         }
       }

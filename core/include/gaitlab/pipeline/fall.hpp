@@ -16,6 +16,15 @@ struct FallReport {
   std::string what;  // "body corner (0.12, -0.08, -0.025) 1.3 mm into the ground", ...
 };
 
+// What the ground check sees at a step, the gravest first: the robot off the terrain's grid,
+// sunk deeper than any contact allows, or fallen (touching, tipped over).
+struct GroundReport {
+  enum class Kind { LeftTerrain, Sank, Fell };
+  Kind kind = Kind::Fell;
+  std::string what;                // a sentence
+  Eigen::Vector3d where{0, 0, 0};  // LeftTerrain: the point off the grid (body or foot), m
+};
+
 struct FallLimits {
   double tilt = 1.0;           // rad: roll or pitch beyond this has tipped over (57 deg)
   double ground_margin = 0.0;  // m: a body corner lower than this above the ground touches it
@@ -27,15 +36,16 @@ struct FallLimits {
 class FallCheck {
  public:
   FallCheck(const RobotModel& robot, const Heightfield& terrain, FallLimits limits = {});
+  // Fallen: a body point touching the ground, or the body tilted past the limit.
   std::optional<FallReport> find(const RobotState& state) const;
   // Deeper than any contact lets a body sink: a point of the body's shapes, or a foot's
   // lowest point, more than kSinkDepth below the ground (an engine's soft contact
   // penetrates millimetres).
   static constexpr double kSinkDepth = 0.05;  // m
-  std::optional<FallReport> sunk(const RobotState& state) const;
-  // The body's origin or a foot outside the terrain's grid (where the ground is not known),
-  // if one is: where it is.
-  std::optional<Eigen::Vector3d> off_terrain(const RobotState& state) const;
+  // The step's one look at the ground, the body's pose and the feet found once: the body's
+  // origin or a foot outside the terrain's grid (where the ground is not known), else
+  // sunk, else fallen (find).
+  std::optional<GroundReport> check(const RobotState& state);
 
  private:
   // A point of the body frame that can touch the ground first: a box's corner, a cylinder's
@@ -44,10 +54,11 @@ class FallCheck {
     Eigen::Vector3d point;
     double sphere_radius = 0;
   };
+  std::optional<FallReport> find(const RobotState& state, const Eigen::Matrix3d& R) const;
+  std::optional<FallReport> sunk(const RobotState& state, const Eigen::Matrix3d& R) const;
   bool over_terrain(const Eigen::Vector3d& p) const;
-  static Eigen::Vector3d foot_position(const LegModel& leg, const RobotState& state,
-                                       const Eigen::Matrix3d& body_to_world);
   std::vector<Candidate> candidates_;
+  std::vector<Eigen::Vector3d> feet_;  // world, at the step check() looks at
   const RobotModel& robot_;
   const Heightfield& terrain_;
   FallLimits limits_;
