@@ -94,9 +94,7 @@ gaitlab::Heightfield load_terrain(const std::string& source,
         gaitlab::load_pipeline_config(source, overrides, gaitlab::default_plugin_folders());
     if (!config.terrain)
       throw gaitlab::InputError({source, 0, 0}, "terrain", "the config has no terrain stage");
-    return gaitlab::create_plugin<gaitlab::TerrainSource>(config.terrain->module,
-                                                          config.terrain->params)
-        ->produce({config.task.seed});
+    return gaitlab::run_terrain(config);
   }
   const std::string type = (ext == ".png" || ext == ".pgm" || ext == ".asc" || ext == ".csv")
                                ? "terrain.heightmap"

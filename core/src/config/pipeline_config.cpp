@@ -386,15 +386,16 @@ class ConfigReader {
   // fall off the known ground (the run would end as left_terrain). The terrain is produced for the
   // task's seed, as the run will, once the rest is valid; one that fails to produce is the
   // run's to report, naming it.
-  void check_waypoints_on_terrain(const PipelineConfig& config) {
+  void check_waypoints_on_terrain(PipelineConfig& config) {
     if (!config.terrain || !config.robot_model || !d_.empty()) return;
-    std::optional<Heightfield> terrain;
     try {
-      terrain = create_plugin<TerrainSource>(config.terrain->module, config.terrain->params)
-                    ->produce({config.task.seed});
+      config.terrain_grid = std::make_shared<const Heightfield>(
+          create_plugin<TerrainSource>(config.terrain->module, config.terrain->params)
+              ->produce({config.task.seed}));
     } catch (const std::exception&) {
       return;
     }
+    const Heightfield* terrain = config.terrain_grid.get();
     double footprint = 0;
     for (const LegModel& leg : config.robot_model->legs()) {
       const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));

@@ -47,6 +47,7 @@ BuiltRun::BuiltRun(const PipelineConfig& c)
 
 Heightfield run_terrain(const PipelineConfig& config) {
   if (!config.terrain) return flat_ground();
+  if (config.terrain_grid) return *config.terrain_grid;  // validation produced it
   auto source = create_plugin<TerrainSource>(config.terrain->module, config.terrain->params);
   Heightfield terrain = flat_ground();
   set_up(*config.terrain, "produce", [&] { terrain = source->produce({config.task.seed}); });

@@ -33,6 +33,7 @@
 #include "gaitlab/plugin/params.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/urdf_import.hpp"
+#include "gaitlab/terrain/heightfield.hpp"
 
 namespace gaitlab {
 
@@ -78,6 +79,10 @@ struct PipelineConfig {
   RobotSource robot;       // the file and, for a URDF given as a mapping, its overlay
   std::shared_ptr<const RobotModel> robot_model;  // loaded once, by validation
   std::optional<StageConfig> terrain;
+  // The terrain stage's ground for the task's seed, produced once, by validation (to hold
+  // the waypoints to it); null when validation did not get that far or production failed
+  // (the run then produces it, and reports the failure naming the plugin).
+  std::shared_ptr<const Heightfield> terrain_grid;
   std::optional<StageConfig> physics;
   std::optional<StageConfig> gait;  // none: the robot stands in its nominal stance
   std::optional<StageConfig> controller;
