@@ -116,13 +116,7 @@ def inertial(mass, com, tensor):
 
 def rod_tensor(mass, length, radius, direction):
     """The tensor of a rod along the unit `direction`, in the frame `direction` is given in."""
-    ex = direction
-    helper = (0, 0, 1) if abs(ex[2]) < 0.9 else (1, 0, 0)
-    ey = cross(helper, ex)
-    n = math.sqrt(sum(c * c for c in ey))
-    ey = tuple(c / n for c in ey)
-    ez = cross(ex, ey)
-    frame = transpose((ex, ey, ez))  # columns: the rod's axes
+    frame = rod_frame(direction)  # columns: the rod's axes
     m = rod_moments(mass, length, radius)
     diag = ((m[0], 0, 0), (0, m[1], 0), (0, 0, m[2]))
     return matmul(matmul(frame, diag), transpose(frame))

@@ -151,17 +151,7 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsClampedAndReported) {
 // event in events.csv, and the recorded joint angles stay within the limits.
 TEST(WalkingPlanner, AnUnreachableFootholdIsAnEventOfTheRun) {
   const fs::path dir = test::fresh_temp_folder("pit_walk");
-  {
-    std::ofstream asc(dir / "pit.asc");
-    // 4 x 4 m, so that the walk's goal and the robot's footprint are on the grid; the pit
-    // from x = 0.2 m.
-    asc << "ncols 201\nnrows 201\nxllcorner -2\nyllcorner -2\ncellsize 0.02\n"
-           "NODATA_value -9999\n";
-    for (int row = 0; row < 201; ++row) {
-      for (int ix = 0; ix < 201; ++ix) asc << (ix >= 110 ? "-0.4 " : "0 ");
-      asc << "\n";
-    }
-  }
+  test::write_drop_heightmap(dir / "pit.asc", 110, 0.4);  // the pit from x = 0.2 m
   std::ofstream(dir / "pit.yaml") << "robot: " << test::source_path("configs/robots/hexapod.yaml")
                                   << "\nterrain: {type: terrain.heightmap, params: {file: "
                                   << (dir / "pit.asc").string() << "}}\n"

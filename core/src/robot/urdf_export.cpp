@@ -27,6 +27,13 @@ std::string inertial(const Inertial& in) {
          "\" iyz=\"" + num(i(1, 2)) + "\" izz=\"" + num(i(2, 2)) + "\"/>\n    </inertial>\n";
 }
 
+// A <collision> or <visual> element: its placement in the link and its geometry.
+std::string placed(const char* element, const Eigen::Vector3d& position,
+                   const Eigen::Matrix3d& rotation, const std::string& geometry) {
+  return std::string("    <") + element + ">\n      " + origin(position, rotation) +
+         "\n      <geometry>" + geometry + "</geometry>\n    </" + element + ">\n";
+}
+
 std::string shape(const BodyShape& s) {
   std::string geometry;
   switch (s.kind) {
@@ -37,8 +44,7 @@ std::string shape(const BodyShape& s) {
           "<cylinder radius=\"" + num(s.size.x()) + "\" length=\"" + num(s.size.y()) + "\"/>";
       break;
   }
-  return "    <collision>\n      " + origin(s.position, s.rotation) + "\n      <geometry>" +
-         geometry + "</geometry>\n    </collision>\n";
+  return placed("collision", s.position, s.rotation, geometry);
 }
 
 // How a link looks, as the robot file said (the replay page's, and a viewer's elsewhere).
@@ -55,8 +61,7 @@ std::string visual(const Visual& v) {
       geometry = "<mesh filename=\"" + v.mesh + "\" scale=\"" + triple(v.size) + "\"/>";
       break;
   }
-  return "    <visual>\n      " + origin(v.position, v.rotation) + "\n      <geometry>" + geometry +
-         "</geometry>\n    </visual>\n";
+  return placed("visual", v.position, v.rotation, geometry);
 }
 
 }  // namespace
