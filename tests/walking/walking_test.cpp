@@ -31,10 +31,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using Columns = std::map<std::string, std::vector<double>>;
+
 // Runs `config` with `sets` and returns its summary; `last_row`, when given, receives the
-// last row of timeseries.csv by column name.
+// last row of timeseries.csv by column name, `columns` every row.
 nlohmann::json walk(const std::string& config, const std::vector<std::string>& sets,
-                    std::map<std::string, double>* last_row = nullptr) {
+                    std::map<std::string, double>* last_row = nullptr, Columns* columns = nullptr) {
   std::vector<Override> overrides;
   for (const std::string& s : sets) overrides.push_back(parse_override(s));
   const PipelineConfig c = load_pipeline_config(std::string(GAITLAB_SOURCE_DIR) + "/" + config,
@@ -59,6 +61,18 @@ nlohmann::json walk(const std::string& config, const std::vector<std::string>& s
     std::string name, value;
     while (std::getline(names, name, ',') && std::getline(values, value, ','))
       (*last_row)[name] = std::stod(value);
+  }
+  if (columns != nullptr) {
+    std::ifstream csv(out / "timeseries.csv");
+    std::string header, line, name, value;
+    std::getline(csv, header);
+    std::vector<std::string> names;
+    for (std::istringstream in(header); std::getline(in, name, ',');) names.push_back(name);
+    while (std::getline(csv, line)) {
+      std::istringstream values(line);
+      for (std::size_t i = 0; i < names.size() && std::getline(values, value, ','); ++i)
+        (*columns)[names[i]].push_back(std::stod(value));
+    }
   }
   fs::remove_all(out);
   const nlohmann::json summary = nlohmann::json::parse(text.str());
@@ -253,6 +267,44 @@ INSTANTIATE_TEST_SUITE_P(SampleRobots, RobotWalk, ::testing::ValuesIn(robot_case
                                info.param.terrain;
                            return name;
                          });
+
+// The crawl keeps the sample quadruped statically stable on the gait's own defaults (the
+// config gives no gait params): the measured centre of mass inside the polygon of the feet in
+// contact for 99 % of the walk at least, and the planned stance feet on the ground for 98 % of
+// their samples. With no sway the same walk in ODE tipped over at 5.7 s; with the body
+// following each new sway target as a critically damped lag, its margin was negative for
+// 8.3 s of 33 s.
+class Crawl : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Crawl, KeepsTheSampleQuadrupedStaticallyStable) {
+  Columns c;
+  const auto s = walk("configs/examples/quadruped_trot.yaml",
+                      {"physics.type=physics." + GetParam(), "gait.type=gait.wave",
+                       "gait.params={}", "task.duration=90", "task.waypoints=[[0,0],[1.5,0]]"},
+                      nullptr, &c);
+  EXPECT_EQ(s["run"]["status"], "arrived") << s["run"].dump();
+  const std::vector<double>& t = c.at("time[s]");
+  const std::vector<double>& margin = c.at("stability_margin[m]");
+  // The first second: the robot drops onto its feet and settles (the analyser's own wait).
+  std::size_t samples = 0, unstable = 0, stance = 0, loaded = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < 1.0) continue;
+    ++samples;
+    if (margin[k] < 0) ++unstable;
+    for (const char* leg : {"FL", "FR", "HL", "HR"}) {
+      if (c.at(std::string(leg) + "_foot_swing[bool]")[k] != 0) continue;
+      ++stance;
+      if (c.at(std::string(leg) + "_foot_contact[bool]")[k] != 0) ++loaded;
+    }
+  }
+  ASSERT_GT(samples, 1000u);
+  EXPECT_LE(static_cast<double>(unstable) / static_cast<double>(samples), 0.01)
+      << unstable << " of " << samples << " samples with a negative margin";
+  EXPECT_GE(static_cast<double>(loaded) / static_cast<double>(stance), 0.98)
+      << loaded << " of " << stance << " stance samples with the foot in contact";
+}
+
+INSTANTIATE_TEST_SUITE_P(ThreeEngines, Crawl, ::testing::Values("ode", "bullet", "mujoco"));
 
 // The reference hexapod from its URDF (gaitlab's own export) and from its YAML: the same run,
 // every recorded number within 1e-9, in every backend.

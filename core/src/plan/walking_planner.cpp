@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "gaitlab/plugin/export.hpp"
+#include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/stability.hpp"
 
 namespace gaitlab {
@@ -44,8 +45,9 @@ constexpr ParamSpec kPlannerSchema[] = {
                  "not keep the robot statically stable (the crawl of a quadruped)"),
     real_param("sway_margin", "0.02", 0.0, 1.0, "m",
                "how far inside the carrying feet's support polygon the body is swayed"),
-    real_param("sway_frequency", "0.6", 0.01, 100.0, "Hz",
-               "natural frequency of the body's critically damped approach to its sway"),
+    real_param("sway_time", "0", 0.0, 100.0, "s",
+               "the shortest move of the body from one sway to the next; 0: sqrt(5.77 h / g), "
+               "h the body's height, which keeps the centre of pressure within the move's span"),
 };
 
 // Swing blend 0 -> 1 and its first two derivatives in p: zero rate and acceleration at
@@ -107,7 +109,7 @@ PlannerSettings planner_settings(const Params& p) {
            : p.text("sway") == "off" ? PlannerSettings::Sway::Off
                                      : PlannerSettings::Sway::Auto;
   s.sway_margin = p.real("sway_margin");
-  s.sway_frequency = p.real("sway_frequency");
+  s.sway_time = p.real("sway_time");
   return s;
 }
 
@@ -141,7 +143,21 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
   swaying_ = gait_ != nullptr &&
              (settings_.sway == PlannerSettings::Sway::On ||
               (settings_.sway == PlannerSettings::Sway::Auto && !gait_->statically_stable()));
-  for (const Leg& leg : legs_) nominal_centre_ += leg.nominal / static_cast<double>(legs_.size());
+  if (swaying_) {
+    Eigen::VectorXd q(static_cast<Eigen::Index>(robot_.joint_count()));
+    for (const LegModel& leg : robot_.legs())
+      q.segment(leg.first_joint, leg.joint_count()) = leg.stance;
+    com_ = robot_centre_of_mass(robot_, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), q)
+               .head<2>();
+    // A minimum-jerk move of d in a time D peaks at 5.77 d / D^2: the centre of pressure,
+    // h/g times that behind or ahead of the centre of mass, stays within d of the move's ends
+    // (inside the feet it moves between) when D >= sqrt(5.77 h / g).
+    min_transfer_time_ = settings_.sway_time > 0
+                             ? settings_.sway_time
+                             : std::sqrt(5.77 * std::max(body_height_, 0.01) / kStandardGravity);
+    // The gait starts once the body has swayed over the feet that carry its first swing.
+    start_delay_ = min_transfer_time_;
+  }
   foot_velocity_.resize(legs_.size());
   foot_acceleration_.resize(legs_.size());
   ref_xy_ = waypoints.empty() ? Eigen::Vector2d::Zero() : waypoints.front();
@@ -183,47 +199,87 @@ Eigen::Vector3d WalkingPlanner::foothold(std::size_t leg, double t_touchdown, do
   return {xy.x(), xy.y(), z};
 }
 
-// The body's sway (body frame, m): the point nearest the nominal centre that keeps
-// `sway_margin` inside the support polygon of the feet that carry the body now and through
-// the coming swing (a leg counts as lifted from `lead` before its lift-off until it lands),
-// from their nominal footholds. With fewer than three carrying feet there is no polygon to
-// stand in (a trot's diagonal pair): no sway.
-Eigen::Vector2d WalkingPlanner::sway_target(std::span<const LegPhase> phases) {
+// The sway plan (a static crawl's centre-of-mass plan over its footstep sequence). The feet
+// that carry the body through a swing are those that stay down from its lift-off to its
+// touchdown; while no leg swings, the next swing's. When they change (a foot has landed), the
+// sway moves from where it is to the hold point for them along a quintic (zero rate and
+// acceleration at its end) that arrives by the next lift-off, or after min_transfer_time_ if
+// that comes sooner. With fewer than three carrying feet (a trot's diagonal pair) there is no
+// polygon to stand in: no sway.
+void WalkingPlanner::plan_sway(double t, std::span<const LegPhase> phases, double lead) {
   const double cycle = gait_->cycle_time();
-  const double swing_share = 1 - gait_->duty_factor();
-  const double lead = swing_share * cycle;
-  // The carrying feet change a few times a cycle; the polygon and its nearest point need
-  // finding only then.
-  bool changed = carrying_.size() != legs_.size();
-  carrying_.resize(legs_.size());
-  for (std::size_t i = 0; i < legs_.size(); ++i) {
-    const LegPhase& p = phases[i];
-    const bool carrying = !p.swing && (1 - p.cycle) * cycle >= lead;
-    if (carrying != carrying_[i]) changed = true;
-    carrying_[i] = carrying;
+  const double swing_time = (1 - gait_->duty_factor()) * cycle;
+  // The coming swing: from `begin` to `end` s from now.
+  double begin = std::numeric_limits<double>::infinity(), end = 0;
+  bool swinging = false;
+  for (const LegPhase& p : phases) {
+    if (p.swing) {
+      swinging = true;
+      end = std::max(end, lead + std::max(0.0, swing_time - p.cycle * cycle));
+    }
   }
-  if (changed) carrying_target_ = sway_target_for(carrying_);
-  return carrying_target_;
+  if (swinging) {
+    begin = lead;
+  } else {
+    for (const LegPhase& p : phases) begin = std::min(begin, lead + (1 - p.cycle) * cycle);
+    end = begin + swing_time;
+  }
+  std::vector<bool> carrying(phases.size());
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const double to_liftoff = lead + (1 - phases[i].cycle) * cycle;
+    carrying[i] = !phases[i].swing && to_liftoff > end - 1e-9 * cycle;
+  }
+  if (carrying != carrying_) {
+    carrying_ = carrying;
+    move_from_ = sway_;
+    move_from_rate_ = sway_rate_;
+    move_from_acceleration_ = sway_acceleration_;
+    move_target_ = sway_hold(carrying, begin, end);
+    move_start_ = t;
+    move_time_ = std::max(begin, min_transfer_time_);
+  }
+  // The quintic in s = elapsed / move_time_ from the start state to move_target_ at rest.
+  const double D = move_time_;
+  const double s = std::clamp((t - move_start_) / D, 0.0, 1.0);
+  const Eigen::Vector2d x0 = move_from_, v0 = move_from_rate_ * D,
+                        a0 = move_from_acceleration_ * D * D;
+  const Eigen::Vector2d delta = move_target_ - x0 - v0 - 0.5 * a0;
+  const Eigen::Vector2d e = -v0 - a0, f = -a0;
+  const Eigen::Vector2d c3 = 10 * delta - 4 * e + 0.5 * f, c4 = -15 * delta + 7 * e - f,
+                        c5 = 6 * delta - 3 * e + 0.5 * f;
+  sway_ = x0 + s * (v0 + s * (0.5 * a0 + s * (c3 + s * (c4 + s * c5))));
+  sway_rate_ = (v0 + s * (a0 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))) / D;
+  sway_acceleration_ = (a0 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))) / (D * D);
 }
 
-Eigen::Vector2d WalkingPlanner::sway_target_for(const std::vector<bool>& carrying_legs) const {
+Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs, double begin,
+                                          double end) const {
+  // The carrying feet where they stand, in the body frame of the reference now; the body
+  // moves on by the commanded velocity, so over [begin, end] the feet move back past it.
+  const Eigen::Matrix2d to_body = rot2(-ref_yaw_);
   std::vector<Eigen::Vector2d> carrying;
   for (std::size_t i = 0; i < legs_.size(); ++i) {
-    if (carrying_legs[i]) carrying.push_back(legs_[i].nominal - nominal_centre_);
+    if (carrying_legs[i]) carrying.push_back(to_body * (legs_[i].stance.head<2>() - ref_xy_));
   }
   const std::vector<Eigen::Vector2d> hull = convex_hull(carrying);
   if (hull.size() < 3) return Eigen::Vector2d::Zero();
+  const Eigen::Vector2d v = to_body * command_.velocity;
+  const Eigen::Vector2d moved_begin = v * begin, moved_end = v * end;
   const double margin = settings_.sway_margin;
   const std::size_t n = hull.size();
-  // Edge i from hull[i] to hull[i+1], counter-clockwise: its left normal points inside.
+  // Edge i from hull[i] to hull[i+1], counter-clockwise: its left normal points inside. The
+  // sway x keeps the centre of mass com_ + x + moved inside by the margin for both ends of
+  // the body's motion (and so for all of it, the polygon being convex):
+  // normal . x >= offset.
   std::vector<Eigen::Vector2d> normal(n);
-  std::vector<double> offset(n);  // inside: normal . p >= offset (the edge moved in by margin)
+  std::vector<double> offset(n);
   bool inside = true;
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d e = hull[(i + 1) % n] - hull[i];
-    normal[i] = Eigen::Vector2d(-e.y(), e.x()).normalized();
-    offset[i] = normal[i].dot(hull[i]) + margin;
-    if (offset[i] > 0) inside = false;  // the centre (origin) is too close to edge i
+    const Eigen::Vector2d edge = hull[(i + 1) % n] - hull[i];
+    normal[i] = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
+    offset[i] = normal[i].dot(hull[i] - com_) + margin -
+                std::min(normal[i].dot(moved_begin), normal[i].dot(moved_end));
+    if (offset[i] > 0) inside = false;  // no sway is too close to edge i
   }
   if (inside) return Eigen::Vector2d::Zero();
   // The shrunk polygon's corners: where consecutive moved-in edges meet.
@@ -254,10 +310,11 @@ Eigen::Vector2d WalkingPlanner::sway_target_for(const std::vector<bool>& carryin
       best = p;
     }
   }
-  // A support polygon too small for the margin: its centroid is the best there is.
+  // A support too small for the margin: the centre of mass over its centroid is the best
+  // there is.
   if (!std::isfinite(best_distance)) {
-    best.setZero();
-    for (const Eigen::Vector2d& v : hull) best += v / static_cast<double>(n);
+    best = -com_ - 0.5 * (moved_begin + moved_end);
+    for (const Eigen::Vector2d& h : hull) best += h / static_cast<double>(n);
   }
   return best;
 }
@@ -319,7 +376,7 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   // Gait phases and each leg's swing / stance bookkeeping.
   if (gait_ != nullptr) {
     try {
-      gait_->phases(t,
+      gait_->phases(std::max(0.0, t - start_delay_),
                     measured != nullptr ? OptionalRef<const RobotState>(*measured) : std::nullopt,
                     out.phases);
     } catch (const std::exception& e) {
@@ -339,6 +396,11 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
                       cycle ? p.cycle : p.progress, t);
         throw GaitError(text);
       }
+    }
+    // Before the gait starts every leg stands; the sway plans from where the gait will begin.
+    if (t < start_delay_) {
+      held_phases_.assign(out.phases.begin(), out.phases.end());
+      for (LegPhase& p : out.phases) p.swing = false;
     }
   } else {
     std::fill(out.phases.begin(), out.phases.end(), LegPhase{false, 0.5, 0.5});
@@ -414,16 +476,14 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   Eigen::Vector3d body(ref_xy_.x(), ref_xy_.y(), ref_z_ + height_correction_);
   Eigen::Vector3d body_v(command_.velocity.x(), command_.velocity.y(), 0);
   if (swaying_) {
-    // The target jumps when the carrying feet change; the body follows it as a critically
-    // damped second-order system (natural frequency sway_frequency), so the sway's
-    // acceleration stays bounded and smooth: a bang-bang sway rocked the narrow quadruped
-    // until its far feet lifted.
-    const Eigen::Vector2d wanted = sway_target(out.phases);
-    const double w = 2 * std::numbers::pi * settings_.sway_frequency;
-    const Eigen::Vector2d accel = w * w * (wanted - sway_) - 2 * w * sway_rate_;
-    sway_rate_ += accel * dt;
-    const Eigen::Vector2d sway = sway_ + sway_rate_ * dt;
-    sway_ = sway;
+    if (t < start_delay_) {
+      plan_sway(t, held_phases_, start_delay_ - t);
+    } else {
+      plan_sway(t, out.phases, 0);
+    }
+    const Eigen::Matrix2d yaw = rot2(ref_yaw_);
+    body.head<2>() += yaw * sway_;
+    body_v.head<2>() += yaw * sway_rate_;
   }
   const Eigen::Vector3d omega_b = R.transpose() * Eigen::Vector3d(0, 0, command_.yaw_rate);
 

@@ -16,7 +16,9 @@
 //  - The body is kept at a set height above the ground under its feet, and level: the
 //    measured roll, pitch and height feed integral corrections of the planned body pose.
 //  - Where the gait alone does not keep the robot statically stable (a quadruped's crawl),
-//    the body sways to keep its centre a margin inside the feet that carry it (planner.sway).
+//    the body sways to keep its centre of mass a margin inside the feet that carry it through
+//    each swing, moving between swings along quintics planned over the footstep sequence
+//    (planner.sway).
 //  - Inverse kinematics per leg gives q_d; q̇_d and q̈_d come analytically from the foot's
 //    and body's planned velocities and accelerations through the leg Jacobian, so sensor
 //    noise is never differentiated. An unreachable target is clamped to the nearest posture
@@ -55,8 +57,8 @@ struct PlannerSettings {
   // stability by itself.
   enum class Sway { Auto, On, Off };
   Sway sway = Sway::Auto;
-  double sway_margin = 0.02;    // m inside the carrying feet's support polygon
-  double sway_frequency = 0.6;  // Hz, of the critically damped approach to the sway
+  double sway_margin = 0.02;  // m inside the carrying feet's support polygon
+  double sway_time = 0;       // s, the shortest sway move; 0: sqrt(5.77 h / g)
 };
 
 // The `planner:` section of a pipeline config: its schema and its reading.
@@ -116,9 +118,13 @@ class WalkingPlanner {
   // slips away from the world as the robot does; map_from_plan_ is that drift, measured.
   // The height of a foot sphere resting on the ground under a point of the plan.
   double foot_height(const Eigen::Vector2d& plan_xy, const SphereFootprint& footprint) const;
-  // The sway target for the carrying feet of `phases`, found anew only when they change.
-  Eigen::Vector2d sway_target(std::span<const LegPhase> phases);
-  Eigen::Vector2d sway_target_for(const std::vector<bool>& carrying) const;
+  // The body's sway: planned anew when the feet that carry it through the coming swing
+  // change, as a quintic from the sway's state to the new hold point (see sway()).
+  // `lead`: s until the gait starts (its phases at its start); 0 once it runs.
+  void plan_sway(double t, std::span<const LegPhase> phases, double lead);
+  // The body-frame sway (m) that puts the centre of mass `sway_margin` inside the support of
+  // the `carrying` legs' stance feet from `begin` to `end` s from now, nearest no sway.
+  Eigen::Vector2d sway_hold(const std::vector<bool>& carrying, double begin, double end) const;
   double contact_height(const FootContact& foot, std::size_t leg) const;
   Eigen::Vector3d foothold(std::size_t leg, double t_touchdown, double t) const;
 
@@ -133,11 +139,20 @@ class WalkingPlanner {
   double body_height_ = 0;
   bool started_ = false;
   bool swaying_ = false;
-  Eigen::Vector2d nominal_centre_{0, 0};   // body frame: the mean of the nominal footholds
-  Eigen::Vector2d sway_{0, 0};             // body frame: the sway of the last plan
-  Eigen::Vector2d sway_rate_{0, 0};        // body frame, m/s
-  std::vector<bool> carrying_;             // per leg: counted as carrying by the last sway target
-  Eigen::Vector2d carrying_target_{0, 0};  // the sway target for carrying_
+  Eigen::Vector2d com_{0, 0};     // body frame: the centre of mass in the standing posture
+  double min_transfer_time_ = 0;  // s, the shortest sway move (see plan_sway)
+  // s: the gait's clock starts this late (a swaying gait: once the first sway is made); until
+  // then every leg stands and held_phases_ are the gait's phases at its start.
+  double start_delay_ = 0;
+  std::vector<LegPhase> held_phases_;
+  // The sway (body frame, m): its state at the last plan, and the move it follows, a quintic
+  // from (from, from_rate, from_acceleration) at move_start_ to move_target_ at rest after
+  // move_time_.
+  Eigen::Vector2d sway_{0, 0}, sway_rate_{0, 0}, sway_acceleration_{0, 0};
+  Eigen::Vector2d move_from_{0, 0}, move_from_rate_{0, 0}, move_from_acceleration_{0, 0};
+  Eigen::Vector2d move_target_{0, 0};
+  double move_start_ = 0, move_time_ = 0;
+  std::vector<bool> carrying_;  // per leg: carrying through the swing move_target_ is for
   // The reference body: position, yaw, height above the ground, and the corrections.
   Eigen::Vector2d ref_xy_{0, 0};
   double ref_yaw_ = 0;
