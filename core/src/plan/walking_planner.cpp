@@ -43,6 +43,10 @@ constexpr ParamSpec kPlannerSchema[] = {
     choice_param("sway", "auto", "auto|on|off",
                  "shift the body toward the feet that carry it; auto: where the gait alone does "
                  "not keep the robot statically stable (the crawl of a quadruped)"),
+    bool_param("foot_placement", "false",
+               "while the body is carried on a line of feet (a trot's diagonal pair), land each "
+               "swing foot further along the body's velocity error, sqrt(h / g) times it (the "
+               "capture point)"),
     real_param("sway_margin", "0.02", 0.0, 1.0, "m",
                "how far inside the carrying feet's support polygon the body is swayed"),
     real_param("sway_time", "0", 0.0, 100.0, "s",
@@ -108,6 +112,7 @@ PlannerSettings planner_settings(const Params& p) {
   s.sway = p.text("sway") == "on"    ? PlannerSettings::Sway::On
            : p.text("sway") == "off" ? PlannerSettings::Sway::Off
                                      : PlannerSettings::Sway::Auto;
+  s.foot_placement = p.boolean("foot_placement");
   s.sway_margin = p.real("sway_margin");
   s.sway_time = p.real("sway_time");
   return s;
@@ -158,6 +163,8 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
     // The gait starts once the body has swayed over the feet that carry its first swing.
     start_delay_ = min_transfer_time_;
   }
+  placing_feet_ = gait_ != nullptr && settings_.foot_placement;
+  capture_time_ = std::sqrt(std::max(body_height_, 0.01) / kStandardGravity);
   foot_velocity_.resize(legs_.size());
   foot_acceleration_.resize(legs_.size());
   ref_xy_ = waypoints.empty() ? Eigen::Vector2d::Zero() : waypoints.front();
@@ -193,7 +200,7 @@ Eigen::Vector3d WalkingPlanner::foothold(std::size_t leg, double t_touchdown, do
   const Eigen::Vector2d v_body = rot2(-yaw) * command_.velocity;
   const Eigen::Vector2d offset =
       rot2(0.5 * command_.yaw_rate * stance_time) * legs_[leg].nominal + 0.5 * stance_time * v_body;
-  const Eigen::Vector2d xy = body_xy + rot2(yaw) * offset;
+  const Eigen::Vector2d xy = body_xy + rot2(yaw) * offset + capture_offset_;
   const double z =
       settings_.terrain_known ? foot_height(xy, legs_[leg].footprint) : legs_[leg].liftoff.z();
   return {xy.x(), xy.y(), z};
@@ -371,6 +378,16 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
         std::clamp(pitch_correction_ - settings_.level_gain * rpy.y() * dt, -0.2, 0.2);
     height_correction_ = std::clamp(
         height_correction_ + settings_.height_gain * (ref_z_ - position.z()) * dt, -0.03, 0.03);
+    // Carried on a line (a trot's diagonal pair), the body falls about it unless the feet
+    // catch it: the body's velocity off its plan (the plan's own sway taken out), in the plan
+    // frame; a swing foot lands that times sqrt(h / g) further along it, under the capture
+    // point of the linear inverted pendulum, which brings the error to rest over the stance.
+    if (placing_feet_ && std::count(carrying_.begin(), carrying_.end(), true) < 3) {
+      const Eigen::Vector2d measured_v =
+          map_rotation_.transpose() * measured->body.linear_velocity.head<2>();
+      const Eigen::Vector2d planned_v = command_.velocity + rot2(ref_yaw_) * sway_rate_;
+      capture_offset_ = capture_time_ * (measured_v - planned_v);
+    }
   }
 
   // Gait phases and each leg's swing / stance bookkeeping.

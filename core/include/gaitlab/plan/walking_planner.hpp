@@ -57,6 +57,9 @@ struct PlannerSettings {
   // stability by itself.
   enum class Sway { Auto, On, Off };
   Sway sway = Sway::Auto;
+  // Swing feet land further along the body's velocity error (the capture point) while the
+  // body is carried on a line of feet.
+  bool foot_placement = false;
   double sway_margin = 0.02;  // m inside the carrying feet's support polygon
   double sway_time = 0;       // s, the shortest sway move; 0: sqrt(5.77 h / g)
 };
@@ -144,6 +147,9 @@ class WalkingPlanner {
   // s: the gait's clock starts this late (a swaying gait: once the first sway is made); until
   // then every leg stands and held_phases_ are the gait's phases at its start.
   double start_delay_ = 0;
+  bool placing_feet_ = false;             // foot placement on the body's velocity error
+  double capture_time_ = 0;               // s, sqrt(h / g)
+  Eigen::Vector2d capture_offset_{0, 0};  // m, plan frame: the footholds' shift
   std::vector<LegPhase> held_phases_;
   // The sway (body frame, m): its state at the last plan, and the move it follows, a quintic
   // from (from, from_rate, from_acceleration) at move_start_ to move_target_ at rest after
