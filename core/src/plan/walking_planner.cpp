@@ -160,8 +160,6 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
     min_transfer_time_ = settings_.sway_time > 0
                              ? settings_.sway_time
                              : std::sqrt(5.77 * std::max(body_height_, 0.01) / kStandardGravity);
-    // The gait starts once the body has swayed over the feet that carry its first swing.
-    start_delay_ = min_transfer_time_;
   }
   placing_feet_ = gait_ != nullptr && settings_.foot_placement;
   capture_time_ = std::sqrt(std::max(body_height_, 0.01) / kStandardGravity);
@@ -213,10 +211,11 @@ Eigen::Vector3d WalkingPlanner::foothold(std::size_t leg, double t_touchdown, do
 // acceleration at its end) that arrives by the next lift-off, or after min_transfer_time_ if
 // that comes sooner. With fewer than three carrying feet (a trot's diagonal pair) there is no
 // polygon to stand in: no sway.
-void WalkingPlanner::plan_sway(double t, std::span<const LegPhase> phases, double lead) {
+WalkingPlanner::ComingSwing WalkingPlanner::coming_swing(std::span<const LegPhase> phases,
+                                                         double lead,
+                                                         std::vector<bool>& carrying) const {
   const double cycle = gait_->cycle_time();
   const double swing_time = (1 - gait_->duty_factor()) * cycle;
-  // The coming swing: from `begin` to `end` s from now.
   double begin = std::numeric_limits<double>::infinity(), end = 0;
   bool swinging = false;
   for (const LegPhase& p : phases) {
@@ -231,19 +230,24 @@ void WalkingPlanner::plan_sway(double t, std::span<const LegPhase> phases, doubl
     for (const LegPhase& p : phases) begin = std::min(begin, lead + (1 - p.cycle) * cycle);
     end = begin + swing_time;
   }
-  std::vector<bool> carrying(phases.size());
+  carrying.resize(phases.size());
   for (std::size_t i = 0; i < phases.size(); ++i) {
     const double to_liftoff = lead + (1 - phases[i].cycle) * cycle;
     carrying[i] = !phases[i].swing && to_liftoff > end - 1e-9 * cycle;
   }
-  if (carrying != carrying_) {
-    carrying_ = carrying;
+  return {begin, end};
+}
+
+void WalkingPlanner::plan_sway(double t, std::span<const LegPhase> phases, double lead) {
+  const ComingSwing swing = coming_swing(phases, lead, carrying_now_);
+  if (carrying_now_ != carrying_) {
+    carrying_ = carrying_now_;
     move_from_ = sway_;
     move_from_rate_ = sway_rate_;
     move_from_acceleration_ = sway_acceleration_;
-    move_target_ = sway_hold(carrying, begin, end);
+    move_target_ = sway_hold(carrying_, swing.begin, swing.end);
     move_start_ = t;
-    move_time_ = std::max(begin, min_transfer_time_);
+    move_time_ = std::max(swing.begin, min_transfer_time_);
   }
   // The quintic in s = elapsed / move_time_ from the start state to move_target_ at rest.
   const double D = move_time_;
@@ -414,7 +418,16 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
         throw GaitError(text);
       }
     }
-    // Before the gait starts every leg stands; the sway plans from where the gait will begin.
+    // Where three feet or more carry the body through the gait's first swing, it starts once
+    // the body has swayed over them: every leg stands until then, and the sway plans from
+    // where the gait will begin.
+    if (swaying_ && !started_gait_) {
+      started_gait_ = true;
+      coming_swing(out.phases, 0, carrying_now_);
+      if (std::count(carrying_now_.begin(), carrying_now_.end(), true) >= 3) {
+        start_delay_ = min_transfer_time_;
+      }
+    }
     if (t < start_delay_) {
       held_phases_.assign(out.phases.begin(), out.phases.end());
       for (LegPhase& p : out.phases) p.swing = false;

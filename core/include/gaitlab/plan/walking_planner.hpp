@@ -123,7 +123,15 @@ class WalkingPlanner {
   double foot_height(const Eigen::Vector2d& plan_xy, const SphereFootprint& footprint) const;
   // The body's sway: planned anew when the feet that carry it through the coming swing
   // change, as a quintic from the sway's state to the new hold point (see sway()).
-  // `lead`: s until the gait starts (its phases at its start); 0 once it runs.
+  // The coming swing, from `begin` to `end` s from now, and the feet that carry the body
+  // through it (while legs swing, the stance feet that stay down until they land; while none
+  // does, every foot but those that lift next). `lead`: s until the gait starts (`phases`
+  // its phases at its start); 0 once it runs.
+  struct ComingSwing {
+    double begin = 0, end = 0;
+  };
+  ComingSwing coming_swing(std::span<const LegPhase> phases, double lead,
+                           std::vector<bool>& carrying) const;
   void plan_sway(double t, std::span<const LegPhase> phases, double lead);
   // The body-frame sway (m) that puts the centre of mass `sway_margin` inside the support of
   // the `carrying` legs' stance feet from `begin` to `end` s from now, nearest no sway.
@@ -158,7 +166,9 @@ class WalkingPlanner {
   Eigen::Vector2d move_from_{0, 0}, move_from_rate_{0, 0}, move_from_acceleration_{0, 0};
   Eigen::Vector2d move_target_{0, 0};
   double move_start_ = 0, move_time_ = 0;
-  std::vector<bool> carrying_;  // per leg: carrying through the swing move_target_ is for
+  std::vector<bool> carrying_;      // per leg: carrying through the swing move_target_ is for
+  std::vector<bool> carrying_now_;  // the same for the latest plan (scratch)
+  bool started_gait_ = false;       // the gait's start (and start_delay_) decided
   // The reference body: position, yaw, height above the ground, and the corrections.
   Eigen::Vector2d ref_xy_{0, 0};
   double ref_yaw_ = 0;
