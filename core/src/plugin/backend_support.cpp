@@ -1,6 +1,7 @@
 #include "gaitlab/plugin/backend_support.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace gaitlab {
 
@@ -8,16 +9,18 @@ ServoGains servo_gains(const JointModel& joint, const Params& backend_params, do
   const double kp = backend_params.real("servo_kp");
   if (kp > 0) return {kp, backend_params.real("servo_kd")};
   ServoGains gains{joint.servo_kp, joint.servo_kd};
-  // Derived gains are made for kServoReferenceStep; a longer step lowers them by the same
-  // rule (robot_model.cpp, derive_servo_gains).
-  if (timestep > kServoReferenceStep) {
-    const double inertia = joint.servo.swing_inertia;
-    const double omega = kServoStepBandwidth / timestep;
-    if (joint.servo.kp_derived) gains.kp = std::min(gains.kp, inertia * omega * omega);
-    if (joint.servo.kd_derived) {
-      gains.kd =
-          std::min(gains.kd, std::max(0.0, kServoStepDamping * inertia / timestep - joint.damping));
-    }
+  // Derived gains are derived for this step by the rule robot_model.cpp's
+  // derive_servo_gains applies at kServoReferenceStep (there, the same values): a longer
+  // step lowers them, a shorter one lets the servo be stiffer.
+  const ServoDerivation& d = joint.servo;
+  const double omega = kServoStepBandwidth / timestep;
+  if (d.kp_derived) {
+    gains.kp = std::min(joint.max_torque / kServoSaturationBand, d.swing_inertia * omega * omega);
+  }
+  if (d.kd_derived) {
+    gains.kd =
+        std::min(2 * std::sqrt(gains.kp * d.stance_inertia),
+                 std::max(0.0, kServoStepDamping * d.swing_inertia / timestep - joint.damping));
   }
   return gains;
 }

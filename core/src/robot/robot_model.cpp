@@ -144,7 +144,6 @@ namespace {
 // derived kd getting what it leaves.
 void derive_servo_gains(std::vector<LegModel>& legs, const Inertial& body, double total_mass,
                         std::vector<std::string>& warnings) {
-  constexpr double kSaturationBand = 0.1;  // rad of error that asks for the peak torque
   const double share = total_mass / std::max(1.0, static_cast<double>(legs.size()) / 2);
   const double omega_max = kServoStepBandwidth / kServoReferenceStep;
   std::string clamped;  // the first joint whose damping was clamped
@@ -186,8 +185,8 @@ void derive_servo_gains(std::vector<LegModel>& legs, const Inertial& body, doubl
       }
       if (joint.servo_kp <= 0) {
         d.kp_derived = true;
-        joint.servo_kp =
-            std::min(joint.max_torque / kSaturationBand, d.swing_inertia * omega_max * omega_max);
+        joint.servo_kp = std::min(joint.max_torque / kServoSaturationBand,
+                                  d.swing_inertia * omega_max * omega_max);
       }
       if (joint.servo_kd <= 0) {
         d.kd_derived = true;

@@ -29,8 +29,8 @@ struct ServoGains {
   double kd = 0;  // N m s/rad
 };
 // The joint's servo gains at a physics step of `timestep` s: the backend's servo_kp and
-// servo_kd when servo_kp > 0, else the joint's own, derived ones lowered for a step longer
-// than the one they were derived for.
+// servo_kd when servo_kp > 0, else the joint's own: as the robot file gives them, or derived
+// for this step (docs/robots.md, "Servo gains").
 ServoGains servo_gains(const JointModel& joint, const Params& backend_params, double timestep);
 
 // Body and joint accelerations as the change of the velocities over the last step (what an

@@ -125,9 +125,13 @@ struct BodyShape {
                                   // length along its z, -)
 };
 
-// The physics step the derived servo gains are made for, s (the backends' default); a
-// backend with a longer step lowers them to its own (servo_gains in backend_support.hpp).
+// The physics step the derived servo gains stored in JointModel are made for, s (the
+// backends' default); a backend derives them anew for its own step (servo_gains in
+// backend_support.hpp).
 inline constexpr double kServoReferenceStep = 0.001;
+// The error at which a derived servo asks for the actuator's peak torque, rad, at least:
+// stiffer it need not be, past that it saturates.
+inline constexpr double kServoSaturationBand = 0.1;
 // A derived servo's natural frequency times the step, at most, on the least inertia the joint
 // moves: a PD applied explicitly is stable below about 1 (semi-implicit Euler at critical
 // damping); 0.2 leaves the margin of its inertia being smaller than the model says.
