@@ -56,4 +56,21 @@ assert "gait.tetrapod" in found
 assert gaitlab.load_run(run_folder).summary["analyser.trajectory"]["arrived"]
 PY
 fi
+# `gaitlab new-plugin` for every kind: each project builds against the prefix alone and passes
+# its own test, and the installed gaitlab loads and describes the module it made.
+for kind in physics terrain gait controller analyser; do
+  "$gaitlab" new-plugin "$kind" "probe_$kind" --out "$work/new_$kind" >/dev/null
+  cmake -S "$work/new_$kind" -B "$work/new_$kind/build" -DCMAKE_PREFIX_PATH="$work/prefix" \
+    -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" >/dev/null
+  cmake --build "$work/new_$kind/build" -j2 >/dev/null
+  ctest --test-dir "$work/new_$kind/build" --output-on-failure >/dev/null
+  GAITLAB_PLUGIN_PATH=$work/new_$kind/build/plugins "$gaitlab" plugins describe "$kind.probe_$kind" \
+    | grep -q "^$kind.probe_$kind 0.1.0 ($kind)"
+  echo "new-plugin $kind: built, tested, described"
+done
+if "$gaitlab" new-plugin gait probe_gait --out "$work/new_gait" 2>"$work/refusal"; then
+  echo "downstream test: new-plugin wrote into a project folder in use" >&2
+  exit 1
+fi
+grep -q "exists and is not an empty folder" "$work/refusal"
 echo "downstream test passed"

@@ -1,5 +1,6 @@
 find_package(PNG REQUIRED)
-add_executable(gaitlab main.cpp plots.cpp replay.cpp robot_info.cpp study.cpp study_slurm.cpp terrain_convert.cpp)
+add_executable(gaitlab main.cpp new_plugin.cpp plots.cpp replay.cpp robot_info.cpp study.cpp study_slurm.cpp
+  terrain_convert.cpp)
 target_link_libraries(gaitlab PRIVATE gaitlab_core CLI11::CLI11 spdlog::spdlog PNG::PNG gaitlab_warnings)
 # Find libgaitlab_core (and through it the built-in plugins) next to the binary once installed.
 set_target_properties(gaitlab PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -21,6 +21,7 @@
 #include "gaitlab/robot/urdf_import.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 #include "gaitlab/version.hpp"
+#include "new_plugin.hpp"
 #include "plots.hpp"
 #include "replay.hpp"
 #include "robot_info.hpp"
@@ -310,6 +311,15 @@ int main(int argc, char** argv) {
   robot_export->add_option("--out", export_out,
                            "OUT.urdf or OUT.xml (default: FILE's name, .urdf or .xml, here)");
 
+  auto* new_plugin = app.add_subcommand(
+      "new-plugin",
+      "write a plugin project (source, unit test, CMakeLists) to build against gaitlab");
+  std::string new_kind, new_name, new_out;
+  new_plugin->add_option("KIND", new_kind, "physics, terrain, gait, controller or analyser")
+      ->required();
+  new_plugin->add_option("NAME", new_name, "the plugin's name: its type is KIND.NAME")->required();
+  new_plugin->add_option("--out", new_out, "the project's folder (default: KIND_NAME, here)");
+
   CLI11_PARSE(app, argc, argv);
   auto logger = spdlog::stderr_color_mt("gaitlab");
   spdlog::set_default_logger(logger);
@@ -330,6 +340,16 @@ int main(int argc, char** argv) {
       const std::string sidecar = gaitlab::cli::convert_terrain(
           load_terrain(terrain_source, terrain_params, overrides), terrain_source, terrain_output);
       std::cout << terrain_output << "\n" << sidecar << "\n";
+      return 0;
+    }
+    if (new_plugin->parsed()) {
+      const std::string folder = new_out.empty() ? new_kind + "_" + new_name : new_out;
+      try {
+        std::cout << gaitlab::cli::write_new_plugin(new_kind, new_name, folder) << "\n";
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 2;  // invalid input: nothing was written
+      }
       return 0;
     }
     if (robot_info->parsed()) {
