@@ -47,7 +47,7 @@ def read_zoo(folder):
     return robots
 
 
-def run_one(gaitlab, folder, robot, engine, terrain, duration, stand):
+def run_one(gaitlab, folder, robot, engine, terrain, duration, stand, sets=()):
     name = robot["file"][:-len(".urdf")]
     out = folder / "runs" / f"{name}_{engine}_{terrain}"
     config = folder / f"{name}_{engine}_{terrain}.yaml"
@@ -62,8 +62,9 @@ def run_one(gaitlab, folder, robot, engine, terrain, duration, stand):
         f"task: {{waypoints: [[0, 0], [1, 0]], duration: {duration}, seed: 1, "
         "stop_on_arrival: true}\n"
         "output: {record_rate: 20}\n")
+    overrides = [arg for s in sets for arg in ("--set", s)]
     proc = subprocess.run([str(gaitlab), "run", str(config), "--out", str(out), "--no-plots",
-                           "--no-replay"], capture_output=True, text=True)
+                           "--no-replay", *overrides], capture_output=True, text=True)
     summary_file = out / "summary.json"
     if not summary_file.exists():
         why = (proc.stderr.strip().splitlines() or ["no output"])[-1]
@@ -85,6 +86,9 @@ def main():
     parser.add_argument("--count", type=int, default=20)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--engines", default="ode,mujoco")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="an override for every run (gaitlab run --set), e.g. "
+                             "physics.params.servo=implicit with --engines ode")
     parser.add_argument("--terrains", default="flat,rough")
     parser.add_argument("--gaitlab", type=Path, default=ROOT / "build/release/bin/gaitlab")
     parser.add_argument("--duration", type=float)
@@ -110,7 +114,7 @@ def main():
                 for t in args.terrains.split(",")]
         with ThreadPoolExecutor(max_workers=args.jobs) as pool:
             results = list(pool.map(
-                lambda j: run_one(args.gaitlab, folder, *j, args.duration, args.stand), jobs))
+                lambda j: run_one(args.gaitlab, folder, *j, args.duration, args.stand, args.set), jobs))
         facts = {r["file"][:-len(".urdf")]: r for r in robots}
         for r in results:
             f = facts[r["robot"]]

@@ -62,7 +62,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         pyramid_(p.text("friction_model") == "pyramid"),
         max_contacts_(static_cast<int>(p.integer("max_contacts"))),
         params_(p),
-        trimesh_(p.text("terrain_geom") == "trimesh") {
+        trimesh_(p.text("terrain_geom") == "trimesh"),
+        implicit_servo_(p.text("servo") == "implicit") {
     // ODE's process-wide data: made on first use (not when the module is opened) and freed
     // by dCloseODE when the module is unloaded.
     struct OdeLibrary {
@@ -284,6 +285,17 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         joint.max_torque = jm.max_torque;
         joint.damping = jm.damping;
         joint.servo = gaitlab::servo_gains(jm, params_, timestep_);
+        if (implicit_servo_) {
+          // Integrated implicitly the servo is stable at any stiffness: derived gains are
+          // bounded by accuracy on the swing inertia (sqrt(kp / I) h <= 1) and critically
+          // damped on the stance inertia.
+          const gaitlab::ServoDerivation& d = jm.servo;
+          if (d.kp_derived) {
+            joint.servo.kp = std::min(jm.max_torque / gaitlab::kServoSaturationBand,
+                                      d.swing_inertia / (timestep_ * timestep_));
+          }
+          if (d.kd_derived) joint.servo.kd = 2 * std::sqrt(joint.servo.kp * d.stance_inertia);
+        }
         // ODE's stops must lie within [-pi, pi] of the build posture; a continuous joint has none.
         if (std::isfinite(joint.lower)) {
           dJointSetHingeParam(joint.hinge, dParamLoStop, std::max(-M_PI, joint.lower - joint.q0));
@@ -416,6 +428,26 @@ class OdeBackend : public gaitlab::PhysicsBackend {
       const auto i = static_cast<Eigen::Index>(j);
       const double q = joint_angle(j);
       const double rate = dJointGetHingeAngleRate(joint.hinge);
+      if (implicit_servo_ && command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
+          command_.target_position.size() > i) {
+        // The PD at the end of the step, tau = kp (q_t - q - h v') + kd (v_t - v') - c v', as
+        // ODE's joint motor: a velocity row J v' = vel - CFM tau, tau within +-FMax, so
+        // 1 / CFM = kd + c + h kp and vel = CFM (kp (q_t - q) + kd v_t). Its torque is in the
+        // joint's feedback (limit_torque), with the stops'.
+        const double target_rate =
+            command_.target_velocity.size() > i ? command_.target_velocity[i] : 0.0;
+        const double stiffness = joint.servo.kd + joint.damping + timestep_ * joint.servo.kp;
+        const double cfm = 1.0 / stiffness;
+        dJointSetHingeParam(joint.hinge, dParamCFM, cfm);
+        dJointSetHingeParam(joint.hinge, dParamVel,
+                            cfm * (joint.servo.kp * (command_.target_position[i] - q) +
+                                   joint.servo.kd * target_rate));
+        dJointSetHingeParam(joint.hinge, dParamFMax,
+                            joint.max_torque > 0 ? joint.max_torque : dInfinity);
+        joint.applied = 0;
+        continue;
+      }
+      dJointSetHingeParam(joint.hinge, dParamFMax, 0);
       joint.applied = gaitlab::actuator_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd,
                                                joint.max_torque);
       dJointAddHingeTorque(joint.hinge, joint.applied - joint.damping * rate);
@@ -451,6 +483,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   int max_contacts_;
   gaitlab::Params params_;  // servo_kp, servo_kd
   bool trimesh_;
+  bool implicit_servo_ = false;
   // world
   const gaitlab::RobotModel* robot_ = nullptr;
   const gaitlab::Heightfield* terrain_ = nullptr;
@@ -501,6 +534,10 @@ constexpr gaitlab::ParamSpec kParams[] = {
         "the terrain as a triangle mesh of the grid (default), or as dGeomHeightfield, "
         "whose sphere collider was seen to miss contacts at cell edges "
         "(a foot sank 11 mm in the conformance suite's drop test)"),
+    gaitlab::choice_param("servo", "explicit", "explicit|implicit",
+                          "the position servo as a torque each step (explicit), or as ODE's "
+                          "joint motor solved with the step (implicit; derived gains then "
+                          "bounded by accuracy, not stability)"),
 };
 
 }  // namespace

@@ -1,0 +1,73 @@
+// physics.ode's implicit servo (`servo: implicit`): the PD solved with the step as ODE's joint
+// motor is stable at a stiffness the explicit torque cannot integrate, and holds its target
+// with the sag its kp gives under load.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "gaitlab/plugin/physics_backend.hpp"
+#include "gaitlab/testing/plugin_test_kit.hpp"
+#include "test_util.hpp"
+
+namespace gaitlab {
+namespace {
+
+namespace kit = gaitlab::testing;
+
+// The reference hexapod hung by its body, every joint asked to move 0.1 rad from its stance
+// and hold there for 0.3 s: the largest error over the last 0.1 s.
+double hold_error(const std::string& params) {
+  const RobotModel& robot = kit::reference_hexapod();
+  auto physics = kit::create<PhysicsBackend>(
+      kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-physics-ode.so"), params);
+  WorldSetup setup;
+  setup.fixed_base = true;
+  setup.initial_body.position = {0, 0, 1.0};
+  setup.initial_q = robot.standing_q();
+  physics->build(robot, Heightfield::flat(4, 0.5, 0, 0.8), setup);
+  JointCommand command;
+  command.mode = JointCommand::Mode::PositionServo;
+  command.target_position = robot.standing_q().array() + 0.1;
+  command.target_velocity = Eigen::VectorXd::Zero(command.target_position.size());
+  RobotState state(robot);
+  double worst = 0;
+  const int steps = static_cast<int>(std::lround(0.3 / physics->timestep()));
+  for (int k = 1; k <= steps; ++k) {
+    physics->apply(command);
+    physics->step();
+    physics->read(state);
+    const double error = (state.q - command.target_position).cwiseAbs().maxCoeff();
+    if (!std::isfinite(error)) return error;
+    if (k * physics->timestep() > 0.2) worst = std::max(worst, error);
+  }
+  return worst;
+}
+
+TEST(OdeServo, TheImplicitServoIsStableWhereTheExplicitStepIsNot) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
+  // kp 20000 N m/rad on links of about 1e-4 kg m^2: sqrt(kp / I) h is over 10 at 1 ms.
+  const double implicit = hold_error("{servo: implicit, servo_kp: 20000, servo_kd: 20}");
+  const double explicit_error = hold_error("{servo: explicit, servo_kp: 20000, servo_kd: 20}");
+  // The legs' weight (under 0.5 N m at any joint) sags a 20000 N m/rad servo by < 3e-5 rad.
+  std::cout << "hold error: implicit " << implicit << " rad, explicit " << explicit_error
+            << " rad\n";
+  EXPECT_LT(implicit, 1e-4);
+  // The explicit torque chatters about the target at the peak torque (or diverges).
+  EXPECT_FALSE(explicit_error < 1e-2) << explicit_error;
+}
+
+// At the reference hexapod's own gains (kp 40, kd 0.1) the two servos hold the same posture:
+// the sag under the legs' weight is a property of kp, not of how the step integrates it.
+TEST(OdeServo, AtTheChaptersGainsBothServosHoldTheSamePosture) {
+  GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
+  const double implicit = hold_error("{servo: implicit}");
+  const double explicit_error = hold_error("{servo: explicit}");
+  std::cout << "hold error at kp 40: implicit " << implicit << " rad, explicit " << explicit_error
+            << " rad\n";
+  EXPECT_GT(implicit, 0);
+  EXPECT_NEAR(implicit, explicit_error, 0.1 * explicit_error);
+}
+
+}  // namespace
+}  // namespace gaitlab
