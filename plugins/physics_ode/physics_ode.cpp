@@ -6,10 +6,12 @@
 // the joint axis for the child, as gaitlab's joints are.
 //
 // Position servo: a PD at the physics rate (kp, kd parameters), clamped to the actuator's
-// peak torque and applied with dJointAddHingeTorque, the same law as physics.bullet, so the
-// two backends differ only in their engines. The sensed joint torque is the actuator torque
-// applied plus the joint-limit constraint torque about the axis (from dJointFeedback):
-// what the joint transmits about its axis. Viscous joint damping is applied as a torque.
+// peak torque and applied with dJointAddHingeTorque, the same law as physics.bullet, where
+// the gains are given (the chapter's servos); where they are derived, the same PD solved with
+// the step as ODE's joint motor (`servo`, see apply_joint_torques). The sensed joint torque is
+// the actuator torque applied plus the joint's constraint torque about the axis (limits and
+// motor, from dJointFeedback): what the joint transmits about its axis. Viscous joint damping
+// is applied as a torque, or within the motor.
 #include <ode/ode.h>
 
 #include <Eigen/Geometry>
@@ -63,7 +65,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         max_contacts_(static_cast<int>(p.integer("max_contacts"))),
         params_(p),
         trimesh_(p.text("terrain_geom") == "trimesh"),
-        implicit_servo_(p.text("servo") == "implicit") {
+        servo_mode_(p.text("servo")) {
     // ODE's process-wide data: made on first use (not when the module is opened) and freed
     // by dCloseODE when the module is unloaded.
     struct OdeLibrary {
@@ -149,7 +151,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     double q0 = 0;  // rad, the posture it was built in
     double lower = 0, upper = 0, max_torque = 0, damping = 0;
     gaitlab::ServoGains servo;
-    double applied = 0;  // N m, actuator torque of the last step
+    bool implicit = false;  // the servo as ODE's joint motor, solved with the step
+    double applied = 0;     // N m, actuator torque of the last step
     dJointFeedback feedback{};
   };
   struct Contact {
@@ -285,16 +288,22 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         joint.max_torque = jm.max_torque;
         joint.damping = jm.damping;
         joint.servo = gaitlab::servo_gains(jm, params_, timestep_);
-        if (implicit_servo_) {
-          // Integrated implicitly the servo is stable at any stiffness: derived gains are
-          // bounded by accuracy on the swing inertia (sqrt(kp / I) h <= 1) and critically
-          // damped on the stance inertia.
-          const gaitlab::ServoDerivation& d = jm.servo;
-          if (d.kp_derived) {
-            joint.servo.kp = std::min(jm.max_torque / gaitlab::kServoSaturationBand,
-                                      d.swing_inertia / (timestep_ * timestep_));
+        // auto: the implicit servo where the gains are derived (for it), the explicit PD
+        // where the robot file or the backend's params give them (the chapter's servos).
+        const gaitlab::ServoDerivation& d = jm.servo;
+        const bool derived = d.kp_derived && params_.real("servo_kp") <= 0;
+        joint.implicit = servo_mode_ == "implicit" || (servo_mode_ == "auto" && derived);
+        if (joint.implicit && derived) {
+          // Solved with the step the servo is stable at any stiffness: kp is bounded by
+          // accuracy on the swing inertia (sqrt(kp / I) h <= 1), and kd damps the swing and
+          // the stance equally far from critical (damping ratios (I_stance / I_swing)^(1/4)
+          // and its inverse), where the explicit step left the stance barely damped.
+          joint.servo.kp = std::min(jm.max_torque / gaitlab::kServoSaturationBand,
+                                    d.swing_inertia / (timestep_ * timestep_));
+          if (d.kd_derived) {
+            joint.servo.kd =
+                2 * std::sqrt(joint.servo.kp * std::sqrt(d.swing_inertia * d.stance_inertia));
           }
-          if (d.kd_derived) joint.servo.kd = 2 * std::sqrt(joint.servo.kp * d.stance_inertia);
         }
         // ODE's stops must lie within [-pi, pi] of the build posture; a continuous joint has none.
         if (std::isfinite(joint.lower)) {
@@ -428,7 +437,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
       const auto i = static_cast<Eigen::Index>(j);
       const double q = joint_angle(j);
       const double rate = dJointGetHingeAngleRate(joint.hinge);
-      if (implicit_servo_ && command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
+      if (joint.implicit && command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
           command_.target_position.size() > i) {
         // The PD at the end of the step, tau = kp (q_t - q - h v') + kd (v_t - v') - c v', as
         // ODE's joint motor: a velocity row J v' = vel - CFM tau, tau within +-FMax, so
@@ -483,7 +492,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   int max_contacts_;
   gaitlab::Params params_;  // servo_kp, servo_kd
   bool trimesh_;
-  bool implicit_servo_ = false;
+  std::string servo_mode_;  // auto, explicit or implicit
   // world
   const gaitlab::RobotModel* robot_ = nullptr;
   const gaitlab::Heightfield* terrain_ = nullptr;
@@ -534,10 +543,11 @@ constexpr gaitlab::ParamSpec kParams[] = {
         "the terrain as a triangle mesh of the grid (default), or as dGeomHeightfield, "
         "whose sphere collider was seen to miss contacts at cell edges "
         "(a foot sank 11 mm in the conformance suite's drop test)"),
-    gaitlab::choice_param("servo", "explicit", "explicit|implicit",
+    gaitlab::choice_param("servo", "auto", "auto|explicit|implicit",
                           "the position servo as a torque each step (explicit), or as ODE's "
                           "joint motor solved with the step (implicit; derived gains then "
-                          "bounded by accuracy, not stability)"),
+                          "bounded by accuracy, not stability); auto: implicit where the "
+                          "gains are derived, explicit where they are given"),
 };
 
 }  // namespace
