@@ -5,7 +5,9 @@
 // body on a free joint, hinges whose angles are gaitlab's q, the terrain as an hfield.
 // Actuation as in physics.ode and physics.bullet: the commanded torque, or the position
 // servo's PD at the physics rate (actuator_torque), applied as a generalised force on the
-// hinge; the joints' viscous damping is MuJoCo's own (implicit). The sensed joint torque is
+// hinge; where the servo is solved with the step (`servo`, derived gains by default), its kd
+// is added to the joint's damping and only kp e + kd v_t is applied. The joints' viscous
+// damping is MuJoCo's own (implicit). The sensed joint torque is
 // that actuator torque plus the joint-limit constraint's force about the axis. Contact
 // forces come from mj_contactForce in each contact's frame, summed per foot.
 //
@@ -155,9 +157,22 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
     mju_zero(d->qfrc_applied, model_->nv);
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       Joint& joint = joints_[j];
-      joint.applied = gaitlab::actuator_torque(command_, static_cast<Eigen::Index>(j),
-                                               d->qpos[joint.qpos], d->qvel[joint.dof],
-                                               joint.servo.kp, joint.servo.kd, joint.max_torque);
+      const auto i = static_cast<Eigen::Index>(j);
+      if (joint.implicit && command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
+          command_.target_position.size() > i) {
+        // The PD's -kd v is the joint's damping, at the end of the step; the rest, within
+        // the effort, is the applied force.
+        const double target_rate =
+            command_.target_velocity.size() > i ? command_.target_velocity[i] : 0.0;
+        double tau = joint.servo.kp * (command_.target_position[i] - d->qpos[joint.qpos]) +
+                     joint.servo.kd * target_rate;
+        if (joint.max_torque > 0) tau = std::clamp(tau, -joint.max_torque, joint.max_torque);
+        joint.applied = tau;
+      } else {
+        joint.applied =
+            gaitlab::actuator_torque(command_, i, d->qpos[joint.qpos], d->qvel[joint.dof],
+                                     joint.servo.kp, joint.servo.kd, joint.max_torque);
+      }
       d->qfrc_applied[joint.dof] = joint.applied;
     }
     // The state the step starts from, kept to name a bad number should MuJoCo find one.
@@ -188,7 +203,10 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       const auto i = static_cast<Eigen::Index>(j);
       state.q[i] = data_->qpos[joints_[j].qpos];
-      state.torque[i] = joints_[j].applied + joints_[j].limit_torque;
+      const Joint& joint = joints_[j];
+      // An implicit servo's damping torque is the actuator's too.
+      const double damping = joint.implicit ? joint.servo.kd * data_->qvel[joint.dof] : 0.0;
+      state.torque[i] = joint.applied - damping + joint.limit_torque;
     }
     for (std::size_t leg = 0; leg < feet_.size(); ++leg) state.feet[leg] = feet_[leg];
   }
@@ -198,6 +216,7 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
     int id = 0, qpos = 0, dof = 0;  // MuJoCo's joint id and addresses
     double max_torque = 0;
     gaitlab::ServoGains servo;
+    bool implicit = false;    // kd as MuJoCo's (implicit) joint damping
     double applied = 0;       // N m, actuator torque of the last step
     double limit_torque = 0;  // N m, the limit constraint's torque in the last step
   };
@@ -218,7 +237,12 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
       joint.qpos = model_->jnt_qposadr[joint.id];
       joint.dof = model_->jnt_dofadr[joint.id];
       joint.max_torque = jm.max_torque;
-      joint.servo = gaitlab::servo_gains(jm, params_, options_.timestep);
+      // Solved with the step: kd as MuJoCo's joint damping, which its Euler and implicit
+      // integrators integrate implicitly (RK4 does not: there the servo stays explicit).
+      joint.implicit = options_.integrator != "RK4" && gaitlab::servo_solved_with_step(jm, params_);
+      joint.servo = joint.implicit ? gaitlab::implicit_servo_gains(jm, params_, options_.timestep)
+                                   : gaitlab::servo_gains(jm, params_, options_.timestep);
+      if (joint.implicit) model_->dof_damping[joint.dof] += joint.servo.kd;
       joints_.push_back(joint);
       dof_joint_[static_cast<std::size_t>(joint.dof)] = static_cast<int>(j);
     }

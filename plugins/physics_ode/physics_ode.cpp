@@ -64,8 +64,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         pyramid_(p.text("friction_model") == "pyramid"),
         max_contacts_(static_cast<int>(p.integer("max_contacts"))),
         params_(p),
-        trimesh_(p.text("terrain_geom") == "trimesh"),
-        servo_mode_(p.text("servo")) {
+        trimesh_(p.text("terrain_geom") == "trimesh") {
     // ODE's process-wide data: made on first use (not when the module is opened) and freed
     // by dCloseODE when the module is unloaded.
     struct OdeLibrary {
@@ -287,24 +286,9 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         joint.upper = jm.upper;
         joint.max_torque = jm.max_torque;
         joint.damping = jm.damping;
-        joint.servo = gaitlab::servo_gains(jm, params_, timestep_);
-        // auto: the implicit servo where the gains are derived (for it), the explicit PD
-        // where the robot file or the backend's params give them (the chapter's servos).
-        const gaitlab::ServoDerivation& d = jm.servo;
-        const bool derived = d.kp_derived && params_.real("servo_kp") <= 0;
-        joint.implicit = servo_mode_ == "implicit" || (servo_mode_ == "auto" && derived);
-        if (joint.implicit && derived) {
-          // Solved with the step the servo is stable at any stiffness: kp is bounded by
-          // accuracy on the swing inertia (sqrt(kp / I) h <= 1), and kd damps the swing and
-          // the stance equally far from critical (damping ratios (I_stance / I_swing)^(1/4)
-          // and its inverse), where the explicit step left the stance barely damped.
-          joint.servo.kp = std::min(jm.max_torque / gaitlab::kServoSaturationBand,
-                                    d.swing_inertia / (timestep_ * timestep_));
-          if (d.kd_derived) {
-            joint.servo.kd =
-                2 * std::sqrt(joint.servo.kp * std::sqrt(d.swing_inertia * d.stance_inertia));
-          }
-        }
+        joint.implicit = gaitlab::servo_solved_with_step(jm, params_);
+        joint.servo = joint.implicit ? gaitlab::implicit_servo_gains(jm, params_, timestep_)
+                                     : gaitlab::servo_gains(jm, params_, timestep_);
         // ODE's stops must lie within [-pi, pi] of the build posture; a continuous joint has none.
         if (std::isfinite(joint.lower)) {
           dJointSetHingeParam(joint.hinge, dParamLoStop, std::max(-M_PI, joint.lower - joint.q0));
@@ -492,7 +476,6 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   int max_contacts_;
   gaitlab::Params params_;  // servo_kp, servo_kd
   bool trimesh_;
-  std::string servo_mode_;  // auto, explicit or implicit
   // world
   const gaitlab::RobotModel* robot_ = nullptr;
   const gaitlab::Heightfield* terrain_ = nullptr;
@@ -543,11 +526,7 @@ constexpr gaitlab::ParamSpec kParams[] = {
         "the terrain as a triangle mesh of the grid (default), or as dGeomHeightfield, "
         "whose sphere collider was seen to miss contacts at cell edges "
         "(a foot sank 11 mm in the conformance suite's drop test)"),
-    gaitlab::choice_param("servo", "auto", "auto|explicit|implicit",
-                          "the position servo as a torque each step (explicit), or as ODE's "
-                          "joint motor solved with the step (implicit; derived gains then "
-                          "bounded by accuracy, not stability); auto: implicit where the "
-                          "gains are derived, explicit where they are given"),
+    gaitlab::kServoModeParam,
 };
 
 }  // namespace

@@ -25,6 +25,26 @@ ServoGains servo_gains(const JointModel& joint, const Params& backend_params, do
   return gains;
 }
 
+bool servo_solved_with_step(const JointModel& joint, const Params& backend_params) {
+  const std::string& mode = backend_params.text("servo");
+  return mode == "implicit" ||
+         (mode == "auto" && joint.servo.kp_derived && backend_params.real("servo_kp") <= 0);
+}
+
+ServoGains implicit_servo_gains(const JointModel& joint, const Params& backend_params,
+                                double timestep) {
+  ServoGains gains = servo_gains(joint, backend_params, timestep);
+  if (backend_params.real("servo_kp") > 0) return gains;
+  const ServoDerivation& d = joint.servo;
+  if (d.kp_derived) {
+    gains.kp =
+        std::min(joint.max_torque / kServoSaturationBand, d.swing_inertia / (timestep * timestep));
+  }
+  if (d.kd_derived)
+    gains.kd = 2 * std::sqrt(gains.kp * std::sqrt(d.swing_inertia * d.stance_inertia));
+  return gains;
+}
+
 void FiniteDifferences::start(const BodyState& body, const Eigen::VectorXd& qd) {
   previous_ = body;
   previous_qd_ = qd;

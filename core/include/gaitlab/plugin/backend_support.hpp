@@ -23,6 +23,11 @@ inline constexpr ParamSpec kServoKpParam =
 inline constexpr ParamSpec kServoKdParam =
     real_param("servo_kd", "0", 0.0, 1e4, "N m s/rad",
                "position servo damping for every joint (with servo_kp > 0)");
+inline constexpr ParamSpec kServoModeParam =
+    choice_param("servo", "auto", "auto|explicit|implicit",
+                 "the position servo as a torque each step (explicit), or solved with the step "
+                 "(implicit: stable at any stiffness, its derived gains bounded by accuracy); "
+                 "auto: implicit where the gains are derived, explicit where they are given");
 
 struct ServoGains {
   double kp = 0;  // N m/rad
@@ -32,6 +37,16 @@ struct ServoGains {
 // servo_kd when servo_kp > 0, else the joint's own: as the robot file gives them, or derived
 // for this step (docs/robots.md, "Servo gains").
 ServoGains servo_gains(const JointModel& joint, const Params& backend_params, double timestep);
+
+// Whether a backend solves this joint's servo with the step (its `servo` param: implicit,
+// or auto and the gains derived).
+bool servo_solved_with_step(const JointModel& joint, const Params& backend_params);
+// The gains of a servo solved with the step: servo_gains, but derived ones bounded by
+// accuracy on the swing inertia (sqrt(kp / I_swing) h <= 1) instead of stability, and damped
+// as far from critical in swing as in stance: kd = 2 sqrt(kp sqrt(I_swing I_stance))
+// (docs/robots.md, "The implicit servo").
+ServoGains implicit_servo_gains(const JointModel& joint, const Params& backend_params,
+                                double timestep);
 
 // Body and joint accelerations as the change of the velocities over the last step (what an
 // IMU and a differentiated encoder rate would give).

@@ -54,9 +54,9 @@ inline constexpr ParamSpec kMujocoParams[] = {
                "solimp dmin: impedance of contacts and limits at zero penetration"),
     real_param("contact_dmax", "0.99", 1e-4, 0.9999, "",
                "solimp dmax: impedance at contact_width of penetration and beyond"),
-    real_param("contact_width", "0.001", 0.0, 1.0, "m", "solimp width"),
-    kServoKpParam,
+    real_param("contact_width", "0.001", 0.0, 1.0, "m", "solimp width"), kServoKpParam,
     kServoKdParam,
+    kServoModeParam,  // implicit: kd as MuJoCo's joint damping (implicit under euler or implicit)
 };
 
 // MJCF's <option> and the contact parameters, from physics.mujoco's params (their defaults
