@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "gaitlab/pipeline/output_files.hpp"
+#include "gaitlab/plugin/backend_support.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/mjcf_export.hpp"
@@ -47,6 +48,10 @@ std::string robot_info(const RobotModel& robot) {
         << ", " << format("%.4f", leg.mount.z()) << "], standing foot [" << format("%.4f", foot.x())
         << ", " << format("%.4f", foot.y()) << ", " << format("%.4f", foot.z())
         << "] (body frame)\n";
+    Params servo_defaults;  // a backend's servo params at their defaults
+    servo_defaults.set("servo_kp", 0.0);
+    servo_defaults.set("servo_kd", 0.0);
+    servo_defaults.set("servo", std::string("auto"));
     for (int k = 0; k < leg.joint_count(); ++k) {
       const JointModel& j = leg.joints[static_cast<std::size_t>(k)];
       const Eigen::Vector3d axis = leg.mount_rotation * leg_frames(leg, leg.stance).joint_axis[k];
@@ -65,6 +70,14 @@ std::string robot_info(const RobotModel& robot) {
           << format("%.3g", j.servo.stance_inertia) << "), sag "
           << format("%.3g", j.servo.stance_load / j.servo_kp) << " rad under "
           << format("%.3g", j.servo.stance_load) << " N m of load\n";
+      if (j.servo.kp_derived || j.servo.kd_derived) {
+        // What ODE and MuJoCo apply by default to derived gains (backend_support.hpp).
+        const ServoGains g = implicit_servo_gains(j, servo_defaults, kServoReferenceStep);
+        out << "      solved with the step (physics.ode, physics.mujoco): kp "
+            << format("%.4g", g.kp) << " kd " << format("%.4g", g.kd) << ": bandwidth "
+            << format("%.3g", std::sqrt(g.kp / j.servo.swing_inertia)) << " rad/s in swing, "
+            << format("%.3g", std::sqrt(g.kp / j.servo.stance_inertia)) << " in stance\n";
+      }
     }
   }
   if (robot.warnings().empty()) {
