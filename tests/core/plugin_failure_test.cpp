@@ -124,6 +124,12 @@ TEST(PluginCrash, IsReportedWithTheRunningStageAndTheRowsSurvive) {
   EXPECT_GE(std::count(partial.begin(), partial.end(), '\n'), 1000) << "the header and rows";
   test::expect_only_complete_files(folder / "run");
   EXPECT_FALSE(fs::exists(folder / "run" / "summary.json"));
+  // The replay page shows what the killed run recorded (a row cut by the kill left out).
+  const fs::path page = folder / "page.html";
+  EXPECT_EQ(test::run_cli("replay " + (folder / "run").string() + " --out " + page.string(), &out),
+            0)
+      << out;
+  EXPECT_NE(test::read_file(page).find("(killed: the rows it recorded)"), std::string::npos);
 }
 
 // A divergence the engine finds in its step (gaitlab::DivergenceError) ends the run as a

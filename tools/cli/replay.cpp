@@ -69,10 +69,13 @@ std::vector<std::string> csv_cells(const std::string& line) {
 
 // timeseries.csv, streamed: only the `wanted` columns of every `every`-th row (and the last),
 // so a long run at a high record rate neither fills memory nor the page. Every row is checked
-// for its number of cells; the cells kept, for being finite numbers.
+// for its number of cells; the cells kept, for being finite numbers. `killed`: the rows a
+// killed run left (timeseries.partial.csv), whose last line may have been cut short: a line
+// the file ends in without its newline is left out.
 class TimeSeriesFile {
  public:
-  TimeSeriesFile(const fs::path& path, const std::set<std::string>& wanted, std::size_t every)
+  TimeSeriesFile(const fs::path& path, const std::set<std::string>& wanted, std::size_t every,
+                 bool killed = false)
       : path_(path.string()) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError({path_, 0, 0}, "", "cannot be read");
@@ -94,6 +97,7 @@ class TimeSeriesFile {
     while (std::getline(in, line)) {
       ++row;
       if (line.empty()) continue;
+      if (killed && in.eof()) break;  // cut by the kill
       const bool keep = data_rows++ % every == 0;
       std::size_t c = 0, start = 0;
       for (;; ++c) {
@@ -376,11 +380,15 @@ RunPage run_json(const fs::path& folder) {
       load_pipeline_config(config_file.string(), {}, default_plugin_folders());
   const RobotModel& robot = *config.robot_model;
   const Heightfield terrain = run_terrain(config);
-  const fs::path series = folder / "timeseries.csv";
+  // A killed run's rows are in timeseries.partial.csv (the run never renamed it).
+  fs::path series = folder / "timeseries.csv";
+  const fs::path partial = partial_csv_path(series.string());
+  const bool killed = !fs::exists(series) && fs::exists(partial);
+  if (killed) series = partial;
   const std::size_t rows = data_lines(series);
   const auto every =
       static_cast<std::size_t>(std::max(1.0, std::ceil(static_cast<double>(rows) / kMaxFrames)));
-  const TimeSeriesFile ts(series, page_columns(robot), every);
+  const TimeSeriesFile ts(series, page_columns(robot), every, killed);
   const std::size_t n = ts.rows(), legs = robot.leg_count();
 
   // Per frame: the base pose, every joint angle, and per foot its centre (this model's forward
@@ -469,7 +477,8 @@ RunPage run_json(const fs::path& folder) {
 
   // Events: slips, unreachable targets, falls, ... as recorded.
   std::string events = "[";
-  {
+  // A killed run wrote no events.csv: it writes it at the end.
+  if (!killed || fs::exists(folder / "events.csv")) {
     std::istringstream in(read_text(folder / "events.csv"));
     std::string line;
     std::getline(in, line);  // header
@@ -503,7 +512,8 @@ RunPage run_json(const fs::path& folder) {
   page.every = every;
   const std::string title =
       type_of(config.gait, "no gait") + ", " + type_of(config.physics, "kinematic") + ", " +
-      type_of(config.terrain, "flat ground") + ", seed " + std::to_string(config.task.seed);
+      type_of(config.terrain, "flat ground") + ", seed " + std::to_string(config.task.seed) +
+      (killed ? " (killed: the rows it recorded)" : "");
   MeshTable meshes;
   const std::string robot_text = robot_json(robot, meshes);
   std::string notes = "[";
