@@ -39,9 +39,9 @@ gtest_discover_tests(@NAME@_@KIND@_test)
 )TPL";
 
 constexpr const char* kGait =
-    R"TPL(// @TYPE@: one leg in the air at a time, in the robot's leg order, each for
-// (1 - duty_factor) of the cycle. Replace phases() with your pattern; the test checks the
-// contract every gait keeps.
+    R"TPL(// @TYPE@: the legs lift in turn, in the robot's leg order, evenly spaced over the
+// cycle, each for (1 - duty_factor) of it (one at a time where that is at most 1 / legs).
+// Replace phases() with your pattern; the test checks the contract every gait keeps.
 #include <cmath>
 #include <vector>
 
@@ -97,7 +97,7 @@ constexpr gaitlab::ParamSpec kParams[] = {
 }  // namespace
 
 GAITLAB_PLUGIN(gaitlab::PluginKind::Gait, @CLASS@, "@TYPE@", "0.1.0",
-               "one leg at a time, in leg order", kParams)
+               "the legs in turn, in leg order", kParams)
 )TPL";
 
 constexpr const char* kGaitTest = R"TPL(// @TYPE@'s unit test, on gaitlab's test kit only.
