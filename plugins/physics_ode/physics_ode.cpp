@@ -289,6 +289,11 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         joint.implicit = gaitlab::servo_solved_with_step(jm, params_);
         joint.servo = joint.implicit ? gaitlab::implicit_servo_gains(jm, params_, timestep_)
                                      : gaitlab::servo_gains(jm, params_, timestep_);
+        if (joint.implicit) {
+          // The motor's softness is the servo's, constant (see apply_joint_torques).
+          dJointSetHingeParam(joint.hinge, dParamCFM,
+                              1.0 / (joint.servo.kd + joint.damping + timestep_ * joint.servo.kp));
+        }
         // ODE's stops must lie within [-pi, pi] of the build posture; a continuous joint has none.
         if (std::isfinite(joint.lower)) {
           dJointSetHingeParam(joint.hinge, dParamLoStop, std::max(-M_PI, joint.lower - joint.q0));
@@ -429,9 +434,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         // joint's feedback (limit_torque), with the stops'.
         const double target_rate =
             command_.target_velocity.size() > i ? command_.target_velocity[i] : 0.0;
-        const double stiffness = joint.servo.kd + joint.damping + timestep_ * joint.servo.kp;
-        const double cfm = 1.0 / stiffness;
-        dJointSetHingeParam(joint.hinge, dParamCFM, cfm);
+        const double cfm = 1.0 / (joint.servo.kd + joint.damping + timestep_ * joint.servo.kp);
         dJointSetHingeParam(joint.hinge, dParamVel,
                             cfm * (joint.servo.kp * (command_.target_position[i] - q) +
                                    joint.servo.kd * target_rate));
@@ -440,7 +443,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         joint.applied = 0;
         continue;
       }
-      dJointSetHingeParam(joint.hinge, dParamFMax, 0);
+      if (joint.implicit) dJointSetHingeParam(joint.hinge, dParamFMax, 0);  // the motor off
       joint.applied = gaitlab::actuator_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd,
                                                joint.max_torque);
       dJointAddHingeTorque(joint.hinge, joint.applied - joint.damping * rate);

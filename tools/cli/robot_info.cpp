@@ -25,6 +25,13 @@ std::string angle(double a) {
   return std::isfinite(a) ? format("%.4f", a) : (a > 0 ? "inf" : "-inf");
 }
 
+// physics.mujoco's params at their defaults, from the same parameter list the backend
+// declares (its servo params are physics.ode's too).
+Params mujoco_defaults() {
+  Diagnostics diagnostics;
+  return validate_params(kMujocoParams, YAML::Node(), {"", "physics.params", ""}, diagnostics);
+}
+
 }  // namespace
 
 std::string robot_info(const RobotModel& robot) {
@@ -35,6 +42,7 @@ std::string robot_info(const RobotModel& robot) {
       << format("%.4f", robot.total_mass()) << " kg (body " << format("%.4f", body.mass) << " kg)\n"
       << "  standing height " << format("%.4f", stance_body_height(robot))
       << " m (body frame over flat ground)\n";
+  const Params backend_defaults = mujoco_defaults();
   for (const LegModel& leg : robot.legs()) {
     const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
     double mass = 0;
@@ -48,10 +56,6 @@ std::string robot_info(const RobotModel& robot) {
         << ", " << format("%.4f", leg.mount.z()) << "], standing foot [" << format("%.4f", foot.x())
         << ", " << format("%.4f", foot.y()) << ", " << format("%.4f", foot.z())
         << "] (body frame)\n";
-    Params servo_defaults;  // a backend's servo params at their defaults
-    servo_defaults.set("servo_kp", 0.0);
-    servo_defaults.set("servo_kd", 0.0);
-    servo_defaults.set("servo", std::string("auto"));
     for (int k = 0; k < leg.joint_count(); ++k) {
       const JointModel& j = leg.joints[static_cast<std::size_t>(k)];
       const Eigen::Vector3d axis = leg.mount_rotation * leg_frames(leg, leg.stance).joint_axis[k];
@@ -72,7 +76,7 @@ std::string robot_info(const RobotModel& robot) {
           << format("%.3g", j.servo.stance_load) << " N m of load\n";
       if (j.servo.kp_derived || j.servo.kd_derived) {
         // What ODE and MuJoCo apply by default to derived gains (backend_support.hpp).
-        const ServoGains g = implicit_servo_gains(j, servo_defaults, kServoReferenceStep);
+        const ServoGains g = implicit_servo_gains(j, backend_defaults, kServoReferenceStep);
         out << "      solved with the step (physics.ode, physics.mujoco): kp "
             << format("%.4g", g.kp) << " kd " << format("%.4g", g.kd) << ": bandwidth "
             << format("%.3g", std::sqrt(g.kp / j.servo.swing_inertia)) << " rad/s in swing, "
@@ -96,10 +100,7 @@ std::string export_robot(const RobotModel& robot, const std::string& out_urdf) {
 }
 
 std::string export_robot_mjcf(const RobotModel& robot, const std::string& out_xml) {
-  // physics.mujoco's defaults, from the same parameter list the backend declares.
-  Diagnostics diagnostics;
-  const Params defaults =
-      validate_params(kMujocoParams, YAML::Node(), {"", "physics.params", ""}, diagnostics);
+  const Params defaults = mujoco_defaults();
   MjcfStart start;
   start.body_position = {0, 0, stance_body_height(robot)};
   start.q = robot.standing_q();
