@@ -178,7 +178,9 @@ add_executable(gaitlab_walking_tests walking/walking_test.cpp)
 gaitlab_test_program(gaitlab_walking_tests)
 target_link_libraries(gaitlab_walking_tests PRIVATE gaitlab_core GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json gaitlab_warnings)
-target_compile_definitions(gaitlab_walking_tests PRIVATE GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# (GAITLAB_CLI for tests/core/test_util.hpp, whose CSV and file helpers the walks use.)
+target_compile_definitions(gaitlab_walking_tests PRIVATE GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GAITLAB_CLI="$<TARGET_FILE:gaitlab>")
 # COST: on a fresh clone ctest has no timings yet and would start these, the longest tests
 # (one to three minutes each), last, leaving one core idle at the end; the rough walks first,
 # then the other walks, then everything else.

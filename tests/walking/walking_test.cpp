@@ -22,6 +22,7 @@
 #include <string>
 
 #include "../core/summary_checks.hpp"
+#include "../core/test_util.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plugin/loader.hpp"
@@ -31,12 +32,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using Columns = std::map<std::string, std::vector<double>>;
+using Rows = std::vector<std::map<std::string, double>>;
 
-// Runs `config` with `sets` and returns its summary; `last_row`, when given, receives the
-// last row of timeseries.csv by column name, `columns` every row.
+// Runs `config` with `sets` and returns its summary; `rows`, when given, receives every row of
+// timeseries.csv by column name.
 nlohmann::json walk(const std::string& config, const std::vector<std::string>& sets,
-                    std::map<std::string, double>* last_row = nullptr, Columns* columns = nullptr) {
+                    Rows* rows = nullptr) {
   std::vector<Override> overrides;
   for (const std::string& s : sets) overrides.push_back(parse_override(s));
   const PipelineConfig c = load_pipeline_config(std::string(GAITLAB_SOURCE_DIR) + "/" + config,
@@ -52,28 +53,7 @@ nlohmann::json walk(const std::string& config, const std::vector<std::string>& s
   std::ifstream in(out / "summary.json");
   std::stringstream text;
   text << in.rdbuf();
-  if (last_row != nullptr) {
-    std::ifstream csv(out / "timeseries.csv");
-    std::string header, line, last;
-    std::getline(csv, header);
-    while (std::getline(csv, line)) last = line;
-    std::istringstream names(header), values(last);
-    std::string name, value;
-    while (std::getline(names, name, ',') && std::getline(values, value, ','))
-      (*last_row)[name] = std::stod(value);
-  }
-  if (columns != nullptr) {
-    std::ifstream csv(out / "timeseries.csv");
-    std::string header, line, name, value;
-    std::getline(csv, header);
-    std::vector<std::string> names;
-    for (std::istringstream in(header); std::getline(in, name, ',');) names.push_back(name);
-    while (std::getline(csv, line)) {
-      std::istringstream values(line);
-      for (std::size_t i = 0; i < names.size() && std::getline(values, value, ','); ++i)
-        (*columns)[names[i]].push_back(std::stod(value));
-    }
-  }
+  if (rows != nullptr) *rows = test::csv_rows(test::read_file(out / "timeseries.csv"));
   fs::remove_all(out);
   const nlohmann::json summary = nlohmann::json::parse(text.str());
   test::expect_consistent_ending(summary);  // every walk's summary, whatever the test asks
@@ -197,17 +177,19 @@ class TurningWalk : public ::testing::TestWithParam<TurnCase> {};
 
 TEST_P(TurningWalk, ArrivesFacingTheLastSegment) {
   const TurnCase& p = GetParam();
-  std::map<std::string, double> last;
+  Rows rows;
   const auto s =
       walk("configs/seed/test1_flat_motion.yaml",
-           {"gait.type=gait.ripple", "task.waypoints=" + p.waypoints, "task.duration=40"}, &last);
+           {"gait.type=gait.ripple", "task.waypoints=" + p.waypoints, "task.duration=40"}, &rows);
+  ASSERT_FALSE(rows.empty());
+  const std::map<std::string, double>& last = rows.back();
   const auto& t = s["analyser.trajectory"];
   EXPECT_FALSE(s["run"]["fell"].get<bool>());
   EXPECT_TRUE(s["run"]["arrived"].get<bool>()) << s["run"].dump();
   EXPECT_TRUE(t["arrived"].get<bool>()) << t.dump();
   EXPECT_LT(t["distance_to_goal"].get<double>(), 0.10) << t.dump();
-  std::cout << "final yaw " << last["yaw[rad]"] << " rad, " << t.dump() << "\n";
   ASSERT_TRUE(last.count("yaw[rad]"));
+  std::cout << "final yaw " << last.at("yaw[rad]") << " rad, " << t.dump() << "\n";
   // The heading feedback settles on the segment's direction (measured within 0.5 mrad);
   // 0.02 rad is a degree.
   const double error = std::remainder(last.at("yaw[rad]") - p.heading, 2 * std::numbers::pi);
@@ -277,24 +259,22 @@ INSTANTIATE_TEST_SUITE_P(SampleRobots, RobotWalk, ::testing::ValuesIn(robot_case
 class Crawl : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Crawl, KeepsTheSampleQuadrupedStaticallyStable) {
-  Columns c;
+  Rows rows;
   const auto s = walk("configs/examples/quadruped_trot.yaml",
                       {"physics.type=physics." + GetParam(), "gait.type=gait.wave",
                        "gait.params={}", "task.duration=90", "task.waypoints=[[0,0],[1.5,0]]"},
-                      nullptr, &c);
+                      &rows);
   EXPECT_EQ(s["run"]["status"], "arrived") << s["run"].dump();
-  const std::vector<double>& t = c.at("time[s]");
-  const std::vector<double>& margin = c.at("stability_margin[m]");
   // The first second: the robot drops onto its feet and settles (the analyser's own wait).
   std::size_t samples = 0, unstable = 0, stance = 0, loaded = 0;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t[k] < 1.0) continue;
+  for (const auto& row : rows) {
+    if (row.at("time[s]") < 1.0) continue;
     ++samples;
-    if (margin[k] < 0) ++unstable;
-    for (const char* leg : {"FL", "FR", "HL", "HR"}) {
-      if (c.at(std::string(leg) + "_foot_swing[bool]")[k] != 0) continue;
+    if (row.at("stability_margin[m]") < 0) ++unstable;
+    for (const std::string leg : {"FL", "FR", "HL", "HR"}) {
+      if (row.at(leg + "_foot_swing[bool]") != 0) continue;
       ++stance;
-      if (c.at(std::string(leg) + "_foot_contact[bool]")[k] != 0) ++loaded;
+      if (row.at(leg + "_foot_contact[bool]") != 0) ++loaded;
     }
   }
   ASSERT_GT(samples, 1000u);
