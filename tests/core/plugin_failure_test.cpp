@@ -11,6 +11,7 @@
 #include "file_checks.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
+#include "summary_checks.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -93,6 +94,36 @@ INSTANTIATE_TEST_SUITE_P(
         FailureCase{"physics", "physics: {type: physics.throwing}\n", "physics.throwing", "physics",
                     "thrown at call 100", 10}),
     [](const auto& info) { return info.param.name; });
+
+// A gait whose phases never advance: the robot would stand to `duration` and be reported as
+// completed. Two cycles of the gait's clock without a wrap end the run as the gait's failure.
+TEST(PluginFailure, AGaitWhosePhasesNeverAdvanceEndsTheRun) {
+  const FailureCase c{"stuck", "gait: {type: gait.throwing, params: {fault: stuck}}\n", "", "", "",
+                      0};
+  const fs::path folder = test::fresh_temp_folder("failure_stuck");
+  const PipelineConfig config =
+      load_pipeline_config(write_config(folder, c), {}, default_plugin_folders());
+  const RunResult r = run_pipeline(config, {(folder / "run").string(), {}});
+  EXPECT_FALSE(r.completed);
+  // Its cycle time is 1 s: at t = 2.01 s the phase has not wrapped for more than 2 s.
+  EXPECT_NE(r.error.find("gait.throwing (gait) failed at step 201 (t = 2.01 s): leg L1's cycle "
+                         "phase has not wrapped in 2.01 s of the gait, two cycles of 1 s (it "
+                         "reads 0.5 at t = 2.01 s)"),
+            std::string::npos)
+      << r.error;
+  const nlohmann::json s = nlohmann::json::parse(test::read_file(folder / "run" / "summary.json"));
+  EXPECT_EQ(s["run"]["status"], "plugin_failed");
+  EXPECT_EQ(s["run"]["failure"]["plugin"], "gait.throwing");
+  test::expect_consistent_ending(s);
+  // The run advancing, it stands to the end: no failure.
+  const FailureCase advancing{
+      "advancing", "gait: {type: gait.throwing, params: {at_call: 1000000}}\n", "", "", "", 0};
+  const fs::path other = test::fresh_temp_folder("failure_advancing");
+  const RunResult fine = run_pipeline(
+      load_pipeline_config(write_config(other, advancing), {}, default_plugin_folders()),
+      {(other / "run").string(), {}});
+  EXPECT_TRUE(fine.completed) << fine.error;
+}
 
 // A gait that crashes the process (a null pointer on a robot it did not expect): the crash
 // report names the signal and the gait on stderr, and the rows flushed before it survive in

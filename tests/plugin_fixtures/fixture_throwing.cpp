@@ -55,10 +55,11 @@ class ThrowingPhysics : public gaitlab::PhysicsBackend {
   gaitlab::BodyState body_;
 };
 
-// Every leg in stance: the robot stands.
+// Every leg in stance, its cycle phase advancing over a cycle of 1 s: the robot stands.
 // With `fault: bad_phase` it returns a cycle phase of 1 at at_call instead of throwing; with
 // `fault: crash_unless_six` it dereferences a null pointer at at_call on a robot without six
-// legs (the undefined behaviour of a gait written for hexapods only).
+// legs (the undefined behaviour of a gait written for hexapods only); with `fault: stuck` its
+// phases stay at 0.5 (a gait that never advances).
 class ThrowingGait : public gaitlab::Gait {
  public:
   explicit ThrowingGait(const gaitlab::Params& p)
@@ -68,9 +69,10 @@ class ThrowingGait : public gaitlab::Gait {
   double duty_factor() const override { return 1.0; }
   gaitlab::StepShape step_shape() const override { return {0.02, 0.0}; }
   bool statically_stable() const override { return true; }
-  void phases(double, gaitlab::OptionalRef<const gaitlab::RobotState>,
+  void phases(double t, gaitlab::OptionalRef<const gaitlab::RobotState>,
               std::span<gaitlab::LegPhase> out) override {
-    for (auto& p : out) p = {false, 0.5, 0.5};
+    const double cycle = fault_ == "stuck" ? 0.5 : t - std::floor(t);
+    for (auto& p : out) p = {false, cycle, cycle};
     if (fault_ == "throw") {
       count_or_throw(calls_, at_);
     } else if (calls_++ == at_) {
@@ -141,7 +143,7 @@ constexpr gaitlab::ParamSpec kParams[] = {
                         "throw DivergenceError from step() at_call instead of failing in read()"),
 #endif
 #if FIXTURE_KIND == 3
-    gaitlab::choice_param("fault", "throw", "throw|bad_phase|crash_unless_six",
+    gaitlab::choice_param("fault", "throw", "throw|bad_phase|crash_unless_six|stuck",
                           "what goes wrong at at_call"),
 #endif
 #if FIXTURE_KIND == 5

@@ -418,6 +418,25 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
         throw GaitError(text);
       }
     }
+    // ... and advancing: the cycle phase runs from 0 to 1 once a cycle. A leg whose phase has
+    // not wrapped in two cycles of the gait's clock is stuck (a gait returning one phase for
+    // ever leaves the robot standing until `duration`, reported as completed).
+    const double gait_time = std::max(0.0, t - start_delay_);
+    for (std::size_t i = 0; i < out.phases.size(); ++i) {
+      Leg& leg = legs_[i];
+      if (out.phases[i].cycle < leg.last_cycle - 0.5) leg.wrapped_at = gait_time;
+      leg.last_cycle = out.phases[i].cycle;
+      if (gait_time - leg.wrapped_at > 2 * gait_->cycle_time()) {
+        char text[240];
+        std::snprintf(text, sizeof text,
+                      "leg %s's cycle phase has not wrapped in %g s of the gait, two cycles of "
+                      "%g s (it reads %.17g at t = %g s): a cycle phase advances by dt / "
+                      "cycle_time and wraps to 0 once a cycle",
+                      robot_.leg(i).name.c_str(), gait_time - leg.wrapped_at, gait_->cycle_time(),
+                      out.phases[i].cycle, t);
+        throw GaitError(text);
+      }
+    }
     // Where three feet or more carry the body through the gait's first swing, it starts once
     // the body has swayed over them: every leg stands until then, and the sway plans from
     // where the gait will begin.

@@ -109,6 +109,8 @@ class WalkingPlanner {
     bool landed = false;     // unknown terrain: touched down before its swing ended
     bool searching = false;  // unknown terrain: in stance, still looking for the ground
     bool was_swing = false;  // the gait's phase at the previous call
+    double last_cycle = 0;   // the gait's cycle phase at the previous call
+    double wrapped_at = 0;   // s of the gait's clock: when the cycle phase last wrapped to 0
     double swing_start = 0;  // s
     Eigen::Vector3d liftoff{0, 0, 0};
     Eigen::Vector3d stance{0, 0, 0};  // where the foot is (stance) or will land (swing)
