@@ -3,6 +3,7 @@
 # project against the installed package only, run its unit tests with ctest, then find,
 # describe, validate and run the plugin from a config through GAITLAB_PLUGIN_PATH, and read
 # the run with the installed Python package (when the build has it).
+# The worked example that docs/plugins.md shows is built the same way, from the page itself.
 # Usage: downstream_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
@@ -10,6 +11,13 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
+# One copy of GoogleTest in a plugin's test, its own: the kit is a static library, and no
+# installed shared library carries gtest's symbols (Debian's gtest is static too).
+if find "$work/prefix/lib" -name '*.so*' -type f -exec nm -D --defined-only {} + 2>/dev/null \
+    | grep -q ' _ZN7testing'; then
+  echo "downstream test: an installed shared library exports googletest's symbols" >&2
+  exit 1
+fi
 # The example as installed (share/gaitlab/examples/plugin), copied out as a user would.
 cp -r "$work/prefix/share/gaitlab/examples/plugin" "$work/example"
 here_installed=$work/example
@@ -56,6 +64,40 @@ assert "gait.tetrapod" in found
 assert gaitlab.load_run(run_folder).summary["analyser.trajectory"]["arrived"]
 PY
 fi
+# The worked example of docs/plugins.md, taken out of the page (each ```LANG file=PATH block
+# is the file PATH): built against the prefix alone, its tests run, the robot walked with it.
+docs=$work/docs_example
+awk -v out="$docs" '
+  /^```[a-z0-9]+ file=/ {
+    sub(/^```[a-z0-9]+ file=/, ""); file = out "/" $0
+    dir = file; sub(/\/[^\/]*$/, "", dir); system("mkdir -p \"" dir "\"")
+    printf "" > file; ++files; next
+  }
+  /^```$/ { if (file != "") close(file); file = ""; next }
+  file != "" { print > file }
+  END { if (file != "") { print "unterminated block " file > "/dev/stderr"; exit 1 }
+        print files " files" }
+' "$2/docs/plugins.md"
+cmake -S "$docs" -B "$docs/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+  "${launcher[@]}" >/dev/null
+cmake --build "$docs/build" -j2 >/dev/null
+ctest --test-dir "$docs/build" --output-on-failure
+GAITLAB_PLUGIN_PATH=$docs/build/plugins "$gaitlab" plugins describe controller.limited_servo \
+  | grep -q "margin (real, rad)  default: 0.05"
+GAITLAB_PLUGIN_PATH=$docs/build/plugins "$gaitlab" run "$docs/walk.yaml" --out "$work/docs_walk" \
+  --no-plots --no-replay >/dev/null
+/usr/bin/python3 - "$work/docs_walk" <<'PY'
+import csv, json, sys
+summary = json.load(open(sys.argv[1] + "/summary.json"))
+assert summary["run"]["status"] == "arrived", summary["run"]
+# A tripod stands on three feet or more (but where the robot is set down, at the start).
+assert summary["analyser.feet_down"]["mean_feet_down"] > 3, summary["analyser.feet_down"]
+assert "clamped_steps" in summary["controller.limited_servo"], summary.keys()
+header = next(csv.reader(open(sys.argv[1] + "/timeseries.csv")))
+assert "feet_down[count]" in header, header
+print("docs example: walked", summary["analyser.trajectory"]["distance_travelled"], "m,",
+      summary["analyser.feet_down"], summary["controller.limited_servo"])
+PY
 # `gaitlab new-plugin` for every kind: each project builds against the prefix alone and passes
 # its own test, and the installed gaitlab loads and describes the module it made.
 for kind in physics terrain gait controller analyser; do
