@@ -362,12 +362,13 @@ void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress
           }
         });
         if (engine_diverged) {
-          // The step to step + 1 failed: what was sensed up to `step` stands.
+          // The step to step + 1 failed: what was sensed up to `step` stands, and the run
+          // ended at the time it reached, t (the message names the step that failed).
           const double failed_at = clock.time(step + 1);
           record.error = "the simulation diverged at step " + std::to_string(step + 1) +
                          " (t = " + format_number(failed_at) + " s): " + *engine_diverged;
-          sink.raise({failed_at, "divergence", "", *engine_diverged});
-          ending = RunEnding{"diverged", failed_at, record.error};
+          sink.raise({t, "divergence", "", *engine_diverged});
+          ending = RunEnding{"diverged", t, record.error};
           break;
         }
       }
