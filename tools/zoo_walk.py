@@ -10,7 +10,8 @@ With --stand, no gait: each robot stands 3 s and must end as `completed`.
 
 Prints a line per run (robot, engine, terrain, how it ended (summary.json's run.status), the
 simulated time, the distance travelled and the largest lateral deviation) and the share that
-walked: ended as `arrived`. With
+walked: ended as `arrived`. A summary that contradicts itself (tools/summary_checks.py) counts
+as a run that did not. With
 --require-all it exits 1 when any run did not (tools/test runs it so, on 20 robots); without,
 it is the zoo bench (`tools/zoo_walk.py --count 100`). Gaits: trot on four legs (or
 --quadruped-gait), ripple on six, wave on eight, each on its defaults.
@@ -22,6 +23,8 @@ import sys
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+
+from summary_checks import contradictions
 
 ROOT = Path(__file__).resolve().parent.parent
 GAITS = {4: "gait.trot", 6: "gait.ripple", 8: "gait.wave"}
@@ -71,6 +74,10 @@ def run_one(gaitlab, folder, robot, engine, terrain, duration, stand, sets=()):
         return {"robot": name, "engine": engine, "terrain": terrain, "walked": False,
                 "ending": f"failed ({why})"}
     summary = json.loads(summary_file.read_text())
+    problems = contradictions(summary)
+    if problems:
+        return {"robot": name, "engine": engine, "terrain": terrain, "walked": False,
+                "ending": f"contradicts itself ({'; '.join(problems)})"}
     run = summary.get("run", {})
     trajectory = summary.get("analyser.trajectory", {})
     status = run.get("status", "?")

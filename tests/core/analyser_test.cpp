@@ -17,6 +17,7 @@
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/stability.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
+#include "summary_checks.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -272,7 +273,7 @@ TEST(ReactionTorques, EqualTheSensedTorquesInAStaticStance) {
                             parse_override("task.duration=2")},
                            default_plugin_folders());
   ASSERT_TRUE(run_pipeline(c, {out.string(), {}}).completed);
-  const auto s = nlohmann::json::parse(test::read_file(out / "summary.json"));
+  const auto s = test::read_summary(out);
   const auto& full = s["analyser.reaction_torques"];
   EXPECT_LT(full["reaction_vs_sensed"]["stance"]["rms_all"].get<double>(), 1e-4);
   // The model adds M q̈ + H with the engine's finite-differenced accelerations.

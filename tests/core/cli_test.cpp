@@ -16,6 +16,7 @@
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
+#include "summary_checks.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -131,7 +132,7 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   }
   EXPECT_NE(track, gait);
   EXPECT_FALSE(std::filesystem::exists(out / "plots" / "joints.png"));
-  const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+  const auto summary = test::read_summary(out);
   EXPECT_EQ(summary["plugins"]["gait"]["type"], "gait.tripod");
   EXPECT_EQ(summary["run"]["arrived"], true);
   EXPECT_LT(summary["run"]["distance_to_goal"].get<double>(), 0.05);

@@ -16,6 +16,7 @@
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
+#include "summary_checks.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -156,7 +157,7 @@ TEST(EnergeticsAnalyser, StandingInOdeCostsTheCopperLossOfItsHoldingTorques) {
          parse_override("output.record_rate=1000")},
         default_plugin_folders());
     EXPECT_TRUE(run_pipeline(c, {out.string(), {}}).completed);
-    return nlohmann::json::parse(test::read_file(out / "summary.json"))["analyser.energetics"];
+    return test::read_summary(out)["analyser.energetics"];
   };
   const fs::path first = test::fresh_temp_folder("energetics_1s");
   const fs::path whole = test::fresh_temp_folder("energetics_3s");

@@ -14,6 +14,7 @@
 
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/robot_model.hpp"
+#include "summary_checks.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -54,7 +55,7 @@ TEST(PhysicsRun, OneLineSwitchesTheBackendAndEveryStreamIsRecorded) {
                       &log),
               0)
         << log;
-    const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+    const auto summary = test::read_summary(out);
     EXPECT_EQ(summary["run"]["backend"], backend);
     EXPECT_EQ(summary["run"]["completed"], true);
     EXPECT_EQ(summary["plugins"]["physics"]["type"], backend);
@@ -115,7 +116,7 @@ void expect_divergence_stops_the_run(const std::string& backend) {
               &log),
       1);
   EXPECT_NE(log.find("the simulation diverged at step "), std::string::npos) << log;
-  const auto summary = nlohmann::json::parse(read(s.dir / "run" / "summary.json"));
+  const auto summary = test::read_summary(s.dir / "run");
   EXPECT_EQ(summary["run"]["completed"], false);
   const std::string error = summary["run"]["error"];
   EXPECT_NE(error.find("(t = "), std::string::npos) << error;

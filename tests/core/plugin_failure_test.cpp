@@ -54,8 +54,7 @@ TEST_P(PluginFailure, EndsTheRunWithWhatWasRecordedAndNamesThePlugin) {
   EXPECT_NE(r.error.find(c.type + " (" + c.slot + ") failed at step 100 (t = "), std::string::npos)
       << r.error;
 
-  std::ifstream in(folder / "run" / "summary.json");
-  const nlohmann::json s = nlohmann::json::parse(in);
+  const nlohmann::json s = test::read_summary(folder / "run");
   EXPECT_FALSE(s["run"]["completed"].get<bool>());
   EXPECT_EQ(s["run"]["failure"]["plugin"], c.type);
   EXPECT_EQ(s["run"]["failure"]["slot"], c.slot);
@@ -111,10 +110,9 @@ TEST(PluginFailure, AGaitWhosePhasesNeverAdvanceEndsTheRun) {
                          "reads 0.5 at t = 2.01 s)"),
             std::string::npos)
       << r.error;
-  const nlohmann::json s = nlohmann::json::parse(test::read_file(folder / "run" / "summary.json"));
+  const nlohmann::json s = test::read_summary(folder / "run");
   EXPECT_EQ(s["run"]["status"], "plugin_failed");
   EXPECT_EQ(s["run"]["failure"]["plugin"], "gait.throwing");
-  test::expect_consistent_ending(s);
   // The run advancing, it stands to the end: no failure.
   const FailureCase advancing{
       "advancing", "gait: {type: gait.throwing, params: {at_call: 1000000}}\n", "", "", "", 0};
@@ -176,8 +174,7 @@ TEST(EngineDivergence, EndsTheRunAsADivergenceWithWhatWasRecorded) {
   EXPECT_EQ(r.error,
             "the simulation diverged at step 101 (t = 0.101 s): joint L1_coxa "
             "acceleration = 1e+11");
-  std::ifstream in(folder / "run" / "summary.json");
-  const nlohmann::json s = nlohmann::json::parse(in);
+  const nlohmann::json s = test::read_summary(folder / "run");
   EXPECT_FALSE(s["run"]["completed"].get<bool>());
   EXPECT_FALSE(s["run"].contains("failure")) << s["run"];
   // Steps 0 to 100 were sensed; recorded every 10th: 11 rows.

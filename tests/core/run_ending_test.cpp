@@ -29,8 +29,9 @@ namespace fs = std::filesystem;
 
 const std::string kDefault = test::source_path("configs/default.yaml");
 
+// Every summary read here is checked for contradictions (summary_checks.hpp).
 nlohmann::json summary_of(const fs::path& folder) {
-  return nlohmann::json::parse(test::read_file(folder / "summary.json"));
+  return test::read_summary(folder);
 }
 
 std::size_t rows_of(const fs::path& csv) {
@@ -38,10 +39,6 @@ std::size_t rows_of(const fs::path& csv) {
   std::size_t lines = 0;
   for (std::string line; std::getline(in, line);) ++lines;
   return lines - 1;  // the header
-}
-
-void expect_consistent(const nlohmann::json& s) {
-  test::expect_consistent_ending(s);
 }
 
 // SIGINT, SIGTERM and SIGHUP stop the run at its next step: the time series, events and
@@ -68,7 +65,6 @@ TEST(RunEnding, ASignalStopsTheRunAndItsRecordIsKept) {
     test::expect_only_complete_files(out);
     const auto s = summary_of(out);
     EXPECT_EQ(s["run"]["status"], "interrupted");
-    expect_consistent(s);
     const double reached = s["run"]["sim_time"];
     EXPECT_GT(reached, 0.0);
     EXPECT_LT(reached, 600.0);
@@ -96,7 +92,6 @@ TEST(RunEnding, LeavingTheTerrainEndsTheRun) {
   EXPECT_TRUE(r.completed) << r.error;  // no error: the robot, not the run, failed
   EXPECT_EQ(r.status, "left_terrain");
   const auto s = summary_of(out / "run");
-  expect_consistent(s);
   EXPECT_NE(s["run"]["status_detail"].get<std::string>().find("left the terrain at (5.000"),
             std::string::npos)
       << s["run"];
@@ -136,7 +131,6 @@ TEST(RunEnding, AFallEndsTheRunUnlessToldToContinue) {
   const RunResult stopped = run_pipeline(default_config(weak), {(out / "stop").string(), {}});
   EXPECT_EQ(stopped.status, "fell") << stopped.status_detail;
   const auto s = summary_of(out / "stop");
-  expect_consistent(s);
   EXPECT_TRUE(s["run"]["fell"].get<bool>());
   // Ended 0.25 s after the fall's first step, long before the duration.
   EXPECT_NEAR(s["run"]["sim_time"].get<double>() - s["run"]["status_time"].get<double>(), 0.25,
@@ -149,7 +143,6 @@ TEST(RunEnding, AFallEndsTheRunUnlessToldToContinue) {
       run_pipeline(default_config(go_on), {(out / "continue").string(), {}});
   EXPECT_EQ(continued.status, "fell");
   const auto c = summary_of(out / "continue");
-  expect_consistent(c);
   EXPECT_DOUBLE_EQ(c["run"]["sim_time"].get<double>(), 8.0);
 }
 
@@ -170,7 +163,6 @@ TEST(RunEnding, ARobotDrivenOffACliffFalls) {
   const RunResult r = run_pipeline(config, {(dir / "run").string(), {}});
   EXPECT_EQ(r.status, "fell") << r.status_detail;
   const auto s = summary_of(dir / "run");
-  expect_consistent(s);
   EXPECT_TRUE(s["run"]["fell"].get<bool>());
   EXPECT_LT(s["run"]["sim_time"].get<double>(), 40.0);
   EXPECT_GT(s["run"]["status_time"].get<double>(), 5.0);  // it walked to the edge first
@@ -220,7 +212,7 @@ TEST(RunEnding, TimesAreTheStepOverTheRate) {
   std::string line;
   for (int i = 0; i <= 36; ++i) std::getline(in, line);
   EXPECT_EQ(line.substr(0, line.find(',')), "0.7");
-  expect_consistent(summary_of(out / "r"));
+  summary_of(out / "r");  // its ending checked
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -16,6 +17,7 @@
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/study/study.hpp"
 #include "gaitlab/study/study_folder.hpp"
+#include "summary_checks.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -197,8 +199,9 @@ TEST(StudyCommand, RunsTheGridInParallelAndEachRunIsTheRunMadeAlone) {
   const std::string csv = test::read_file(out / "study.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;
   EXPECT_NE(csv.find("\n3_gait.tripod_1,gait.tripod,1,completed,"), std::string::npos) << csv;
+  test::expect_consistent_study(out);
   const fs::path run = out / "runs" / "3_gait.tripod_1";
-  const auto summary = nlohmann::json::parse(test::read_file(run / "summary.json"));
+  const auto summary = test::read_summary(run);
   EXPECT_EQ(summary["plugins"]["gait"]["type"], "gait.tripod");
   EXPECT_EQ(summary["run"]["completed"], true);
   EXPECT_EQ(test::read_file(run / "events.csv").rfind("time[s],type,subject,detail\n", 0), 0u);
@@ -237,12 +240,16 @@ TEST(StudyCommand, AStudyKilledAtAnyMomentLeavesOnlyCompleteFiles) {
   EXPECT_EQ(test::kill_at_moments({"study", path, "-j", "2"}, folder, 6, "plots/tracks.png"), 6);
 }
 
-// SIGINT to a study's parent: it starts no further run, passes the signal to the running ones
-// (each stops at its next step and writes its record), writes its tables with them marked
-// interrupted and exits 130; `--resume` then completes the study.
-TEST(StudyCommand, ASignalToTheStudyStopsItsRunsAndResumeCompletesThem) {
+// SIGINT, SIGTERM or SIGHUP to a study's parent: it starts no further run, passes the signal
+// to the running ones (each stops at its next step and writes its record), writes its tables
+// with them marked interrupted and exits 128 + the signal; `--resume` then completes the
+// study (run after SIGINT: the resume is the same whichever signal stopped the runs).
+class StudySignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(StudySignal, StopsItsRunsAndResumeCompletesThem) {
   GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
-  const fs::path folder = test::fresh_temp_folder("study_signal");
+  const int signal = GetParam();
+  const fs::path folder = test::fresh_temp_folder("study_signal_" + std::to_string(signal));
   const fs::path path = folder / "study.yaml";
   std::ofstream(path) << "base: " << test::source_path("configs/default.yaml") << "\n"
                       << "set: {gait.type: gait.wave, task.duration: 600, "
@@ -263,15 +270,17 @@ TEST(StudyCommand, ASignalToTheStudyStopsItsRunsAndResumeCompletesThem) {
   while (started() < 2 && waitpid(pid, &status, WNOHANG) == 0)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ::kill(pid, SIGINT);  // the parent alone, as `kill -INT` would
+  ::kill(pid, signal);  // the parent alone, as `kill -INT` would
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + signal);
   test::expect_only_complete_files(out);
+  test::expect_consistent_study(out);
   const std::string csv = test::read_file(out / "study.csv");
   EXPECT_NE(csv.find("\n1_1,1,interrupted,interrupted,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\n2_2,2,interrupted,interrupted,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\n3_3,3,not run,"), std::string::npos) << csv;
+  if (signal != SIGINT) return;
   std::string log;
   EXPECT_EQ(test::run_cli("study --resume " + out.string() + " --no-plots", &log), 0) << log;
   const std::string resumed = test::read_file(out / "study.csv");
@@ -280,7 +289,11 @@ TEST(StudyCommand, ASignalToTheStudyStopsItsRunsAndResumeCompletesThem) {
        {"1_1,1,completed,arrived,", "2_2,2,completed,arrived,", "3_3,3,completed,arrived,"}) {
     EXPECT_NE(resumed.find(run), std::string::npos) << run << "\n" << resumed;
   }
+  test::expect_consistent_study(out);
 }
+
+INSTANTIATE_TEST_SUITE_P(EachStopSignal, StudySignal, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
+                         [](const auto& info) { return std::string(sigabbrev_np(info.param)); });
 
 }  // namespace
 }  // namespace gaitlab

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -27,6 +29,22 @@ inline void expect_consistent_ending(const nlohmann::json& summary) {
     if (status != "fell") {
       EXPECT_EQ(summary["analyser.trajectory"]["arrived"], run["arrived"]) << summary;
     }
+  }
+}
+
+// A run's summary.json, parsed, with its ending checked as above: the way the tests read a
+// run's summary, so that every summary the suite makes is checked whatever the test asks.
+inline nlohmann::json read_summary(const std::filesystem::path& run_folder) {
+  std::ifstream in(run_folder / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  expect_consistent_ending(summary);
+  return summary;
+}
+
+// Every run of a study folder that wrote a summary, checked as above.
+inline void expect_consistent_study(const std::filesystem::path& study_folder) {
+  for (const auto& run : std::filesystem::directory_iterator(study_folder / "runs")) {
+    if (std::filesystem::exists(run.path() / "summary.json")) read_summary(run.path());
   }
 }
 

@@ -16,6 +16,7 @@
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plan/walking_planner.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
+#include "summary_checks.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -75,7 +76,7 @@ TEST(Walking, AClosedSquareIsWalkedHome) {
   const PipelineConfig c =
       load_pipeline_config((dir / "square.yaml").string(), {}, default_plugin_folders());
   ASSERT_TRUE(run_pipeline(c, {(dir / "run").string(), {}}).completed);
-  const auto s = nlohmann::json::parse(test::read_file(dir / "run" / "summary.json"));
+  const auto s = test::read_summary(dir / "run");
   const auto& t = s["analyser.trajectory"];
   EXPECT_TRUE(s["run"]["arrived"].get<bool>()) << s.dump(2);
   EXPECT_TRUE(t["arrived"].get<bool>());
@@ -188,7 +189,7 @@ TEST(Walking, AShortSimulatedWalkArrives) {
        parse_override("task.duration=4")},
       default_plugin_folders());
   ASSERT_TRUE(run_pipeline(c, {out.string(), {}}).completed);
-  const auto s = nlohmann::json::parse(test::read_file(out / "summary.json"));
+  const auto s = test::read_summary(out);
   EXPECT_TRUE(s["analyser.trajectory"]["arrived"].get<bool>()) << s.dump(2);
   EXPECT_EQ(s["run"]["arrived"], s["analyser.trajectory"]["arrived"]);
   EXPECT_FALSE(s["run"]["fell"].get<bool>());

@@ -2,14 +2,24 @@
 real study made with it once per session (ctest sets GAITLAB_CLI, GAITLAB_SOURCE_DIR,
 GAITLAB_KERNEL_VALUES and PYTHONPATH; see tests/CMakeLists.txt)."""
 
+import json
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
 SOURCE = Path(os.environ["GAITLAB_SOURCE_DIR"])
 CLI = os.environ["GAITLAB_CLI"]
+sys.path.insert(0, str(SOURCE / "tools"))
+from summary_checks import contradictions  # noqa: E402
+
+
+def assert_consistent(run_folder):
+    """The run's summary.json does not contradict itself (tools/summary_checks.py)."""
+    summary = json.loads((Path(run_folder) / "summary.json").read_text())
+    assert contradictions(summary) == [], (run_folder, summary["run"])
 
 
 def cli(*args, check=True):
@@ -23,6 +33,7 @@ def cli_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("cli") / "run"
     cli("run", SOURCE / "configs/default.yaml", "--set", "task.duration=2", "--no-plots",
         "--no-replay", "--log-level", "warn", "--out", out)
+    assert_consistent(out)
     return out
 
 
@@ -48,4 +59,6 @@ metrics:
     )
     out = folder / "out"
     cli("study", study, "-j", "2", "--no-plots", "--log-level", "warn", "--out", out)
+    for run in (out / "runs").iterdir():
+        assert_consistent(run)
     return out
