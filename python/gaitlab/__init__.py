@@ -12,8 +12,11 @@ The C++ core does the work (gaitlab._core); this package adds the pandas side.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import signal
+import threading
 from pathlib import Path
 from typing import Callable, Dict, List, Mapping, Optional, Sequence, Union
 
@@ -82,17 +85,46 @@ def run(
     called every 500 steps. The GIL is released while the run steps. Ctrl-C (or an exception
     `progress` raises) stops the run at its next step, writes its record (status
     ``interrupted``) and then raises KeyboardInterrupt (or that exception) with the loaded run
-    as its ``run`` attribute. Every other ending is returned: ``run.status`` says which
-    (arrived, completed, fell, left_terrain, sank, diverged, plugin_failed). Writes the same
+    as its ``run`` attribute. SIGTERM and SIGHUP, where Python would let them end the process
+    (their handler is the default), do the same and raise SystemExit(128 + the signal), so the
+    process exits 143 or 129 as ``gaitlab run`` does. Every other ending is returned:
+    ``run.status`` says which (arrived, completed, fell, left_terrain, sank, diverged,
+    plugin_failed). Writes the same
     files as ``gaitlab run --no-plots --no-replay``.
     """
     loaded = load_config(config, set, plugin_paths, base_dir)
-    folder, _completed, _error, raised = _core.run(loaded, os.fspath(out) if out else "", progress)
+    with _stop_on_termination():
+        folder, _completed, _error, raised = _core.run(
+            loaded, os.fspath(out) if out else "", progress)
     result = load_run(folder)
     if raised is not None:
         raised.run = result
         raise raised
     return result
+
+
+@contextlib.contextmanager
+def _stop_on_termination():
+    """SIGTERM and SIGHUP raise SystemExit(128 + signal) while a run steps, where their handler
+    is the default (which would end the process and lose the run): the run checks Python's
+    signals every 500 steps, stops and writes its record. Only the main thread can hold
+    handlers; a user's own handler, or an ignored signal, is left as it is."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def stop(signum, _frame):
+        raise SystemExit(128 + signum)
+
+    before = {}
+    for signum in (signal.SIGTERM, signal.SIGHUP):
+        if signal.getsignal(signum) == signal.SIG_DFL:
+            before[signum] = signal.signal(signum, stop)
+    try:
+        yield
+    finally:
+        for signum, handler in before.items():
+            signal.signal(signum, handler)
 
 
 def plugins(plugin_paths: Sequence[str] = ()) -> List[Dict[str, object]]:

@@ -2,6 +2,8 @@
 errors as the command line prints them."""
 
 import json
+import os
+import signal
 import threading
 
 import pytest
@@ -9,6 +11,7 @@ import yaml
 
 import gaitlab
 from conftest import SOURCE, cli
+from summary_checks import contradictions
 
 # What a run writes besides the time it took: these files must be equal byte for byte.
 EXACT = ("timeseries.csv", "events.csv", "config.resolved.yaml")
@@ -110,6 +113,35 @@ def test_ctrl_c_stops_a_python_run_with_keyboard_interrupt_and_the_run_attached(
     assert run.status == "interrupted"
     assert 0 < run.summary["run"]["sim_time"] < 600
     assert (tmp_path / "ctrl_c" / "events.csv").read_text().count(",interrupted,") == 1
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP], ids=["SIGTERM", "SIGHUP"])
+def test_sigterm_and_sighup_stop_a_python_run_and_exit_as_the_command_line_does(tmp_path, signum):
+    # The signal's default handler would end the process and lose the run (under nohup SIGHUP
+    # is ignored: this test asks for the default).
+    before = signal.signal(signum, signal.SIG_DFL)
+    sent = []
+
+    def send_once(sim, duration, wall):
+        if not sent:
+            sent.append(sim)
+            os.kill(os.getpid(), signum)
+
+    try:
+        with pytest.raises(SystemExit) as raised:
+            gaitlab.run(SOURCE / "configs/default.yaml",
+                        set={"task.duration": 600, "gait.type": "gait.wave",
+                             "task.waypoints": [[0, 0], [4, 0]]},
+                        out=tmp_path / "stopped", progress=send_once)
+        # The run's handler was the run's alone: the default is back.
+        assert signal.getsignal(signum) == signal.SIG_DFL
+    finally:
+        signal.signal(signum, before)
+    assert raised.value.code == 128 + signum
+    run = raised.value.run
+    assert run.status == "interrupted"
+    assert sent[0] < run.summary["run"]["sim_time"] < 600
+    assert contradictions(run.summary) == []
 
 
 def test_other_threads_run_while_a_run_steps_and_runs_in_threads_go_one_at_a_time(tmp_path):
