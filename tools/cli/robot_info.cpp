@@ -104,11 +104,19 @@ std::string export_robot_mjcf(const RobotModel& robot, const std::string& out_xm
   MjcfStart start;
   start.body_position = {0, 0, stance_body_height(robot)};
   start.q = robot.standing_q();
+  // The servo physics.mujoco applies on its defaults, as actuators the model carries.
+  const MjcfOptions options = mjcf_options(defaults);
+  for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+    const JointModel& joint = robot.joint(j);
+    start.servos.push_back(servo_solved_with_step(joint, defaults)
+                               ? implicit_servo_gains(joint, defaults, options.timestep)
+                               : servo_gains(joint, defaults, options.timestep));
+  }
   // Flat ground of 10 m by 10 m at the terrains' default friction, the robot standing on it.
   const Heightfield ground = Heightfield::flat(10, 0.1, 0, 0.8);
   const std::filesystem::path xml(out_xml);
   const std::string stem = xml.stem().string();
-  const MjcfModel model = robot_mjcf(robot, ground, mjcf_options(defaults), start, stem);
+  const MjcfModel model = robot_mjcf(robot, ground, options, start, stem);
   const std::string bin = (xml.parent_path() / model.hfield_file).string();
   write_file_atomically(bin, std::string(model.hfield_bytes.begin(), model.hfield_bytes.end()));
   write_file_atomically(out_xml, model.xml);

@@ -79,11 +79,15 @@ std::string joint_limits(const JointModel& j, const MjcfOptions& o) {
          solref(o) + "\" solimplimit=\"" + solimp(o) + "\"";
 }
 
+// `servos`: the robot's servo gains per joint (MjcfStart::servos), whose kd joins the joint's
+// damping; empty: the joint's own damping alone.
 void write_leg(std::ostringstream& out, const LegModel& leg, const MjcfOptions& o,
-               double terrain_friction) {
+               double terrain_friction, const std::vector<ServoGains>& servos) {
   std::string indent = "    ";
   for (int i = 0; i < leg.joint_count(); ++i) {
     const JointModel& j = leg.joints[static_cast<std::size_t>(i)];
+    const std::size_t index = static_cast<std::size_t>(leg.first_joint + i);
+    const double damping = j.damping + (servos.empty() ? 0.0 : servos.at(index).kd);
     indent += "  ";
     // The first joint's frame is the leg frame, placed by the mount (its origin is the
     // identity there, kept for a model that says otherwise).
@@ -94,7 +98,7 @@ void write_leg(std::ostringstream& out, const LegModel& leg, const MjcfOptions& 
     out << indent << "<body name=\"" << escaped(j.name) << "\" " << frame(position, rotation)
         << ">\n";
     out << indent << "  <joint name=\"" << escaped(j.name) << "\" type=\"hinge\" axis=\""
-        << triple(j.axis) << "\"" << joint_limits(j, o) << " damping=\"" << num(j.damping)
+        << triple(j.axis) << "\"" << joint_limits(j, o) << " damping=\"" << num(damping)
         << "\"/>\n";
     out << indent << "  " << inertial(j.link) << "\n";
     const bool last = i + 1 == leg.joint_count();
@@ -215,8 +219,30 @@ MjcfModel robot_mjcf(const RobotModel& robot, const Heightfield& terrain, const 
   out << "      " << inertial(robot.body().inertial) << "\n";
   for (const BodyShape& s : robot.body().shapes)
     out << "      " << body_shape(s, o, friction) << "\n";
-  for (const LegModel& leg : robot.legs()) write_leg(out, leg, o, friction);
+  if (!start.servos.empty() && start.servos.size() != robot.joint_count()) {
+    throw std::invalid_argument("robot_mjcf: " + std::to_string(start.servos.size()) +
+                                " servos for " + std::to_string(robot.joint_count()) + " joints");
+  }
+  for (const LegModel& leg : robot.legs()) write_leg(out, leg, o, friction, start.servos);
   out << "    </body>\n  </worldbody>\n";
+  if (!start.servos.empty()) {
+    // A position servo per joint, force = kp (ctrl - q) within the actuator's peak torque;
+    // its kd is in the joint's damping above, which MuJoCo integrates implicitly.
+    out << "  <actuator>\n";
+    for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+      const JointModel& joint = robot.joint(j);
+      const double kp = start.servos[j].kp;
+      out << "    <general name=\"" << escaped(joint.name) << "\" joint=\"" << escaped(joint.name)
+          << "\" gainprm=\"" << num(kp) << "\" biastype=\"affine\" biasprm=\"0 " << num(-kp)
+          << " 0\"";
+      if (joint.max_torque > 0) {
+        out << " forcelimited=\"true\" forcerange=\"" << num(-joint.max_torque) << " "
+            << num(joint.max_torque) << "\"";
+      }
+      out << "/>\n";
+    }
+    out << "  </actuator>\n";
+  }
   if (start.q.size() == static_cast<Eigen::Index>(robot.joint_count())) {
     out << "  <keyframe>\n    <key name=\"stance\" qpos=\"";
     if (!start.fixed_base) {
@@ -227,7 +253,14 @@ MjcfModel robot_mjcf(const RobotModel& robot, const Heightfield& terrain, const 
     for (Eigen::Index j = 0; j < start.q.size(); ++j) {
       out << (j == 0 && start.fixed_base ? "" : " ") << num(start.q[j]);
     }
-    out << "\"/>\n  </keyframe>\n";
+    out << "\"";
+    if (!start.servos.empty()) {  // the servos held at the stance
+      out << " ctrl=\"";
+      for (Eigen::Index j = 0; j < start.q.size(); ++j)
+        out << (j == 0 ? "" : " ") << num(start.q[j]);
+      out << "\"";
+    }
+    out << "/>\n  </keyframe>\n";
   }
   out << "</mujoco>\n";
   model.xml = out.str();

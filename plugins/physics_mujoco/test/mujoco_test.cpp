@@ -5,10 +5,12 @@
 #include <mujoco/mujoco.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "gaitlab/plugin/backend_support.hpp"
 #include "gaitlab/plugin/physics_backend.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/dynamics.hpp"
@@ -35,16 +37,30 @@ Params default_params() {
   return validate_params(kMujocoParams, YAML::Node(), {"", "physics.params", ""}, diagnostics);
 }
 
-// The model `robot export --format mjcf` writes for the reference hexapod, loaded by MuJoCo
-// from the files.
+// The servo gains physics.mujoco applies on its defaults, per joint: what the export writes
+// as its actuators.
+std::vector<ServoGains> default_servos(const RobotModel& robot) {
+  const Params params = default_params();
+  std::vector<ServoGains> servos;
+  for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+    const JointModel& joint = robot.joint(j);
+    servos.push_back(servo_solved_with_step(joint, params)
+                         ? implicit_servo_gains(joint, params, params.real("timestep"))
+                         : servo_gains(joint, params, params.real("timestep")));
+  }
+  return servos;
+}
+
+// The model `robot export --format mjcf` writes for a robot (the reference hexapod unless
+// named), loaded by MuJoCo from the files.
 struct Exported {
-  Exported() {
+  explicit Exported(const std::string& robot_file = "configs/robots/hexapod.yaml") {
     dir = test::fresh_temp_folder("mujoco_export");
     xml = dir / "hexapod.xml";
     std::string out;
-    code = test::run_cli("robot export " + test::source_path("configs/robots/hexapod.yaml") +
-                             " --format mjcf --out " + xml.string(),
-                         &out);
+    code = test::run_cli(
+        "robot export " + test::source_path(robot_file) + " --format mjcf --out " + xml.string(),
+        &out);
     char error[1024] = "";
     model = mj_loadXML(xml.string().c_str(), nullptr, error, sizeof error);
     load_error = error;
@@ -76,7 +92,9 @@ TEST(PhysicsMujoco, TheExportedModelOpensInMujocoWithTheRobotsMassesAndLimits) {
     ASSERT_GE(id, 0) << jm.name;
     EXPECT_EQ(m->jnt_range[2 * id], jm.lower) << jm.name;
     EXPECT_EQ(m->jnt_range[2 * id + 1], jm.upper) << jm.name;
-    EXPECT_EQ(m->dof_damping[m->jnt_dofadr[id]], jm.damping) << jm.name;
+    // The joint's damping and the servo's kd, which MuJoCo integrates implicitly.
+    EXPECT_EQ(m->dof_damping[m->jnt_dofadr[id]], jm.damping + default_servos(robot)[j].kd)
+        << jm.name;
   }
   // The ground: the flat 10 m square the export stands the robot on.
   ASSERT_EQ(m->nhfield, 1);
@@ -84,18 +102,43 @@ TEST(PhysicsMujoco, TheExportedModelOpensInMujocoWithTheRobotsMassesAndLimits) {
   EXPECT_NEAR(m->hfield_size[1], 5.0, 1e-12);
 }
 
-TEST(PhysicsMujoco, TheExportIsTheModelTheBackendBuildsOnItsDefaults) {
+TEST(PhysicsMujoco, TheExportIsTheModelTheBackendBuildsOnItsDefaultsWithItsServos) {
   const Exported e;
   ASSERT_EQ(e.code, 0);
   const RobotModel& robot = test::reference_hexapod();
   MjcfStart start;
   start.body_position = {0, 0, stance_body_height(robot)};
   start.q = robot.standing_q();
+  start.servos = default_servos(robot);
   const MjcfModel expected = robot_mjcf(robot, Heightfield::flat(10, 0.1, 0, 0.8),
                                         mjcf_options(default_params()), start, "hexapod");
   EXPECT_EQ(read(e.xml), expected.xml);
   EXPECT_EQ(read(e.dir / "hexapod.hfield.bin"),
             std::string(expected.hfield_bytes.begin(), expected.hfield_bytes.end()));
+}
+
+// The exported robot stands in MuJoCo alone, from its keyframe on its own actuators (without
+// them it would fold to the ground in two seconds): the reference hexapod and the sample
+// quadruped, whose gains are derived.
+TEST(PhysicsMujoco, TheExportedRobotStandsInMujocoOnItsActuators) {
+  for (const char* file : {"configs/robots/hexapod.yaml", "configs/robots/quadruped.urdf"}) {
+    const Exported e(file);
+    ASSERT_EQ(e.code, 0) << file;
+    ASSERT_NE(e.model, nullptr) << e.load_error;
+    const mjModel* m = e.model;
+    EXPECT_EQ(m->nu, m->nv - 6) << file;  // one actuator per hinge
+    ASSERT_EQ(m->nkey, 1);
+    mjData* d = mj_makeData(m);
+    mj_resetDataKeyframe(m, d, 0);
+    const double start_height = d->qpos[2];
+    for (int i = 0; i < 2000; ++i) mj_step(m, d);  // 2 s at the model's 1 ms
+    // Standing: the body within 10 % of its keyframe height, level within 0.1 rad (the
+    // quaternion's x and y are sines of half the tilt), at rest.
+    EXPECT_NEAR(d->qpos[2], start_height, 0.1 * start_height) << file;
+    EXPECT_LT(std::hypot(d->qpos[4], d->qpos[5]), std::sin(0.05)) << file;
+    EXPECT_LT(std::hypot(d->qvel[0], d->qvel[1], d->qvel[2]), 0.01) << file;
+    mj_deleteData(d);
+  }
 }
 
 // The frames, axes and inertias in MuJoCo are gaitlab's: with the body welded, a leg's block

@@ -84,6 +84,11 @@ struct MjcfStart {
   Eigen::Quaterniond body_orientation = Eigen::Quaterniond::Identity();
   bool fixed_base = false;
   Eigen::VectorXd q;  // rad, per joint
+  // Per joint, the gains of a position actuator to write (`robot export --format mjcf`, so
+  // the model stands in MuJoCo's own viewer): force kp (ctrl - q) within the joint's peak
+  // torque, kd added to the joint's damping, the keyframe's ctrl the stance. Empty: no
+  // actuators (physics.mujoco applies its servo itself).
+  std::vector<ServoGains> servos;
 };
 
 struct MjcfModel {
