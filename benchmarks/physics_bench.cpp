@@ -22,13 +22,13 @@
 #include <nlohmann/json.hpp>
 
 #include "gaitlab/config/pipeline_config.hpp"
+#include "gaitlab/export/mjcf_export.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plugin/backend_support.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/physics_backend.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
 #include "gaitlab/robot/kinematics.hpp"
-#include "gaitlab/robot/mjcf_export.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
 
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/pipeline/run.hpp"

@@ -1,6 +1,6 @@
 // physics.mujoco: the robot as a MuJoCo 2.2.2 model (Debian's libmujoco).
 //
-// The model is the MJCF of gaitlab/robot/mjcf_export.hpp (the one `gaitlab robot export
+// The model is the MJCF of gaitlab/export/mjcf_export.hpp (the one `gaitlab robot export
 // --format mjcf` writes), compiled from memory through MuJoCo's virtual file system: the
 // body on a free joint, hinges whose angles are gaitlab's q, the terrain as an hfield.
 // Actuation as in physics.ode and physics.bullet: the commanded torque, or the position
@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "gaitlab/export/mjcf_export.hpp"
 #include "gaitlab/plugin/backend_support.hpp"
 #include "gaitlab/plugin/export.hpp"
-#include "gaitlab/robot/mjcf_export.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <map>
 #include <sstream>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 
 namespace gaitlab::heightmap {
 namespace {

@@ -4,7 +4,7 @@
 // at the north (+y) edge, as a map seen from above.
 #include <cmath>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <vector>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 
 namespace gaitlab::octree {
 namespace {

@@ -17,7 +17,7 @@
 #include <memory>
 #include <sstream>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 #include "octree_check.hpp"

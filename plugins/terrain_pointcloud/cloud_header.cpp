@@ -6,7 +6,7 @@
 #include <sstream>
 #include <vector>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 
 namespace gaitlab::cloud {
 namespace {

@@ -23,7 +23,7 @@
 #include <sstream>
 
 #include "cloud_header.hpp"
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/terrain/rasterise.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"

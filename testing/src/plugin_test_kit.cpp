@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/stability.hpp"

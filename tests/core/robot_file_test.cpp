@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "test_util.hpp"
 

@@ -13,7 +13,7 @@
 
 #include "file_checks.hpp"
 #include "gaitlab/analysis/butterworth.hpp"
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/format.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/pipeline/run.hpp"

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <set>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/study/study_folder.hpp"
 #include "test_util.hpp"
 

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"

@@ -8,8 +8,9 @@
 #include <memory>
 #include <random>
 
-#include "gaitlab/config/diagnostics.hpp"
-#include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/common/diagnostics.hpp"
+#include "gaitlab/common/yaml_source.hpp"
+#include "gaitlab/export/urdf_export.hpp"
 #include "gaitlab/gait/periodic_gait.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/urdf_import.hpp"

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/format.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plan/walking_planner.hpp"

@@ -9,8 +9,8 @@
 #include <map>
 #include <memory>
 
+#include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
-#include "gaitlab/config/yaml_source.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
-#include "gaitlab/config/yaml_source.hpp"
 #include "gaitlab/pipeline/crash_report.hpp"
 #include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/pipeline/run.hpp"

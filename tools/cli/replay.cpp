@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/format.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/pipeline/run.hpp"

@@ -5,11 +5,12 @@
 #include <filesystem>
 #include <sstream>
 
+#include "gaitlab/export/mjcf_export.hpp"
+#include "gaitlab/export/urdf_export.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/plugin/backend_support.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/kinematics.hpp"
-#include "gaitlab/robot/mjcf_export.hpp"
 #include "gaitlab/robot/urdf_import.hpp"
 
 namespace gaitlab::cli {

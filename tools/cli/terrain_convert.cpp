@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "gaitlab/config/diagnostics.hpp"
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/diagnostics.hpp"
+#include "gaitlab/common/format.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
 
 namespace gaitlab::cli {

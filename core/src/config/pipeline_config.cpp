@@ -6,10 +6,8 @@
 #include <memory>
 #include <sstream>
 
-#include "gaitlab/config/format.hpp"
-#include "gaitlab/config/yaml_source.hpp"
-#include "gaitlab/pipeline/channel_filters.hpp"
-#include "gaitlab/pipeline/recorded_channels.hpp"
+#include "gaitlab/common/format.hpp"
+#include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/plan/walking_planner.hpp"
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/plugin/gait.hpp"
@@ -463,8 +461,12 @@ class ConfigReader {
     }
     if (!d_.empty()) return;
     try {
+      std::vector<StageChannels> analysers;
+      for (const StageConfig& stage : config.analysers)
+        analysers.push_back({stage.where, stage.slot, stage.type, stage.channels});
       std::vector<std::string> names;
-      for (const ChannelSpec& c : run_channels(config, *config.robot_model))
+      for (const ChannelSpec& c :
+           run_channels(*config.robot_model, config.physics.has_value(), analysers))
         names.push_back(c.name);
       match_filter_channels(config.filters, names);
     } catch (const InputError& e) {

@@ -1,42 +1,8 @@
 #include "gaitlab/pipeline/channel_filters.hpp"
 
-#include <fnmatch.h>
-
 #include <algorithm>
 
 namespace gaitlab {
-
-std::vector<std::vector<std::size_t>> match_filter_channels(
-    const std::vector<FilterConfig>& filters, const std::vector<std::string>& names) {
-  Diagnostics d;
-  std::vector<std::string> taken = names;
-  std::vector<std::vector<std::size_t>> matches;
-  for (const FilterConfig& f : filters) {
-    std::vector<std::size_t> channels;
-    for (const std::string& pattern : f.channels) {
-      bool any = false;
-      for (std::size_t c = 0; c < names.size(); ++c) {
-        if (fnmatch(pattern.c_str(), names[c].c_str(), 0) != 0) continue;
-        any = true;
-        if (std::find(channels.begin(), channels.end(), c) == channels.end()) channels.push_back(c);
-      }
-      if (!any) {
-        d.error(f.where, f.key_path + ".channels",
-                "'" + pattern + "' matches no recorded channel (e.g. " + names.back() + ")");
-      }
-    }
-    for (const std::size_t c : channels) {
-      const std::string name = names[c] + f.suffix;
-      if (std::find(taken.begin(), taken.end(), name) != taken.end()) {
-        d.error(f.where, f.key_path, "the filtered channel '" + name + "' exists already");
-      }
-      taken.push_back(name);
-    }
-    matches.push_back(std::move(channels));
-  }
-  if (!d.empty()) throw InputError(d);
-  return matches;
-}
 
 ChannelNames filtered_channel_names(const std::vector<FilterConfig>& filters,
                                     const std::vector<std::vector<std::size_t>>& matches,

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/format.hpp"
 
 namespace gaitlab {
 namespace {

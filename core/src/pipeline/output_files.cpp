@@ -17,8 +17,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "gaitlab/config/diagnostics.hpp"
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/diagnostics.hpp"
+#include "gaitlab/common/format.hpp"
 
 namespace fs = std::filesystem;
 

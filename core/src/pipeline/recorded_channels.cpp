@@ -6,55 +6,6 @@
 
 namespace gaitlab {
 
-std::vector<ChannelSpec> core_channels(const RobotModel& robot, bool sensed) {
-  std::vector<ChannelSpec> out{{"time", "s"}};
-  for (const char* a : {"x", "y", "z"}) out.push_back({std::string("body_") + a, "m"});
-  if (sensed) {
-    for (const char* a : {"roll", "pitch", "yaw"}) out.push_back({a, "rad"});
-    for (const char* a : {"vx", "vy", "vz"}) out.push_back({std::string("body_") + a, "m/s"});
-    for (const char* a : {"roll_rate", "pitch_rate", "yaw_rate"}) out.push_back({a, "rad/s"});
-  }
-  for (const LegModel& leg : robot.legs()) {
-    out.push_back({leg.name + "_swing", "bool"});
-    for (const JointModel& joint : leg.joints) {
-      out.push_back({joint.name + "_q_desired", "rad"});
-      if (sensed) {
-        out.push_back({joint.name + "_q", "rad"});
-        out.push_back({joint.name + "_qd", "rad/s"});
-        out.push_back({joint.name + "_torque", "N m"});
-      }
-    }
-    if (sensed) {
-      out.push_back({leg.name + "_contact", "bool"});
-      out.push_back({leg.name + "_normal_force", "N"});
-      out.push_back({leg.name + "_friction_force", "N"});
-      out.push_back({leg.name + "_slip_speed", "m/s"});
-      // The friction force's direction too, for the replay's arrows (world frame).
-      for (const char* a : {"x", "y", "z"}) out.push_back({leg.name + "_friction_" + a, "N"});
-    }
-  }
-  return out;
-}
-
-std::vector<ChannelSpec> run_channels(const PipelineConfig& config, const RobotModel& robot) {
-  std::vector<ChannelSpec> out = core_channels(robot, config.physics.has_value());
-  Diagnostics d;
-  for (const StageConfig& stage : config.analysers) {
-    for (const ChannelSpec& c : stage.channels) {
-      const bool taken = std::any_of(out.begin(), out.end(),
-                                     [&](const ChannelSpec& o) { return o.name == c.name; });
-      if (taken) {
-        d.error(stage.where, stage.slot,
-                stage.type + " records '" + c.name + "', a channel another stage records");
-      } else {
-        out.push_back(c);
-      }
-    }
-  }
-  if (!d.empty()) throw InputError(d);
-  return out;
-}
-
 CoreChannelRecorder::CoreChannelRecorder(const RobotModel& robot, bool sensed, TimeSeries& series)
     : sensed_(sensed) {
   for (const LegModel& leg : robot.legs()) leg_joints_.push_back(leg.joint_count());

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/format.hpp"
 #include "gaitlab/pipeline/channel_filters.hpp"
 #include "gaitlab/pipeline/crash_report.hpp"
 #include "gaitlab/pipeline/divergence.hpp"

@@ -5,8 +5,8 @@
 #include <set>
 #include <sstream>
 
-#include "gaitlab/config/format.hpp"
-#include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/common/format.hpp"
+#include "gaitlab/common/yaml_source.hpp"
 
 namespace gaitlab {
 namespace {

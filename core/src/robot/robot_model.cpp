@@ -7,7 +7,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/robot_state.hpp"

@@ -18,8 +18,8 @@
 #include <sstream>
 #include <variant>
 
-#include "gaitlab/config/diagnostics.hpp"
-#include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/common/diagnostics.hpp"
+#include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "mesh_bounds.hpp"
 

@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "../robot/xml_text.hpp"
-#include "gaitlab/config/format.hpp"
-#include "gaitlab/config/yaml_source.hpp"
+#include "../common/xml_text.hpp"
+#include "gaitlab/common/format.hpp"
+#include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
 
 namespace gaitlab {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/format.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 
 namespace gaitlab {

@@ -9,8 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "gaitlab/config/diagnostics.hpp"
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/diagnostics.hpp"
+#include "gaitlab/common/format.hpp"
 
 namespace gaitlab {
 

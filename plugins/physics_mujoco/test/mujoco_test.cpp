@@ -10,12 +10,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "gaitlab/export/mjcf_export.hpp"
 #include "gaitlab/plugin/backend_support.hpp"
 #include "gaitlab/plugin/physics_backend.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
-#include "gaitlab/robot/mjcf_export.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
 #include "test_util.hpp"
 

@@ -27,8 +27,8 @@
 #include <string>
 #include <vector>
 
-#include "gaitlab/analysis/butterworth.hpp"
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/channels/channels.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/params.hpp"
 #include "gaitlab/robot/robot_model.hpp"
@@ -60,17 +60,6 @@ struct TaskConfig {
 struct OutputConfig {
   std::string folder;      // absolute; run folders are made inside it
   double record_rate = 0;  // Hz
-};
-
-// A Butterworth filter through which recorded channels are passed after the run; the
-// filtered copy of channel NAME is recorded as NAME + suffix, in the same unit.
-struct FilterConfig {
-  SourceLocation where;               // the entry in the config, for errors found at run time
-  std::string key_path;               // "filters[0]"
-  std::vector<std::string> channels;  // names or shell patterns ("*_torque")
-  ButterworthSpec spec;               // sample_rate: the run's record rate, set at run time
-  bool zero_phase = true;
-  std::string suffix;
 };
 
 struct PipelineConfig {

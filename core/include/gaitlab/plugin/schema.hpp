@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/plugin/abi.hpp"
 #include "gaitlab/plugin/params.hpp"
 

@@ -44,9 +44,4 @@ std::string overlay_path_for(const std::string& urdf_path);
 // stride"; a robot's stance chooses one height for all legs). Empty when none is reached.
 LegVector derive_stance(const LegModel& leg, const Eigen::Vector3d& body_centre);
 
-// The robot as URDF text (17 significant digits, so importing it gives the same numbers) and
-// the overlay that carries what URDF has no element for (stance, servo gains, armature).
-std::string export_urdf(const RobotModel& robot);
-std::string export_overlay(const RobotModel& robot);
-
 }  // namespace gaitlab

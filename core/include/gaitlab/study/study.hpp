@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 
 namespace gaitlab {

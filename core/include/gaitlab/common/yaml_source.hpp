@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 
 namespace gaitlab {
 

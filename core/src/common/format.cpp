@@ -1,4 +1,4 @@
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/format.hpp"
 
 #include <algorithm>
 #include <charconv>

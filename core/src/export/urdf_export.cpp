@@ -1,13 +1,14 @@
 // A RobotModel written as URDF: one link per joint's moving body (with its visuals), a fixed
 // foot link with the foot's sphere, the body's collision shapes and visuals; and the overlay
 // with what URDF cannot say.
+#include "gaitlab/export/urdf_export.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 
+#include "../common/xml_text.hpp"
 #include "gaitlab/robot/kinematics.hpp"
-#include "gaitlab/robot/urdf_import.hpp"
-#include "xml_text.hpp"
 
 namespace gaitlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "gaitlab/config/diagnostics.hpp"
+#include "gaitlab/common/diagnostics.hpp"
 
 namespace gaitlab {
 

@@ -1,4 +1,4 @@
-#include "gaitlab/config/yaml_source.hpp"
+#include "gaitlab/common/yaml_source.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <vector>
 
-#include "gaitlab/config/format.hpp"
+#include "gaitlab/common/format.hpp"
 
 namespace gaitlab {
 namespace {

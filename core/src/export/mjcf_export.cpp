@@ -1,5 +1,5 @@
 // The MJCF generator of mjcf_export.hpp.
-#include "gaitlab/robot/mjcf_export.hpp"
+#include "gaitlab/export/mjcf_export.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "xml_text.hpp"
+#include "../common/xml_text.hpp"
 
 namespace gaitlab {
 namespace {
