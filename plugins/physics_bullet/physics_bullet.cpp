@@ -157,16 +157,12 @@ class BulletBackend : public gaitlab::PhysicsBackend {
   }
 
   void read(gaitlab::RobotState& state) const override {
-    state.time = time_;
-    state.body = body_state();
-    differences_.fill(state);
     joint_rates(state.qd);
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      const auto i = static_cast<Eigen::Index>(j);
-      state.q[i] = multibody_->getJointPos(static_cast<int>(j));
-      state.torque[i] = joints_[j].applied + joints_[j].limit_torque;
-    }
-    for (std::size_t leg = 0; leg < feet_.size(); ++leg) state.feet[leg] = feet_[leg];
+    gaitlab::fill_sensed_state(
+        state, time_, body_state(), differences_, feet_, [this](std::size_t j) {
+          return gaitlab::JointReading{multibody_->getJointPos(static_cast<int>(j)),
+                                       joints_[j].applied + joints_[j].limit_torque};
+        });
   }
 
  private:

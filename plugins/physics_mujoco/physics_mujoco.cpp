@@ -196,19 +196,15 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
   }
 
   void read(gaitlab::RobotState& state) const override {
-    state.time = data_->time;
-    state.body = body_state();
-    differences_.fill(state);
     joint_rates(state.qd);
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      const auto i = static_cast<Eigen::Index>(j);
-      state.q[i] = data_->qpos[joints_[j].qpos];
-      const Joint& joint = joints_[j];
-      // An implicit servo's damping torque is the actuator's too.
-      const double damping = joint.implicit ? joint.servo.kd * data_->qvel[joint.dof] : 0.0;
-      state.torque[i] = joint.applied - damping + joint.limit_torque;
-    }
-    for (std::size_t leg = 0; leg < feet_.size(); ++leg) state.feet[leg] = feet_[leg];
+    gaitlab::fill_sensed_state(
+        state, data_->time, body_state(), differences_, feet_, [this](std::size_t j) {
+          const Joint& joint = joints_[j];
+          // An implicit servo's damping torque is the actuator's too.
+          const double damping = joint.implicit ? joint.servo.kd * data_->qvel[joint.dof] : 0.0;
+          return gaitlab::JointReading{data_->qpos[joint.qpos],
+                                       joint.applied - damping + joint.limit_torque};
+        });
   }
 
  private:

@@ -131,16 +131,11 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   }
 
   void read(gaitlab::RobotState& state) const override {
-    state.time = time_;
-    state.body = body_state();
-    differences_.fill(state);
     joint_rates(state.qd);
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      const auto i = static_cast<Eigen::Index>(j);
-      state.q[i] = joint_angle(j);
-      state.torque[i] = joints_[j].applied + limit_torque(j);
-    }
-    for (std::size_t leg = 0; leg < feet_.size(); ++leg) state.feet[leg] = feet_[leg];
+    gaitlab::fill_sensed_state(
+        state, time_, body_state(), differences_, feet_, [this](std::size_t j) {
+          return gaitlab::JointReading{joint_angle(j), joints_[j].applied + limit_torque(j)};
+        });
   }
 
  private:

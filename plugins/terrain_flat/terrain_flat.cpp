@@ -1,5 +1,6 @@
 // terrain.flat: level ground of a given size, height and friction.
 #include "gaitlab/plugin/export.hpp"
+#include "gaitlab/plugin/terrain_support.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 
 namespace {
@@ -29,7 +30,7 @@ constexpr gaitlab::ParamSpec kParams[] = {
     gaitlab::real_param("size", "10.0", 0.1, 1e4, "m",
                         "side of the square of ground, centred on the origin"),
     gaitlab::real_param("height", "0.0", -1e4, 1e4, "m", "ground height"),
-    gaitlab::real_param("friction", "0.8", 0.0, 10.0, "", "Coulomb friction coefficient"),
+    gaitlab::kTerrainFrictionParam,
     GAITLAB_TERRAIN_OUTSIDE_PARAMS("clamp"),
     gaitlab::real_param("resolution", "0.5", 0.001, 100.0, "m",
                         "grid spacing (flat: only the grid's size)"),

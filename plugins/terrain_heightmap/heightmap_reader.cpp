@@ -64,11 +64,8 @@ RawGrid read_image(const std::string& bytes, const std::string& file) {
   g.nx = w;
   g.ny = h;
   g.values.resize(static_cast<std::size_t>(w) * h);
-  const bool sixteen = stbi_is_16_bit_from_memory(data, length) != 0;
-  int rw = 0, rh = 0, rc = 0;
   // Each row read into the grid's row ny - 1 - r: the image's top row is the north edge.
-  if (sixteen) {
-    stbi_us* pixels = stbi_load_16_from_memory(data, length, &rw, &rh, &rc, 1);
+  const auto flipped_into_grid = [&](auto* pixels) {
     if (pixels == nullptr)
       fail(file, 0, 0, std::string("cannot be decoded: ") + stbi_failure_reason());
     for (int r = 0; r < h; ++r)
@@ -76,16 +73,13 @@ RawGrid read_image(const std::string& bytes, const std::string& file) {
         g.values[static_cast<std::size_t>(h - 1 - r) * w + c] =
             pixels[static_cast<std::size_t>(r) * w + c];
     stbi_image_free(pixels);
+  };
+  int rw = 0, rh = 0, rc = 0;
+  if (stbi_is_16_bit_from_memory(data, length) != 0) {
+    flipped_into_grid(stbi_load_16_from_memory(data, length, &rw, &rh, &rc, 1));
     g.full_scale = 65535;
   } else {
-    stbi_uc* pixels = stbi_load_from_memory(data, length, &rw, &rh, &rc, 1);
-    if (pixels == nullptr)
-      fail(file, 0, 0, std::string("cannot be decoded: ") + stbi_failure_reason());
-    for (int r = 0; r < h; ++r)
-      for (int c = 0; c < w; ++c)
-        g.values[static_cast<std::size_t>(h - 1 - r) * w + c] =
-            pixels[static_cast<std::size_t>(r) * w + c];
-    stbi_image_free(pixels);
+    flipped_into_grid(stbi_load_from_memory(data, length, &rw, &rh, &rc, 1));
     g.full_scale = 255;
   }
   return g;

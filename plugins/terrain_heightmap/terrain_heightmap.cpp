@@ -7,6 +7,7 @@
 #include "gaitlab/common/diagnostics.hpp"
 
 #include "gaitlab/plugin/export.hpp"
+#include "gaitlab/plugin/terrain_support.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 #include "heightmap_reader.hpp"
 
@@ -69,9 +70,8 @@ constexpr gaitlab::ParamSpec kParams[] = {
     gaitlab::real_list_param(
         "height_range", "[]", -1e6, 1e6, "m",
         "[min, max]: images map black..white onto it (instead of height_scale)"),
-    gaitlab::real_list_param("origin", "[0, 0]", -1e9, 1e9, "m",
-                             "world position of the map's centre"),
-    gaitlab::real_param("friction", "0.8", 0.0, 10.0, "", "Coulomb friction coefficient"),
+    gaitlab::kTerrainOriginParam,
+    gaitlab::kTerrainFrictionParam,
     GAITLAB_TERRAIN_OUTSIDE_PARAMS("clamp"),
 };
 

@@ -22,11 +22,22 @@ constexpr std::string_view kFullHeader = "# Octomap OcTree file";
   throw InputError({file, 0, 0}, "", "node data, byte " + std::to_string(offset) + ": " + what);
 }
 
-// Walks the .bt stream: per inner node two bytes, two bits per child (01 occupied leaf,
-// 10 free leaf, 11 inner node, 00 none), children read depth first in order. Returns the
-// number of nodes (the root and every child) and where the stream ended.
-std::uint64_t walk_binary(std::string_view data, std::size_t base, std::uint64_t declared,
-                          const std::string& file, std::size_t& end) {
+// What one node's record in the stream says: how many children it has, and how many of them
+// are inner nodes whose own records follow, depth first.
+struct NodeRecord {
+  int children = 0;
+  int inner = 0;
+};
+
+// Walks a stream of node records (`record_bytes` each, read by `read`) depth first from the
+// root, counting the nodes (the root and every child) against the header's `declared` size.
+// An inner node below `deepest_parent` has no room in the tree; its error names the byte at
+// `child_bits` within the record. Returns the node count; `end` is where the stream ended.
+template <class ReadRecord>
+std::uint64_t walk_depth_first(std::string_view data, std::size_t base, std::uint64_t declared,
+                               const std::string& file, std::size_t record_bytes,
+                               std::size_t child_bits, int deepest_parent, ReadRecord read,
+                               std::size_t& end) {
   // pending[d] = inner nodes at depth d still to be read.
   std::vector<int> pending(kTreeDepth + 1, 0);
   pending[0] = 1;
@@ -39,71 +50,59 @@ std::uint64_t walk_binary(std::string_view data, std::size_t base, std::uint64_t
       continue;
     }
     --pending[depth];
-    if (at + 2 > data.size())
+    if (at + record_bytes > data.size())
       fail_at_byte(file, base + at, "the file ends inside the tree (truncated)");
-    int inner = 0;
-    for (int b = 0; b < 2; ++b) {
-      const auto bits = static_cast<unsigned char>(data[at + b]);
-      for (int child = 0; child < 4; ++child) {
-        const unsigned state = (bits >> (2 * child)) & 3u;
-        if (state != 0) ++nodes;
-        if (state == 3) ++inner;
-      }
-    }
+    const NodeRecord node = read(at);
+    nodes += static_cast<std::uint64_t>(node.children);
     if (nodes > declared)
       fail_at_byte(file, base + at,
                    "more nodes than the header's size " + std::to_string(declared));
-    at += 2;
-    if (inner > 0) {
-      // Nodes at depth kTreeDepth are leaves: an inner node there has no room in the tree.
-      if (depth + 1 >= kTreeDepth)
-        fail_at_byte(file, base + at - 2,
+    if (node.inner > 0) {
+      if (depth > deepest_parent)
+        fail_at_byte(file, base + at + child_bits,
                      "the tree nests deeper than " + std::to_string(kTreeDepth) + " levels");
-      pending[depth + 1] = inner;
+      pending[depth + 1] = node.inner;
       ++depth;
     }
+    at += record_bytes;
   }
   end = at;
   return nodes;
 }
 
-// Walks the .ot stream: per node a float log-odds, then one byte with a bit per existing
-// child, children read depth first in order.
+// The .bt stream: per inner node two bytes, two bits per child (01 occupied leaf, 10 free
+// leaf, 11 inner node, 00 none). Nodes at depth kTreeDepth are leaves, so an inner node's
+// children may be inner only down to kTreeDepth - 2.
+std::uint64_t walk_binary(std::string_view data, std::size_t base, std::uint64_t declared,
+                          const std::string& file, std::size_t& end) {
+  const auto read = [&](std::size_t at) {
+    NodeRecord node;
+    for (int b = 0; b < 2; ++b) {
+      const auto bits = static_cast<unsigned char>(data[at + b]);
+      for (int child = 0; child < 4; ++child) {
+        const unsigned state = (bits >> (2 * child)) & 3u;
+        node.children += state != 0 ? 1 : 0;
+        node.inner += state == 3 ? 1 : 0;
+      }
+    }
+    return node;
+  };
+  return walk_depth_first(data, base, declared, file, 2, 0, kTreeDepth - 2, read, end);
+}
+
+// The .ot stream: per node a float log-odds, then one byte with a bit per existing child,
+// every child a record of its own.
 std::uint64_t walk_full(std::string_view data, std::size_t base, std::uint64_t declared,
                         const std::string& file, std::size_t& end) {
-  std::vector<int> pending(kTreeDepth + 1, 0);
-  pending[0] = 1;
-  int depth = 0;
-  std::uint64_t nodes = 1;
-  std::size_t at = 0;
-  while (depth >= 0) {
-    if (pending[depth] == 0) {
-      --depth;
-      continue;
-    }
-    --pending[depth];
-    if (at + sizeof(float) + 1 > data.size())
-      fail_at_byte(file, base + at, "the file ends inside the tree (truncated)");
+  const auto read = [&](std::size_t at) {
     float log_odds;
     std::memcpy(&log_odds, data.data() + at, sizeof log_odds);
     if (!std::isfinite(log_odds)) fail_at_byte(file, base + at, "a node's log-odds is not finite");
-    const auto bits = static_cast<unsigned char>(data[at + sizeof(float)]);
-    const int children = __builtin_popcount(bits);
-    nodes += static_cast<std::uint64_t>(children);
-    if (nodes > declared)
-      fail_at_byte(file, base + at,
-                   "more nodes than the header's size " + std::to_string(declared));
-    at += sizeof(float) + 1;
-    if (children > 0) {
-      if (depth + 1 > kTreeDepth)
-        fail_at_byte(file, base + at - 1,
-                     "the tree nests deeper than " + std::to_string(kTreeDepth) + " levels");
-      pending[depth + 1] = children;
-      ++depth;
-    }
-  }
-  end = at;
-  return nodes;
+    const int children = __builtin_popcount(static_cast<unsigned char>(data[at + sizeof(float)]));
+    return NodeRecord{children, children};
+  };
+  return walk_depth_first(data, base, declared, file, sizeof(float) + 1, sizeof(float),
+                          kTreeDepth - 1, read, end);
 }
 
 }  // namespace

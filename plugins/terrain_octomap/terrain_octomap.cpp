@@ -19,6 +19,7 @@
 
 #include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/plugin/export.hpp"
+#include "gaitlab/plugin/terrain_support.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 #include "octree_check.hpp"
 
@@ -170,9 +171,8 @@ constexpr gaitlab::ParamSpec kParams[] = {
                         "surfaces whose top is above this height are ignored"),
     gaitlab::bool_param("unknown_is_free", "false",
                         "count unknown voxels as free space for the clearance"),
-    gaitlab::real_list_param("origin", "[0, 0]", -1e9, 1e9, "m",
-                             "world position of the grid's centre"),
-    gaitlab::real_param("friction", "0.8", 0.0, 10.0, "", "Coulomb friction coefficient"),
+    gaitlab::kTerrainOriginParam,
+    gaitlab::kTerrainFrictionParam,
     GAITLAB_TERRAIN_OUTSIDE_PARAMS("clamp"),
 };
 

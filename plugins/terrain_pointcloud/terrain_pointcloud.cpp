@@ -25,6 +25,7 @@
 #include "cloud_header.hpp"
 #include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/plugin/export.hpp"
+#include "gaitlab/plugin/terrain_support.hpp"
 #include "gaitlab/terrain/rasterise.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 
@@ -254,9 +255,8 @@ constexpr gaitlab::ParamSpec kParams[] = {
                         "ground: height above the opened surface still ground, first window"),
     gaitlab::real_param("ground_max_distance", "0.1", 0.0, 100.0, "m",
                         "ground: the cap on that height (rubble lower than this stays)"),
-    gaitlab::real_list_param("origin", "[0, 0]", -1e9, 1e9, "m",
-                             "world position of the grid's centre"),
-    gaitlab::real_param("friction", "0.8", 0.0, 10.0, "", "Coulomb friction coefficient"),
+    gaitlab::kTerrainOriginParam,
+    gaitlab::kTerrainFrictionParam,
     GAITLAB_TERRAIN_OUTSIDE_PARAMS("clamp"),
 };
 

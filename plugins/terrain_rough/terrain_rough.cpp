@@ -8,6 +8,7 @@
 #include <random>
 
 #include "gaitlab/plugin/export.hpp"
+#include "gaitlab/plugin/terrain_support.hpp"
 #include "gaitlab/terrain/terrain_tools.hpp"
 
 namespace {
@@ -100,7 +101,7 @@ constexpr gaitlab::ParamSpec kParams[] = {
     gaitlab::real_list_param("flat_centre", "[0, 0]", -1e6, 1e6, "m",
                              "centre of the flat start zone"),
     gaitlab::integer_param("seed", "0", 0, 9.0e15, "mixed with the task's seed"),
-    gaitlab::real_param("friction", "0.8", 0.0, 10.0, "", "Coulomb friction coefficient"),
+    gaitlab::kTerrainFrictionParam,
     GAITLAB_TERRAIN_OUTSIDE_PARAMS("clamp"),
 };
 

@@ -139,12 +139,4 @@ std::string to_text(const TerrainStatistics& s) {
   return out.str();
 }
 
-void apply_outside_policy(Heightfield& terrain, const Params& params) {
-  const std::string& policy = params.text("outside");
-  const OutsidePolicy p = policy == "flat"    ? OutsidePolicy::Flat
-                          : policy == "error" ? OutsidePolicy::Error
-                                              : OutsidePolicy::Clamp;
-  terrain.set_outside(p, params.real("outside_height"));
-}
-
 }  // namespace gaitlab

@@ -66,6 +66,30 @@ class FiniteDifferences {
   Eigen::VectorXd qdd_;
 };
 
+// One joint as a backend senses it: its angle and the torque it transmits.
+struct JointReading {
+  double q = 0;       // rad
+  double torque = 0;  // N m
+};
+// What every backend's read() reports, filled alike: the time, the body with its
+// accelerations by difference, each joint's angle and transmitted torque (`joint(j)`, a
+// JointReading), and the feet as summed at the last step. The joint rates, which each
+// engine keeps its own way, the backend writes into state.qd itself.
+template <class ReadJoint>
+void fill_sensed_state(RobotState& state, double time, const BodyState& body,
+                       const FiniteDifferences& differences, const std::vector<FootContact>& feet,
+                       ReadJoint joint) {
+  state.time = time;
+  state.body = body;
+  differences.fill(state);
+  for (Eigen::Index i = 0; i < state.q.size(); ++i) {
+    const JointReading reading = joint(static_cast<std::size_t>(i));
+    state.q[i] = reading.q;
+    state.torque[i] = reading.torque;
+  }
+  for (std::size_t leg = 0; leg < feet.size(); ++leg) state.feet[leg] = feet[leg];
+}
+
 // A foot's contact points summed into one contact: each point's force split in its own
 // frame into a normal and a friction part, the parts summed as vectors (their total is the
 // net force of the ground on the foot) and as loads (FootContact::normal_load and

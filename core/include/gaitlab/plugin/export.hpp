@@ -29,6 +29,7 @@
 #include "gaitlab/plugin/analyser.hpp"
 #include "gaitlab/plugin/controller.hpp"
 #include "gaitlab/plugin/gait.hpp"
+#include "gaitlab/plugin/kinds.hpp"
 #include "gaitlab/plugin/params.hpp"
 #include "gaitlab/plugin/physics_backend.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
@@ -66,29 +67,6 @@ constexpr ParamSpec path_param(const char* name, const char* default_value, cons
 }
 
 namespace plugin_detail {
-
-template <PluginKind K>
-struct InterfaceOf;
-template <>
-struct InterfaceOf<PluginKind::Physics> {
-  using type = PhysicsBackend;
-};
-template <>
-struct InterfaceOf<PluginKind::Terrain> {
-  using type = TerrainSource;
-};
-template <>
-struct InterfaceOf<PluginKind::Gait> {
-  using type = Gait;
-};
-template <>
-struct InterfaceOf<PluginKind::Controller> {
-  using type = Controller;
-};
-template <>
-struct InterfaceOf<PluginKind::Analyser> {
-  using type = Analyser;
-};
 
 template <class Interface, class Class>
 void* create(const Params& params) {
@@ -147,7 +125,7 @@ constexpr ChannelDeclarer channels_of() {
 #define GAITLAB_PLUGIN(KIND, CLASS, TYPE_NAME, VERSION, SUMMARY, PARAMS)               \
   extern "C" __attribute__((visibility("default"))) const ::gaitlab::PluginDescriptor* \
   gaitlab_plugin_descriptor() {                                                        \
-    using GaitlabInterface = ::gaitlab::plugin_detail::InterfaceOf<KIND>::type;        \
+    using GaitlabInterface = ::gaitlab::InterfaceOf<KIND>::type;                       \
     static constexpr std::span<const ::gaitlab::ParamSpec> kGaitlabParams{PARAMS};     \
     static constexpr ::gaitlab::PluginDescriptor kGaitlabDescriptor{                   \
         ::gaitlab::kPluginMagic,                                                       \

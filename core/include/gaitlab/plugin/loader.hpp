@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "gaitlab/plugin/abi.hpp"
+#include "gaitlab/plugin/kinds.hpp"
 #include "gaitlab/plugin/params.hpp"
 
 namespace gaitlab {
@@ -56,34 +57,6 @@ struct PluginDeleter {
 };
 template <class Interface>
 using PluginPtr = std::unique_ptr<Interface, PluginDeleter<Interface>>;
-
-template <class Interface>
-constexpr PluginKind kind_of();
-class PhysicsBackend;
-class TerrainSource;
-class Gait;
-class Controller;
-class Analyser;
-template <>
-constexpr PluginKind kind_of<PhysicsBackend>() {
-  return PluginKind::Physics;
-}
-template <>
-constexpr PluginKind kind_of<TerrainSource>() {
-  return PluginKind::Terrain;
-}
-template <>
-constexpr PluginKind kind_of<Gait>() {
-  return PluginKind::Gait;
-}
-template <>
-constexpr PluginKind kind_of<Controller>() {
-  return PluginKind::Controller;
-}
-template <>
-constexpr PluginKind kind_of<Analyser>() {
-  return PluginKind::Analyser;
-}
 
 // Checks that `module` is of `kind`; throws PluginLoadError naming the file otherwise.
 void require_kind(const PluginModule& module, PluginKind kind);

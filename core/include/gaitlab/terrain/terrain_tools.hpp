@@ -1,4 +1,5 @@
-// Shared terrain helpers: filling unmeasured cells, statistics, the outside policy params.
+// Shared terrain helpers: filling unmeasured cells, statistics, reading a terrain file
+// (plugin/terrain_support.hpp holds what terrain plugins share of their params).
 #pragma once
 
 #include <cstdint>
@@ -6,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "gaitlab/plugin/params.hpp"
 #include "gaitlab/terrain/heightfield.hpp"
 
 namespace gaitlab {
@@ -35,15 +35,4 @@ std::string to_text(const TerrainStatistics& s);
 std::string read_terrain_file(
     const std::string& path, std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max());
 
-// Applies a terrain plugin's "outside" and "outside_height" params (see the macro below).
-void apply_outside_policy(Heightfield& terrain, const Params& params);
-
 }  // namespace gaitlab
-
-// The two params every terrain plugin declares for what height(x, y) answers outside the grid.
-#define GAITLAB_TERRAIN_OUTSIDE_PARAMS(DEFAULT)                                                \
-  ::gaitlab::choice_param("outside", DEFAULT, "clamp|flat|error",                              \
-                          "outside the grid: the nearest edge cell's height, a flat plane at " \
-                          "outside_height, or an error"),                                      \
-      ::gaitlab::real_param("outside_height", "0.0", -1e4, 1e4, "m",                           \
-                            "height of the plane outside the grid (outside: flat)")
