@@ -1,0 +1,169 @@
+#include "stance_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "gaitlab/robot/kinematics.hpp"
+
+namespace gaitlab::urdf_detail {
+namespace {
+
+using Eigen::Vector3d;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Foothold {
+  LegVector q;               // empty: no posture reaches a foothold at this height
+  double room = -1;          // m, the half stride it leaves (step_room_at)
+  double clearance = -kInf;  // rad, its least distance from a joint limit
+};
+
+double clearance_of(const LegModel& leg, const LegVector& q) {
+  double c = kInf;
+  for (int j = 0; j < leg.joint_count(); ++j) {
+    const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+    c = std::min({c, q[j] - joint.lower, joint.upper - q[j]});
+  }
+  return c;
+}
+
+// Whether IK reached the target (leg frame): exactly, or, for a chain that cannot move its
+// foot in every direction (a planar leg of two joints), to a thousandth of its reach.
+bool reached(const LegModel& leg, const IkResult& ik, const Vector3d& target_leg) {
+  if (ik.ok()) return true;
+  if (ik.status != IkStatus::NotConverged || ik.q.size() == 0) return false;
+  return (chain::forward_kinematics(leg, ik.q) - target_leg).norm() <= 1e-3 * leg_reach(leg);
+}
+
+// The margin a planned posture keeps from every joint limit: a tenth of a radian, or a
+// tenth of a narrow range.
+double limit_margin(const JointModel& joint) {
+  return std::min(0.1, 0.1 * (joint.upper - joint.lower));
+}
+
+bool within_margin(const LegModel& leg, const LegVector& q) {
+  for (int j = 0; j < leg.joint_count(); ++j) {
+    const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+    const double m = limit_margin(joint);
+    if (q[j] < joint.lower + m || q[j] > joint.upper - m) return false;
+  }
+  return true;
+}
+
+// The step a leg can make about foot p (body frame) from posture q: the largest half
+// stride s (a growing share of the reach) such that the feet at p - s x, p + s x (front
+// and back of the stride) and p + s z / 2 (the lifted foot) are each reached by IK from q
+// (the same knee bend) with every joint inside its limits by limit_margin. 0 when even the
+// smallest step is not.
+double step_room_at(const LegModel& leg, const Vector3d& p, const LegVector& q) {
+  const double reach = leg_reach(leg);
+  double room = 0;
+  for (const double share : {0.03, 0.06, 0.1, 0.15, 0.2, 0.25, 0.3}) {
+    const double s = share * reach;
+    for (const Vector3d& d : {Vector3d(s, 0, 0), Vector3d(-s, 0, 0), Vector3d(0, 0, s / 2)}) {
+      const Vector3d target = body_to_leg(leg, p + d);
+      const IkResult ik = chain::inverse_kinematics(leg, target, q);
+      if (!reached(leg, ik, target) || !within_margin(leg, ik.q)) return room;
+    }
+    room = s;
+  }
+  return room;
+}
+
+// The postures IK finds for a foot target (leg frame) from seeds bending each joint after
+// the first either way: every knee bend within the limits, or none.
+std::vector<LegVector> postures_for(const LegModel& leg, const Vector3d& target_leg) {
+  const int n = leg.joint_count();
+  std::vector<LegVector> found;
+  for (int signs = 0; signs < (1 << (n - 1)); ++signs) {
+    LegVector seed = LegVector::Zero(n);
+    for (int j = 0; j < n; ++j) {
+      const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+      const double want = j == 0 ? 0.0 : ((signs >> (j - 1)) & 1 ? -0.6 : 0.6);
+      seed[j] = std::clamp(want, joint.lower, joint.upper);
+    }
+    const IkResult ik = chain::inverse_kinematics(leg, target_leg, seed);
+    if (!reached(leg, ik, target_leg)) continue;
+    const bool seen = std::any_of(found.begin(), found.end(), [&](const LegVector& q) {
+      return (q - ik.q).cwiseAbs().maxCoeff() < 1e-6;
+    });
+    if (!seen) found.push_back(ik.q);
+  }
+  return found;
+}
+
+// The leg's best foothold at height foot_z: see choose_stance.
+Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_z) {
+  const double reach = leg_reach(leg);
+  LegVector zero = LegVector::Zero(leg.joint_count());
+  for (int j = 0; j < leg.joint_count(); ++j) {
+    const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+    zero[j] = std::clamp(0.0, joint.lower, joint.upper);
+  }
+  const Vector3d neutral = leg_to_body(leg, chain::forward_kinematics(leg, zero)) - leg.mount;
+  Foothold best;
+  for (Vector3d out : {Vector3d(leg.mount - centre), neutral}) {
+    out.z() = 0;
+    const double length = out.norm();
+    if (length > 1e-9) out /= length;
+    for (const double share : {0.0, 0.1, 0.2, 0.3, 0.4, 0.5}) {
+      if (share > 0 && length <= 1e-9) break;  // no outward direction to speak of
+      Vector3d target = leg.mount + share * reach * out;
+      target.z() = foot_z;
+      for (const LegVector& q : postures_for(leg, body_to_leg(leg, target))) {
+        if (!within_margin(leg, q)) continue;
+        Foothold f{q, step_room_at(leg, target, q), clearance_of(leg, q)};
+        if (f.room > best.room + 1e-9 ||
+            (f.room > best.room - 1e-9 && f.clearance > best.clearance + 1e-9)) {
+          best = std::move(f);
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+StanceChoice choose_stance(const std::vector<LegModel>& legs, const std::vector<bool>& derive,
+                           const Vector3d& centre) {
+  double top = -kInf, shortest = kInf;
+  for (std::size_t l = 0; l < legs.size(); ++l) {
+    if (!derive[l]) continue;
+    top = std::max(top, legs[l].mount.z());
+    shortest = std::min(shortest, leg_reach(legs[l]));
+  }
+  StanceChoice best;
+  best.postures.resize(legs.size());  // empty postures: none found at any height
+  double best_room = -1;
+  // Heights from the middle outward: among heights of equal room the first wins, the
+  // one nearest 0.7 of the reach (a leg spanning three quarters of its reach, a quarter of
+  // it outward), which keeps the body clear of the ground. Last, the straight leg: no room
+  // to step, but a stance for a leg that has no other (a knee on the foot's point).
+  for (const double depth : {0.7, 0.6, 0.8, 0.5, 0.9, 0.4, 0.35, 1.0}) {
+    const double foot_z = top - depth * shortest;
+    StanceChoice here;
+    here.postures.resize(legs.size());
+    double room = kInf;
+    for (std::size_t l = 0; l < legs.size() && room > best_room - 1e-12; ++l) {
+      if (!derive[l]) continue;
+      const Foothold f = best_foothold(legs[l], centre, foot_z);
+      room = std::min(room, f.room);
+      here.postures[l] = f.q;
+    }
+    if (room > best_room + 1e-9 && room >= 0) {
+      best_room = room;
+      here.step_room = std::max(room, 0.0);
+      best = std::move(here);
+    }
+  }
+  return best;
+}
+
+// The stance for a foot at height foot_z (body frame), as choose_stance finds it for one leg.
+LegVector derive_stance_at(const LegModel& leg, const Vector3d& centre, double foot_z) {
+  return best_foothold(leg, centre, foot_z).q;
+}
+
+}  // namespace gaitlab::urdf_detail

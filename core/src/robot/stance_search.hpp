@@ -1,0 +1,29 @@
+// The standing posture derived from each leg's workspace, within its joint limits
+// (docs/robots.md, "Stance and stride").
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "gaitlab/robot/robot_model.hpp"
+
+namespace gaitlab::urdf_detail {
+
+// The standing posture from each leg's workspace (docs/robots.md, "Stance and stride").
+// For one foot height common to all legs (candidates from a third of the shortest reach
+// to all of it below the highest mount), each leg's foot is tried under its first joint
+// and outward of it (away from the body's centre, or along the leg's own direction at zero
+// angles) up to half its reach, in every knee bend IK finds within the limits; a
+// foothold's worth is the step it leaves (step_room_at), ties going to the posture farther
+// from its limits. The height whose worst leg has the most room wins.
+struct StanceChoice {
+  std::vector<LegVector> postures;  // per leg; empty where none was found
+  double step_room = 0;             // m, the least half stride over the legs
+};
+StanceChoice choose_stance(const std::vector<LegModel>& legs, const std::vector<bool>& derive,
+                           const Eigen::Vector3d& centre);
+
+// The stance for a foot at height foot_z (body frame), as choose_stance finds it for one leg.
+LegVector derive_stance_at(const LegModel& leg, const Eigen::Vector3d& centre, double foot_z);
+
+}  // namespace gaitlab::urdf_detail
