@@ -193,261 +193,352 @@ struct LoopStages {
   std::vector<std::size_t> analysers;
 };
 
-void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress,
-              RunProfile* profile) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  StageClock stage_clock(profile);
-  const PipelineConfig& config = run.config;
-  const RobotModel& robot = *run.robot;
-  const RunClock& clock = run.clock;
-  const std::unique_ptr<Stepper> stepper = make_stepper(run);
-  // What the stepper throws is the backend's; a kinematic stepper throws nothing.
-  const StageConfig* physics_stage = config.physics ? &*config.physics : nullptr;
-  const LoopStages timed(stage_clock, config, stepper->sensed(),
-                         profile != nullptr && profile->backend_only);
+namespace {
 
-  RunSink sink(record.series, config.analysers);
-  const CoreChannelRecorder core_channels(robot, stepper->sensed(), record.series);
-  const AnalysisContext context{robot, config.task.waypoints, run.terrain};
-  std::vector<bool> failed(run.analysers.size(), false);
+// One run's loop in named parts, as Drake's Simulator has Initialize, AdvanceTo and its
+// handlers: prepare() once, step() for each step until it says the run ends, fail() for a
+// plugin's failure on the way, finish() once. A step's stages run in this order: sense (and
+// the divergence and stop checks), the ground check, plan, the kinematic follow, control,
+// observe, record, advance. Each part that ends the run sets `ending_`.
+class Loop {
+ public:
+  Loop(BuiltRun& run, RunRecord& record, const ProgressCallback& progress, RunProfile* profile)
+      : run_(run),
+        config_(run.config),
+        robot_(*run.robot),
+        clock_(run.clock),
+        record_(record),
+        progress_(progress),
+        profile_(profile),
+        stage_clock_(profile),
+        stepper_(make_stepper(run)),
+        physics_stage_(config_.physics ? &*config_.physics : nullptr),
+        timed_(stage_clock_, config_, stepper_->sensed(),
+               profile != nullptr && profile->backend_only),
+        sink_(record.series, config_.analysers),
+        core_channels_(robot_, stepper_->sensed(), record.series),
+        context_{robot_, config_.task.waypoints, run.terrain},
+        failed_(run.analysers.size(), false),
+        state_(robot_),
+        leg_unreachable_(robot_.leg_count(), false),
+        fall_check_(robot_, run.terrain),
+        stop_at_arrival_(!stepper_->sensed() || config_.task.stop_on_arrival) {
+    command_.mode = JointCommand::Mode::PositionServo;
+  }
 
-  MotionPlan plan;
-  RobotState state(robot);
-  JointCommand command;
-  command.mode = JointCommand::Mode::PositionServo;
-  std::vector<bool> leg_unreachable(robot.leg_count(), false);
-  FallCheck fall_check(robot, run.terrain);
-  std::vector<LegFrames> leg_frames;  // the measured posture's, for the analysers
-  // A kinematic run ends on arrival; a simulated one runs its whole duration unless told.
-  const bool stop_at_arrival = !stepper->sensed() || config.task.stop_on_arrival;
-  double last_plan_time = 0;
-  double falling_since = -1;        // s: the fall check has held since (-1: it does not hold)
-  std::optional<RunEnding> ending;  // set by whatever ends the run first
-  RunEnding this_fall;              // the fall, when there was one
-  std::size_t step = 0;
-  try {
-    for (std::size_t i = 0; i < run.analysers.size(); ++i) {
-      guarded(&config.analysers[i], [&] {
-        sink.begin_prepare(i);
-        run.analysers[i]->prepare(context, sink);
-        sink.end_prepare();
+  // The analysers prepared (each held to its declared channels), then the filters matched.
+  void prepare() {
+    for (std::size_t i = 0; i < run_.analysers.size(); ++i) {
+      guarded(&config_.analysers[i], [&] {
+        sink_.begin_prepare(i);
+        run_.analysers[i]->prepare(context_, sink_);
+        sink_.end_prepare();
       });
     }
     // What the filters read at the end stays in memory; the rest goes to the file only.
-    record.filter_inputs = match_filter_channels(config.filters, record.series.names());
-    for (const auto& channels : record.filter_inputs) {
-      for (const std::size_t c : channels) record.series.keep(c);
+    record_.filter_inputs = match_filter_channels(config_.filters, record_.series.names());
+    for (const auto& channels : record_.filter_inputs) {
+      for (const std::size_t c : channels) record_.series.keep(c);
     }
     ChannelNames appended =
-        filtered_channel_names(config.filters, record.filter_inputs, record.series);
-    record.series.announce_appended(std::move(appended.names), std::move(appended.units));
-    for (; step <= clock.steps; ++step) {
-      // The clock is the step count: no rounding accumulates in the time column.
-      const double t = clock.time(step);
-      std::optional<std::string> diverged;
-      if (stepper->sensed()) {
-        {
-          const auto timing = stage_clock.time(timed.read);
-          guarded(physics_stage, [&] { stepper->sense(state); });
-        }
-        const auto timing = stage_clock.time(timed.divergence);
-        diverged = find_divergence(robot, state);
-      }
-      state.time = t;
-      if (diverged) {
-        record.error = "the simulation diverged at step " + std::to_string(step) +
-                       " (t = " + format_number(t) + " s): " + *diverged;
-        sink.raise({t, "divergence", "", *diverged});
-        ending = RunEnding{"diverged", t, record.error};
-        break;
-      }
-      if (const int signal = stop_signal(); signal != 0) {
-        ending =
-            RunEnding{"interrupted", t,
-                      "stopped by " + signal_name(signal) + " at t = " + format_number(t) + " s"};
-        sink.raise({t, "interrupted", "", signal_name(signal)});
-        break;
-      }
-      if (stepper->sensed()) {
-        const auto timing = stage_clock.time(timed.fall);
-        const std::optional<GroundReport> ground = fall_check.check(state);
-        using Kind = GroundReport::Kind;
-        if (ground && ground->kind == Kind::LeftTerrain) {
-          const std::string where = position_text(ground->where);
-          ending = RunEnding{"left_terrain", t, "the robot left the terrain at " + where};
-          sink.raise({t, "left_terrain", "", where});
-          break;
-        }
-        if (ground && ground->kind == Kind::Sank) {
-          ending = RunEnding{"sank", t, ground->what};
-          sink.raise({t, "sank", "", ground->what});
-          break;
-        }
-        if (!ground) {
-          falling_since = -1;
-        } else if (!record.fell) {  // fallen
-          if (falling_since < 0) falling_since = t;
-          if (t - falling_since >= kFallSettleTime - 1e-12) {
-            record.fell = true;
-            sink.raise({falling_since, "fell", "", ground->what});
-            this_fall = RunEnding{"fell", falling_since, ground->what};
-            if (config.task.stop_on_fall) {
-              ending = this_fall;
-              break;
-            }
-          }
-        }
-      }
-      const bool control = step % clock.control_every == 0;
-      if (control) {
-        const auto timing = stage_clock.time(timed.planner);
-        // The planner calls the gait: a crash in there is most likely the gait's.
-        set_running_stage(config.gait ? config.gait->type.c_str() : "the planner");
-        try {
-          run.planner->plan(t, step == 0 ? 0.0 : t - last_plan_time,
-                            stepper->sensed() ? &state : nullptr, plan);
-        } catch (const GaitError& e) {
-          throw StageError{&*config.gait, e.what()};
-        } catch (const std::exception& e) {
-          throw StageError{nullptr, e.what()};
-        }
-        set_running_stage(nullptr);
-        last_plan_time = t;
-        raise_unreachable(robot, plan, t, leg_unreachable, sink);
-      }
-      stepper->follow(plan, state);
-      if (control) {
-        {
-          const auto timing = stage_clock.time(timed.controller);
-          if (run.controller) {
-            guarded(&*config.controller, [&] {
-              run.controller->compute(state, plan.targets, command);
-              check_command(robot, command);
-            });
-          } else {
-            command.mode = JointCommand::Mode::PositionServo;
-            command.target_position = plan.targets.q;
-            command.target_velocity = plan.targets.qd;
-          }
-        }
-        const auto timing = stage_clock.time(timed.apply);
-        guarded(physics_stage, [&] { stepper->actuate(command); });
-      }
-      Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
-      if (!run.analysers.empty()) {
-        const auto timing = stage_clock.time(timed.kinematics);
-        robot_leg_frames(robot, state.q, leg_frames);
-        centre_of_mass = robot_centre_of_mass(
-            robot, state.body.position, state.body.orientation.toRotationMatrix(), leg_frames);
-      }
-      const StepView view{state,       plan.targets, command,    step,
-                          plan.phases, plan.arrived, leg_frames, centre_of_mass};
-      for (std::size_t i = 0; i < run.analysers.size(); ++i) {
-        const auto timing = stage_clock.time(timed.analysers[i]);
-        guarded(&config.analysers[i], [&] { run.analysers[i]->observe(view, sink); });
-      }
-      if (step % clock.record_every == 0) {
-        const auto timing = stage_clock.time(timed.recording);
-        core_channels.record(record.series, state, plan);
-      }
-      if (plan.arrived && stop_at_arrival) break;
-      if (step < clock.steps) {
-        std::optional<std::string> engine_diverged;
-        const auto timing = stage_clock.time(timed.step);
-        guarded(physics_stage, [&] {
-          try {
-            stepper->advance();
-          } catch (const DivergenceError& e) {
-            engine_diverged = e.what();
-          }
-        });
-        if (engine_diverged) {
-          // The step to step + 1 failed: what was sensed up to `step` stands, and the run
-          // ended at the time it reached, t (the message names the step that failed).
-          const double failed_at = clock.time(step + 1);
-          record.error = "the simulation diverged at step " + std::to_string(step + 1) +
-                         " (t = " + format_number(failed_at) + " s): " + *engine_diverged;
-          sink.raise({t, "divergence", "", *engine_diverged});
-          ending = RunEnding{"diverged", t, record.error};
-          break;
-        }
-      }
-      if (progress && step % 500 == 0) {
-        progress(
-            {t, config.task.duration,
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count()});
-      }
+        filtered_channel_names(config_.filters, record_.filter_inputs, record_.series);
+    record_.series.announce_appended(std::move(appended.names), std::move(appended.units));
+  }
+
+  // One step; false when the run ends at it (ending_ says how, or it arrived). Throws
+  // StageError for a plugin's failure.
+  bool step(std::size_t step) {
+    // The clock is the step count: no rounding accumulates in the time column.
+    const double t = clock_.time(step);
+    if (!sense(step, t) || !check_ground(t)) return false;
+    const bool control_step = step % clock_.control_every == 0;
+    if (control_step) plan(step, t);
+    stepper_->follow(plan_, state_);
+    if (control_step) control();
+    observe(step);
+    if (step % clock_.record_every == 0) {
+      const auto timing = stage_clock_.time(timed_.recording);
+      core_channels_.record(record_.series, state_, plan_);
     }
-  } catch (const StageError& e) {
+    if (plan_.arrived && stop_at_arrival_) return false;
+    if (step < clock_.steps && !advance(step, t)) return false;
+    if (progress_ && step % 500 == 0) progress_({t, config_.task.duration, wall_seconds()});
+    return true;
+  }
+
+  // A plugin's failure in the loop, at `step`: recorded, raised, and an analyser that failed
+  // gives no section.
+  void fail(const StageError& e, std::size_t step) {
     set_running_stage(nullptr);
-    const std::size_t at = std::min(step, clock.steps);
-    const double time = clock.time(at);
-    record_failure(record, e.stage, at, time,
+    const std::size_t at = std::min(step, clock_.steps);
+    const double time = clock_.time(at);
+    record_failure(record_, e.stage, at, time,
                    "at step " + std::to_string(at) + " (t = " + format_number(time) + " s)",
                    e.message);
-    sink.raise({time, "plugin_failure", record.failure->type, e.message});
-    for (std::size_t i = 0; i < config.analysers.size(); ++i) {
-      if (&config.analysers[i] == e.stage) failed[i] = true;
+    sink_.raise({time, "plugin_failure", record_.failure->type, e.message});
+    for (std::size_t i = 0; i < config_.analysers.size(); ++i) {
+      if (&config_.analysers[i] == e.stage) failed_[i] = true;
     }
   }
-  record.last_step = std::min(step, clock.steps);
-  if (profile != nullptr) {
-    profile->steps = record.last_step + 1;
-    profile->loop_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  // After the last step: the summary's sections, how the run ended, the events in order.
+  void finish(std::size_t step) {
+    record_.last_step = std::min(step, clock_.steps);
+    if (profile_ != nullptr) {
+      profile_->steps = record_.last_step + 1;
+      profile_->loop_seconds = wall_seconds();
+    }
+    const auto finishing = stage_clock_.time(stage_clock_.stage("analysers finish", false));
+    // A fallen robot has not arrived, whatever its planner says.
+    record_.arrived = plan_.arrived && !record_.fell;
+    record_.distance_to_goal = plan_.distance_to_goal;
+    collect_sections();
+    record_.ending = how_it_ended();
+    // In time order: an analyser raises some events when they end (a slip, an unstable spell).
+    record_.events = std::move(sink_.events);
+    std::stable_sort(record_.events.begin(), record_.events.end(),
+                     [](const Event& a, const Event& b) { return a.time < b.time; });
+    record_.wall_time = wall_seconds();
   }
-  const auto finishing = stage_clock.time(stage_clock.stage("analysers finish", false));
-  // A fallen robot has not arrived, whatever its planner says.
-  record.arrived = plan.arrived && !record.fell;
-  record.distance_to_goal = plan.distance_to_goal;
+
+ private:
+  double wall_seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  }
+
+  // The ending that stops the loop now, raised as an event of the same name.
+  bool end_with(RunEnding ending, double t, const std::string& event_type,
+                const std::string& event_detail) {
+    sink_.raise({t, event_type, "", event_detail});
+    ending_ = std::move(ending);
+    return false;
+  }
+
+  // The backend's readings, then the checks that end a run before it goes on: a divergence,
+  // a stop request. False: the run ends here.
+  bool sense(std::size_t step, double t) {
+    std::optional<std::string> diverged;
+    if (stepper_->sensed()) {
+      {
+        const auto timing = stage_clock_.time(timed_.read);
+        guarded(physics_stage_, [&] { stepper_->sense(state_); });
+      }
+      const auto timing = stage_clock_.time(timed_.divergence);
+      diverged = find_divergence(robot_, state_);
+    }
+    state_.time = t;
+    if (diverged) {
+      record_.error = "the simulation diverged at step " + std::to_string(step) +
+                      " (t = " + format_number(t) + " s): " + *diverged;
+      return end_with(RunEnding{"diverged", t, record_.error}, t, "divergence", *diverged);
+    }
+    if (const int signal = stop_signal(); signal != 0) {
+      return end_with(
+          RunEnding{"interrupted", t,
+                    "stopped by " + signal_name(signal) + " at t = " + format_number(t) + " s"},
+          t, "interrupted", signal_name(signal));
+    }
+    return true;
+  }
+
+  // Where the robot is against the ground: off the terrain or sunk into it ends the run; a
+  // fall once it has held kFallSettleTime (and on_fall: stop). False: the run ends here.
+  bool check_ground(double t) {
+    if (!stepper_->sensed()) return true;
+    const auto timing = stage_clock_.time(timed_.fall);
+    const std::optional<GroundReport> ground = fall_check_.check(state_);
+    using Kind = GroundReport::Kind;
+    if (ground && ground->kind == Kind::LeftTerrain) {
+      const std::string where = position_text(ground->where);
+      return end_with(RunEnding{"left_terrain", t, "the robot left the terrain at " + where}, t,
+                      "left_terrain", where);
+    }
+    if (ground && ground->kind == Kind::Sank) {
+      return end_with(RunEnding{"sank", t, ground->what}, t, "sank", ground->what);
+    }
+    if (!ground) {
+      falling_since_ = -1;
+    } else if (!record_.fell) {  // fallen
+      if (falling_since_ < 0) falling_since_ = t;
+      if (t - falling_since_ >= kFallSettleTime - 1e-12) {
+        record_.fell = true;
+        sink_.raise({falling_since_, "fell", "", ground->what});
+        this_fall_ = RunEnding{"fell", falling_since_, ground->what};
+        if (config_.task.stop_on_fall) {
+          ending_ = this_fall_;
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  // The planner (which calls the gait: its error is the gait's, any other the planner's).
+  void plan(std::size_t step, double t) {
+    const auto timing = stage_clock_.time(timed_.planner);
+    // A crash in there is most likely the gait's.
+    set_running_stage(config_.gait ? config_.gait->type.c_str() : "the planner");
+    try {
+      run_.planner->plan(t, step == 0 ? 0.0 : t - last_plan_time_,
+                         stepper_->sensed() ? &state_ : nullptr, plan_);
+    } catch (const GaitError& e) {
+      throw StageError{&*config_.gait, e.what()};
+    } catch (const std::exception& e) {
+      throw StageError{nullptr, e.what()};
+    }
+    set_running_stage(nullptr);
+    last_plan_time_ = t;
+    raise_unreachable(robot_, plan_, t, leg_unreachable_, sink_);
+  }
+
+  // The controller's command (or the plan's targets to the position servo), to the backend.
+  void control() {
+    {
+      const auto timing = stage_clock_.time(timed_.controller);
+      if (run_.controller) {
+        guarded(&*config_.controller, [&] {
+          run_.controller->compute(state_, plan_.targets, command_);
+          check_command(robot_, command_);
+        });
+      } else {
+        command_.mode = JointCommand::Mode::PositionServo;
+        command_.target_position = plan_.targets.q;
+        command_.target_velocity = plan_.targets.qd;
+      }
+    }
+    const auto timing = stage_clock_.time(timed_.apply);
+    guarded(physics_stage_, [&] { stepper_->actuate(command_); });
+  }
+
+  // The measured posture's kinematics once, then every analyser's observe.
+  void observe(std::size_t step) {
+    Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
+    if (!run_.analysers.empty()) {
+      const auto timing = stage_clock_.time(timed_.kinematics);
+      robot_leg_frames(robot_, state_.q, leg_frames_);
+      centre_of_mass = robot_centre_of_mass(
+          robot_, state_.body.position, state_.body.orientation.toRotationMatrix(), leg_frames_);
+    }
+    const StepView view{state_,       plan_.targets, command_,    step,
+                        plan_.phases, plan_.arrived, leg_frames_, centre_of_mass};
+    for (std::size_t i = 0; i < run_.analysers.size(); ++i) {
+      const auto timing = stage_clock_.time(timed_.analysers[i]);
+      guarded(&config_.analysers[i], [&] { run_.analysers[i]->observe(view, sink_); });
+    }
+  }
+
+  // The physics step to step + 1. False: the engine found it blown up, and the run ends at
+  // the time it reached, t (the message names the step that failed).
+  bool advance(std::size_t step, double t) {
+    std::optional<std::string> engine_diverged;
+    const auto timing = stage_clock_.time(timed_.step);
+    guarded(physics_stage_, [&] {
+      try {
+        stepper_->advance();
+      } catch (const DivergenceError& e) {
+        engine_diverged = e.what();
+      }
+    });
+    if (!engine_diverged) return true;
+    const double failed_at = clock_.time(step + 1);
+    record_.error = "the simulation diverged at step " + std::to_string(step + 1) +
+                    " (t = " + format_number(failed_at) + " s): " + *engine_diverged;
+    return end_with(RunEnding{"diverged", t, record_.error}, t, "divergence", *engine_diverged);
+  }
 
   // The sections of summary.json; a plugin failing here fails the run too.
-  for (std::size_t i = 0; i < run.analysers.size(); ++i) {
-    if (failed[i]) {
-      record.analyser_sections.emplace_back();
-      continue;
+  void collect_sections() {
+    const double last_time = clock_.time(record_.last_step);
+    for (std::size_t i = 0; i < run_.analysers.size(); ++i) {
+      if (failed_[i]) {
+        record_.analyser_sections.emplace_back();
+        continue;
+      }
+      try {
+        record_.analyser_sections.emplace_back(run_.analysers[i]->finish(sink_));
+      } catch (const std::exception& e) {
+        record_.analyser_sections.emplace_back();
+        record_failure(record_, &config_.analysers[i], record_.last_step, last_time, "in finish()",
+                       e.what());
+      }
     }
-    try {
-      record.analyser_sections.emplace_back(run.analysers[i]->finish(sink));
-    } catch (const std::exception& e) {
-      record.analyser_sections.emplace_back();
-      record_failure(record, &config.analysers[i], record.last_step, clock.time(record.last_step),
-                     "in finish()", e.what());
+    if (run_.controller) {
+      try {
+        record_.controller_section = run_.controller->summary();
+      } catch (const std::exception& e) {
+        record_failure(record_, &*config_.controller, record_.last_step, last_time, "in summary()",
+                       e.what());
+      }
     }
   }
-  if (run.controller) {
-    try {
-      record.controller_section = run.controller->summary();
-    } catch (const std::exception& e) {
-      record_failure(record, &*config.controller, record.last_step, clock.time(record.last_step),
-                     "in summary()", e.what());
+
+  // A plugin's failure (in the loop or after it) above all; then what ended the loop; else
+  // a fall the run went on after, the arrival, or the duration run out.
+  RunEnding how_it_ended() const {
+    const double end_time = clock_.time(record_.last_step);
+    if (record_.failure) return RunEnding{"plugin_failed", record_.failure->time, record_.error};
+    if (ending_) return *ending_;
+    if (record_.fell) {  // and the run went on (on_fall: continue)
+      RunEnding fall = this_fall_;
+      fall.detail += "; the run went on to t = " + format_number(end_time) + " s";
+      return fall;
     }
-  }
-  // The ending: a plugin's failure (in the loop or after it) above all; then what ended the
-  // loop; else a fall the run went on after, the arrival, or the duration run out.
-  const double end_time = clock.time(record.last_step);
-  if (record.failure) {
-    record.ending = RunEnding{"plugin_failed", record.failure->time, record.error};
-  } else if (ending) {
-    record.ending = *ending;
-  } else if (record.fell) {
-    record.ending = this_fall;  // and the run went on (on_fall: continue)
-    record.ending.detail += "; the run went on to t = " + format_number(end_time) + " s";
-  } else if (record.arrived) {
-    record.ending =
-        RunEnding{"arrived", end_time,
-                  "arrived within " + metres(plan.distance_to_goal) + " of the last waypoint"};
-  } else {
-    record.ending = RunEnding{
+    if (record_.arrived) {
+      return RunEnding{
+          "arrived", end_time,
+          "arrived within " + metres(plan_.distance_to_goal) + " of the last waypoint"};
+    }
+    return RunEnding{
         "completed", end_time,
-        "ran its duration; " + metres(plan.distance_to_goal) + " short of the last waypoint"};
+        "ran its duration; " + metres(plan_.distance_to_goal) + " short of the last waypoint"};
   }
-  // In time order: an analyser raises some events when they end (a slip, an unstable spell).
-  record.events = std::move(sink.events);
-  std::stable_sort(record.events.begin(), record.events.end(),
-                   [](const Event& a, const Event& b) { return a.time < b.time; });
-  record.wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  const std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
+  BuiltRun& run_;
+  const PipelineConfig& config_;
+  const RobotModel& robot_;
+  const RunClock& clock_;
+  RunRecord& record_;
+  const ProgressCallback& progress_;
+  RunProfile* profile_;
+  StageClock stage_clock_;
+  const std::unique_ptr<Stepper> stepper_;
+  // What the stepper throws is the backend's; a kinematic stepper throws nothing.
+  const StageConfig* physics_stage_;
+  const LoopStages timed_;
+  RunSink sink_;
+  const CoreChannelRecorder core_channels_;
+  const AnalysisContext context_;
+  std::vector<bool> failed_;  // per analyser: failed in the loop (it gives no section)
+  MotionPlan plan_;
+  RobotState state_;
+  JointCommand command_;
+  std::vector<bool> leg_unreachable_;
+  FallCheck fall_check_;
+  std::vector<LegFrames> leg_frames_;  // the measured posture's, for the analysers
+  // A kinematic run ends on arrival; a simulated one runs its whole duration unless told.
+  const bool stop_at_arrival_;
+  double last_plan_time_ = 0;
+  double falling_since_ = -1;        // s: the fall check has held since (-1: it does not hold)
+  std::optional<RunEnding> ending_;  // set by whatever ends the loop first
+  RunEnding this_fall_;              // the fall, when there was one
+};
+
+}  // namespace
+
+void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress,
+              RunProfile* profile) {
+  Loop loop(run, record, progress, profile);
+  std::size_t step = 0;
+  try {
+    loop.prepare();
+    for (; step <= run.clock.steps; ++step) {
+      if (!loop.step(step)) break;
+    }
+  } catch (const StageError& e) {
+    loop.fail(e, step);
+  }
+  loop.finish(step);
 }
 
 }  // namespace gaitlab
