@@ -54,6 +54,20 @@ constexpr ParamSpec kPlannerSchema[] = {
                "h the body's height, which keeps the centre of pressure within the move's span"),
 };
 
+// The limits of the planner's integral corrections: the body's roll and pitch (rad) and its
+// height (m), bounded so that a robot held tilted (on a slope, by a leg out of reach) is not
+// driven to its joint limits.
+constexpr double kMaxLevelCorrection = 0.2;
+constexpr double kMaxHeightCorrection = 0.03;
+// The time constant (s) with which the body's height follows the ground under its feet.
+constexpr double kHeightFollowTime = 0.5;
+// A swing foot loaded after this share of its swing has touched down early (unknown terrain):
+// before it, a load is the lift-off's own.
+constexpr double kEarliestTouchdown = 0.5;
+// The joint acceleration targets' bound (rad/s^2): near a singular posture the inverse of the
+// Jacobian grows without bound.
+constexpr double kMaxJointAcceleration = 500.0;
+
 // Swing blend 0 -> 1 and its first two derivatives in p: zero rate and acceleration at
 // both ends (quintic).
 double blend(double p) {
@@ -331,6 +345,26 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
 }
 
 void WalkingPlanner::plan(double t, double dt, const RobotState* measured, MotionPlan& out) {
+  start(out);
+  const Eigen::Vector3d position = follow_path(dt, measured);
+  gait_phases(t, measured, out.phases);
+  double ground_sum = 0;
+  for (std::size_t i = 0; i < robot_.leg_count(); ++i) {
+    plan_foot(i, t, dt, measured, out.phases[i], out.feet[i]);
+    ground_sum += legs_[i].stance.z() - robot_.leg(i).foot_radius;
+  }
+  const BodyPlan body =
+      plan_body(t, dt, ground_sum / static_cast<double>(robot_.leg_count()), out.phases);
+  for (std::size_t i = 0; i < robot_.leg_count(); ++i) joint_targets(i, body, out);
+  out.body_position = body.position;
+  out.body_yaw = ref_yaw_;
+  out.command = command_;
+  out.arrived = follower_.arrived();
+  out.lateral_error = follower_.lateral_error(position.head<2>());
+  out.distance_to_goal = follower_.distance_to_goal(position.head<2>());
+}
+
+void WalkingPlanner::start(MotionPlan& out) {
   const std::size_t n = robot_.leg_count();
   if (out.phases.size() != n) {
     out.phases.resize(n);
@@ -340,17 +374,17 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   out.targets.q.resize(static_cast<Eigen::Index>(robot_.joint_count()));
   out.targets.qd.resize(out.targets.q.size());
   out.targets.qdd.resize(out.targets.q.size());
-
-  if (!started_) {
-    // Every foot at its nominal point around the start pose, on the ground.
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2d xy = ref_xy_ + rot2(ref_yaw_) * legs_[i].nominal;
-      legs_[i].stance = {xy.x(), xy.y(), foot_height(xy, legs_[i].footprint)};
-    }
-    ref_z_ = foot_height(ref_xy_, SphereFootprint(0.0)) + body_height_;
-    started_ = true;
+  if (started_) return;
+  // Every foot at its nominal point around the start pose, on the ground.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d xy = ref_xy_ + rot2(ref_yaw_) * legs_[i].nominal;
+    legs_[i].stance = {xy.x(), xy.y(), foot_height(xy, legs_[i].footprint)};
   }
+  ref_z_ = foot_height(ref_xy_, SphereFootprint(0.0)) + body_height_;
+  started_ = true;
+}
 
+Eigen::Vector3d WalkingPlanner::follow_path(double dt, const RobotState* measured) {
   // Measured pose ("GPS and compass"), or the reference itself without sensing.
   Eigen::Vector3d position(ref_xy_.x(), ref_xy_.y(), ref_z_ + height_correction_);
   Eigen::Vector3d rpy(0, 0, ref_yaw_);
@@ -373,226 +407,223 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   command_.arrived = follower_.arrived();
   ref_xy_ += command_.velocity * dt;
   ref_yaw_ += command_.yaw_rate * dt;
-  if (measured != nullptr) {
-    map_rotation_ = rot2(wrap_angle(rpy.z() - ref_yaw_));
-    map_offset_ = position.head<2>() - map_rotation_ * ref_xy_;
-    roll_correction_ =
-        std::clamp(roll_correction_ - settings_.level_gain * rpy.x() * dt, -0.2, 0.2);
-    pitch_correction_ =
-        std::clamp(pitch_correction_ - settings_.level_gain * rpy.y() * dt, -0.2, 0.2);
-    height_correction_ = std::clamp(
-        height_correction_ + settings_.height_gain * (ref_z_ - position.z()) * dt, -0.03, 0.03);
-    // Carried on a line (a trot's diagonal pair), the body falls about it unless the feet
-    // catch it: the body's velocity off its plan (the plan's own sway taken out), in the plan
-    // frame; a swing foot lands that times sqrt(h / g) further along it, under the capture
-    // point of the linear inverted pendulum, which brings the error to rest over the stance.
-    if (placing_feet_ && std::count(carrying_.begin(), carrying_.end(), true) < 3) {
-      const Eigen::Vector2d measured_v =
-          map_rotation_.transpose() * measured->body.linear_velocity.head<2>();
-      const Eigen::Vector2d planned_v = command_.velocity + rot2(ref_yaw_) * sway_rate_;
-      capture_offset_ = capture_time_ * (measured_v - planned_v);
-    }
+  if (measured == nullptr) return position;
+  map_rotation_ = rot2(wrap_angle(rpy.z() - ref_yaw_));
+  map_offset_ = position.head<2>() - map_rotation_ * ref_xy_;
+  roll_correction_ = std::clamp(roll_correction_ - settings_.level_gain * rpy.x() * dt,
+                                -kMaxLevelCorrection, kMaxLevelCorrection);
+  pitch_correction_ = std::clamp(pitch_correction_ - settings_.level_gain * rpy.y() * dt,
+                                 -kMaxLevelCorrection, kMaxLevelCorrection);
+  height_correction_ =
+      std::clamp(height_correction_ + settings_.height_gain * (ref_z_ - position.z()) * dt,
+                 -kMaxHeightCorrection, kMaxHeightCorrection);
+  // Carried on a line (a trot's diagonal pair), the body falls about it unless the feet
+  // catch it: the body's velocity off its plan (the plan's own sway taken out), in the plan
+  // frame; a swing foot lands that times sqrt(h / g) further along it, under the capture
+  // point of the linear inverted pendulum, which brings the error to rest over the stance.
+  if (placing_feet_ && std::count(carrying_.begin(), carrying_.end(), true) < 3) {
+    const Eigen::Vector2d measured_v =
+        map_rotation_.transpose() * measured->body.linear_velocity.head<2>();
+    const Eigen::Vector2d planned_v = command_.velocity + rot2(ref_yaw_) * sway_rate_;
+    capture_offset_ = capture_time_ * (measured_v - planned_v);
   }
+  return position;
+}
 
-  // Gait phases and each leg's swing / stance bookkeeping.
-  if (gait_ != nullptr) {
-    try {
-      gait_->phases(std::max(0.0, t - start_delay_),
-                    measured != nullptr ? OptionalRef<const RobotState>(*measured) : std::nullopt,
-                    out.phases);
-    } catch (const std::exception& e) {
-      throw GaitError(e.what());
-    }
-    // The gait's contract, held at run time too: a phase outside [0, 1) (or not a number)
-    // would put a foot anywhere along its path; the run ends as the gait's failure, named.
-    for (std::size_t i = 0; i < out.phases.size(); ++i) {
-      const LegPhase& p = out.phases[i];
-      const auto outside = [](double v) { return !(v >= 0 && v < 1); };
-      if (outside(p.cycle) || outside(p.progress)) {
-        const bool cycle = outside(p.cycle);
-        char text[200];
-        std::snprintf(text, sizeof text,
-                      "leg %s's %s phase is %.17g at t = %g s: a phase lies in [0, 1)",
-                      robot_.leg(i).name.c_str(), cycle ? "cycle" : "progress",
-                      cycle ? p.cycle : p.progress, t);
-        throw GaitError(text);
-      }
-    }
-    // ... and advancing: the cycle phase runs from 0 to 1 once a cycle. A leg whose phase has
-    // not wrapped in two cycles of the gait's clock is stuck (a gait returning one phase for
-    // ever leaves the robot standing until `duration`, reported as completed).
-    const double gait_time = std::max(0.0, t - start_delay_);
-    for (std::size_t i = 0; i < out.phases.size(); ++i) {
-      Leg& leg = legs_[i];
-      if (out.phases[i].cycle < leg.last_cycle - 0.5) leg.wrapped_at = gait_time;
-      leg.last_cycle = out.phases[i].cycle;
-      if (gait_time - leg.wrapped_at > 2 * gait_->cycle_time()) {
-        char text[240];
-        std::snprintf(text, sizeof text,
-                      "leg %s's cycle phase has not wrapped in %g s of the gait, two cycles of "
-                      "%g s (it reads %.17g at t = %g s): a cycle phase advances by dt / "
-                      "cycle_time and wraps to 0 once a cycle",
-                      robot_.leg(i).name.c_str(), gait_time - leg.wrapped_at, gait_->cycle_time(),
-                      out.phases[i].cycle, t);
-        throw GaitError(text);
-      }
-    }
-    // Where three feet or more carry the body through the gait's first swing, it starts once
-    // the body has swayed over them: every leg stands until then, and the sway plans from
-    // where the gait will begin.
-    if (swaying_ && !started_gait_) {
-      started_gait_ = true;
-      coming_swing(out.phases, 0, carrying_now_);
-      if (std::count(carrying_now_.begin(), carrying_now_.end(), true) >= 3) {
-        start_delay_ = min_transfer_time_;
-      }
-    }
-    if (t < start_delay_) {
-      held_phases_.assign(out.phases.begin(), out.phases.end());
-      for (LegPhase& p : out.phases) p.swing = false;
-    }
-  } else {
-    std::fill(out.phases.begin(), out.phases.end(), LegPhase{false, 0.5, 0.5});
+void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span<LegPhase> phases) {
+  if (gait_ == nullptr) {
+    std::fill(phases.begin(), phases.end(), LegPhase{false, 0.5, 0.5});
+    return;
   }
+  try {
+    gait_->phases(std::max(0.0, t - start_delay_),
+                  measured != nullptr ? OptionalRef<const RobotState>(*measured) : std::nullopt,
+                  phases);
+  } catch (const std::exception& e) {
+    throw GaitError(e.what());
+  }
+  // The gait's contract, held at run time too: a phase outside [0, 1) (or not a number)
+  // would put a foot anywhere along its path; the run ends as the gait's failure, named.
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const LegPhase& p = phases[i];
+    const auto outside = [](double v) { return !(v >= 0 && v < 1); };
+    if (outside(p.cycle) || outside(p.progress)) {
+      const bool cycle = outside(p.cycle);
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "leg %s's %s phase is %.17g at t = %g s: a phase lies in [0, 1)",
+                    robot_.leg(i).name.c_str(), cycle ? "cycle" : "progress",
+                    cycle ? p.cycle : p.progress, t);
+      throw GaitError(text);
+    }
+  }
+  // ... and advancing: the cycle phase runs from 0 to 1 once a cycle. A leg whose phase has
+  // not wrapped in two cycles of the gait's clock is stuck (a gait returning one phase for
+  // ever leaves the robot standing until `duration`, reported as completed).
+  const double gait_time = std::max(0.0, t - start_delay_);
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    Leg& leg = legs_[i];
+    if (phases[i].cycle < leg.last_cycle - 0.5) leg.wrapped_at = gait_time;
+    leg.last_cycle = phases[i].cycle;
+    if (gait_time - leg.wrapped_at > 2 * gait_->cycle_time()) {
+      char text[240];
+      std::snprintf(text, sizeof text,
+                    "leg %s's cycle phase has not wrapped in %g s of the gait, two cycles of "
+                    "%g s (it reads %.17g at t = %g s): a cycle phase advances by dt / "
+                    "cycle_time and wraps to 0 once a cycle",
+                    robot_.leg(i).name.c_str(), gait_time - leg.wrapped_at, gait_->cycle_time(),
+                    phases[i].cycle, t);
+      throw GaitError(text);
+    }
+  }
+  // Where three feet or more carry the body through the gait's first swing, it starts once
+  // the body has swayed over them: every leg stands until then, and the sway plans from
+  // where the gait will begin.
+  if (swaying_ && !started_gait_) {
+    started_gait_ = true;
+    coming_swing(phases, 0, carrying_now_);
+    if (std::count(carrying_now_.begin(), carrying_now_.end(), true) >= 3) {
+      start_delay_ = min_transfer_time_;
+    }
+  }
+  if (t < start_delay_) {
+    held_phases_.assign(phases.begin(), phases.end());
+    for (LegPhase& p : phases) p.swing = false;
+  }
+}
+
+void WalkingPlanner::plan_foot(std::size_t i, double t, double dt, const RobotState* measured,
+                               LegPhase& phase, Eigen::Vector3d& foot) {
   const double swing_time = gait_ ? (1 - gait_->duty_factor()) * gait_->cycle_time() : 0.0;
   const bool sensing = measured != nullptr && !settings_.terrain_known;
-  double ground_sum = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    Leg& leg = legs_[i];
-    LegPhase& phase = out.phases[i];
-    const bool lifting = phase.swing && !leg.was_swing;
-    leg.was_swing = phase.swing;
-    const bool loaded =
-        sensing && measured->feet[i].normal_force.norm() >= settings_.touchdown_force;
-    if (lifting && !follower_.arrived() && gait_ != nullptr) {
-      leg.swinging = true;
-      leg.landed = false;
-      leg.searching = false;
-      leg.liftoff = leg.stance;
-      leg.swing_start = t - phase.progress * swing_time;
-    } else if (leg.swinging && !phase.swing) {
-      leg.swinging = false;  // the swing's end: touchdown, or a search for the ground
-      if (!leg.landed) {
-        leg.stance = foothold(i, t, t);
-        leg.searching = sensing && !loaded;
-      }
+  Leg& leg = legs_[i];
+  const bool lifting = phase.swing && !leg.gait_swing;
+  leg.gait_swing = phase.swing;
+  const bool loaded = sensing && measured->feet[i].normal_force.norm() >= settings_.touchdown_force;
+  const bool in_swing = leg.state == FootState::Swing || leg.state == FootState::Landed;
+  if (lifting && !follower_.arrived() && gait_ != nullptr) {
+    leg.state = FootState::Swing;
+    leg.liftoff = leg.stance;
+    leg.swing_start = t - phase.progress * swing_time;
+  } else if (in_swing && !phase.swing) {
+    // The swing's end: touchdown, or a search for the ground.
+    if (leg.state == FootState::Swing) {
+      leg.stance = foothold(i, t, t);
+      leg.state = sensing && !loaded ? FootState::Searching : FootState::Stance;
+    } else {
+      leg.state = FootState::Stance;
     }
-    Eigen::Vector3d foot = leg.stance, foot_v = Eigen::Vector3d::Zero(),
-                    foot_a = Eigen::Vector3d::Zero();
-    if (leg.swinging && !leg.landed) {
-      const double p = std::clamp((t - leg.swing_start) / swing_time, 0.0, 1.0);
-      const Eigen::Vector3d target = foothold(i, leg.swing_start + swing_time, t);
-      const double height = gait_->step_shape().step_height;
-      const Eigen::Vector3d span = target - leg.liftoff;
-      foot = leg.liftoff + blend(p) * span + Eigen::Vector3d(0, 0, height * lift(p));
-      foot_v = (blend_d(p) * span + Eigen::Vector3d(0, 0, height * lift_d(p))) / swing_time;
-      foot_a = (blend_dd(p) * span + Eigen::Vector3d(0, 0, height * lift_dd(p))) /
-               (swing_time * swing_time);
-      leg.stance = target;
-      if (sensing && p > 0.5 && loaded) {
-        leg.landed = true;  // touched down early: stay here, at the height it touched
-        leg.stance = {foot.x(), foot.y(), contact_height(measured->feet[i], i)};
-        foot = leg.stance;
-        foot_v.setZero();
-        foot_a.setZero();
-      }
-    } else if (leg.searching) {
-      if (loaded) {
-        leg.searching = false;
-        leg.stance.z() = contact_height(measured->feet[i], i);
-        foot = leg.stance;
-      } else {
-        const double floor = foothold(i, t, t).z() - settings_.search_depth;
-        leg.stance.z() = std::max(floor, leg.stance.z() - settings_.search_speed * dt);
-        if (leg.stance.z() <= floor) leg.searching = false;
-        foot = leg.stance;
-        if (leg.searching) foot_v.z() = -settings_.search_speed;
-      }
-    }
-    phase.swing = leg.swinging && !leg.landed;
-    out.feet[i] = foot;
-    ground_sum += leg.stance.z() - robot_.leg(i).foot_radius;
-
-    // Store the foot's planned motion for the joint targets below.
-    foot_velocity_[i] = foot_v;
-    foot_acceleration_[i] = foot_a;
   }
+  foot = leg.stance;
+  Eigen::Vector3d foot_v = Eigen::Vector3d::Zero(), foot_a = Eigen::Vector3d::Zero();
+  if (leg.state == FootState::Swing) {
+    const double p = std::clamp((t - leg.swing_start) / swing_time, 0.0, 1.0);
+    const Eigen::Vector3d target = foothold(i, leg.swing_start + swing_time, t);
+    const double height = gait_->step_shape().step_height;
+    const Eigen::Vector3d span = target - leg.liftoff;
+    foot = leg.liftoff + blend(p) * span + Eigen::Vector3d(0, 0, height * lift(p));
+    foot_v = (blend_d(p) * span + Eigen::Vector3d(0, 0, height * lift_d(p))) / swing_time;
+    foot_a = (blend_dd(p) * span + Eigen::Vector3d(0, 0, height * lift_dd(p))) /
+             (swing_time * swing_time);
+    leg.stance = target;
+    if (sensing && p > kEarliestTouchdown && loaded) {
+      leg.state = FootState::Landed;  // touched down early: stay here, at the height it touched
+      leg.stance = {foot.x(), foot.y(), contact_height(measured->feet[i], i)};
+      foot = leg.stance;
+      foot_v.setZero();
+      foot_a.setZero();
+    }
+  } else if (leg.state == FootState::Searching) {
+    if (loaded) {
+      leg.state = FootState::Stance;
+      leg.stance.z() = contact_height(measured->feet[i], i);
+      foot = leg.stance;
+    } else {
+      const double floor = foothold(i, t, t).z() - settings_.search_depth;
+      leg.stance.z() = std::max(floor, leg.stance.z() - settings_.search_speed * dt);
+      if (leg.stance.z() <= floor) leg.state = FootState::Stance;
+      foot = leg.stance;
+      if (leg.state == FootState::Searching) foot_v.z() = -settings_.search_speed;
+    }
+  }
+  phase.swing = leg.state == FootState::Swing;
+  // The foot's planned motion, for its joint targets.
+  foot_velocity_[i] = foot_v;
+  foot_acceleration_[i] = foot_a;
+}
 
-  // The body: its height follows the ground under the feet (smoothly), with corrections.
-  const double ground_under_feet = ground_sum / static_cast<double>(n);
-  ref_z_ += (ground_under_feet + body_height_ - ref_z_) * std::min(1.0, dt / 0.5);
-  const Eigen::Matrix3d R = rpy_to_matrix(roll_correction_, pitch_correction_, ref_yaw_);
-  Eigen::Vector3d body(ref_xy_.x(), ref_xy_.y(), ref_z_ + height_correction_);
-  Eigen::Vector3d body_v(command_.velocity.x(), command_.velocity.y(), 0);
+WalkingPlanner::BodyPlan WalkingPlanner::plan_body(double t, double dt, double ground_under_feet,
+                                                   std::span<const LegPhase> phases) {
+  // The body's height follows the ground under the feet (smoothly), with corrections.
+  ref_z_ += (ground_under_feet + body_height_ - ref_z_) * std::min(1.0, dt / kHeightFollowTime);
+  BodyPlan body;
+  body.rotation = rpy_to_matrix(roll_correction_, pitch_correction_, ref_yaw_);
+  body.position = {ref_xy_.x(), ref_xy_.y(), ref_z_ + height_correction_};
+  body.velocity = {command_.velocity.x(), command_.velocity.y(), 0};
   if (swaying_) {
     if (t < start_delay_) {
       plan_sway(t, held_phases_, start_delay_ - t);
     } else {
-      plan_sway(t, out.phases, 0);
+      plan_sway(t, phases, 0);
     }
     const Eigen::Matrix2d yaw = rot2(ref_yaw_);
-    body.head<2>() += yaw * sway_;
-    body_v.head<2>() += yaw * sway_rate_;
+    body.position.head<2>() += yaw * sway_;
+    body.velocity.head<2>() += yaw * sway_rate_;
   }
-  const Eigen::Vector3d omega_b = R.transpose() * Eigen::Vector3d(0, 0, command_.yaw_rate);
+  body.omega = body.rotation.transpose() * Eigen::Vector3d(0, 0, command_.yaw_rate);
+  return body;
+}
 
-  for (std::size_t i = 0; i < n; ++i) {
-    const LegModel& model = robot_.leg(i);
-    const Eigen::Index first = model.first_joint;
-    const int joints = model.joint_count();
-    const Eigen::Vector3d& foot_v = foot_velocity_[i];
-    const Eigen::Vector3d& foot_a = foot_acceleration_[i];
-    // The foot relative to the body, in the body frame, with its rate and acceleration
-    // (the body's own acceleration is bounded by the command's rate limit and left out).
-    const Eigen::Vector3d r = R.transpose() * (out.feet[i] - body);
-    const Eigen::Vector3d r_v = R.transpose() * (foot_v - body_v) - omega_b.cross(r);
-    const Eigen::Vector3d r_a =
-        R.transpose() * foot_a - 2 * omega_b.cross(r_v) - omega_b.cross(omega_b.cross(r));
-    IkWarmStart& warm = legs_[i].ik;
-    const IkResult ik = leg_inverse_kinematics(model, body_to_leg(model, r), warm);
-    out.ik[i] = ik;
-    out.targets.q.segment(first, joints) = ik.q;
-    LegVector qd = LegVector::Zero(joints), qdd = LegVector::Zero(joints);
-    if (ik.ok()) {
-      const Eigen::Matrix3d Rl = leg_rotation(model);
-      const LegJacobianAt at(model, warm);
-      const LegJacobian& J = at.jacobian();
-      const Eigen::Vector3d v = Rl.transpose() * r_v;
-      if (joints == 3) {
-        // The closed-form inverse (this runs for every leg at every step); singular only
-        // where the determinant vanishes to rounding against the Jacobian's scale (a leg
-        // stretched straight), where the rates stay zero.
-        const Eigen::Matrix3d J3 = J;
-        const double scale = J3.cwiseAbs().maxCoeff();
-        Eigen::Matrix3d inverse;
-        bool invertible = false;
-        J3.computeInverseWithCheck(inverse, invertible, 1e-12 * scale * scale * scale);
-        if (invertible) {
-          qd = inverse * v;
-          qdd = inverse * (Rl.transpose() * r_a - at.derivative(qd) * qd);
-        }
-      } else {
-        // A redundant or short chain: the least-squares, minimum-norm rates.
-        qd = joint_rates_for(J, v);
-        qdd = joint_rates_for(J, Rl.transpose() * r_a - at.derivative(qd) * qd);
+void WalkingPlanner::joint_targets(std::size_t i, const BodyPlan& body, MotionPlan& out) {
+  const LegModel& model = robot_.leg(i);
+  const Eigen::Index first = model.first_joint;
+  const int joints = model.joint_count();
+  const Eigen::Matrix3d& R = body.rotation;
+  const Eigen::Vector3d& omega_b = body.omega;
+  // The foot relative to the body, in the body frame, with its rate and acceleration
+  // (the body's own acceleration is bounded by the command's rate limit and left out).
+  const Eigen::Vector3d r = R.transpose() * (out.feet[i] - body.position);
+  const Eigen::Vector3d r_v =
+      R.transpose() * (foot_velocity_[i] - body.velocity) - omega_b.cross(r);
+  const Eigen::Vector3d r_a = R.transpose() * foot_acceleration_[i] - 2 * omega_b.cross(r_v) -
+                              omega_b.cross(omega_b.cross(r));
+  IkWarmStart& warm = legs_[i].ik;
+  const IkResult ik = leg_inverse_kinematics(model, body_to_leg(model, r), warm);
+  out.ik[i] = ik;
+  out.targets.q.segment(first, joints) = ik.q;
+  LegVector qd = LegVector::Zero(joints), qdd = LegVector::Zero(joints);
+  if (ik.ok()) {
+    const Eigen::Matrix3d Rl = leg_rotation(model);
+    const LegJacobianAt at(model, warm);
+    const LegJacobian& J = at.jacobian();
+    const Eigen::Vector3d v = Rl.transpose() * r_v;
+    if (joints == 3) {
+      // The closed-form inverse (this runs for every leg at every step); singular only
+      // where the determinant vanishes to rounding against the Jacobian's scale (a leg
+      // stretched straight), where the rates stay zero.
+      const Eigen::Matrix3d J3 = J;
+      const double scale = J3.cwiseAbs().maxCoeff();
+      Eigen::Matrix3d inverse;
+      bool invertible = false;
+      J3.computeInverseWithCheck(inverse, invertible, 1e-12 * scale * scale * scale);
+      if (invertible) {
+        qd = inverse * v;
+        qdd = inverse * (Rl.transpose() * r_a - at.derivative(qd) * qd);
       }
-      // Near a singular posture the rates are bounded by what the actuators can do.
-      for (int j = 0; j < joints; ++j) {
-        const double max_speed = model.joints[static_cast<std::size_t>(j)].max_speed;
-        if (max_speed > 0) qd[j] = std::clamp(qd[j], -max_speed, max_speed);
-        qdd[j] = std::clamp(qdd[j], -500.0, 500.0);
-      }
+    } else {
+      // A redundant or short chain: the least-squares, minimum-norm rates.
+      qd = joint_rates_for(J, v);
+      qdd = joint_rates_for(J, Rl.transpose() * r_a - at.derivative(qd) * qd);
     }
-    out.targets.qd.segment(first, joints) = qd;
-    out.targets.qdd.segment(first, joints) = qdd;
+    // Near a singular posture the rates are bounded by what the actuators can do.
+    for (int j = 0; j < joints; ++j) {
+      const double max_speed = model.joints[static_cast<std::size_t>(j)].max_speed;
+      if (max_speed > 0) qd[j] = std::clamp(qd[j], -max_speed, max_speed);
+      qdd[j] = std::clamp(qdd[j], -kMaxJointAcceleration, kMaxJointAcceleration);
+    }
   }
-
-  out.body_position = body;
-  out.body_yaw = ref_yaw_;
-  out.command = command_;
-  out.arrived = follower_.arrived();
-  out.lateral_error = follower_.lateral_error(position.head<2>());
-  out.distance_to_goal = follower_.distance_to_goal(position.head<2>());
+  out.targets.qd.segment(first, joints) = qd;
+  out.targets.qdd.segment(first, joints) = qdd;
 }
 
 }  // namespace gaitlab

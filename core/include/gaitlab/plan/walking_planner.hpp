@@ -104,14 +104,16 @@ class WalkingPlanner {
   const WaypointFollower& follower() const { return follower_; }
 
  private:
+  // Where a foot is in its step. A swing begins at the gait's lift-off and ends at its
+  // touchdown; on unknown terrain a foot may land early (Landed, for the rest of the gait's
+  // swing) or find no ground where the swing ended (Searching, lowered until it does).
+  enum class FootState { Stance, Swing, Landed, Searching };
   struct Leg {
-    bool swinging = false;
-    bool landed = false;     // unknown terrain: touched down before its swing ended
-    bool searching = false;  // unknown terrain: in stance, still looking for the ground
-    bool was_swing = false;  // the gait's phase at the previous call
-    double last_cycle = 0;   // the gait's cycle phase at the previous call
-    double wrapped_at = 0;   // s of the gait's clock: when the cycle phase last wrapped to 0
-    double swing_start = 0;  // s
+    FootState state = FootState::Stance;
+    bool gait_swing = false;  // the gait's phase at the previous call
+    double last_cycle = 0;    // the gait's cycle phase at the previous call
+    double wrapped_at = 0;    // s of the gait's clock: when the cycle phase last wrapped to 0
+    double swing_start = 0;   // s
     Eigen::Vector3d liftoff{0, 0, 0};
     Eigen::Vector3d stance{0, 0, 0};  // where the foot is (stance) or will land (swing)
     Eigen::Vector2d nominal{0, 0};    // body frame, m
@@ -140,6 +142,30 @@ class WalkingPlanner {
   Eigen::Vector2d sway_hold(const std::vector<bool>& carrying, double begin, double end) const;
   double contact_height(const FootContact& foot, std::size_t leg) const;
   Eigen::Vector3d foothold(std::size_t leg, double t_touchdown, double t) const;
+
+  // plan()'s parts, in the order it calls them.
+  // The outputs sized for the robot; on the first call the feet set down around the start.
+  void start(MotionPlan& out);
+  // The reference body moved along the path (the follower, rate-limited), and the corrections
+  // and drift from the measured pose. Returns the measured position without its sway (the
+  // reference's own where nothing is measured).
+  Eigen::Vector3d follow_path(double dt, const RobotState* measured);
+  // The gait's phases at t, held to its contract; every leg stands until the gait starts.
+  void gait_phases(double t, const RobotState* measured, std::span<LegPhase> phases);
+  // One foot's motion at t: its step's state, where it is, its rate and acceleration
+  // (foot_velocity_, foot_acceleration_), the phase it is planned in.
+  void plan_foot(std::size_t i, double t, double dt, const RobotState* measured, LegPhase& phase,
+                 Eigen::Vector3d& foot);
+  // The planned body: its pose in the world, its velocity and its turn rate in its frame.
+  struct BodyPlan {
+    Eigen::Matrix3d rotation;
+    Eigen::Vector3d position, velocity, omega;
+  };
+  BodyPlan plan_body(double t, double dt, double ground_under_feet,
+                     std::span<const LegPhase> phases);
+  // One leg's joint targets for its planned foot: IK, and the rates and accelerations through
+  // its Jacobian, within the actuators' speed.
+  void joint_targets(std::size_t i, const BodyPlan& body, MotionPlan& out);
 
   const RobotModel& robot_;
   Gait* gait_;
