@@ -70,7 +70,9 @@ outptu: {}
           "; `gaitlab plugins` lists what is found)",
       c.path + ":10:13: task.duration: -1 is below the minimum 0.001",
       c.path + ":11:23: task.waypoints[1]: expected [x, y] in metres",
-      c.path + ":12:1: outptu: unknown key",
+      c.path +
+          ":12:1: outptu: unknown key (known: analysers, controller, filters, gait, "
+          "output, physics, planner, plugin_paths, robot, task, terrain)",
   };
   EXPECT_EQ(errors, expected);
 }

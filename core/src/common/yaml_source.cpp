@@ -201,10 +201,14 @@ YamlMap YamlMap::map(const std::string& key, bool required) {
 
 void YamlMap::reject_unknown_keys() {
   if (!is_map_) return;
+  std::string known;
+  for (const std::string& k : used_) known += (known.empty() ? "" : ", ") + k;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<complex key>");
-    if (used_.count(key) == 0) {
-      diagnostics_.error(location_of(file_, kv.first), path_of(key), "unknown key");
+    if (!kv.first.IsScalar()) {
+      diagnostics_.error(location_of(file_, kv.first), key_path_, "a key must be plain text");
+    } else if (used_.count(kv.first.Scalar()) == 0) {
+      diagnostics_.error(location_of(file_, kv.first), path_of(kv.first.Scalar()),
+                         "unknown key (known: " + known + ")");
     }
   }
 }

@@ -131,13 +131,9 @@ class ConfigReader {
   }
 
   void check_top_level_keys() {
-    for (const auto& kv : root_) {
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "<complex key>";
-      if (std::find(std::begin(kTopLevelKeys), std::end(kTopLevelKeys), key) ==
-          std::end(kTopLevelKeys)) {
-        d_.error(location_of(file_, kv.first), key, "unknown key");
-      }
-    }
+    YamlMap top(root_, file_, "", d_);
+    for (const char* key : kTopLevelKeys) top.mark_used(key);
+    top.reject_unknown_keys();
   }
 
   // plugin_paths first: they decide which plugins the stages can name.

@@ -127,37 +127,97 @@ void element(std::string& out, const char* tag, const std::string& text) {
 
 }  // namespace
 
+namespace {
+
+// vary: each key.path with its values, a list or a {label: value} map.
+std::vector<StudyAxis> read_axes(const YAML::Node& vary, const std::string& path, Diagnostics& d) {
+  std::vector<StudyAxis> axes;
+  for (auto it = vary.begin(); it != vary.end(); ++it) {
+    StudyAxis axis;
+    axis.key = key_text(it->first, path, d);
+    const YAML::Node values = it->second;
+    const std::string where = "vary." + axis.key;
+    if (values.IsSequence()) {
+      for (const YAML::Node& v : values) {
+        axis.values.push_back(flow_text(v));
+        axis.labels.push_back(v.IsScalar() ? v.Scalar() : flow_text(v));
+        axis.places.push_back(location_of(path, v));
+      }
+    } else if (values.IsMap()) {
+      for (auto v = values.begin(); v != values.end(); ++v) {
+        axis.labels.push_back(key_text(v->first, path, d));
+        axis.values.push_back(flow_text(v->second));
+        axis.places.push_back(location_of(path, v->second));
+      }
+    }
+    if (axis.values.empty()) {
+      d.error(location_of(path, values), where, "must be a non-empty list or map of values");
+    }
+    const std::set<std::string> distinct(axis.labels.begin(), axis.labels.end());
+    if (distinct.size() != axis.labels.size()) {
+      d.error(location_of(path, values), where, "has a value twice");
+    }
+    axes.push_back(std::move(axis));
+  }
+  return axes;
+}
+
+// metrics: summary paths, or {key, label, unit}; none given: the default ones.
+std::vector<StudyMetric> read_metrics(const YAML::Node& metrics, const std::string& path,
+                                      Diagnostics& d) {
+  if (!metrics) return default_metrics();
+  if (!metrics.IsSequence()) d.error(location_of(path, metrics), "metrics", "must be a list");
+  std::vector<StudyMetric> out;
+  for (std::size_t i = 0; metrics.IsSequence() && i < metrics.size(); ++i) {
+    const YAML::Node m = metrics[i];
+    const std::string where = "metrics[" + std::to_string(i) + "]";
+    StudyMetric metric;
+    if (m.IsScalar()) {
+      metric.key = m.Scalar();
+    } else if (m.IsMap() && m["key"]) {
+      YamlMap fields(m, path, where, d);
+      metric.key = fields.text("key", std::string()).value_or("");
+      metric.label = fields.text("label", std::string()).value_or("");
+      metric.unit = fields.text("unit", std::string()).value_or("");
+      fields.reject_unknown_keys();
+    } else {
+      d.error(location_of(path, m), where, "must be a summary path or {key, label, unit}");
+      continue;
+    }
+    if (metric.label.empty()) metric.label = metric.key;
+    out.push_back(metric);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Read through one YamlMap, as the pipeline config and robot files are: the reads are the
+// table of known keys, and reject_unknown_keys names them.
 StudyConfig load_study_config(const std::string& path) {
   const YAML::Node root = load_yaml_file(path);
   if (!root.IsMap()) throw InputError(location_of(path, root), "", "a study must be a map of keys");
   Diagnostics d;
+  YamlMap top(root, path, "", d);
   StudyConfig study;
   study.file = path;
   const fs::path folder = fs::absolute(path).parent_path();
-  const std::set<std::string> known = {"name",        "base",    "set",   "vary",
-                                       "repeat_over", "metrics", "output"};
-  for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string key = key_text(it->first, path, d);
-    if (key != "?" && known.count(key) == 0) {
-      d.error(location_of(path, it->first), key,
-              "unknown key (known: name, base, set, vary, repeat_over, metrics, output)");
-    }
-  }
   study.name = fs::path(path).stem().string();
-  if (root["name"] && read_string(root["name"], path, "name", d, study.name)) {
+  if (top.has("name")) {
     // It names the study's folder: nothing in it may lead elsewhere ("../x").
-    study.name = folder_safe(study.name);
+    if (const auto name = top.text("name", std::nullopt)) study.name = folder_safe(*name);
   }
-  std::string base;
-  if (!root["base"]) {
+  top.mark_used("base");
+  if (!top.has("base")) {
     d.error(location_of(path, root), "base", "is missing: the pipeline config the study varies");
-  } else if (read_string(root["base"], path, "base", d, base)) {
-    study.base = (folder / base).lexically_normal().string();
+  } else if (const auto base = top.text("base", std::nullopt)) {
+    study.base = (folder / *base).lexically_normal().string();
     if (!fs::is_regular_file(study.base)) {
-      d.error(location_of(path, root["base"]), "base", "'" + study.base + "' is not a file");
+      d.error(top.where("base"), "base", "'" + study.base + "' is not a file");
     }
   }
-  if (const YAML::Node set = root["set"]) {
+  top.mark_used("set");
+  if (const YAML::Node set = top.node("set")) {
     if (!set.IsMap()) {
       d.error(location_of(path, set), "set", "must be a map of key.path: value");
     } else {
@@ -167,81 +227,33 @@ StudyConfig load_study_config(const std::string& path) {
       }
     }
   }
-  const YAML::Node vary = root["vary"];
+  top.mark_used("vary");
+  const YAML::Node vary = top.node("vary");
   if (!vary || !vary.IsMap() || vary.size() == 0) {
     d.error(location_of(path, vary ? vary : root), "vary",
             "must be a map of key.path: [values] (or key.path: {label: value})");
   } else {
-    for (auto it = vary.begin(); it != vary.end(); ++it) {
-      StudyAxis axis;
-      axis.key = key_text(it->first, path, d);
-      const YAML::Node values = it->second;
-      const std::string where = "vary." + axis.key;
-      if (values.IsSequence()) {
-        for (const YAML::Node& v : values) {
-          axis.values.push_back(flow_text(v));
-          axis.labels.push_back(v.IsScalar() ? v.Scalar() : flow_text(v));
-          axis.places.push_back(location_of(path, v));
-        }
-      } else if (values.IsMap()) {
-        for (auto v = values.begin(); v != values.end(); ++v) {
-          axis.labels.push_back(key_text(v->first, path, d));
-          axis.values.push_back(flow_text(v->second));
-          axis.places.push_back(location_of(path, v->second));
-        }
-      }
-      if (axis.values.empty()) {
-        d.error(location_of(path, values), where, "must be a non-empty list or map of values");
-      }
-      const std::set<std::string> distinct(axis.labels.begin(), axis.labels.end());
-      if (distinct.size() != axis.labels.size()) {
-        d.error(location_of(path, values), where, "has a value twice");
-      }
-      study.axes.push_back(std::move(axis));
+    study.axes = read_axes(vary, path, d);
+  }
+  if (top.has("repeat_over")) {
+    study.repeat_over = top.text("repeat_over", std::nullopt).value_or("");
+    const bool found = std::any_of(study.axes.begin(), study.axes.end(),
+                                   [&](const StudyAxis& a) { return a.key == study.repeat_over; });
+    if (!study.repeat_over.empty() && !found) {
+      d.error(top.where("repeat_over"), "repeat_over",
+              "'" + study.repeat_over + "' is not one of the keys under vary");
     }
   }
-  if (const YAML::Node repeat = root["repeat_over"]) {
-    if (read_string(repeat, path, "repeat_over", d, study.repeat_over)) {
-      const bool found = std::any_of(study.axes.begin(), study.axes.end(), [&](const StudyAxis& a) {
-        return a.key == study.repeat_over;
-      });
-      if (!found) {
-        d.error(location_of(path, repeat), "repeat_over",
-                "'" + study.repeat_over + "' is not one of the keys under vary");
-      }
-    }
-  }
-  if (const YAML::Node metrics = root["metrics"]) {
-    if (!metrics.IsSequence()) d.error(location_of(path, metrics), "metrics", "must be a list");
-    for (std::size_t i = 0; metrics.IsSequence() && i < metrics.size(); ++i) {
-      const YAML::Node m = metrics[i];
-      const std::string where = "metrics[" + std::to_string(i) + "]";
-      StudyMetric metric;
-      if (m.IsScalar()) {
-        metric.key = m.Scalar();
-      } else if (m.IsMap() && m["key"]) {
-        read_string(m["key"], path, where + ".key", d, metric.key);
-        if (m["label"]) read_string(m["label"], path, where + ".label", d, metric.label);
-        if (m["unit"]) read_string(m["unit"], path, where + ".unit", d, metric.unit);
-      } else {
-        d.error(location_of(path, m), where, "must be a summary path or {key, label, unit}");
-        continue;
-      }
-      if (metric.label.empty()) metric.label = metric.key;
-      study.metrics.push_back(metric);
-    }
-  } else {
-    study.metrics = default_metrics();
-  }
+  top.mark_used("metrics");
+  study.metrics = read_metrics(top.node("metrics"), path, d);
   std::string output = "../../runs/studies";
-  if (const YAML::Node out = root["output"]) {
-    if (!out.IsMap() || !out["folder"] || out.size() != 1) {
-      d.error(location_of(path, out), "output", "must be {folder: PATH}");
-    } else {
-      read_string(out["folder"], path, "output.folder", d, output);
-    }
+  if (top.has("output")) {
+    YamlMap out = top.map("output", false);
+    output = out.text("folder", std::nullopt).value_or(output);
+    out.reject_unknown_keys();
   }
   study.output_folder = (folder / output).lexically_normal().string();
+  top.reject_unknown_keys();
   std::size_t runs = 1;
   // Saturated at the cap: a product of many axes must not wrap around below it.
   for (const StudyAxis& a : study.axes) {

@@ -60,7 +60,8 @@ class YamlMap {
   YamlMap map(const std::string& key, bool required);
   // Marks a key as known without reading it (its value is checked elsewhere).
   void mark_used(const std::string& key) { used_.insert(key); }
-  // Reports every key of the map that was never asked for.
+  // Reports every key of the map that was never asked for (naming those that were: the
+  // reads are the table of known keys), and any key that is not plain text.
   void reject_unknown_keys();
   Diagnostics& diagnostics() { return diagnostics_; }
   const std::string& file() const { return file_; }
