@@ -156,19 +156,20 @@ void BM_ChainInverseDynamics(benchmark::State& s) {
 
 // The chapter's Lagrange-Euler forms (eq. 37-48), the reference the kernels above are
 // tested against.
-namespace chapter = gaitlab::chapter;
+namespace yaw_pitch_pitch = gaitlab::yaw_pitch_pitch;
 void BM_LagrangeEulerMassMatrix(benchmark::State& s) {
-  run_all_legs(
-      s, [](const LegModel& l, const Inputs& i, int k) { return chapter::mass_matrix(l, i.q[k]); });
+  run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
+    return yaw_pitch_pitch::mass_matrix(l, i.q[k]);
+  });
 }
 void BM_LagrangeEulerCoriolis(benchmark::State& s) {
   run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
-    return chapter::coriolis_torque(l, i.q[k], i.qd[k]);
+    return yaw_pitch_pitch::coriolis_torque(l, i.q[k], i.qd[k]);
   });
 }
 void BM_LagrangeEulerInverseDynamics(benchmark::State& s) {
   run_all_legs(s, [](const LegModel& l, const Inputs& i, int k) {
-    return chapter::inverse_dynamics(l, i.q[k], i.qd[k], i.qdd[k], i.gravity, i.force[k]);
+    return yaw_pitch_pitch::inverse_dynamics(l, i.q[k], i.qd[k], i.qdd[k], i.gravity, i.force[k]);
   });
 }
 

@@ -47,7 +47,7 @@ double max_abs(const Eigen::MatrixXd& m) {
 
 TEST(ChainKernels, EqualTheChaptersAnalyticKernelsOnTheReferenceHexapod) {
   const LegModel& leg = test::reference_hexapod().leg(1);
-  ASSERT_TRUE(leg.chapter.has_value());
+  ASSERT_TRUE(leg.yaw_pitch_pitch.has_value());
   Sampler s;
   const Eigen::Vector3d g = gravity_in_leg_frame(leg, rpy_to_matrix(0.1, -0.2, 0.3), kGravity);
   double worst_kinematics = 0, worst_dynamics = 0;
@@ -55,7 +55,7 @@ TEST(ChainKernels, EqualTheChaptersAnalyticKernelsOnTheReferenceHexapod) {
     const LegVector q = s.q(leg), qd = s.qd(3), qdd = 10 * s.qd(3);
     const Eigen::Vector3d f(s.rate(s.rng), s.rate(s.rng), 5 * std::abs(s.rate(s.rng)));
     const Eigen::Vector3d q3 = q, qd3 = qd, qdd3 = qdd;
-    const LegFrames a = chapter::frames(leg, q3), b = chain::frames(leg, q);
+    const LegFrames a = yaw_pitch_pitch::frames(leg, q3), b = chain::frames(leg, q);
     for (int i = 0; i < 3; ++i) {
       worst_kinematics =
           std::max({worst_kinematics, max_abs(a.joint_position[i] - b.joint_position[i]),
@@ -63,30 +63,32 @@ TEST(ChainKernels, EqualTheChaptersAnalyticKernelsOnTheReferenceHexapod) {
                     max_abs(a.link_rotation[i] - b.link_rotation[i]),
                     max_abs(a.link_com[i] - b.link_com[i])});
     }
-    worst_kinematics =
-        std::max({worst_kinematics,
-                  max_abs(chapter::forward_kinematics(leg, q3) - chain::forward_kinematics(leg, q)),
-                  max_abs(chapter::jacobian(leg, q3) - chain::jacobian(leg, q)),
-                  max_abs(chapter::jacobian_dot(leg, q3, qd3) - chain::jacobian_dot(leg, q, qd))});
+    worst_kinematics = std::max(
+        {worst_kinematics,
+         max_abs(yaw_pitch_pitch::forward_kinematics(leg, q3) - chain::forward_kinematics(leg, q)),
+         max_abs(yaw_pitch_pitch::jacobian(leg, q3) - chain::jacobian(leg, q)),
+         max_abs(yaw_pitch_pitch::jacobian_dot(leg, q3, qd3) - chain::jacobian_dot(leg, q, qd))});
     // The Newton-Euler and composite-body kernels on either set of frames (the chapter's
     // closed forms, the chain's) against Lagrange-Euler; the frame-based Jacobians too.
     const LegVector zero = LegVector::Zero(3);
     for (const LegFrames* frames : {&a, &b}) {
-      worst_kinematics =
-          std::max({worst_kinematics, max_abs(chapter::jacobian(leg, q3) - jacobian(*frames)),
-                    max_abs(chapter::jacobian_dot(leg, q3, qd3) - jacobian_dot(*frames, qd))});
+      worst_kinematics = std::max(
+          {worst_kinematics, max_abs(yaw_pitch_pitch::jacobian(leg, q3) - jacobian(*frames)),
+           max_abs(yaw_pitch_pitch::jacobian_dot(leg, q3, qd3) - jacobian_dot(*frames, qd))});
       worst_dynamics = std::max(
-          {worst_dynamics, max_abs(chapter::mass_matrix(leg, q3) - mass_matrix(leg, *frames)),
-           max_abs(chapter::coriolis_torque(leg, q3, qd3) + chapter::gravity_torque(leg, q3, g) -
-                   bias_torque(leg, *frames, qd, g)),
-           max_abs(chapter::gravity_torque(leg, q3, g) - bias_torque(leg, *frames, zero, g)),
-           max_abs(chapter::inverse_dynamics(leg, q3, qd3, qdd3, g, f) -
+          {worst_dynamics,
+           max_abs(yaw_pitch_pitch::mass_matrix(leg, q3) - mass_matrix(leg, *frames)),
+           max_abs(yaw_pitch_pitch::coriolis_torque(leg, q3, qd3) +
+                   yaw_pitch_pitch::gravity_torque(leg, q3, g) - bias_torque(leg, *frames, qd, g)),
+           max_abs(yaw_pitch_pitch::gravity_torque(leg, q3, g) -
+                   bias_torque(leg, *frames, zero, g)),
+           max_abs(yaw_pitch_pitch::inverse_dynamics(leg, q3, qd3, qdd3, g, f) -
                    inverse_dynamics(leg, *frames, qd, qdd, g, f))});
       const LegDynamicsTerms terms = dynamics_terms(leg, *frames, qd, g);
       worst_dynamics =
-          std::max({worst_dynamics, max_abs(chapter::mass_matrix(leg, q3) - terms.mass),
-                    max_abs(chapter::coriolis_torque(leg, q3, qd3) +
-                            chapter::gravity_torque(leg, q3, g) - terms.bias)});
+          std::max({worst_dynamics, max_abs(yaw_pitch_pitch::mass_matrix(leg, q3) - terms.mass),
+                    max_abs(yaw_pitch_pitch::coriolis_torque(leg, q3, qd3) +
+                            yaw_pitch_pitch::gravity_torque(leg, q3, g) - terms.bias)});
     }
   }
   EXPECT_LT(worst_kinematics, 1e-12) << "m, rad, m/s";
@@ -128,7 +130,7 @@ TEST(ChainKernels, AgreeWithIndependentOraclesOnEverySampleLeg) {
   const double h = 1e-6;
   for (const RobotModel& robot : sample_robots()) {
     for (const LegModel& leg : robot.legs()) {
-      ASSERT_FALSE(leg.chapter.has_value());
+      ASSERT_FALSE(leg.yaw_pitch_pitch.has_value());
       const int n = leg.joint_count();
       double worst_j = 0, worst_jd = 0, worst_m = 0, worst_h = 0, worst_g = 0, worst_id = 0;
       for (int k = 0; k < 100; ++k) {
@@ -264,7 +266,7 @@ TEST(ChainKernels, TheJacobianAtASolveEqualsTheOneAtItsPosture) {
           << leg->name << " step " << k;
       ASSERT_EQ(Eigen::MatrixXd(from_solve.derivative(qd)), Eigen::MatrixXd(afresh.derivative(qd)))
           << leg->name << " step " << k;
-      if (leg->chapter) {
+      if (leg->yaw_pitch_pitch) {
         // Kept where the coxa and femur angles are the closed form's own, not a limit's.
         const bool has = warm.chapter_trig.has_value();
         if (ik.status == IkStatus::Ok) {
@@ -277,7 +279,7 @@ TEST(ChainKernels, TheJacobianAtASolveEqualsTheOneAtItsPosture) {
       }
       if (!ik.ok()) target = leg_forward_kinematics(*leg, warm.q);  // back within reach
     }
-    if (leg->chapter) {
+    if (leg->yaw_pitch_pitch) {
       EXPECT_GT(kept, 300) << leg->name;
     }
   }
@@ -326,7 +328,7 @@ TEST(ChainKernels, IkFromAWarmStartEqualsThePlainSolve) {
 // frame rotated again, links leaving the plane; every joint free over a full turn.
 LegModel slanted_parallel_pair_leg() {
   LegModel leg = test::reference_hexapod().leg(0);
-  leg.chapter.reset();
+  leg.yaw_pitch_pitch.reset();
   const auto turn = [](double angle, const Eigen::Vector3d& axis) {
     return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
   };
@@ -362,7 +364,7 @@ std::vector<LegModel> parallel_pair_legs() {
     }
   }
   LegModel chapter_leg = test::reference_hexapod().leg(0);
-  chapter_leg.chapter.reset();
+  chapter_leg.yaw_pitch_pitch.reset();
   legs.push_back(chapter_leg);
   legs.push_back(slanted_parallel_pair_leg());
   return legs;

@@ -81,8 +81,8 @@ TEST(Kinematics, InverseOfForwardOverRandomReachablePostures) {
     const Eigen::Vector3d foot = leg_forward_kinematics(leg, q);
     // Postures with the foot behind the coxa axis (radius <= 0) are not reachable by the
     // knee-up branch with this coxa angle; skip them as the chapter defines reachability.
-    if (leg.chapter->coxa + leg.chapter->femur * std::cos(q[1]) +
-            leg.chapter->tibia * std::cos(q[1] + q[2]) <=
+    if (leg.yaw_pitch_pitch->coxa + leg.yaw_pitch_pitch->femur * std::cos(q[1]) +
+            leg.yaw_pitch_pitch->tibia * std::cos(q[1] + q[2]) <=
         1e-3) {
       continue;
     }

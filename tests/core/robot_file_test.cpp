@@ -33,8 +33,9 @@ TEST(RobotFile, ReferenceHexapodHoldsTheChaptersNumbers) {
   // Rod radii of the file: coxa and femur 0.01 m, tibia 0.008 m.
   const double radii[3] = {0.01, 0.01, 0.008};
   for (const LegModel& leg : r.legs()) {
-    ASSERT_TRUE(leg.chapter.has_value()) << leg.name;
-    const double lengths[3] = {leg.chapter->coxa, leg.chapter->femur, leg.chapter->tibia};
+    ASSERT_TRUE(leg.yaw_pitch_pitch.has_value()) << leg.name;
+    const double lengths[3] = {leg.yaw_pitch_pitch->coxa, leg.yaw_pitch_pitch->femur,
+                               leg.yaw_pitch_pitch->tibia};
     for (int i = 0; i < 3; ++i) {
       const Inertial& l = leg.joints[static_cast<std::size_t>(i)].link;
       EXPECT_NEAR(l.inertia(0, 0), l.mass * radii[i] * radii[i] / 2, 1e-12);

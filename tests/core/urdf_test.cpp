@@ -51,7 +51,8 @@ TEST(Urdf, TheReferenceHexapodsUrdfIsItsYamlModel) {
     const LegModel& a = yaml.leg(l);
     const LegModel& b = urdf.leg(l);
     EXPECT_EQ(a.name, b.name);
-    ASSERT_TRUE(b.chapter.has_value()) << b.name << ": the chapter's topology, seen from URDF";
+    ASSERT_TRUE(b.yaw_pitch_pitch.has_value())
+        << b.name << ": the chapter's topology, seen from URDF";
     EXPECT_LT(max_abs(a.mount - b.mount), 1e-15);
     EXPECT_LT(max_abs(a.mount_rotation - b.mount_rotation), 1e-15);
     EXPECT_LT(max_abs(a.foot - b.foot), 1e-15);
@@ -114,7 +115,7 @@ TEST(Urdf, SampleRobotsStandOnADerivedStance) {
     EXPECT_GT(r.step_room(), 0.03 * leg_reach(r.leg(0))) << file;
     double foot_z = 0;
     for (const LegModel& leg : r.legs()) {
-      EXPECT_FALSE(leg.chapter.has_value()) << file << " " << leg.name;
+      EXPECT_FALSE(leg.yaw_pitch_pitch.has_value()) << file << " " << leg.name;
       const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
       if (&leg == &r.legs().front()) foot_z = foot.z();
       EXPECT_NEAR(foot.z(), foot_z, 1e-9) << leg.name;

@@ -49,7 +49,7 @@ std::string robot_info(const RobotModel& robot) {
     double mass = 0;
     for (const JointModel& j : leg.joints) mass += j.link.mass;
     out << "  leg " << leg.name << ": " << leg.joint_count() << " joints"
-        << (leg.chapter ? " (the chapter's topology: analytic kernels)" : "") << ", mass "
+        << (leg.yaw_pitch_pitch ? " (the chapter's topology: analytic kernels)" : "") << ", mass "
         << format("%.4f", mass) << " kg, foot radius " << format("%.4f", leg.foot_radius)
         << " m, foot friction x" << format("%.3g", leg.foot_friction) << ", reach "
         << format("%.4f", leg_reach(leg)) << " m\n"

@@ -188,7 +188,7 @@ Eigen::Vector3d gravity_in_leg_frame(const LegModel& leg, const Eigen::Matrix3d&
   return leg.mount_rotation.transpose() * body_to_world.transpose() * gravity_world;
 }
 
-namespace chapter {
+namespace yaw_pitch_pitch {
 
 Eigen::Matrix3d mass_matrix(const LegModel& leg, const Eigen::Vector3d& q) {
   const LegFrames f = frames(leg, q);
@@ -216,7 +216,7 @@ Eigen::Vector3d inverse_dynamics(const LegModel& leg, const Eigen::Vector3d& q,
          gravity_from(leg, lj, gravity_leg) - jacobian(leg, q).transpose() * foot_force_leg;
 }
 
-}  // namespace chapter
+}  // namespace yaw_pitch_pitch
 
 LegMatrix mass_matrix(const LegModel& leg, const LegFrames& f) {
   return crba(leg, f, link_inertias(leg, f));

@@ -71,10 +71,11 @@ const char* to_string(IkStatus status) {
 
 // ---- the chapter's analytic kernels ----------------------------------------------------
 
-namespace chapter {
+namespace yaw_pitch_pitch {
 
 Eigen::Vector3d forward_kinematics(const LegModel& leg, const Eigen::Vector3d& q) {
-  const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
+  const double lc = leg.yaw_pitch_pitch->coxa, lf = leg.yaw_pitch_pitch->femur,
+               lt = leg.yaw_pitch_pitch->tibia;
   const double r = lc + lf * std::cos(q[1]) + lt * std::cos(q[1] + q[2]);
   return {std::cos(q[0]) * r, std::sin(q[0]) * r, lf * std::sin(q[1]) + lt * std::sin(q[1] + q[2])};
 }
@@ -84,7 +85,8 @@ namespace {
 // angles it found (none where a limit moved them, or there are no angles).
 IkResult solve(const LegModel& leg, const Eigen::Vector3d& foot,
                std::optional<std::array<double, 4>>* trig) {
-  const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
+  const double lc = leg.yaw_pitch_pitch->coxa, lf = leg.yaw_pitch_pitch->femur,
+               lt = leg.yaw_pitch_pitch->tibia;
   if (trig != nullptr) trig->reset();
   IkResult result;
   result.q = LegVector::Zero(3);
@@ -160,7 +162,8 @@ Trig trig_of(const Eigen::Vector3d& q) {
 }
 
 Eigen::Matrix3d jacobian_at(const LegModel& leg, const Trig& t) {
-  const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
+  const double lc = leg.yaw_pitch_pitch->coxa, lf = leg.yaw_pitch_pitch->femur,
+               lt = leg.yaw_pitch_pitch->tibia;
   const double sc = t.sc, cc = t.cc, s12 = t.s12, c12 = t.c12;
   const double r = lc + lf * t.cf + lt * c12;
   const double s = lf * t.sf + lt * s12;
@@ -172,7 +175,8 @@ Eigen::Matrix3d jacobian_at(const LegModel& leg, const Trig& t) {
 }
 
 Eigen::Matrix3d jacobian_dot_at(const LegModel& leg, const Trig& t, const Eigen::Vector3d& qd) {
-  const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
+  const double lc = leg.yaw_pitch_pitch->coxa, lf = leg.yaw_pitch_pitch->femur,
+               lt = leg.yaw_pitch_pitch->tibia;
   const double sc = t.sc, cc = t.cc, sf = t.sf, cf = t.cf;
   const double u = lt * t.s12;  // tibia's rise
   const double w = lt * t.c12;  // tibia's reach
@@ -206,7 +210,8 @@ Eigen::Matrix3d jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
 // Three sines and cosines for the whole leg: the link frames are Rz(coxa) Ry(-a) for the
 // femur's and the tibia's pitch a, written out.
 LegFrames frames(const LegModel& leg, const Eigen::Vector3d& q) {
-  const double lc = leg.chapter->coxa, lf = leg.chapter->femur, lt = leg.chapter->tibia;
+  const double lc = leg.yaw_pitch_pitch->coxa, lf = leg.yaw_pitch_pitch->femur,
+               lt = leg.yaw_pitch_pitch->tibia;
   const double sc = std::sin(q[0]), cc = std::cos(q[0]);
   const double s1 = std::sin(q[1]), c1 = std::cos(q[1]);
   const double s12 = std::sin(q[1] + q[2]), c12 = std::cos(q[1] + q[2]);
@@ -231,7 +236,7 @@ LegFrames frames(const LegModel& leg, const Eigen::Vector3d& q) {
   return f;
 }
 
-}  // namespace chapter
+}  // namespace yaw_pitch_pitch
 
 // ---- on frames computed once --------------------------------------------------------------
 
@@ -619,37 +624,37 @@ IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& target,
 // ---- dispatch ------------------------------------------------------------------------------
 
 Eigen::Vector3d leg_forward_kinematics(const LegModel& leg, const LegVector& q) {
-  if (leg.chapter) return chapter::forward_kinematics(leg, head3(q));
+  if (leg.yaw_pitch_pitch) return yaw_pitch_pitch::forward_kinematics(leg, head3(q));
   return chain::forward_kinematics(leg, q);
 }
 
 LegFrames leg_frames(const LegModel& leg, const LegVector& q) {
-  if (leg.chapter) return chapter::frames(leg, head3(q));
+  if (leg.yaw_pitch_pitch) return yaw_pitch_pitch::frames(leg, head3(q));
   return chain::frames(leg, q);
 }
 
 LegJacobian leg_jacobian(const LegModel& leg, const LegVector& q) {
-  if (leg.chapter) return chapter::jacobian(leg, head3(q));
+  if (leg.yaw_pitch_pitch) return yaw_pitch_pitch::jacobian(leg, head3(q));
   return chain::jacobian(leg, q);
 }
 
 LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd) {
-  if (leg.chapter) return chapter::jacobian_dot(leg, head3(q), head3(qd));
+  if (leg.yaw_pitch_pitch) return yaw_pitch_pitch::jacobian_dot(leg, head3(q), head3(qd));
   return chain::jacobian_dot(leg, q, qd);
 }
 
 LegJacobianAt::LegJacobianAt(const LegModel& leg, const LegVector& q, const IkWarmStart* solved)
     : leg_(leg) {
-  if (leg.chapter) {
-    chapter::Trig t;
+  if (leg.yaw_pitch_pitch) {
+    yaw_pitch_pitch::Trig t;
     if (solved != nullptr && solved->chapter_trig) {
       const std::array<double, 4>& known = *solved->chapter_trig;
       t = {known[0], known[1], known[2], known[3], std::sin(q[1] + q[2]), std::cos(q[1] + q[2])};
     } else {
-      t = chapter::trig_of(head3(q));
+      t = yaw_pitch_pitch::trig_of(head3(q));
     }
     trig_ = {t.sc, t.cc, t.sf, t.cf, t.s12, t.c12};
-    jacobian_ = chapter::jacobian_at(leg, t);
+    jacobian_ = yaw_pitch_pitch::jacobian_at(leg, t);
     return;
   }
   if (solved != nullptr && solved->frames.count == leg.joint_count()) {
@@ -668,23 +673,23 @@ LegJacobianAt::LegJacobianAt(const LegModel& leg, const IkWarmStart& solved)
     : LegJacobianAt(leg, solved.q, &solved) {}
 
 LegJacobian LegJacobianAt::derivative(const LegVector& qd) const {
-  if (!leg_.chapter) return gaitlab::jacobian_dot(*frames_, qd);
+  if (!leg_.yaw_pitch_pitch) return gaitlab::jacobian_dot(*frames_, qd);
   const auto& t = trig_;
-  return chapter::jacobian_dot_at(leg_, {t[0], t[1], t[2], t[3], t[4], t[5]}, head3(qd));
+  return yaw_pitch_pitch::jacobian_dot_at(leg_, {t[0], t[1], t[2], t[3], t[4], t[5]}, head3(qd));
 }
 
 IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
                                 const LegVector& seed) {
-  if (leg.chapter) return chapter::inverse_kinematics(leg, foot_leg);
+  if (leg.yaw_pitch_pitch) return yaw_pitch_pitch::inverse_kinematics(leg, foot_leg);
   return chain::inverse_kinematics(leg, foot_leg, seed);
 }
 
 IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
                                 IkWarmStart& start) {
-  if (!leg.chapter) return chain::inverse_kinematics(leg, foot_leg, start);
+  if (!leg.yaw_pitch_pitch) return chain::inverse_kinematics(leg, foot_leg, start);
   // The closed form needs no frames and no start; it keeps the sines and cosines it found.
   start.frames.count = 0;
-  IkResult result = chapter::solve(leg, foot_leg, &start.chapter_trig);
+  IkResult result = yaw_pitch_pitch::solve(leg, foot_leg, &start.chapter_trig);
   start.q = result.q;
   return result;
 }

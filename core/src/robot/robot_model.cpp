@@ -234,7 +234,7 @@ RobotModel::RobotModel(std::string name, BodyModel body, std::vector<LegModel> l
       total_mass_ += joint.link.mass;
     }
     joint_count_ += static_cast<std::size_t>(n);
-    leg.chapter = chapter_topology(leg);
+    leg.yaw_pitch_pitch = yaw_pitch_pitch_topology(leg);
     leg.parallel_pair = parallel_pair_topology(leg);
   }
   derive_servo_gains(legs_, body_.inertial, total_mass_, warnings_);
@@ -255,7 +255,7 @@ int RobotModel::leg_index(const std::string& name) const {
   return -1;
 }
 
-std::optional<ChapterLeg> chapter_topology(const LegModel& leg) {
+std::optional<YawPitchPitchLeg> yaw_pitch_pitch_topology(const LegModel& leg) {
   if (leg.joints.size() != 3) return std::nullopt;
   // Exact up to rounding of numbers written in decimal (a URDF of the same leg).
   constexpr double kTolerance = 1e-12;
@@ -276,7 +276,7 @@ std::optional<ChapterLeg> chapter_topology(const LegModel& leg) {
                     along_x(tibia.origin) && tibia.origin_rotation.isIdentity(kTolerance) &&
                     near(tibia.axis, pitch) && along_x(leg.foot);
   if (!fits) return std::nullopt;
-  return ChapterLeg{femur.origin.x(), tibia.origin.x(), leg.foot.x()};
+  return YawPitchPitchLeg{femur.origin.x(), tibia.origin.x(), leg.foot.x()};
 }
 
 std::optional<ParallelPairLeg> parallel_pair_topology(const LegModel& leg) {

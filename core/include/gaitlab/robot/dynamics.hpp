@@ -6,7 +6,8 @@
 //  - the unqualified ones, for any chain: the composite-rigid-body algorithm for M, one
 //    recursive Newton-Euler pass for H + G and the inverse dynamics, on a leg's frames
 //    (leg_frames: the chapter's closed forms for a leg of its topology, else the chain's);
-//  - chapter:: Lagrange-Euler as the chapter writes it (eq. 37-48, with the analytic dM/dq),
+//  - yaw_pitch_pitch:: Lagrange-Euler as the chapter writes it (eq. 37-48, with the analytic
+//  dM/dq),
 //    for a leg with the chapter's topology: the reference the others are tested against,
 //    1.3 (M) to 6 (inverse dynamics) times their cost.
 #pragma once
@@ -59,8 +60,8 @@ double leg_kinetic_energy(const LegModel& leg, const LegVector& q, const LegVect
 double leg_potential_energy(const LegModel& leg, const LegVector& q,
                             const Eigen::Vector3d& gravity_leg);
 
-namespace chapter {
-// The leg must have LegModel::chapter set.
+namespace yaw_pitch_pitch {
+// The leg must have LegModel::yaw_pitch_pitch set.
 Eigen::Matrix3d mass_matrix(const LegModel& leg, const Eigen::Vector3d& q);
 Eigen::Vector3d coriolis_torque(const LegModel& leg, const Eigen::Vector3d& q,
                                 const Eigen::Vector3d& qd);
@@ -70,6 +71,6 @@ Eigen::Vector3d inverse_dynamics(const LegModel& leg, const Eigen::Vector3d& q,
                                  const Eigen::Vector3d& qd, const Eigen::Vector3d& qdd,
                                  const Eigen::Vector3d& gravity_leg,
                                  const Eigen::Vector3d& foot_force_leg);
-}  // namespace chapter
+}  // namespace yaw_pitch_pitch
 
 }  // namespace gaitlab

@@ -3,9 +3,10 @@
 // Two sets of kernels give the same answers:
 //  - chain::  for any chain (joint frames composed from the model's origins and axes,
 //    damped-least-squares IK within the joint limits);
-//  - chapter:: the analytic forms of the chapter's eq. 1-26 for a leg with the chapter's
-//    topology (LegModel::chapter set): coxa about leg z, femur and tibia about the horizontal
-//    axis normal to the leg plane, positive lifting the distal link, tibia relative to femur.
+//  - yaw_pitch_pitch:: the analytic forms of the chapter's eq. 1-26 for a leg with the chapter's
+//    topology (LegModel::yaw_pitch_pitch set): coxa about leg z, femur and tibia about the
+//    horizontal axis normal to the leg plane, positive lifting the distal link, tibia relative to
+//    femur.
 // The unqualified functions take the analytic path where a leg allows it, else the chain's.
 //
 // Conventions: REP-103 frames (x forward, y left, z up). Body orientation is roll, pitch, yaw
@@ -147,8 +148,8 @@ std::optional<LegVector> parallel_pair_inverse_kinematics(const LegModel& leg,
                                                           bool* ruled_out = nullptr);
 }  // namespace chain
 
-namespace chapter {
-// The leg must have LegModel::chapter set.
+namespace yaw_pitch_pitch {
+// The leg must have LegModel::yaw_pitch_pitch set.
 Eigen::Vector3d forward_kinematics(const LegModel& leg, const Eigen::Vector3d& q);
 LegFrames frames(const LegModel& leg, const Eigen::Vector3d& q);
 Eigen::Matrix3d jacobian(const LegModel& leg, const Eigen::Vector3d& q);
@@ -156,7 +157,7 @@ Eigen::Matrix3d jacobian_dot(const LegModel& leg, const Eigen::Vector3d& q,
                              const Eigen::Vector3d& qd);
 // Eq. 12, 20, 22, knee-up branch (tibia angle < 0).
 IkResult inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg);
-}  // namespace chapter
+}  // namespace yaw_pitch_pitch
 
 // The farthest a leg's foot can be from its first joint's axis point, m (links straight).
 double leg_reach(const LegModel& leg);

@@ -73,9 +73,10 @@ struct JointModel {
   std::vector<Visual> visuals;  // how that link looks, in this joint's frame; may be empty
 };
 
-// The chapter's leg (coxa about z, femur and tibia about the horizontal axis normal to the
-// leg plane, links along x): its link lengths, for the analytic kernels.
-struct ChapterLeg {
+// The yaw-pitch-pitch leg, the chapter's (a coxa about z, then a femur and a tibia about the
+// horizontal axis normal to the leg plane, links along x): its link lengths, for the closed
+// forms of its kinematics and dynamics (namespace yaw_pitch_pitch).
+struct YawPitchPitchLeg {
   double coxa = 0, femur = 0, tibia = 0;  // m
 };
 
@@ -107,8 +108,8 @@ struct LegModel {
   double foot_friction = 1;
   LegVector stance;              // rad, the standing posture
   Eigen::Index first_joint = 0;  // this leg's first entry in the robot's joint vectors
-  // Set when the chain has the chapter's topology: the analytic kernels then apply.
-  std::optional<ChapterLeg> chapter;
+  // Set when the chain is a yaw-pitch-pitch leg: the closed-form kernels then apply.
+  std::optional<YawPitchPitchLeg> yaw_pitch_pitch;
   // Set when the chain has a parallel thigh and knee: the closed-form inverse kinematics applies.
   std::optional<ParallelPairLeg> parallel_pair;
 
@@ -189,8 +190,8 @@ class RobotModel {
   double step_room_ = 0;
 };
 
-// Whether a leg is the chapter's chain; its link lengths if so.
-std::optional<ChapterLeg> chapter_topology(const LegModel& leg);
+// Whether a leg is a yaw-pitch-pitch chain (the chapter's); its link lengths if so.
+std::optional<YawPitchPitchLeg> yaw_pitch_pitch_topology(const LegModel& leg);
 // Whether a leg's thigh and knee turn about parallel axes (with a hip that moves their plane);
 // its constants if so.
 std::optional<ParallelPairLeg> parallel_pair_topology(const LegModel& leg);
