@@ -423,8 +423,45 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
   std::vector<gaitlab::FootContactSum> sums_;  // per foot, reused every step
 };
 
+// The backend's parameters (`robot export --format mjcf` reads their defaults from this
+// schema, so the exported model and a run on the defaults agree). docs/physics.md says why
+// each default is what it is.
+constexpr gaitlab::ParamSpec kParams[] = {
+    gaitlab::kTimestepParam,
+    gaitlab::choice_param(
+        "integrator", "euler", "euler|implicit|rk4",
+        "euler: semi-implicit, damping implicit (as ODE and Bullet step); implicit: "
+        "also the velocity-dependent forces; rk4: fourth order"),
+    gaitlab::choice_param(
+        "cone", "elliptic", "elliptic|pyramidal",
+        "friction cone: elliptic is Coulomb's |f_t| <= mu f_n; pyramidal bounds each "
+        "tangent direction"),
+    gaitlab::choice_param("solver", "newton", "newton|cg|pgs", "constraint solver"),
+    gaitlab::integer_param("iterations", "100", 1, 10000, "solver iterations per step"),
+    gaitlab::real_param("tolerance", "1e-10", 0.0, 1.0, "",
+                        "solver tolerance (0: run every iteration)"),
+    gaitlab::real_param("impratio", "2", 1e-3, 1e3, "",
+                        "friction-to-normal impedance ratio (elliptic cone): above 1 friction is "
+                        "stiffer than the normal, so feet creep less under a sideways load"),
+    gaitlab::integer_param("noslip_iterations", "0", 0, 1000,
+                           "iterations of the no-slip post-solver (0: off)"),
+    gaitlab::real_param("contact_timeconst", "0.005", 1e-4, 1.0, "s",
+                        "solref time constant of contacts and joint limits (at least 2 timesteps)"),
+    gaitlab::real_param(
+        "contact_dampratio", "5", 0.0, 100.0, "",
+        "solref damping ratio (above 1: overdamped, no stick-slip chatter of the feet)"),
+    // solimp, as three so that each is checked where the config gives it.
+    gaitlab::real_param("contact_dmin", "0.95", 1e-4, 0.9999, "",
+                        "solimp dmin: impedance of contacts and limits at zero penetration"),
+    gaitlab::real_param("contact_dmax", "0.99", 1e-4, 0.9999, "",
+                        "solimp dmax: impedance at contact_width of penetration and beyond"),
+    gaitlab::real_param("contact_width", "0.001", 0.0, 1.0, "m", "solimp width"),
+    gaitlab::kServoKpParam, gaitlab::kServoKdParam,
+    gaitlab::kServoModeParam,  // implicit: kd as MuJoCo's joint damping (implicit under euler or
+                               // implicit)
+};
+
 }  // namespace
 
 GAITLAB_PLUGIN(gaitlab::PluginKind::Physics, MujocoBackend, "physics.mujoco", "1.0.0",
-               "MuJoCo 2.2.2: soft contacts solved as a convex problem, hfield terrain",
-               gaitlab::kMujocoParams)
+               "MuJoCo 2.2.2: soft contacts solved as a convex problem, hfield terrain", kParams)

@@ -376,9 +376,23 @@ int main(int argc, char** argv) {
       if (export_out.empty()) {
         export_out = std::filesystem::path(robot_file).stem().string() + (mjcf ? ".xml" : ".urdf");
       }
-      std::cout << (mjcf ? gaitlab::cli::export_robot_mjcf(model, export_out)
-                         : gaitlab::cli::export_robot(model, export_out))
-                << "\n";
+      if (!mjcf) {
+        std::cout << gaitlab::cli::export_robot(model, export_out) << "\n";
+        return 0;
+      }
+      // The model physics.mujoco builds on its defaults, read from the plugin's own schema.
+      const auto registry = gaitlab::PluginRegistry::scan(gaitlab::default_plugin_folders());
+      std::string why;
+      const auto module = registry.find("physics.mujoco", why);
+      if (!module) {
+        std::cerr << "error: --format mjcf writes the model physics.mujoco builds: " << why << "\n";
+        return 1;
+      }
+      gaitlab::Diagnostics diagnostics;
+      const gaitlab::Params defaults =
+          gaitlab::validate_params(gaitlab::schema_of(module->descriptor()), YAML::Node(),
+                                   {"<defaults>", "params", ""}, diagnostics);
+      std::cout << gaitlab::cli::export_robot_mjcf(model, export_out, defaults) << "\n";
       return 0;
     }
     if (replay->parsed()) {

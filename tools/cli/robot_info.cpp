@@ -26,11 +26,13 @@ std::string angle(double a) {
   return std::isfinite(a) ? format("%.4f", a) : (a > 0 ? "inf" : "-inf");
 }
 
-// physics.mujoco's params at their defaults, from the same parameter list the backend
-// declares (its servo params are physics.ode's too).
-Params mujoco_defaults() {
+// The step and servo params every backend declares (backend_support.hpp), at their defaults:
+// what physics.ode and physics.mujoco derive their servo gains from.
+Params servo_defaults() {
+  static constexpr ParamSpec kServoParams[] = {kTimestepParam, kServoKpParam, kServoKdParam,
+                                               kServoModeParam};
   Diagnostics diagnostics;
-  return validate_params(kMujocoParams, YAML::Node(), {"", "physics.params", ""}, diagnostics);
+  return validate_params(kServoParams, YAML::Node(), {"", "physics.params", ""}, diagnostics);
 }
 
 }  // namespace
@@ -43,7 +45,7 @@ std::string robot_info(const RobotModel& robot) {
       << format("%.4f", robot.total_mass()) << " kg (body " << format("%.4f", body.mass) << " kg)\n"
       << "  standing height " << format("%.4f", stance_body_height(robot))
       << " m (body frame over flat ground)\n";
-  const Params backend_defaults = mujoco_defaults();
+  const Params backend_defaults = servo_defaults();
   for (const LegModel& leg : robot.legs()) {
     const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
     double mass = 0;
@@ -100,8 +102,8 @@ std::string export_robot(const RobotModel& robot, const std::string& out_urdf) {
   return out_urdf + "\n" + overlay;
 }
 
-std::string export_robot_mjcf(const RobotModel& robot, const std::string& out_xml) {
-  const Params defaults = mujoco_defaults();
+std::string export_robot_mjcf(const RobotModel& robot, const std::string& out_xml,
+                              const Params& defaults) {
   MjcfStart start;
   start.body_position = {0, 0, stance_body_height(robot)};
   start.q = robot.standing_q();

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "gaitlab/plugin/params.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 
 namespace gaitlab::cli {
@@ -14,8 +15,10 @@ std::string robot_info(const RobotModel& robot);
 
 // Writes OUT.urdf and OUT.overlay.yaml; returns the two paths, one per line.
 std::string export_robot(const RobotModel& robot, const std::string& out_urdf);
-// The robot as physics.mujoco builds it (its default params), standing on flat ground:
-// OUT.xml and the ground's OUT.hfield.bin beside it. Returns both paths, one per line.
-std::string export_robot_mjcf(const RobotModel& robot, const std::string& out_xml);
+// The robot as physics.mujoco builds it with `mujoco_params` (its defaults, read from the
+// plugin's schema), standing on flat ground, with its servos as actuators: OUT.xml and the
+// ground's OUT.hfield.bin beside it. Returns both paths, one per line.
+std::string export_robot_mjcf(const RobotModel& robot, const std::string& out_xml,
+                              const Params& mujoco_params);
 
 }  // namespace gaitlab::cli

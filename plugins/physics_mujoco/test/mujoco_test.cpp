@@ -32,9 +32,10 @@ std::string read(const fs::path& path) {
   return text.str();
 }
 
+// The module the tests build, and its params at their defaults (from its own schema).
+const std::string kModule = std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-physics-mujoco.so";
 Params default_params() {
-  Diagnostics diagnostics;
-  return validate_params(kMujocoParams, YAML::Node(), {"", "physics.params", ""}, diagnostics);
+  return kit::validated_params(*kit::load_module(kModule), "{}");
 }
 
 // The servo gains physics.mujoco applies on its defaults, per joint: what the export writes
@@ -188,8 +189,7 @@ TEST(PhysicsMujoco, ATerrainWhoseFrictionVariesIsRefusedWithTheReason) {
   friction[7] = 0.3;  // cell (2, 1)
   const Heightfield patchy(n, n, 0.5, {-1, -1}, std::vector<double>(friction.size(), 0.0), 0.8,
                            friction);
-  auto backend = kit::create<PhysicsBackend>(
-      kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-physics-mujoco.so"), "{}");
+  auto backend = kit::create<PhysicsBackend>(kit::load_module(kModule), "{}");
   WorldSetup setup;
   setup.initial_body.position = {0, 0, 0.5};
   try {

@@ -26,41 +26,9 @@
 
 namespace gaitlab {
 
-// physics.mujoco's parameters; `robot export --format mjcf` reads their defaults, so the
-// exported model and a run on the backend's defaults agree. docs/physics.md says why each
-// default is what it is.
-inline constexpr ParamSpec kMujocoParams[] = {
-    kTimestepParam,
-    choice_param("integrator", "euler", "euler|implicit|rk4",
-                 "euler: semi-implicit, damping implicit (as ODE and Bullet step); implicit: "
-                 "also the velocity-dependent forces; rk4: fourth order"),
-    choice_param("cone", "elliptic", "elliptic|pyramidal",
-                 "friction cone: elliptic is Coulomb's |f_t| <= mu f_n; pyramidal bounds each "
-                 "tangent direction"),
-    choice_param("solver", "newton", "newton|cg|pgs", "constraint solver"),
-    integer_param("iterations", "100", 1, 10000, "solver iterations per step"),
-    real_param("tolerance", "1e-10", 0.0, 1.0, "", "solver tolerance (0: run every iteration)"),
-    real_param("impratio", "2", 1e-3, 1e3, "",
-               "friction-to-normal impedance ratio (elliptic cone): above 1 friction is "
-               "stiffer than the normal, so feet creep less under a sideways load"),
-    integer_param("noslip_iterations", "0", 0, 1000,
-                  "iterations of the no-slip post-solver (0: off)"),
-    real_param("contact_timeconst", "0.005", 1e-4, 1.0, "s",
-               "solref time constant of contacts and joint limits (at least 2 timesteps)"),
-    real_param("contact_dampratio", "5", 0.0, 100.0, "",
-               "solref damping ratio (above 1: overdamped, no stick-slip chatter of the feet)"),
-    // solimp, as three so that each is checked where the config gives it.
-    real_param("contact_dmin", "0.95", 1e-4, 0.9999, "",
-               "solimp dmin: impedance of contacts and limits at zero penetration"),
-    real_param("contact_dmax", "0.99", 1e-4, 0.9999, "",
-               "solimp dmax: impedance at contact_width of penetration and beyond"),
-    real_param("contact_width", "0.001", 0.0, 1.0, "m", "solimp width"), kServoKpParam,
-    kServoKdParam,
-    kServoModeParam,  // implicit: kd as MuJoCo's joint damping (implicit under euler or implicit)
-};
-
-// MJCF's <option> and the contact parameters, from physics.mujoco's params (their defaults
-// are kMujocoParams').
+// MJCF's <option> and the contact parameters, from physics.mujoco's params (the plugin
+// declares them; `robot export --format mjcf` reads their defaults from its schema, so the
+// exported model and a run on the backend's defaults agree).
 struct MjcfOptions {
   double timestep = 0;     // s
   std::string integrator;  // MJCF spelling: Euler, implicit, RK4
@@ -73,7 +41,7 @@ struct MjcfOptions {
   double solref[2] = {};  // time constant s, damping ratio
   double solimp[3] = {};  // dmin, dmax, width m
 };
-// From physics.mujoco's validated params (kMujocoParams).
+// From physics.mujoco's validated params.
 MjcfOptions mjcf_options(const Params& params);
 
 // Where the world starts: the body's pose (its frame, not its centre of mass) and whether
