@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <random>
+#include <vector>
 
 #include "alloc_counter.hpp"
 #include "gaitlab/robot/kinematics.hpp"
@@ -175,6 +176,24 @@ TEST(Dynamics, KernelsDoNotAllocate) {
            inverse_dynamics(leg, q, qd, qdd, kGravity, f).sum();
   }
   EXPECT_EQ(test::allocation_count() - before, 0);
+}
+
+// The counter above is not blind to Eigen: a heap matrix (Eigen's aligned_malloc, from
+// malloc) and a std::vector (operator new) are each seen.
+TEST(Dynamics, TheAllocationCounterSeesEigensHeapAndOperatorNew) {
+  if (!test::counts_malloc()) GTEST_SKIP() << "the sanitizer's runtime owns malloc";
+  long before = test::allocation_count();
+  {
+    const Eigen::MatrixXd heap = Eigen::MatrixXd::Identity(7, 7);
+    EXPECT_EQ(heap.trace(), 7.0);
+  }
+  EXPECT_GE(test::allocation_count() - before, 1) << "an Eigen::MatrixXd";
+  before = test::allocation_count();
+  {
+    const std::vector<double> v(100, 1.0);
+    EXPECT_EQ(v.size(), 100u);
+  }
+  EXPECT_GE(test::allocation_count() - before, 1) << "a std::vector";
 }
 
 TEST(Dynamics, StaticStanceTorquesBalanceTheFootForce) {

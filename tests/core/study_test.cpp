@@ -65,6 +65,28 @@ TEST(StudyConfig, EveryErrorNamesItsPlace) {
   EXPECT_NE(errors.find(path + ":7:3: a key must be plain text"), std::string::npos) << errors;
 }
 
+// Every study the repository ships validates, every run of its grid (the chapter's, which
+// `tools/run` runs by default, among them): a study that stops validating fails here, not
+// on a user's first command.
+TEST(StudyConfig, EveryShippedStudyValidates) {
+  int found = 0, checked = 0;
+  for (const auto& entry : fs::directory_iterator(test::source_path("configs/studies"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++found;
+    const StudyConfig study = load_study_config(entry.path().string());
+    if (!test::needs_only_built_plugins(entry.path().string()) ||
+        !test::needs_only_built_plugins(study.base))
+      continue;
+    const auto runs = expand_study(study, {});
+    EXPECT_GT(runs.size(), 1u) << entry.path();
+    EXPECT_NO_THROW(validate_study(study, runs, default_plugin_folders())) << entry.path();
+    ++checked;
+  }
+  EXPECT_GE(found, 4);
+  if (checked < found)
+    GTEST_SKIP() << found - checked << " of " << found << " need plugins not built";
+}
+
 // 40 axes of 4 values make 4^40 = 2^80 runs: refused, not wrapped around to a small number.
 TEST(StudyConfig, AGridTooLargeIsRefused) {
   std::string vary = "vary:\n";
