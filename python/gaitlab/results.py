@@ -144,7 +144,13 @@ def load_study(folder: os.PathLike | str) -> pd.DataFrame:
         raise FileNotFoundError(f"{folder}: not a study folder (no study.csv)")
     frame = pd.read_csv(folder / "study.csv", float_precision="round_trip", dtype={"run": str})
     frame = frame.set_index("run")
-    meta = json.loads((folder / "study.json").read_text())
+    meta_file = folder / "study.json"
+    if not meta_file.is_file():
+        raise FileNotFoundError(f"{folder}: not a study folder (no study.json)")
+    try:
+        meta = json.loads(meta_file.read_text())
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{meta_file}:{e.lineno}:{e.colno}: not a study's JSON ({e.msg})") from e
     by_name = {r["name"]: r for r in meta.get("runs", [])}
     # The runs' folders where the study keeps them now (runs/NAME), so a moved study still reads.
     frame["folder"] = [

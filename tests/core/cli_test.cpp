@@ -233,7 +233,9 @@ TEST(Cli, RunsNeverShareAFolder) {
   int status_first = 0, status_second = 0;
   waitpid(first, &status_first, 0);
   waitpid(second, &status_second, 0);
-  const int codes[2] = {WEXITSTATUS(status_first), WEXITSTATUS(status_second)};
+  // A child killed by a signal has no exit code: -1, never a 0 that passes for success.
+  const auto exit_code = [](int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; };
+  const int codes[2] = {exit_code(status_first), exit_code(status_second)};
   EXPECT_EQ(std::count(codes, codes + 2, 0), 1) << codes[0] << " " << codes[1];
   EXPECT_EQ(std::count(codes, codes + 2, 2), 1) << codes[0] << " " << codes[1];
   test::expect_only_complete_files(dir / "shared");

@@ -1,6 +1,8 @@
 // The built-in gaits: their patterns as the chapter gives them, and the contract every gait keeps.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "gaitlab/testing/plugin_test_kit.hpp"
 
 namespace gaitlab {
@@ -57,6 +59,35 @@ TEST(Gaits, EveryBuiltInGaitKeepsTheContract) {
   for (const char* name : {"wave", "ripple", "tripod"}) {
     auto gait = make_gait(name);
     EXPECT_TRUE(kit::check_gait_contract(*gait, kit::reference_hexapod())) << name;
+  }
+}
+
+// On the sample quadruped: a diagonal pair in the air, the other pair half a cycle later,
+// and the contract kept.
+TEST(Gaits, TrotSwingsDiagonalPairsInTurn) {
+  const RobotModel& robot = kit::sample_quadruped();
+  auto gait = kit::create<Gait>(
+      kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-trot.so"));
+  gait->prepare(robot);
+  EXPECT_TRUE(kit::check_gait_contract(*gait, robot));
+  const auto pair_at = [&](double t) {
+    std::vector<Eigen::Vector3d> mounts;
+    const auto phases = kit::phases_at(*gait, robot, t);
+    for (std::size_t i = 0; i < phases.size(); ++i)
+      if (phases[i].swing) mounts.push_back(robot.leg(i).mount);
+    return mounts;
+  };
+  const double T = gait->cycle_time();
+  for (const double t : {0.05 * T, 0.55 * T}) {
+    const auto pair = pair_at(t);
+    ASSERT_EQ(pair.size(), 2u) << "t = " << t;
+    EXPECT_LT(pair[0].x() * pair[1].x(), 0) << "one fore and one hind leg, t = " << t;
+    EXPECT_LT(pair[0].y() * pair[1].y(), 0) << "one left and one right leg, t = " << t;
+  }
+  // The second pair is the other diagonal: no leg of the first.
+  const auto first = pair_at(0.05 * T), second = pair_at(0.55 * T);
+  for (const auto& m : first) {
+    for (const auto& n : second) EXPECT_GT((m - n).norm(), 1e-6);
   }
 }
 

@@ -205,6 +205,21 @@ TEST(TerrainHeightmap, BadFilesGetOneClearMessage) {
   EXPECT_NE(error_of("what.tif", "II*").find("unknown heightmap format '.tif'"), std::string::npos);
 }
 
+// terrain.flat's params reach the ground: its height everywhere on it, its friction in every
+// cell, its size as the grid's extent.
+TEST(TerrainFlat, IsLevelAtItsHeightWithItsFriction) {
+  const Heightfield g = produce("flat", "{size: 4, height: 0.25, friction: 0.35}");
+  for (const double x : {-1.9, 0.0, 1.3}) {
+    for (const double y : {-1.5, 0.4}) {
+      EXPECT_EQ(g.height(x, y), 0.25) << x << ", " << y;
+      EXPECT_EQ(g.friction(x, y), 0.35) << x << ", " << y;
+    }
+  }
+  EXPECT_NEAR(g.extent_max().x() - g.extent_min().x(), 4.0, g.resolution());
+  EXPECT_EQ(produce("flat", "{}").height(0.3, -0.2), 0.0);  // the default: z = 0
+  EXPECT_EQ(produce("flat", "{}").friction(0.3, -0.2), 0.8);
+}
+
 TEST(TerrainRough, TheSameSeedGivesTheSameTerrainAndTheStartIsFlat) {
   const std::string params = "{size: 4, resolution: 0.02, amplitude: 0.03, flat_radius: 0.4}";
   const Heightfield a = produce("rough", params, 7), b = produce("rough", params, 7),

@@ -162,7 +162,8 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsAnEventOfTheRun) {
       load_pipeline_config((dir / "pit.yaml").string(), {}, default_plugin_folders());
   ASSERT_FALSE(c.physics);
   const fs::path out = dir / "run";
-  run_pipeline(c, {out.string(), {}});
+  const RunResult r = run_pipeline(c, {out.string(), {}});
+  EXPECT_TRUE(r.completed) << r.error;  // reaching for the pit is no failure of the run
   const std::string events = test::read_file(out / "events.csv");
   EXPECT_NE(events.find(",unreachable,"), std::string::npos) << events;
   // The angles as recorded, against each joint's limits.
@@ -200,12 +201,15 @@ TEST(Walking, AShortSimulatedWalkArrives) {
   std::istringstream lines(csv);
   std::string line;
   std::getline(lines, line);
-  for (int k = 0; std::getline(lines, line); ++k) {
+  int rows = 0;
+  for (int k = 0; std::getline(lines, line); ++k, ++rows) {
     const std::string cell = line.substr(0, line.find(','));
     const double t = static_cast<double>(10 * k) / 1000.0;
     ASSERT_EQ(cell, format_number(t)) << "row " << k;
     ASSERT_EQ(std::stod(cell), t) << "row " << k;
   }
+  // Every row of the walk, at 100 Hz from t = 0 to the time it reached.
+  EXPECT_EQ(rows, static_cast<int>(std::lround(s["run"]["sim_time"].get<double>() * 100)) + 1);
   fs::remove_all(out);
 }
 

@@ -115,3 +115,14 @@ def test_plugins_are_the_command_lines_with_their_schemas():
     assert ode["kind"] == "physics"
     timestep = next(p for p in ode["params"] if p["name"] == "timestep")
     assert timestep["type"] == "real" and float(timestep["default"]) > 0 and timestep["unit"] == "s"
+
+
+def test_plugins_finds_the_modules_of_the_folders_it_is_given():
+    from pathlib import Path
+
+    from conftest import CLI
+    fixtures = Path(CLI).parent.parent / "test_modules" / "throwing"
+    assert "gait.throwing" not in {p["type"] for p in gaitlab.plugins()}
+    found = {p["type"]: p for p in gaitlab.plugins([str(fixtures)])}
+    assert found["gait.throwing"]["path"] == str(fixtures / "gaitlab-gait-throwing_gait.so")
+    assert "fault" in {param["name"] for param in found["gait.throwing"]["params"]}

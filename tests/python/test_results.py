@@ -95,3 +95,24 @@ def test_a_run_killed_outright_reads_as_interrupted_with_the_rows_it_flushed(tmp
     assert run.status == "interrupted"
     assert len(run.timeseries) > 10
     assert run.summary["run"]["sim_time"] == run.timeseries.index[-1] > 0
+
+
+def test_load_study_refuses_a_folder_that_is_not_a_study_and_names_a_broken_study_json(
+        study_folder, tmp_path):
+    import shutil
+
+    import pytest
+    with pytest.raises(FileNotFoundError, match="not a study folder"):
+        gaitlab.load_study(tmp_path)
+    broken = tmp_path / "broken"
+    shutil.copytree(study_folder, broken)
+    (broken / "study.json").write_text('{"name": "wave_vs_ripple", "runs": [')
+    with pytest.raises(ValueError, match=r"study\.json:1:\d+: not a study's JSON"):
+        gaitlab.load_study(broken)
+
+
+def test_a_runs_replay_is_its_page_where_it_was_written(cli_run, study_folder):
+    assert gaitlab.load_run(cli_run).replay is None  # run with --no-replay
+    study = gaitlab.load_study(study_folder)
+    page = study.gaitlab.run(study.index[0]).replay
+    assert page is not None and page.name == "replay.html" and page.stat().st_size > 100000
