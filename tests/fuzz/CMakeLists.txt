@@ -24,10 +24,24 @@ add_dependencies(gaitlab_fuzz_replay ${GAITLAB_FUZZ_PLUGINS})
 # Several kept inputs were timeouts (libFuzzer's -timeout=10 per input): replayed, a slow
 # one fails by the ctest TIMEOUT instead of hanging the suite. Each replay takes under a
 # second in the sanitizer build; 60 s is a bound no fixed input comes near.
+# And the valid seeds must still load (must_load.txt): a loader that starts refusing good
+# files fails here, where a replay only fails on a crash.
+file(STRINGS must_load.txt GAITLAB_MUST_LOAD REGEX "^[a-z]+/")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS must_load.txt)
 foreach(t ${GAITLAB_FUZZ_TARGET_NAMES})
   add_test(NAME fuzz_replay_${t} COMMAND gaitlab_fuzz_replay ${t}
     ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
   set_tests_properties(fuzz_replay_${t} PROPERTIES TIMEOUT 60)
+  set(seeds "")
+  foreach(entry ${GAITLAB_MUST_LOAD})
+    if(entry MATCHES "^${t}/")
+      list(APPEND seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${entry})
+    endif()
+  endforeach()
+  if(seeds)
+    add_test(NAME fuzz_seeds_load_${t} COMMAND gaitlab_fuzz_replay --must-load ${t} ${seeds})
+    set_tests_properties(fuzz_seeds_load_${t} PROPERTIES TIMEOUT 60)
+  endif()
 endforeach()
 
 if(GAITLAB_FUZZ)

@@ -2,6 +2,6 @@
 #include "fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  gaitlab::fuzz::GAITLAB_FUZZ_TARGET(data, size);
+  static_cast<void>(gaitlab::fuzz::GAITLAB_FUZZ_TARGET(data, size));
   return 0;
 }

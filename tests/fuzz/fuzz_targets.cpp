@@ -65,7 +65,7 @@ std::shared_ptr<const PluginModule> module_for(const std::string& name) {
 }
 
 // Loads `bytes` as a file of `extension` through a terrain plugin with default params.
-void terrain(const char* module, const std::string& extension, const std::uint8_t* data,
+bool terrain(const char* module, const std::string& extension, const std::uint8_t* data,
              std::size_t size, const char* extra_yaml = "{}") {
   const std::string path = scratch(extension, data, size);
   const auto m = module_for(module);
@@ -87,40 +87,45 @@ void terrain(const char* module, const std::string& extension, const std::uint8_
         if (!std::isfinite(h.at(ix, iy)) || !std::isfinite(h.friction_at(ix, iy))) std::abort();
       }
     }
+    return true;
   } catch (const std::exception&) {
-    // Rejected with a message: what a bad file should get.
+    return false;  // rejected with a message: what a bad file should get
   }
 }
 
 }  // namespace
 
-void heightmap(const std::uint8_t* data, std::size_t size) {
-  if (size == 0) return;
+bool heightmap(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return false;
   static const char* const kTypes[] = {".png", ".pgm", ".asc", ".csv"};
-  terrain("gaitlab-terrain-heightmap.so", kTypes[data[0] % 4], data + 1, size - 1,
-          "{resolution: 0.05}");
+  return terrain("gaitlab-terrain-heightmap.so", kTypes[data[0] % 4], data + 1, size - 1,
+                 "{resolution: 0.05}");
 }
 
-void cloud(const std::uint8_t* data, std::size_t size) {
-  if (size == 0) return;
-  terrain("gaitlab-terrain-pointcloud.so", data[0] % 2 ? ".ply" : ".pcd", data + 1, size - 1);
+bool cloud(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return false;
+  return terrain("gaitlab-terrain-pointcloud.so", data[0] % 2 ? ".ply" : ".pcd", data + 1,
+                 size - 1);
 }
 
-void octomap(const std::uint8_t* data, std::size_t size) {
-  if (size == 0) return;
-  terrain("gaitlab-terrain-octomap.so", data[0] % 2 ? ".ot" : ".bt", data + 1, size - 1,
-          "{clearance: 0.1}");
+bool octomap(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return false;
+  return terrain("gaitlab-terrain-octomap.so", data[0] % 2 ? ".ot" : ".bt", data + 1, size - 1,
+                 "{clearance: 0.1}");
 }
 
-void config(const std::uint8_t* data, std::size_t size) {
+bool config(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  bool loaded = false;
   try {
     load_robot_text(text, "fuzz-robot");
+    loaded = true;
   } catch (const std::exception&) {
   }
   const std::string path = scratch(".yaml", data, size);
   try {
     load_pipeline_config(path, {}, {});
+    loaded = true;
   } catch (const std::exception&) {
   }
   // The same bytes as a study file: read, checked and expanded into its grid. The seeds'
@@ -132,12 +137,14 @@ void config(const std::uint8_t* data, std::size_t size) {
   (void)base_written;
   try {
     expand_study(load_study_config(path), {});
+    loaded = true;
   } catch (const std::exception&) {
   }
+  return loaded;
 }
 
-void urdf(const std::uint8_t* data, std::size_t size) {
-  if (size == 0) return;
+bool urdf(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return false;
   const std::string path = scratch(".urdf", data + 1, size - 1);
   const std::shared_ptr<const YAML::Node> overlay =
       data[0] % 2 ? std::make_shared<const YAML::Node>(load_yaml_text("{inertia: repair}", "fuzz"))
@@ -149,8 +156,9 @@ void urdf(const std::uint8_t* data, std::size_t size) {
     for (const LegModel& leg : robot.legs()) {
       if (!leg.foot.allFinite() || !(leg.foot_radius > 0)) std::abort();
     }
+    return true;
   } catch (const std::exception&) {
-    // Rejected with a message: what a bad robot file should get.
+    return false;  // rejected with a message: what a bad robot file should get
   }
 }
 
