@@ -118,6 +118,7 @@ function visualMesh(v, meshes, material) {
   const mesh = new THREE.Mesh(geometry, material);
   mesh.position.fromArray(v.position);
   mesh.quaternion.setFromRotationMatrix(matrix3(v.rotation));
+  mesh.userData.visualMesh = v.kind === 'mesh'; // counted by the browser test in the scene
   return mesh;
 }
 
@@ -469,7 +470,32 @@ window.gaitlab = {
   recordTime: (i, k) => runs[i].time[k],
   frictionArrow: (i, l) => ({ visible: runs[i].arrows[l].friction.visible, color: runs[i].arrows[l].friction.line.material.color.getHexString() }),
   legs: (i) => runs[i].legs.map((l) => l.name),
-  // How many triangles of the robot's visual meshes are drawn.
-  meshTriangles: (i) => runs[i].run.meshes.reduce((n, m) => n + (m ? decode(m.indices).length / 12 : 0), 0),
+  // How many triangles of the robot's visual meshes the scene holds (counted in the scene's
+  // geometry, not in the page's data).
+  meshTriangles: (i) => {
+    let n = 0;
+    runs[i].scene.traverse((o) => {
+      if (o.isMesh && o.userData.visualMesh) n += (o.geometry.index ? o.geometry.index.count : o.geometry.attributes.position.count) / 3;
+    });
+    return n;
+  },
+  // The camera run i is drawn with: its pose (position, and its right, up and viewing axes in
+  // the world), vertical field of view (degrees), aspect and the view's pixel rectangle, for
+  // the test's own projection.
+  camera: (i) => {
+    const c = cameras[i], q = c.quaternion;
+    const width = view.clientWidth / runs.length;
+    return {
+      position: c.position.toArray(),
+      right: new THREE.Vector3(1, 0, 0).applyQuaternion(q).toArray(),
+      up: new THREE.Vector3(0, 1, 0).applyQuaternion(q).toArray(),
+      forward: new THREE.Vector3(0, 0, -1).applyQuaternion(q).toArray(),
+      fov: c.fov,
+      aspect: c.aspect,
+      viewport: [i * width, 0, width, view.clientHeight],
+    };
+  },
+  forceScale: FORCE_SCALE,
+  footRadius: (i, l) => runs[i].legs[l].foot_radius,
   ready: true,
 };

@@ -191,11 +191,9 @@ gtest_discover_tests(gaitlab_walking_tests DISCOVERY_TIMEOUT 60
   TEST_FILTER "-WaveAndRipple/*:GaitSpeed.*"
   PROPERTIES LABELS no_asan TIMEOUT 600 COST 1000)
 
-# The replay page in headless Chromium (replay/test): where tools/setup installed the npm
-# packages the player is bundled from, and the browser test with it.
-if(EXISTS ${PROJECT_SOURCE_DIR}/replay/node_modules/playwright-core)
-  add_test(NAME replay_browser
-    COMMAND ${PROJECT_SOURCE_DIR}/replay/test/run_browser_test.sh $<TARGET_FILE:gaitlab>
-      ${CMAKE_BINARY_DIR}/replay_browser_test)
-  set_tests_properties(replay_browser PROPERTIES LABELS no_asan TIMEOUT 600)
-endif()
+# The replay page in headless Chromium (replay/test), registered always: without the npm
+# packages tools/setup installs (the player's bundle, playwright-core) it fails saying so.
+add_test(NAME replay_browser
+  COMMAND ${PROJECT_SOURCE_DIR}/replay/test/run_browser_test.sh $<TARGET_FILE:gaitlab>
+    ${CMAKE_BINARY_DIR}/replay_browser_test)
+set_tests_properties(replay_browser PROPERTIES LABELS no_asan TIMEOUT 600)

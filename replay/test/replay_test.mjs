@@ -5,7 +5,9 @@
 // the page's own kinematics puts every foot where gaitlab's did; seeking to the start and the
 // end puts the drawn body where the recorded one projects, so it moves on screen by the
 // distance walked; a recorded slip turns that foot's friction arrow red, and grip keeps it
-// green. Exits 1 with every failure listed.
+// green; and the canvas's pixels where an independent pinhole model of the page's camera puts
+// the ground, the body, a foot and a slipping foot's red arrow (a blank canvas fails). Exits 1
+// with every failure listed.
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -96,6 +98,33 @@ try {
   check(moved > 50 && Math.abs(moved - walked) < 2,
     `from start to end the body moves ${moved.toFixed(1)} px on screen, the walk's ${walked.toFixed(1)} px`);
 
+  // Pixels: what the canvas shows where a pinhole model of the page's camera, computed here
+  // (the camera's pose and field of view read from the page, not its projection), puts the
+  // recorded body, a foot and the ground; and a slip's arrow colour read from the canvas. A
+  // blank or black canvas fails these.
+  const cam = await page.evaluate(() => window.gaitlab.camera(0));
+  const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  const project = (p) => {
+    const d = p.map((v, i) => v - cam.position[i]);
+    const depth = dot(d, cam.forward), half = Math.tan((cam.fov * Math.PI) / 360);
+    const x = dot(d, cam.right) / (depth * half * cam.aspect), y = dot(d, cam.up) / (depth * half);
+    const [vx, vy, vw, vh] = cam.viewport;
+    return [vx + ((x + 1) / 2) * vw, vy + ((1 - y) / 2) * vh];
+  };
+  // The canvas's pixels in a square of side 2 r + 1 about (x, y), as [r, g, b] each.
+  const pixels = (xy, r) => page.evaluate(([x, y, r]) => {
+    const canvas = [...document.querySelectorAll('canvas')].find((c) => c.id !== 'timeline');
+    const copy = document.createElement('canvas');
+    copy.width = canvas.width;
+    copy.height = canvas.height;
+    const g = copy.getContext('2d');
+    g.drawImage(canvas, 0, 0);
+    const data = g.getImageData(Math.round(x) - r, Math.round(y) - r, 2 * r + 1, 2 * r + 1).data;
+    const out = [];
+    for (let i = 0; i < data.length; i += 4) out.push([data[i], data[i + 1], data[i + 2]]);
+    return out;
+  }, [xy[0], xy[1], r]);
+  const luminance = ([r, g, b]) => 0.299 * r + 0.587 * g + 0.114 * b;
   // A slip: a record inside a slip event of the slip analyser (detail "from T0 s for D s"), its
   // foot's arrow red; a record of the same foot gripping under load, green.
   const time = column('time');
@@ -122,6 +151,54 @@ try {
     if (gripping >= 0) {
       const grip = await arrowAt(gripping);
       check(grip.color === '1a9e4a', `${slip.subject} gripping at ${time[gripping]} s: friction arrow ${grip.color}`);
+    }
+  }
+
+  await page.evaluate((t) => window.gaitlab.seek(t), column('time')[0]);
+  const groundAhead = [column('body_x')[0] + 0.45, column('body_y')[0], 0];
+  const ground = (await pixels(project(groundAhead), 1))[4];
+  check(ground[1] > ground[0] && ground[1] > ground[2] && luminance(ground) > 100,
+    `the ground 0.45 m ahead of the robot is drawn grey-green (rgb ${ground})`);
+  const bodyPixel = (await pixels(project(body(0)), 1))[4];
+  check(luminance(bodyPixel) < luminance(ground) - 30 && bodyPixel[2] >= bodyPixel[0],
+    `the body's centre is drawn in the body's slate blue (rgb ${bodyPixel}, the ground's ${ground})`);
+  // The feet where gaitlab's kinematics put them (the page's data, recorded with the run).
+  const foot0 = await page.evaluate(() => window.gaitlab.recordedFoot(0, 0, 0));
+  const footBlock = await pixels(project(foot0), 2);
+  const darkest = Math.min(...footBlock.map(luminance));
+  const around = Math.max(...(await pixels(project(foot0), 12)).map(luminance));
+  check(darkest < 90 && around > 120,
+    `${legs[0]}'s foot sphere is drawn dark where its foot is, on lighter ground (darkest ${darkest.toFixed(0)}, lightest within 12 px ${around.toFixed(0)} of 255)`);
+
+  // A slipping foot's friction arrow, red on the canvas: the slipping record of a foot on the
+  // camera's side of the body (not hidden behind it) whose force, so arrow, is largest, its
+  // head where the recorded force draws it.
+  {
+    const bodyAt = (k) => body(k);
+    let best = null;
+    for (const [l, name] of legs.entries()) {
+      const slipping = column(`${name}_slipping`);
+      const force = (k) => ['x', 'y', 'z'].map((a) => column(`${name}_friction_${a}`)[k]);
+      for (let k = 0; k < rows.length; ++k) {
+        if (slipping[k] < 0.5) continue;
+        const size = Math.hypot(...force(k));
+        if (best && size <= best.size) continue;
+        const foot = await page.evaluate(([k, l]) => window.gaitlab.recordedFoot(0, k, l), [k, l]);
+        const b = bodyAt(k), toCamera = cam.position.map((v, i) => v - b[i]);
+        if (dot(foot.map((v, i) => v - b[i]), toCamera) <= 0) continue;
+        best = { l, name, k, size, f: force(k), foot };
+      }
+    }
+    check(best !== null, 'a foot slips on the camera\'s side of the body');
+    if (best) {
+      await page.evaluate((t) => window.gaitlab.seek(t), time[best.k]);
+      const scale = await page.evaluate(() => window.gaitlab.forceScale);
+      const radius = await page.evaluate((l) => window.gaitlab.footRadius(0, l), best.l);
+      const length = Math.max(best.size * scale, 0.02);
+      const head = best.foot.map((v, i) => v + (best.f[i] / best.size) * (length - 0.0075) - (i === 2 ? radius : 0));
+      const red = (await pixels(project(head), 4)).filter(([r, g, b]) => r > 150 && g < 100 && b < 100);
+      check(red.length > 0,
+        `${best.name}'s friction arrow (${best.size.toFixed(2)} N, slipping at ${time[best.k]} s) is drawn red on the canvas (${red.length} red pixels at its head)`);
     }
   }
 

@@ -11,6 +11,10 @@ work=$2
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 command -v node >/dev/null || { echo "replay_browser: node is not installed (tools/setup)" >&2; exit 1; }
+[[ -d $root/replay/node_modules/playwright-core ]] || {
+  echo "replay_browser: replay/node_modules/playwright-core is missing (tools/setup installs it)" >&2
+  exit 1
+}
 [[ -x ${CHROMIUM:-/usr/bin/chromium} ]] || { echo "replay_browser: no ${CHROMIUM:-/usr/bin/chromium} (tools/setup --test)" >&2; exit 1; }
 rm -rf "$work"
 mkdir -p "$work"
