@@ -57,6 +57,26 @@ TEST(AttitudeAnalyser, ReportsTheAttitudeTheBodyIsHeldAt) {
   EXPECT_EQ(out.events[0].type, "tilt");
 }
 
+// Rolling to and fro, roll(t) = A sin(w t), on a body turned 0.3 rad in yaw: the rates are
+// the body frame's, so the roll rate's RMS is A w / sqrt(2) and the pitch and yaw rates stay
+// zero (taken in the world frame, a part of the roll rate would show as pitch rate).
+TEST(AttitudeAnalyser, RatesAreTheBodyFramesRollRateWhileItRolls) {
+  const double A = 0.08, w = 2 * std::acos(-1.0);  // two whole periods in 2 s
+  auto states = standing(2000);
+  const Eigen::Matrix3d yaw = rpy_to_matrix(0, 0, 0.3);
+  for (auto& s : states) {
+    const double roll = A * std::sin(w * s.time), rate = A * w * std::cos(w * s.time);
+    s.body.orientation = Eigen::Quaterniond(yaw * rpy_to_matrix(roll, 0, 0));
+    s.body.angular_velocity = yaw * Eigen::Vector3d(rate, 0, 0);
+  }
+  auto a = analyser("attitude");
+  const auto out = kit::run_analyser(*a, kit::reference_hexapod(), states);
+  EXPECT_NEAR(test::summary_number(out.summary, "roll_rate_rms"), A * w / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(test::summary_number(out.summary, "pitch_rate_rms"), 0.0, 1e-12);
+  EXPECT_NEAR(test::summary_number(out.summary, "yaw_rate_rms"), 0.0, 1e-12);
+  EXPECT_NEAR(test::summary_number(out.summary, "roll_rms"), A / std::sqrt(2.0), 1e-9);
+}
+
 TEST(SlipAnalyser, AForcedSlideIsOneSlipEventOfTheDistanceSlid) {
   auto states = standing(1000);
   // L1 slides at 0.05 m/s with its friction at the cone's edge from 0.3 s to 0.5 s.

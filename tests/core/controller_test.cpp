@@ -88,6 +88,25 @@ TEST(ComputedTorque, IsMassMatrixTimesTheCorrectedAccelerationByHand) {
   EXPECT_EQ(test::summary_number(c->summary(), "commands"), 1);
 }
 
+// Moving, at an elbow bend of 1 rad, on its targets: the law leaves only the Coriolis and
+// centrifugal torques H(q, qd), by hand for the planar arm with h = m2 l1 c2 sin(q2):
+//   H1 = -h q2' (2 q1' + q2'),   H2 = h q1'^2
+// (gravity normal to the arms' plane: G = 0).
+TEST(ComputedTorque, AddsTheCoriolisTorquesOfTheMeasuredRates) {
+  const RobotModel robot = planar_arms();
+  auto c = kit::create<Controller>(controller_module("computed_torque"), "{kp: 100, kd: 10}");
+  c->prepare(robot);
+  RobotState s(robot);
+  s.q << 0, 1, 0, 1;
+  s.qd << 1, 2, 1, 2;
+  const JointCommand out = kit::command_for(*c, s, targets(s.q, s.qd, Eigen::Vector4d::Zero()));
+  const double h = 0.5 * 0.2 * 0.1 * std::sin(1.0);
+  for (int leg = 0; leg < 2; ++leg) {
+    EXPECT_NEAR(out.torque[2 * leg], -h * 2 * (2 * 1 + 2), 1e-12) << leg;
+    EXPECT_NEAR(out.torque[2 * leg + 1], h * 1 * 1, 1e-12) << leg;
+  }
+}
+
 TEST(ComputedTorque, HoldsTheWeightAlongTheMeasuredAttitude) {
   const RobotModel robot = planar_arms();
   auto c = kit::create<Controller>(controller_module("computed_torque"), "{kp: 100, kd: 10}");
