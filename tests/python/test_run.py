@@ -165,17 +165,24 @@ def test_other_threads_run_while_a_run_steps_and_runs_in_threads_go_one_at_a_tim
         done.set()
         counter.join()
     assert seen[-1] > seen[0]
-    # Two runs started from two threads: one after the other, each the run made alone.
+    # Two runs started from two threads: one after the other (their progress calls, every 500
+    # steps from the first step to the last, do not interleave), each the run made alone.
+    import time
     outs = [tmp_path / "a", tmp_path / "b"]
+    calls = {str(o): [] for o in outs}
     threads = [
         threading.Thread(target=gaitlab.run, args=(SOURCE / "configs/default.yaml",),
-                         kwargs={"set": {"task.duration": 1}, "out": o})
+                         kwargs={"set": {"task.duration": 1}, "out": o,
+                                 "progress": lambda *_, o=o: calls[str(o)].append(time.monotonic())})
         for o in outs
     ]
     for t in threads:
         t.start()
     for t in threads:
         t.join()
+    (a0, a1), (b0, b1) = [(min(c), max(c)) for c in calls.values()]
+    assert all(len(c) == 3 for c in calls.values()), calls  # steps 0, 500 and 1000
+    assert a1 < b0 or b1 < a0, f"the runs overlapped: {calls}"
     alone = gaitlab.run(SOURCE / "configs/default.yaml", set={"task.duration": 1}, out=tmp_path / "alone")
     for o in outs:
         assert (o / "timeseries.csv").read_bytes() == (alone.folder / "timeseries.csv").read_bytes()
