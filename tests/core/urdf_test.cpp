@@ -7,6 +7,8 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <sstream>
+#include <vector>
 
 #include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/common/yaml_source.hpp"
@@ -84,6 +86,50 @@ TEST(Urdf, TheCommittedHexapodUrdfIsAFreshExport) {
             export_urdf(test::reference_hexapod()));
   EXPECT_EQ(test::read_file(test::source_path("configs/robots/hexapod.overlay.yaml")),
             export_overlay(test::reference_hexapod()));
+}
+
+// The committed export against numbers written by hand from hexapod.yaml (not against the
+// exporter itself): mounts and yaws, limits in degrees, effort, speed, damping, a link's mass,
+// centre and rod inertia (x: m r^2 / 2; y, z: m (3 r^2 + l^2) / 12), the foot sphere.
+TEST(Urdf, TheCommittedHexapodUrdfHoldsTheYamlsNumbers) {
+  const std::string urdf = test::read_file(test::source_path("configs/robots/hexapod.urdf"));
+  // The numbers of attribute `name` of the first <tag> after `element` in the file.
+  const auto numbers = [&](const std::string& element, const std::string& tag,
+                           const std::string& name) {
+    const std::size_t at = urdf.find(element);
+    EXPECT_NE(at, std::string::npos) << element;
+    const std::size_t t = urdf.find("<" + tag + " ", at);
+    const std::size_t v = urdf.find(name + "=\"", t) + name.size() + 2;
+    std::istringstream in(urdf.substr(v, urdf.find('"', v) - v));
+    std::vector<double> out;
+    for (double x; in >> x;) out.push_back(x);
+    return out;
+  };
+  const double pi = std::acos(-1.0), deg = pi / 180;
+  const auto expect_near = [](const std::vector<double>& got, const std::vector<double>& want,
+                              const std::string& what) {
+    ASSERT_EQ(got.size(), want.size()) << what;
+    for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-15) << what;
+  };
+  expect_near(numbers("<joint name=\"L1_coxa\"", "origin", "xyz"), {0.12, 0.08, 0}, "L1 mount");
+  expect_near(numbers("<joint name=\"L1_coxa\"", "origin", "rpy"), {0, 0, 45 * deg}, "L1 yaw");
+  expect_near(numbers("<joint name=\"R3_coxa\"", "origin", "xyz"), {-0.12, -0.08, 0}, "R3 mount");
+  expect_near(numbers("<joint name=\"R3_coxa\"", "origin", "rpy"), {0, 0, -135 * deg}, "R3 yaw");
+  expect_near(numbers("<joint name=\"L1_coxa\"", "limit", "lower"), {-60 * deg}, "coxa lower");
+  expect_near(numbers("<joint name=\"L1_coxa\"", "limit", "upper"), {60 * deg}, "coxa upper");
+  expect_near(numbers("<joint name=\"L2_tibia\"", "limit", "lower"), {-160 * deg}, "tibia lower");
+  expect_near(numbers("<joint name=\"L2_tibia\"", "limit", "upper"), {0}, "tibia upper");
+  expect_near(numbers("<joint name=\"L1_coxa\"", "limit", "effort"), {4}, "effort");
+  expect_near(numbers("<joint name=\"L1_coxa\"", "limit", "velocity"), {6}, "velocity");
+  expect_near(numbers("<joint name=\"L1_coxa\"", "dynamics", "damping"), {0.01}, "damping");
+  const double m = 0.05, r = 0.01, l = 0.05;  // the coxa link
+  expect_near(numbers("<link name=\"L1_coxa_link\"", "mass", "value"), {m}, "coxa mass");
+  expect_near(numbers("<link name=\"L1_coxa_link\"", "origin", "xyz"), {l / 2, 0, 0},
+              "coxa centre");
+  expect_near(numbers("<link name=\"L1_coxa_link\"", "inertia", "ixx"), {m * r * r / 2}, "ixx");
+  expect_near(numbers("<link name=\"L1_coxa_link\"", "inertia", "iyy"),
+              {m * (3 * r * r + l * l) / 12}, "iyy");
+  expect_near(numbers("<link name=\"L3_foot\"", "sphere", "radius"), {0.012}, "foot radius");
 }
 
 TEST(Urdf, FixedJointsAreMergedByTheParallelAxisTheorem) {

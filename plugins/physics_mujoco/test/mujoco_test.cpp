@@ -97,6 +97,15 @@ TEST(PhysicsMujoco, TheExportedModelOpensInMujocoWithTheRobotsMassesAndLimits) {
     EXPECT_EQ(m->dof_damping[m->jnt_dofadr[id]], jm.damping + default_servos(robot)[j].kd)
         << jm.name;
   }
+  // Each foot a sphere of the leg's foot radius, its friction the ground's 0.8 times the foot's
+  // factor, as MuJoCo read them.
+  for (const LegModel& leg : robot.legs()) {
+    const int geom = mj_name2id(m, mjOBJ_GEOM, mjcf_foot_geom(leg).c_str());
+    ASSERT_GE(geom, 0) << leg.name;
+    EXPECT_EQ(m->geom_type[geom], mjGEOM_SPHERE) << leg.name;
+    EXPECT_NEAR(m->geom_size[3 * geom], leg.foot_radius, 1e-12) << leg.name;
+    EXPECT_NEAR(m->geom_friction[3 * geom], 0.8 * leg.foot_friction, 1e-12) << leg.name;
+  }
   // The ground: the flat 10 m square the export stands the robot on.
   ASSERT_EQ(m->nhfield, 1);
   EXPECT_NEAR(m->hfield_size[0], 5.0, 1e-12);
