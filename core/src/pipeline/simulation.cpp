@@ -14,18 +14,13 @@
 #include "gaitlab/pipeline/fall.hpp"
 #include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/pipeline/recorded_channels.hpp"
+#include "gaitlab/plugin/stage_error.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "stage_clock.hpp"
 #include "stepper.hpp"
 
 namespace gaitlab {
 namespace {
-
-// A plugin's exception on its way out of the loop, with the stage it came from.
-struct StageError {
-  const StageConfig* stage;  // null: the core's planner
-  std::string message;
-};
 
 // Runs a plugin's call: its exception becomes the stage's error, and while it runs the
 // crash report (crash_report.hpp) can name it.
@@ -36,7 +31,7 @@ void guarded(const StageConfig* stage, Call&& call) {
     call();
   } catch (const std::exception& e) {
     set_running_stage(nullptr);
-    throw StageError{stage, e.what()};
+    throw StageError(stage != nullptr ? stage->slot : "planner", e.what());
   }
   set_running_stage(nullptr);
 }
@@ -272,12 +267,12 @@ class Loop {
     set_running_stage(nullptr);
     const std::size_t at = std::min(step, clock_.steps);
     const double time = clock_.time(at);
-    record_failure(record_, e.stage, at, time,
+    record_failure(record_, stage_in(e.slot()), at, time,
                    "at step " + std::to_string(at) + " (t = " + format_number(time) + " s)",
-                   e.message);
-    sink_.raise({time, "plugin_failure", record_.failure->type, e.message});
+                   e.what());
+    sink_.raise({time, "plugin_failure", record_.failure->type, e.what()});
     for (std::size_t i = 0; i < config_.analysers.size(); ++i) {
-      if (&config_.analysers[i] == e.stage) failed_[i] = true;
+      if (config_.analysers[i].slot == e.slot()) failed_[i] = true;
     }
   }
 
@@ -302,6 +297,18 @@ class Loop {
   }
 
  private:
+  // The config's stage in `slot`; null for the planner's own.
+  const StageConfig* stage_in(const std::string& slot) const {
+    for (const std::optional<StageConfig>* one :
+         {&config_.physics, &config_.gait, &config_.controller}) {
+      if (*one && (*one)->slot == slot) return &**one;
+    }
+    for (const StageConfig& a : config_.analysers) {
+      if (a.slot == slot) return &a;
+    }
+    return nullptr;
+  }
+
   double wall_seconds() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
   }
@@ -381,10 +388,10 @@ class Loop {
     try {
       run_.planner->plan(t, step == 0 ? 0.0 : t - last_plan_time_,
                          stepper_->sensed() ? &state_ : nullptr, plan_);
-    } catch (const GaitError& e) {
-      throw StageError{&*config_.gait, e.what()};
+    } catch (const StageError&) {
+      throw;  // the gait's, as the planner found it
     } catch (const std::exception& e) {
-      throw StageError{nullptr, e.what()};
+      throw StageError("planner", e.what());
     }
     set_running_stage(nullptr);
     last_plan_time_ = t;

@@ -440,7 +440,7 @@ void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span
                   measured != nullptr ? OptionalRef<const RobotState>(*measured) : std::nullopt,
                   phases);
   } catch (const std::exception& e) {
-    throw GaitError(e.what());
+    throw StageError("gait", e.what());
   }
   // The gait's contract, held at run time too: a phase outside [0, 1) (or not a number)
   // would put a foot anywhere along its path; the run ends as the gait's failure, named.
@@ -454,7 +454,7 @@ void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span
                     "leg %s's %s phase is %.17g at t = %g s: a phase lies in [0, 1)",
                     robot_.leg(i).name.c_str(), cycle ? "cycle" : "progress",
                     cycle ? p.cycle : p.progress, t);
-      throw GaitError(text);
+      throw StageError("gait", text);
     }
   }
   // ... and advancing: the cycle phase runs from 0 to 1 once a cycle. A leg whose phase has
@@ -473,7 +473,7 @@ void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span
                     "cycle_time and wraps to 0 once a cycle",
                     robot_.leg(i).name.c_str(), gait_time - leg.wrapped_at, gait_->cycle_time(),
                     phases[i].cycle, t);
-      throw GaitError(text);
+      throw StageError("gait", text);
     }
   }
   // Where three feet or more carry the body through the gait's first swing, it starts once

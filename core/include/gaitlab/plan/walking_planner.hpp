@@ -35,6 +35,7 @@
 #include "gaitlab/plugin/controller.hpp"
 #include "gaitlab/plugin/gait.hpp"
 #include "gaitlab/plugin/params.hpp"
+#include "gaitlab/plugin/stage_error.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_state.hpp"
@@ -79,12 +80,6 @@ struct MotionPlan {
   double lateral_error = 0;                // m, measured body off the current line
   double distance_to_goal = 0;             // m, measured
   bool arrived = false;
-};
-
-// What the gait threw while the planner asked it for its phases, so a run can name the gait.
-class GaitError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 class WalkingPlanner {
