@@ -1,7 +1,5 @@
 #include "gaitlab/pipeline/recorded_channels.hpp"
 
-#include <algorithm>
-
 #include "gaitlab/robot/kinematics.hpp"
 
 namespace gaitlab {
