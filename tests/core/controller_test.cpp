@@ -107,6 +107,32 @@ TEST(ComputedTorque, AddsTheCoriolisTorquesOfTheMeasuredRates) {
   }
 }
 
+// With contact_forces, the ground's measured force on a foot is taken off: tau = ... - J^T F.
+// The arm straight along x (foot 0.4 m out), F = (0, 2, 5) N: the normal part, along the
+// joints' axes, needs no torque; the sideways 2 N needs (0.4, 0.2) x 2 N m, against it.
+// Without the option the force is ignored.
+TEST(ComputedTorque, TakesTheMeasuredFootForceOffWithContactForces) {
+  const RobotModel robot = planar_arms();
+  RobotState s(robot);
+  for (auto& foot : s.feet) {
+    foot.in_contact = true;
+    foot.normal_force = {0, 0, 5};
+    foot.friction_force = {0, 2, 0};
+  }
+  const auto zero = Eigen::Vector4d::Zero();
+  for (const bool with : {true, false}) {
+    auto c = kit::create<Controller>(
+        controller_module("computed_torque"),
+        std::string("{kp: 100, kd: 10, contact_forces: ") + (with ? "true}" : "false}"));
+    c->prepare(robot);
+    const JointCommand out = kit::command_for(*c, s, targets(zero, zero, zero));
+    for (int leg = 0; leg < 2; ++leg) {
+      EXPECT_NEAR(out.torque[2 * leg], with ? -0.8 : 0.0, 1e-12) << leg << " " << with;
+      EXPECT_NEAR(out.torque[2 * leg + 1], with ? -0.4 : 0.0, 1e-12) << leg << " " << with;
+    }
+  }
+}
+
 TEST(ComputedTorque, HoldsTheWeightAlongTheMeasuredAttitude) {
   const RobotModel robot = planar_arms();
   auto c = kit::create<Controller>(controller_module("computed_torque"), "{kp: 100, kd: 10}");
