@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <random>
 
 #include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
@@ -218,6 +219,38 @@ TEST(TerrainFlat, IsLevelAtItsHeightWithItsFriction) {
   EXPECT_NEAR(g.extent_max().x() - g.extent_min().x(), 4.0, g.resolution());
   EXPECT_EQ(produce("flat", "{}").height(0.3, -0.2), 0.0);  // the default: z = 0
   EXPECT_EQ(produce("flat", "{}").friction(0.3, -0.2), 0.8);
+}
+
+// One feature by hand: coverage small enough that the first bump covers it, the flat zone
+// far away. The bump's draws (centre, radius, height, sign) from the 64-bit Mersenne Twister
+// as the generator's comment specifies them, and its height (1 - (r/R)^2)^3 at cells around
+// its centre, written out here from that formula.
+TEST(TerrainRough, OneFeatureIsTheFormulasBump) {
+  const Heightfield g = produce("rough",
+                                "{size: 4, resolution: 0.02, amplitude: 0.03, feature_size: 0.25, "
+                                "coverage: 0.0001, flat_centre: [100, 100]}",
+                                3);
+  std::mt19937_64 rng(3 * 0x9E3779B97F4A7C15ull + 0);  // the task's seed 3, the stage's 0
+  const auto unit = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  const double half = 2.0, cx = -half + unit() * 2 * half, cy = -half + unit() * 2 * half;
+  const double radius = 0.25 * (0.5 + unit());
+  const double magnitude = 0.03 * (0.5 + 0.5 * unit());
+  const double height = unit() < 0.5 ? -magnitude : magnitude;
+  const int ic = static_cast<int>(std::lround((cx + half) / 0.02));
+  const int jc = static_cast<int>(std::lround((cy + half) / 0.02));
+  int checked = 0;
+  for (const int di : {-5, 0, 3}) {
+    for (const int dj : {-2, 0, 4}) {
+      const int ix = ic + di, iy = jc + dj;
+      if (ix < 0 || iy < 0 || ix >= g.nx() || iy >= g.ny()) continue;
+      const double dx = -half + ix * 0.02 - cx, dy = -half + iy * 0.02 - cy;
+      const double s = 1 - (dx * dx + dy * dy) / (radius * radius);
+      EXPECT_NEAR(g.at(ix, iy), s > 0 ? height * s * s * s : 0.0, 1e-15) << ix << ", " << iy;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 4);
+  EXPECT_EQ(g.at(0, 0), 0.0);  // far from the one bump
 }
 
 TEST(TerrainRough, TheSameSeedGivesTheSameTerrainAndTheStartIsFlat) {
