@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -247,6 +249,29 @@ TEST(StudyCommand, RunsTheGridInParallelAndEachRunIsTheRunMadeAlone) {
         << index;
     EXPECT_TRUE(fs::exists(out / "runs" / name / "replay.html")) << name;
   }
+}
+
+// A run folder another process holds (a `gaitlab run` writing into it: its flock) is not run
+// twice: `study task` says so and exits 1, `--resume` skips it; once released, the task runs it.
+TEST(StudyCommand, ARunAnotherProcessHoldsIsNotRunTwice) {
+  const std::string path =
+      write_study("held", "set: {task.duration: 2}\nvary:\n  task.seed: [1, 2]\n");
+  const fs::path out = fs::path(path).parent_path() / "out";
+  std::string log;
+  ASSERT_EQ(test::run_cli("study " + path + " --no-plots --out " + out.string(), &log), 0) << log;
+  const fs::path first = out / "runs" / "1_1";
+  ASSERT_TRUE(fs::remove(first / "summary.json")) << "not a complete run any more";
+  const int fd = ::open(first.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  EXPECT_EQ(test::run_cli("study task " + out.string() + " 0 --no-plots", &log), 1) << log;
+  EXPECT_NE(log.find("1_1: being run by another process, not run twice"), std::string::npos) << log;
+  test::run_cli("study --resume " + out.string() + " --no-plots", &log);
+  EXPECT_NE(log.find("1_1: being run by another process, skipped"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(first / "summary.json"));
+  ::close(fd);  // released
+  EXPECT_EQ(test::run_cli("study task " + out.string() + " 0 --no-plots", &log), 0) << log;
+  EXPECT_EQ(test::read_summary(first)["run"]["status"], "completed");
 }
 
 // A study killed with SIGKILL (with its runs and their plotting) at moments spread over its
