@@ -194,7 +194,8 @@ namespace {
 // handlers: prepare() once, step() for each step until it says the run ends, fail() for a
 // plugin's failure on the way, finish() once. A step's stages run in this order: sense (and
 // the divergence and stop checks), the ground check, plan, the kinematic follow, control,
-// observe, record, advance. Each part that ends the run sets `ending_`.
+// observe, record, advance. A part that ends the run sets `ending_` (an arrival, a fall the
+// run goes on after and the duration run out are told by finish()).
 class Loop {
  public:
   Loop(BuiltRun& run, RunRecord& record, const ProgressCallback& progress, RunProfile* profile)
