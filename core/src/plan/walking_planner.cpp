@@ -348,9 +348,11 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   start(out);
   const Eigen::Vector3d position = follow_path(dt, measured);
   gait_phases(t, measured, out.phases);
+  const FootStep step{t, dt, gait_ ? (1 - gait_->duty_factor()) * gait_->cycle_time() : 0.0,
+                      measured, measured != nullptr && !settings_.terrain_known};
   double ground_sum = 0;
   for (std::size_t i = 0; i < robot_.leg_count(); ++i) {
-    plan_foot(i, t, dt, measured, out.phases[i], out.feet[i]);
+    plan_foot(i, step, out.phases[i], out.feet[i]);
     ground_sum += legs_[i].stance.z() - robot_.leg(i).foot_radius;
   }
   const BodyPlan body =
@@ -435,8 +437,9 @@ void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span
     std::fill(phases.begin(), phases.end(), LegPhase{false, 0.5, 0.5});
     return;
   }
+  const double gait_time = std::max(0.0, t - start_delay_);  // the gait's clock
   try {
-    gait_->phases(std::max(0.0, t - start_delay_),
+    gait_->phases(gait_time,
                   measured != nullptr ? OptionalRef<const RobotState>(*measured) : std::nullopt,
                   phases);
   } catch (const std::exception& e) {
@@ -460,7 +463,6 @@ void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span
   // ... and advancing: the cycle phase runs from 0 to 1 once a cycle. A leg whose phase has
   // not wrapped in two cycles of the gait's clock is stuck (a gait returning one phase for
   // ever leaves the robot standing until `duration`, reported as completed).
-  const double gait_time = std::max(0.0, t - start_delay_);
   for (std::size_t i = 0; i < phases.size(); ++i) {
     Leg& leg = legs_[i];
     if (phases[i].cycle < leg.last_cycle - 0.5) leg.wrapped_at = gait_time;
@@ -492,10 +494,11 @@ void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span
   }
 }
 
-void WalkingPlanner::plan_foot(std::size_t i, double t, double dt, const RobotState* measured,
-                               LegPhase& phase, Eigen::Vector3d& foot) {
-  const double swing_time = gait_ ? (1 - gait_->duty_factor()) * gait_->cycle_time() : 0.0;
-  const bool sensing = measured != nullptr && !settings_.terrain_known;
+void WalkingPlanner::plan_foot(std::size_t i, const FootStep& step, LegPhase& phase,
+                               Eigen::Vector3d& foot) {
+  const double t = step.t, dt = step.dt, swing_time = step.swing_time;
+  const RobotState* measured = step.measured;
+  const bool sensing = step.sensing;
   Leg& leg = legs_[i];
   const bool lifting = phase.swing && !leg.gait_swing;
   leg.gait_swing = phase.swing;

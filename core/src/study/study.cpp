@@ -125,10 +125,6 @@ void element(std::string& out, const char* tag, const std::string& text) {
   out += '>';
 }
 
-}  // namespace
-
-namespace {
-
 // vary: each key.path with its values, a list or a {label: value} map.
 std::vector<StudyAxis> read_axes(const YAML::Node& vary, const std::string& path, Diagnostics& d) {
   std::vector<StudyAxis> axes;
@@ -207,7 +203,6 @@ StudyConfig load_study_config(const std::string& path) {
     // It names the study's folder: nothing in it may lead elsewhere ("../x").
     if (const auto name = top.text("name", std::nullopt)) study.name = folder_safe(*name);
   }
-  top.mark_used("base");
   if (!top.has("base")) {
     d.error(location_of(path, root), "base", "is missing: the pipeline config the study varies");
   } else if (const auto base = top.text("base", std::nullopt)) {

@@ -147,10 +147,17 @@ class WalkingPlanner {
   Eigen::Vector3d follow_path(double dt, const RobotState* measured);
   // The gait's phases at t, held to its contract; every leg stands until the gait starts.
   void gait_phases(double t, const RobotState* measured, std::span<LegPhase> phases);
-  // One foot's motion at t: its step's state, where it is, its rate and acceleration
+  // What every foot's plan at one call shares: the time, the step since the last call, the
+  // gait's swing time, the measured state, and whether the feet sense the ground (unknown
+  // terrain, measured).
+  struct FootStep {
+    double t = 0, dt = 0, swing_time = 0;
+    const RobotState* measured = nullptr;
+    bool sensing = false;
+  };
+  // One foot's motion: its step's state, where it is, its rate and acceleration
   // (foot_velocity_, foot_acceleration_), the phase it is planned in.
-  void plan_foot(std::size_t i, double t, double dt, const RobotState* measured, LegPhase& phase,
-                 Eigen::Vector3d& foot);
+  void plan_foot(std::size_t i, const FootStep& step, LegPhase& phase, Eigen::Vector3d& foot);
   // The planned body: its pose in the world, its velocity and its turn rate in its frame.
   struct BodyPlan {
     Eigen::Matrix3d rotation;
