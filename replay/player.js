@@ -232,9 +232,12 @@ class RunView {
 
   duration() { return this.time[this.n - 1] - this.time[0]; }
 
-  // The record at or before t, and the fraction of the way to the next.
-  locate(t) {
+  // The record at or before t, and the fraction of the way to the next. Times are held as
+  // float32: t is compared as one, so that seeking to a record's time shows that record (0.17
+  // is 0.1700000018 in float32, after the double 0.17).
+  locate(time_s) {
     const time = this.time;
+    const t = Math.fround(time_s);
     if (t <= time[0]) return [0, 0];
     if (t >= time[this.n - 1]) return [this.n - 1, 0];
     let lo = 0, hi = this.n - 1;

@@ -181,6 +181,75 @@ TEST(Urdf, SampleRobotsStandOnADerivedStance) {
   }
 }
 
+// The knee's offset along the body's x from the line joining the joint before it to the foot,
+// at the knee's height (leg_frames, independent of the stance search's own measure).
+double knee_ahead(const LegModel& leg, const LegVector& q) {
+  const LegFrames f = leg_frames(leg, q);
+  const int n = leg.joint_count();
+  const Eigen::Vector3d a = leg_to_body(leg, f.joint_position[static_cast<std::size_t>(n - 2)]);
+  const Eigen::Vector3d k = leg_to_body(leg, f.joint_position[static_cast<std::size_t>(n - 1)]);
+  const Eigen::Vector3d b = leg_to_body(leg, f.foot);
+  const double t = (k.z() - a.z()) / (b.z() - a.z());
+  return k.x() - (a.x() + t * (b.x() - a.x()));
+}
+
+// `knees:` in the overlay picks the bend of a derived stance: the sample quadruped's knees
+// (range 0.4..2.7 rad) bend one way only, so one choice gives the stance it derives anyway and
+// the other is refused at the key; the zoo octopod's legs can bend both ways.
+TEST(Urdf, KneesInTheOverlayPickTheStancesBend) {
+  const std::string quadruped = "configs/robots/quadruped.urdf";
+  const RobotModel free = load(quadruped);
+  const double ahead = knee_ahead(free.leg(0), free.leg(0).stance);
+  ASSERT_GT(std::abs(ahead), 0.01) << "the derived stance bends the knee";
+  const std::string same = ahead > 0 ? "forward" : "backward";
+  const std::string other = ahead > 0 ? "backward" : "forward";
+  const RobotModel bent = load_robot(RobotSource{
+      test::source_path(quadruped),
+      std::make_shared<const YAML::Node>(load_yaml_text("{knees: " + same + "}", "overlay")),
+      "overlay"});
+  for (std::size_t l = 0; l < bent.leg_count(); ++l) {
+    EXPECT_EQ(bent.leg(l).stance, free.leg(l).stance) << bent.leg(l).name;
+  }
+  const std::string refused =
+      refusal(quadruped, load_yaml_text("{knees: " + other + "}", "overlay"));
+  EXPECT_NE(refused.find("overlay:1:9: knees: no standing posture of leg"), std::string::npos)
+      << refused;
+  EXPECT_NE(refusal(quadruped, load_yaml_text("{knees: up}", "overlay"))
+                .find("overlay:1:9: knees: must be any, forward, backward, inward or outward"),
+            std::string::npos);
+
+  // A leg's own `knees` over the overlay's, refused at its own key.
+  const std::string first = free.leg(0).joints.front().name;
+  const std::string leg_refused = refusal(
+      quadruped,
+      load_yaml_text("{knees: " + same + ", legs: [{joint: " + first + ", knees: " + other + "}]}",
+                     "overlay"));
+  EXPECT_NE(leg_refused.find("legs[0].knees: no standing posture of leg " + free.leg(0).name),
+            std::string::npos)
+      << leg_refused;
+  EXPECT_EQ(std::count(leg_refused.begin(), leg_refused.end(), '\n'), 0) << leg_refused;
+
+  // The zoo octopod's spread legs stand with the knee out (up and away from the body's centre,
+  // measured here along the line from the centre to the mount), not in.
+  const std::string octopod = "configs/robots/zoo_octopod.urdf";
+  const RobotModel out = load_robot(
+      RobotSource{test::source_path(octopod),
+                  std::make_shared<const YAML::Node>(load_yaml_text("{knees: outward}", "overlay")),
+                  "overlay"});
+  for (const LegModel& leg : out.legs()) {
+    const LegFrames f = leg_frames(leg, leg.stance);
+    const int n = leg.joint_count();
+    Eigen::Vector3d radial = leg.mount;
+    radial.z() = 0;
+    const Eigen::Vector3d a = leg_to_body(leg, f.joint_position[static_cast<std::size_t>(n - 2)]);
+    const Eigen::Vector3d k = leg_to_body(leg, f.joint_position[static_cast<std::size_t>(n - 1)]);
+    const Eigen::Vector3d b = leg_to_body(leg, f.foot);
+    EXPECT_GT((k - (a + b) / 2).dot(radial.normalized()), 0) << leg.name;
+  }
+  EXPECT_NE(refusal(octopod, load_yaml_text("{knees: inward}", "overlay")).find("knees: no"),
+            std::string::npos);
+}
+
 TEST(Urdf, ForwardOfInverseKinematicsOverRandomReachableTargets) {
   // Per sample robot: random postures within the limits, their feet as targets, IK started
   // 0.2 rad away (a walk's last solution): the foot must land on the target.

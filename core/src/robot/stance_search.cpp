@@ -93,8 +93,38 @@ std::vector<LegVector> postures_for(const LegModel& leg, const Vector3d& target_
   return found;
 }
 
+}  // namespace
+
+bool knee_bends(const LegModel& leg, const LegVector& q, const Vector3d& centre, KneeBend knees) {
+  if (knees == KneeBend::Any) return true;
+  const int n = leg.joint_count();
+  if (n < 2) return false;
+  const LegFrames f = chain::frames(leg, q);
+  const Vector3d thigh = leg_to_body(leg, f.joint_position[static_cast<std::size_t>(n - 2)]);
+  const Vector3d knee = leg_to_body(leg, f.joint_position[static_cast<std::size_t>(n - 1)]);
+  const Vector3d foot = leg_to_body(leg, f.foot);
+  const Vector3d along = (foot - thigh).normalized();
+  const Vector3d bend = (knee - thigh) - (knee - thigh).dot(along) * along;
+  Vector3d out = leg.mount - centre;
+  out.z() = 0;
+  if (out.norm() > 1e-9) out.normalize();
+  double toward = 0;
+  switch (knees) {
+    case KneeBend::Forward: toward = bend.x(); break;
+    case KneeBend::Backward: toward = -bend.x(); break;
+    case KneeBend::Outward: toward = bend.dot(out); break;
+    case KneeBend::Inward: toward = -bend.dot(out); break;
+    case KneeBend::Any: break;
+  }
+  // Bent at all, and that way by a fifth of the bend at least (a spread leg's knee points up
+  // and out; a joint axis tilted a few degrees does not make a sideways bend a forward one).
+  return toward > 0.2 * bend.norm() && bend.norm() > 1e-3 * leg_reach(leg);
+}
+
+namespace {
+
 // The leg's best foothold at height foot_z: see choose_stance.
-Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_z) {
+Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_z, KneeBend knees) {
   const double reach = leg_reach(leg);
   LegVector zero = LegVector::Zero(leg.joint_count());
   for (int j = 0; j < leg.joint_count(); ++j) {
@@ -112,7 +142,7 @@ Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_
       Vector3d target = leg.mount + share * reach * out;
       target.z() = foot_z;
       for (const LegVector& q : postures_for(leg, body_to_leg(leg, target))) {
-        if (!within_margin(leg, q)) continue;
+        if (!within_margin(leg, q) || !knee_bends(leg, q, centre, knees)) continue;
         Foothold f{q, step_room_at(leg, target, q), clearance_of(leg, q)};
         if (f.room > best.room + 1e-9 ||
             (f.room > best.room - 1e-9 && f.clearance > best.clearance + 1e-9)) {
@@ -127,7 +157,7 @@ Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_
 }  // namespace
 
 StanceChoice choose_stance(const std::vector<LegModel>& legs, const std::vector<bool>& derive,
-                           const Vector3d& centre) {
+                           const Vector3d& centre, const std::vector<KneeBend>& knees) {
   double top = -kInf, shortest = kInf;
   for (std::size_t l = 0; l < legs.size(); ++l) {
     if (!derive[l]) continue;
@@ -136,6 +166,8 @@ StanceChoice choose_stance(const std::vector<LegModel>& legs, const std::vector<
   }
   StanceChoice best;
   best.postures.resize(legs.size());  // empty postures: none found at any height
+  std::vector<bool> stands(derive.begin(), derive.end());
+  stands.flip();  // a leg whose stance is given stands
   double best_room = -1;
   // Heights from the middle outward: among heights of equal room the first wins, the
   // one nearest 0.7 of the reach (a leg spanning three quarters of its reach, a quarter of
@@ -148,8 +180,9 @@ StanceChoice choose_stance(const std::vector<LegModel>& legs, const std::vector<
     double room = kInf;
     for (std::size_t l = 0; l < legs.size() && room > best_room - 1e-12; ++l) {
       if (!derive[l]) continue;
-      const Foothold f = best_foothold(legs[l], centre, foot_z);
+      const Foothold f = best_foothold(legs[l], centre, foot_z, knees[l]);
       room = std::min(room, f.room);
+      stands[l] = stands[l] || f.q.size() > 0;
       here.postures[l] = f.q;
     }
     if (room > best_room + 1e-9 && room >= 0) {
@@ -158,12 +191,13 @@ StanceChoice choose_stance(const std::vector<LegModel>& legs, const std::vector<
       best = std::move(here);
     }
   }
+  if (best_room < 0) best.stands_somewhere = std::move(stands);
   return best;
 }
 
 // The stance for a foot at height foot_z (body frame), as choose_stance finds it for one leg.
 LegVector derive_stance_at(const LegModel& leg, const Vector3d& centre, double foot_z) {
-  return best_foothold(leg, centre, foot_z).q;
+  return best_foothold(leg, centre, foot_z, KneeBend::Any).q;
 }
 
 }  // namespace gaitlab::urdf_detail

@@ -22,6 +22,21 @@ std::optional<double> optional_real(YamlMap& map, const std::string& key, double
   return map.real(key, std::nullopt, min, max);
 }
 
+// `knees:` of the overlay or of one of its legs: absent is no error.
+std::optional<KneeBend> read_knee_bend(YamlMap& map, Diagnostics& d) {
+  if (!map.has("knees")) return std::nullopt;
+  static const std::map<std::string, KneeBend> bends{{"any", KneeBend::Any},
+                                                     {"forward", KneeBend::Forward},
+                                                     {"backward", KneeBend::Backward},
+                                                     {"inward", KneeBend::Inward},
+                                                     {"outward", KneeBend::Outward}};
+  const std::string knees = map.text("knees", std::nullopt).value_or("");
+  if (auto it = bends.find(knees); it != bends.end()) return it->second;
+  d.error(map.where("knees"), map.path_of("knees"),
+          "must be any, forward, backward, inward or outward");
+  return std::nullopt;
+}
+
 JointSettings read_joint_settings(YamlMap map) {
   JointSettings s;
   s.max_torque = optional_real(map, "max_torque", 1e-9, kInf);
@@ -71,6 +86,8 @@ Overlay read_overlay(const YAML::Node& node, const std::string& file, const std:
       d.error(top.where("forward"), top.path_of("forward"), "must be +x, -x, +y or -y");
     }
   }
+  o.where_knees = top.where("knees");
+  o.knees = read_knee_bend(top, d).value_or(KneeBend::Any);
   {
     YamlMap paths = top.map("package_paths", false);
     if (paths.is_map()) {
@@ -107,6 +124,8 @@ Overlay read_overlay(const YAML::Node& node, const std::string& file, const std:
         s.foot_link = leg.text("foot_link", std::string()).value_or("");
         s.foot_radius = optional_real(leg, "foot_radius", 1e-6, 10);
         s.foot_friction = optional_real(leg, "foot_friction", 0, kMaxFootFriction);
+        s.knees = read_knee_bend(leg, d);
+        o.where_leg_knees[joint] = {leg.where("knees"), leg.path_of("knees")};
         leg.reject_unknown_keys();
         o.legs[joint] = s;
       }

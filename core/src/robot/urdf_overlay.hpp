@@ -11,6 +11,7 @@
 #include <string>
 
 #include "gaitlab/common/diagnostics.hpp"
+#include "stance_search.hpp"
 
 namespace gaitlab::urdf_detail {
 
@@ -23,6 +24,7 @@ struct LegSettings {
   std::string foot_link;
   std::optional<double> foot_radius;
   std::optional<double> foot_friction;
+  std::optional<KneeBend> knees;  // this leg's, over the overlay's `knees`
 };
 
 struct Overlay {
@@ -38,10 +40,15 @@ struct Overlay {
   // The root link's axis the robot walks along (`forward: +y`); gaitlab's body frame is the
   // root's turned about z so that its x is that axis.
   Eigen::Matrix3d forward = Eigen::Matrix3d::Identity();
+  // Which way derived stances bend the knees (`knees: forward|backward|inward|outward`;
+  // default any: the bend that leaves the most room).
+  KneeBend knees = KneeBend::Any;
   JointSettings joint_defaults;
   std::map<std::string, JointSettings> joints;
   // Where the overlay's sections are, for errors found against the URDF.
-  SourceLocation where, where_legs, where_stance, where_joints;
+  SourceLocation where, where_legs, where_stance, where_joints, where_knees;
+  // Where each leg's `knees` is, and its key path, by the leg's first joint.
+  std::map<std::string, std::pair<SourceLocation, std::string>> where_leg_knees;
 };
 
 // The overlay in `node` (empty: none), its messages naming `file`; package paths relative to
