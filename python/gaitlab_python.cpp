@@ -5,6 +5,9 @@
 #include <pybind11/functional.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
 
 #include <csignal>
 #include <filesystem>
@@ -14,6 +17,8 @@
 #include <vector>
 
 #include "gaitlab/common/diagnostics.hpp"
+#include "gaitlab/common/install_location.hpp"
+#include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/pipeline/run.hpp"
@@ -22,6 +27,7 @@
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/robot_model.hpp"
+#include "gaitlab/study/study.hpp"
 #include "gaitlab/version.hpp"
 
 namespace py = pybind11;
@@ -29,11 +35,28 @@ namespace py = pybind11;
 namespace gaitlab {
 namespace {
 
+// A diagnostic in Python's words: what the command line calls --set and --out are the
+// `set` and `out` arguments here.
+Diagnostic in_python_words(Diagnostic d) {
+  const auto replace_all = [](std::string& text, const std::string& from, const std::string& to) {
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) {
+      text.replace(at, from.size(), to);
+      at += to.size();
+    }
+  };
+  if (d.where.file.rfind("--set", 0) == 0) d.where.file = "set" + d.where.file.substr(5);
+  if (d.key_path == "--out") d.key_path = "out";
+  replace_all(d.message, "--out", "out");
+  replace_all(d.message, "--set", "set");
+  return d;
+}
+
 // An InputError becomes gaitlab.ConfigError (defined in Python, gaitlab/_errors.py) holding
-// every diagnostic; its text is the lines the command line prints.
+// every diagnostic; its text is the lines the command line prints, in Python's words.
 void raise_config_error(const InputError& e) {
   py::list items;
-  for (const Diagnostic& d : e.diagnostics().items()) {
+  for (const Diagnostic& given : e.diagnostics().items()) {
+    const Diagnostic d = in_python_words(given);
     items.append(
         py::make_tuple(d.where.file, d.where.line, d.where.column, d.key_path, d.message, d.str()));
   }
@@ -52,6 +75,41 @@ std::vector<std::string> plugin_folders(const std::vector<std::string>& extra) {
   std::vector<std::string> folders = default_plugin_folders();
   folders.insert(folders.end(), extra.begin(), extra.end());
   return folders;
+}
+
+// ---- YAML as the core reads it ------------------------------------------------------------
+
+// A YAML node as Python values, typed as the core reads them (YAML 1.2's core schema, as
+// yaml-cpp does): a plain scalar that reads as an integer, a real or true/false is one
+// (PyYAML, YAML 1.1, reads 1e-09 as a string); a quoted one stays a string; null is None.
+py::object to_python(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map: {
+      py::dict d;
+      for (const auto& kv : node) d[to_python(kv.first)] = to_python(kv.second);
+      return d;
+    }
+    case YAML::NodeType::Sequence: {
+      py::list l;
+      for (const auto& item : node) l.append(to_python(item));
+      return l;
+    }
+    case YAML::NodeType::Scalar: {
+      const std::string& text = node.Scalar();
+      if (node.Tag() == "?") {  // plain, not quoted
+        long long i = 0;
+        double x = 0;
+        bool b = false;
+        if (YAML::convert<long long>::decode(node, i)) return py::int_(i);
+        if (YAML::convert<double>::decode(node, x)) return py::float_(x);
+        if ((text == "true" || text == "false") && YAML::convert<bool>::decode(node, b)) {
+          return py::bool_(b);
+        }
+      }
+      return py::str(text);
+    }
+    default: return py::none();
+  }
 }
 
 // ---- robot models -------------------------------------------------------------------------
@@ -110,16 +168,43 @@ py::dict leg_dict(const LegModel& leg) {
 
 // ---- plugins ------------------------------------------------------------------------------
 
+// A parameter's schema: its default typed (a real a float, a list a list; None where the
+// config must give it), its choices a list (empty unless a choice).
 py::dict param_dict(const ParamSpec& p) {
   py::dict d;
   d["name"] = p.name;
   d["type"] = to_string(p.type);
-  d["default"] = p.default_value ? p.default_value : "";
+  d["default"] = py::none();
+  if (p.default_value != nullptr) {
+    const py::object value = to_python(YAML::Load(p.default_value));
+    switch (p.type) {
+      case ParamType::Real: d["default"] = py::float_(value); break;
+      case ParamType::RealList: {
+        py::list reals;
+        for (const py::handle x : value) reals.append(x.cast<double>());
+        d["default"] = reals;
+        break;
+      }
+      case ParamType::Integer:
+      case ParamType::Boolean: d["default"] = value; break;
+      default:  // a string, a choice, a path: the text as it is
+        d["default"] = py::str(p.default_value);
+    }
+  }
   d["min"] = p.min;
   d["max"] = p.max;
   d["unit"] = p.unit ? p.unit : "";
   d["doc"] = p.doc ? p.doc : "";
-  d["choices"] = p.choices ? p.choices : "";
+  py::list choices;
+  if (p.choices != nullptr) {
+    const std::string all = p.choices;
+    for (std::size_t start = 0; start <= all.size();) {
+      const std::size_t end = std::min(all.find('|', start), all.size());
+      if (end > start) choices.append(all.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  d["choices"] = choices;
   return d;
 }
 
@@ -132,13 +217,13 @@ py::list plugin_list(const std::vector<std::string>& extra_folders) {
     d["kind"] = to_string(e.kind);
     d["version"] = e.version;
     d["summary"] = e.summary;
-    d["path"] = e.path;
+    d["file"] = e.path;
     std::string why;
     py::list params;
     if (const auto module = registry.find(e.type, why)) {
       for (const ParamSpec& p : schema_of(module->descriptor())) params.append(param_dict(p));
     }
-    d["params"] = params;
+    d["parameters"] = params;
     out.append(d);
   }
   return out;
@@ -149,6 +234,8 @@ py::list plugin_list(const std::vector<std::string>& extra_folders) {
 
 PYBIND11_MODULE(_core, m) {
   using namespace gaitlab;
+  // The core logs to stderr, as the command line does: standard output stays the caller's.
+  if (!spdlog::get("gaitlab")) spdlog::set_default_logger(spdlog::stderr_color_mt("gaitlab"));
   m.doc() = "gaitlab's C++ core: configs, runs, robot models and plugins";
   m.attr("__version__") = version();
 
@@ -164,7 +251,54 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("file", [](const PipelineConfig& c) { return c.file; })
       .def_property_readonly(
           "resolved_yaml", [](const PipelineConfig& c) { return to_yaml_text(c.resolved); },
-          "the config with every default filled in, as YAML text");
+          "the config with every default filled in, as YAML text")
+      .def_property_readonly(
+          "resolved", [](const PipelineConfig& c) { return to_python(c.resolved); },
+          "the config with every default filled in, as a dict typed as the core reads it")
+      .def("__repr__", [](const PipelineConfig& c) { return "<gaitlab.Config " + c.file + ">"; });
+
+  m.def(
+      "load_yaml_file", [](const std::string& path) { return to_python(load_yaml_file(path)); },
+      py::arg("path"),
+      "A YAML file as Python values, typed as the core reads them (YAML 1.2: 1e-09 is a float); "
+      "raises ConfigError at the place of a syntax error.");
+  m.def(
+      "validate_study",
+      [](const std::string& path, const std::vector<std::string>& sets) {
+        const StudyConfig study = load_study_config(path);
+        validate_study(study, expand_study(study, overrides_of(sets)), default_plugin_folders());
+      },
+      py::arg("path"), py::arg("set") = std::vector<std::string>{},
+      "Checks a study file and every run's config; raises ConfigError with every error.");
+  m.def(
+      "set_log_level",
+      [](const std::string& level) {
+        const auto parsed = spdlog::level::from_str(level);
+        if (parsed == spdlog::level::off && level != "off") {
+          throw py::value_error("log level '" + level +
+                                "': must be trace, debug, info, warn, error or off");
+        }
+        spdlog::set_level(parsed);
+      },
+      py::arg("level"), "What the core logs to stderr: trace, debug, info, warn, error or off.");
+  m.def(
+      "plot_scripts_folder",
+      [] {
+        std::error_code ec;
+        const std::filesystem::path installed = installed_data_folder();
+        if (std::filesystem::exists(installed / "plot_run.py", ec)) return installed.string();
+        return std::string(GAITLAB_SOURCE_TOOLS_DIR);
+      },
+      "Where plot_run.py and plot_study.py are: share/gaitlab once installed, else the source "
+      "tree's tools/.");
+  m.def(
+      "command_line",
+      [] {
+        return (core_library_folder() / GAITLAB_LIBDIR_TO_BINDIR / "gaitlab")
+            .lexically_normal()
+            .string();
+      },
+      "The gaitlab command line installed (or built) beside this core.");
 
   m.def(
       "load_config",

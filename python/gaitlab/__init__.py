@@ -3,7 +3,7 @@
     import gaitlab
     run = gaitlab.run("configs/default.yaml", set={"gait.type": "gait.wave"})
     run.timeseries["body_x"].plot()
-    study = gaitlab.load_study("runs/studies/chapter_...")
+    study = gaitlab.study("configs/studies/quick.yaml", jobs=2)   # or load_study(folder)
     robot = gaitlab.Robot.load("configs/robots/hexapod.yaml")
     robot.jacobian("L1", robot.leg("L1")["stance"])
 
@@ -16,13 +16,16 @@ import contextlib
 import json
 import os
 import signal
+import subprocess
+import tempfile
 import threading
 from pathlib import Path
 from typing import Callable, Dict, List, Mapping, Optional, Sequence, Union
 
 from . import _core
 from ._errors import ConfigError, Diagnostic
-from .results import Run, load_run, load_study
+from .results import Run, _run_command, load_run, load_study
+from .robot import Robot
 
 __version__ = _core.__version__
 __all__ = [
@@ -35,9 +38,9 @@ __all__ = [
     "load_study",
     "plugins",
     "run",
+    "set_log_level",
+    "study",
 ]
-
-Robot = _core.RobotModel
 
 ConfigSource = Union[str, os.PathLike, Mapping]
 
@@ -128,6 +131,61 @@ def _stop_on_termination():
 
 
 def plugins(plugin_paths: Sequence[str] = ()) -> List[Dict[str, object]]:
-    """Every plugin the loader finds, as dicts: type, kind, version, summary, path and params
-    (each parameter's name, type, default, min, max, unit, doc and choices)."""
+    """Every plugin the loader finds, as dicts: type, kind, version, summary, file and
+    parameters (each parameter's name, type, default typed as its type, or None where the
+    config must give it; min, max, unit, doc and choices, a list)."""
     return _core.plugins(list(plugin_paths))
+
+
+def set_log_level(level: str) -> None:
+    """What the core logs to stderr while it loads and runs: trace, debug, info (the default),
+    warn, error or off (``gaitlab --log-level``)."""
+    _core.set_log_level(level)
+
+
+def study(
+    study: ConfigSource,
+    jobs: Optional[int] = None,
+    out: Union[str, os.PathLike, None] = None,
+    set: Optional[Mapping[str, object]] = None,
+    plots: bool = False,
+    base_dir: Union[str, os.PathLike, None] = None,
+):
+    """Runs a study (a study file, or a dict of the same shape) on this machine, `jobs` runs
+    at a time (default one per core), and returns its table as :func:`load_study` does.
+
+    Every run's config is checked first, in this process: a bad study raises ConfigError
+    before anything runs. The runs are processes of the gaitlab command line, as ``gaitlab
+    study`` makes them; `out` is the study folder (default: a new one under the study's
+    output.folder), `set` overrides keys of every run, `plots` draws the runs' and the
+    study's figures. A dict's relative paths (its config) are taken from `base_dir`, default
+    the current folder."""
+    sets = _overrides(set)
+    written = None
+    if isinstance(study, Mapping):
+        folder = Path(base_dir or os.getcwd()).resolve()
+        handle = tempfile.NamedTemporaryFile("w", suffix=".study.yaml", prefix=".gaitlab-",
+                                             dir=folder, delete=False)
+        with handle:
+            json.dump(study, handle, indent=2)
+        written = Path(handle.name)
+        path = str(written)
+    else:
+        path = os.fspath(study)
+    try:
+        _core.validate_study(path, sets)
+        arguments = ["study", path]
+        for s in sets:
+            arguments += ["--set", s]
+        if out is not None:
+            arguments += ["--out", os.fspath(out)]
+        if jobs is not None:
+            arguments += ["-j", str(jobs)]
+        if not plots:
+            arguments.append("--no-plots")
+        # Exit 1: some runs did not complete; the table says how.
+        folder = _run_command(*arguments, ok=(0, 1)).strip().splitlines()[-1]
+    finally:
+        if written is not None:
+            written.unlink(missing_ok=True)
+    return load_study(folder)

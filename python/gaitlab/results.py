@@ -7,15 +7,19 @@ run: the grid's values, the status and every summary number), study.json and run
 
 from __future__ import annotations
 
+import html
 import io
 import json
 import os
+import subprocess
+import sys
 from functools import cached_property
 from pathlib import Path
 from typing import Dict, Iterator, Optional
 
 import pandas as pd
-import yaml
+
+from . import _core
 
 __all__ = ["Run", "load_run", "load_study"]
 
@@ -44,6 +48,10 @@ def _read_channels(path: Path) -> tuple[pd.DataFrame, Dict[str, str]]:
         names.append(name)
         units[name] = unit
     frame.columns = names
+    # A bool channel (unit "bool", written 0 or 1) is a bool column.
+    for name, unit in units.items():
+        if unit == "bool" and name in frame.columns:
+            frame[name] = frame[name].astype(bool)
     return frame, units
 
 
@@ -91,12 +99,13 @@ class Run:
         name = "timeseries.partial.csv" if self.killed else "timeseries.csv"
         frame, units = _read_channels(self.folder / name)
         frame = frame.set_index("time")
-        frame.attrs["units"] = {k: v for k, v in units.items() if k != "time"}
+        frame.attrs["units"] = units  # time's, "s", with the channels'
         return frame
 
     @property
     def units(self) -> Dict[str, str]:
-        """Each channel's unit, by channel name ("N m", "rad", "bool", ...)."""
+        """Each channel's unit, by channel name ("N m", "rad", "bool", ...), and the index's:
+        ``units["time"]`` is "s"."""
         return self.timeseries.attrs["units"]
 
     @cached_property
@@ -111,8 +120,9 @@ class Run:
 
     @cached_property
     def config(self) -> dict:
-        """The resolved config the run ran (every default filled in), as a dict."""
-        return yaml.safe_load((self.folder / "config.resolved.yaml").read_text())
+        """The resolved config the run ran (every default filled in), as a dict typed as the
+        core read it (YAML 1.2: ``physics.params.cfm`` is the float 1e-09)."""
+        return _core.load_yaml_file(str(self.folder / "config.resolved.yaml"))
 
     @property
     def replay(self) -> Optional[Path]:
@@ -120,12 +130,71 @@ class Run:
         page = self.folder / "replay.html"
         return page if page.is_file() else None
 
+    def plot(self) -> Path:
+        """Draws the run's figures into its plots/ folder (what ``gaitlab run`` draws after a
+        run, with matplotlib); returns that folder. Raises RuntimeError if the script fails."""
+        _run_script("plot_run.py", self.folder)
+        return self.folder / "plots"
+
+    def write_replay(self) -> Path:
+        """Writes the run's replay.html (its 3D playback page) and returns it."""
+        _run_command("replay", str(self.folder))
+        return self.folder / "replay.html"
+
     def __repr__(self) -> str:
         run = self.summary.get("run", {})
         return (
             f"<gaitlab.Run {self.folder.name}: {run.get('gait', '?')} on "
             f"{run.get('backend', '?')}, {self.status}>"
         )
+
+    def _repr_html_(self) -> str:
+        """A notebook's view: the ending, and the summary's numbers by analyser."""
+        run = self.summary.get("run", {})
+        rows = "".join(
+            f"<tr><td>{html.escape(k)}</td><td>{html.escape(str(v))}</td></tr>"
+            for k, v in _flat(self.summary).items() if not k.startswith("run.")
+        )
+        return (
+            f"<div><b>gaitlab run</b> {html.escape(self.folder.name)}: "
+            f"{html.escape(str(run.get('gait', '?')))} on {html.escape(str(run.get('backend', '?')))}, "
+            f"<b>{html.escape(self.status)}</b> ({html.escape(self.status_detail)})"
+            f"<details><summary>summary</summary><table>{rows}</table></details></div>"
+        )
+
+
+def _flat(tree: dict, prefix: str = "") -> Dict[str, object]:
+    """{"analyser": {"slip": {"slips": 3}}} -> {"analyser.slip.slips": 3}: numbers and text."""
+    out: Dict[str, object] = {}
+    for key, value in tree.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(_flat(value, name + "."))
+        elif not isinstance(value, list):
+            out[name] = value
+    return out
+
+
+def _run_script(script: str, folder: Path) -> None:
+    """Runs one of gaitlab's plot scripts on a folder with Debian's interpreter (matplotlib's)."""
+    python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    path = Path(_core.plot_scripts_folder()) / script
+    done = subprocess.run([python, str(path), str(folder)], capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"{path} {folder}: exit {done.returncode}: {done.stderr.strip()}")
+
+
+def _run_command(*arguments: str, ok: tuple = (0,)) -> str:
+    """Runs the gaitlab command line installed beside this package's core; its standard
+    output. An exit code not in `ok` raises RuntimeError with what it printed on stderr."""
+    program = _core.command_line()
+    if not os.path.exists(program):
+        raise RuntimeError(f"the gaitlab command line is not at {program}")
+    done = subprocess.run([program, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                          text=True)
+    if done.returncode not in ok:
+        raise RuntimeError(f"gaitlab {' '.join(arguments)}: exit {done.returncode}: {done.stderr.strip()}")
+    return done.stdout
 
 
 def load_run(folder: os.PathLike | str) -> Run:
@@ -144,6 +213,14 @@ def load_study(folder: os.PathLike | str) -> pd.DataFrame:
         raise FileNotFoundError(f"{folder}: not a study folder (no study.csv)")
     frame = pd.read_csv(folder / "study.csv", float_precision="round_trip", dtype={"run": str})
     frame = frame.set_index("run")
+    # Whether each run completed, arrived or fell: bool columns (study.csv writes true/false,
+    # or nothing for a run that did not run).
+    for column in frame.columns:
+        if column.split(".")[-1] in ("completed", "arrived", "fell"):
+            values = frame[column]
+            if values.dropna().isin([True, False, "true", "false", 0, 1]).all():
+                mapped = values.map({True: True, False: False, "true": True, "false": False, 1: True, 0: False})
+                frame[column] = mapped.astype("boolean")
     meta_file = folder / "study.json"
     if not meta_file.is_file():
         raise FileNotFoundError(f"{folder}: not a study folder (no study.json)")

@@ -58,11 +58,16 @@ if [[ -n $site ]]; then
 import sys
 import gaitlab
 run_folder, prefix = sys.argv[1:]
-found = {p["type"]: p["path"] for p in gaitlab.plugins()}
+found = {p["type"]: p["file"] for p in gaitlab.plugins()}
 assert found["gait.wave"].startswith(prefix), found["gait.wave"]
 assert "gait.tetrapod" in found
 assert gaitlab.load_run(run_folder).summary["analyser.trajectory"]["arrived"]
 PY
+  # The Python package's whole suite (tests/python) on the installed package and command line.
+  GAITLAB_INSTALLED_PREFIX=$work/prefix PYTHONPATH=$(dirname "$site") GAITLAB_CLI=$gaitlab \
+    GAITLAB_SOURCE_DIR=$2 GAITLAB_KERNEL_VALUES=$build/bin/gaitlab_kernel_values \
+    GAITLAB_TEST_MODULES=$build/test_modules \
+    /usr/bin/python3 -m pytest -q -p no:cacheprovider "$2/tests/python"
 fi
 # The worked example of docs/plugins.md, taken out of the page (each ```LANG file=PATH block
 # is the file PATH): built against the prefix alone, its tests run, the robot walked with it.

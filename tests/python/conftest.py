@@ -12,6 +12,15 @@ import pytest
 
 SOURCE = Path(os.environ["GAITLAB_SOURCE_DIR"])
 CLI = os.environ["GAITLAB_CLI"]
+# The build tree's test plugins (tests/plugin_fixtures), beside its CLI unless told.
+TEST_MODULES = Path(os.environ.get("GAITLAB_TEST_MODULES", Path(CLI).parent.parent / "test_modules"))
+# Set when the suite runs on an installed package (tests/external_plugin/downstream_test.sh):
+# its prefix, under which the package imported must be.
+INSTALLED_PREFIX = os.environ.get("GAITLAB_INSTALLED_PREFIX")
+if INSTALLED_PREFIX:
+    import gaitlab  # noqa: E402
+
+    assert Path(gaitlab.__file__).resolve().is_relative_to(Path(INSTALLED_PREFIX).resolve()), gaitlab.__file__
 sys.path.insert(0, str(SOURCE / "tools"))
 from summary_checks import contradictions  # noqa: E402
 

@@ -113,16 +113,26 @@ def test_plugins_are_the_command_lines_with_their_schemas():
     assert types and all(t in printed for t in types)
     ode = next(p for p in listed if p["type"] == "physics.ode")
     assert ode["kind"] == "physics"
-    timestep = next(p for p in ode["params"] if p["name"] == "timestep")
-    assert timestep["type"] == "real" and float(timestep["default"]) > 0 and timestep["unit"] == "s"
+    timestep = next(p for p in ode["parameters"] if p["name"] == "timestep")
+    # Defaults typed as their parameter, choices a list.
+    assert timestep["type"] == "real" and isinstance(timestep["default"], float)
+    assert timestep["default"] > 0 and timestep["unit"] == "s" and timestep["choices"] == []
+    servo = next(p for p in ode["parameters"] if p["name"] == "servo")
+    assert servo["type"] == "choice" and servo["default"] == "auto"
+    assert servo["choices"] == ["auto", "explicit", "implicit"]
+    every = {(p["type"], q["name"]): q for p in listed for q in p["parameters"]}
+    assert every[("analyser.energetics", "electrical")]["default"] is True
+    assert every[("analyser.energetics", "gear_ratio")]["default"] == [200.0]
+    assert all(isinstance(x, float) for x in every[("analyser.energetics", "gear_ratio")]["default"])
+    assert every[("physics.ode", "timestep")]["default"] == timestep["default"]
 
 
 def test_plugins_finds_the_modules_of_the_folders_it_is_given():
     from pathlib import Path
 
-    from conftest import CLI
-    fixtures = Path(CLI).parent.parent / "test_modules" / "throwing"
+    from conftest import TEST_MODULES
+    fixtures = TEST_MODULES / "throwing"
     assert "gait.throwing" not in {p["type"] for p in gaitlab.plugins()}
     found = {p["type"]: p for p in gaitlab.plugins([str(fixtures)])}
-    assert found["gait.throwing"]["path"] == str(fixtures / "gaitlab-gait-throwing_gait.so")
-    assert "fault" in {param["name"] for param in found["gait.throwing"]["params"]}
+    assert found["gait.throwing"]["file"] == str(fixtures / "gaitlab-gait-throwing_gait.so")
+    assert "fault" in {param["name"] for param in found["gait.throwing"]["parameters"]}

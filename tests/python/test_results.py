@@ -4,6 +4,7 @@ pandas (csv, json): every value the frames hold is the file's."""
 import csv
 import json
 import math
+import re
 
 import yaml
 
@@ -16,10 +17,23 @@ def read_csv(path):
     return rows[0], rows[1:]
 
 
+class Yaml12Loader(yaml.SafeLoader):
+    """PyYAML with YAML 1.2's float form (1e-09 is a float there, a string in YAML 1.1)."""
+
+
+Yaml12Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?$|^[-+]?\.(inf|Inf|INF)$|^\.(nan|NaN|NAN)$"),
+    list("-+0123456789."),
+)
+
+
 def test_a_run_holds_its_summary_timeseries_events_and_config(cli_run):
     run = gaitlab.load_run(cli_run)
     assert run.summary == json.loads((cli_run / "summary.json").read_text())
-    assert run.config == yaml.safe_load((cli_run / "config.resolved.yaml").read_text())
+    # The config typed as the core read it: YAML 1.2, where 1e-09 is a number.
+    assert run.config == yaml.load((cli_run / "config.resolved.yaml").read_text(), Loader=Yaml12Loader)
+    assert isinstance(run.config["physics"]["params"]["cfm"], float)
     assert run.config["gait"]["type"] == "gait.ripple"
 
     header, rows = read_csv(cli_run / "timeseries.csv")
@@ -30,6 +44,11 @@ def test_a_run_holds_its_summary_timeseries_events_and_config(cli_run):
     # Names without units, the units apart, the columns in the file's order.
     assert [f"{name}[{run.units[name]}]" for name in frame.columns] == header[1:]
     assert run.units["L1_femur_torque"] == "N m" and frame.attrs["units"] is run.units
+    assert run.units["time"] == "s"
+    # A bool channel is a bool column, true where the file has 1.
+    contact = header.index("L1_contact[bool]")
+    assert frame["L1_contact"].dtype == bool
+    assert list(frame["L1_contact"]) == [float(r[contact]) == 1.0 for r in rows]
     for name in ("body_x", "L1_femur_torque", "R3_normal_force"):
         column = header.index(f"{name}[{run.units[name]}]")
         assert list(frame[name]) == [float(r[column]) for r in rows], name  # exactly
@@ -67,6 +86,11 @@ def test_a_study_is_one_row_per_run_with_the_grid_and_every_summary_number(study
     assert run.config["gait"]["type"] == study.loc[name, "gait.type"]
     assert len(list(study.gaitlab.runs())) == 8
     assert not any(math.isnan(v) for v in study["analyser.trajectory.mean_speed"])
+    # How each run ended, as bools: the file's 0 and 1.
+    for key in ("run.completed", "run.arrived", "run.fell"):
+        column = header.index(key)
+        assert str(study[key].dtype) == "boolean", key
+        assert list(study[key]) == [r[column] == "1" for r in rows], key
 
 
 def test_a_run_killed_outright_reads_as_interrupted_with_the_rows_it_flushed(tmp_path):

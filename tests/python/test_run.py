@@ -5,12 +5,13 @@ import json
 import os
 import signal
 import threading
+from pathlib import Path
 
 import pytest
 import yaml
 
 import gaitlab
-from conftest import SOURCE, cli
+from conftest import INSTALLED_PREFIX, SOURCE, cli
 from summary_checks import contradictions
 
 # What a run writes besides the time it took: these files must be equal byte for byte.
@@ -73,7 +74,7 @@ def test_a_bad_config_raises_config_error_with_the_command_lines_messages(tmp_pa
 
 
 def test_a_bad_override_and_a_bad_dict_are_config_errors_too(tmp_path):
-    with pytest.raises(gaitlab.ConfigError, match="^--set physics.type=physics.none: physics.type: no plugin offers type 'physics.none'"):
+    with pytest.raises(gaitlab.ConfigError, match="^set physics.type=physics.none: physics.type: no plugin offers type 'physics.none'"):
         gaitlab.load_config(SOURCE / "configs/default.yaml", set={"physics.type": "physics.none"})
     with pytest.raises(gaitlab.ConfigError, match="<dict>:"):
         gaitlab.load_config({"gait": {"type": "gait.nothing"}}, base_dir=tmp_path)
@@ -186,3 +187,14 @@ def test_other_threads_run_while_a_run_steps_and_runs_in_threads_go_one_at_a_tim
     alone = gaitlab.run(SOURCE / "configs/default.yaml", set={"task.duration": 1}, out=tmp_path / "alone")
     for o in outs:
         assert (o / "timeseries.csv").read_bytes() == (alone.folder / "timeseries.csv").read_bytes()
+
+
+@pytest.mark.skipif(not INSTALLED_PREFIX, reason="the robot search path of an installed package")
+def test_an_installed_package_finds_the_bundled_robots(tmp_path):
+    # A config of its own naming a robot by its bare name: found in PREFIX/share/gaitlab/robots,
+    # as the command line finds it.
+    config = tmp_path / "mine.yaml"
+    config.write_text((SOURCE / "configs/default.yaml").read_text().replace("robots/hexapod.yaml", "hexapod.yaml"))
+    loaded = gaitlab.load_config(config, set={"task.duration": 0.1})
+    assert loaded.resolved["robot"].endswith("share/gaitlab/robots/hexapod.yaml")
+    assert Path(loaded.resolved["robot"]).resolve().is_relative_to(Path(INSTALLED_PREFIX).resolve())

@@ -25,12 +25,6 @@ std::string shell_quote(const std::string& s) {
 
 }  // namespace
 
-fs::path installed_data_folder() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path() : exe.parent_path().parent_path() / "share" / "gaitlab";
-}
-
 bool run_plot_script(const std::string& script, const std::string& folder) {
   // Debian's interpreter first: python3-matplotlib is installed for it, not for whatever
   // other python3 may come first on PATH.

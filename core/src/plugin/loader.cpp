@@ -9,7 +9,7 @@
 #include <fstream>
 #include <map>
 
-#include "../core_location.hpp"
+#include "gaitlab/common/install_location.hpp"
 #include "gaitlab/plugin/schema.hpp"
 
 namespace gaitlab {

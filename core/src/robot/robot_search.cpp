@@ -2,17 +2,15 @@
 
 #include <filesystem>
 
-#include "../core_location.hpp"
+#include "gaitlab/common/install_location.hpp"
 
 namespace gaitlab {
 namespace fs = std::filesystem;
 
 std::vector<std::string> robot_search_folders() {
   std::vector<std::string> folders = folders_from_environment("GAITLAB_ROBOT_PATH");
-  const fs::path libdir = core_library_folder();
-  if (!libdir.empty()) {
-    folders.push_back((libdir.parent_path() / "share" / "gaitlab" / "robots").string());
-  }
+  const fs::path data = installed_data_folder();
+  if (!data.empty()) folders.push_back((data / "robots").string());
   return folders;
 }
 

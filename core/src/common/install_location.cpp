@@ -1,4 +1,4 @@
-#include "core_location.hpp"
+#include "gaitlab/common/install_location.hpp"
 
 #include <dlfcn.h>
 
@@ -13,7 +13,18 @@ std::filesystem::path core_library_folder() {
       info.dli_fname == nullptr) {
     return {};
   }
-  return std::filesystem::path(info.dli_fname).parent_path();
+  // The loader's name for the library may run through a RUNPATH's "..": canonical, so that
+  // its parent folders are the real ones (the Python extension finds the core through
+  // $ORIGIN/../../..).
+  std::error_code ec;
+  const std::filesystem::path file = std::filesystem::weakly_canonical(info.dli_fname, ec);
+  return (ec ? std::filesystem::path(info.dli_fname) : file).parent_path();
+}
+
+std::filesystem::path installed_data_folder() {
+  const std::filesystem::path libdir = core_library_folder();
+  if (libdir.empty()) return {};
+  return (libdir / GAITLAB_LIBDIR_TO_DATADIR / "gaitlab").lexically_normal();
 }
 
 std::vector<std::string> folders_from_environment(const char* name) {

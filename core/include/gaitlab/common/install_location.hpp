@@ -1,0 +1,24 @@
+// Where the core library lives, where an installed gaitlab keeps its data, and the folder
+// lists users set in the environment: the one rule by which plugins (loader.cpp), installed
+// robots (robot_search.cpp), the plot scripts and the replay player are found.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace gaitlab {
+
+// The folder libgaitlab_core was loaded from: <build>/lib in a build tree, <prefix>/<libdir>
+// once installed; empty if the dynamic loader cannot say.
+std::filesystem::path core_library_folder();
+
+// Where an installed core's data is, <prefix>/<datadir>/gaitlab (its robots/, configs/, ...),
+// found from the core library's folder as GNUInstallDirs laid them out; empty if the dynamic
+// loader cannot say. In a build tree it names a folder that does not exist.
+std::filesystem::path installed_data_folder();
+
+// The folders of environment variable `name`, a ':'-separated list; none when it is unset.
+std::vector<std::string> folders_from_environment(const char* name);
+
+}  // namespace gaitlab
