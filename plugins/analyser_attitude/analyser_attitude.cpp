@@ -41,7 +41,11 @@ class AttitudeAnalyser : public gaitlab::Analyser {
     if (tilted && !tilted_) {
       char detail[64];
       std::snprintf(detail, sizeof detail, "roll %.3f rad, pitch %.3f rad", rpy[0], rpy[1]);
-      sink.raise({step.state.time, "tilt", "", detail});
+      sink.raise({step.state.time,
+                  "tilt",
+                  "",
+                  detail,
+                  {{"roll", "rad", rpy[0]}, {"pitch", "rad", rpy[1]}}});
       ++tilts_;
     }
     tilted_ = tilted;

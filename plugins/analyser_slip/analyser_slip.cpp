@@ -151,7 +151,14 @@ class SlipAnalyser : public gaitlab::Analyser {
     char detail[128];
     std::snprintf(detail, sizeof detail, "from %.3f s for %.3f s, peak ratio %.3f, slipped %.4f m",
                   leg.start, leg.stopped - leg.start, leg.peak, leg.distance);
-    sink.raise({leg.stopped, "slip", robot_->leg(i).name, detail});
+    sink.raise({leg.stopped,
+                "slip",
+                robot_->leg(i).name,
+                detail,
+                {{"start", "s", leg.start},
+                 {"duration", "s", leg.stopped - leg.start},
+                 {"peak_ratio", "", leg.peak},
+                 {"slipped", "m", leg.distance}}});
     ++leg.events;
     leg.total_distance += leg.distance;
     leg.open = false;

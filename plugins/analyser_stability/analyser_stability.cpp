@@ -98,7 +98,14 @@ class StabilityAnalyser : public gaitlab::Analyser {
     std::snprintf(detail, sizeof detail,
                   "from %.3f s for %.3f s, margin down to %.4f m, %zu feet down", spell_start_,
                   now - spell_start_, spell_min_, spell_feet_);
-    sink.raise({now, "unstable", "", detail});
+    sink.raise({now,
+                "unstable",
+                "",
+                detail,
+                {{"start", "s", spell_start_},
+                 {"duration", "s", now - spell_start_},
+                 {"min_margin", "m", spell_min_},
+                 {"feet_down", "count", static_cast<double>(spell_feet_)}}});
     ++events_;
   }
 

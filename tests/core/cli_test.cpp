@@ -120,7 +120,7 @@ TEST(Cli, RunWritesACompleteRunFolder) {
   const YAML::Node resolved = YAML::LoadFile((out / "config.resolved.yaml").string());
   EXPECT_EQ(resolved["gait"]["type"].as<std::string>(), "gait.tripod");
   EXPECT_TRUE(resolved["gait"]["params"]["cycle_time"].IsDefined());
-  EXPECT_EQ(read(out / "events.csv").rfind("time[s],type,subject,detail\n", 0), 0u);
+  EXPECT_EQ(read(out / "events.csv").rfind("time[s],type,subject,detail", 0), 0u);
   // A kinematic run has no sensed channels: its plots are the track and the gait diagram,
   // whole PNGs of a readable size, and different pictures.
   const std::string track = read(out / "plots" / "trajectory.png");

@@ -293,3 +293,32 @@ TEST(RunOutputs, ABackendOnlyProfileTimesOnlyThePhysicsCalls) {
 
 }  // namespace
 }  // namespace gaitlab
+
+namespace gaitlab {
+namespace {
+
+// events.csv: the events' numbers as columns, one per name in the order they first appear,
+// headed name[unit] (a pure number without the brackets), empty where an event lacks one.
+TEST(RunOutputs, EventsCarryTheirNumbersAsTypedColumns) {
+  const std::vector<Event> events = {
+      {0.5, "unreachable", "L1", "joint limit (L1_tibia)"},
+      {1.25,
+       "slip",
+       "R2",
+       "from 1.2 s, peak 1.5",
+       {{"duration", "s", 0.05}, {"peak_ratio", "", 1.5}}},
+      {2.0,
+       "unstable",
+       "",
+       "a spell, \"short\"",
+       {{"min_margin", "m", -0.01}, {"duration", "s", 0.2}}},
+  };
+  EXPECT_EQ(events_to_csv(events),
+            "time[s],type,subject,detail,duration[s],peak_ratio,min_margin[m]\n"
+            "0.5,unreachable,L1,joint limit (L1_tibia),,,\n"
+            "1.25,slip,R2,\"from 1.2 s, peak 1.5\",0.05,1.5,\n"
+            "2.0,unstable,,\"a spell, \"\"short\"\"\",0.2,,-0.01\n");
+}
+
+}  // namespace
+}  // namespace gaitlab

@@ -228,7 +228,7 @@ TEST(StudyCommand, RunsTheGridInParallelAndEachRunIsTheRunMadeAlone) {
   const auto summary = test::read_summary(run);
   EXPECT_EQ(summary["plugins"]["gait"]["type"], "gait.tripod");
   EXPECT_EQ(summary["run"]["completed"], true);
-  EXPECT_EQ(test::read_file(run / "events.csv").rfind("time[s],type,subject,detail\n", 0), 0u);
+  EXPECT_EQ(test::read_file(run / "events.csv").rfind("time[s],type,subject,detail", 0), 0u);
   // run.log holds what the run printed: its folder, at least.
   EXPECT_NE(test::read_file(run / "run.log").find(run.string()), std::string::npos);
   const fs::path alone = fs::path(path).parent_path() / "alone";

@@ -6,6 +6,7 @@ import json
 import math
 import re
 
+import pytest
 import yaml
 
 import gaitlab
@@ -55,8 +56,19 @@ def test_a_run_holds_its_summary_timeseries_events_and_config(cli_run):
 
     ev_header, ev_rows = read_csv(cli_run / "events.csv")
     assert ev_header[0] == "time[s]"
-    assert list(run.events.columns) == ["time", "type", "subject", "detail"]
+    assert list(run.events.columns)[:4] == ["time", "type", "subject", "detail"]
     assert len(run.events) == len(ev_rows) == run.summary["run"]["events"]
+    # The events' numbers are typed columns: a slip's are the ones its detail says in words.
+    slips = run.events[run.events["type"] == "slip"]
+    assert len(slips) > 0 and run.events.attrs["units"]["duration"] == "s"
+    for _, slip in slips.iterrows():
+        said = re.match(r"from ([0-9.]+) s for ([0-9.]+) s, peak ratio ([0-9.]+), slipped ([0-9.]+) m",
+                        slip["detail"])
+        assert said, slip["detail"]
+        for column, text in zip(("start", "duration", "peak_ratio", "slipped"), said.groups()):
+            assert slip[column] == pytest.approx(float(text), abs=0.6 * 10.0 ** -len(text.split(".")[1]))
+    others = run.events[run.events["type"] != "slip"]
+    assert others["peak_ratio"].isna().all()
 
 
 def test_a_folder_without_a_summary_is_refused(tmp_path):

@@ -519,10 +519,34 @@ std::string csv_cell(const std::string& s) {
 }
 
 std::string events_to_csv(const std::vector<Event>& events) {
-  std::string out = "time[s],type,subject,detail\n";
+  // The values' columns, in the order they first appear; one per name (with its first unit).
+  std::vector<std::pair<std::string, std::string>> columns;
+  for (const Event& e : events) {
+    for (const EventValue& v : e.values) {
+      const bool known = std::any_of(columns.begin(), columns.end(),
+                                     [&](const auto& c) { return c.first == v.name; });
+      if (!known) columns.emplace_back(v.name, v.unit);
+    }
+  }
+  std::string out = "time[s],type,subject,detail";
+  for (const auto& [name, unit] : columns) {
+    out += ',';
+    out += csv_cell(unit.empty() ? name : name + "[" + unit + "]");
+  }
+  out += "\n";
   for (const Event& e : events) {
     out += format_number(e.time) + "," + csv_cell(e.type) + "," + csv_cell(e.subject) + "," +
-           csv_cell(e.detail) + "\n";
+           csv_cell(e.detail);
+    for (const auto& column : columns) {
+      out += ",";
+      for (const EventValue& v : e.values) {
+        if (v.name == column.first) {
+          out += format_number(v.value);
+          break;
+        }
+      }
+    }
+    out += "\n";
   }
   return out;
 }

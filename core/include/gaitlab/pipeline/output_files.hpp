@@ -130,7 +130,8 @@ std::string partial_csv_path(const std::string& csv_path);
 // A CSV cell: quoted (quotes doubled) when it holds a comma, a quote or a newline.
 std::string csv_cell(const std::string& s);
 
-// events.csv: time, type, subject, detail.
+// events.csv: time, type, subject, detail, then a column per number the events carry
+// (Event::values), headed NAME[UNIT], empty in the rows of the events without it.
 std::string events_to_csv(const std::vector<Event>& events);
 
 }  // namespace gaitlab

@@ -18,11 +18,20 @@
 
 namespace gaitlab {
 
+// A number an event carries (a slip's duration, its peak ratio): a typed column of
+// events.csv, headed NAME[UNIT], empty in the rows of events without it.
+struct EventValue {
+  std::string name;  // "duration", "peak_ratio"
+  std::string unit;  // "s", "m"; "" for a pure number
+  double value = 0;
+};
+
 struct Event {
-  double time = 0;      // s
-  std::string type;     // e.g. "slip", "unreachable"
-  std::string subject;  // e.g. a leg name
-  std::string detail;
+  double time = 0;                      // s
+  std::string type;                     // e.g. "slip", "unreachable"
+  std::string subject;                  // e.g. a leg name
+  std::string detail;                   // the event in words, for people
+  std::vector<EventValue> values = {};  // its numbers, for programs (may be left out)
 };
 
 // What an analyser writes into; the core owns the storage.
