@@ -30,7 +30,7 @@ set_target_properties(gaitlab_python PROPERTIES
   INSTALL_RPATH "$ORIGIN/../../..")
 
 # The pure-Python modules, copied beside the extension at build time.
-set(GAITLAB_PYTHON_SOURCES __init__.py _errors.py results.py robot.py _core.pyi py.typed)
+set(GAITLAB_PYTHON_SOURCES __init__.py _errors.py results.py robot.py simulation.py _core.pyi py.typed)
 set(copied)
 foreach(f ${GAITLAB_PYTHON_SOURCES})
   add_custom_command(OUTPUT ${GAITLAB_PYTHON_DIR}/${f}

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
+#include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <mutex>
@@ -165,6 +166,163 @@ py::dict leg_dict(const LegModel& leg) {
   d["first_joint"] = static_cast<long long>(leg.first_joint);
   return d;
 }
+
+// ---- runs ---------------------------------------------------------------------------------
+
+// One run at a time in a process: the engines keep global state (ODE's collision caches and
+// random generator) that two worlds stepping at once, or in turn, would share. A run waits
+// for another; a Simulation holds the engines from its start to its close, and a run or a
+// Simulation begun meanwhile is refused (in the same thread it would wait for ever).
+std::mutex& engines() {
+  static std::mutex m;
+  return m;
+}
+std::atomic<bool>& simulation_open() {
+  static std::atomic<bool> open{false};
+  return open;
+}
+
+// Every 500 steps: Python's signals, then the caller's callback, the GIL held only for that.
+// Ctrl-C (KeyboardInterrupt), or any exception a signal handler or the callback raises, stops
+// the run at its next step with its record written, as a signal does on the command line;
+// the exception is kept in `raised`, to be raised with the run attached.
+ProgressCallback python_progress(const std::function<void(double, double, double)>& progress,
+                                 std::optional<py::error_already_set>& raised) {
+  return [progress, &raised](const RunProgress& p) {
+    const py::gil_scoped_acquire gil;
+    if (raised) return;
+    try {
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (progress) progress(p.sim_time, p.duration, p.wall_time);
+    } catch (py::error_already_set& e) {
+      raised = std::move(e);
+      request_stop(SIGINT);
+    }
+  };
+}
+
+// A RunSession for Python (gaitlab.Simulation): the engines held while it is open.
+class PythonSession {
+ public:
+  PythonSession(const PipelineConfig& config, const std::string& out_dir) {
+    if (simulation_open().exchange(true)) {
+      throw std::runtime_error(
+          "a gaitlab.Simulation is open in this process: close it first (one run at a time: "
+          "the engines' global state is shared)");
+    }
+    std::unique_lock<std::mutex> lock(engines(), std::try_to_lock);
+    if (!lock.owns_lock()) {
+      simulation_open() = false;
+      throw std::runtime_error("a gaitlab.run is stepping in this process: one run at a time");
+    }
+    try {
+      RunOptions options;
+      options.out_dir = out_dir;
+      options.progress = python_progress({}, raised_);
+      clear_stop_requests();
+      session_ = std::make_unique<RunSession>(config, options);
+    } catch (...) {
+      simulation_open() = false;
+      throw;
+    }
+    lock_ = std::move(lock);
+  }
+  // Written and the engines freed, if close() was not called (no Python object made here:
+  // this may run as the interpreter shuts down).
+  ~PythonSession() { finish(); }
+
+  // (running, the exception that stopped it or None)
+  py::tuple advance(std::size_t steps) {
+    bool running = false;
+    {
+      const py::gil_scoped_release released;
+      running = session().advance(steps);
+    }
+    py::object pending = py::none();
+    if (raised_) {
+      pending = raised_->value();
+      raised_.reset();
+    }
+    return py::make_tuple(running, pending);
+  }
+
+  py::dict state() const {
+    const RobotState& s = session().state();
+    const auto legs = static_cast<Eigen::Index>(s.feet.size());
+    Eigen::MatrixXd point(legs, 3), normal(legs, 3), friction(legs, 3);
+    Eigen::Matrix<bool, Eigen::Dynamic, 1> contact(legs);
+    for (Eigen::Index l = 0; l < legs; ++l) {
+      const FootContact& f = s.feet[static_cast<std::size_t>(l)];
+      contact[l] = f.in_contact;
+      point.row(l) = f.point.transpose();
+      normal.row(l) = f.normal_force.transpose();
+      friction.row(l) = f.friction_force.transpose();
+    }
+    const Eigen::Quaterniond& o = s.body.orientation;
+    py::dict d;
+    d["time"] = s.time;
+    d["body_position"] = Eigen::Vector3d(s.body.position);
+    d["body_orientation"] = Eigen::Vector4d(o.w(), o.x(), o.y(), o.z());
+    d["body_linear_velocity"] = Eigen::Vector3d(s.body.linear_velocity);
+    d["body_angular_velocity"] = Eigen::Vector3d(s.body.angular_velocity);
+    d["q"] = Eigen::VectorXd(s.q);
+    d["qd"] = Eigen::VectorXd(s.qd);
+    d["torque"] = Eigen::VectorXd(s.torque);
+    d["foot_contact"] = contact;
+    d["foot_point"] = point;
+    d["foot_normal_force"] = normal;
+    d["foot_friction_force"] = friction;
+    return d;
+  }
+
+  void set_command(const std::string& mode, const std::optional<Eigen::VectorXd>& first,
+                   const std::optional<Eigen::VectorXd>& rate) {
+    if (mode == "none") return session().set_command(std::nullopt);
+    JointCommand c;
+    if (mode == "torque") {
+      c.mode = JointCommand::Mode::Torque;
+      c.torque = first.value_or(Eigen::VectorXd());
+    } else {
+      c.mode = JointCommand::Mode::PositionServo;
+      c.target_position = first.value_or(Eigen::VectorXd());
+      c.target_velocity = rate.value_or(Eigen::VectorXd());
+    }
+    try {
+      session().set_command(std::move(c));
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+  }
+
+  bool running() const { return session_ && session_->running(); }
+  std::size_t steps_taken() const { return session().steps_taken(); }
+  const std::string& folder() const { return session().folder(); }
+
+  // (folder, completed, error); the engines free again.
+  py::tuple close() {
+    finish();
+    return py::make_tuple(result_.folder, result_.completed, result_.error);
+  }
+
+ private:
+  RunSession& session() const {
+    if (!session_) throw std::runtime_error("the simulation is closed");
+    return *session_;
+  }
+  void finish() {
+    if (!session_) return;
+    result_ = session_->close();
+    session_.reset();
+    clear_stop_requests();
+    if (lock_.owns_lock()) lock_.unlock();
+    simulation_open() = false;
+  }
+
+  std::unique_ptr<RunSession> session_;
+  std::optional<py::error_already_set> raised_;
+  std::unique_lock<std::mutex> lock_;
+  RunResult result_;
+};
 
 // ---- plugins ------------------------------------------------------------------------------
 
@@ -327,31 +485,20 @@ PYBIND11_MODULE(_core, m) {
          const std::function<void(double, double, double)>& progress) {
         RunOptions options;
         options.out_dir = out_dir;
-        // Every 500 steps: Python's signals, then the caller's callback. The GIL is held only
-        // for that. Ctrl-C (KeyboardInterrupt), or any exception a signal handler or the
-        // callback raises, stops the run at its next step with its record written, as a
-        // signal does on the command line; the exception is handed back to be raised with
-        // the run attached (gaitlab.run).
+        // Python's signals and the callback (python_progress): the exception is handed back
+        // to be raised with the run attached (gaitlab.run).
         std::optional<py::error_already_set> raised;
-        options.progress = [&progress, &raised](const RunProgress& p) {
-          const py::gil_scoped_acquire gil;
-          if (raised) return;
-          try {
-            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-            if (progress) progress(p.sim_time, p.duration, p.wall_time);
-          } catch (py::error_already_set& e) {
-            raised = std::move(e);
-            request_stop(SIGINT);
-          }
-        };
+        options.progress = python_progress(progress, raised);
+        if (simulation_open()) {
+          throw std::runtime_error(
+              "a gaitlab.Simulation is open in this process: close it first (one run at a "
+              "time: the engines' global state is shared)");
+        }
         RunResult result;
         {
           const py::gil_scoped_release released;
-          // One run at a time in a process: the engines keep global state (ODE's collision
-          // caches and random generator) that two worlds stepping at once would share.
           // Parallel runs are processes (gaitlab study); other Python threads run meanwhile.
-          static std::mutex one_run_at_a_time;
-          const std::lock_guard<std::mutex> lock(one_run_at_a_time);
+          const std::lock_guard<std::mutex> lock(engines());
           clear_stop_requests();
           result = run_pipeline(config, options);
           clear_stop_requests();
@@ -364,6 +511,22 @@ PYBIND11_MODULE(_core, m) {
       py::arg("progress") = std::function<void(double, double, double)>(),
       "Runs a loaded config, the GIL released while it steps; returns (folder, completed, "
       "error, the exception that stopped it or None).");
+
+  py::class_<PythonSession>(m, "Session",
+                            "A run stepped from Python (gaitlab.Simulation wraps it).")
+      // The run holds the config by reference: the Config lives as long as the Session.
+      .def(py::init<const PipelineConfig&, const std::string&>(), py::arg("config"),
+           py::arg("out_dir") = std::string(), py::keep_alive<1, 2>())
+      .def("advance", &PythonSession::advance, py::arg("steps"),
+           "Up to `steps` more steps, the GIL released; (running, the exception that stopped "
+           "it or None).")
+      .def_property_readonly("state", &PythonSession::state)
+      .def_property_readonly("running", &PythonSession::running)
+      .def_property_readonly("steps_taken", &PythonSession::steps_taken)
+      .def_property_readonly("folder", &PythonSession::folder)
+      .def("set_command", &PythonSession::set_command, py::arg("mode"),
+           py::arg("values") = std::nullopt, py::arg("rates") = std::nullopt)
+      .def("close", &PythonSession::close);
 
   py::class_<RobotModel>(m, "RobotModel",
                          "A robot model (gaitlab YAML, or URDF with its overlay): "

@@ -26,6 +26,7 @@ from . import _core
 from ._errors import ConfigError, Diagnostic
 from .results import Run, _run_command, load_run, load_study
 from .robot import Robot
+from .simulation import Simulation
 
 __version__ = _core.__version__
 __all__ = [
@@ -33,6 +34,7 @@ __all__ = [
     "Diagnostic",
     "Robot",
     "Run",
+    "Simulation",
     "load_config",
     "load_run",
     "load_study",

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "gaitlab/common/format.hpp"
@@ -188,8 +189,6 @@ struct LoopStages {
   std::vector<std::size_t> analysers;
 };
 
-namespace {
-
 // One run's loop in named parts, as Drake's Simulator has Initialize, AdvanceTo and its
 // handlers: prepare() once, step() for each step until it says the run ends, fail() for a
 // plugin's failure on the way, finish() once. A step's stages run in this order: sense (and
@@ -276,6 +275,19 @@ class Loop {
       if (config_.analysers[i].slot == e.slot()) failed_[i] = true;
     }
   }
+
+  // The state the last step sensed (its time is when).
+  const RobotState& state() const { return state_; }
+  // The caller ends the run before it ended by itself, with steps up to `step` taken: it was
+  // interrupted there, as by a stop request.
+  void stop_by_caller(std::size_t step) {
+    const double t = clock_.time(std::min(step, clock_.steps));
+    end_with(RunEnding{"interrupted", t, "stopped by its caller at t = " + format_number(t) + " s"},
+             t, "interrupted", "its caller");
+  }
+  // From the next control step on, `command` instead of the controller's (none: the
+  // controller's again).
+  void override_command(std::optional<JointCommand> command) { override_ = std::move(command); }
 
   // After the last step: the summary's sections, how the run ended, the events in order.
   void finish(std::size_t step) {
@@ -413,6 +425,7 @@ class Loop {
         command_.target_position = plan_.targets.q;
         command_.target_velocity = plan_.targets.qd;
       }
+      if (override_) command_ = *override_;
     }
     const auto timing = stage_clock_.time(timed_.apply);
     guarded(physics_stage_, [&] { stepper_->actuate(command_); });
@@ -527,26 +540,62 @@ class Loop {
   // A kinematic run ends on arrival; a simulated one runs its whole duration unless told.
   const bool stop_at_arrival_;
   double last_plan_time_ = 0;
-  double falling_since_ = -1;        // s: the fall check has held since (-1: it does not hold)
-  std::optional<RunEnding> ending_;  // set by whatever ends the loop first
-  RunEnding this_fall_;              // the fall, when there was one
+  double falling_since_ = -1;             // s: the fall check has held since (-1: it does not hold)
+  std::optional<RunEnding> ending_;       // set by whatever ends the loop first
+  RunEnding this_fall_;                   // the fall, when there was one
+  std::optional<JointCommand> override_;  // a caller's command (Simulation::override_command)
 };
 
-}  // namespace
+Simulation::Simulation(BuiltRun& run, RunRecord& record, const ProgressCallback& progress,
+                       RunProfile* profile)
+    : loop_(std::make_unique<Loop>(run, record, progress, profile)), last_step_(run.clock.steps) {
+  try {
+    loop_->prepare();
+  } catch (const StageError& e) {
+    loop_->fail(e, step_);
+    ended_ = true;
+  }
+}
+
+Simulation::~Simulation() = default;
+
+bool Simulation::advance(std::size_t steps) {
+  for (std::size_t k = 0; k < steps && !ended_; ++k) {
+    try {
+      if (!loop_->step(step_)) {
+        ended_ = true;  // at step_: the run ended there
+      } else if (++step_ > last_step_) {
+        ended_ = true;  // its whole duration
+      }
+    } catch (const StageError& e) {
+      loop_->fail(e, step_);
+      ended_ = true;
+    }
+  }
+  return !ended_;
+}
+
+const RobotState& Simulation::state() const {
+  return loop_->state();
+}
+
+void Simulation::override_command(std::optional<JointCommand> command) {
+  loop_->override_command(std::move(command));
+}
+
+void Simulation::finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (!ended_) loop_->stop_by_caller(step_);
+  loop_->finish(step_);
+}
 
 void simulate(BuiltRun& run, RunRecord& record, const ProgressCallback& progress,
               RunProfile* profile) {
-  Loop loop(run, record, progress, profile);
-  std::size_t step = 0;
-  try {
-    loop.prepare();
-    for (; step <= run.clock.steps; ++step) {
-      if (!loop.step(step)) break;
-    }
-  } catch (const StageError& e) {
-    loop.fail(e, step);
+  Simulation simulation(run, record, progress, profile);
+  while (simulation.advance(std::numeric_limits<std::size_t>::max())) {
   }
-  loop.finish(step);
+  simulation.finish();
 }
 
 }  // namespace gaitlab

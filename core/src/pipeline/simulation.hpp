@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,40 @@ struct RunRecord {
   std::optional<PluginFailure> failure;
   RunEnding ending;
   double wall_time = 0;  // s, the step loop's
+};
+
+class Loop;
+
+// The loop one step at a time, as a caller drives it (gaitlab.Simulation): simulate() is
+// this, advanced to its end. Never throws for what a plugin does (as simulate).
+class Simulation {
+ public:
+  // Prepares the analysers; a plugin failing there ends the run before its first step.
+  Simulation(BuiltRun& run, RunRecord& record, const ProgressCallback& progress,
+             RunProfile* profile);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // Takes up to `steps` more steps; false once the run has ended (its duration, an arrival
+  // that stops it, a fall, a divergence, a stop request, a plugin's failure).
+  bool advance(std::size_t steps);
+  bool ended() const { return ended_; }
+  std::size_t steps_taken() const { return step_; }
+  // What the last step sensed; its time is when (a step before the physics' own time).
+  const RobotState& state() const;
+  // From the next control step on, `command` instead of the controller's; none: the
+  // controller's again.
+  void override_command(std::optional<JointCommand> command);
+  // The summary's sections and the ending, into the record; once. A run that had not ended
+  // is interrupted where it is ("stopped by its caller").
+  void finish();
+
+ private:
+  std::unique_ptr<Loop> loop_;
+  std::size_t step_ = 0;  // the next step's index
+  std::size_t last_step_;
+  bool ended_ = false, finished_ = false;
 };
 
 // Runs the loop until the run ends (RunEnding). Never throws for what a plugin does: a
