@@ -1,11 +1,6 @@
-""
-    "gaitlab.Simulation: a run stepped from Python is the one-shot run bit for bit; its state
-    is the sensed one;
-commands from Python drive the joints;
-it ends honestly when closed early;
+"""gaitlab.Simulation: a run stepped from Python is the one-shot run bit for bit; its state
+is the sensed one; commands from Python drive the joints; it ends honestly when closed early;
 one run at a time in a process."""
-
-import json
 
 import numpy as np
 import pytest
@@ -20,9 +15,8 @@ def timings_removed(summary):
     run = dict(summary["run"])
     run.pop("wall_time", None)
     run.pop("real_time_factor", None)
-    return {
-  **summary, "run" : run
-}
+    return {**summary, "run": run}
+
 
 @pytest.mark.parametrize("engine", ["physics.ode", "physics.mujoco"])
 def test_a_stepped_run_is_the_one_shot_run_bit_for_bit(tmp_path, engine):
@@ -49,11 +43,11 @@ def test_the_state_is_what_the_last_step_sensed(tmp_path):
         assert s["q"].shape == s["qd"].shape == s["torque"].shape == (robot.joint_count,)
         assert s["foot_contact"].dtype == bool and s["foot_contact"].shape == (robot.leg_count,)
         assert s["foot_normal_force"].shape == (robot.leg_count, 3)
-#Walking, the loaded feet carry the robot's weight.
+        # Walking, the loaded feet carry the robot's weight.
         assert s["foot_normal_force"][:, 2].sum() == pytest.approx(robot.total_mass * 9.80665, rel=0.25)
         assert np.linalg.norm(s["body_orientation"]) == pytest.approx(1.0)
         assert repr(sim).endswith(": 481 steps taken>")
-#The row the run recorded at that step holds the same numbers, exactly.
+    # The row the run recorded at that step holds the same numbers, exactly.
     row = sim.run.timeseries.iloc[24]
     assert row.name == pytest.approx(0.48)
     assert row["body_z"] == s["body_position"][2] and row["body_x"] == s["body_position"][0]
@@ -69,12 +63,12 @@ def test_commands_from_python_drive_the_joints_and_release_gives_the_controller_
         for _ in range(50):
             sim.step(10)
             worst = max(worst, float(np.abs(sim.state["q"] - held).max()))
-#Held within the servo's sag; the gait alone moves its joints by far more in 0.5 s.
+        # Held within the servo's sag; the gait alone moves its joints by far more in 0.5 s.
         assert worst < 0.05
         sim.release()
         sim.step(500)
         assert float(np.abs(sim.state["q"] - held).max()) > 0.1
-#Torque mode : no torque at all, and the body sinks.
+        # Torque mode: no torque at all, and the body sinks.
         z = sim.state["body_position"][2]
         sim.command(torque=np.zeros(len(held)))
         sim.step(300)
@@ -106,7 +100,7 @@ def test_one_run_at_a_time_in_a_process(tmp_path):
         with pytest.raises(RuntimeError, match="Simulation is open"):
             gaitlab.Simulation(CONFIG, set={"task.duration": 0.1}, out=tmp_path / "c")
     assert gaitlab.run(CONFIG, set={"task.duration": 0.1}, out=tmp_path / "d").status == "completed"
-#A bad config is refused as gaitlab.run refuses it, and leaves the engines free.
+    # A bad config is refused as gaitlab.run refuses it, and leaves the engines free.
     with pytest.raises(gaitlab.ConfigError):
         gaitlab.Simulation(CONFIG, set={"gait.type": "gait.none"})
     gaitlab.Simulation(CONFIG, set={"task.duration": 0.1}, out=tmp_path / "e").close()
