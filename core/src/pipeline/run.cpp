@@ -28,6 +28,13 @@ std::string folder_stem(const std::string& config_file) {
   return stem.empty() ? "run" : stem;
 }
 
+// The run folder, once its config.resolved.yaml is written: what a run's folder holds first.
+std::string with_resolved_config(const std::string& folder, const PipelineConfig& config) {
+  write_file_atomically((fs::path(folder) / "config.resolved.yaml").string(),
+                        to_yaml_text(config.resolved));
+  return folder;
+}
+
 }  // namespace
 
 struct RunSession::Parts {
@@ -39,11 +46,7 @@ struct RunSession::Parts {
           return build_run(config);
         }()),
         claimed(options.out_dir, config.output.folder, folder_stem(config.file)),
-        folder(claimed.path()),
-        resolved_written(
-            (write_file_atomically((fs::path(folder) / "config.resolved.yaml").string(),
-                                   to_yaml_text(config.resolved)),
-             true)),
+        folder(with_resolved_config(claimed.path(), config)),
         record((fs::path(folder) / "timeseries.csv").string()),
         progress(options.progress),
         simulation(*run, record, progress, options.profile) {}
@@ -52,7 +55,6 @@ struct RunSession::Parts {
   const std::unique_ptr<BuiltRun> run;
   const ResultFolder claimed;
   const std::string folder;
-  const bool resolved_written;
   RunRecord record;
   const ProgressCallback progress;  // the loop holds it by reference: the session's own copy
   Simulation simulation;
@@ -63,7 +65,12 @@ RunSession::RunSession(const PipelineConfig& config, const RunOptions& options)
     : parts_(std::make_unique<Parts>(config, options)) {}
 
 RunSession::~RunSession() {
-  if (parts_ && !parts_->result) close();
+  if (!parts_ || parts_->result) return;
+  try {
+    close();
+  } catch (const std::exception& e) {  // a destructor must not throw: said, not lost silently
+    spdlog::error("{}: the run could not be written: {}", parts_->folder, e.what());
+  }
 }
 
 bool RunSession::advance(std::size_t steps) {

@@ -562,11 +562,8 @@ Simulation::~Simulation() = default;
 bool Simulation::advance(std::size_t steps) {
   for (std::size_t k = 0; k < steps && !ended_; ++k) {
     try {
-      if (!loop_->step(step_)) {
-        ended_ = true;  // at step_: the run ended there
-      } else if (++step_ > last_step_) {
-        ended_ = true;  // its whole duration
-      }
+      // Ended at step_ (the step said so), or after the last step: its whole duration.
+      ended_ = !loop_->step(step_) || ++step_ > last_step_;
     } catch (const StageError& e) {
       loop_->fail(e, step_);
       ended_ = true;
