@@ -12,6 +12,7 @@
 
 #include "gaitlab/common/diagnostics.hpp"
 #include "gaitlab/common/yaml_source.hpp"
+#include "gaitlab/export/mjcf_export.hpp"
 #include "gaitlab/export/urdf_export.hpp"
 #include "gaitlab/gait/periodic_gait.hpp"
 #include "gaitlab/robot/kinematics.hpp"
@@ -248,6 +249,48 @@ TEST(Urdf, KneesInTheOverlayPickTheStancesBend) {
   }
   EXPECT_NE(refusal(octopod, load_yaml_text("{knees: inward}", "overlay")).find("knees: no"),
             std::string::npos);
+}
+
+// A joint's dry friction (<dynamics friction>, or the overlay's `friction`) is read, and kept
+// by the URDF export (read back the same) and robot export's MJCF (frictionloss); the import
+// warns that it is not simulated.
+TEST(Urdf, JointFrictionIsReadAndExported) {
+  std::string text = test::read_file(test::source_path("configs/robots/quadruped.urdf"));
+  const std::string limit = "<limit lower=\"0.4\" upper=\"2.7\" effort=\"35\" velocity=\"12\"/>";
+  const std::size_t at = text.find(limit);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + limit.size(), "\n    <dynamics damping=\"0.125\" friction=\"0.25\"/>");
+  const RobotModel r = load_urdf_text(text, "with_friction.urdf");
+  const JointModel& knee = r.leg(0).joints[2];
+  EXPECT_EQ(knee.name, "FL_knee_joint");
+  EXPECT_EQ(knee.friction, 0.25);
+  EXPECT_EQ(knee.damping, 0.125);
+  EXPECT_EQ(r.leg(1).joints[2].friction, 0.0);
+  ASSERT_EQ(r.warnings().size(), 1u);
+  EXPECT_NE(r.warnings()[0].find("1 joint(s) have dry friction"), std::string::npos)
+      << r.warnings()[0];
+  const std::string exported = export_urdf(r);
+  EXPECT_NE(exported.find("<dynamics damping=\"0.125\" friction=\"0.25\"/>"), std::string::npos)
+      << exported.substr(exported.find("FL_knee_joint"), 600);
+  EXPECT_EQ(load_urdf_text(exported, "exported.urdf").leg(0).joints[2].friction, 0.25);
+  MjcfOptions options;
+  options.timestep = 0.001;
+  MjcfStart start;
+  start.q = r.standing_q();
+  const Heightfield ground = Heightfield::flat(4, 0.5, 0, 0.8);
+  EXPECT_EQ(robot_mjcf(r, ground, options, start, "robot").xml.find("frictionloss"),
+            std::string::npos);  // physics.mujoco's model: no backend simulates it yet
+  start.joint_friction = true;   // robot export's
+  const std::string mjcf = robot_mjcf(r, ground, options, start, "robot").xml;
+  EXPECT_NE(mjcf.find("frictionloss=\"0.25\""), std::string::npos);
+
+  const RobotModel overlaid =
+      load_robot(RobotSource{test::source_path("configs/robots/quadruped.urdf"),
+                             std::make_shared<const YAML::Node>(load_yaml_text(
+                                 "{joints: {HR_knee_joint: {friction: 0.7}}}", "overlay")),
+                             "overlay"});
+  EXPECT_EQ(overlaid.leg(3).joints[2].name, "HR_knee_joint");
+  EXPECT_EQ(overlaid.leg(3).joints[2].friction, 0.7);
 }
 
 TEST(Urdf, ForwardOfInverseKinematicsOverRandomReachableTargets) {

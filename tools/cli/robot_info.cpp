@@ -107,6 +107,7 @@ std::string export_robot_mjcf(const RobotModel& robot, const std::string& out_xm
   MjcfStart start;
   start.body_position = {0, 0, stance_body_height(robot)};
   start.q = robot.standing_q();
+  start.joint_friction = true;
   // The servo physics.mujoco applies on its defaults, as actuators the model carries.
   const MjcfOptions options = mjcf_options(defaults);
   for (std::size_t j = 0; j < robot.joint_count(); ++j) {

@@ -80,9 +80,10 @@ std::string joint_limits(const JointModel& j, const MjcfOptions& o) {
 }
 
 // `servos`: the robot's servo gains per joint (MjcfStart::servos), whose kd joins the joint's
-// damping; empty: the joint's own damping alone.
+// damping; empty: the joint's own damping alone. `friction`: each joint's dry friction as
+// frictionloss (MjcfStart::joint_friction).
 void write_leg(std::ostringstream& out, const LegModel& leg, const MjcfOptions& o,
-               double terrain_friction, const std::vector<ServoGains>& servos) {
+               double terrain_friction, const std::vector<ServoGains>& servos, bool friction) {
   std::string indent = "    ";
   for (int i = 0; i < leg.joint_count(); ++i) {
     const JointModel& j = leg.joints[static_cast<std::size_t>(i)];
@@ -98,8 +99,9 @@ void write_leg(std::ostringstream& out, const LegModel& leg, const MjcfOptions& 
     out << indent << "<body name=\"" << escaped(j.name) << "\" " << frame(position, rotation)
         << ">\n";
     out << indent << "  <joint name=\"" << escaped(j.name) << "\" type=\"hinge\" axis=\""
-        << triple(j.axis) << "\"" << joint_limits(j, o) << " damping=\"" << num(damping)
-        << "\"/>\n";
+        << triple(j.axis) << "\"" << joint_limits(j, o) << " damping=\"" << num(damping) << "\"";
+    if (friction && j.friction > 0) out << " frictionloss=\"" << num(j.friction) << "\"";
+    out << "/>\n";
     out << indent << "  " << inertial(j.link) << "\n";
     const bool last = i + 1 == leg.joint_count();
     const Eigen::Vector3d next =
@@ -223,7 +225,9 @@ MjcfModel robot_mjcf(const RobotModel& robot, const Heightfield& terrain, const 
     throw std::invalid_argument("robot_mjcf: " + std::to_string(start.servos.size()) +
                                 " servos for " + std::to_string(robot.joint_count()) + " joints");
   }
-  for (const LegModel& leg : robot.legs()) write_leg(out, leg, o, friction, start.servos);
+  for (const LegModel& leg : robot.legs()) {
+    write_leg(out, leg, o, friction, start.servos, start.joint_friction);
+  }
   out << "    </body>\n  </worldbody>\n";
   if (!start.servos.empty()) {
     // A position servo per joint, force = kp (ctrl - q) within the actuator's peak torque;

@@ -94,7 +94,12 @@ std::string export_urdf(const RobotModel& robot) {
       if (!continuous) out << " lower=\"" << num(j.lower) << "\" upper=\"" << num(j.upper) << "\"";
       out << " effort=\"" << num(j.max_torque) << "\" velocity=\""
           << num(std::isfinite(j.max_speed) ? j.max_speed : 0.0) << "\"/>\n";
-      if (j.damping > 0) out << "    <dynamics damping=\"" << num(j.damping) << "\"/>\n";
+      if (j.damping > 0 || j.friction > 0) {
+        out << "    <dynamics";
+        if (j.damping > 0) out << " damping=\"" << num(j.damping) << "\"";
+        if (j.friction > 0) out << " friction=\"" << num(j.friction) << "\"";
+        out << "/>\n";
+      }
       out << "  </joint>\n";
       parent = link;
     }

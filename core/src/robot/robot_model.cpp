@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "gaitlab/common/format.hpp"
 #include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
@@ -62,6 +63,7 @@ JointModel read_joint(YamlMap map) {
   joint.max_torque = map.real("max_torque", std::nullopt, 1e-9, kInf).value_or(1.0);
   joint.max_speed = map.real("max_speed", std::nullopt, 1e-9, kInf).value_or(1.0);
   joint.damping = map.real("damping", 0.0, 0, kInf).value_or(0.0);
+  joint.friction = map.real("friction", 0.0, 0, kInf).value_or(0.0);
   joint.armature = map.real("armature", 0.0, 0, kInf).value_or(0.0);
   joint.servo_kp = map.real("servo_kp", 0.0, 0, kInf).value_or(0.0);
   joint.servo_kd = map.real("servo_kd", 0.0, 0, kInf).value_or(0.0);
@@ -142,6 +144,23 @@ namespace {
 // kServoStepDamping I_swing / h, the joint's damping first (a damping of 0.06 N m s/rad on a
 // link of 6e-6 kg m^2 would make every step overshoot tenfold; clamped, with a warning), the
 // derived kd getting what it leaves.
+// Dry joint friction is read and exported, not yet simulated (docs/robots.md): a run says so.
+void warn_of_joint_friction(const std::vector<LegModel>& legs, std::vector<std::string>& warnings) {
+  std::string first;
+  int count = 0;
+  for (const LegModel& leg : legs) {
+    for (const JointModel& joint : leg.joints) {
+      if (!(joint.friction > 0)) continue;
+      if (first.empty()) first = "'" + joint.name + "' " + format_number(joint.friction) + " N m";
+      ++count;
+    }
+  }
+  if (count > 0) {
+    warnings.push_back(std::to_string(count) + " joint(s) have dry friction (" + first +
+                       "): kept by the exports, not simulated by the physics backends");
+  }
+}
+
 void derive_servo_gains(std::vector<LegModel>& legs, const Inertial& body, double total_mass,
                         std::vector<std::string>& warnings) {
   const double share = total_mass / std::max(1.0, static_cast<double>(legs.size()) / 2);
@@ -238,6 +257,7 @@ RobotModel::RobotModel(std::string name, BodyModel body, std::vector<LegModel> l
     leg.parallel_pair = parallel_pair_topology(leg);
   }
   derive_servo_gains(legs_, body_.inertial, total_mass_, warnings_);
+  warn_of_joint_friction(legs_, warnings_);
   standing_q_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(joint_count_));
   for (const LegModel& leg : legs_)
     standing_q_.segment(leg.first_joint, leg.joint_count()) = leg.stance;

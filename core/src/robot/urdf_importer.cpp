@@ -197,7 +197,10 @@ std::optional<LegModel> Importer::build_leg(const MergedBody& base,
       joint.max_torque = uj.limits->effort;
       joint.max_speed = uj.limits->velocity;
     }
-    if (uj.dynamics) joint.damping = uj.dynamics->damping;
+    if (uj.dynamics) {
+      joint.damping = uj.dynamics->damping;
+      joint.friction = uj.dynamics->friction;
+    }
     apply(overlay_.joint_defaults, joint);
     if (auto it = overlay_.joints.find(uj.name); it != overlay_.joints.end())
       apply(it->second, joint);
@@ -230,6 +233,7 @@ void Importer::apply(const JointSettings& s, JointModel& j) {
   if (s.max_torque) j.max_torque = *s.max_torque;
   if (s.max_speed) j.max_speed = *s.max_speed;
   if (s.damping) j.damping = *s.damping;
+  if (s.friction) j.friction = *s.friction;
   if (s.armature) j.armature = *s.armature;
   if (s.servo_kp) j.servo_kp = *s.servo_kp;
   if (s.servo_kd) j.servo_kd = *s.servo_kd;

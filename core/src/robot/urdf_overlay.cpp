@@ -42,6 +42,7 @@ JointSettings read_joint_settings(YamlMap map) {
   s.max_torque = optional_real(map, "max_torque", 1e-9, kInf);
   s.max_speed = optional_real(map, "max_speed", 1e-9, kInf);
   s.damping = optional_real(map, "damping", 0, kInf);
+  s.friction = optional_real(map, "friction", 0, kInf);
   s.armature = optional_real(map, "armature", 0, kInf);
   s.servo_kp = optional_real(map, "servo_kp", 0, kInf);
   s.servo_kd = optional_real(map, "servo_kd", 0, kInf);

@@ -16,7 +16,7 @@
 namespace gaitlab::urdf_detail {
 
 struct JointSettings {
-  std::optional<double> max_torque, max_speed, damping, armature, servo_kp, servo_kd;
+  std::optional<double> max_torque, max_speed, damping, friction, armature, servo_kp, servo_kd;
 };
 
 struct LegSettings {

@@ -57,6 +57,10 @@ struct MjcfStart {
   // torque, kd added to the joint's damping, the keyframe's ctrl the stance. Empty: no
   // actuators (physics.mujoco applies its servo itself).
   std::vector<ServoGains> servos;
+  // Each joint's dry friction as MuJoCo's frictionloss (`robot export --format mjcf`: the
+  // file says what the robot is). physics.mujoco leaves it out: no backend simulates joint
+  // friction yet, and the engines are to differ only in their physics.
+  bool joint_friction = false;
 };
 
 struct MjcfModel {

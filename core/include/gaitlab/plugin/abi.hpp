@@ -36,7 +36,8 @@ inline constexpr std::uint32_t kPluginMagic = 0x4C544147u;  // "GATL" in memory 
 // 6: LegModel carries the closed-form inverse kinematics' constants (parallel_pair).
 // 7: JointModel carries the servo's inertias and load (ServoDerivation); servo_gains takes
 // the physics step.
-// 8: Event carries its numbers (values: events.csv's typed columns).
+// 8: Event carries its numbers (values: events.csv's typed columns); JointModel its dry
+// friction.
 inline constexpr std::uint32_t kPluginAbiVersion = 8;
 
 #define GAITLAB_ABI_STRING_(x) #x

@@ -63,6 +63,7 @@ struct JointModel {
   double max_torque = 0;          // N m, actuator peak torque
   double max_speed = 0;           // rad/s, actuator peak speed
   double damping = 0;             // N m s/rad, viscous joint damping
+  double friction = 0;            // N m, dry (Coulomb) joint friction: URDF <dynamics friction>
   double armature = 0;            // kg m^2, reflected rotor inertia (used to derive servo gains)
   // The position servo's gains, N m/rad and N m s/rad. Left 0 by a robot file, they are
   // derived (see RobotModel).
