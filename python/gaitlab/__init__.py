@@ -16,7 +16,6 @@ import contextlib
 import json
 import os
 import signal
-import subprocess
 import tempfile
 import threading
 from pathlib import Path
@@ -160,8 +159,9 @@ def study(
     before anything runs. The runs are processes of the gaitlab command line, as ``gaitlab
     study`` makes them; `out` is the study folder (default: a new one under the study's
     output.folder), `set` overrides keys of every run, `plots` draws the runs' and the
-    study's figures. A dict's relative paths (its config) are taken from `base_dir`, default
-    the current folder."""
+    study's figures. A dict is written for the run as JSON (which is YAML) to a hidden file in
+    `base_dir` (default the current folder), its relative paths taken from there, and removed
+    after; its messages name that file, at a line and column of json.dumps(study, indent=2)."""
     sets = _overrides(set)
     written = None
     if isinstance(study, Mapping):
@@ -186,7 +186,7 @@ def study(
         if not plots:
             arguments.append("--no-plots")
         # Exit 1: some runs did not complete; the table says how.
-        folder = _run_command(*arguments, ok=(0, 1)).strip().splitlines()[-1]
+        folder = _run_command(*arguments, ok=(0, 1), show_progress=True).strip().splitlines()[-1]
     finally:
         if written is not None:
             written.unlink(missing_ok=True)

@@ -11,6 +11,7 @@ import html
 import io
 import json
 import os
+import signal
 import subprocess
 import sys
 from functools import cached_property
@@ -184,17 +185,26 @@ def _run_script(script: str, folder: Path) -> None:
         raise RuntimeError(f"{path} {folder}: exit {done.returncode}: {done.stderr.strip()}")
 
 
-def _run_command(*arguments: str, ok: tuple = (0,)) -> str:
+def _run_command(*arguments: str, ok: tuple = (0,), show_progress: bool = False) -> str:
     """Runs the gaitlab command line installed beside this package's core; its standard
-    output. An exit code not in `ok` raises RuntimeError with what it printed on stderr."""
+    output. An exit code not in `ok` raises RuntimeError with what it printed on stderr.
+    `show_progress`: its stderr goes to this process's (a study's progress lines). Ctrl-C
+    reaches it as it reaches this process; it is waited for, so that it ends as it does on the
+    command line (a study writes its table, its runs interrupted), and then raised here."""
     program = _core.command_line()
     if not os.path.exists(program):
         raise RuntimeError(f"the gaitlab command line is not at {program}")
-    done = subprocess.run([program, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                          text=True)
-    if done.returncode not in ok:
-        raise RuntimeError(f"gaitlab {' '.join(arguments)}: exit {done.returncode}: {done.stderr.strip()}")
-    return done.stdout
+    with subprocess.Popen([program, *arguments], stdout=subprocess.PIPE,
+                          stderr=None if show_progress else subprocess.PIPE, text=True) as child:
+        try:
+            out, err = child.communicate()
+        except KeyboardInterrupt:
+            child.send_signal(signal.SIGINT)  # a no-op if the terminal sent it already
+            child.wait()
+            raise
+    if child.returncode not in ok:
+        raise RuntimeError(f"gaitlab {' '.join(arguments)}: exit {child.returncode}: {(err or '').strip()}")
+    return out
 
 
 def load_run(folder: os.PathLike | str) -> Run:
@@ -213,8 +223,8 @@ def load_study(folder: os.PathLike | str) -> pd.DataFrame:
         raise FileNotFoundError(f"{folder}: not a study folder (no study.csv)")
     frame = pd.read_csv(folder / "study.csv", float_precision="round_trip", dtype={"run": str})
     frame = frame.set_index("run")
-    # Whether each run completed, arrived or fell: bool columns (study.csv writes true/false,
-    # or nothing for a run that did not run).
+    # Whether each run completed, arrived or fell: bool columns (study.csv writes 1 or 0, or
+    # nothing for a run that did not run).
     for column in frame.columns:
         if column.split(".")[-1] in ("completed", "arrived", "fell"):
             values = frame[column]
