@@ -157,9 +157,11 @@ def study(
 
     Every run's config is checked first, in this process: a bad study raises ConfigError
     before anything runs. The runs are processes of the gaitlab command line, as ``gaitlab
-    study`` makes them; `out` is the study folder (default: a new one under the study's
-    output.folder), `set` overrides keys of every run, `plots` draws the runs' and the
-    study's figures. A dict is written for the run as JSON (which is YAML) to a hidden file in
+    study`` makes them, their progress on stderr; `out` is the study folder (default: a new
+    one under the study's output.folder), `set` overrides keys of every run, `plots` draws
+    the runs' and the study's figures. Ctrl-C stops it as on the command line and raises
+    KeyboardInterrupt (SIGTERM, SIGHUP: SystemExit(128 + signal)), with the table as its
+    ``study`` where `out` was given. A dict is written for the run as JSON (which is YAML) to a hidden file in
     `base_dir` (default the current folder), its relative paths taken from there, and removed
     after; its messages name that file, at a line and column of json.dumps(study, indent=2)."""
     sets = _overrides(set)
@@ -185,9 +187,16 @@ def study(
             arguments += ["-j", str(jobs)]
         if not plots:
             arguments.append("--no-plots")
-        # Exit 1: some runs did not complete; the table says how.
-        folder = _run_command(*arguments, ok=(0, 1), show_progress=True).strip().splitlines()[-1]
+        # Exit 1: some runs did not complete, the table says how; 128 + a signal: stopped by
+        # Ctrl-C (or SIGTERM, SIGHUP), its table written.
+        stopped = {128 + signal.SIGINT, 128 + signal.SIGTERM, 128 + signal.SIGHUP}
+        output, code = _run_command(*arguments, ok=(0, 1, *stopped), show_progress=True)
     finally:
         if written is not None:
             written.unlink(missing_ok=True)
-    return load_study(folder)
+    if code in stopped:
+        raised = KeyboardInterrupt() if code == 128 + signal.SIGINT else SystemExit(code)
+        if out is not None and (Path(out) / "study.csv").is_file():
+            raised.study = load_study(out)
+        raise raised
+    return load_study(output.strip().splitlines()[-1])

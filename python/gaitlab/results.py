@@ -185,9 +185,10 @@ def _run_script(script: str, folder: Path) -> None:
         raise RuntimeError(f"{path} {folder}: exit {done.returncode}: {done.stderr.strip()}")
 
 
-def _run_command(*arguments: str, ok: tuple = (0,), show_progress: bool = False) -> str:
-    """Runs the gaitlab command line installed beside this package's core; its standard
-    output. An exit code not in `ok` raises RuntimeError with what it printed on stderr.
+def _run_command(*arguments: str, ok: tuple = (0,), show_progress: bool = False):
+    """Runs the gaitlab command line installed beside this package's core; (its standard
+    output, its exit code). An exit code not in `ok` raises RuntimeError with what it printed
+    on stderr.
     `show_progress`: its stderr goes to this process's (a study's progress lines). Ctrl-C
     reaches it as it reaches this process; it is waited for, so that it ends as it does on the
     command line (a study writes its table, its runs interrupted), and then raised here."""
@@ -204,7 +205,7 @@ def _run_command(*arguments: str, ok: tuple = (0,), show_progress: bool = False)
             raise
     if child.returncode not in ok:
         raise RuntimeError(f"gaitlab {' '.join(arguments)}: exit {child.returncode}: {(err or '').strip()}")
-    return out
+    return out, child.returncode
 
 
 def load_run(folder: os.PathLike | str) -> Run:
