@@ -200,9 +200,16 @@ def _run_command(*arguments: str, ok: tuple = (0,), show_progress: bool = False)
         try:
             out, err = child.communicate()
         except KeyboardInterrupt:
-            child.send_signal(signal.SIGINT)  # a no-op if the terminal sent it already
-            child.wait()
-            raise
+            # A terminal's Ctrl-C reached it too; a KeyboardInterrupt of this process alone is
+            # passed on (the command line stops at its first signal, and dies at its third).
+            try:
+                child.wait(timeout=2)
+            except subprocess.TimeoutExpired:
+                child.send_signal(signal.SIGINT)
+                child.wait()
+            if child.returncode not in ok:
+                raise
+            return "", child.returncode  # the caller says what its stop means
     if child.returncode not in ok:
         raise RuntimeError(f"gaitlab {' '.join(arguments)}: exit {child.returncode}: {(err or '').strip()}")
     return out, child.returncode

@@ -97,3 +97,37 @@ def test_a_study_runs_from_python_and_its_runs_plot_and_replay(tmp_path):
     with pytest.raises(gaitlab.ConfigError, match="gait.nothing"):
         gaitlab.study(bad, out=tmp_path / "never")
     assert not (tmp_path / "never").exists()
+
+
+def test_ctrl_c_stops_a_study_from_python_with_its_table(tmp_path):
+    # Ctrl-C as a terminal sends it: SIGINT to the whole process group (Python, the study, its
+    # runs). The study ends as on the command line and gaitlab.study raises KeyboardInterrupt
+    # with the table.
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = f"""
+import gaitlab
+try:
+    gaitlab.study({{"name": "stopped", "base": {str(SOURCE / "configs/default.yaml")!r},
+                   "set": {{"task.duration": 60}}, "vary": {{"gait.type": ["gait.wave", "gait.ripple"]}}}},
+                  jobs=2, out={str(tmp_path / "study")!r}, base_dir={str(tmp_path)!r})
+except KeyboardInterrupt as e:
+    print("interrupted:", ",".join(e.study["status"]))
+"""
+    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True, start_new_session=True, env=os.environ)
+    deadline = time.time() + 60
+    while len(list((tmp_path / "study").glob("runs/*/timeseries.partial.csv"))) < 2 and time.time() < deadline:
+        time.sleep(0.1)
+    time.sleep(0.5)
+    os.killpg(child.pid, signal.SIGINT)
+    out, err = child.communicate(timeout=120)
+    assert child.returncode == 0, err
+    assert out.startswith("interrupted: "), (out, err)
+    statuses = out.split(": ", 1)[1].strip().split(",")
+    assert len(statuses) == 2 and all(s != "completed" for s in statuses), statuses
+    assert not list(tmp_path.glob(".gaitlab-*"))
