@@ -18,8 +18,7 @@ namespace gaitlab::urdf_detail {
 // from its limits. The height whose worst leg has the most room wins.
 // Which way a derived stance bends each leg's knee (the overlay's `knees:`): any way (the bend
 // that leaves the most room, the default), or with the knee ahead of, behind, toward or away
-// from the body's centre, measured from the line of the leg's last two joints but one to the
-// foot (see knee_bend_of).
+// from the body's centre (see knee_bends).
 enum class KneeBend { Any, Forward, Backward, Inward, Outward };
 
 struct StanceChoice {

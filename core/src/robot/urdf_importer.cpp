@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <tuple>
 
 #include "gaitlab/robot/kinematics.hpp"
 #include "stance_search.hpp"
@@ -325,37 +324,32 @@ void Importer::set_stances(std::vector<LegModel>& legs, const Vector3d& centre) 
   }
   if (std::none_of(derive.begin(), derive.end(), [](bool b) { return b; })) return;
   // Each leg's knee bend: its own `knees`, else the overlay's.
-  std::vector<KneeBend> knees(legs.size(), overlay_.knees);
-  std::vector<SourceLocation> knees_where(legs.size(), overlay_.where_knees);
-  std::vector<std::string> knees_key(legs.size(), "knees");
+  std::vector<KneeSetting> knees(legs.size(), overlay_.knees);
+  std::vector<KneeBend> bends;
   for (std::size_t l = 0; l < legs.size(); ++l) {
-    const std::string& first = legs[l].joints.front().name;
-    const auto it = overlay_.legs.find(first);
-    if (it == overlay_.legs.end() || !it->second.knees) continue;
-    knees[l] = *it->second.knees;
-    std::tie(knees_where[l], knees_key[l]) = overlay_.where_leg_knees.at(first);
+    const auto it = overlay_.legs.find(legs[l].joints.front().name);
+    if (it != overlay_.legs.end() && it->second.knees) knees[l] = *it->second.knees;
+    bends.push_back(knees[l].bend);
   }
-  const StanceChoice choice = choose_stance(legs, derive, centre, knees);
+  const StanceChoice choice = choose_stance(legs, derive, centre, bends);
   for (std::size_t l = 0; l < legs.size(); ++l) {
     if (!derive[l]) continue;
     LegModel& leg = legs[l];
     leg.stance = choice.postures[l];
+    if (leg.stance.size() > 0) continue;
+    // A leg that stands at some height lost its stance to another leg: the error is theirs.
     const bool stands_alone = !choice.stands_somewhere.empty() && choice.stands_somewhere[l];
-    if (leg.stance.size() == 0 && stands_alone) {
-      // Another leg has no stance: this one's error is theirs.
-      leg.stance = LegVector::Zero(leg.joint_count());
-    } else if (leg.stance.size() == 0 && knees[l] != KneeBend::Any) {
-      error(knees_where[l], knees_key[l],
+    if (!stands_alone && knees[l].bend != KneeBend::Any) {
+      error(knees[l].where, knees[l].key,
             "no standing posture of leg " + leg.name +
                 " within its joint limits bends its knee that way; set another, or the "
                 "overlay's stance");
-      leg.stance = LegVector::Zero(leg.joint_count());
-    } else if (leg.stance.size() == 0) {
+    } else if (!stands_alone) {
       error(joint_line(leg.joints.front().name), "leg " + leg.name,
             "no standing posture within the joint limits puts the foot under the leg; set "
             "one in the overlay's stance");
-      leg.stance = LegVector::Zero(leg.joint_count());
     }
+    leg.stance = LegVector::Zero(leg.joint_count());
   }
   const auto& stands = choice.stands_somewhere;
   if (!stands.empty() && std::all_of(stands.begin(), stands.end(), [](bool b) { return b; })) {

@@ -87,8 +87,7 @@ Overlay read_overlay(const YAML::Node& node, const std::string& file, const std:
       d.error(top.where("forward"), top.path_of("forward"), "must be +x, -x, +y or -y");
     }
   }
-  o.where_knees = top.where("knees");
-  o.knees = read_knee_bend(top, d).value_or(KneeBend::Any);
+  o.knees = {read_knee_bend(top, d).value_or(KneeBend::Any), top.where("knees"), "knees"};
   {
     YamlMap paths = top.map("package_paths", false);
     if (paths.is_map()) {
@@ -125,8 +124,9 @@ Overlay read_overlay(const YAML::Node& node, const std::string& file, const std:
         s.foot_link = leg.text("foot_link", std::string()).value_or("");
         s.foot_radius = optional_real(leg, "foot_radius", 1e-6, 10);
         s.foot_friction = optional_real(leg, "foot_friction", 0, kMaxFootFriction);
-        s.knees = read_knee_bend(leg, d);
-        o.where_leg_knees[joint] = {leg.where("knees"), leg.path_of("knees")};
+        if (const auto bend = read_knee_bend(leg, d)) {
+          s.knees = KneeSetting{*bend, leg.where("knees"), leg.path_of("knees")};
+        }
         leg.reject_unknown_keys();
         o.legs[joint] = s;
       }

@@ -19,12 +19,19 @@ struct JointSettings {
   std::optional<double> max_torque, max_speed, damping, friction, armature, servo_kp, servo_kd;
 };
 
+// A `knees:` setting and where it was given, for the error that names it.
+struct KneeSetting {
+  KneeBend bend = KneeBend::Any;
+  SourceLocation where;
+  std::string key = "knees";  // its key path: "knees", "legs[2].knees"
+};
+
 struct LegSettings {
   std::string name;
   std::string foot_link;
   std::optional<double> foot_radius;
   std::optional<double> foot_friction;
-  std::optional<KneeBend> knees;  // this leg's, over the overlay's `knees`
+  std::optional<KneeSetting> knees;  // this leg's, over the overlay's `knees`
 };
 
 struct Overlay {
@@ -42,13 +49,11 @@ struct Overlay {
   Eigen::Matrix3d forward = Eigen::Matrix3d::Identity();
   // Which way derived stances bend the knees (`knees: forward|backward|inward|outward`;
   // default any: the bend that leaves the most room).
-  KneeBend knees = KneeBend::Any;
+  KneeSetting knees;
   JointSettings joint_defaults;
   std::map<std::string, JointSettings> joints;
   // Where the overlay's sections are, for errors found against the URDF.
-  SourceLocation where, where_legs, where_stance, where_joints, where_knees;
-  // Where each leg's `knees` is, and its key path, by the leg's first joint.
-  std::map<std::string, std::pair<SourceLocation, std::string>> where_leg_knees;
+  SourceLocation where, where_legs, where_stance, where_joints;
 };
 
 // The overlay in `node` (empty: none), its messages naming `file`; package paths relative to
