@@ -113,9 +113,11 @@ void RunSession::set_command(std::optional<JointCommand> command) {
       throw std::invalid_argument("a joint command has one value per joint: the robot has " +
                                   std::to_string(joints));
     }
-    for (const Eigen::VectorXd* v :
-         {&command->torque, &command->target_position, &command->target_velocity}) {
-      if (!v->allFinite()) throw std::invalid_argument("a joint command's values must be numbers");
+    try {
+      check_command(robot(), *command);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(std::string("a joint command's values must be numbers: ") +
+                                  e.what());
     }
   }
   parts_->simulation.override_command(std::move(command));

@@ -104,7 +104,8 @@ void raise_unreachable(const RobotModel& robot, const MotionPlan& plan, double t
   }
 }
 
-// A controller's command must be numbers: a NaN torque or target would reach the engine.
+}  // namespace
+
 void check_command(const RobotModel& robot, const JointCommand& command) {
   const auto check = [&](const Eigen::VectorXd& values, const char* what) {
     for (Eigen::Index j = 0; j < values.size(); ++j) {
@@ -121,6 +122,8 @@ void check_command(const RobotModel& robot, const JointCommand& command) {
   check(command.target_position, "target angle");
   check(command.target_velocity, "target rate");
 }
+
+namespace {
 
 // Records the run's first plugin failure; `during` says when ("at step 12 (t = 0.012 s)",
 // "in finish()"). Null `stage`: the core's planner.

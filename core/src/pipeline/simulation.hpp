@@ -54,6 +54,10 @@ struct RunRecord {
   double wall_time = 0;  // s, the step loop's
 };
 
+// A command must be numbers (a controller's, or a caller's): a NaN torque or target would
+// reach the engine. Throws std::runtime_error naming the joint and the value.
+void check_command(const RobotModel& robot, const JointCommand& command);
+
 class Loop;
 
 // The loop one step at a time, as a caller drives it (gaitlab.Simulation): simulate() is
