@@ -16,12 +16,17 @@ target_link_libraries(gaitlab_core
   PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json urdfdom::urdfdom_model assimp::assimp
           Threads::Threads ${CMAKE_DL_LIBS}
           gaitlab_warnings)
-# Where the installed data (share/gaitlab) is from the installed library's folder: ../share, or
-# ../../share where the libraries go to lib/<multiarch> (the prefix /usr).
+# Where the installed data (share/gaitlab) and the command line (bin/gaitlab) are from the
+# installed library's folder: ../share and ../bin, or ../../share and ../../bin where the
+# libraries go to lib/<multiarch> (the prefix /usr). In a build tree, lib/ -> bin/ holds too,
+# and the plot scripts are the source tree's tools/.
 file(RELATIVE_PATH GAITLAB_LIBDIR_TO_DATADIR ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR})
+file(RELATIVE_PATH GAITLAB_LIBDIR_TO_BINDIR ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_BINDIR})
 target_compile_definitions(gaitlab_core PRIVATE
   GAITLAB_VERSION="${PROJECT_VERSION}"
   GAITLAB_LIBDIR_TO_DATADIR="${GAITLAB_LIBDIR_TO_DATADIR}"
+  GAITLAB_LIBDIR_TO_BINDIR="${GAITLAB_LIBDIR_TO_BINDIR}"
+  GAITLAB_SOURCE_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
   GAITLAB_BUILD_PLUGIN_DIR="${GAITLAB_BUILD_PLUGIN_DIR}"
   GAITLAB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${GAITLAB_INSTALL_PLUGIN_DIR}")
 install(TARGETS gaitlab_core gaitlab_warnings EXPORT gaitlabTargets

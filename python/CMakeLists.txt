@@ -15,12 +15,6 @@ set(GAITLAB_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/gaitlab)
 # double its link time) and no stripping.
 pybind11_add_module(gaitlab_python MODULE NO_EXTRAS gaitlab_python.cpp)
 target_link_libraries(gaitlab_python PRIVATE gaitlab_core gaitlab_warnings spdlog::spdlog)
-# The command line beside the core (build: lib/ -> bin/; installed: LIBDIR -> BINDIR), which
-# writes replay pages; the plot scripts in the source tree for a build tree's package.
-file(RELATIVE_PATH GAITLAB_LIBDIR_TO_BINDIR ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_BINDIR})
-target_compile_definitions(gaitlab_python PRIVATE
-  GAITLAB_LIBDIR_TO_BINDIR="${GAITLAB_LIBDIR_TO_BINDIR}"
-  GAITLAB_SOURCE_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 # The extension sits in python/gaitlab/ (build tree) or LIBDIR/python3.X/site-packages/gaitlab/
 # (installed); the core library in lib/ or LIBDIR.
 set_target_properties(gaitlab_python PROPERTIES

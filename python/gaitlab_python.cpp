@@ -440,22 +440,11 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("level"), "What the core logs to stderr: trace, debug, info, warn, error or off.");
   m.def(
-      "plot_scripts_folder",
-      [] {
-        std::error_code ec;
-        const std::filesystem::path installed = installed_data_folder();
-        if (std::filesystem::exists(installed / "plot_run.py", ec)) return installed.string();
-        return std::string(GAITLAB_SOURCE_TOOLS_DIR);
-      },
+      "plot_scripts_folder", [] { return plot_scripts_folder().string(); },
       "Where plot_run.py and plot_study.py are: share/gaitlab once installed, else the source "
       "tree's tools/.");
   m.def(
-      "command_line",
-      [] {
-        return (core_library_folder() / GAITLAB_LIBDIR_TO_BINDIR / "gaitlab")
-            .lexically_normal()
-            .string();
-      },
+      "command_line", [] { return command_line_program().string(); },
       "The gaitlab command line installed (or built) beside this core.");
 
   m.def(

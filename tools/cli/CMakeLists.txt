@@ -13,7 +13,6 @@ set_target_properties(gaitlab_manifest PROPERTIES OUTPUT_NAME gaitlab-manifest E
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS gaitlab_manifest EXPORT gaitlabTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The plotting scripts: found in share/gaitlab once installed, else in the source tree.
-target_compile_definitions(gaitlab PRIVATE GAITLAB_SOURCE_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_run.py ${PROJECT_SOURCE_DIR}/tools/plot_study.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab)
 install(FILES ${PROJECT_SOURCE_DIR}/tools/plotkit.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab)

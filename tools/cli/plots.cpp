@@ -5,17 +5,11 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "gaitlab/common/install_location.hpp"
+
 namespace gaitlab::cli {
 namespace fs = std::filesystem;
 namespace {
-
-// The scripts' folder: share/gaitlab once installed, else the source tree's tools/.
-fs::path scripts_folder() {
-  std::error_code ec;
-  const fs::path installed = installed_data_folder();
-  if (fs::exists(installed / "plot_run.py", ec)) return installed;
-  return GAITLAB_SOURCE_TOOLS_DIR;
-}
 
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
@@ -30,8 +24,9 @@ bool run_plot_script(const std::string& script, const std::string& folder) {
   // other python3 may come first on PATH.
   std::error_code ec;
   const std::string python = fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " " + shell_quote((scripts_folder() / script).string()) +
-                              " " + shell_quote(folder) + " > /dev/null";
+  const std::string command = python + " " +
+                              shell_quote((plot_scripts_folder() / script).string()) + " " +
+                              shell_quote(folder) + " > /dev/null";
   if (std::system(command.c_str()) == 0) return true;
   spdlog::warn("no plots for {}: {} failed (is python3-matplotlib installed?)", folder, script);
   return false;

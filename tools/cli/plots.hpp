@@ -4,11 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "gaitlab/common/install_location.hpp"
-
 namespace gaitlab::cli {
-
-using gaitlab::installed_data_folder;  // its scripts and the replay player, once installed
 
 // Runs SCRIPT (a file name in share/gaitlab once installed, else in the source tree's
 // tools/) on `folder` with Debian's python3. Plots are a convenience on top of the result

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "gaitlab/common/format.hpp"
+#include "gaitlab/common/install_location.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/pipeline/run.hpp"

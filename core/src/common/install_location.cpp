@@ -27,6 +27,17 @@ std::filesystem::path installed_data_folder() {
   return (libdir / GAITLAB_LIBDIR_TO_DATADIR / "gaitlab").lexically_normal();
 }
 
+std::filesystem::path plot_scripts_folder() {
+  std::error_code ec;
+  std::filesystem::path installed = installed_data_folder();
+  if (std::filesystem::exists(installed / "plot_run.py", ec)) return installed;
+  return GAITLAB_SOURCE_TOOLS_DIR;
+}
+
+std::filesystem::path command_line_program() {
+  return (core_library_folder() / GAITLAB_LIBDIR_TO_BINDIR / "gaitlab").lexically_normal();
+}
+
 std::vector<std::string> folders_from_environment(const char* name) {
   std::vector<std::string> folders;
   const char* env = std::getenv(name);

@@ -18,6 +18,13 @@ std::filesystem::path core_library_folder();
 // loader cannot say. In a build tree it names a folder that does not exist.
 std::filesystem::path installed_data_folder();
 
+// Where plot_run.py and plot_study.py are: the installed data folder, where it holds them,
+// else the source tree's tools/ (a build tree's core).
+std::filesystem::path plot_scripts_folder();
+
+// The gaitlab command line installed (or built) beside this core: <bindir>/gaitlab.
+std::filesystem::path command_line_program();
+
 // The folders of environment variable `name`, a ':'-separated list; none when it is unset.
 std::vector<std::string> folders_from_environment(const char* name);
 
