@@ -30,6 +30,7 @@
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/study/study.hpp"
 #include "gaitlab/version.hpp"
+#include "python_plugins.hpp"
 
 namespace py = pybind11;
 
@@ -238,6 +239,7 @@ class PythonSession {
       const py::gil_scoped_release released;
       running = session().advance(steps);
     }
+    if (!raised_ && PyErr_CheckSignals() != 0) raised_ = py::error_already_set();
     py::object pending = py::none();
     if (raised_) {
       pending = raised_->value();
@@ -492,6 +494,8 @@ PYBIND11_MODULE(_core, m) {
           result = run_pipeline(config, options);
           clear_stop_requests();
         }
+        // A Ctrl-C a Python plugin's code saw ended the run and is raised again here.
+        if (!raised && PyErr_CheckSignals() != 0) raised = py::error_already_set();
         py::object pending = py::none();
         if (raised) pending = raised->value();
         return py::make_tuple(result.folder, result.completed, result.error, pending);
@@ -629,4 +633,7 @@ PYBIND11_MODULE(_core, m) {
         "Every plugin the loader finds (the default folders, then plugin_paths), with its "
         "parameter schema.");
   m.def("default_plugin_folders", &default_plugin_folders);
+
+  bind_plugins(m);
+  bind_testing(m);
 }

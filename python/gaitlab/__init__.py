@@ -22,16 +22,25 @@ from pathlib import Path
 from typing import Callable, Dict, List, Mapping, Optional, Sequence, Union
 
 from . import _core
+from . import plugins as _plugins
 from ._errors import ConfigError, Diagnostic
+from .plugins import Analyser, Controller, Gait, LegPhase, Param, PeriodicGait, StepShape
 from .results import Run, _run_command, load_run, load_study
 from .robot import Robot
 from .simulation import Simulation
 
 __version__ = _core.__version__
 __all__ = [
+    "Analyser",
     "ConfigError",
+    "Controller",
     "Diagnostic",
+    "Gait",
+    "LegPhase",
+    "Param",
+    "PeriodicGait",
     "Robot",
+    "StepShape",
     "Run",
     "Simulation",
     "load_config",
@@ -81,6 +90,7 @@ def run(
     progress: Optional[Callable[[float, float, float], None]] = None,
     plugin_paths: Sequence[str] = (),
     base_dir: Union[str, os.PathLike, None] = None,
+    plugins: Sequence[object] = (),
 ) -> Run:
     """Runs a pipeline in this process and returns the loaded run.
 
@@ -95,16 +105,53 @@ def run(
     ``run.status`` says which (arrived, completed, fell, left_terrain, sank, diverged,
     plugin_failed). Writes the same
     files as ``gaitlab run --no-plots --no-replay``.
+
+    `plugins` are Python plugins (gaitlab.Gait, Controller or Analyser subclasses, or
+    instances of them): a gait or controller takes the config's gait or controller slot, an
+    analyser is added to its analysers. A class is made with its parameters' defaults; an
+    instance is used as it is (give it its parameters when you make it). A config may name
+    them too, as ``python:MODULE.CLASS``.
     """
-    loaded = load_config(config, set, plugin_paths, base_dir)
-    with _stop_on_termination():
-        folder, _completed, _error, raised = _core.run(
-            loaded, os.fspath(out) if out else "", progress)
+    set = {**(set or {}), **_plugin_slots(config, set, base_dir, plugins)}
+    with _plugins.given(plugins):
+        loaded = load_config(config, set, plugin_paths, base_dir)
+        with _stop_on_termination():
+            folder, _completed, _error, raised = _core.run(
+                loaded, os.fspath(out) if out else "", progress)
     result = load_run(folder)
     if raised is not None:
         raised.run = result
         raise raised
     return result
+
+
+def _plugin_slots(config: ConfigSource, set: Optional[Mapping[str, object]],
+                  base_dir, plugins: Sequence[object]) -> Dict[str, object]:
+    """The overrides that put `plugins` in their slots: the gait and the controller replaced
+    (with no params: a class takes its defaults, an instance is as made), each analyser
+    appended to the config's analysers (an index one past the end appends)."""
+    if not plugins:
+        return {}
+    overrides: Dict[str, object] = {}
+    if set and "analysers" in set:
+        analysers = set["analysers"]
+    elif isinstance(config, Mapping):
+        analysers = config.get("analysers")
+    else:
+        analysers = _core.load_yaml_file(os.fspath(config)).get("analysers")
+    added = []
+    for plugin in plugins:
+        kind = _plugins.kind_of(plugin)
+        if kind == "analyser":
+            added.append({"type": _plugins.type_name(plugin)})
+        else:
+            overrides[kind] = {"type": _plugins.type_name(plugin)}
+    if added and not isinstance(analysers, list):
+        overrides["analysers"] = added
+    elif added:
+        for k, entry in enumerate(added):
+            overrides[f"analysers.{len(analysers) + k}"] = entry
+    return overrides
 
 
 @contextlib.contextmanager

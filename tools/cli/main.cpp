@@ -51,7 +51,8 @@ int list_plugins() {
 }
 
 int describe_plugin(const std::string& type) {
-  const auto registry = gaitlab::PluginRegistry::scan(gaitlab::default_plugin_folders());
+  auto registry = gaitlab::PluginRegistry::scan(gaitlab::default_plugin_folders());
+  registry.set_python_folders({std::filesystem::current_path().string()});
   std::string why;
   const auto module = registry.find(type, why);
   if (!module) {
@@ -64,7 +65,7 @@ int describe_plugin(const std::string& type) {
             << gaitlab::describe_schema(gaitlab::schema_of(d));
   // An analyser's channels depend on its params and the robot: those of its defaults on the
   // reference hexapod (the installed robot), as timeseries.csv would name them.
-  if (d.kind == gaitlab::PluginKind::Analyser && d.declare_channels != nullptr) {
+  if (d.kind == gaitlab::PluginKind::Analyser) {
     std::vector<std::string> searched;
     const std::string robot_file = gaitlab::find_robot_file("hexapod.yaml", "", searched);
     if (!robot_file.empty()) {
@@ -72,7 +73,7 @@ int describe_plugin(const std::string& type) {
       const gaitlab::Params defaults = gaitlab::validate_params(
           gaitlab::schema_of(d), YAML::Node(), {"<defaults>", "params", ""}, diagnostics);
       const gaitlab::RobotModel robot = gaitlab::load_robot_file(robot_file);
-      const auto channels = d.declare_channels(defaults, robot);
+      const auto channels = module->channels(defaults, robot);
       std::cout << "channels (default params, on the reference hexapod; per joint or leg for "
                    "another robot):\n";
       for (const gaitlab::ChannelSpec& c : channels)

@@ -38,6 +38,18 @@ std::filesystem::path command_line_program() {
   return (core_library_folder() / GAITLAB_LIBDIR_TO_BINDIR / "gaitlab").lexically_normal();
 }
 
+std::filesystem::path python_package_folder() {
+#if defined(GAITLAB_LIBDIR_TO_PYTHON_PACKAGE) && defined(GAITLAB_BUILD_PYTHON_PACKAGE)
+  std::error_code ec;
+  const std::filesystem::path installed =
+      (core_library_folder() / GAITLAB_LIBDIR_TO_PYTHON_PACKAGE).lexically_normal();
+  if (std::filesystem::exists(installed / "__init__.py", ec)) return installed;
+  return GAITLAB_BUILD_PYTHON_PACKAGE;
+#else
+  return {};
+#endif
+}
+
 std::vector<std::string> folders_from_environment(const char* name) {
   std::vector<std::string> folders;
   const char* env = std::getenv(name);

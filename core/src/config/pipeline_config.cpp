@@ -105,7 +105,11 @@ void apply_override(YAML::Node& root, const Override& o) {
   const std::string& last = parts.back();
   if (parent.IsSequence() && is_index(last)) {
     const std::size_t index = std::stoul(last);
-    if (index >= parent.size()) {
+    if (index == parent.size()) {  // one past the end: appended
+      parent.push_back(value);
+      return;
+    }
+    if (index > parent.size()) {
       throw InputError({"--set", 0, 0}, o.key_path, "list index " + last + " is out of range");
     }
     parent[index] = value;
@@ -447,8 +451,7 @@ class ConfigReader {
     if (!config.robot_model || !d_.empty()) return;
     for (StageConfig& stage : config.analysers) {
       try {
-        stage.channels =
-            stage.module->descriptor().declare_channels(stage.params, *config.robot_model);
+        stage.channels = stage.module->channels(stage.params, *config.robot_model);
       } catch (const std::exception& e) {
         d_.error(stage.where, stage.slot,
                  stage.type + " could not declare its channels (" + stage.module->path() +
@@ -628,7 +631,8 @@ PipelineConfig read_pipeline_config(YAML::Node root, const std::string& source,
   reader.read_plugin_paths(config);
   std::vector<std::string> folders = plugin_folders;
   folders.insert(folders.end(), config.plugin_paths.begin(), config.plugin_paths.end());
-  const PluginRegistry registry = PluginRegistry::scan(folders);
+  PluginRegistry registry = PluginRegistry::scan(folders);
+  registry.set_python_folders({base_dir});
   reader.read_robot(config);
   reader.read_stages(config, registry);
   reader.read_analysers(config, registry);

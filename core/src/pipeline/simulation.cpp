@@ -30,6 +30,9 @@ void guarded(const StageConfig* stage, Call&& call) {
   set_running_stage(stage != nullptr ? stage->type.c_str() : nullptr);
   try {
     call();
+  } catch (const PluginInterrupted&) {
+    set_running_stage(nullptr);
+    throw;  // a stop request (Loop::interrupt_in_plugin), not the plugin's failure
   } catch (const std::exception& e) {
     set_running_stage(nullptr);
     throw StageError(stage != nullptr ? stage->slot : "planner", e.what());
@@ -279,6 +282,16 @@ class Loop {
     }
   }
 
+  // A stop request that a plugin's call saw first (PluginInterrupted, at `step`): the run ends
+  // there as at a stop request the loop sees.
+  void interrupt_in_plugin(std::size_t step) {
+    set_running_stage(nullptr);
+    const double t = clock_.time(std::min(step, clock_.steps));
+    const std::string by = stop_signal() != 0 ? signal_name(stop_signal()) : "a stop request";
+    end_with(RunEnding{"interrupted", t, "stopped by " + by + " at t = " + format_number(t) + " s"},
+             t, "interrupted", by);
+  }
+
   // The state the last step sensed (its time is when).
   const RobotState& state() const { return state_; }
   // The caller ends the run before it ended by itself, with steps up to `step` taken: it was
@@ -406,6 +419,8 @@ class Loop {
                          stepper_->sensed() ? &state_ : nullptr, plan_);
     } catch (const StageError&) {
       throw;  // the gait's, as the planner found it
+    } catch (const PluginInterrupted&) {
+      throw;
     } catch (const std::exception& e) {
       throw StageError("planner", e.what());
     }
@@ -557,6 +572,9 @@ Simulation::Simulation(BuiltRun& run, RunRecord& record, const ProgressCallback&
   } catch (const StageError& e) {
     loop_->fail(e, step_);
     ended_ = true;
+  } catch (const PluginInterrupted&) {
+    loop_->interrupt_in_plugin(step_);
+    ended_ = true;
   }
 }
 
@@ -569,6 +587,9 @@ bool Simulation::advance(std::size_t steps) {
       ended_ = !loop_->step(step_) || ++step_ > last_step_;
     } catch (const StageError& e) {
       loop_->fail(e, step_);
+      ended_ = true;
+    } catch (const PluginInterrupted&) {
+      loop_->interrupt_in_plugin(step_);
       ended_ = true;
     }
   }

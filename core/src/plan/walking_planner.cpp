@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 
+#include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/stability.hpp"
@@ -442,6 +443,8 @@ void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span
     gait_->phases(gait_time,
                   measured != nullptr ? OptionalRef<const RobotState>(*measured) : std::nullopt,
                   phases);
+  } catch (const PluginInterrupted&) {
+    throw;  // a stop request, not the gait's failure
   } catch (const std::exception& e) {
     throw StageError("gait", e.what());
   }

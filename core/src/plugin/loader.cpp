@@ -10,6 +10,7 @@
 #include <map>
 
 #include "gaitlab/common/install_location.hpp"
+#include "gaitlab/plugin/python_plugins.hpp"
 #include "gaitlab/plugin/schema.hpp"
 
 namespace gaitlab {
@@ -32,8 +33,10 @@ bool valid_kind(std::uint32_t kind) {
   return kind >= 1 && kind <= 5;
 }
 
-// Checks everything in the descriptor beyond the handshake; returns "" or the reason.
-std::string check_descriptor(const PluginDescriptor& d) {
+// Checks everything in the descriptor beyond the handshake; returns "" or the reason. A
+// defined plugin's descriptor has no functions (its definition's closures are checked) and
+// its type is named by the config ("python:..."), not by kind.
+std::string check_descriptor(const PluginDescriptor& d, bool defined = false) {
   if (!valid_kind(static_cast<std::uint32_t>(d.kind))) {
     return "descriptor has an unknown kind " + std::to_string(static_cast<std::uint32_t>(d.kind));
   }
@@ -42,11 +45,12 @@ std::string check_descriptor(const PluginDescriptor& d) {
   }
   const std::string prefix = std::string(to_string(d.kind)) + ".";
   const std::string type = d.type_name;
-  if (type.rfind(prefix, 0) != 0 || type.size() == prefix.size()) {
+  if (!defined && (type.rfind(prefix, 0) != 0 || type.size() == prefix.size())) {
     return "type name '" + type + "' must start with '" + prefix + "' for a " + to_string(d.kind) +
            " plugin";
   }
-  if (d.create == nullptr || d.destroy == nullptr) return "descriptor lacks create or destroy";
+  if (!defined && (d.create == nullptr || d.destroy == nullptr))
+    return "descriptor lacks create or destroy";
   if (d.param_count > 0 && d.params == nullptr)
     return "descriptor declares parameters but has none";
   const bool controller = d.kind == PluginKind::Controller;
@@ -55,7 +59,7 @@ std::string check_descriptor(const PluginDescriptor& d) {
     return controller ? "a controller's descriptor must state its command mode"
                       : "descriptor states a command mode, but only a controller has one";
   }
-  if ((d.kind == PluginKind::Analyser) != (d.declare_channels != nullptr)) {
+  if (!defined && (d.kind == PluginKind::Analyser) != (d.declare_channels != nullptr)) {
     return d.kind == PluginKind::Analyser ? "an analyser's descriptor must declare its channels"
                                           : "descriptor declares channels, but only an analyser "
                                             "records them";
@@ -69,11 +73,74 @@ std::string check_descriptor(const PluginDescriptor& d) {
 
 }  // namespace
 
+// A definition with the descriptor and parameter specs that point into its text.
+struct PluginModule::Defined {
+  PluginDefinition definition;
+  std::vector<ParamSpec> specs;
+  PluginDescriptor descriptor{};
+};
+
 PluginModule::PluginModule(std::string path, void* handle, const PluginDescriptor* descriptor)
     : path_(std::move(path)), handle_(handle), descriptor_(descriptor) {}
 
+PluginModule::PluginModule(std::unique_ptr<Defined> defined)
+    : path_(defined->definition.origin),
+      descriptor_(&defined->descriptor),
+      defined_(std::move(defined)) {}
+
 PluginModule::~PluginModule() {
-  dlclose(handle_);
+  if (handle_ != nullptr) dlclose(handle_);
+}
+
+void* PluginModule::create(const Params& params) const {
+  return defined_ ? defined_->definition.create(params) : descriptor_->create(params);
+}
+
+void PluginModule::destroy(void* object) const {
+  if (defined_) {
+    defined_->definition.destroy(object);
+  } else {
+    descriptor_->destroy(object);
+  }
+}
+
+std::vector<ChannelSpec> PluginModule::channels(const Params& params,
+                                                const RobotModel& robot) const {
+  if (defined_) {
+    return defined_->definition.channels ? defined_->definition.channels(params, robot)
+                                         : std::vector<ChannelSpec>{};
+  }
+  return descriptor_->declare_channels != nullptr ? descriptor_->declare_channels(params, robot)
+                                                  : std::vector<ChannelSpec>{};
+}
+
+std::shared_ptr<const PluginModule> PluginModule::define(PluginDefinition definition) {
+  auto defined = std::make_unique<Defined>();
+  defined->definition = std::move(definition);
+  const PluginDefinition& def = defined->definition;
+  for (const ParamDefinition& p : def.params) {
+    defined->specs.push_back({p.name.c_str(), p.type,
+                              p.default_value ? p.default_value->c_str() : nullptr, p.min, p.max,
+                              p.unit.c_str(), p.doc.c_str(), p.choices.c_str()});
+  }
+  PluginDescriptor& d = defined->descriptor;
+  d.magic = kPluginMagic;
+  d.abi_version = kPluginAbiVersion;
+  d.descriptor_size = sizeof(PluginDescriptor);
+  d.build_abi = kBuildAbi;
+  d.kind = def.kind;
+  d.type_name = def.type_name.c_str();
+  d.version = def.version.c_str();
+  d.summary = def.summary.c_str();
+  d.params = defined->specs.data();
+  d.param_count = static_cast<std::uint32_t>(defined->specs.size());
+  d.command_mode = def.command_mode;
+  std::string problem = check_descriptor(d, true);
+  if (problem.empty() && (!def.create || !def.destroy)) problem = "it has no create or destroy";
+  if (problem.empty() && def.kind == PluginKind::Analyser && !def.channels)
+    problem = "an analyser must declare its channels";
+  if (!problem.empty()) throw PluginLoadError(def.origin + ": " + def.type_name + ": " + problem);
+  return std::shared_ptr<const PluginModule>(new PluginModule(std::move(defined)));
 }
 
 std::shared_ptr<const PluginModule> PluginModule::open(const std::string& path) {
@@ -134,7 +201,7 @@ void require_kind(const PluginModule& module, PluginKind kind) {
 void* create_raw(const PluginModule& module, const Params& params) {
   void* object = nullptr;
   try {
-    object = module.descriptor().create(params);
+    object = module.create(params);
   } catch (const std::exception& e) {
     throw PluginLoadError(module.path() + ": " + module.type_name() + ": " + e.what());
   }
@@ -273,6 +340,14 @@ PluginRegistry PluginRegistry::scan(const std::vector<std::string>& folders) {
 
 std::shared_ptr<const PluginModule> PluginRegistry::find(const std::string& type_name,
                                                          std::string& why) const {
+  if (is_python_type(type_name)) {
+    try {
+      return find_python_plugin(type_name, python_folders_);
+    } catch (const PluginLoadError& e) {
+      why = e.what();
+      return nullptr;
+    }
+  }
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     if (entries_[i].type != type_name) continue;
     if (!opened_[i]) {

@@ -25,6 +25,10 @@ std::filesystem::path plot_scripts_folder();
 // The gaitlab command line installed (or built) beside this core: <bindir>/gaitlab.
 std::filesystem::path command_line_program();
 
+// The gaitlab Python package beside this core: <libdir>/python3.X/site-packages/gaitlab
+// once installed, else the build tree's python/gaitlab; empty when this build has none.
+std::filesystem::path python_package_folder();
+
 // The folders of environment variable `name`, a ':'-separated list; none when it is unset.
 std::vector<std::string> folders_from_environment(const char* name);
 

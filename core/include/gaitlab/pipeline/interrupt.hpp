@@ -3,7 +3,17 @@
 // `interrupted`, its time series, events and summary written as for any other ending.
 #pragma once
 
+#include <stdexcept>
+
 namespace gaitlab {
+
+// A plugin's call ended by a stop request rather than by a failure (Python's KeyboardInterrupt
+// raised in a Python plugin's code, which has asked request_stop first): the run ends
+// `interrupted` at that step, not `plugin_failed`.
+class PluginInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // Asks the running step loop to stop at its next step. Async-signal-safe (lock-free atomics
 // only): a signal handler may call it. Each call counts; `signal` is kept from the first.

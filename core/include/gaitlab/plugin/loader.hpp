@@ -7,6 +7,7 @@
 // name are refused together, naming both files.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -24,27 +25,68 @@ class PluginLoadError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// An open, checked module. The library stays loaded while any PluginModule pointer or any
-// object created from it lives.
+// One parameter of a PluginDefinition: a ParamSpec that owns its text.
+struct ParamDefinition {
+  std::string name;
+  ParamType type = ParamType::Real;
+  std::optional<std::string> default_value;  // YAML text; none: the config must give it
+  double min = 0;
+  double max = 0;
+  std::string unit;
+  std::string doc;
+  std::string choices;  // a Choice's values, '|'-separated
+};
+
+// A plugin defined while the program runs (a Python class, plugins/python.md) rather than by
+// a module's constant descriptor: the same data, owned, and its functions as closures (a
+// descriptor's are context-free function pointers, which cannot say which class to make).
+struct PluginDefinition {
+  std::string origin;  // where it is defined (a Python class's source file): path()
+  PluginKind kind = PluginKind::Gait;
+  std::string type_name;  // as the config names it, e.g. "python:my_gaits.Crawl"
+  std::string version;
+  std::string summary;
+  std::vector<ParamDefinition> params;
+  CommandMode command_mode = CommandMode::None;  // a controller's
+  std::function<void*(const Params&)> create;    // may throw std::exception
+  std::function<void(void*)> destroy;
+  std::function<std::vector<ChannelSpec>(const Params&, const RobotModel&)> channels;  // analyser
+};
+
+// An open, checked module, or a plugin defined at run time. The library stays loaded while
+// any PluginModule pointer or any object created from it lives.
 class PluginModule {
  public:
   ~PluginModule();
   PluginModule(const PluginModule&) = delete;
   PluginModule& operator=(const PluginModule&) = delete;
 
+  // The module's file, or where a defined plugin is defined.
   const std::string& path() const { return path_; }
+  // Its data; a defined plugin's has no function pointers (call create, destroy, channels).
   const PluginDescriptor& descriptor() const { return *descriptor_; }
   PluginKind kind() const { return descriptor_->kind; }
   std::string type_name() const { return descriptor_->type_name; }
 
+  // The plugin's own functions, whichever way it was made.
+  void* create(const Params& params) const;
+  void destroy(void* object) const;
+  std::vector<ChannelSpec> channels(const Params& params, const RobotModel& robot) const;
+
   // Opens and checks the module at `path`; throws PluginLoadError("<path>: <reason>").
   static std::shared_ptr<const PluginModule> open(const std::string& path);
+  // Checks a definition as a module's descriptor is checked; throws PluginLoadError naming
+  // its origin.
+  static std::shared_ptr<const PluginModule> define(PluginDefinition definition);
 
  private:
+  struct Defined;
   PluginModule(std::string path, void* handle, const PluginDescriptor* descriptor);
+  explicit PluginModule(std::unique_ptr<Defined> defined);
   std::string path_;
-  void* handle_;
-  const PluginDescriptor* descriptor_;
+  void* handle_ = nullptr;
+  const PluginDescriptor* descriptor_ = nullptr;
+  std::unique_ptr<Defined> defined_;  // a defined plugin's definition and descriptor
 };
 
 // Destroys an object with its module's own destroy and keeps the module loaded until then.
@@ -52,7 +94,7 @@ template <class Interface>
 struct PluginDeleter {
   std::shared_ptr<const PluginModule> module;
   void operator()(Interface* object) const {
-    if (object != nullptr) module->descriptor().destroy(object);
+    if (object != nullptr) module->destroy(object);
   }
 };
 template <class Interface>
@@ -101,14 +143,22 @@ class PluginRegistry {
   // Broken modules and duplicate type names are kept as problems, not thrown.
   static PluginRegistry scan(const std::vector<std::string>& folders);
 
+  // Where a `python:MODULE.CLASS` type is looked for besides Python's own sys.path (the
+  // config's folder).
+  void set_python_folders(std::vector<std::string> folders) {
+    python_folders_ = std::move(folders);
+  }
+
   const std::vector<PluginEntry>& entries() const { return entries_; }
   const std::vector<std::string>& problems() const { return problems_; }
   // The module offering `type_name`, opened on first use, or nullptr with the reason in `why`.
+  // A `python:MODULE.CLASS` type is a Python class, defined through find_python_plugin.
   std::shared_ptr<const PluginModule> find(const std::string& type_name, std::string& why) const;
   const std::vector<std::string>& folders() const { return folders_; }
 
  private:
   std::vector<std::string> folders_;
+  std::vector<std::string> python_folders_;
   std::vector<PluginEntry> entries_;
   // Per entry, the module once opened (kept from the scan for modules without manifests).
   mutable std::vector<std::shared_ptr<const PluginModule>> opened_;
