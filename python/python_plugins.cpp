@@ -198,7 +198,8 @@ class PythonController : public Controller {
  public:
   void prepare(const RobotModel& robot) override {
     in_python([&] {
-      const py::object self = py::cast(static_cast<const Controller*>(this));
+      const py::object self =
+          py::cast(static_cast<const Controller*>(this), py::return_value_policy::reference);
       mode_ = command_mode_named(py::str(self.attr("command_mode")));
       python_method<Controller>(this, "prepare")(python_robot(robot));
     });

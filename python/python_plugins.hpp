@@ -11,6 +11,6 @@ namespace gaitlab {
 void bind_plugins(pybind11::module_& m);
 
 // _core.testing: gaitlab::testing's robots and contract checks, for gaitlab.testing.
-void bind_testing(pybind11::module_& m);
+void bind_testing(pybind11::module_& parent);
 
 }  // namespace gaitlab

@@ -84,3 +84,75 @@ def validate_study(path: str, set: Sequence[str] = ...) -> None: ...
 def set_log_level(level: str) -> None: ...
 def plot_scripts_folder() -> str: ...
 def command_line() -> str: ...
+
+# -- plugins written in Python (python_plugins.cpp; gaitlab.plugins subclasses the bases) ---
+
+class LegPhase:
+    swing: bool
+    cycle: float
+    progress: float
+    def __init__(self, swing: bool, cycle: float, progress: float) -> None: ...
+
+class StepShape:
+    step_height: float
+    stride_length: float
+    def __init__(self, step_height: float, stride_length: float) -> None: ...
+
+class RobotState:
+    """The sensed state at one step; each array a copy."""
+    time: float
+    body_position: np.ndarray
+    body_orientation: np.ndarray  # (w, x, y, z)
+    body_linear_velocity: np.ndarray
+    body_angular_velocity: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    torque: np.ndarray
+    foot_contact: np.ndarray
+    foot_point: np.ndarray
+    foot_normal_force: np.ndarray
+
+class JointTargets:
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    def __init__(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> None: ...
+
+class JointCommand:
+    mode: str
+    torque: np.ndarray
+    target_position: np.ndarray
+    target_velocity: np.ndarray
+
+class StepView:
+    state: RobotState
+    desired: JointTargets
+    command: JointCommand
+    step: int
+    phases: List[LegPhase]
+    arrived: bool
+    feet: np.ndarray
+    centre_of_mass: np.ndarray
+
+class Terrain:
+    def height(self, x: float, y: float) -> float: ...
+
+class AnalysisContext:
+    robot: object
+    waypoints: np.ndarray
+    terrain: Terrain
+
+class AnalysisSink:
+    def declare_channel(self, name: str, unit: str) -> int: ...
+    def set(self, channel: int, value: float) -> None: ...
+    def raise_event(self, time: float, type: str, subject: str, detail: str = ...,
+                    values: Dict[str, object] = ...) -> None: ...
+
+class Gait:
+    def __init__(self) -> None: ...
+
+class Controller:
+    def __init__(self) -> None: ...
+
+class Analyser:
+    def __init__(self) -> None: ...

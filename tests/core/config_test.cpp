@@ -132,6 +132,20 @@ TEST(Config, OverridesAreValidatedAndNamedInErrors) {
   EXPECT_THROW(parse_override("no_equals_sign"), InputError);
 }
 
+// An index one past a list's end appends (gaitlab.run adds its analysers so); beyond, it is
+// out of range.
+TEST(Config, AnOverrideOnePastAListsEndAppends) {
+  TempConfig c(
+      "robot: robots/hexapod.yaml\ngait: {type: gait.wave}\nanalysers: [{type: "
+      "analyser.trajectory}]\n");
+  const PipelineConfig config = load_pipeline_config(
+      c.path, {parse_override("analysers.1={type: analyser.slip}")}, folders());
+  ASSERT_EQ(config.analysers.size(), 2u);
+  EXPECT_EQ(config.analysers[1].type, "analyser.slip");
+  EXPECT_EQ(errors_of(c.path, {parse_override("analysers.2={type: analyser.slip}")}),
+            std::vector<std::string>{"--set: analysers.2: list index 2 is out of range"});
+}
+
 TEST(Config, RefusesAPluginOfTheWrongKind) {
   TempConfig c("robot: robots/hexapod.yaml\ngait: {type: terrain.flat}\n");
   const auto errors = errors_of(c.path);

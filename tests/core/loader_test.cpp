@@ -49,6 +49,82 @@ TEST(Loader, APluginWithoutParametersDeclaresTheEmptySchema) {
   EXPECT_NE(create_plugin<Gait>(module, Params{}), nullptr);
 }
 
+// A plugin defined at run time (what a Python class becomes): checked as a descriptor is,
+// its closures called for create, destroy and channels, its origin its path.
+class ConstantGait : public Gait {
+ public:
+  explicit ConstantGait(double cycle) : cycle_(cycle) {}
+  void prepare(const RobotModel&) override {}
+  double cycle_time() const override { return cycle_; }
+  double duty_factor() const override { return 0.5; }
+  StepShape step_shape() const override { return {}; }
+  bool statically_stable() const override { return false; }
+  void phases(double, OptionalRef<const RobotState>, std::span<LegPhase>) override {}
+
+ private:
+  double cycle_;
+};
+
+PluginDefinition constant_gait(int& alive) {
+  PluginDefinition def;
+  def.origin = "/somewhere/gaits.py";
+  def.kind = PluginKind::Gait;
+  def.type_name = "python:gaits.Constant";
+  def.version = "0.1.0";
+  def.summary = "a constant gait";
+  def.params.push_back({"cycle_time", ParamType::Real, "1.5", 0.1, 10.0, "s", "the cycle", ""});
+  def.create = [&alive](const Params& p) -> void* {
+    ++alive;
+    return static_cast<Gait*>(new ConstantGait(p.real("cycle_time")));
+  };
+  def.destroy = [&alive](void* object) {
+    --alive;
+    delete static_cast<Gait*>(object);
+  };
+  return def;
+}
+
+TEST(Loader, ADefinedPluginIsMadeAndDestroyedByItsClosures) {
+  int alive = 0;
+  const auto module = PluginModule::define(constant_gait(alive));
+  EXPECT_EQ(module->path(), "/somewhere/gaits.py");
+  EXPECT_EQ(module->type_name(), "python:gaits.Constant");
+  Diagnostics d;
+  const Params params = validate_params(schema_of(module->descriptor()), YAML::Load("{}"),
+                                        {"test.yaml", "gait.params", ""}, d);
+  ASSERT_TRUE(d.empty()) << d.str();
+  {
+    auto gait = create_plugin<Gait>(module, params);
+    EXPECT_EQ(alive, 1);
+    EXPECT_DOUBLE_EQ(gait->cycle_time(), 1.5);
+  }
+  EXPECT_EQ(alive, 0);
+}
+
+TEST(Loader, RefusesABrokenDefinitionNamingItsOrigin) {
+  int alive = 0;
+  PluginDefinition bad_default = constant_gait(alive);
+  bad_default.params[0].default_value = "20";
+  PluginDefinition no_channels = constant_gait(alive);
+  no_channels.kind = PluginKind::Analyser;
+  PluginDefinition no_mode = constant_gait(alive);
+  no_mode.kind = PluginKind::Controller;
+  const std::pair<PluginDefinition*, std::string> cases[] = {
+      {&bad_default, "parameter 'cycle_time' has an invalid default: 20 is above the maximum 10"},
+      {&no_channels, "an analyser must declare its channels"},
+      {&no_mode, "a controller's descriptor must state its command mode"}};
+  for (const auto& [def, reason] : cases) {
+    try {
+      PluginModule::define(*def);
+      ADD_FAILURE() << reason << ": accepted";
+    } catch (const PluginLoadError& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(message.rfind("/somewhere/gaits.py: python:gaits.Constant: ", 0), 0u) << message;
+      EXPECT_NE(message.find(reason), std::string::npos) << message;
+    }
+  }
+}
+
 TEST(Loader, RefusesAMissingFile) {
   expect_refused("/nonexistent/gaitlab-gait-x.so", "file not found");
 }

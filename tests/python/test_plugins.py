@@ -3,7 +3,9 @@ run by the command line, in a study and by gaitlab.run; handed to gaitlab.run; c
 plugin test kit (gaitlab.testing); and their failures reported with the Python place."""
 
 import json
+import os
 import re
+import subprocess
 import sys
 from pathlib import Path
 
@@ -13,7 +15,7 @@ import pytest
 
 import gaitlab
 import gaitlab.testing as kit
-from conftest import SOURCE, assert_consistent, cli
+from conftest import CLI, SOURCE, assert_consistent, cli
 
 EXAMPLE = SOURCE / "configs/examples/python_ripple.yaml"
 sys.path.insert(0, str(EXAMPLE.parent))
@@ -221,3 +223,16 @@ def test_a_python_controller_in_torque_mode_and_its_summary(tmp_path):
     # A command at every control step of the run (1 kHz).
     assert section["calls"] == round(run.summary["run"]["sim_time"] * 1000)
     assert section["limp"] is True
+
+
+def test_only_a_config_naming_a_python_type_starts_python(tmp_path):
+    """The dynamic loader's own account (LD_DEBUG=libs) of what a run maps."""
+    def libraries(config, out):
+        result = subprocess.run([CLI, "run", config, "--set", "task.duration=0.1", "--no-plots",
+                                 "--no-replay", "--out", out],
+                                env={**os.environ, "LD_DEBUG": "libs"}, capture_output=True,
+                                text=True, check=True)
+        return result.stderr
+
+    assert "libpython3" not in libraries(SOURCE / "configs/default.yaml", tmp_path / "cpp")
+    assert "libpython3" in libraries(EXAMPLE, tmp_path / "python")

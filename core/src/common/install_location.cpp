@@ -41,7 +41,7 @@ std::filesystem::path command_line_program() {
 std::filesystem::path python_package_folder() {
 #if defined(GAITLAB_LIBDIR_TO_PYTHON_PACKAGE) && defined(GAITLAB_BUILD_PYTHON_PACKAGE)
   std::error_code ec;
-  const std::filesystem::path installed =
+  std::filesystem::path installed =
       (core_library_folder() / GAITLAB_LIBDIR_TO_PYTHON_PACKAGE).lexically_normal();
   if (std::filesystem::exists(installed / "__init__.py", ec)) return installed;
   return GAITLAB_BUILD_PYTHON_PACKAGE;
