@@ -39,6 +39,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(urdfdom REQUIRED)  # liburdfdom-dev: robots from URDF (core/src/robot/urdf_import.cpp)
 find_package(assimp REQUIRED)   # libassimp-dev: bounding boxes of mesh collisions (core/src/robot/mesh_bounds.cpp)
 find_package(Threads REQUIRED)
+# libboost-math-dev, header-only: the crosscheck's distributions (core/src/study/crosscheck.cpp).
+find_package(Boost 1.74 REQUIRED)
 # PCL's CMake config on Debian 12 refers to MPI::MPI_C through VTK: the point-cloud plugin
 # must call find_package(MPI COMPONENTS C) before find_package(PCL): Debian's PCL pulls MPI::MPI_C in through VTK.
 

@@ -14,7 +14,7 @@ target_include_directories(gaitlab_core PUBLIC
 target_link_libraries(gaitlab_core
   PUBLIC Eigen3::Eigen yaml-cpp
   PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json urdfdom::urdfdom_model assimp::assimp
-          Threads::Threads ${CMAKE_DL_LIBS}
+          Threads::Threads Boost::headers ${CMAKE_DL_LIBS}
           gaitlab_warnings)
 # Where the installed data (share/gaitlab) and the command line (bin/gaitlab) are from the
 # installed library's folder: ../share and ../bin, or ../../share and ../../bin where the

@@ -1,5 +1,5 @@
 find_package(PNG REQUIRED)
-add_executable(gaitlab main.cpp new_plugin.cpp plots.cpp replay.cpp robot_info.cpp study.cpp study_slurm.cpp
+add_executable(gaitlab main.cpp crosscheck.cpp new_plugin.cpp plots.cpp replay.cpp robot_info.cpp study.cpp study_slurm.cpp
   terrain_convert.cpp)
 target_link_libraries(gaitlab PRIVATE gaitlab_core CLI11::CLI11 spdlog::spdlog PNG::PNG gaitlab_warnings)
 # Find libgaitlab_core (and through it the built-in plugins) next to the binary once installed.
@@ -14,6 +14,7 @@ set_target_properties(gaitlab_manifest PROPERTIES OUTPUT_NAME gaitlab-manifest E
 install(TARGETS gaitlab_manifest EXPORT gaitlabTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The plotting scripts: found in share/gaitlab once installed, else in the source tree.
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_run.py ${PROJECT_SOURCE_DIR}/tools/plot_study.py
+  ${PROJECT_SOURCE_DIR}/tools/plot_crosscheck.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab)
 install(FILES ${PROJECT_SOURCE_DIR}/tools/plotkit.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitlab)
 

@@ -1,4 +1,4 @@
-// The gaitlab command: plugins, validate, run, study, terrain, robot.
+// The gaitlab command: plugins, validate, run, study, crosscheck, terrain, robot.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "crosscheck.hpp"
 #include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/crash_report.hpp"
@@ -169,6 +170,26 @@ void clear_progress_line() {
   progress_shown = false;
 }
 
+// The executor's options, the same for a study and a crosscheck.
+void add_executor_options(CLI::App* command, gaitlab::cli::StudyOptions& options,
+                          std::string& executor) {
+  command
+      ->add_option("--executor", executor,
+                   "local (this machine, -j at a time) or slurm (a job array, then a collect job)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  auto& slurm = options.slurm;
+  command->add_option("--partition", slurm.partition, "slurm: the partition (default: Slurm's)");
+  command->add_option("--time", slurm.time, "slurm: time limit per run, HH:MM:SS");
+  command->add_option("--cpus", slurm.cpus, "slurm: CPUs per run (default 1)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--mem", slurm.mem, "slurm: memory per run, e.g. 2G");
+  command->add_option("--array-parallelism", slurm.array_parallelism,
+                      "slurm: at most K runs at a time (the array's %K; default: no limit)");
+  command->add_option("--sbatch-arg", slurm.sbatch_args,
+                      "slurm: an argument for sbatch as it is, e.g. --sbatch-arg=--qos=short "
+                      "(repeatable)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -223,21 +244,7 @@ int main(int argc, char** argv) {
   study->add_flag("--list", study_options.list_only,
                   "check every run's config and list the runs with their overrides; run nothing");
   std::string executor = "local";
-  study
-      ->add_option("--executor", executor,
-                   "local (this machine, -j at a time) or slurm (a job array, then a collect job)")
-      ->check(CLI::IsMember({"local", "slurm"}));
-  auto& slurm = study_options.slurm;
-  study->add_option("--partition", slurm.partition, "slurm: the partition (default: Slurm's)");
-  study->add_option("--time", slurm.time, "slurm: time limit per run, HH:MM:SS");
-  study->add_option("--cpus", slurm.cpus, "slurm: CPUs per run (default 1)")
-      ->check(CLI::PositiveNumber);
-  study->add_option("--mem", slurm.mem, "slurm: memory per run, e.g. 2G");
-  study->add_option("--array-parallelism", slurm.array_parallelism,
-                    "slurm: at most K runs at a time (the array's %K; default: no limit)");
-  study->add_option("--sbatch-arg", slurm.sbatch_args,
-                    "slurm: an argument for sbatch as it is, e.g. --sbatch-arg=--qos=short "
-                    "(repeatable)");
+  add_executor_options(study, study_options, executor);
   std::string study_dir;
   bool no_collect_plots = false;
   auto* study_collect = study->add_subcommand(
@@ -254,6 +261,46 @@ int main(int argc, char** argv) {
   study_task->add_option("DIR", study_dir, "study folder")->required();
   study_task->add_option("INDEX", task_index, "the run's index in DIR/runs.tsv")->required();
   study_task->add_flag("--no-plots", no_task_plots, "skip the run's plots");
+
+  gaitlab::cli::CrosscheckOptions crosscheck_options;
+  auto* crosscheck = app.add_subcommand(
+      "crosscheck",
+      "run a config on every engine over terrain seeds; say which metrics hold in all of them");
+  crosscheck->add_option("CONFIG", crosscheck_options.config, "pipeline config (YAML)")->required();
+  crosscheck
+      ->add_option("--backends", crosscheck_options.backends,
+                   "the engines, e.g. physics.ode,physics.mujoco (default: every one "
+                   "installed)")
+      ->delimiter(',');
+  crosscheck
+      ->add_option("--seeds", crosscheck_options.seeds,
+                   "terrain seeds 1..N each engine runs (default 3)")
+      ->check(CLI::PositiveNumber);
+  crosscheck->add_option(
+      "--vary", crosscheck_options.vary,
+      "compare values: key.path=V1,V2[,...], e.g. gait.type=gait.wave,gait.ripple");
+  crosscheck
+      ->add_option("--tolerance", crosscheck_options.tolerance,
+                   "engines' means this close (a share of the largest) agree (default 0.05)")
+      ->check(CLI::Range(0.0, 10.0));
+  crosscheck
+      ->add_option("--alpha", crosscheck_options.alpha,
+                   "or when their difference is not significant at this level (default "
+                   "0.05)")
+      ->check(CLI::Range(0.0, 1.0));
+  crosscheck->add_option("--set", sets, "override key.path=value in every run (repeatable)");
+  crosscheck->add_option("--out", crosscheck_options.study.out_dir,
+                         "the crosscheck's study folder (default: a new folder under the "
+                         "config's output.folder/crosschecks)");
+  crosscheck->add_option("-j,--jobs", crosscheck_options.study.jobs,
+                         "local executor: runs at a time (default: one per core)");
+  bool no_crosscheck_plots = false;
+  crosscheck->add_flag("--no-plots", no_crosscheck_plots,
+                       "skip the runs', the study's and the flagged metrics' plots");
+  crosscheck->add_flag("--list", crosscheck_options.study.list_only,
+                       "check every run's config and list the runs; run nothing");
+  std::string crosscheck_executor = "local";
+  add_executor_options(crosscheck, crosscheck_options.study, crosscheck_executor);
 
   std::vector<std::string> replay_runs;
   std::string replay_out;
@@ -413,6 +460,14 @@ int main(int argc, char** argv) {
     if (study_status->parsed()) return gaitlab::cli::print_study_status(study_dir);
     if (study_task->parsed())
       return gaitlab::cli::run_study_task(study_dir, task_index, !no_task_plots);
+    if (crosscheck->parsed()) {
+      crosscheck_options.study.overrides = parse_overrides(sets);
+      crosscheck_options.study.plots = !no_crosscheck_plots;
+      crosscheck_options.study.executor = crosscheck_executor == "slurm"
+                                              ? gaitlab::cli::Executor::slurm
+                                              : gaitlab::cli::Executor::local;
+      return gaitlab::cli::run_crosscheck(crosscheck_options);
+    }
     if (study->parsed()) {
       if (study_options.study_file.empty() == study_options.resume_dir.empty()) {
         std::cerr << "error: gaitlab study needs a study file, or --resume DIR (not both)\n";

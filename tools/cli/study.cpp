@@ -14,12 +14,14 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "gaitlab/pipeline/interrupt.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/plugin/loader.hpp"
+#include "gaitlab/study/crosscheck.hpp"
 #include "gaitlab/study/study.hpp"
 #include "gaitlab/study/study_folder.hpp"
 #include "plots.hpp"
@@ -147,6 +149,7 @@ Readiness prepare_run_folder(const std::string& folder) {
 }
 
 std::string command_text(const StudyOptions& options) {
+  if (!options.command.empty()) return options.command;
   std::string command = "gaitlab study " + options.study_file;
   for (const Override& o : options.overrides) command += " --set " + o.key_path + "=" + o.value;
   return command;
@@ -318,6 +321,26 @@ int resume_study(const StudyOptions& options) {
   return carry_out(options, dir, plan.study.name, runs, indices);
 }
 
+// crosscheck.md and crosscheck.csv from the runs that gave a summary, each metric's verdict
+// printed; the metrics are the sections of the first summary's analysers.
+CrosscheckReport write_crosscheck(const std::string& dir, const StudyConfig& study,
+                                  const std::vector<StudyOutcome>& outcomes) {
+  std::vector<std::string> analysers;
+  for (const StudyOutcome& o : outcomes) {
+    if (o.values.empty()) continue;
+    analysers = analyser_sections(read_text((fs::path(o.folder) / "summary.json").string()));
+    break;
+  }
+  CrosscheckReport report = crosscheck(study, outcomes, analysers);
+  const fs::path out(dir);
+  write_file_atomically((out / "crosscheck.md").string(), crosscheck_markdown(study, report));
+  write_file_atomically((out / "crosscheck.csv").string(), crosscheck_csv(report));
+  for (const MetricCrosscheck& m : report.metrics) {
+    std::printf("%-36s %s\n", to_string(m.verdict), m.metric.c_str());
+  }
+  return report;
+}
+
 }  // namespace
 
 int run_study(const StudyOptions& options) {
@@ -422,8 +445,13 @@ int collect_study(const std::string& dir_arg, bool plots) {
                         study_json(plan.study, outcomes, plan.command));
   write_file_atomically((out / "study.md").string(),
                         study_markdown(plan.study, outcomes, plan.command));
-  write_file_atomically((out / "index.html").string(), study_index_html(plan.study, outcomes));
+  std::optional<CrosscheckReport> crosscheck;
+  if (plan.study.crosscheck) crosscheck = write_crosscheck(dir, plan.study, outcomes);
+  write_file_atomically(
+      (out / "index.html").string(),
+      study_index_html(plan.study, outcomes, crosscheck ? &*crosscheck : nullptr));
   if (plots) run_plot_script("plot_study.py", dir);
+  if (plots && crosscheck) run_plot_script("plot_crosscheck.py", dir);
   if (not_completed > 0) {
     std::fprintf(stderr, "study %s: %zu of %zu runs did not complete (study.csv says how)\n",
                  plan.study.name.c_str(), not_completed, outcomes.size());

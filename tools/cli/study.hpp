@@ -27,6 +27,7 @@ struct StudyOptions {
   bool list_only = false;  // print the validated grid (run names and overrides), run nothing
   Executor executor = Executor::local;
   SlurmOptions slurm;
+  std::string command;  // what study.json says made it; empty: `gaitlab study FILE --set ...`
 };
 
 // Returns the exit status: 0 when every run completed (local) or the jobs were submitted

@@ -12,6 +12,7 @@
 #include "gaitlab/common/format.hpp"
 #include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
+#include "gaitlab/study/crosscheck.hpp"
 
 namespace gaitlab {
 namespace fs = std::filesystem;
@@ -186,6 +187,38 @@ std::vector<StudyMetric> read_metrics(const YAML::Node& metrics, const std::stri
   return out;
 }
 
+// The `crosscheck:` section: its axes must be the study's, and the study's only ones.
+CrosscheckSpec read_crosscheck(YamlMap& top, const std::vector<StudyAxis>& axes, Diagnostics& d) {
+  YamlMap map = top.map("crosscheck", false);
+  CrosscheckSpec spec;
+  spec.engines = map.text("engines", spec.engines).value_or(spec.engines);
+  spec.seeds = map.text("seeds", spec.seeds).value_or(spec.seeds);
+  spec.compare = map.text("compare", std::string()).value_or("");
+  spec.tolerance = map.real("tolerance", spec.tolerance, 0.0, 10.0).value_or(spec.tolerance);
+  spec.alpha = map.real("alpha", spec.alpha, 0.0, 1.0).value_or(spec.alpha);
+  std::vector<std::string> named = {spec.engines, spec.seeds};
+  if (!spec.compare.empty()) named.push_back(spec.compare);
+  for (const char* key : {"engines", "seeds", "compare"}) {
+    const std::string& axis = key == std::string("engines") ? spec.engines
+                              : key == std::string("seeds") ? spec.seeds
+                                                            : spec.compare;
+    if (axis.empty()) continue;
+    if (std::none_of(axes.begin(), axes.end(), [&](const StudyAxis& a) { return a.key == axis; })) {
+      d.error(map.where(key), map.path_of(key), "'" + axis + "' is not one of the keys under vary");
+    }
+  }
+  for (const StudyAxis& a : axes) {
+    if (std::find(named.begin(), named.end(), a.key) == named.end()) {
+      d.error(top.where("crosscheck"), "crosscheck",
+              "vary's '" + a.key +
+                  "' is not the crosscheck's engines, seeds or compare: a crosscheck varies only "
+                  "those");
+    }
+  }
+  map.reject_unknown_keys();
+  return spec;
+}
+
 }  // namespace
 
 // Read through one YamlMap, as the pipeline config and robot files are: the reads are the
@@ -248,6 +281,7 @@ StudyConfig load_study_config(const std::string& path) {
     out.reject_unknown_keys();
   }
   study.output_folder = (folder / output).lexically_normal().string();
+  if (top.has("crosscheck")) study.crosscheck = read_crosscheck(top, study.axes, d);
   top.reject_unknown_keys();
   std::size_t runs = 1;
   // Saturated at the cap: a product of many axes must not wrap around below it.
@@ -469,6 +503,13 @@ std::string study_json(const StudyConfig& study, const std::vector<StudyOutcome>
   for (const StudyMetric& m : study.metrics) {
     j["metrics"].push_back({{"key", m.key}, {"label", m.label}, {"unit", m.unit}});
   }
+  if (const auto& c = study.crosscheck) {
+    j["crosscheck"] = {{"engines", c->engines},
+                       {"seeds", c->seeds},
+                       {"compare", c->compare},
+                       {"tolerance", c->tolerance},
+                       {"alpha", c->alpha}};
+  }
   j["runs"] = nlohmann::json::array();
   for (const StudyOutcome& o : outcomes) {
     j["runs"].push_back({{"name", o.run.name},
@@ -479,7 +520,8 @@ std::string study_json(const StudyConfig& study, const std::vector<StudyOutcome>
   return j.dump(2) + "\n";
 }
 
-std::string study_index_html(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes) {
+std::string study_index_html(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes,
+                             const CrosscheckReport* crosscheck) {
   std::string out =
       "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>";
   out += xml::escaped(study.name);
@@ -490,8 +532,25 @@ std::string study_index_html(const StudyConfig& study, const std::vector<StudyOu
       "</head>\n<body>\n";
   element(out, "h1", "Study " + xml::escaped(study.name));
   out +=
-      "\n<p>Each run's name opens its replay; study.md, study.csv and plots/ hold the rest.</p>\n"
-      "<table>\n<tr>";
+      "\n<p>Each run's name opens its replay; study.md, study.csv and plots/ hold the rest.</p>\n";
+  if (crosscheck != nullptr) {
+    std::size_t flagged = 0;
+    for (const MetricCrosscheck& m : crosscheck->metrics)
+      flagged += m.verdict != CrosscheckVerdict::agree ? 1 : 0;
+    out +=
+        "<h2>Crosscheck</h2>\n<p><a href=\"crosscheck.md\">crosscheck.md</a> (and "
+        "crosscheck.csv): " +
+        std::to_string(crosscheck->metrics.size() - flagged) + " of " +
+        std::to_string(crosscheck->metrics.size()) +
+        " metrics agree in every engine. The others, a dot per seed:</p>\n<ul>\n";
+    for (const MetricCrosscheck& m : crosscheck->metrics) {
+      if (m.verdict == CrosscheckVerdict::agree) continue;
+      out += "<li><a href=\"" + xml::escaped(crosscheck_figure(m.metric)) + "\">" +
+             xml::escaped(m.metric) + "</a>: " + to_string(m.verdict) + "</li>\n";
+    }
+    out += "</ul>\n";
+  }
+  out += "<table>\n<tr>";
   element(out, "th", "run");
   for (const StudyAxis& a : study.axes) element(out, "th", xml::escaped(a.key));
   element(out, "th", "status");

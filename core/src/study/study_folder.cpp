@@ -147,6 +147,13 @@ StudyPlan read_study_json(const std::string& path) {
                                     m.at("label").get<std::string>(),
                                     m.at("unit").get<std::string>()});
     }
+    if (j.contains("crosscheck")) {
+      const auto& c = j.at("crosscheck");
+      plan.study.crosscheck =
+          CrosscheckSpec{c.at("engines").get<std::string>(), c.at("seeds").get<std::string>(),
+                         c.at("compare").get<std::string>(), c.at("tolerance").get<double>(),
+                         c.at("alpha").get<double>()};
+    }
     for (const auto& r : j.at("runs")) {
       StudyRun run;
       run.name = r.at("name").get<std::string>();

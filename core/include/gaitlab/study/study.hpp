@@ -13,6 +13,12 @@
 //   metrics:                                  (optional: study.md's columns and the plots)
 //     - {key: analyser.trajectory.mean_speed, label: speed, unit: m/s}
 //   output: {folder: ../../runs/studies}      (optional; relative to the study file)
+//   crosscheck:                               (optional: crosscheck.md and .csv; crosscheck.hpp)
+//     engines: physics.type                   (the axis of engines; the default)
+//     seeds: task.seed                        (the axis of repeats; the default)
+//     compare: gait.type                      (optional: the axis of compared values)
+//     tolerance: 0.05                         (engines' means this close, relatively, agree)
+//     alpha: 0.05                             (or when their difference has p >= alpha)
 //
 // Keys of `set` and `vary` are `--set` key paths and their values are applied exactly as
 // `gaitlab run BASE --set key=value` would, so paths inside them resolve against the base
@@ -21,6 +27,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +49,17 @@ struct StudyMetric {
   std::string unit;
 };
 
+// A study's `crosscheck:` section: which axis holds the engines, which the seeds, which (if
+// any) the compared values, and when engines agree (crosscheck.hpp). Its axes are the study's
+// only ones.
+struct CrosscheckSpec {
+  std::string engines = "physics.type";
+  std::string seeds = "task.seed";
+  std::string compare;  // empty: nothing compared
+  double tolerance = 0.05;
+  double alpha = 0.05;
+};
+
 struct StudyConfig {
   std::string file;  // the study file, as given
   std::string name;
@@ -52,6 +70,7 @@ struct StudyConfig {
   std::string repeat_over;  // an axis key, or empty
   std::vector<StudyMetric> metrics;
   std::string output_folder;  // absolute
+  std::optional<CrosscheckSpec> crosscheck;
 };
 
 // One point of the grid.
@@ -93,9 +112,12 @@ std::string study_csv(const StudyConfig& study, const std::vector<StudyOutcome>&
 // study.md: the metrics per run, and with repeat_over their mean ± sd per other point.
 std::string study_markdown(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes,
                            const std::string& command);
+struct CrosscheckReport;
 // index.html: study.md's table of runs as a page, each run's name linking its replay.html
-// (runs/NAME/replay.html, relative, so the folder can be moved or copied whole).
-std::string study_index_html(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes);
+// (runs/NAME/replay.html, relative, so the folder can be moved or copied whole); for a
+// crosscheck, its verdicts' counts and links to crosscheck.md and each flagged metric's figure.
+std::string study_index_html(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes,
+                             const CrosscheckReport* crosscheck = nullptr);
 // study.json: what tools/plot_study.py needs (axes, metrics, runs and their folders), and
 // the command that made the study (read back by read_study_json, study_folder.hpp).
 std::string study_json(const StudyConfig& study, const std::vector<StudyOutcome>& outcomes,
