@@ -166,10 +166,20 @@ TEST(Crosscheck, CollectingASyntheticStudyFolderWritesTheVerdicts) {
       section +=
           (section.empty() ? "" : ", ") + ("\"" + name + "\": ") + format_number(value(g, e, s));
     }
+    // analyser.slip's share flagged (engine b orders the gaits back), and the feet's speeds
+    // behind it: engine a's stance feet still (1 mm/s), b's creeping (20), c's sliding (100);
+    // a foot in swing and one barely loaded are not in stance.
     std::ofstream(run / "summary.json")
-        << "{\"analyser.synthetic\": {" << section
-        << "}, \"plugins\": {\"analysers\": [{\"type\": \"analyser.synthetic\"}]}, "
+        << "{\"analyser.synthetic\": {" << section << "}, \"analyser.slip\": {\"slip_share\": "
+        << format_number(metrics.at("direction_metric")(g, e, s))
+        << "}, \"plugins\": {\"analysers\": [{\"type\": \"analyser.synthetic\"}, "
+           "{\"type\": \"analyser.slip\"}]}, "
            "\"run\": {\"status\": \"completed\", \"fell\": false}}\n";
+    const double speed = e == 0 ? 0.001 : (e == 1 ? 0.02 : 0.1);
+    std::ofstream(run / "timeseries.csv")
+        << "time[s],L1_swing[bool],L1_contact[bool],L1_normal_force[N],L1_slip_speed[m/s]\n"
+        << "0.0,0.0,1.0,10.0," << format_number(speed) << "\n0.01,1.0,1.0,10.0,9.0\n"
+        << "0.02,0.0,1.0,0.1,9.0\n0.03,0.0,1.0,10.0," << format_number(speed) << "\n";
     std::ofstream(run / "run.status") << "completed\n";
     runs += std::string(runs.empty() ? "" : ", ") + "{\"name\": \"" + o.run.name +
             "\", \"folder\": \"" + run.string() + "\", \"labels\": [\"" + o.run.labels[0] +
@@ -200,13 +210,19 @@ TEST(Crosscheck, CollectingASyntheticStudyFolderWritesTheVerdicts) {
   EXPECT_NE(csv.find("analyser.synthetic.direction_metric,\"disagree\""), std::string::npos);
   EXPECT_EQ(csv.find("run.fell"), std::string::npos);
   const std::string md = test::read_file((dir / "crosscheck.md").string());
-  EXPECT_NE(md.find("3 metrics: 1 agree, 1 differ in size but agree in direction, 1 disagree"),
+  EXPECT_NE(md.find("4 metrics: 1 agree, 1 differ in size but agree in direction, 2 disagree"),
             std::string::npos)
       << md;
   EXPECT_NE(
       md.find("| analyser.synthetic.direction_metric | gait.ripple < gait.wave | physics.b |"),
       std::string::npos)
       << md;
+  EXPECT_NE(md.find("| gait.wave | physics.a | 6 | 1 | 1 | 1 | 0 % | 0 % |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| gait.ripple | physics.b | 6 | 20 | 20 | 20 | 100 % | 0 % |"),
+            std::string::npos);
+  EXPECT_NE(md.find("| gait.ripple | physics.c | 6 | 100 | 100 | 100 | 0 % | 100 % |"),
+            std::string::npos);
   const std::string index = test::read_file((dir / "index.html").string());
   EXPECT_NE(index.find("plots/crosscheck_analyser.synthetic.size_metric.png"), std::string::npos);
   EXPECT_EQ(index.find("plots/crosscheck_analyser.synthetic.agree_metric.png"), std::string::npos);

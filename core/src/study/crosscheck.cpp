@@ -5,6 +5,9 @@
 #include <boost/math/distributions/fisher_f.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -15,6 +18,7 @@
 #include "gaitlab/common/format.hpp"
 
 namespace gaitlab {
+namespace fs = std::filesystem;
 
 const char* to_string(CrosscheckVerdict verdict) {
   switch (verdict) {
@@ -171,6 +175,62 @@ void judge(EngineComparison& c, const CrosscheckSpec& spec) {
   c.agree = c.spread <= spec.tolerance || (could_differ && c.p >= spec.alpha);
 }
 
+// The stance slip speeds of a run's timeseries.csv (empty when it has none).
+std::vector<double> stance_speeds(const std::string& run_folder) {
+  std::ifstream in(fs::path(run_folder) / "timeseries.csv");
+  std::string line;
+  if (!in || !std::getline(in, line)) return {};
+  std::vector<std::string> header;
+  for (std::size_t start = 0; start <= line.size();) {
+    const std::size_t end = std::min(line.find(',', start), line.size());
+    header.push_back(line.substr(start, end - start));
+    start = end + 1;
+  }
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? header.size() : static_cast<std::size_t>(it - header.begin());
+  };
+  struct Foot {
+    std::size_t speed, contact, force, swing;
+  };
+  std::vector<Foot> feet;
+  const std::string suffix = "_slip_speed[m/s]";
+  for (const std::string& h : header) {
+    if (h.size() <= suffix.size() ||
+        h.compare(h.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::string leg = h.substr(0, h.size() - suffix.size());
+    const Foot f{column(h), column(leg + "_contact[bool]"), column(leg + "_normal_force[N]"),
+                 column(leg + "_swing[bool]")};
+    if (f.contact < header.size() && f.force < header.size()) feet.push_back(f);
+  }
+  std::vector<double> speeds;
+  std::vector<double> row;
+  while (std::getline(in, line)) {
+    row.clear();
+    for (const char* p = line.c_str();;) {
+      char* end = nullptr;
+      const double v = std::strtod(p, &end);
+      if (end == p) break;  // an empty or unreadable cell: the row is left out
+      row.push_back(v);
+      if (*end != ',') break;
+      p = end + 1;
+    }
+    if (row.size() != header.size()) continue;
+    for (const Foot& f : feet) {
+      const bool swing = f.swing < header.size() && row[f.swing] != 0;
+      if (row[f.contact] != 0 && row[f.force] >= 0.5 && !swing) speeds.push_back(row[f.speed]);
+    }
+  }
+  return speeds;
+}
+
+double quantile(std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0;
+  const auto at = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5);
+  return sorted[std::min(at, sorted.size() - 1)];
+}
+
 int direction(double from, double to, double tolerance) {
   const double scale = std::max(std::abs(from), std::abs(to));
   if (std::abs(to - from) <= tolerance * scale) return 0;
@@ -281,6 +341,39 @@ CrosscheckReport crosscheck(const StudyConfig& study, const std::vector<StudyOut
     }
     report.metrics.push_back(std::move(m));
   }
+  const bool slip_flagged =
+      std::any_of(report.metrics.begin(), report.metrics.end(), [](const MetricCrosscheck& m) {
+        return m.verdict != CrosscheckVerdict::agree && m.metric.rfind("analyser.slip.", 0) == 0;
+      });
+  if (slip_flagged) {
+    for (const std::string& value : values) {
+      for (const std::string& engine : report.engines) {
+        std::vector<double> speeds;
+        for (const StudyOutcome& o : outcomes) {
+          const auto& labels = o.run.labels;
+          if (o.values.empty() || labels[engine_axis] != engine) continue;
+          if (compare_axis < study.axes.size() && labels[compare_axis] != value) continue;
+          const std::vector<double> run = stance_speeds(o.folder);
+          speeds.insert(speeds.end(), run.begin(), run.end());
+        }
+        if (speeds.empty()) continue;
+        std::sort(speeds.begin(), speeds.end());
+        StanceSlipSpeeds d{engine, value, speeds.size()};
+        d.p50 = quantile(speeds, 0.5);
+        d.p90 = quantile(speeds, 0.9);
+        d.p99 = quantile(speeds, 0.99);
+        const double t = report.slip_threshold;
+        const auto above = [&](double limit) {
+          return static_cast<double>(speeds.end() -
+                                     std::upper_bound(speeds.begin(), speeds.end(), limit)) /
+                 static_cast<double>(speeds.size());
+        };
+        d.sliding = above(10 * t);
+        d.creeping = above(t) - d.sliding;
+        report.stance_slip.push_back(d);
+      }
+    }
+  }
   return report;
 }
 
@@ -363,7 +456,10 @@ std::string crosscheck_markdown(const StudyConfig& study, const CrosscheckReport
         for (const std::string& e : r.engines) {
           const auto s = std::find_if(c.engines.begin(), c.engines.end(),
                                       [&](const EngineSample& x) { return x.engine == e; });
-          out += " " + (s == c.engines.end() ? std::string("-") : mean_sd(*s)) + " |";
+          // Appended piece by piece: GCC 12 warns (-Wrestrict) of its own inlined " " + ... here.
+          out += ' ';
+          out += s == c.engines.end() ? std::string("-") : mean_sd(*s);
+          out += " |";
         }
         out += " " + p_text(c) + " |";
       }
@@ -386,6 +482,23 @@ std::string crosscheck_markdown(const StudyConfig& study, const CrosscheckReport
           out += (it->second.size() == r.engines.size() ? " (all)" : "") + std::string(" |\n");
         }
       }
+    }
+  }
+  if (!r.stance_slip.empty()) {
+    out +=
+        "\n## What the feet do in stance\n\nThe slip metrics are flagged. Each foot's "
+        "tangential speed while loaded in its planned stance (timeseries.csv, every record), "
+        "pooled over an engine's runs: a soft contact's creep is many samples a little above "
+        "the slip threshold (" +
+        format_number(r.slip_threshold * 1000) +
+        " mm/s), sliding a tail far above it.\n\n| value | engine | samples | p50 [mm/s] | "
+        "p90 [mm/s] | p99 [mm/s] | creeping (1-10x threshold) | sliding (> 10x) |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+    for (const StanceSlipSpeeds& d : r.stance_slip) {
+      out += "| " + d.value + " | " + d.engine + " | " + std::to_string(d.samples) + " | " +
+             significant(1000 * d.p50, 3) + " | " + significant(1000 * d.p90, 3) + " | " +
+             significant(1000 * d.p99, 3) + " | " + significant(100 * d.creeping, 3) + " % | " +
+             significant(100 * d.sliding, 3) + " % |\n";
     }
   }
   return out;

@@ -58,6 +58,20 @@ struct MetricCrosscheck {
   CrosscheckVerdict verdict = CrosscheckVerdict::agree;
 };
 
+// The raw signal behind the slip metrics: each foot's tangential speed while it is loaded in
+// its planned stance (timeseries.csv's NAME_slip_speed where NAME_contact, NAME_normal_force
+// >= 0.5 N and not NAME_swing), pooled over an engine's runs of one compared value. A soft
+// contact's creep shows as many samples a little above the slip threshold; sliding as a
+// tail far above it.
+struct StanceSlipSpeeds {
+  std::string engine;
+  std::string value;
+  std::size_t samples = 0;
+  double p50 = 0, p90 = 0, p99 = 0;  // m/s
+  double creeping = 0;               // share of the samples above the threshold, up to ten times it
+  double sliding = 0;                // share above ten times the threshold
+};
+
 struct CrosscheckReport {
   CrosscheckSpec spec;
   std::vector<std::string> engines;  // the engine axis' labels
@@ -66,6 +80,9 @@ struct CrosscheckReport {
   std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (i, j) of values, i < j
   std::vector<MetricCrosscheck> metrics;
   std::vector<std::string> not_completed;  // runs left out: they gave no summary
+  // Where a metric of analyser.slip is flagged: what the engines' feet do in stance.
+  std::vector<StanceSlipSpeeds> stance_slip;
+  double slip_threshold = 0.005;  // m/s, analyser.slip's speed_threshold default
 };
 
 // The report of a crosscheck study's outcomes. `analyser_types` are the sections that are
