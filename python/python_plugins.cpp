@@ -292,6 +292,14 @@ class PythonAnalyser : public Analyser {
   }
 };
 
+// A vector of each foot, as rows: (legs, 3).
+Eigen::MatrixXd foot_rows(const RobotState& s, Eigen::Vector3d FootContact::*member) {
+  Eigen::MatrixXd rows(static_cast<Eigen::Index>(s.feet.size()), 3);
+  for (std::size_t l = 0; l < s.feet.size(); ++l)
+    rows.row(static_cast<Eigen::Index>(l)) = (s.feet[l].*member).transpose();
+  return rows;
+}
+
 // ---- the resolver ----------------------------------------------------------------------------
 
 PluginKind kind_named(const std::string& name) {
@@ -445,17 +453,12 @@ void bind_plugins(py::module_& m) {
             return c;
           })
       .def_property_readonly("foot_point",
-                             [](const RobotState& s) {
-                               Eigen::MatrixXd p(static_cast<Eigen::Index>(s.feet.size()), 3);
-                               for (std::size_t l = 0; l < s.feet.size(); ++l)
-                                 p.row(static_cast<Eigen::Index>(l)) = s.feet[l].point.transpose();
-                               return p;
-                             })
-      .def_property_readonly("foot_normal_force", [](const RobotState& s) {
-        Eigen::MatrixXd f(static_cast<Eigen::Index>(s.feet.size()), 3);
-        for (std::size_t l = 0; l < s.feet.size(); ++l)
-          f.row(static_cast<Eigen::Index>(l)) = s.feet[l].normal_force.transpose();
-        return f;
+                             [](const RobotState& s) { return foot_rows(s, &FootContact::point); })
+      .def_property_readonly(
+          "foot_normal_force",
+          [](const RobotState& s) { return foot_rows(s, &FootContact::normal_force); })
+      .def_property_readonly("foot_friction_force", [](const RobotState& s) {
+        return foot_rows(s, &FootContact::friction_force);
       });
 
   py::class_<JointTargets>(m, "JointTargets", "Desired joint motion: q, qd, qdd (rad, /s, /s^2)")

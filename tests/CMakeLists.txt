@@ -14,6 +14,12 @@ function(gaitlab_test_program target)
                  GAITLAB_WITH_OCTOMAP)
     target_compile_definitions(${target} PRIVATE ${option}=$<BOOL:${${option}}>)
   endforeach()
+  # The Python package (and so `python:` plugins): not in a sanitizer build.
+  if(GAITLAB_WITH_PYTHON AND NOT GAITLAB_SANITIZE)
+    target_compile_definitions(${target} PRIVATE GAITLAB_HAS_PYTHON=1)
+  else()
+    target_compile_definitions(${target} PRIVATE GAITLAB_HAS_PYTHON=0)
+  endif()
 endfunction()
 
 # Core unit tests: one binary, run test by test so ctest spreads them over both cores.

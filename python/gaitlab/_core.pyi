@@ -111,6 +111,7 @@ class RobotState:
     foot_contact: np.ndarray
     foot_point: np.ndarray
     foot_normal_force: np.ndarray
+    foot_friction_force: np.ndarray
 
 class JointTargets:
     q: np.ndarray

@@ -28,7 +28,8 @@ class Simulation:
     :meth:`step` takes physics steps of the config's engine (or kinematic steps, without one)
     with the GIL released. Stepped to its end with no command of its own, it is the one-shot
     run of the same config, bit for bit. One run at a time in a process: while a Simulation
-    is open, another Simulation or a gaitlab.run raises RuntimeError.
+    is open, another Simulation or a gaitlab.run raises RuntimeError. `plugins` are Python
+    plugins put in the config's slots as :func:`gaitlab.run` puts them.
     """
 
     def __init__(
@@ -38,10 +39,15 @@ class Simulation:
         out: Union[str, os.PathLike, None] = None,
         plugin_paths: Sequence[str] = (),
         base_dir: Union[str, os.PathLike, None] = None,
+        plugins: Sequence[object] = (),
     ):
-        from . import load_config
+        from . import _plugin_slots, load_config
+        from .plugins import given
 
-        loaded = load_config(config, set, plugin_paths, base_dir)
+        # Python plugins in their slots, as gaitlab.run puts them.
+        set = {**(set or {}), **_plugin_slots(config, set, base_dir, plugins)}
+        with given(plugins):
+            loaded = load_config(config, set, plugin_paths, base_dir)
         self._session = _core.Session(loaded, os.fspath(out) if out else "")
         self._folder = self._session.folder
         self._run: Optional[Run] = None

@@ -184,6 +184,18 @@ TEST(Config, ARobotIsFoundByNameInTheRobotSearchPath) {
   EXPECT_EQ(from_path.robot_file, (mine / "quadruped.urdf").string());
 }
 
+// A build without the Python package says so for a `python:` type, at its place (with it,
+// tests/python/test_plugins.py runs them).
+TEST(Config, APythonTypeWithoutThePythonPackageSaysSo) {
+  if (GAITLAB_HAS_PYTHON) GTEST_SKIP() << "this build has the Python package";
+  TempConfig c("robot: robots/hexapod.yaml\ngait: {type: python:my_gaits.Crawl}\n");
+  const auto errors = errors_of(c.path);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find(":2:14: gait.type: this gaitlab was built without its Python package"),
+            std::string::npos)
+      << errors[0];
+}
+
 // Every pipeline config the repository ships validates (the README's overview among them).
 TEST(Config, EveryShippedConfigValidates) {
   int found = 0, checked = 0;

@@ -56,11 +56,10 @@ inline bool needs_only_built_plugins(const std::string& path) {
   if (ext != ".yaml") return true;
   std::ifstream in(file);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::pair<const char*, bool> plugins[] = {{"physics.ode", GAITLAB_WITH_ODE},
-                                                  {"physics.bullet", GAITLAB_WITH_BULLET},
-                                                  {"physics.mujoco", GAITLAB_WITH_MUJOCO},
-                                                  {"terrain.pointcloud", GAITLAB_WITH_PCL},
-                                                  {"terrain.octomap", GAITLAB_WITH_OCTOMAP}};
+  const std::pair<const char*, bool> plugins[] = {
+      {"physics.ode", GAITLAB_WITH_ODE},         {"physics.bullet", GAITLAB_WITH_BULLET},
+      {"physics.mujoco", GAITLAB_WITH_MUJOCO},   {"terrain.pointcloud", GAITLAB_WITH_PCL},
+      {"terrain.octomap", GAITLAB_WITH_OCTOMAP}, {"type: python:", GAITLAB_HAS_PYTHON}};
   for (const auto& [type, built] : plugins) {
     if (!built && text.find(type) != std::string::npos) return false;
   }

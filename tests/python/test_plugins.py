@@ -87,6 +87,19 @@ def test_plugins_handed_to_gaitlab_run_take_their_slots(tmp_path):
                             set={"controller.type": run.config["controller"]["type"]})
 
 
+def test_a_simulation_with_a_python_gait_steps_to_the_one_shot_run(tmp_path):
+    settings = {"task.duration": 1}
+    with gaitlab.Simulation(SOURCE / "configs/default.yaml", set=settings, plugins=[Ripple()],
+                            out=tmp_path / "stepped") as sim:
+        while sim.step(7):
+            pass
+    one_shot = gaitlab.run(SOURCE / "configs/default.yaml", set=settings, plugins=[Ripple()],
+                           out=tmp_path / "one_shot")
+    assert sim.run.config["gait"]["type"] == "python:python_gaits.Ripple"
+    assert ((tmp_path / "stepped/timeseries.csv").read_bytes()
+            == (tmp_path / "one_shot/timeseries.csv").read_bytes())
+
+
 def test_a_study_runs_python_plugins_and_tabulates_their_summary(tmp_path):
     study_file = tmp_path / "python.yaml"
     study_file.write_text(f"base: {EXAMPLE}\nvary:\n  physics.type: [physics.ode, physics.mujoco]\n")
@@ -117,6 +130,12 @@ def test_a_python_analyser_is_driven_by_the_kit():
     assert out["rows"].shape == (10, 1)
     np.testing.assert_array_equal(out["rows"][:, 0], [s.body_position[2] for s in states])
     assert out["summary"]["low_share"] == 1.0
+    # A plugin's RobotState has the arrays gaitlab.Simulation's state has.
+    state = states[0]
+    assert state.q.shape == (hexapod.joint_count,) and state.foot_contact.dtype == bool
+    for name in ("foot_point", "foot_normal_force", "foot_friction_force"):
+        assert getattr(state, name).shape == (hexapod.leg_count, 3)
+    assert state.foot_contact.all() and (state.foot_point[:, 2] <= 0.05).all()
 
 
 BROKEN = '''

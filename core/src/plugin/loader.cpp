@@ -119,9 +119,9 @@ std::shared_ptr<const PluginModule> PluginModule::define(PluginDefinition defini
   defined->definition = std::move(definition);
   const PluginDefinition& def = defined->definition;
   for (const ParamDefinition& p : def.params) {
-    defined->specs.push_back({p.name.c_str(), p.type,
-                              p.default_value ? p.default_value->c_str() : nullptr, p.min, p.max,
-                              p.unit.c_str(), p.doc.c_str(), p.choices.c_str()});
+    defined->specs.push_back(
+        {p.name.c_str(), p.type, p.default_value ? p.default_value->c_str() : nullptr, p.min, p.max,
+         p.unit.c_str(), p.doc.c_str(), p.choices.empty() ? nullptr : p.choices.c_str()});
   }
   PluginDescriptor& d = defined->descriptor;
   d.magic = kPluginMagic;

@@ -225,9 +225,10 @@ std::vector<double> stance_speeds(const std::string& run_folder) {
   return speeds;
 }
 
-double quantile(std::vector<double>& sorted, double q) {
+// The sample nearest the q-quantile's place in sorted values.
+double quantile(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return 0;
-  const auto at = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5);
+  const auto at = static_cast<std::size_t>(std::lround(q * static_cast<double>(sorted.size() - 1)));
   return sorted[std::min(at, sorted.size() - 1)];
 }
 
