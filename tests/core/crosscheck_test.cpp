@@ -197,7 +197,7 @@ TEST(Crosscheck, CollectingASyntheticStudyFolderWritesTheVerdicts) {
          "\"runs\": ["
       << runs << "]}\n";
   std::string output;
-  ASSERT_EQ(test::run_cli("study collect " + dir.string() + " --no-plots", &output), 0) << output;
+  ASSERT_EQ(test::run_cli("study collect " + dir.string(), &output), 0) << output;
   EXPECT_NE(output.find("agree                                analyser.synthetic.agree_metric"),
             std::string::npos)
       << output;
@@ -226,6 +226,10 @@ TEST(Crosscheck, CollectingASyntheticStudyFolderWritesTheVerdicts) {
   const std::string index = test::read_file((dir / "index.html").string());
   EXPECT_NE(index.find("plots/crosscheck_analyser.synthetic.size_metric.png"), std::string::npos);
   EXPECT_EQ(index.find("plots/crosscheck_analyser.synthetic.agree_metric.png"), std::string::npos);
+  // tools/plot_crosscheck.py drew the flagged ones, and only those.
+  EXPECT_TRUE(fs::is_regular_file(dir / "plots/crosscheck_analyser.synthetic.size_metric.png"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "plots/crosscheck_analyser.slip.slip_share.png"));
+  EXPECT_FALSE(fs::exists(dir / "plots/crosscheck_analyser.synthetic.agree_metric.png"));
 }
 
 // A real crosscheck, small: the rough ripple and wave, 1 s on ODE and MuJoCo, two seeds.
