@@ -422,9 +422,10 @@ std::string crosscheck_markdown(const StudyConfig& study, const CrosscheckReport
       "by at most " +
       format_number(100 * r.spec.tolerance) +
       " % of the largest or not significantly (p >= " + format_number(r.spec.alpha) +
-      "; one-way ANOVA over the seeds, Kruskal-Wallis with two seeds an engine); they "
-      "**differ in size, agree in direction** where they differ but every engine orders the "
-      "compared values the same way; else they **disagree**.\n\n";
+      "; one-way ANOVA over the seeds, Kruskal-Wallis with two seeds an engine; a test counts "
+      "only where these seeds could reach that level); they **differ in size, agree in "
+      "direction** where they differ but every engine orders the compared values the same way; "
+      "else they **disagree**.\n\n";
   if (!r.not_completed.empty()) {
     out += "Left out (no summary): ";
     for (std::size_t i = 0; i < r.not_completed.size(); ++i)
