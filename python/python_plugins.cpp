@@ -26,6 +26,7 @@
 #include "gaitlab/plugin/gait.hpp"
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/python_plugins.hpp"
+#include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_state.hpp"
 #include "gaitlab/terrain/heightfield.hpp"
@@ -110,12 +111,9 @@ py::object python_robot(const RobotModel& robot) {
   return py::module_::import("gaitlab.robot").attr("Robot")(RobotModel(robot));
 }
 
+// pybind11's stl.h casts the map and each value's variant.
 py::dict python_params(const Params& params) {
-  py::dict d;
-  for (const auto& [name, value] : params.values()) {
-    d[py::str(name)] = std::visit([](const auto& v) { return py::cast(v); }, value);
-  }
-  return d;
+  return py::cast(params.values());
 }
 
 // A summary dict, flattened by gaitlab.plugins._summary into (key, value) pairs of Python's
@@ -303,21 +301,18 @@ Eigen::MatrixXd foot_rows(const RobotState& s, Eigen::Vector3d FootContact::*mem
 // ---- the resolver ----------------------------------------------------------------------------
 
 PluginKind kind_named(const std::string& name) {
-  for (auto k : {PluginKind::Gait, PluginKind::Controller, PluginKind::Analyser}) {
-    if (name == to_string(k)) return k;
+  const std::optional<PluginKind> kind = plugin_kind_named(name);
+  if (!kind || (*kind != PluginKind::Gait && *kind != PluginKind::Controller &&
+                *kind != PluginKind::Analyser)) {
+    throw std::runtime_error("a Python plugin cannot be a " + name);
   }
-  throw std::runtime_error("a Python plugin cannot be a " + name);
+  return *kind;
 }
 
-ParamType param_type_named(const std::string& name) {
-  static const std::map<std::string, ParamType> types = {
-      {"real", ParamType::Real},       {"integer", ParamType::Integer},
-      {"boolean", ParamType::Boolean}, {"string", ParamType::String},
-      {"choice", ParamType::Choice},   {"real_list", ParamType::RealList},
-      {"path", ParamType::Path}};
-  const auto it = types.find(name);
-  if (it == types.end()) throw std::runtime_error("unknown parameter type '" + name + "'");
-  return it->second;
+ParamType param_type_named_or_throw(const std::string& name) {
+  const std::optional<ParamType> type = param_type_named(name);
+  if (!type) throw std::runtime_error("unknown parameter type '" + name + "'");
+  return *type;
 }
 
 // The C++ interface pointer of a Python plugin object, as create() returns it.
@@ -349,7 +344,7 @@ std::shared_ptr<const PluginModule> resolve_python_type(const std::string& type,
       const auto d = p.cast<py::dict>();
       ParamDefinition param;
       param.name = d["name"].cast<std::string>();
-      param.type = param_type_named(d["type"].cast<std::string>());
+      param.type = param_type_named_or_throw(d["type"].cast<std::string>());
       if (!d["default"].is_none()) param.default_value = d["default"].cast<std::string>();
       param.min = d["min"].cast<double>();
       param.max = d["max"].cast<double>();

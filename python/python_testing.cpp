@@ -12,14 +12,6 @@
 namespace py = pybind11;
 
 namespace gaitlab {
-namespace {
-
-py::object summary_value(const SummaryValue& value) {
-  return std::visit([](const auto& v) { return py::object(py::cast(v)); }, value);
-}
-
-}  // namespace
-
 void bind_testing(py::module_& parent) {
   py::module_ m = parent.def_submodule("testing", "gaitlab::testing's robots and checks");
   m.def("reference_hexapod", [] { return RobotModel(testing::reference_hexapod()); });
@@ -57,13 +49,11 @@ void bind_testing(py::module_& parent) {
           d["values"] = values;
           events.append(d);
         }
-        py::dict summary;
-        for (const auto& [key, value] : out.summary) summary[py::str(key)] = summary_value(value);
         py::dict d;
         d["channels"] = out.channels;
         d["rows"] = out.rows;
         d["events"] = events;
-        d["summary"] = summary;
+        d["summary"] = out.summary;  // a dict of its values' variants (stl.h)
         return d;
       },
       py::arg("analyser"), py::arg("robot"), py::arg("states"), py::arg("waypoints"));

@@ -35,10 +35,11 @@ PYTHON_PREFIX = "python:"
 class Param:
     """A declared parameter: its default (None: the config must give it), bounds, unit, doc.
     The type follows the default (float: real, int: integer, bool: boolean, str: string, list:
-    list of reals) unless ``type`` says it ("real", "integer", "boolean", "string", "choice",
-    "real_list", "path"); ``choices`` makes a choice."""
+    list of reals) unless ``type`` says it, as gaitlab.plugins() names types ("real", "integer",
+    "boolean", "string", "choice", "real list" (or "real_list"), "path"); ``choices`` makes a
+    choice."""
 
-    _TYPES = ("real", "integer", "boolean", "string", "choice", "real_list", "path")
+    _TYPES = ("real", "integer", "boolean", "string", "choice", "real list", "path")
 
     def __init__(self, default=None, *, type: Optional[str] = None, min: float = -math.inf,
                  max: float = math.inf, unit: str = "", doc: str = "",
@@ -55,9 +56,10 @@ class Param:
             elif isinstance(default, str):
                 type = "string"
             elif isinstance(default, (list, tuple)):
-                type = "real_list"
+                type = "real list"
             else:
                 raise TypeError("Param: give a default or a type")
+        type = type.replace("_", " ")
         if type not in self._TYPES:
             raise ValueError(f"Param type {type!r} is not one of {', '.join(self._TYPES)}")
         self.default, self.type, self.min, self.max = default, type, float(min), float(max)
@@ -71,7 +73,7 @@ class Param:
             return "true" if self.default else "false"
         if self.type == "real":
             return repr(float(self.default))
-        if self.type == "real_list":
+        if self.type == "real list":
             return json.dumps([float(v) for v in self.default])
         return json.dumps(self.default) if isinstance(self.default, str) else str(self.default)
 

@@ -284,21 +284,19 @@ TEST(Crosscheck, AStudysCrosscheckSectionMustNameItsAxes) {
 }
 
 TEST(Crosscheck, ABadOptionIsAnErrorNamingIt) {
-  std::string output;
-  EXPECT_NE(test::run_cli("crosscheck " + test::source_path("configs/default.yaml") +
-                              " --vary gait.type=gait.wave --list",
-                          &output),
-            0);
-  EXPECT_NE(output.find("--vary: gait.type: a comparison needs two values or more"),
-            std::string::npos)
-      << output;
-  EXPECT_NE(test::run_cli("crosscheck " + test::source_path("configs/default.yaml") +
-                              " --backends physics.ode,physics.nope --list",
-                          &output),
-            0);
-  EXPECT_NE(output.find("--backends: physics.type: no plugin offers type 'physics.nope'"),
-            std::string::npos)
-      << output;
+  const std::pair<const char*, const char*> cases[] = {
+      {" --vary gait.type=gait.wave", "--vary: gait.type: a comparison needs two values or more"},
+      {" --backends physics.ode,physics.nope",
+       "--backends: physics.type: no plugin offers type 'physics.nope'"}};
+  for (const auto& [options, message] : cases) {
+    std::string output;
+    EXPECT_NE(test::run_cli(
+                  "crosscheck " + test::source_path("configs/default.yaml") + options + " --list",
+                  &output),
+              0)
+        << options;
+    EXPECT_NE(output.find(message), std::string::npos) << output;
+  }
 }
 
 }  // namespace

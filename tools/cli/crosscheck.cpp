@@ -84,14 +84,13 @@ struct TemporaryFile {
 };
 
 // An error in a value the generated study gave names the option it came from.
-InputError in_option_words(const InputError& e, const std::string& study_file,
-                           const Comparison& compared) {
+InputError in_option_words(const InputError& e, const std::string& study_file, bool compares) {
   Diagnostics d;
   for (Diagnostic item : e.diagnostics().items()) {
     if (item.where.file == study_file) {
       const std::string option = item.key_path == "physics.type" ? "--backends"
                                  : item.key_path == "task.seed"  ? "--seeds"
-                                 : !compared.key.empty()         ? "--vary"
+                                 : compares                      ? "--vary"
                                                                  : "gaitlab crosscheck";
       item.where = {option, 0, 0};
     }
@@ -156,7 +155,7 @@ int run_crosscheck(CrosscheckOptions options) {
   try {
     return run_study(options.study);
   } catch (const InputError& e) {
-    throw in_option_words(e, file.path.string(), comparison_of(options.vary));
+    throw in_option_words(e, file.path.string(), !options.vary.empty());
   }
 }
 

@@ -564,34 +564,40 @@ class Loop {
   std::optional<JointCommand> override_;  // a caller's command (Simulation::override_command)
 };
 
+namespace {
+
+// Runs a part of the loop at `step`; true when a plugin ended the run there: its failure, or
+// a stop request its call saw first.
+template <class Part>
+bool ended_by_a_plugin(Loop& loop, std::size_t step, Part&& part) {
+  try {
+    part();
+    return false;
+  } catch (const StageError& e) {
+    loop.fail(e, step);
+  } catch (const PluginInterrupted&) {
+    loop.interrupt_in_plugin(step);
+  }
+  return true;
+}
+
+}  // namespace
+
 Simulation::Simulation(BuiltRun& run, RunRecord& record, const ProgressCallback& progress,
                        RunProfile* profile)
     : loop_(std::make_unique<Loop>(run, record, progress, profile)), last_step_(run.clock.steps) {
-  try {
-    loop_->prepare();
-  } catch (const StageError& e) {
-    loop_->fail(e, step_);
-    ended_ = true;
-  } catch (const PluginInterrupted&) {
-    loop_->interrupt_in_plugin(step_);
-    ended_ = true;
-  }
+  ended_ = ended_by_a_plugin(*loop_, step_, [&] { loop_->prepare(); });
 }
 
 Simulation::~Simulation() = default;
 
 bool Simulation::advance(std::size_t steps) {
   for (std::size_t k = 0; k < steps && !ended_; ++k) {
-    try {
-      // Ended at step_ (the step said so), or after the last step: its whole duration.
-      ended_ = !loop_->step(step_) || ++step_ > last_step_;
-    } catch (const StageError& e) {
-      loop_->fail(e, step_);
-      ended_ = true;
-    } catch (const PluginInterrupted&) {
-      loop_->interrupt_in_plugin(step_);
-      ended_ = true;
-    }
+    // Ended at step_ (the step said so), or after the last step: its whole duration.
+    bool done = false;
+    const bool failed = ended_by_a_plugin(
+        *loop_, step_, [&] { done = !loop_->step(step_) || ++step_ > last_step_; });
+    ended_ = failed || done;
   }
   return !ended_;
 }

@@ -215,17 +215,15 @@ namespace {
 
 constexpr const char* kManifestHeader = "gaitlab plugin manifest 1";
 
-PluginKind kind_from(const std::string& name, bool& ok) {
-  ok = true;
+}  // namespace
+
+std::optional<PluginKind> plugin_kind_named(const std::string& name) {
   for (auto k : {PluginKind::Physics, PluginKind::Terrain, PluginKind::Gait, PluginKind::Controller,
                  PluginKind::Analyser}) {
     if (name == to_string(k)) return k;
   }
-  ok = false;
-  return PluginKind::Gait;
+  return std::nullopt;
 }
-
-}  // namespace
 
 std::string manifest_path(const std::string& module_path) {
   return module_path + ".manifest";
@@ -271,10 +269,10 @@ std::optional<PluginEntry> read_manifest(const std::string& module_path) {
   // place); opening it later checks it offers the type named here.
   std::error_code ec;
   if (fields["module_size"] != std::to_string(fs::file_size(module_path, ec))) return std::nullopt;
-  bool ok = false;
+  const std::optional<PluginKind> kind = plugin_kind_named(fields["kind"]);
+  if (!kind) return std::nullopt;
   PluginEntry entry;
-  entry.kind = kind_from(fields["kind"], ok);
-  if (!ok) return std::nullopt;
+  entry.kind = *kind;
   entry.type = fields["type"];
   entry.version = fields["version"];
   entry.summary = fields["summary"];

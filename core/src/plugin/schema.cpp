@@ -154,6 +154,14 @@ const char* to_string(ParamType type) {
   return "unknown";
 }
 
+std::optional<ParamType> param_type_named(const std::string& name) {
+  for (auto t : {ParamType::Real, ParamType::Integer, ParamType::Boolean, ParamType::String,
+                 ParamType::Choice, ParamType::RealList, ParamType::Path}) {
+    if (name == to_string(t)) return t;
+  }
+  return std::nullopt;
+}
+
 std::string check_schema(const PluginDescriptor& descriptor) {
   std::set<std::string> names;
   for (const ParamSpec& spec : schema_of(descriptor)) {

@@ -4,7 +4,6 @@
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gaitlab/common/format.hpp"
+#include "markdown_table.hpp"
 
 namespace gaitlab {
 namespace fs = std::filesystem;
@@ -380,22 +380,14 @@ CrosscheckReport crosscheck(const StudyConfig& study, const std::vector<StudyOut
 
 namespace {
 
-// `digits` significant digits: a table's figures, not the values themselves (crosscheck.csv).
-std::string significant(double value, int digits) {
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char text[kMaxNumberChars];
-  std::snprintf(text, sizeof text, "%.*g", digits, value);
-  return text;
-}
-
 std::string mean_sd(const EngineSample& s) {
-  return significant(s.mean, 4) + " ± " + significant(s.sd, 2);
+  return table::significant(s.mean, 4) + " ± " + table::significant(s.sd, 2);
 }
 
 std::string p_text(const EngineComparison& c) {
   if (c.test == "none") return "-";
-  return (c.test == "anova" ? "F " : "H ") + significant(c.statistic, 3) + ", p " +
-         significant(c.p, 2);
+  return (c.test == "anova" ? "F " : "H ") + table::significant(c.statistic, 3) + ", p " +
+         table::significant(c.p, 2);
 }
 
 // "gait.ripple > gait.wave" for a pair's sign.
@@ -458,12 +450,9 @@ std::string crosscheck_markdown(const StudyConfig& study, const CrosscheckReport
         for (const std::string& e : r.engines) {
           const auto s = std::find_if(c.engines.begin(), c.engines.end(),
                                       [&](const EngineSample& x) { return x.engine == e; });
-          // Appended piece by piece: GCC 12 warns (-Wrestrict) of its own inlined " " + ... here.
-          out += ' ';
-          out += s == c.engines.end() ? std::string("-") : mean_sd(*s);
-          out += " |";
+          table::cell(out, s == c.engines.end() ? std::string("-") : mean_sd(*s));
         }
-        out += " " + p_text(c) + " |";
+        table::cell(out, p_text(c));
       }
       out += "\n";
     }
@@ -498,9 +487,10 @@ std::string crosscheck_markdown(const StudyConfig& study, const CrosscheckReport
         "|---|---|---|---|---|---|---|---|\n";
     for (const StanceSlipSpeeds& d : r.stance_slip) {
       out += "| " + d.value + " | " + d.engine + " | " + std::to_string(d.samples) + " | " +
-             significant(1000 * d.p50, 3) + " | " + significant(1000 * d.p90, 3) + " | " +
-             significant(1000 * d.p99, 3) + " | " + significant(100 * d.creeping, 3) + " % | " +
-             significant(100 * d.sliding, 3) + " % |\n";
+             table::significant(1000 * d.p50, 3) + " | " + table::significant(1000 * d.p90, 3) +
+             " | " + table::significant(1000 * d.p99, 3) + " | " +
+             table::significant(100 * d.creeping, 3) + " % | " +
+             table::significant(100 * d.sliding, 3) + " % |\n";
     }
   }
   return out;

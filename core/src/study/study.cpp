@@ -13,6 +13,7 @@
 #include "gaitlab/common/yaml_source.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
 #include "gaitlab/study/crosscheck.hpp"
+#include "markdown_table.hpp"
 
 namespace gaitlab {
 namespace fs = std::filesystem;
@@ -97,22 +98,13 @@ const double* find_value(const StudyOutcome& o, const std::string& key) {
   return nullptr;
 }
 
+// Four significant digits.
 std::string short_number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", v);
-  return text;
+  return table::significant(v, 4);
 }
 
 std::string header_of(const StudyMetric& m) {
   return m.unit.empty() ? m.label : m.label + " [" + m.unit + "]";
-}
-
-// Appends " text |", a markdown table cell (piece by piece: GCC 12 warns falsely on
-// "literal" + string).
-void cell(std::string& out, const std::string& text) {
-  out += ' ';
-  out += text;
-  out += " |";
 }
 
 // Appends <TAG>text</TAG>.
@@ -421,19 +413,19 @@ std::string study_markdown(const StudyConfig& study, const std::vector<StudyOutc
   }
   out += "grid " + grid + " = " + std::to_string(outcomes.size()) + " runs.\n";
   out += "Made by `" + command + "`.\n\n## Runs\n\n| run |";
-  for (const StudyAxis& a : study.axes) cell(out, a.key);
+  for (const StudyAxis& a : study.axes) table::cell(out, a.key);
   out += " status |";
-  for (const StudyMetric& m : study.metrics) cell(out, header_of(m));
+  for (const StudyMetric& m : study.metrics) table::cell(out, header_of(m));
   out += "\n|---|";
   for (std::size_t i = 0; i < study.axes.size() + 1 + study.metrics.size(); ++i) out += "---|";
   out += "\n";
   for (const StudyOutcome& o : outcomes) {
     out += "| " + o.run.name + " |";
-    for (const std::string& label : o.run.labels) cell(out, label);
-    cell(out, o.status);
+    for (const std::string& label : o.run.labels) table::cell(out, label);
+    table::cell(out, o.status);
     for (const StudyMetric& m : study.metrics) {
       const double* v = find_value(o, m.key);
-      cell(out, v ? short_number(*v) : "–");
+      table::cell(out, v ? short_number(*v) : "–");
     }
     out += "\n";
   }
@@ -452,18 +444,18 @@ std::string study_markdown(const StudyConfig& study, const std::vector<StudyOutc
   }
   out += "\n## Mean ± sd over " + study.repeat_over + " (completed runs)\n\n|";
   for (std::size_t a = 0; a < study.axes.size(); ++a) {
-    if (a != repeat_axis) cell(out, study.axes[a].key);
+    if (a != repeat_axis) table::cell(out, study.axes[a].key);
   }
   out += " n |";
-  for (const StudyMetric& m : study.metrics) cell(out, header_of(m));
+  for (const StudyMetric& m : study.metrics) table::cell(out, header_of(m));
   out += "\n|";
   for (std::size_t i = 0; i < study.axes.size() + study.metrics.size(); ++i) out += "---|";
   out += "\n";
   for (const auto& group : groups) {
     const auto& runs = members[group];
     out += "|";
-    for (const std::string& label : group) cell(out, label);
-    cell(out, std::to_string(runs.size()));
+    for (const std::string& label : group) table::cell(out, label);
+    table::cell(out, std::to_string(runs.size()));
     for (const StudyMetric& m : study.metrics) {
       std::vector<double> xs;
       for (const StudyOutcome* o : runs) {
@@ -483,7 +475,7 @@ std::string study_markdown(const StudyConfig& study, const std::vector<StudyOutc
         text += " ± ";
         text += short_number(std::sqrt(ss / static_cast<double>(xs.size() - 1)));
       }
-      cell(out, text);
+      table::cell(out, text);
     }
     out += "\n";
   }

@@ -20,6 +20,9 @@
 
 namespace gaitlab {
 
+// The kind to_string names so ("gait"); none for another name.
+std::optional<PluginKind> plugin_kind_named(const std::string& name);
+
 class PluginLoadError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

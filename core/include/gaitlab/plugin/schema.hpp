@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -41,5 +42,7 @@ YAML::Node params_to_yaml(Schema schema, const Params& params);
 // A human-readable table of the schema, for `gaitlab plugins describe`.
 std::string describe_schema(Schema schema);
 const char* to_string(ParamType type);
+// The type to_string names so ("real list"); none for another name.
+std::optional<ParamType> param_type_named(const std::string& name);
 
 }  // namespace gaitlab
