@@ -308,7 +308,7 @@ def _definition(spec: str, folders: Sequence[str]) -> dict:
     instance = None if isinstance(found, type) else found
     try:
         origin = inspect.getsourcefile(cls) or "<python>"
-    except TypeError:
+    except (TypeError, OSError):  # a built-in, or a class made where no file is (a notebook)
         origin = "<python>"
     parameters = []
     for name, p in _declared(cls).items():

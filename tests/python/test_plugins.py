@@ -7,6 +7,7 @@ import os
 import re
 import subprocess
 import sys
+import types
 from pathlib import Path
 
 import numpy as np
@@ -98,6 +99,21 @@ def test_a_simulation_with_a_python_gait_steps_to_the_one_shot_run(tmp_path):
     assert sim.run.config["gait"]["type"] == "python:python_gaits.Ripple"
     assert ((tmp_path / "stepped/timeseries.csv").read_bytes()
             == (tmp_path / "one_shot/timeseries.csv").read_bytes())
+
+
+def test_a_class_made_where_no_file_is_runs(tmp_path):
+    """A notebook's classes live in a module without a file: inspect cannot say where."""
+    notebook = types.ModuleType("notebook_without_file")
+    sys.modules[notebook.__name__] = notebook
+    try:
+        Made = type("Made", (Ripple,), {"__module__": notebook.__name__})
+        run = gaitlab.run(SOURCE / "configs/default.yaml", set={"task.duration": 0.5},
+                          plugins=[Made()], out=tmp_path / "run")
+    finally:
+        del sys.modules[notebook.__name__]
+    assert run.status == "completed"
+    assert run.summary["plugins"]["gait"] == {"file": "<python>", "type": "python:notebook_without_file.Made",
+                                              "version": "0.1.0"}
 
 
 def test_a_study_runs_python_plugins_and_tabulates_their_summary(tmp_path):
