@@ -116,6 +116,32 @@ TEST(WalkingPlanner, AnalyticJointRatesMatchTheDifferencesOfTheAngles) {
   EXPECT_LT(worst, 1e-3 * largest) << "largest rate " << largest;
 }
 
+// The follower steers in the world; the plan walks in its own frame, which the measured pose
+// turns by the body's yaw off the plan's. A body held turned 2 rad off its plan (more than a
+// right angle: its feet slipped in yaw) is still sent toward the goal, not away from it.
+TEST(WalkingPlanner, AskedVelocityIsTheWorldsTurnedIntoThePlansFrame) {
+  const RobotModel& robot = kit::reference_hexapod();
+  auto module = kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-tripod.so");
+  auto gait = kit::create<Gait>(module);
+  gait->prepare(robot);
+  WalkingPlanner planner(robot, gait.get(), {{0, 0}, {3, 0}}, kit::flat_ground(), {});
+  RobotState measured = kit::standing_state(robot);
+  const double measured_yaw = 2.0;
+  measured.body.orientation = Eigen::AngleAxisd(measured_yaw, Eigen::Vector3d::UnitZ());
+  MotionPlan p;
+  for (int i = 0; i <= 2000; ++i) {
+    measured.time = i * 1e-3;
+    planner.plan(measured.time, i == 0 ? 0.0 : 1e-3, &measured, p);
+  }
+  // The plan's velocity, turned into the world by the measured yaw off the plan's.
+  const double off = measured_yaw - p.body_yaw;
+  const Eigen::Vector2d world = Eigen::Rotation2Dd(off) * p.command.velocity;
+  const double speed = FollowerSettings{}.speed;  // the planner's settings are the defaults
+  EXPECT_NEAR(world.norm(), speed, 1e-3 * speed) << "m/s: full speed, after 2 s of ramp";
+  EXPECT_GT(world.x(), 0.99 * world.norm())
+      << "world velocity " << world.transpose() << " (the goal lies along +x)";
+}
+
 // A foothold the leg cannot reach (a 40 cm pit under the body's path) is clamped, not NaN.
 TEST(WalkingPlanner, AnUnreachableFootholdIsClampedAndReported) {
   const RobotModel& robot = kit::reference_hexapod();

@@ -401,10 +401,17 @@ Eigen::Vector3d WalkingPlanner::follow_path(double dt, const RobotState* measure
   }
   const VelocityCommand wanted =
       gait_ != nullptr ? follower_.update(position.head<2>(), rpy.z()) : VelocityCommand{};
+  // The follower asks for a velocity in the world; the plan moves in its own frame, which the
+  // measured pose turns by the body's yaw off the plan's (feet slipping in yaw turn the body
+  // without the plan). Taken untransformed, a plan turned by more than a right angle walks
+  // away from the goal it is steered to.
+  const Eigen::Vector2d wanted_velocity =
+      measured != nullptr ? rot2(wrap_angle(ref_yaw_ - rpy.z())) * wanted.velocity
+                          : wanted.velocity;
   command_.velocity.x() =
-      approach(command_.velocity.x(), wanted.velocity.x(), settings_.max_acceleration * dt);
+      approach(command_.velocity.x(), wanted_velocity.x(), settings_.max_acceleration * dt);
   command_.velocity.y() =
-      approach(command_.velocity.y(), wanted.velocity.y(), settings_.max_acceleration * dt);
+      approach(command_.velocity.y(), wanted_velocity.y(), settings_.max_acceleration * dt);
   command_.yaw_rate =
       approach(command_.yaw_rate, wanted.yaw_rate, settings_.max_yaw_acceleration * dt);
   command_.arrived = follower_.arrived();

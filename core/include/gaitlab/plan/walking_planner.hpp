@@ -72,7 +72,8 @@ PlannerSettings planner_settings(const Params& params);
 struct MotionPlan {
   Eigen::Vector3d body_position{0, 0, 0};  // m, world, the planned (reference) body
   double body_yaw = 0;                     // rad
-  VelocityCommand command;                 // what the follower asked for, rate-limited
+  VelocityCommand command;                 // what the follower asked for, rate-limited, in
+                                           // the plan's frame (body_yaw's)
   std::vector<LegPhase> phases;            // per leg, as planned (a held leg is in stance)
   std::vector<Eigen::Vector3d> feet;       // m, world, foot centres
   std::vector<IkResult> ik;                // per leg
