@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
+#include "gaitlab/robot/dynamics.hpp"
+#include "gaitlab/robot/kinematics.hpp"
 #include "test_util.hpp"
 
 namespace gaitlab {
@@ -182,6 +185,36 @@ TEST(Config, ARobotIsFoundByNameInTheRobotSearchPath) {
   const auto from_path = load_pipeline_config(c.path, {}, folders());
   ::unsetenv("GAITLAB_ROBOT_PATH");
   EXPECT_EQ(from_path.robot_file, (mine / "quadruped.urdf").string());
+}
+
+// Where the config leaves a gait's cycle to its default, a gait that carries the body on fewer
+// than three feet (the trot: a diagonal pair for the whole of each swing) spends at most
+// acosh(2) sqrt(z / g) on them, z the standing centre of mass's height; the crawl (gait.wave
+// on four legs, three feet down throughout) and a cycle the config gives keep theirs.
+TEST(Config, AGaitOnALineOfFeetIsTimedByTheBodysFall) {
+  const auto cycle_of = [](const std::string& gait) {
+    TempConfig c("robot: robots/quadruped.urdf\ngait: " + gait + "\n");
+    const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
+    return std::pair(config.gait->params.real("cycle_time"),
+                     config.gait->params.real("duty_factor"));
+  };
+  TempConfig c("robot: robots/quadruped.urdf\n");
+  const RobotModel& robot = *load_pipeline_config(c.path, {}, folders()).robot_model;
+  const double z = stance_body_height(robot) + robot_centre_of_mass(robot, Eigen::Vector3d::Zero(),
+                                                                    Eigen::Matrix3d::Identity(),
+                                                                    robot.standing_q())
+                                                   .z();
+  const double fall = std::sqrt(z / kStandardGravity);
+  // A pair carries the body for the whole of the other pair's swing, (1 - duty) of the cycle;
+  // never longer than the gait's own 0.8 s.
+  for (const double duty : {0.5, 0.6, 0.75}) {
+    const auto [cycle, d] =
+        cycle_of("{type: gait.trot, params: {duty_factor: " + std::to_string(duty) + "}}");
+    EXPECT_NEAR(cycle, std::min(0.8, std::acosh(2.0) * fall / (1 - d)), 3e-3 * cycle)
+        << "duty " << duty;
+  }
+  EXPECT_DOUBLE_EQ(cycle_of("{type: gait.trot, params: {cycle_time: 1.1}}").first, 1.1);
+  EXPECT_DOUBLE_EQ(cycle_of("{type: gait.wave}").first, 2.4);  // the crawl: its default
 }
 
 // A build without the Python package says so for a `python:` type, at its place (with it,

@@ -172,7 +172,7 @@ class TooMany(Divides):
 
 class Interrupted(Divides):
     def phases(self, t, measured):
-        if t > 0.2:
+        if t > 0.2 and measured is not None:  # a Ctrl-C while the run steps, not validation's look
             raise KeyboardInterrupt
         return super().phases(t, measured)
 

@@ -1,7 +1,8 @@
 #include "gaitlab/config/pipeline_config.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
-
 #include <filesystem>
 #include <memory>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "gaitlab/plugin/loader.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/plugin/terrain_source.hpp"
+#include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/robot_model.hpp"
 #include "gaitlab/robot/robot_search.hpp"
@@ -22,6 +24,32 @@
 namespace gaitlab {
 namespace fs = std::filesystem;
 namespace {
+
+// The longest spell of a gait's cycle, as a share of it, on one set of fewer than three feet
+// (no support polygon: the body is carried on a line or a point, until a foot lands or
+// lifts). Sampled from the gait's own phases over one cycle, taken as periodic (a spell may
+// wrap).
+double longest_share_on_a_line(Gait& gait, std::size_t legs) {
+  constexpr int kSamples = 720;
+  std::vector<LegPhase> phases(legs);
+  std::vector<std::vector<bool>> down(kSamples, std::vector<bool>(legs));
+  for (int k = 0; k < kSamples; ++k) {
+    gait.phases(gait.cycle_time() * (k + 0.5) / kSamples, std::nullopt, phases);  // mid-sample
+    for (std::size_t i = 0; i < legs; ++i) down[static_cast<std::size_t>(k)][i] = !phases[i].swing;
+  }
+  const auto on_a_line = [&](int k) {
+    const std::vector<bool>& feet = down[static_cast<std::size_t>(k % kSamples)];
+    return std::count(feet.begin(), feet.end(), true) < 3;
+  };
+  int longest = 0, run = 0;
+  for (int k = 0; k < 2 * kSamples; ++k) {  // twice round, for a spell across the cycle's end
+    const bool same = k > 0 && down[static_cast<std::size_t>(k % kSamples)] ==
+                                   down[static_cast<std::size_t>((k - 1) % kSamples)];
+    run = !on_a_line(k) ? 0 : same ? run + 1 : 1;
+    longest = std::max(longest, std::min(run, kSamples));
+  }
+  return static_cast<double>(longest) / kSamples;
+}
 
 constexpr ParamSpec kTaskSchema[] = {
     real_param("duration", "20.0", 1e-3, 1e6, "s", "simulated time of the run"),
@@ -337,46 +365,69 @@ class ConfigReader {
     resolved_["filters"] = resolved_filters;
   }
 
-  // A gait's stride and step height, where the config leaves them to their defaults, fit the
-  // robot: at most three quarters of the largest step every leg can make about its stance
-  // foot (RobotModel::step_room, found with the derived stance), the foot lifted by at most
-  // half that room (docs/robots.md, "Stance and stride"). Never longer than the gait's own
-  // defaults, which are timed for them. A stance the robot file gives has no room found, and
-  // the gait's own defaults hold (the reference hexapod's are the chapter's).
-  void fit_gait_to_robot(PipelineConfig& config) {
-    if (!config.gait || !config.robot_model || !d_.empty()) return;
-    const double room = config.robot_model->step_room();
-    if (room <= 0) return;
+  // A gait's timing and step, where the config leaves them to their defaults, fit the robot
+  // (docs/robots.md, "Stance and stride"); never past the gait's own defaults.
+  void fit_gait_to_robot(PipelineConfig& config, Gait* gait) {
+    if (!config.gait || !config.robot_model || gait == nullptr || !d_.empty()) return;
+    const RobotModel& robot = *config.robot_model;
     // The params the config itself gives (yaml-cpp's const lookups: nothing is added).
     const YAML::Node& root = root_;
     YAML::Node given;
     if (const YAML::Node gait = root["gait"]; gait.IsDefined() && gait.IsMap()) {
       if (const YAML::Node params = gait["params"]; params.IsDefined()) given = params;
     }
-    const std::pair<const char*, double> fits[] = {{"stride_length", 1.5 * room},
-                                                   {"step_height", 0.5 * room}};
-    for (const auto& [key, value] : fits) {
-      if (!config.gait->params.has(key)) continue;  // not a parameter of this gait
-      if (given.IsMap() && given[key].IsDefined()) continue;
-      const double fit = std::min(value, config.gait->params.real(key));
-      config.gait->params.set(key, fit);
-      resolved_["gait"]["params"][key] = format_number(fit);
+    const auto fit = [&](const char* key, double value) {
+      if (!config.gait->params.has(key)) return;  // not a parameter of this gait
+      if (given.IsMap() && given[key].IsDefined()) return;
+      const double fitted = std::min(value, config.gait->params.real(key));
+      config.gait->params.set(key, fitted);
+      resolved_["gait"]["params"][key] = format_number(fitted);
+    };
+    // The stride: at most three quarters of the largest step every leg can make about its
+    // stance foot (RobotModel::step_room, found with the derived stance), the foot lifted by
+    // at most half that room. A stance the robot file gives has no room found, and the gait's
+    // own step holds (the reference hexapod's is the chapter's).
+    if (const double room = robot.step_room(); room > 0) {
+      fit("stride_length", 1.5 * room);
+      fit("step_height", 0.5 * room);
     }
+    // The cycle: where the gait carries the body on fewer than three feet (a trot's diagonal
+    // pair), it falls about their line as a linear inverted pendulum of time constant
+    // tau = sqrt(z / g), z the standing centre of mass's height: an error in where it stands
+    // over the line grows as cosh(t / tau). The longest such spell lasts at most acosh(2) tau,
+    // so that the error at most doubles before the next feet land.
+    if (gait->statically_stable()) return;  // it claims three feet down or more throughout
+    double line_share = 0;
+    try {
+      line_share = longest_share_on_a_line(*gait, robot.leg_count());
+    } catch (const std::exception&) {
+      return;  // a gait that fails on its phases fails its run, which names it
+    }
+    if (line_share <= 0) return;
+    const double z = stance_body_height(robot) +
+                     robot_centre_of_mass(robot, Eigen::Vector3d::Zero(),
+                                          Eigen::Matrix3d::Identity(), robot.standing_q())
+                         .z();
+    if (!(z > 0)) return;
+    fit("cycle_time", std::acosh(2.0) * std::sqrt(z / kStandardGravity) / line_share);
   }
 
   // A gait that cannot drive this robot (tripod on four legs) is refused here, not mid-run.
   // Only the gait's own code can tell, so this is the one plugin object validation makes;
   // checked once the robot and the stages are valid (a gait with invalid params cannot be
-  // made).
-  void check_gait(const PipelineConfig& config) {
-    if (!config.gait || !config.robot_model || !d_.empty()) return;
+  // made). Returns the gait, prepared for the robot (none where it was refused).
+  PluginPtr<Gait> check_gait(const PipelineConfig& config) {
+    if (!config.gait || !config.robot_model || !d_.empty()) return nullptr;
     try {
-      create_plugin<Gait>(config.gait->module, config.gait->params)->prepare(*config.robot_model);
+      PluginPtr<Gait> gait = create_plugin<Gait>(config.gait->module, config.gait->params);
+      gait->prepare(*config.robot_model);
+      return gait;
     } catch (const std::exception& e) {
       d_.error(config.gait->where, "gait",
                config.gait->type + " cannot drive robot " + config.robot_model->name() + ": " +
                    e.what());
     }
+    return nullptr;
   }
 
   // Every waypoint (the first is the start) of a walk must lie on the terrain, the robot's
@@ -640,8 +691,7 @@ PipelineConfig read_pipeline_config(YAML::Node root, const std::string& source,
   reader.read_planner(config);
   reader.read_output(config);
   reader.read_filters(config);
-  reader.fit_gait_to_robot(config);
-  reader.check_gait(config);
+  reader.fit_gait_to_robot(config, reader.check_gait(config).get());
   reader.check_waypoints_on_terrain(config);
   reader.check_capabilities(config);
   reader.check_channels(config);
