@@ -189,14 +189,17 @@ TEST(Config, ARobotIsFoundByNameInTheRobotSearchPath) {
 
 // Where the config leaves a gait's cycle to its default, a gait that carries the body on fewer
 // than three feet (the trot: a diagonal pair for the whole of each swing) spends at most
-// acosh(2) sqrt(z / g) on them, z the standing centre of mass's height; the crawl (gait.wave
-// on four legs, three feet down throughout) and a cycle the config gives keep theirs.
+// acosh(1.5) sqrt(z / g) on them, z the standing centre of mass's height, and its stride
+// shortens with the cycle; the crawl (gait.wave on four legs, three feet down throughout)
+// and a cycle or stride the config gives keep theirs.
 TEST(Config, AGaitOnALineOfFeetIsTimedByTheBodysFall) {
-  const auto cycle_of = [](const std::string& gait) {
+  struct Timing {
+    double cycle, duty, stride;
+  };
+  const auto timing_of = [](const std::string& gait) {
     TempConfig c("robot: robots/quadruped.urdf\ngait: " + gait + "\n");
-    const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
-    return std::pair(config.gait->params.real("cycle_time"),
-                     config.gait->params.real("duty_factor"));
+    const Params& p = load_pipeline_config(c.path, {}, folders()).gait->params;
+    return Timing{p.real("cycle_time"), p.real("duty_factor"), p.real("stride_length")};
   };
   TempConfig c("robot: robots/quadruped.urdf\n");
   const RobotModel& robot = *load_pipeline_config(c.path, {}, folders()).robot_model;
@@ -206,15 +209,21 @@ TEST(Config, AGaitOnALineOfFeetIsTimedByTheBodysFall) {
                                                    .z();
   const double fall = std::sqrt(z / kStandardGravity);
   // A pair carries the body for the whole of the other pair's swing, (1 - duty) of the cycle;
-  // never longer than the gait's own 0.8 s.
+  // never longer than the gait's own 0.8 s. Its stride, 0.12 m, fits this robot's step room.
   for (const double duty : {0.5, 0.6, 0.75}) {
-    const auto [cycle, d] =
-        cycle_of("{type: gait.trot, params: {duty_factor: " + std::to_string(duty) + "}}");
-    EXPECT_NEAR(cycle, std::min(0.8, std::acosh(2.0) * fall / (1 - d)), 3e-3 * cycle)
+    const Timing t =
+        timing_of("{type: gait.trot, params: {duty_factor: " + std::to_string(duty) + "}}");
+    EXPECT_NEAR(t.cycle, std::min(0.8, std::acosh(1.5) * fall / (1 - t.duty)), 3e-3 * t.cycle)
         << "duty " << duty;
+    EXPECT_DOUBLE_EQ(t.stride, 0.12 * t.cycle / 0.8) << "duty " << duty;
   }
-  EXPECT_DOUBLE_EQ(cycle_of("{type: gait.trot, params: {cycle_time: 1.1}}").first, 1.1);
-  EXPECT_DOUBLE_EQ(cycle_of("{type: gait.wave}").first, 2.4);  // the crawl: its default
+  const Timing given_cycle = timing_of("{type: gait.trot, params: {cycle_time: 1.1}}");
+  EXPECT_DOUBLE_EQ(given_cycle.cycle, 1.1);
+  EXPECT_DOUBLE_EQ(given_cycle.stride, 0.12);
+  const Timing given_stride = timing_of("{type: gait.trot, params: {stride_length: 0.1}}");
+  EXPECT_LT(given_stride.cycle, 0.8);
+  EXPECT_DOUBLE_EQ(given_stride.stride, 0.1);
+  EXPECT_DOUBLE_EQ(timing_of("{type: gait.wave}").cycle, 2.4);  // the crawl: its default
 }
 
 // A build without the Python package says so for a `python:` type, at its place (with it,

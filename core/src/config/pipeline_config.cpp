@@ -373,8 +373,8 @@ class ConfigReader {
     // The params the config itself gives (yaml-cpp's const lookups: nothing is added).
     const YAML::Node& root = root_;
     YAML::Node given;
-    if (const YAML::Node gait = root["gait"]; gait.IsDefined() && gait.IsMap()) {
-      if (const YAML::Node params = gait["params"]; params.IsDefined()) given = params;
+    if (const YAML::Node node = root["gait"]; node.IsDefined() && node.IsMap()) {
+      if (const YAML::Node params = node["params"]; params.IsDefined()) given = params;
     }
     const auto fit = [&](const char* key, double value) {
       if (!config.gait->params.has(key)) return;  // not a parameter of this gait
@@ -394,8 +394,9 @@ class ConfigReader {
     // The cycle: where the gait carries the body on fewer than three feet (a trot's diagonal
     // pair), it falls about their line as a linear inverted pendulum of time constant
     // tau = sqrt(z / g), z the standing centre of mass's height: an error in where it stands
-    // over the line grows as cosh(t / tau). The longest such spell lasts at most acosh(2) tau,
-    // so that the error at most doubles before the next feet land.
+    // over the line grows as cosh(t / tau). The longest such spell lasts at most acosh(1.5) tau
+    // (0.96 tau), so that the error grows by at most half before the next feet land (the zoo's
+    // quadrupeds measured at 1, 1.5, 2 and 3: docs/notes/quadruped-balance.md).
     if (gait->statically_stable()) return;  // it claims three feet down or more throughout
     double line_share = 0;
     try {
@@ -409,7 +410,16 @@ class ConfigReader {
                                           Eigen::Matrix3d::Identity(), robot.standing_q())
                          .z();
     if (!(z > 0)) return;
-    fit("cycle_time", std::acosh(2.0) * std::sqrt(z / kStandardGravity) / line_share);
+    if (!config.gait->params.has("cycle_time")) return;
+    const double default_cycle = config.gait->params.real("cycle_time");
+    fit("cycle_time", std::acosh(1.5) * std::sqrt(z / kStandardGravity) / line_share);
+    // The stride shortened with the cycle, so the feet swing no faster than at the gait's
+    // defaults (the same stride in a shorter swing would land them harder: its acceleration
+    // grows as the square of the time's inverse).
+    if (config.gait->params.has("stride_length")) {
+      fit("stride_length", config.gait->params.real("stride_length") *
+                               config.gait->params.real("cycle_time") / default_cycle);
+    }
   }
 
   // A gait that cannot drive this robot (tripod on four legs) is refused here, not mid-run.
