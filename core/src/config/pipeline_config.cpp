@@ -396,7 +396,7 @@ class ConfigReader {
     // tau = sqrt(z / g), z the standing centre of mass's height: an error in where it stands
     // over the line grows as cosh(t / tau). The longest such spell lasts at most acosh(1.5) tau
     // (0.96 tau), so that the error grows by at most half before the next feet land (the zoo's
-    // quadrupeds measured at 1, 1.5, 2 and 3: docs/notes/quadruped-balance.md).
+    // quadrupeds measured at 1.27, 1.5, 2 and 3: docs/notes/quadruped-balance.md).
     if (gait->statically_stable()) return;  // it claims three feet down or more throughout
     double line_share = 0;
     try {
