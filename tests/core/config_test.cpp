@@ -198,11 +198,13 @@ TEST(Config, AGaitOnALineOfFeetIsTimedByTheBodysFall) {
   };
   const auto timing_of = [](const std::string& gait) {
     TempConfig c("robot: robots/quadruped.urdf\ngait: " + gait + "\n");
-    const Params& p = load_pipeline_config(c.path, {}, folders()).gait->params;
+    const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
+    const Params& p = config.gait->params;
     return Timing{p.real("cycle_time"), p.real("duty_factor"), p.real("stride_length")};
   };
   TempConfig c("robot: robots/quadruped.urdf\n");
-  const RobotModel& robot = *load_pipeline_config(c.path, {}, folders()).robot_model;
+  const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
+  const RobotModel& robot = *config.robot_model;
   const double z = stance_body_height(robot) + robot_centre_of_mass(robot, Eigen::Vector3d::Zero(),
                                                                     Eigen::Matrix3d::Identity(),
                                                                     robot.standing_q())
