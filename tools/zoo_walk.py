@@ -18,6 +18,7 @@ it is the zoo bench (`tools/zoo_walk.py --count 100`). Gaits: trot on four legs 
 """
 import argparse
 import json
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -66,6 +67,9 @@ def run_one(gaitlab, folder, robot, engine, terrain, duration, stand, sets=()):
         "stop_on_arrival: true}\n"
         "output: {record_rate: 20}\n")
     overrides = [arg for s in sets for arg in ("--set", s)]
+    # A run never writes into a folder that holds another's: with --out reused, the last
+    # time's folder would make this run refuse to start, and its summary be read as this one's.
+    shutil.rmtree(out, ignore_errors=True)
     proc = subprocess.run([str(gaitlab), "run", str(config), "--out", str(out), "--no-plots",
                            "--no-replay", *overrides], capture_output=True, text=True)
     summary_file = out / "summary.json"
