@@ -398,6 +398,7 @@ class ConfigReader {
     // (0.96 tau), so that the error grows by at most half before the next feet land (the zoo's
     // quadrupeds measured at 1.27, 1.5, 2 and 3: docs/notes/quadruped-balance.md).
     if (gait->statically_stable()) return;  // it claims three feet down or more throughout
+    if (!config.gait->params.has("cycle_time")) return;  // nothing to time
     double line_share = 0;
     try {
       line_share = longest_share_on_a_line(*gait, robot.leg_count());
@@ -410,7 +411,6 @@ class ConfigReader {
                                           Eigen::Matrix3d::Identity(), robot.standing_q())
                          .z();
     if (!(z > 0)) return;
-    if (!config.gait->params.has("cycle_time")) return;
     const double default_cycle = config.gait->params.real("cycle_time");
     fit("cycle_time", std::acosh(1.5) * std::sqrt(z / kStandardGravity) / line_share);
     // The stride shortened with the cycle, so the feet swing no faster than at the gait's

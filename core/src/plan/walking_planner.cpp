@@ -164,10 +164,8 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
              (settings_.sway == PlannerSettings::Sway::On ||
               (settings_.sway == PlannerSettings::Sway::Auto && !gait_->statically_stable()));
   if (swaying_) {
-    Eigen::VectorXd q(static_cast<Eigen::Index>(robot_.joint_count()));
-    for (const LegModel& leg : robot_.legs())
-      q.segment(leg.first_joint, leg.joint_count()) = leg.stance;
-    com_ = robot_centre_of_mass(robot_, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), q)
+    com_ = robot_centre_of_mass(robot_, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(),
+                                robot_.standing_q())
                .head<2>();
     // A minimum-jerk move of d in a time D peaks at 5.77 d / D^2: the centre of pressure,
     // h/g times that behind or ahead of the centre of mass, stays within d of the move's ends
