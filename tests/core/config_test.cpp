@@ -228,6 +228,36 @@ TEST(Config, AGaitOnALineOfFeetIsTimedByTheBodysFall) {
   EXPECT_DOUBLE_EQ(timing_of("{type: gait.wave}").cycle, 2.4);  // the crawl: its default
 }
 
+// A gait that keeps three feet down is bounded by the legs alone: where the config leaves both
+// its stride and its cycle, a robot with room for more than the default stride takes 1.5 x its
+// step room, in a cycle grown as the square root of the stride's growth (the swing foot's
+// acceleration, stride / cycle^2, the default's); a stride or cycle the config gives keeps the
+// stride within the default.
+TEST(Config, AGaitOnThreeFeetTakesTheStrideItsLegsAllow) {
+  struct Timing {
+    double cycle, stride, room;
+  };
+  const auto timing_of = [](const std::string& gait) {
+    TempConfig c("robot: robots/zoo_octopod.urdf\ngait: " + gait + "\n");
+    const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
+    const Params& p = config.gait->params;
+    return Timing{p.real("cycle_time"), p.real("stride_length"), config.robot_model->step_room()};
+  };
+  const Timing wave = timing_of("{type: gait.wave}");
+  ASSERT_GT(1.5 * wave.room, 0.06);  // more room than gait.wave's default stride
+  EXPECT_DOUBLE_EQ(wave.stride, 1.5 * wave.room);
+  EXPECT_NEAR(wave.stride / (wave.cycle * wave.cycle), 0.06 / (2.4 * 2.4), 1e-12);
+  const Timing ripple = timing_of("{type: gait.ripple}");
+  EXPECT_DOUBLE_EQ(ripple.stride, 1.5 * ripple.room);
+  EXPECT_NEAR(ripple.cycle, 1.2 * std::sqrt(ripple.stride / 0.06), 1e-12);
+  const Timing given_cycle = timing_of("{type: gait.wave, params: {cycle_time: 3}}");
+  EXPECT_DOUBLE_EQ(given_cycle.cycle, 3.0);
+  EXPECT_DOUBLE_EQ(given_cycle.stride, 0.06);
+  const Timing given_stride = timing_of("{type: gait.wave, params: {stride_length: 0.1}}");
+  EXPECT_DOUBLE_EQ(given_stride.cycle, 2.4);
+  EXPECT_DOUBLE_EQ(given_stride.stride, 0.1);
+}
+
 // A build without the Python package says so for a `python:` type, at its place (with it,
 // tests/python/test_plugins.py runs them).
 TEST(Config, APythonTypeWithoutThePythonPackageSaysSo) {

@@ -45,6 +45,11 @@ std::string robot_info(const RobotModel& robot) {
       << format("%.4f", robot.total_mass()) << " kg (body " << format("%.4f", body.mass) << " kg)\n"
       << "  standing height " << format("%.4f", stance_body_height(robot))
       << " m (body frame over flat ground)\n";
+  if (robot.step_room() > 0) {
+    // What the gaits' stride and step height are fitted to (docs/robots.md, "Stance and stride").
+    out << "  step room " << format("%.4f", robot.step_room())
+        << " m (the least half stride every leg can make about its stance foot)\n";
+  }
   const Params backend_defaults = servo_defaults();
   for (const LegModel& leg : robot.legs()) {
     const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
@@ -103,18 +108,18 @@ std::string export_robot(const RobotModel& robot, const std::string& out_urdf) {
 }
 
 std::string export_robot_mjcf(const RobotModel& robot, const std::string& out_xml,
-                              const Params& defaults) {
+                              const Params& mujoco_params) {
   MjcfStart start;
   start.body_position = {0, 0, stance_body_height(robot)};
   start.q = robot.standing_q();
   start.joint_friction = true;
-  // The servo physics.mujoco applies on its defaults, as actuators the model carries.
-  const MjcfOptions options = mjcf_options(defaults);
+  // The servo physics.mujoco applies with these params, as actuators the model carries.
+  const MjcfOptions options = mjcf_options(mujoco_params);
   for (std::size_t j = 0; j < robot.joint_count(); ++j) {
     const JointModel& joint = robot.joint(j);
-    start.servos.push_back(servo_solved_with_step(joint, defaults)
-                               ? implicit_servo_gains(joint, defaults, options.timestep)
-                               : servo_gains(joint, defaults, options.timestep));
+    start.servos.push_back(servo_solved_with_step(joint, mujoco_params)
+                               ? implicit_servo_gains(joint, mujoco_params, options.timestep)
+                               : servo_gains(joint, mujoco_params, options.timestep));
   }
   // Flat ground of 10 m by 10 m at the terrains' default friction, the robot standing on it.
   const Heightfield ground = Heightfield::flat(10, 0.1, 0, 0.8);

@@ -366,59 +366,88 @@ class ConfigReader {
   }
 
   // A gait's timing and step, where the config leaves them to their defaults, fit the robot
-  // (docs/robots.md, "Stance and stride"); never past the gait's own defaults.
+  // (docs/robots.md, "Stance and stride").
   void fit_gait_to_robot(PipelineConfig& config, Gait* gait) {
     if (!config.gait || !config.robot_model || gait == nullptr || !d_.empty()) return;
     const RobotModel& robot = *config.robot_model;
+    Params& params = config.gait->params;
     // The params the config itself gives (yaml-cpp's const lookups: nothing is added).
     const YAML::Node& root = root_;
-    YAML::Node given;
+    YAML::Node given_params;
     if (const YAML::Node node = root["gait"]; node.IsDefined() && node.IsMap()) {
-      if (const YAML::Node params = node["params"]; params.IsDefined()) given = params;
+      if (const YAML::Node p = node["params"]; p.IsDefined()) given_params = p;
     }
-    const auto fit = [&](const char* key, double value) {
-      if (!config.gait->params.has(key)) return;  // not a parameter of this gait
-      if (given.IsMap() && given[key].IsDefined()) return;
-      const double fitted = std::min(value, config.gait->params.real(key));
-      config.gait->params.set(key, fitted);
-      resolved_["gait"]["params"][key] = format_number(fitted);
+    const auto given = [&](const char* key) {
+      return given_params.IsMap() && given_params[key].IsDefined();
     };
-    // The stride: at most three quarters of the largest step every leg can make about its
-    // stance foot (RobotModel::step_room, found with the derived stance), the foot lifted by
-    // at most half that room. A stance the robot file gives has no room found, and the gait's
-    // own step holds (the reference hexapod's is the chapter's).
-    if (const double room = robot.step_room(); room > 0) {
-      fit("stride_length", 1.5 * room);
-      fit("step_height", 0.5 * room);
-    }
-    // The cycle: where the gait carries the body on fewer than three feet (a trot's diagonal
-    // pair), it falls about their line as a linear inverted pendulum of time constant
-    // tau = sqrt(z / g), z the standing centre of mass's height: an error in where it stands
-    // over the line grows as cosh(t / tau). The longest such spell lasts at most acosh(1.5) tau
-    // (0.96 tau), so that the error grows by at most half before the next feet land (the zoo's
-    // quadrupeds measured at 1.27, 1.5, 2 and 3: docs/notes/quadruped-balance.md).
-    if (gait->statically_stable()) return;  // it claims three feet down or more throughout
-    if (!config.gait->params.has("cycle_time")) return;  // nothing to time
+    const auto derivable = [&](const char* key) { return params.has(key) && !given(key); };
+    const auto set = [&](const char* key, double value) {
+      params.set(key, value);
+      resolved_["gait"]["params"][key] = format_number(value);
+    };
+    const auto at_most = [&](const char* key, double value) {
+      if (derivable(key)) set(key, std::min(value, params.real(key)));
+    };
+    const double default_cycle = params.has("cycle_time") ? params.real("cycle_time") : 0;
+    const double default_stride = params.has("stride_length") ? params.real("stride_length") : 0;
+
+    // The share of a cycle the gait carries the body on fewer than three feet (a trot's
+    // diagonal pair); none for a gait that claims three feet down or more throughout.
     double line_share = 0;
-    try {
-      line_share = longest_share_on_a_line(*gait, robot.leg_count());
-    } catch (const std::exception&) {
-      return;  // a gait that fails on its phases fails its run, which names it
+    if (!gait->statically_stable() && params.has("cycle_time")) {
+      try {
+        line_share = longest_share_on_a_line(*gait, robot.leg_count());
+      } catch (const std::exception&) {
+        return;  // a gait that fails on its phases fails its run, which names it
+      }
     }
+
+    // The step: at most three quarters of the largest step every leg can make about its stance
+    // foot (RobotModel::step_room, found with the derived stance), the foot lifted by at most
+    // half that room and never higher than the gait's default. A stance the robot file gives
+    // has no room found, and the gait's own step holds (the reference hexapod's is the
+    // chapter's).
+    const double room = robot.step_room();
+    if (room > 0) at_most("step_height", 0.5 * room);
+    if (room > 0 && gait->statically_stable()) {
+      // Where the gait's own pattern keeps a support polygon under the body (three feet down
+      // or more, placed so, throughout) the stride is bounded by the legs alone: a robot with
+      // more room than the default stride takes the longer stride, in a cycle lengthened so
+      // that the swing foot's acceleration (stride / cycle^2 at a given duty) is the
+      // default's. A big robot then walks faster, as the same gait scaled by dynamic
+      // similarity would. The crawl on four legs is not such a gait: its body must sway into
+      // each next triangle of feet, and a longer stride makes that sway longer (the sample
+      // quadruped's at 0.24 m left its triangle 7 % of the time).
+      const double stride = 1.5 * room;
+      if (derivable("stride_length") && derivable("cycle_time") && stride > default_stride &&
+          default_stride > 0) {
+        set("stride_length", stride);
+        set("cycle_time", default_cycle * std::sqrt(stride / default_stride));
+      } else {
+        at_most("stride_length", stride);
+      }
+      return;
+    }
+    if (room > 0) at_most("stride_length", 1.5 * room);
     if (line_share <= 0) return;
+    // The cycle: where the gait carries the body on fewer than three feet, it falls about their
+    // line as a linear inverted pendulum of time constant tau = sqrt(z / g), z the standing
+    // centre of mass's height: an error in where it stands over the line grows as
+    // cosh(t / tau). The longest such spell lasts at most acosh(1.5) tau (0.96 tau), so that
+    // the error grows by at most half before the next feet land (the zoo's quadrupeds measured
+    // at 1.27, 1.5, 2 and 3: docs/notes/quadruped-balance.md).
     const double z = stance_body_height(robot) +
                      robot_centre_of_mass(robot, Eigen::Vector3d::Zero(),
                                           Eigen::Matrix3d::Identity(), robot.standing_q())
                          .z();
     if (!(z > 0)) return;
-    const double default_cycle = config.gait->params.real("cycle_time");
-    fit("cycle_time", std::acosh(1.5) * std::sqrt(z / kStandardGravity) / line_share);
+    at_most("cycle_time", std::acosh(1.5) * std::sqrt(z / kStandardGravity) / line_share);
     // The stride shortened with the cycle, so the feet swing no faster than at the gait's
     // defaults (the same stride in a shorter swing would land them harder: its acceleration
     // grows as the square of the time's inverse).
-    if (config.gait->params.has("stride_length")) {
-      fit("stride_length", config.gait->params.real("stride_length") *
-                               config.gait->params.real("cycle_time") / default_cycle);
+    if (params.has("stride_length")) {
+      at_most("stride_length",
+              params.real("stride_length") * params.real("cycle_time") / default_cycle);
     }
   }
 
