@@ -445,8 +445,9 @@ constexpr gaitlab::ParamSpec kParams[] = {
                         "stiffer than the normal, so feet creep less under a sideways load"),
     gaitlab::integer_param("noslip_iterations", "0", 0, 1000,
                            "iterations of the no-slip post-solver (0: off)"),
-    gaitlab::real_param("contact_timeconst", "0.005", 1e-4, 1.0, "s",
-                        "solref time constant of contacts and joint limits (at least 2 timesteps)"),
+    gaitlab::real_param("contact_timeconst", "0", 0.0, 1.0, "s",
+                        "solref time constant of contacts and joint limits (0: two timesteps, "
+                        "the stiffest MuJoCo integrates; it raises a shorter one to that)"),
     gaitlab::real_param(
         "contact_dampratio", "5", 0.0, 100.0, "",
         "solref damping ratio (above 1: overdamped, no stick-slip chatter of the feet)"),

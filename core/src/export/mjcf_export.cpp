@@ -172,7 +172,10 @@ MjcfOptions mjcf_options(const Params& p) {
   o.tolerance = p.real("tolerance");
   o.impratio = p.real("impratio");
   o.noslip_iterations = static_cast<int>(p.integer("noslip_iterations"));
-  o.solref[0] = p.real("contact_timeconst");
+  // The ground as stiff as the step integrates: MuJoCo's floor for a time constant is two
+  // timesteps, and a softer ground is softer than a small robot's legs (docs/physics.md).
+  const double timeconst = p.real("contact_timeconst");
+  o.solref[0] = timeconst > 0 ? timeconst : 2 * o.timestep;
   o.solref[1] = p.real("contact_dampratio");
   o.solimp[0] = p.real("contact_dmin");
   o.solimp[1] = p.real("contact_dmax");
