@@ -160,9 +160,10 @@ if(NOT GAITLAB_SANITIZE AND GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET)
 endif()
 
 # The robot zoo (tools/make_zoo_robots.py): 20 legged robots gaitlab has never seen, from
-# the URDF alone, each stands 3 s on flat and on rough ground in ODE and MuJoCo with its
-# derived stance and servo gains (tools/zoo_walk.py --stand). Walking them is the zoo bench
-# (docs/robots.md). Not under the sanitizers: it checks the derivation, not memory.
+# the URDF alone, each stands 3 s and walks 1 m, on flat and on rough ground in ODE and
+# MuJoCo, with its derived stance, servo gains and gait timing (tools/zoo_walk.py); more
+# robots are the zoo bench (docs/robots.md). Not under the sanitizers: it checks the
+# derivation, not memory.
 if(NOT GAITLAB_SANITIZE AND GAITLAB_WITH_ODE AND GAITLAB_WITH_MUJOCO)
   if(NOT DEFINED GAITLAB_PYTHON)
     set(GAITLAB_PYTHON /usr/bin/python3)
@@ -171,6 +172,11 @@ if(NOT GAITLAB_SANITIZE AND GAITLAB_WITH_ODE AND GAITLAB_WITH_MUJOCO)
     COMMAND ${GAITLAB_PYTHON} ${PROJECT_SOURCE_DIR}/tools/zoo_walk.py --stand --count 20
             --require-all --gaitlab $<TARGET_FILE:gaitlab>)
   set_tests_properties(robot_zoo_stands PROPERTIES LABELS no_asan TIMEOUT 600 COST 300)
+  # Every robot of the same 20 walks 1 m, flat and rough, in ODE and MuJoCo, on its defaults.
+  add_test(NAME robot_zoo_walks
+    COMMAND ${GAITLAB_PYTHON} ${PROJECT_SOURCE_DIR}/tools/zoo_walk.py --count 20
+            --require-all --gaitlab $<TARGET_FILE:gaitlab>)
+  set_tests_properties(robot_zoo_walks PROPERTIES LABELS no_asan TIMEOUT 900 COST 400)
 endif()
 
 # The walking outcomes on full-length runs: not under the sanitizers (a minute of simulated

@@ -228,11 +228,11 @@ TEST(Config, AGaitOnALineOfFeetIsTimedByTheBodysFall) {
   EXPECT_DOUBLE_EQ(timing_of("{type: gait.wave}").cycle, 2.4);  // the crawl: its default
 }
 
-// A gait that keeps three feet down is bounded by the legs alone: where the config leaves both
-// its stride and its cycle, a robot with room for more than the default stride takes 1.5 x its
-// step room, in a cycle grown as the square root of the stride's growth (the swing foot's
-// acceleration, stride / cycle^2, the default's); a stride or cycle the config gives keeps the
-// stride within the default.
+// A gait whose pattern keeps a support polygon is bounded by the legs alone: where the config
+// leaves both its stride and its cycle, a robot with room for more than the default stride takes
+// 1.5 x its step room, in a cycle grown as the square root of the stride's growth (the swing
+// foot's acceleration, stride / cycle^2, the default's); a stride or cycle the config gives
+// keeps the stride within the default.
 TEST(Config, AGaitOnThreeFeetTakesTheStrideItsLegsAllow) {
   struct Timing {
     double cycle, stride, room;
