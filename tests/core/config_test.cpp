@@ -187,20 +187,27 @@ TEST(Config, ARobotIsFoundByNameInTheRobotSearchPath) {
   EXPECT_EQ(from_path.robot_file, (mine / "quadruped.urdf").string());
 }
 
+// A gait's timing as the config fits it to a robot (docs/robots.md, "Stance and stride"), and
+// the robot's step room it is fitted to.
+struct GaitTiming {
+  double cycle, duty, stride, room;
+};
+GaitTiming fitted_timing(const std::string& robot, const std::string& gait) {
+  TempConfig c("robot: " + robot + "\ngait: " + gait + "\n");
+  const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
+  const Params& p = config.gait->params;
+  return GaitTiming{p.real("cycle_time"), p.real("duty_factor"), p.real("stride_length"),
+                    config.robot_model->step_room()};
+}
+
 // Where the config leaves a gait's cycle to its default, a gait that carries the body on fewer
 // than three feet (the trot: a diagonal pair for the whole of each swing) spends at most
 // acosh(1.5) sqrt(z / g) on them, z the standing centre of mass's height, and its stride
 // shortens with the cycle; the crawl (gait.wave on four legs, three feet down throughout)
 // and a cycle or stride the config gives keep theirs.
 TEST(Config, AGaitOnALineOfFeetIsTimedByTheBodysFall) {
-  struct Timing {
-    double cycle, duty, stride;
-  };
   const auto timing_of = [](const std::string& gait) {
-    TempConfig c("robot: robots/quadruped.urdf\ngait: " + gait + "\n");
-    const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
-    const Params& p = config.gait->params;
-    return Timing{p.real("cycle_time"), p.real("duty_factor"), p.real("stride_length")};
+    return fitted_timing("robots/quadruped.urdf", gait);
   };
   TempConfig c("robot: robots/quadruped.urdf\n");
   const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
@@ -213,16 +220,16 @@ TEST(Config, AGaitOnALineOfFeetIsTimedByTheBodysFall) {
   // A pair carries the body for the whole of the other pair's swing, (1 - duty) of the cycle;
   // never longer than the gait's own 0.8 s. Its stride, 0.12 m, fits this robot's step room.
   for (const double duty : {0.5, 0.6, 0.75}) {
-    const Timing t =
+    const GaitTiming t =
         timing_of("{type: gait.trot, params: {duty_factor: " + std::to_string(duty) + "}}");
     EXPECT_NEAR(t.cycle, std::min(0.8, std::acosh(1.5) * fall / (1 - t.duty)), 3e-3 * t.cycle)
         << "duty " << duty;
     EXPECT_DOUBLE_EQ(t.stride, 0.12 * t.cycle / 0.8) << "duty " << duty;
   }
-  const Timing given_cycle = timing_of("{type: gait.trot, params: {cycle_time: 1.1}}");
+  const GaitTiming given_cycle = timing_of("{type: gait.trot, params: {cycle_time: 1.1}}");
   EXPECT_DOUBLE_EQ(given_cycle.cycle, 1.1);
   EXPECT_DOUBLE_EQ(given_cycle.stride, 0.12);
-  const Timing given_stride = timing_of("{type: gait.trot, params: {stride_length: 0.1}}");
+  const GaitTiming given_stride = timing_of("{type: gait.trot, params: {stride_length: 0.1}}");
   EXPECT_LT(given_stride.cycle, 0.8);
   EXPECT_DOUBLE_EQ(given_stride.stride, 0.1);
   EXPECT_DOUBLE_EQ(timing_of("{type: gait.wave}").cycle, 2.4);  // the crawl: its default
@@ -234,26 +241,20 @@ TEST(Config, AGaitOnALineOfFeetIsTimedByTheBodysFall) {
 // foot's acceleration, stride / cycle^2, the default's); a stride or cycle the config gives
 // keeps the stride within the default.
 TEST(Config, AGaitOnThreeFeetTakesTheStrideItsLegsAllow) {
-  struct Timing {
-    double cycle, stride, room;
-  };
   const auto timing_of = [](const std::string& gait) {
-    TempConfig c("robot: robots/zoo_octopod.urdf\ngait: " + gait + "\n");
-    const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
-    const Params& p = config.gait->params;
-    return Timing{p.real("cycle_time"), p.real("stride_length"), config.robot_model->step_room()};
+    return fitted_timing("robots/zoo_octopod.urdf", gait);
   };
-  const Timing wave = timing_of("{type: gait.wave}");
+  const GaitTiming wave = timing_of("{type: gait.wave}");
   ASSERT_GT(1.5 * wave.room, 0.06);  // more room than gait.wave's default stride
   EXPECT_DOUBLE_EQ(wave.stride, 1.5 * wave.room);
   EXPECT_NEAR(wave.stride / (wave.cycle * wave.cycle), 0.06 / (2.4 * 2.4), 1e-12);
-  const Timing ripple = timing_of("{type: gait.ripple}");
+  const GaitTiming ripple = timing_of("{type: gait.ripple}");
   EXPECT_DOUBLE_EQ(ripple.stride, 1.5 * ripple.room);
   EXPECT_NEAR(ripple.cycle, 1.2 * std::sqrt(ripple.stride / 0.06), 1e-12);
-  const Timing given_cycle = timing_of("{type: gait.wave, params: {cycle_time: 3}}");
+  const GaitTiming given_cycle = timing_of("{type: gait.wave, params: {cycle_time: 3}}");
   EXPECT_DOUBLE_EQ(given_cycle.cycle, 3.0);
   EXPECT_DOUBLE_EQ(given_cycle.stride, 0.06);
-  const Timing given_stride = timing_of("{type: gait.wave, params: {stride_length: 0.1}}");
+  const GaitTiming given_stride = timing_of("{type: gait.wave, params: {stride_length: 0.1}}");
   EXPECT_DOUBLE_EQ(given_stride.cycle, 2.4);
   EXPECT_DOUBLE_EQ(given_stride.stride, 0.1);
 }

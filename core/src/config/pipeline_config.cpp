@@ -391,17 +391,6 @@ class ConfigReader {
     const double default_cycle = params.has("cycle_time") ? params.real("cycle_time") : 0;
     const double default_stride = params.has("stride_length") ? params.real("stride_length") : 0;
 
-    // The share of a cycle the gait carries the body on fewer than three feet (a trot's
-    // diagonal pair); none for a gait that claims three feet down or more throughout.
-    double line_share = 0;
-    if (!gait->statically_stable() && params.has("cycle_time")) {
-      try {
-        line_share = longest_share_on_a_line(*gait, robot.leg_count());
-      } catch (const std::exception&) {
-        return;  // a gait that fails on its phases fails its run, which names it
-      }
-    }
-
     // The step: at most three quarters of the largest step every leg can make about its stance
     // foot (RobotModel::step_room, found with the derived stance), the foot lifted by at most
     // half that room and never higher than the gait's default. A stance the robot file gives
@@ -429,6 +418,15 @@ class ConfigReader {
       return;
     }
     if (room > 0) at_most("stride_length", 1.5 * room);
+    if (!params.has("cycle_time")) return;  // nothing to time
+    // The share of a cycle the gait carries the body on fewer than three feet (a trot's
+    // diagonal pair); none for one that keeps three down throughout (the crawl).
+    double line_share = 0;
+    try {
+      line_share = longest_share_on_a_line(*gait, robot.leg_count());
+    } catch (const std::exception&) {
+      return;  // a gait that fails on its phases fails its run, which names it
+    }
     if (line_share <= 0) return;
     // The cycle: where the gait carries the body on fewer than three feet, it falls about their
     // line as a linear inverted pendulum of time constant tau = sqrt(z / g), z the standing
