@@ -24,7 +24,8 @@ What varies, each drawn from the seed:
   entry (products too), a camera whose inertia breaks the triangle inequality, a root link
   without an inertial, or a base whose own inertia is 1e-6 everywhere;
 - efforts from hobby servos to 80 N m (what the stance needs times 1.5 to 4, and sometimes an
-  arbitrary 30 N m on a small robot), velocities 4 to 12 rad/s, small damping and friction.
+  arbitrary 30 N m on a small robot), velocities from what a walk needs (sqrt(g / l) for a
+  leg of length l) times 1.5 to 4, small damping and friction.
 
 Links are rods and boxes of uniform density; nothing is copied from a published robot.
 """
@@ -217,7 +218,11 @@ def make_robot(rng, index, seed):
     effort = need * rng.uniform(1.5, 4)
     if mass < 4 and rng.random() < 0.3:
         effort = max(effort, 30.0)  # an arbitrary datasheet figure, as real files have
-    velocity = rng.uniform(4, 12)
+    # The joints' speed from what a walk needs, as the effort is from what the stance needs: a
+    # leg of length l swings in about its pendulum time sqrt(l / g), so its joints turn at
+    # some sqrt(g / l) rad/s; the actuators reach 1.5 to 4 times that (a small robot's servo
+    # is fast, a big robot's slow: 17-45 rad/s on legs of 0.08 m, 6-16 rad/s on 0.6 m).
+    velocity = math.sqrt(G / leg_length) * rng.uniform(1.5, 4)
     damping = rng.choice((0.0, 0.0, 0.002, 0.01)) * effort
     friction = rng.choice((0.0, 0.0, 0.01)) * effort
     facts.update(mass=round(mass, 3), leg_length=round(leg_length, 3), effort=round(effort, 3))

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "gaitlab/plan/swing_profile.hpp"
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "test_util.hpp"
@@ -257,6 +258,41 @@ TEST(Config, AGaitOnThreeFeetTakesTheStrideItsLegsAllow) {
   const GaitTiming given_stride = timing_of("{type: gait.wave, params: {stride_length: 0.1}}");
   EXPECT_DOUBLE_EQ(given_stride.cycle, 2.4);
   EXPECT_DOUBLE_EQ(given_stride.stride, 0.1);
+}
+
+// The swing within the joints' speeds: with the sample quadruped's joints slowed to 1.5 rad/s
+// (the URDF's 12), the crawl keeps its step and takes a longer cycle, the trot (its cycle
+// bound by its fall) keeps its cycle and takes a shorter step, and either way the swing asks
+// no joint for more than its speed (to the 2 % the fit's two passes leave of the rates'
+// non-linearity in the step); at the URDF's own speeds neither is touched.
+TEST(Config, ASwingAsksNoJointPastItsSpeed) {
+  const auto fitted = [](const std::string& speed, const std::string& gait) {
+    TempConfig c("robot: {urdf: robots/quadruped.urdf, joint_defaults: {max_speed: " + speed +
+                 "}}\ngait: {type: " + gait + "}\n");
+    const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
+    const Params& p = config.gait->params;
+    const double swing = (1 - p.real("duty_factor")) * p.real("cycle_time");
+    return std::pair{p, swing_speed_ratio(*config.robot_model, p.real("stride_length"),
+                                          p.real("step_height"), swing)};
+  };
+  for (const char* gait : {"gait.wave", "gait.trot"}) {
+    const auto [own, own_ratio] = fitted("12", gait);
+    const auto [slow, slow_ratio] = fitted("1.5", gait);
+    EXPECT_LE(own_ratio, 1.0) << gait;
+    EXPECT_GT(own_ratio * 12 / 1.5, 1.5) << gait << ": 1.5 rad/s is too slow for its swing";
+    EXPECT_LE(slow_ratio, 1.02) << gait;
+    EXPECT_GT(slow_ratio, 0.9) << gait << ": slowed no more than its joints need";
+    if (std::string(gait) == "gait.wave") {
+      EXPECT_GT(slow.real("cycle_time"), own.real("cycle_time"));
+      EXPECT_DOUBLE_EQ(slow.real("stride_length"), own.real("stride_length"));
+      EXPECT_DOUBLE_EQ(slow.real("step_height"), own.real("step_height"));
+    } else {
+      EXPECT_DOUBLE_EQ(slow.real("cycle_time"), own.real("cycle_time"));
+      EXPECT_LT(slow.real("stride_length"), own.real("stride_length"));
+      EXPECT_NEAR(slow.real("step_height") / own.real("step_height"),
+                  slow.real("stride_length") / own.real("stride_length"), 1e-12);
+    }
+  }
 }
 
 // A build without the Python package says so for a `python:` type, at its place (with it,

@@ -9,6 +9,7 @@
 
 #include "gaitlab/common/format.hpp"
 #include "gaitlab/common/yaml_source.hpp"
+#include "gaitlab/plan/swing_profile.hpp"
 #include "gaitlab/plan/walking_planner.hpp"
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/plugin/gait.hpp"
@@ -390,6 +391,33 @@ class ConfigReader {
     };
     const double default_cycle = params.has("cycle_time") ? params.real("cycle_time") : 0;
     const double default_stride = params.has("stride_length") ? params.real("stride_length") : 0;
+    // The share of a cycle the gait carries the body on fewer than three feet (below).
+    double line_share = 0;
+    // Last, the swing within the joints' speeds (the URDF's velocity): the planner asks no
+    // joint for more than it can give. A swing's joint rates scale with its step over its
+    // time; where the fastest is r times its joint's speed (swing_speed_ratio), a gait that
+    // keeps three feet down takes a cycle r times as long (slower, and as stable), and one
+    // that carries the body on two feet, whose cycle its fall bounds, a step (stride and
+    // height) 1 / r as long. Twice: the rates are not quite linear in the step.
+    const auto fit_to_joint_speeds = [&] {
+      for (const char* key : {"cycle_time", "duty_factor", "stride_length", "step_height"}) {
+        if (!params.has(key)) return;
+      }
+      for (int pass = 0; pass < 2; ++pass) {
+        const double r =
+            swing_speed_ratio(robot, params.real("stride_length"), params.real("step_height"),
+                              (1 - params.real("duty_factor")) * params.real("cycle_time"));
+        if (r <= 1) return;
+        if (line_share <= 0 && derivable("cycle_time")) {
+          set("cycle_time", params.real("cycle_time") * r);
+        } else if (derivable("stride_length") && derivable("step_height")) {
+          set("stride_length", params.real("stride_length") / r);
+          set("step_height", params.real("step_height") / r);
+        } else {
+          return;
+        }
+      }
+    };
 
     // The step: at most three quarters of the largest step every leg can make about its stance
     // foot (RobotModel::step_room, found with the derived stance), the foot lifted by at most
@@ -415,19 +443,22 @@ class ConfigReader {
       } else {
         at_most("stride_length", stride);
       }
+      fit_to_joint_speeds();
       return;
     }
     if (room > 0) at_most("stride_length", 1.5 * room);
     if (!params.has("cycle_time")) return;  // nothing to time
     // The share of a cycle the gait carries the body on fewer than three feet (a trot's
     // diagonal pair); none for one that keeps three down throughout (the crawl).
-    double line_share = 0;
     try {
       line_share = longest_share_on_a_line(*gait, robot.leg_count());
     } catch (const std::exception&) {
       return;  // a gait that fails on its phases fails its run, which names it
     }
-    if (line_share <= 0) return;
+    if (line_share <= 0) {
+      fit_to_joint_speeds();
+      return;
+    }
     // The cycle: where the gait carries the body on fewer than three feet, it falls about their
     // line as a linear inverted pendulum of time constant tau = sqrt(z / g), z the standing
     // centre of mass's height: an error in where it stands over the line grows as
@@ -447,6 +478,7 @@ class ConfigReader {
       at_most("stride_length",
               params.real("stride_length") * params.real("cycle_time") / default_cycle);
     }
+    fit_to_joint_speeds();
   }
 
   // A gait that cannot drive this robot (tripod on four legs) is refused here, not mid-run.

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "gaitlab/pipeline/interrupt.hpp"
+#include "gaitlab/plan/swing_profile.hpp"
 #include "gaitlab/plugin/export.hpp"
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/stability.hpp"
@@ -68,29 +69,6 @@ constexpr double kEarliestTouchdown = 0.5;
 // The joint acceleration targets' bound (rad/s^2): near a singular posture the inverse of the
 // Jacobian grows without bound.
 constexpr double kMaxJointAcceleration = 500.0;
-
-// Swing blend 0 -> 1 and its first two derivatives in p: zero rate and acceleration at
-// both ends (quintic).
-double blend(double p) {
-  return p * p * p * (10 + p * (-15 + 6 * p));
-}
-double blend_d(double p) {
-  return 30 * p * p * (1 - p) * (1 - p);
-}
-double blend_dd(double p) {
-  return 60 * p * (1 - p) * (1 - 2 * p);
-}
-// Lift profile, peak 1 at p = 1/2, zero height, rate and acceleration at both ends.
-double lift(double p) {
-  const double s = p * (1 - p);
-  return 64 * s * s * s;
-}
-double lift_d(double p) {
-  return 192 * p * p * (1 - p) * (1 - p) * (1 - 2 * p);
-}
-double lift_dd(double p) {
-  return 384 * p * (1 - p) * ((1 - 2 * p) * (1 - 2 * p) - p * (1 - p));
-}
 
 // Moves `value` toward `target` by at most `step`.
 double approach(double value, double target, double step) {
@@ -532,9 +510,10 @@ void WalkingPlanner::plan_foot(std::size_t i, const FootStep& step, LegPhase& ph
     const Eigen::Vector3d target = foothold(i, leg.swing_start + swing_time, t);
     const double height = gait_->step_shape().step_height;
     const Eigen::Vector3d span = target - leg.liftoff;
-    foot = leg.liftoff + blend(p) * span + Eigen::Vector3d(0, 0, height * lift(p));
-    foot_v = (blend_d(p) * span + Eigen::Vector3d(0, 0, height * lift_d(p))) / swing_time;
-    foot_a = (blend_dd(p) * span + Eigen::Vector3d(0, 0, height * lift_dd(p))) /
+    foot = leg.liftoff + swing_blend(p) * span + Eigen::Vector3d(0, 0, height * swing_lift(p));
+    foot_v =
+        (swing_blend_d(p) * span + Eigen::Vector3d(0, 0, height * swing_lift_d(p))) / swing_time;
+    foot_a = (swing_blend_dd(p) * span + Eigen::Vector3d(0, 0, height * swing_lift_dd(p))) /
              (swing_time * swing_time);
     leg.stance = target;
     if (sensing && p > kEarliestTouchdown && loaded) {
