@@ -221,7 +221,7 @@ def make_robot(rng, index, seed):
     # The joints' speed from what a walk needs, as the effort is from what the stance needs: a
     # leg of length l swings in about its pendulum time sqrt(l / g), so its joints turn at
     # some sqrt(g / l) rad/s; the actuators reach 1.5 to 4 times that (a small robot's servo
-    # is fast, a big robot's slow: 17-45 rad/s on legs of 0.08 m, 6-16 rad/s on 0.6 m).
+    # is fast, a big robot's slow: 17-44 rad/s on legs of 0.08 m, 6-16 rad/s on 0.6 m).
     velocity = math.sqrt(G / leg_length) * rng.uniform(1.5, 4)
     damping = rng.choice((0.0, 0.0, 0.002, 0.01)) * effort
     friction = rng.choice((0.0, 0.0, 0.01)) * effort
