@@ -98,7 +98,7 @@ class BulletBackend : public gaitlab::PhysicsBackend {
   static constexpr std::uint32_t kCapabilities =
       gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo |
       gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing | gaitlab::kCapFixedBase |
-      gaitlab::kCapFrictionBound;
+      gaitlab::kCapFrictionBound | gaitlab::kCapSpeedLimit;
   double timestep() const override { return timestep_; }
 
   void build(const gaitlab::RobotModel& robot, const gaitlab::Heightfield& terrain,
@@ -137,8 +137,13 @@ class BulletBackend : public gaitlab::PhysicsBackend {
       const int link = static_cast<int>(j);
       const double q = multibody_->getJointPos(link);
       const double rate = multibody_->getJointVel(link);
-      joint.applied = gaitlab::actuator_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd,
-                                               joint.max_torque);
+      const double asked =
+          gaitlab::commanded_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd);
+      // Within the peak and the speed limit (physics_backend.hpp), from the last step.
+      joint.applied = gaitlab::speed_limited_torque(
+          asked, rate, (rate - joint.last_rate) / timestep_, joint.applied, joint.max_torque,
+          joint.max_speed, timestep_, joint.least_inertia);
+      joint.last_rate = rate;
       multibody_->addJointTorque(link, joint.applied - joint.damping * rate);
     }
     // maxSubSteps 0: exactly one step of `timestep_`, no interpolation.
@@ -167,7 +172,9 @@ class BulletBackend : public gaitlab::PhysicsBackend {
 
  private:
   struct Joint {
-    double max_torque = 0, damping = 0;
+    double max_torque = 0, max_speed = 0, damping = 0;
+    double least_inertia = 0;  // kg m^2, the least the joint moves, as simulated
+    double last_rate = 0;      // rad/s, at the last step's start
     gaitlab::ServoGains servo;
     double applied = 0;       // N m, actuator torque of the last step
     double limit_torque = 0;  // N m, the limit constraint's torque in the last step
@@ -273,6 +280,8 @@ class BulletBackend : public gaitlab::PhysicsBackend {
                                   bt(Vector3d(axes.transpose() * jm.link.com)), true);
         Joint joint;
         joint.max_torque = jm.max_torque;
+        joint.max_speed = jm.max_speed;
+        joint.least_inertia = gaitlab::simulated_least_inertia(jm);
         joint.damping = jm.damping;
         joint.servo = gaitlab::servo_gains(jm, params_, timestep_);
         joints_.push_back(joint);

@@ -98,7 +98,7 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
   static constexpr std::uint32_t kCapabilities =
       gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo |
       gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing | gaitlab::kCapFixedBase |
-      gaitlab::kCapFrictionBound;
+      gaitlab::kCapFrictionBound | gaitlab::kCapSpeedLimit;
   double timestep() const override { return options_.timestep; }
 
   void build(const gaitlab::RobotModel& robot, const gaitlab::Heightfield& terrain,
@@ -158,21 +158,36 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       Joint& joint = joints_[j];
       const auto i = static_cast<Eigen::Index>(j);
+      const double q = d->qpos[joint.qpos], rate = d->qvel[joint.dof];
+      // The speed limit (physics_backend.hpp) reads the last step: the joint's acceleration
+      // over it and the actuator's torque in it.
+      const double h = options_.timestep;
+      const double accel = (rate - joint.last_rate) / h;
+      const double last_torque = joint.applied - joint.actuator_damping * rate;
+      joint.last_rate = rate;
       if (joint.implicit && command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
           command_.target_position.size() > i) {
-        // The PD's -kd v is the joint's damping, at the end of the step; the rest, within
-        // the effort, is the applied force.
-        const double target_rate =
-            command_.target_velocity.size() > i ? command_.target_velocity[i] : 0.0;
-        double tau = joint.servo.kp * (command_.target_position[i] - d->qpos[joint.qpos]) +
-                     joint.servo.kd * target_rate;
-        if (joint.max_torque > 0) tau = std::clamp(tau, -joint.max_torque, joint.max_torque);
-        joint.applied = tau;
+        // The PD kp (q_t - q) + kd (v_t - v'), its -kd v' the joint's damping at the end of
+        // the step and the rest applied. Where it asks for more than the effort, or the speed
+        // limit allows, at the rate the step starts from, the force applied is that bound
+        // plus kd v: the damping then acts on the step's change of rate alone, so the servo's
+        // torque is continuous where it saturates, and the bound's.
+        const double pd =
+            gaitlab::commanded_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd);
+        const double bounded =
+            gaitlab::speed_limited_torque(pd, rate, accel, last_torque, joint.max_torque,
+                                          joint.max_speed, h, joint.least_inertia);
+        joint.actuator_damping = joint.servo.kd;
+        joint.applied = bounded == pd ? joint.servo.kp * (command_.target_position[i] - q) +
+                                            joint.servo.kd * target_rate(i)
+                                      : bounded + joint.servo.kd * rate;
       } else {
-        joint.applied =
-            gaitlab::actuator_torque(command_, i, d->qpos[joint.qpos], d->qvel[joint.dof],
-                                     joint.servo.kp, joint.servo.kd, joint.max_torque);
+        joint.actuator_damping = 0;
+        joint.applied = gaitlab::speed_limited_torque(
+            gaitlab::commanded_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd), rate,
+            accel, last_torque, joint.max_torque, joint.max_speed, h, joint.least_inertia);
       }
+      model_->dof_damping[joint.dof] = joint.damping + joint.actuator_damping;
       d->qfrc_applied[joint.dof] = joint.applied;
     }
     // The state the step starts from, kept to name a bad number should MuJoCo find one.
@@ -201,7 +216,7 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
         state, data_->time, body_state(), differences_, feet_, [this](std::size_t j) {
           const Joint& joint = joints_[j];
           // An implicit servo's damping torque is the actuator's too.
-          const double damping = joint.implicit ? joint.servo.kd * data_->qvel[joint.dof] : 0.0;
+          const double damping = joint.actuator_damping * data_->qvel[joint.dof];
           return gaitlab::JointReading{data_->qpos[joint.qpos],
                                        joint.applied - damping + joint.limit_torque};
         });
@@ -210,12 +225,19 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
  private:
   struct Joint {
     int id = 0, qpos = 0, dof = 0;  // MuJoCo's joint id and addresses
-    double max_torque = 0;
+    double max_torque = 0, max_speed = 0;
+    double least_inertia = 0;  // kg m^2, the least the joint moves, as simulated
+    double damping = 0;        // N m s/rad, the joint's own viscous damping
     gaitlab::ServoGains servo;
-    bool implicit = false;    // kd as MuJoCo's (implicit) joint damping
-    double applied = 0;       // N m, actuator torque of the last step
-    double limit_torque = 0;  // N m, the limit constraint's torque in the last step
+    bool implicit = false;        // kd as MuJoCo's (implicit) joint damping
+    double applied = 0;           // N m, actuator torque of the last step
+    double actuator_damping = 0;  // N m s/rad, the servo's in the last step's joint damping
+    double last_rate = 0;         // rad/s, at the last step's start
+    double limit_torque = 0;      // N m, the limit constraint's torque in the last step
   };
+  double target_rate(Eigen::Index i) const {
+    return command_.target_velocity.size() > i ? command_.target_velocity[i] : 0.0;
+  }
 
   int id_of(mjtObj type, const std::string& name) const {
     const int id = mj_name2id(model_.get(), type, name.c_str());
@@ -233,12 +255,14 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
       joint.qpos = model_->jnt_qposadr[joint.id];
       joint.dof = model_->jnt_dofadr[joint.id];
       joint.max_torque = jm.max_torque;
+      joint.max_speed = jm.max_speed;
+      joint.least_inertia = gaitlab::simulated_least_inertia(jm);
+      joint.damping = model_->dof_damping[joint.dof];
       // Solved with the step: kd as MuJoCo's joint damping, which its Euler and implicit
       // integrators integrate implicitly (RK4 does not: there the servo stays explicit).
       joint.implicit = options_.integrator != "RK4" && gaitlab::servo_solved_with_step(jm, params_);
       joint.servo = joint.implicit ? gaitlab::implicit_servo_gains(jm, params_, options_.timestep)
                                    : gaitlab::servo_gains(jm, params_, options_.timestep);
-      if (joint.implicit) model_->dof_damping[joint.dof] += joint.servo.kd;
       joints_.push_back(joint);
       dof_joint_[static_cast<std::size_t>(joint.dof)] = static_cast<int>(j);
     }

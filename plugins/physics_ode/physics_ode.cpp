@@ -88,7 +88,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
   // suite's slide across bumps).
   static constexpr std::uint32_t kCapabilities =
       gaitlab::kCapHeightfield | gaitlab::kCapTorqueMode | gaitlab::kCapPositionServo |
-      gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing | gaitlab::kCapFixedBase;
+      gaitlab::kCapContactForceSplit | gaitlab::kCapJointTorqueSensing | gaitlab::kCapFixedBase |
+      gaitlab::kCapSpeedLimit;
   double timestep() const override { return timestep_; }
 
   void build(const gaitlab::RobotModel& robot, const gaitlab::Heightfield& terrain,
@@ -143,7 +144,10 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     dJointID hinge = nullptr;
     dBodyID child = nullptr;
     double q0 = 0;  // rad, the posture it was built in
-    double lower = 0, upper = 0, max_torque = 0, damping = 0;
+    double lower = 0, upper = 0, max_torque = 0, max_speed = 0, damping = 0;
+    double least_inertia = 0;  // kg m^2, the least the joint moves, as simulated
+    double last_rate = 0;      // rad/s, at the last step's start
+    bool motor_row = false;    // driven by the motor row in the last step (the implicit servo)
     gaitlab::ServoGains servo;
     bool implicit = false;  // the servo as ODE's joint motor, solved with the step
     double applied = 0;     // N m, actuator torque of the last step
@@ -280,15 +284,12 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         joint.lower = jm.lower;
         joint.upper = jm.upper;
         joint.max_torque = jm.max_torque;
+        joint.max_speed = jm.max_speed;
+        joint.least_inertia = gaitlab::simulated_least_inertia(jm);
         joint.damping = jm.damping;
         joint.implicit = gaitlab::servo_solved_with_step(jm, params_);
         joint.servo = joint.implicit ? gaitlab::implicit_servo_gains(jm, params_, timestep_)
                                      : gaitlab::servo_gains(jm, params_, timestep_);
-        if (joint.implicit) {
-          // The motor's softness is the servo's, constant (see apply_joint_torques).
-          dJointSetHingeParam(joint.hinge, dParamCFM,
-                              1.0 / (joint.servo.kd + joint.damping + timestep_ * joint.servo.kp));
-        }
         // ODE's stops must lie within [-pi, pi] of the build posture; a continuous joint has none.
         if (std::isfinite(joint.lower)) {
           dJointSetHingeParam(joint.hinge, dParamLoStop, std::max(-M_PI, joint.lower - joint.q0));
@@ -421,28 +422,49 @@ class OdeBackend : public gaitlab::PhysicsBackend {
       const auto i = static_cast<Eigen::Index>(j);
       const double q = joint_angle(j);
       const double rate = dJointGetHingeAngleRate(joint.hinge);
-      if (joint.implicit && command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
-          command_.target_position.size() > i) {
+      // The last step, for the speed limit (physics_backend.hpp): the joint's acceleration over
+      // it and the actuator's torque in it (a motor row's is in the joint's feedback).
+      const double accel = (rate - joint.last_rate) / timestep_;
+      const double last_torque = joint.motor_row ? limit_torque(j) : joint.applied;
+      joint.last_rate = rate;
+      joint.applied = 0;
+      joint.motor_row = joint.implicit &&
+                        command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
+                        command_.target_position.size() > i;
+      if (joint.motor_row) {
         // The PD at the end of the step, tau = kp (q_t - q - h v') + kd (v_t - v') - c v', as
         // ODE's joint motor: a velocity row J v' = vel - CFM tau, tau within +-FMax, so
         // 1 / CFM = kd + c + h kp and vel = CFM (kp (q_t - q) + kd v_t). Its torque is in the
-        // joint's feedback (limit_torque), with the stops'.
+        // joint's feedback (limit_torque), with the stops'. FMax is the effort, or, where the
+        // row pushes the joint toward its speed limit, the drive that keeps it within.
         const double target_rate =
             command_.target_velocity.size() > i ? command_.target_velocity[i] : 0.0;
         const double cfm = 1.0 / (joint.servo.kd + joint.damping + timestep_ * joint.servo.kp);
-        dJointSetHingeParam(joint.hinge, dParamVel,
-                            cfm * (joint.servo.kp * (command_.target_position[i] - q) +
-                                   joint.servo.kd * target_rate));
-        dJointSetHingeParam(joint.hinge, dParamFMax,
-                            joint.max_torque > 0 ? joint.max_torque : dInfinity);
-        joint.applied = 0;
+        const double vel = cfm * (joint.servo.kp * (command_.target_position[i] - q) +
+                                  joint.servo.kd * target_rate);
+        const double push = vel > rate ? joint.max_torque : -joint.max_torque;
+        const double drive =
+            gaitlab::speed_limited_torque(push, rate, accel, last_torque, joint.max_torque,
+                                          joint.max_speed, timestep_, joint.least_inertia);
+        set_motor(joint, cfm, vel, drive * push > 0 ? std::abs(drive) : 0.0);
         continue;
       }
       if (joint.implicit) dJointSetHingeParam(joint.hinge, dParamFMax, 0);  // the motor off
-      joint.applied = gaitlab::actuator_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd,
-                                               joint.max_torque);
+      const double wanted =
+          gaitlab::commanded_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd);
+      joint.applied =
+          gaitlab::speed_limited_torque(wanted, rate, accel, last_torque, joint.max_torque,
+                                        joint.max_speed, timestep_, joint.least_inertia);
       dJointAddHingeTorque(joint.hinge, joint.applied - joint.damping * rate);
     }
+  }
+
+  // The joint's motor as a velocity row of softness `cfm` and target `vel`, its torque within
+  // +-fmax.
+  static void set_motor(Joint& joint, double cfm, double vel, double fmax) {
+    dJointSetHingeParam(joint.hinge, dParamCFM, cfm);
+    dJointSetHingeParam(joint.hinge, dParamVel, vel);
+    dJointSetHingeParam(joint.hinge, dParamFMax, fmax);
   }
 
   gaitlab::BodyState body_state() const {

@@ -451,8 +451,109 @@ TEST(Conformance, TwoRunsGiveIdenticalSensorStreams) {
   EXPECT_EQ(std::memcmp(first.data(), second.data(), first.size() * sizeof(double)), 0);
 }
 
-// 7. Divergence: absurd positive-feedback gains on unlimited actuators blow the simulation
-//    up; the core's check finds it and names the quantity before any NaN is used.
+// 8. The actuator's speed: no command drives a joint past its robot file's speed. Two legs
+//    hung by their body (fixed base), each coxa (a vertical axis: no gravity on it, no
+//    damping) asked for far more than its peak torque of 1 N m while femur and tibia hold
+//    their stance. The coxa speeds up to its 4 rad/s (1 N m on ~1.8e-3 kg m^2: in under
+//    10 ms) and holds it. speed_limited_torque takes the step to the speed on the least
+//    inertia the coxa moves (I_least, the leg as it stands), a little less than it moves
+//    here (I), so the coxa passes its speed only in the step the prediction first crosses
+//    it, by at most that step's acceleration h T / I = 0.55 rad/s times 1 - I_least / I
+//    (0.08): 0.044 rad/s, within 2 % of 4 rad/s.
+//    With a speed of 1e6 rad/s the same command takes it past 15 rad/s: the limit is what
+//    holds it. Torque mode and the position servo; where the backend solves the servo with
+//    the step (`servo: implicit`), that too. A backend that does not declare speed_limit must
+//    let the joint past its speed here, else it should declare it.
+RobotModel speed_test_robot(double coxa_speed) {
+  const std::string yaml = R"(name: speed_test
+body: {size: [0.24, 0.16, 0.05], mass: 1.5, inertia: [0.0035125, 0.0075125, 0.0104]}
+leg_defaults:
+  links:
+    coxa:  {length: 0.05, mass: 0.05, com: [0.025, 0, 0], radius: 0.01, inertia: [2.5e-6, 1.2e-5, 1.2e-5]}
+    femur: {length: 0.08, mass: 0.08, com: [0.04, 0, 0], radius: 0.01, inertia: [4e-6, 4.5e-5, 4.5e-5]}
+    tibia: {length: 0.12, mass: 0.06, com: [0.06, 0, 0], radius: 0.008, inertia: [1.9e-6, 7.3e-5, 7.3e-5]}
+  joints:
+    coxa:  {lower_deg: -120, upper_deg: 120, max_torque: 1, max_speed: )" +
+                           std::to_string(coxa_speed) + R"(}
+    femur: {lower_deg: -90, upper_deg: 90, max_torque: 4, max_speed: 20}
+    tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4, max_speed: 20}
+  foot_radius: 0.012
+legs:
+  - {name: L1, mount: [0.12, 0.08, 0], yaw_deg: 45}
+  - {name: R1, mount: [0.12, -0.08, 0], yaw_deg: -45}
+nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
+)";
+  return gaitlab::load_robot_text(yaml, "speed_test.yaml");
+}
+
+// The coxae's peak rate over 0.04 s, driven as test 8 says.
+double coxa_peak_rate(double coxa_speed, JointCommand::Mode mode, const std::string& params) {
+  const RobotModel robot = speed_test_robot(coxa_speed);
+  gaitlab::WorldSetup setup;
+  setup.fixed_base = true;
+  setup.initial_body.position = {0, 0, 1.0};
+  World w(robot, gaitlab::Heightfield::flat(4, 0.5, 0, 0.8), setup, params);
+  const Eigen::VectorXd stance = robot.standing_q();
+  double peak = 0;
+  w.run(
+      0.04,
+      [&](const RobotState& s, JointCommand& c) {
+        c.mode = mode;
+        c.target_position = stance;
+        c.target_velocity = Eigen::VectorXd::Zero(stance.size());
+        c.torque = 40.0 * (stance - s.q) - 0.5 * s.qd;
+        for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+          const Eigen::Index coxa = robot.leg(leg).first_joint;
+          c.target_position[coxa] = stance[coxa] + 3.0;  // the PD asks 40 x 3 N m
+          c.torque[coxa] = 10.0;
+        }
+      },
+      [&](const RobotState& s) {
+        for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+          peak = std::max(peak, std::abs(s.qd[robot.leg(leg).first_joint]));
+        }
+      });
+  return peak;
+}
+
+TEST(Conformance, NoCommandDrivesAJointPastItsSpeed) {
+  if (!has(gaitlab::kCapFixedBase)) GTEST_SKIP() << "the backend has no fixed_base capability";
+  const bool declared = has(gaitlab::kCapSpeedLimit);
+  YAML::Node base = YAML::Load(g_params);
+  base["servo_kp"] = 40.0;
+  base["servo_kd"] = 0.5;
+  std::vector<std::pair<std::string, std::string>> servos = {{"explicit", ""}};
+  const auto module = kit::load_module(g_module_path);
+  const gaitlab::PluginDescriptor& d = module->descriptor();
+  for (std::uint32_t k = 0; k < d.param_count; ++k) {
+    if (std::string(d.params[k].name) == "servo")
+      servos = {{"explicit", "explicit"}, {"implicit", "implicit"}};
+  }
+  for (const auto& [label, servo] : servos) {
+    YAML::Node params = YAML::Clone(base);
+    if (!servo.empty()) params["servo"] = servo;
+    YAML::Emitter out;
+    out << YAML::Flow << params;
+    for (const JointCommand::Mode mode :
+         {JointCommand::Mode::Torque, JointCommand::Mode::PositionServo}) {
+      const char* name = mode == JointCommand::Mode::Torque ? "torque" : "position servo";
+      const double peak = coxa_peak_rate(4.0, mode, out.c_str());
+      std::cout << name << " (" << label << "): peak coxa rate " << peak << " rad/s (limit 4)\n";
+      if (!declared) {
+        EXPECT_GT(peak, 4.0 * 1.02) << name << ": the backend holds the speed: declare speed_limit";
+        continue;
+      }
+      EXPECT_LE(peak, 4.0 * 1.02) << name << ", " << label;
+      EXPECT_GE(peak, 4.0 * 0.98) << name << ", " << label;
+      EXPECT_GT(coxa_peak_rate(1e6, mode, out.c_str()), 15.0)
+          << name << ", " << label << ": without the limit";
+    }
+  }
+}
+
+// 7. Divergence: absurd positive-feedback gains on unlimited actuators (torque and speed)
+//    blow the simulation up; the core's check finds it and names the quantity before any NaN is
+//    used.
 TEST(Conformance, AnUnstableSimulationIsDetected) {
   const std::string yaml = R"(name: unlimited
 body: {size: [0.24, 0.16, 0.05], mass: 1.5, inertia: [0.0035125, 0.0075125, 0.0104]}
@@ -462,9 +563,9 @@ leg_defaults:
     femur: {length: 0.08, mass: 0.08, com: [0.04, 0, 0], radius: 0.01, inertia: [4e-6, 4.5e-5, 4.5e-5]}
     tibia: {length: 0.12, mass: 0.06, com: [0.06, 0, 0], radius: 0.008, inertia: [1.9e-6, 7.3e-5, 7.3e-5]}
   joints:
-    coxa:  {lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 6}
-    femur: {lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 6}
-    tibia: {lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 6}
+    coxa:  {lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 1e12}
+    femur: {lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 1e12}
+    tibia: {lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 1e12}
   foot_radius: 0.012
 legs:
   - {name: L1, mount: [0.12, 0.08, 0], yaw_deg: 45}

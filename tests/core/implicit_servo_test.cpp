@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include "gaitlab/plugin/physics_backend.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
@@ -17,7 +18,8 @@ namespace {
 namespace kit = gaitlab::testing;
 
 // The reference hexapod hung by its body, every joint asked to move 0.1 rad from its stance
-// and hold there for 0.3 s: the largest error over the last 0.1 s.
+// and hold there for 0.3 s: the largest error over the last 0.1 s (infinite where the engine
+// finds the simulation blown up).
 double hold_error(const std::string& backend, const std::string& params) {
   const RobotModel& robot = kit::reference_hexapod();
   auto physics =
@@ -38,7 +40,11 @@ double hold_error(const std::string& backend, const std::string& params) {
   const int steps = static_cast<int>(std::lround(0.3 / physics->timestep()));
   for (int k = 1; k <= steps; ++k) {
     physics->apply(command);
-    physics->step();
+    try {
+      physics->step();
+    } catch (const DivergenceError&) {
+      return std::numeric_limits<double>::infinity();  // the engine found it blown up
+    }
     physics->read(state);
     const double error = (state.q - command.target_position).cwiseAbs().maxCoeff();
     if (!std::isfinite(error)) return error;

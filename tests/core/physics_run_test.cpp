@@ -99,11 +99,16 @@ TEST(PhysicsRun, TheSameConfigAndSeedGiveTheSameBytes) {
 void expect_divergence_stops_the_run(const std::string& backend) {
   SCOPED_TRACE(backend);
   Scratch s;
-  // Unlimited actuators and an absurd servo gain at a coarse step: the explicit PD blows up.
+  // Unlimited actuators (torque and speed: a speed limit alone keeps it bounded) and an
+  // absurd servo gain at a coarse step: the explicit PD blows up.
   std::string robot = read(test::source_path("configs/robots/hexapod.yaml"));
   for (std::size_t at = robot.find("max_torque: 4.0"); at != std::string::npos;
        at = robot.find("max_torque: 4.0")) {
     robot.replace(at, 15, "max_torque: 1e12");
+  }
+  for (std::size_t at = robot.find("max_speed: 6.0"); at != std::string::npos;
+       at = robot.find("max_speed: 6.0")) {
+    robot.replace(at, 14, "max_speed: 1e12");
   }
   std::ofstream(s.dir / "unlimited.yaml") << robot;
   std::ofstream(s.dir / "unstable.yaml") << "robot: unlimited.yaml\n"

@@ -147,7 +147,10 @@ TEST(RunEnding, AFallEndsTheRunUnlessToldToContinue) {
 }
 
 // A robot driven off a cliff in a height map (the ground drops 0.6 m at x = 0.8 m) falls, and
-// the fall ends the run there: fell, not arrived, long before the duration.
+// the fall ends the run there: fell, not arrived, 0.25 s after the fall's first step and
+// before the duration. (How long the hexapod teeters at the edge before it goes over is the
+// physics': in ODE it fell at 46 s of the 60 with the actuators' speed line, at 14 s with the
+// hexapod's max_speed raised to 1e6 rad/s.)
 TEST(RunEnding, ARobotDrivenOffACliffFalls) {
   GAITLAB_SKIP_UNLESS_BUILT(GAITLAB_WITH_ODE);
   const fs::path dir = test::fresh_temp_folder("ending_cliff");
@@ -164,7 +167,9 @@ TEST(RunEnding, ARobotDrivenOffACliffFalls) {
   EXPECT_EQ(r.status, "fell") << r.status_detail;
   const auto s = summary_of(dir / "run");
   EXPECT_TRUE(s["run"]["fell"].get<bool>());
-  EXPECT_LT(s["run"]["sim_time"].get<double>(), 40.0);
+  EXPECT_NEAR(s["run"]["sim_time"].get<double>() - s["run"]["status_time"].get<double>(), 0.25,
+              1e-9);
+  EXPECT_LT(s["run"]["sim_time"].get<double>(), 60.0);
   EXPECT_GT(s["run"]["status_time"].get<double>(), 5.0);  // it walked to the edge first
 }
 

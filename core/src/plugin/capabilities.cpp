@@ -11,6 +11,7 @@ std::vector<std::string> capability_names(std::uint32_t capabilities) {
       {kCapJointTorqueSensing, "joint_torque_sensing"},
       {kCapFixedBase, "fixed_base"},
       {kCapFrictionBound, "friction_bound"},
+      {kCapSpeedLimit, "speed_limit"},
   };
   std::vector<std::string> names;
   for (const auto& [bit, name] : kNames) {

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,6 +27,8 @@ enum Capability : std::uint32_t {
   // Every contact point's friction force stays within its coefficient times its normal
   // force (sqrt(2) times that for a friction pyramid), as Coulomb's law bounds it.
   kCapFrictionBound = 1u << 6,
+  // No command drives a joint past its max_speed (speed_limited_torque).
+  kCapSpeedLimit = 1u << 7,
 };
 std::vector<std::string> capability_names(std::uint32_t capabilities);
 
@@ -36,20 +40,60 @@ struct JointCommand {
   Eigen::VectorXd target_velocity;  // rad/s (PositionServo mode)
 };
 
-// The actuator torque joint `i` exerts for `command`: the commanded torque, or the position
-// servo's PD at the physics rate (kp, kd) on the joint's angle q and rate; clamped to the
-// actuator's peak torque. Missing entries count as zero. Shared by the backends so they
-// differ only in their physics.
+// The actuator's limits, as a URDF states them, independently: its torque within its peak
+// (`effort`, JointModel::max_torque), and its speed within `velocity` (max_speed): the whole
+// torque up to the speed, and no drive past it, as a servo whose velocity loop saturates.
+//
+// The torque a joint is given for the torque `tau` asked of it: tau within the peak, and in
+// the direction tau drives, no more than brings the joint to its speed by the step's end.
+// Where the joint would be then is predicted from the last step: its `rate` plus h times its
+// acceleration `accel` over that step, `last_torque` having been applied. That holds whatever
+// else acts on it (gravity, contacts, the other joints), so a loaded joint far from its speed
+// keeps the torque that holds its load. The torque that moves it from the prediction to its
+// speed is taken on the least inertia the joint moves (simulated_least_inertia): no joint
+// passes its speed by its own drive, and one that moves more comes up to it over a few steps
+// (the shortfall shrinks each step by the ratio of the two inertias). A joint knocked past
+// its speed (by a contact, a falling leg) gets no drive in the direction it moves and no
+// brake beyond what is asked: the torque is cut, never reversed. A joint without a speed
+// limit, or whose least inertia is unknown, gets tau within the peak.
+inline double speed_limited_torque(double tau, double rate, double accel, double last_torque,
+                                   double max_torque, double max_speed, double h,
+                                   double least_inertia) {
+  if (tau == 0) return 0;
+  const double bound = std::min(std::abs(tau), max_torque);
+  const double sign = tau > 0 ? 1.0 : -1.0;
+  if (!(max_speed < std::numeric_limits<double>::infinity()) || !(least_inertia > 0)) {
+    return sign * bound;
+  }
+  const double predicted = sign * (rate + h * accel);
+  const double allowed = sign * last_torque + (max_speed - predicted) * least_inertia / h;
+  return sign * std::max(0.0, std::min(bound, allowed));
+}
+// The least inertia a joint moves as the backends simulate it: ServoDerivation's without the
+// armature, which no backend simulates.
+inline double simulated_least_inertia(const JointModel& joint) {
+  return joint.servo.swing_inertia - joint.armature;
+}
+
+// The torque joint `i` asks for under `command`: the commanded torque, or the position
+// servo's PD at the physics rate (kp, kd) on the joint's angle q and rate. Missing entries
+// count as zero.
+inline double commanded_torque(const JointCommand& command, Eigen::Index i, double q, double rate,
+                               double kp, double kd) {
+  if (command.mode == JointCommand::Mode::Torque) {
+    return command.torque.size() > i ? command.torque[i] : 0.0;
+  }
+  if (command.target_position.size() <= i) return 0.0;
+  const double target_rate = command.target_velocity.size() > i ? command.target_velocity[i] : 0.0;
+  return kp * (command.target_position[i] - q) + kd * (target_rate - rate);
+}
+
+// The actuator torque joint `i` exerts for `command`, applied explicitly: commanded_torque
+// clamped to the actuator's peak torque. Shared by the backends so they differ only in their
+// physics. (The speed limit is not in it: speed_limited_torque needs the last step.)
 inline double actuator_torque(const JointCommand& command, Eigen::Index i, double q, double rate,
                               double kp, double kd, double max_torque) {
-  double tau = 0;
-  if (command.mode == JointCommand::Mode::Torque) {
-    tau = command.torque.size() > i ? command.torque[i] : 0.0;
-  } else if (command.target_position.size() > i) {
-    const double target_rate =
-        command.target_velocity.size() > i ? command.target_velocity[i] : 0.0;
-    tau = kp * (command.target_position[i] - q) + kd * (target_rate - rate);
-  }
+  const double tau = commanded_torque(command, i, q, rate, kp, kd);
   return tau < -max_torque ? -max_torque : (tau > max_torque ? max_torque : tau);
 }
 
