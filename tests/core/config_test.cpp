@@ -188,17 +188,21 @@ TEST(Config, ARobotIsFoundByNameInTheRobotSearchPath) {
   EXPECT_EQ(from_path.robot_file, (mine / "quadruped.urdf").string());
 }
 
-// A gait's timing as the config fits it to a robot (docs/robots.md, "Stance and stride"), and
-// the robot's step room it is fitted to.
+// A gait's timing and step as the config fits them to a robot (docs/robots.md, "Stance and
+// stride"), the robot's step room they are fitted to, and the fastest joint rate the swing asks
+// for as a share of that joint's speed (swing_speed_ratio).
 struct GaitTiming {
-  double cycle, duty, stride, room;
+  double cycle, duty, stride, step_height, room, speed_ratio;
 };
 GaitTiming fitted_timing(const std::string& robot, const std::string& gait) {
   TempConfig c("robot: " + robot + "\ngait: " + gait + "\n");
   const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
   const Params& p = config.gait->params;
-  return GaitTiming{p.real("cycle_time"), p.real("duty_factor"), p.real("stride_length"),
-                    config.robot_model->step_room()};
+  GaitTiming t{p.real("cycle_time"),  p.real("duty_factor"),           p.real("stride_length"),
+               p.real("step_height"), config.robot_model->step_room(), 0};
+  t.speed_ratio =
+      swing_speed_ratio(*config.robot_model, t.stride, t.step_height, (1 - t.duty) * t.cycle);
+  return t;
 }
 
 // Where the config leaves a gait's cycle to its default, a gait that carries the body on fewer
@@ -267,30 +271,25 @@ TEST(Config, AGaitOnThreeFeetTakesTheStrideItsLegsAllow) {
 // non-linearity in the step); at the URDF's own speeds neither is touched.
 TEST(Config, ASwingAsksNoJointPastItsSpeed) {
   const auto fitted = [](const std::string& speed, const std::string& gait) {
-    TempConfig c("robot: {urdf: robots/quadruped.urdf, joint_defaults: {max_speed: " + speed +
-                 "}}\ngait: {type: " + gait + "}\n");
-    const PipelineConfig config = load_pipeline_config(c.path, {}, folders());
-    const Params& p = config.gait->params;
-    const double swing = (1 - p.real("duty_factor")) * p.real("cycle_time");
-    return std::pair{p, swing_speed_ratio(*config.robot_model, p.real("stride_length"),
-                                          p.real("step_height"), swing)};
+    return fitted_timing(
+        "{urdf: robots/quadruped.urdf, joint_defaults: {max_speed: " + speed + "}}",
+        "{type: " + gait + "}");
   };
-  for (const char* gait : {"gait.wave", "gait.trot"}) {
-    const auto [own, own_ratio] = fitted("12", gait);
-    const auto [slow, slow_ratio] = fitted("1.5", gait);
-    EXPECT_LE(own_ratio, 1.0) << gait;
-    EXPECT_GT(own_ratio * 12 / 1.5, 1.5) << gait << ": 1.5 rad/s is too slow for its swing";
-    EXPECT_LE(slow_ratio, 1.02) << gait;
-    EXPECT_GT(slow_ratio, 0.9) << gait << ": slowed no more than its joints need";
-    if (std::string(gait) == "gait.wave") {
-      EXPECT_GT(slow.real("cycle_time"), own.real("cycle_time"));
-      EXPECT_DOUBLE_EQ(slow.real("stride_length"), own.real("stride_length"));
-      EXPECT_DOUBLE_EQ(slow.real("step_height"), own.real("step_height"));
+  for (const std::string gait : {"gait.wave", "gait.trot"}) {
+    const GaitTiming own = fitted("12", gait);
+    const GaitTiming slow = fitted("1.5", gait);
+    EXPECT_LE(own.speed_ratio, 1.0) << gait;
+    EXPECT_GT(own.speed_ratio * 12 / 1.5, 1.5) << gait << ": 1.5 rad/s is too slow for its swing";
+    EXPECT_LE(slow.speed_ratio, 1.02) << gait;
+    EXPECT_GT(slow.speed_ratio, 0.9) << gait << ": slowed no more than its joints need";
+    if (gait == "gait.wave") {
+      EXPECT_GT(slow.cycle, own.cycle);
+      EXPECT_DOUBLE_EQ(slow.stride, own.stride);
+      EXPECT_DOUBLE_EQ(slow.step_height, own.step_height);
     } else {
-      EXPECT_DOUBLE_EQ(slow.real("cycle_time"), own.real("cycle_time"));
-      EXPECT_LT(slow.real("stride_length"), own.real("stride_length"));
-      EXPECT_NEAR(slow.real("step_height") / own.real("step_height"),
-                  slow.real("stride_length") / own.real("stride_length"), 1e-12);
+      EXPECT_DOUBLE_EQ(slow.cycle, own.cycle);
+      EXPECT_LT(slow.stride, own.stride);
+      EXPECT_NEAR(slow.step_height / own.step_height, slow.stride / own.stride, 1e-12);
     }
   }
 }
