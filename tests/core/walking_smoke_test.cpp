@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -172,6 +173,82 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsClampedAndReported) {
   // Clamped: the pit is out of reach for the legs over it, and no target leaves the limits.
   EXPECT_GT(unreachable_steps, 100);
   EXPECT_LE(worst_excess, 0.0) << "rad beyond a joint limit";
+}
+
+// The crawl's sway within the stance legs' joints (docs/robots.md, "The crawl's sway"): a
+// quadruped (gait.wave on four legs: the body sways into each next triangle of feet) whose hip
+// yaw joints turn +-22 degrees sways less than the same robot with +-60, and keeps every stance
+// joint's target at least half the planned margin (0.1 rad) from its limits: the hold keeps
+// the whole margin at the swing's ends, the foot's travel and the sway's move between holds
+// take up to half of it. Unbounded, its hold (1.26 cm off the line once the walk is under
+// way) brings a stance hip to 0.015 rad of its limit, and with +-21 degrees past it.
+RobotModel crawl_test_robot(double hip_limit_deg) {
+  const std::string hip = std::to_string(hip_limit_deg);
+  const std::string yaml = R"(name: crawl_test
+body: {size: [0.24, 0.16, 0.05], mass: 1.5, inertia: [0.0035125, 0.0075125, 0.0104]}
+leg_defaults:
+  links:
+    coxa:  {length: 0.05, mass: 0.05, com: [0.025, 0, 0], radius: 0.01, inertia: [2.5e-6, 1.2e-5, 1.2e-5]}
+    femur: {length: 0.08, mass: 0.08, com: [0.04, 0, 0], radius: 0.01, inertia: [4e-6, 4.5e-5, 4.5e-5]}
+    tibia: {length: 0.12, mass: 0.06, com: [0.06, 0, 0], radius: 0.008, inertia: [1.9e-6, 7.3e-5, 7.3e-5]}
+  joints:
+    coxa:  {lower_deg: -)" +
+                           hip + ", upper_deg: " + hip + R"(, max_torque: 4, max_speed: 6}
+    femur: {lower_deg: -90, upper_deg: 90, max_torque: 4, max_speed: 6}
+    tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4, max_speed: 6}
+  foot_radius: 0.012
+legs:
+  - {name: FL, mount: [0.12, 0.08, 0], yaw_deg: 45}
+  - {name: HL, mount: [-0.12, 0.08, 0], yaw_deg: 135}
+  - {name: HR, mount: [-0.12, -0.08, 0], yaw_deg: -135}
+  - {name: FR, mount: [0.12, -0.08, 0], yaw_deg: -45}
+nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
+)";
+  return load_robot_text(yaml, "crawl_test.yaml");
+}
+
+struct CrawlSway {
+  double largest = 0;      // m, the body's largest planned sway off the line
+  double clearance = 1e9;  // rad, the least distance of a stance joint's target from a limit
+};
+// The planned crawl over 20 s; measured once the 2 s speed ramp is over (the holds are planned
+// for the commanded speed, which the ramp is still raising).
+CrawlSway crawl_sway(double hip_limit_deg) {
+  const RobotModel robot = crawl_test_robot(hip_limit_deg);
+  auto module = kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-wave.so");
+  auto gait = kit::create<Gait>(module);
+  gait->prepare(robot);
+  WalkingPlanner planner(robot, gait.get(), {{0, 0}, {3, 0}}, kit::flat_ground(), {});
+  CrawlSway out;
+  MotionPlan p;
+  const double dt = 2e-3;
+  for (int i = 0; i * dt <= 20.0; ++i) {
+    planner.plan(i * dt, i == 0 ? 0.0 : dt, nullptr, p);
+    if (i * dt < 3.0) continue;
+    out.largest = std::max(out.largest, std::abs(p.body_position.y()));
+    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+      if (p.phases[leg].swing) continue;
+      const LegModel& model = robot.leg(leg);
+      for (int j = 0; j < model.joint_count(); ++j) {
+        const JointModel& joint = model.joints[static_cast<std::size_t>(j)];
+        const double q = p.ik[leg].q[j];
+        out.clearance = std::min({out.clearance, q - joint.lower, joint.upper - q});
+      }
+    }
+  }
+  return out;
+}
+
+TEST(WalkingPlanner, TheCrawlsSwayKeepsTheStanceLegsWithinTheirJoints) {
+  const CrawlSway wide = crawl_sway(60);
+  const CrawlSway narrow = crawl_sway(22);
+  std::cout << "sway off the line: hips +-60 deg " << wide.largest << " m, +-22 deg "
+            << narrow.largest << " m; least stance joint clearance " << wide.clearance << ", "
+            << narrow.clearance << " rad\n";
+  EXPECT_GT(wide.largest, 0.01);  // the crawl does sway
+  EXPECT_LT(narrow.largest, 0.8 * wide.largest);
+  EXPECT_GT(narrow.largest, 0.0);
+  EXPECT_GE(narrow.clearance, 0.05);
 }
 
 // End to end, the same pit in a kinematic run: each leg's loss of reach is an `unreachable`

@@ -69,6 +69,9 @@ constexpr double kEarliestTouchdown = 0.5;
 // The joint acceleration targets' bound (rad/s^2): near a singular posture the inverse of the
 // Jacobian grows without bound.
 constexpr double kMaxJointAcceleration = 500.0;
+// The halvings that find how much of a sway the stance legs' joints allow: the share to
+// 2^-10 (a millimetre of a metre's sway).
+constexpr int kSwayReachBisections = 10;
 
 // Moves `value` toward `target` by at most `step`.
 double approach(double value, double target, double step) {
@@ -236,7 +239,7 @@ void WalkingPlanner::plan_sway(double t, std::span<const LegPhase> phases, doubl
     move_from_ = sway_;
     move_from_rate_ = sway_rate_;
     move_from_acceleration_ = sway_acceleration_;
-    move_target_ = sway_hold(carrying_, swing.begin, swing.end);
+    move_target_ = sway_hold(carrying_, phases, swing.begin, swing.end);
     move_start_ = t;
     move_time_ = std::max(swing.begin, min_transfer_time_);
   }
@@ -254,7 +257,8 @@ void WalkingPlanner::plan_sway(double t, std::span<const LegPhase> phases, doubl
   sway_acceleration_ = (a0 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))) / (D * D);
 }
 
-Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs, double begin,
+Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs,
+                                          std::span<const LegPhase> phases, double begin,
                                           double end) const {
   // The carrying feet where they stand, in the body frame of the reference now; the body
   // moves on by the commanded velocity, so over [begin, end] the feet move back past it.
@@ -318,7 +322,37 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
     best = -com_ - 0.5 * (moved_begin + moved_end);
     for (const Eigen::Vector2d& h : hull) best += h / static_cast<double>(n);
   }
-  return best;
+  // Within the stance legs' joints: a sway that needs a stance joint past its limits (by the
+  // planned margin) would drive that joint into its stop, which then halts the body's motion
+  // through the leg at once. Every leg standing now must reach its foot at the swing's start
+  // (a leg that lifts then is at the far end of its stance) and every carrying leg at its end
+  // too; the hold is taken back toward no sway to the largest share of it they all reach.
+  const double body_z = ref_z_ + height_correction_;
+  const auto reaches = [&](std::size_t i, const Eigen::Vector2d& at) {
+    const LegModel& model = robot_.leg(i);
+    const Eigen::Vector3d r(at.x(), at.y(), legs_[i].stance.z() - body_z);
+    IkWarmStart warm = legs_[i].ik;
+    const IkResult ik = leg_inverse_kinematics(model, body_to_leg(model, r), warm);
+    return ik.ok() && within_planned_margin(model, ik.q);
+  };
+  const auto reached_by_legs = [&](const Eigen::Vector2d& sway) {
+    for (std::size_t i = 0; i < legs_.size(); ++i) {
+      if (phases[i].swing) continue;
+      const Eigen::Vector2d foot = to_body * (legs_[i].stance.head<2>() - ref_xy_) - sway;
+      if (!reaches(i, foot - moved_begin)) return false;
+      if (carrying_legs[i] && !reaches(i, foot - moved_end)) return false;
+    }
+    return true;
+  };
+  if (reached_by_legs(best)) return best;
+  // Where no sway at all is within them, the legs' limits are not the sway's to keep.
+  if (!reached_by_legs(Eigen::Vector2d::Zero())) return best;
+  double lo = 0, hi = 1;
+  for (int k = 0; k < kSwayReachBisections; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (reached_by_legs(mid * best) ? lo : hi) = mid;
+  }
+  return lo * best;
 }
 
 void WalkingPlanner::plan(double t, double dt, const RobotState* measured, MotionPlan& out) {

@@ -678,6 +678,19 @@ LegJacobian LegJacobianAt::derivative(const LegVector& qd) const {
   return yaw_pitch_pitch::jacobian_dot_at(leg_, {t[0], t[1], t[2], t[3], t[4], t[5]}, head3(qd));
 }
 
+double planned_limit_margin(const JointModel& joint) {
+  return std::min(0.1, 0.1 * (joint.upper - joint.lower));
+}
+
+bool within_planned_margin(const LegModel& leg, const LegVector& q) {
+  for (int j = 0; j < leg.joint_count(); ++j) {
+    const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+    const double m = planned_limit_margin(joint);
+    if (q[j] < joint.lower + m || q[j] > joint.upper - m) return false;
+  }
+  return true;
+}
+
 IkResult leg_inverse_kinematics(const LegModel& leg, const Eigen::Vector3d& foot_leg,
                                 const LegVector& seed) {
   if (leg.yaw_pitch_pitch) return yaw_pitch_pitch::inverse_kinematics(leg, foot_leg);

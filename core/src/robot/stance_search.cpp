@@ -36,25 +36,10 @@ bool reached(const LegModel& leg, const IkResult& ik, const Vector3d& target_leg
   return (chain::forward_kinematics(leg, ik.q) - target_leg).norm() <= 1e-3 * leg_reach(leg);
 }
 
-// The margin a planned posture keeps from every joint limit: a tenth of a radian, or a
-// tenth of a narrow range.
-double limit_margin(const JointModel& joint) {
-  return std::min(0.1, 0.1 * (joint.upper - joint.lower));
-}
-
-bool within_margin(const LegModel& leg, const LegVector& q) {
-  for (int j = 0; j < leg.joint_count(); ++j) {
-    const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
-    const double m = limit_margin(joint);
-    if (q[j] < joint.lower + m || q[j] > joint.upper - m) return false;
-  }
-  return true;
-}
-
 // The step a leg can make about foot p (body frame) from posture q: the largest half
 // stride s (a growing share of the reach) such that the feet at p - s x, p + s x (front
 // and back of the stride) and p + s z / 2 (the lifted foot) are each reached by IK from q
-// (the same knee bend) with every joint inside its limits by limit_margin. 0 when even the
+// (the same knee bend) with every joint inside its limits by planned_limit_margin. 0 when even the
 // smallest step is not.
 double step_room_at(const LegModel& leg, const Vector3d& p, const LegVector& q) {
   const double reach = leg_reach(leg);
@@ -64,7 +49,7 @@ double step_room_at(const LegModel& leg, const Vector3d& p, const LegVector& q) 
     for (const Vector3d& d : {Vector3d(s, 0, 0), Vector3d(-s, 0, 0), Vector3d(0, 0, s / 2)}) {
       const Vector3d target = body_to_leg(leg, p + d);
       const IkResult ik = chain::inverse_kinematics(leg, target, q);
-      if (!reached(leg, ik, target) || !within_margin(leg, ik.q)) return room;
+      if (!reached(leg, ik, target) || !within_planned_margin(leg, ik.q)) return room;
     }
     room = s;
   }
@@ -142,7 +127,7 @@ Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_
       Vector3d target = leg.mount + share * reach * out;
       target.z() = foot_z;
       for (const LegVector& q : postures_for(leg, body_to_leg(leg, target))) {
-        if (!within_margin(leg, q) || !knee_bends(leg, q, centre, knees)) continue;
+        if (!within_planned_margin(leg, q) || !knee_bends(leg, q, centre, knees)) continue;
         Foothold f{q, step_room_at(leg, target, q), clearance_of(leg, q)};
         if (f.room > best.room + 1e-9 ||
             (f.room > best.room - 1e-9 && f.clearance > best.clearance + 1e-9)) {

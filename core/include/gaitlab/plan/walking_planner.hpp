@@ -134,8 +134,10 @@ class WalkingPlanner {
                            std::vector<bool>& carrying) const;
   void plan_sway(double t, std::span<const LegPhase> phases, double lead);
   // The body-frame sway (m) that puts the centre of mass `sway_margin` inside the support of
-  // the `carrying` legs' stance feet from `begin` to `end` s from now, nearest no sway.
-  Eigen::Vector2d sway_hold(const std::vector<bool>& carrying, double begin, double end) const;
+  // the `carrying` legs' stance feet from `begin` to `end` s from now, nearest no sway, as far
+  // as the legs standing (`phases`) reach their feet within their joints.
+  Eigen::Vector2d sway_hold(const std::vector<bool>& carrying, std::span<const LegPhase> phases,
+                            double begin, double end) const;
   double contact_height(const FootContact& foot, std::size_t leg) const;
   Eigen::Vector3d foothold(std::size_t leg, double t_touchdown, double t) const;
 

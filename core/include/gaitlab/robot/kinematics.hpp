@@ -105,6 +105,12 @@ class LegJacobianAt {
   const LegFrames* frames_ = nullptr;  // other chains: the frames at q
   LegJacobian jacobian_;
 };
+// The margin a planned posture keeps from every joint limit: a tenth of a radian, or a tenth
+// of a narrow range (a stance, a step, a sway of the body over its feet: a joint planned at
+// its stop leaves no room for the servo's error or the next step).
+double planned_limit_margin(const JointModel& joint);
+// Whether every joint of q is inside its limits by planned_limit_margin.
+bool within_planned_margin(const LegModel& leg, const LegVector& q);
 // Inverse kinematics. Never returns NaN: an unreachable target or a limit violation is
 // reported in `status`, with `q` clamped. `seed` (chain legs; empty: the leg's stance) is
 // the last solution, so a walk stays on one branch: the closed form's choice among postures
