@@ -294,6 +294,18 @@ TEST(Config, ASwingAsksNoJointPastItsSpeed) {
   }
 }
 
+// A swing the legs cannot reach throughout (a 0.5 m lift on a robot standing 0.4 m high) is
+// timed by the rates of the clamped postures the planner will command there, not left untimed:
+// the crawl's cycle still grows until they are within the joints' speed.
+TEST(Config, ASwingOutOfReachIsStillTimedByItsJoints) {
+  const std::string robot = "{urdf: robots/quadruped.urdf, joint_defaults: {max_speed: 1.5}}";
+  const GaitTiming t = fitted_timing(robot, "{type: gait.wave, params: {step_height: 0.5}}");
+  EXPECT_EQ(t.step_height, 0.5);  // the config's own
+  EXPECT_GT(t.cycle, 2.4);        // gait.wave's default cycle, lengthened
+  EXPECT_LE(t.speed_ratio, 1.02);
+  EXPECT_GT(t.speed_ratio, 0.9);
+}
+
 // A build without the Python package says so for a `python:` type, at its place (with it,
 // tests/python/test_plugins.py runs them).
 TEST(Config, APythonTypeWithoutThePythonPackageSaysSo) {

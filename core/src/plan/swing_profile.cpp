@@ -24,7 +24,7 @@ double swing_speed_ratio(const RobotModel& robot, double stride, double step_hei
       const Eigen::Vector3d at =
           foot + Eigen::Vector3d((swing_blend(p) - 0.5) * stride, 0, step_height * swing_lift(p));
       const IkResult solved = leg_inverse_kinematics(leg, body_to_leg(leg, at), ik);
-      if (solved.status != IkStatus::Ok) return 0;
+      if (solved.status == IkStatus::NotFinite) return 0;
       if (k > 0) {
         for (int j = 0; j < leg.joint_count(); ++j) {
           const double max_speed = leg.joints[static_cast<std::size_t>(j)].max_speed;

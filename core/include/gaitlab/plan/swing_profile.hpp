@@ -31,7 +31,9 @@ inline double swing_lift_dd(double p) {
 // The largest joint rate a swing asks for, over the joint's speed (JointModel::max_speed),
 // over every leg: each foot swung forward along the body's x by `stride` about its stance
 // foot (from half a stride behind it to half ahead), lifted `step_height`, in `swing_time`
-// seconds. 0 for joints without a speed limit, or a swing the legs cannot reach.
+// seconds. Where a leg cannot reach a point of the swing, the rates are those of the clamped
+// posture inverse kinematics gives, which is what the planner commands there. 0 for joints
+// without a speed limit (or a swing time or target that is not a number).
 double swing_speed_ratio(const RobotModel& robot, double stride, double step_height,
                          double swing_time);
 
