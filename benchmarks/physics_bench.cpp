@@ -166,8 +166,9 @@ double pipeline_rate(const std::string& backend, RecordedTargets* targets = null
 // The rough walk's robot and terrain as physics.mujoco builds them (robot_mjcf, the exported
 // model), stepped by mj_step alone for the walk's duration, each joint driven to the walk's
 // recorded targets (linear between record steps, rates by their differences) by the servo
-// law physics.mujoco applies (actuator_torque: a PD and a clamp per joint), no gaitlab around
-// it: the same walk, bare.
+// law physics.mujoco applies less its speed limit (actuator_torque: a PD and a clamp per
+// joint; the limit adds a few operations per joint), no gaitlab around it: the same walk,
+// bare.
 double bare_mujoco_rate(const RecordedTargets& walk) {
   const gaitlab::PipelineConfig config = rough_walk("physics.mujoco");
   const gaitlab::RobotModel& robot = *config.robot_model;

@@ -4,11 +4,13 @@
 // --format mjcf` writes), compiled from memory through MuJoCo's virtual file system: the
 // body on a free joint, hinges whose angles are gaitlab's q, the terrain as an hfield.
 // Actuation as in physics.ode and physics.bullet: the commanded torque, or the position
-// servo's PD at the physics rate (actuator_torque), applied as a generalised force on the
-// hinge; where the servo is solved with the step (`servo`, derived gains by default), its kd
-// is added to the joint's damping and only kp e + kd v_t is applied. The joints' viscous
-// damping is MuJoCo's own (implicit). The sensed joint torque is
-// that actuator torque plus the joint-limit constraint's force about the axis. Contact
+// servo's PD at the physics rate (commanded_torque), within the actuator's peak torque and
+// speed (speed_limited_torque), applied as a generalised force on the hinge. Where the servo
+// is solved with the step (`servo`, derived gains by default), its kd is added to the joint's
+// damping and kp e + kd v_t is applied; saturated, the bound plus kd v, so that the damping
+// acts on the step's change of rate alone. The joints' viscous damping is MuJoCo's own
+// (implicit). The sensed joint torque is that actuator torque plus the joint-limit
+// constraint's force about the axis. Contact
 // forces come from mj_contactForce in each contact's frame, summed per foot.
 //
 // MuJoCo resets the simulation silently when it meets a bad number (its warnings

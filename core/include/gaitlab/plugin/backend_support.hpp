@@ -1,8 +1,8 @@
 // What every physics backend does the same way, so that "the same servo law and the same
 // sensing in every engine" holds by construction: the step's and the servo's parameters,
 // each joint's servo gains, accelerations by finite difference, and a foot's contact points
-// summed into one FootContact. (actuator_torque, the servo law itself, is in
-// physics_backend.hpp.)
+// summed into one FootContact. (The servo law and the actuator's limits, commanded_torque and
+// speed_limited_torque, are in physics_backend.hpp.)
 #pragma once
 
 #include <Eigen/Core>
