@@ -141,9 +141,8 @@ class BulletBackend : public gaitlab::PhysicsBackend {
           gaitlab::commanded_torque(command_, i, q, rate, joint.servo.kp, joint.servo.kd);
       // Within the peak and the speed limit (physics_backend.hpp), from the last step.
       joint.applied = gaitlab::speed_limited_torque(
-          asked, rate, (rate - joint.last_rate) / timestep_, joint.applied, joint.max_torque,
+          asked, rate, differences_.joint_accelerations()[i], joint.applied, joint.max_torque,
           joint.max_speed, timestep_, joint.least_inertia);
-      joint.last_rate = rate;
       multibody_->addJointTorque(link, joint.applied - joint.damping * rate);
     }
     // maxSubSteps 0: exactly one step of `timestep_`, no interpolation.
@@ -174,7 +173,6 @@ class BulletBackend : public gaitlab::PhysicsBackend {
   struct Joint {
     double max_torque = 0, max_speed = 0, damping = 0;
     double least_inertia = 0;  // kg m^2, the least the joint moves, as simulated
-    double last_rate = 0;      // rad/s, at the last step's start
     gaitlab::ServoGains servo;
     double applied = 0;       // N m, actuator torque of the last step
     double limit_torque = 0;  // N m, the limit constraint's torque in the last step

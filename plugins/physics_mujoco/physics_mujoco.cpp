@@ -164,9 +164,8 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
       // The speed limit (physics_backend.hpp) reads the last step: the joint's acceleration
       // over it and the actuator's torque in it.
       const double h = options_.timestep;
-      const double accel = (rate - joint.last_rate) / h;
+      const double accel = differences_.joint_accelerations()[i];
       const double last_torque = joint.applied - joint.actuator_damping * rate;
-      joint.last_rate = rate;
       if (joint.implicit && command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
           command_.target_position.size() > i) {
         // The PD kp (q_t - q) + kd (v_t - v'), its -kd v' the joint's damping at the end of
@@ -234,7 +233,6 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
     bool implicit = false;        // kd as MuJoCo's (implicit) joint damping
     double applied = 0;           // N m, actuator torque of the last step
     double actuator_damping = 0;  // N m s/rad, the servo's in the last step's joint damping
-    double last_rate = 0;         // rad/s, at the last step's start
     double limit_torque = 0;      // N m, the limit constraint's torque in the last step
   };
   double target_rate(Eigen::Index i) const {

@@ -146,7 +146,6 @@ class OdeBackend : public gaitlab::PhysicsBackend {
     double q0 = 0;  // rad, the posture it was built in
     double lower = 0, upper = 0, max_torque = 0, max_speed = 0, damping = 0;
     double least_inertia = 0;  // kg m^2, the least the joint moves, as simulated
-    double last_rate = 0;      // rad/s, at the last step's start
     bool motor_row = false;    // driven by the motor row in the last step (the implicit servo)
     gaitlab::ServoGains servo;
     bool implicit = false;  // the servo as ODE's joint motor, solved with the step
@@ -424,9 +423,8 @@ class OdeBackend : public gaitlab::PhysicsBackend {
       const double rate = dJointGetHingeAngleRate(joint.hinge);
       // The last step, for the speed limit (physics_backend.hpp): the joint's acceleration over
       // it and the actuator's torque in it (a motor row's is in the joint's feedback).
-      const double accel = (rate - joint.last_rate) / timestep_;
+      const double accel = differences_.joint_accelerations()[i];
       const double last_torque = joint.motor_row ? limit_torque(j) : joint.applied;
-      joint.last_rate = rate;
       joint.applied = 0;
       joint.motor_row = joint.implicit &&
                         command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
@@ -446,7 +444,7 @@ class OdeBackend : public gaitlab::PhysicsBackend {
         const double drive =
             gaitlab::speed_limited_torque(push, rate, accel, last_torque, joint.max_torque,
                                           joint.max_speed, timestep_, joint.least_inertia);
-        set_motor(joint, cfm, vel, drive * push > 0 ? std::abs(drive) : 0.0);
+        set_motor(joint, cfm, vel, std::abs(drive));  // never reversed: push's sign, or 0
         continue;
       }
       if (joint.implicit) dJointSetHingeParam(joint.hinge, dParamFMax, 0);  // the motor off

@@ -58,6 +58,8 @@ class FiniteDifferences {
   void update(const BodyState& body, const Eigen::VectorXd& qd, double dt);
   // Writes the accelerations into the state's body and qdd.
   void fill(RobotState& state) const;
+  // The joints' accelerations over the last step (rad/s^2), as fill writes them.
+  const Eigen::VectorXd& joint_accelerations() const { return qdd_; }
 
  private:
   BodyState previous_;

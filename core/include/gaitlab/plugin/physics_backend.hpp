@@ -88,9 +88,9 @@ inline double commanded_torque(const JointCommand& command, Eigen::Index i, doub
   return kp * (command.target_position[i] - q) + kd * (target_rate - rate);
 }
 
-// The actuator torque joint `i` exerts for `command`, applied explicitly: commanded_torque
-// clamped to the actuator's peak torque. Shared by the backends so they differ only in their
-// physics. (The speed limit is not in it: speed_limited_torque needs the last step.)
+// commanded_torque clamped to the actuator's peak torque, without the speed limit (which needs
+// the last step): the servo law bare, as the physics benchmark's bare-MuJoCo baseline applies
+// it. The backends apply speed_limited_torque.
 inline double actuator_torque(const JointCommand& command, Eigen::Index i, double q, double rate,
                               double kp, double kd, double max_torque) {
   const double tau = commanded_torque(command, i, q, rate, kp, kd);
