@@ -4,11 +4,14 @@
 // short simulated walk arrives.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -16,6 +19,8 @@
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plan/walking_planner.hpp"
+#include "gaitlab/robot/kinematics.hpp"
+#include "gaitlab/robot/stability.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
 #include "summary_checks.hpp"
 #include "test_util.hpp"
@@ -249,6 +254,48 @@ TEST(WalkingPlanner, TheCrawlsSwayKeepsTheStanceLegsWithinTheirJoints) {
   EXPECT_LT(narrow.largest, 0.8 * wide.largest);
   EXPECT_GT(narrow.largest, 0.0);
   EXPECT_GE(narrow.clearance, 0.05);
+}
+
+// A crawl lifts a foot only once the body is over the three that stay down (docs/robots.md,
+// "The crawl's sway"): here the crawl leaves all four feet down for 0.024 s before each
+// lift-off (duty 0.76 of a 2.4 s cycle), a tenth of the shortest sway move of the crawl test
+// robot (sqrt(5.77 h / g) = 0.24 s), and the lift waits for the body. At every lift-off of a
+// planned 20 s walk, the centre of mass of the standing posture, with the body where the plan
+// puts it, stands at least half the sway margin inside the other three feet (with the lift
+// not waiting: 1.6 cm outside them).
+TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
+  const RobotModel robot = crawl_test_robot(60);
+  auto module = kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-wave.so");
+  auto gait = kit::create<Gait>(module, "{duty_factor: 0.76}");
+  gait->prepare(robot);
+  const PlannerSettings settings;
+  WalkingPlanner planner(robot, gait.get(), {{0, 0}, {3, 0}}, kit::flat_ground(), settings);
+  MotionPlan p;
+  const double dt = 2e-3;
+  std::vector<bool> swinging(robot.leg_count(), false);
+  int lifts = 0;
+  double least = std::numeric_limits<double>::infinity();
+  for (int i = 0; i * dt <= 20.0; ++i) {
+    planner.plan(i * dt, i == 0 ? 0.0 : dt, nullptr, p);
+    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+      const bool lifts_now = p.phases[leg].swing && !swinging[leg];
+      swinging[leg] = p.phases[leg].swing;
+      if (!lifts_now) continue;
+      std::vector<Eigen::Vector2d> down;
+      for (std::size_t other = 0; other < robot.leg_count(); ++other) {
+        if (other != leg) down.push_back(p.feet[other].head<2>());
+      }
+      const Eigen::Matrix3d yaw =
+          Eigen::AngleAxisd(p.body_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const Eigen::Vector3d com =
+          robot_centre_of_mass(robot, p.body_position, yaw, robot.standing_q());
+      least = std::min(least, static_stability_margin(down, com.head<2>()));
+      ++lifts;
+    }
+  }
+  std::cout << lifts << " lift-offs; the least margin at one " << least << " m\n";
+  EXPECT_GT(lifts, 20);
+  EXPECT_GE(least, 0.5 * settings.sway_margin);
 }
 
 // End to end, the same pit in a kinematic run: each leg's loss of reach is an `unreachable`

@@ -49,11 +49,12 @@ constexpr ParamSpec kPlannerSchema[] = {
                "while the body is carried on a line of feet (a trot's diagonal pair), land each "
                "swing foot further along the body's velocity error, sqrt(h / g) times it (the "
                "capture point)"),
-    real_param("sway_margin", "0.02", 0.0, 1.0, "m",
+    real_param("sway_margin", "0.02", 0.001, 1.0, "m",
                "how far inside the carrying feet's support polygon the body is swayed"),
     real_param("sway_time", "0", 0.0, 100.0, "s",
-               "the shortest move of the body from one sway to the next; 0: sqrt(5.77 h / g), "
-               "h the body's height, which keeps the centre of pressure within the move's span"),
+               "the shortest move of the body from one sway to the next; 0: sqrt(5.77 h d / (g "
+               "m)) for a move of d, h the body's height and m the sway margin, which keeps the "
+               "centre of pressure within the margin of the move's ends"),
 };
 
 // The limits of the planner's integral corrections: the body's roll and pitch (rad) and its
@@ -69,6 +70,9 @@ constexpr double kEarliestTouchdown = 0.5;
 // The joint acceleration targets' bound (rad/s^2): near a singular posture the inverse of the
 // Jacobian grows without bound.
 constexpr double kMaxJointAcceleration = 500.0;
+// The share of the sway margin the planned centre of mass must be inside the feet that will
+// carry a swing before its foot lifts (see lift_waits_for_sway).
+constexpr double kLiftSwayShare = 0.5;
 // The halvings that find how much of a sway the stance legs' joints allow: the share to
 // 2^-10 (a millimetre of a metre's sway).
 constexpr int kSwayReachBisections = 10;
@@ -148,12 +152,7 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
     com_ = robot_centre_of_mass(robot_, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(),
                                 robot_.standing_q())
                .head<2>();
-    // A minimum-jerk move of d in a time D peaks at 5.77 d / D^2: the centre of pressure,
-    // h/g times that behind or ahead of the centre of mass, stays within d of the move's ends
-    // (inside the feet it moves between) when D >= sqrt(5.77 h / g).
-    min_transfer_time_ = settings_.sway_time > 0
-                             ? settings_.sway_time
-                             : std::sqrt(5.77 * std::max(body_height_, 0.01) / kStandardGravity);
+    sway_move_scale_ = 5.77 * std::max(body_height_, 0.01) / kStandardGravity;
   }
   placing_feet_ = gait_ != nullptr && settings_.foot_placement;
   capture_time_ = std::sqrt(std::max(body_height_, 0.01) / kStandardGravity);
@@ -202,9 +201,10 @@ Eigen::Vector3d WalkingPlanner::foothold(std::size_t leg, double t_touchdown, do
 // that carry the body through a swing are those that stay down from its lift-off to its
 // touchdown; while no leg swings, the next swing's. When they change (a foot has landed), the
 // sway moves from where it is to the hold point for them along a quintic (zero rate and
-// acceleration at its end) that arrives by the next lift-off, or after min_transfer_time_ if
-// that comes sooner. With fewer than three carrying feet (a trot's diagonal pair) there is no
-// polygon to stand in: no sway.
+// acceleration at its end) that arrives by the next lift-off, or takes the shortest move of
+// its length (shortest_sway_move) if that is longer, the lift-off waiting until the body is
+// over its feet (lift_waits_for_sway). With fewer than three carrying feet (a trot's diagonal
+// pair) there is no polygon to stand in: no sway.
 WalkingPlanner::ComingSwing WalkingPlanner::coming_swing(std::span<const LegPhase> phases,
                                                          double lead,
                                                          std::vector<bool>& carrying) const {
@@ -241,7 +241,7 @@ void WalkingPlanner::plan_sway(double t, std::span<const LegPhase> phases, doubl
     move_from_acceleration_ = sway_acceleration_;
     move_target_ = sway_hold(carrying_, phases, swing.begin, swing.end);
     move_start_ = t;
-    move_time_ = std::max(swing.begin, min_transfer_time_);
+    move_time_ = std::max(swing.begin, shortest_sway_move((move_target_ - move_from_).norm()));
   }
   // The quintic in s = elapsed / move_time_ from the start state to move_target_ at rest.
   const double D = move_time_;
@@ -255,6 +255,45 @@ void WalkingPlanner::plan_sway(double t, std::span<const LegPhase> phases, doubl
   sway_ = x0 + s * (v0 + s * (0.5 * a0 + s * (c3 + s * (c4 + s * c5))));
   sway_rate_ = (v0 + s * (a0 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))) / D;
   sway_acceleration_ = (a0 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))) / (D * D);
+}
+
+// A minimum-jerk move of d in a time D peaks at an acceleration of 5.77 d / D^2, and the
+// centre of pressure runs h/g times that behind the move's start and past its end. In
+// D >= sqrt(5.77 (h / g) d / margin) it stays within the sway margin of them, and so inside
+// the feet each end is held over (sway_hold keeps the ends the margin inside); never shorter
+// than a move of the margin itself. `sway_time`, where given, stands for the rule.
+double WalkingPlanner::shortest_sway_move(double distance) const {
+  if (settings_.sway_time > 0) return settings_.sway_time;
+  const double margin = settings_.sway_margin;
+  return std::sqrt(sway_move_scale_ * std::max(distance, margin) / margin);
+}
+
+// A lift-off due while the sway is still on its way waits for it: the gait's clock and the
+// body's reference stand still, every foot down, until the planned centre of mass is
+// kLiftSwayShare of the sway margin inside the feet that will carry the swing (the move makes
+// the rest of its way as the foot lifts). A crawl whose four-feet windows are shorter than its
+// sway moves so walks slower than its cycle, rather than lift a foot before the body is over
+// the other three. A move that has ended holds nothing (a hold the legs' joints or a small
+// support keep short of the margin). The lift is due when a standing leg's cycle phase
+// reaches its end (its swing begins as the phase wraps) by the step after this one; a swing
+// is never held in the air.
+bool WalkingPlanner::lift_waits_for_sway(double t, double dt) const {
+  if (!swaying_ || !started_gait_ || t < start_delay_ || t + dt >= move_start_ + move_time_) {
+    return false;
+  }
+  bool lift_due = false;
+  for (const Leg& leg : legs_) {
+    if (leg.gait_swing) return false;
+    lift_due = lift_due || (1 - leg.last_cycle) * gait_->cycle_time() <= 1.5 * dt;
+  }
+  if (!lift_due) return false;
+  const Eigen::Matrix2d to_body = rot2(-ref_yaw_);
+  std::vector<Eigen::Vector2d> carrying;
+  for (std::size_t i = 0; i < legs_.size(); ++i) {
+    if (carrying_[i]) carrying.push_back(to_body * (legs_[i].stance.head<2>() - ref_xy_));
+  }
+  if (carrying.size() < 3) return false;  // a line of feet (a trot's pair): nothing to be over
+  return static_stability_margin(carrying, com_ + sway_) < kLiftSwayShare * settings_.sway_margin;
 }
 
 Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs,
@@ -357,8 +396,9 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
 
 void WalkingPlanner::plan(double t, double dt, const RobotState* measured, MotionPlan& out) {
   start(out);
+  lift_waits_ = lift_waits_for_sway(t, dt);
   const Eigen::Vector3d position = follow_path(dt, measured);
-  gait_phases(t, measured, out.phases);
+  gait_phases(t, dt, measured, out.phases);
   const FootStep step{t, dt, gait_ ? (1 - gait_->duty_factor()) * gait_->cycle_time() : 0.0,
                       measured, measured != nullptr && !settings_.terrain_known};
   double ground_sum = 0;
@@ -425,7 +465,7 @@ Eigen::Vector3d WalkingPlanner::follow_path(double dt, const RobotState* measure
   command_.yaw_rate =
       approach(command_.yaw_rate, wanted.yaw_rate, settings_.max_yaw_acceleration * dt);
   command_.arrived = follower_.arrived();
-  ref_xy_ += command_.velocity * dt;
+  if (!lift_waits_) ref_xy_ += command_.velocity * dt;  // the body waits with its feet
   ref_yaw_ += command_.yaw_rate * dt;
   if (measured == nullptr) return position;
   map_rotation_ = rot2(wrap_angle(rpy.z() - ref_yaw_));
@@ -450,12 +490,14 @@ Eigen::Vector3d WalkingPlanner::follow_path(double dt, const RobotState* measure
   return position;
 }
 
-void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span<LegPhase> phases) {
+void WalkingPlanner::gait_phases(double t, double dt, const RobotState* measured,
+                                 std::span<LegPhase> phases) {
   if (gait_ == nullptr) {
     std::fill(phases.begin(), phases.end(), LegPhase{false, 0.5, 0.5});
     return;
   }
-  const double gait_time = std::max(0.0, t - start_delay_);  // the gait's clock
+  if (lift_waits_) held_time_ += dt;
+  const double gait_time = std::max(0.0, t - start_delay_ - held_time_);  // the gait's clock
   try {
     gait_->phases(gait_time,
                   measured != nullptr ? OptionalRef<const RobotState>(*measured) : std::nullopt,
@@ -505,7 +547,7 @@ void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span
     started_gait_ = true;
     coming_swing(phases, 0, carrying_now_);
     if (std::count(carrying_now_.begin(), carrying_now_.end(), true) >= 3) {
-      start_delay_ = min_transfer_time_;
+      start_delay_ = shortest_sway_move(0);
     }
   }
   if (t < start_delay_) {
@@ -584,6 +626,7 @@ WalkingPlanner::BodyPlan WalkingPlanner::plan_body(double t, double dt, double g
   body.rotation = rpy_to_matrix(roll_correction_, pitch_correction_, ref_yaw_);
   body.position = {ref_xy_.x(), ref_xy_.y(), ref_z_ + height_correction_};
   body.velocity = {command_.velocity.x(), command_.velocity.y(), 0};
+  if (lift_waits_) body.velocity.setZero();
   if (swaying_) {
     if (t < start_delay_) {
       plan_sway(t, held_phases_, start_delay_ - t);

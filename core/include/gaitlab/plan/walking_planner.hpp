@@ -18,7 +18,7 @@
 //  - Where the gait alone does not keep the robot statically stable (a quadruped's crawl),
 //    the body sways to keep its centre of mass a margin inside the feet that carry it through
 //    each swing, moving between swings along quintics planned over the footstep sequence
-//    (planner.sway).
+//    (planner.sway); a foot lifts only once the body is over the others.
 //  - Inverse kinematics per leg gives q_d; q̇_d and q̈_d come analytically from the foot's
 //    and body's planned velocities and accelerations through the leg Jacobian, so sensor
 //    noise is never differentiated. An unreachable target is clamped to the nearest posture
@@ -62,7 +62,7 @@ struct PlannerSettings {
   // body is carried on a line of feet.
   bool foot_placement = false;
   double sway_margin = 0.02;  // m inside the carrying feet's support polygon
-  double sway_time = 0;       // s, the shortest sway move; 0: sqrt(5.77 h / g)
+  double sway_time = 0;       // s, the shortest sway move; 0: sqrt(5.77 h d / (g margin))
 };
 
 // The `planner:` section of a pipeline config: its schema and its reading.
@@ -133,6 +133,10 @@ class WalkingPlanner {
   ComingSwing coming_swing(std::span<const LegPhase> phases, double lead,
                            std::vector<bool>& carrying) const;
   void plan_sway(double t, std::span<const LegPhase> phases, double lead);
+  // The least time (s) a sway move over `distance` (m) takes.
+  double shortest_sway_move(double distance) const;
+  // Whether a lift-off due by the next plan waits for the sway to come over its feet.
+  bool lift_waits_for_sway(double t, double dt) const;
   // The body-frame sway (m) that puts the centre of mass `sway_margin` inside the support of
   // the `carrying` legs' stance feet from `begin` to `end` s from now, nearest no sway, as far
   // as the legs standing (`phases`) reach their feet within their joints.
@@ -149,7 +153,7 @@ class WalkingPlanner {
   // reference's own where nothing is measured).
   Eigen::Vector3d follow_path(double dt, const RobotState* measured);
   // The gait's phases at t, held to its contract; every leg stands until the gait starts.
-  void gait_phases(double t, const RobotState* measured, std::span<LegPhase> phases);
+  void gait_phases(double t, double dt, const RobotState* measured, std::span<LegPhase> phases);
   // What every foot's plan at one call shares: the time, the step since the last call, the
   // gait's swing time, the measured state, and whether the feet sense the ground (unknown
   // terrain, measured).
@@ -183,8 +187,12 @@ class WalkingPlanner {
   double body_height_ = 0;
   bool started_ = false;
   bool swaying_ = false;
-  Eigen::Vector2d com_{0, 0};     // body frame: the centre of mass in the standing posture
-  double min_transfer_time_ = 0;  // s, the shortest sway move (see plan_sway)
+  Eigen::Vector2d com_{0, 0};   // body frame: the centre of mass in the standing posture
+  double sway_move_scale_ = 0;  // s^2, 5.77 h / g (see shortest_sway_move)
+  // s the gait's clock has stood while lift-offs waited for the sway, and whether one waits
+  // in this plan.
+  double held_time_ = 0;
+  bool lift_waits_ = false;
   // s: the gait's clock starts this late (a swaying gait: once the first sway is made); until
   // then every leg stands and held_phases_ are the gait's phases at its start.
   double start_delay_ = 0;
