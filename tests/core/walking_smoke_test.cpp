@@ -1,6 +1,7 @@
 // The walking planner and follower on short runs (every build, sanitizers included): the
 // follower steers back to the line, the planner's analytic joint rates agree with the
-// differences of its joint angles, an unreachable foothold is clamped and raised, and a
+// differences of its joint angles, an unreachable foothold is clamped and raised, a crawl
+// sways within its joints and lifts a foot only once the body is over the others, and a
 // short simulated walk arrives.
 #include <gtest/gtest.h>
 
@@ -261,8 +262,9 @@ TEST(WalkingPlanner, TheCrawlsSwayKeepsTheStanceLegsWithinTheirJoints) {
 // lift-off (duty 0.76 of a 2.4 s cycle), a tenth of the shortest sway move of the crawl test
 // robot (sqrt(5.77 h / g) = 0.24 s), and the lift waits for the body. At every lift-off of a
 // planned 20 s walk, the centre of mass of the standing posture, with the body where the plan
-// puts it, stands at least half the sway margin inside the other three feet (with the lift
-// not waiting: 1.6 cm outside them).
+// puts it, stands at least half the sway margin inside the other three feet. With the build
+// before, whose lifts did not wait, the centre of mass with the legs at their targets stood
+// 1.6 cm outside them.
 TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
   const RobotModel robot = crawl_test_robot(60);
   auto module = kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-wave.so");
