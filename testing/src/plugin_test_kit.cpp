@@ -89,6 +89,23 @@ const RobotModel& zoo_octopod() {
   return model;
 }
 
+RobotModel small_legged_robot(const std::string& name, const std::string& joints,
+                              const std::string& legs) {
+  const std::string yaml = "name: " + name + R"(
+body: {size: [0.24, 0.16, 0.05], mass: 1.5, inertia: [0.0035125, 0.0075125, 0.0104]}
+leg_defaults:
+  links:
+    coxa:  {length: 0.05, mass: 0.05, com: [0.025, 0, 0], radius: 0.01, inertia: [2.5e-6, 1.2e-5, 1.2e-5]}
+    femur: {length: 0.08, mass: 0.08, com: [0.04, 0, 0], radius: 0.01, inertia: [4e-6, 4.5e-5, 4.5e-5]}
+    tibia: {length: 0.12, mass: 0.06, com: [0.06, 0, 0], radius: 0.008, inertia: [1.9e-6, 7.3e-5, 7.3e-5]}
+  joints: )" + joints + R"(
+  foot_radius: 0.012
+legs: )" + legs + R"(
+nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
+)";
+  return load_robot_text(yaml, name + ".yaml");
+}
+
 RobotState standing_state(const RobotModel& robot, double t) {
   RobotState s(robot);
   s.time = t;

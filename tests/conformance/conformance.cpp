@@ -464,26 +464,19 @@ TEST(Conformance, TwoRunsGiveIdenticalSensorStreams) {
 //    holds it. Torque mode and the position servo; where the backend solves the servo with
 //    the step (`servo: implicit`), that too. A backend that does not declare speed_limit must
 //    let the joint past its speed here, else it should declare it.
+// Its two legs, L1 and R1, at the front of the test kit's small robot.
+constexpr const char* kTwoFrontLegs =
+    "[{name: L1, mount: [0.12, 0.08, 0], yaw_deg: 45}, {name: R1, mount: [0.12, -0.08, 0], "
+    "yaw_deg: -45}]";
+
 RobotModel speed_test_robot(double coxa_speed) {
-  const std::string yaml = R"(name: speed_test
-body: {size: [0.24, 0.16, 0.05], mass: 1.5, inertia: [0.0035125, 0.0075125, 0.0104]}
-leg_defaults:
-  links:
-    coxa:  {length: 0.05, mass: 0.05, com: [0.025, 0, 0], radius: 0.01, inertia: [2.5e-6, 1.2e-5, 1.2e-5]}
-    femur: {length: 0.08, mass: 0.08, com: [0.04, 0, 0], radius: 0.01, inertia: [4e-6, 4.5e-5, 4.5e-5]}
-    tibia: {length: 0.12, mass: 0.06, com: [0.06, 0, 0], radius: 0.008, inertia: [1.9e-6, 7.3e-5, 7.3e-5]}
-  joints:
-    coxa:  {lower_deg: -120, upper_deg: 120, max_torque: 1, max_speed: )" +
-                           std::to_string(coxa_speed) + R"(}
-    femur: {lower_deg: -90, upper_deg: 90, max_torque: 4, max_speed: 20}
-    tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4, max_speed: 20}
-  foot_radius: 0.012
-legs:
-  - {name: L1, mount: [0.12, 0.08, 0], yaw_deg: 45}
-  - {name: R1, mount: [0.12, -0.08, 0], yaw_deg: -45}
-nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
-)";
-  return gaitlab::load_robot_text(yaml, "speed_test.yaml");
+  return kit::small_legged_robot(
+      "speed_test",
+      "{coxa: {lower_deg: -120, upper_deg: 120, max_torque: 1, max_speed: " +
+          std::to_string(coxa_speed) +
+          "}, femur: {lower_deg: -90, upper_deg: 90, max_torque: 4, max_speed: 20}, tibia: "
+          "{lower_deg: -160, upper_deg: 0, max_torque: 4, max_speed: 20}}",
+      kTwoFrontLegs);
 }
 
 // The coxae's peak rate over 0.04 s, driven as test 8 says.
@@ -555,24 +548,12 @@ TEST(Conformance, NoCommandDrivesAJointPastItsSpeed) {
 //    blow the simulation up; the core's check finds it and names the quantity before any NaN is
 //    used.
 TEST(Conformance, AnUnstableSimulationIsDetected) {
-  const std::string yaml = R"(name: unlimited
-body: {size: [0.24, 0.16, 0.05], mass: 1.5, inertia: [0.0035125, 0.0075125, 0.0104]}
-leg_defaults:
-  links:
-    coxa:  {length: 0.05, mass: 0.05, com: [0.025, 0, 0], radius: 0.01, inertia: [2.5e-6, 1.2e-5, 1.2e-5]}
-    femur: {length: 0.08, mass: 0.08, com: [0.04, 0, 0], radius: 0.01, inertia: [4e-6, 4.5e-5, 4.5e-5]}
-    tibia: {length: 0.12, mass: 0.06, com: [0.06, 0, 0], radius: 0.008, inertia: [1.9e-6, 7.3e-5, 7.3e-5]}
-  joints:
-    coxa:  {lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 1e12}
-    femur: {lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 1e12}
-    tibia: {lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 1e12}
-  foot_radius: 0.012
-legs:
-  - {name: L1, mount: [0.12, 0.08, 0], yaw_deg: 45}
-  - {name: R1, mount: [0.12, -0.08, 0], yaw_deg: -45}
-nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
-)";
-  const RobotModel robot = gaitlab::load_robot_text(yaml, "unlimited.yaml");
+  const RobotModel robot = kit::small_legged_robot(
+      "unlimited",
+      "{coxa: {lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 1e12}, femur: "
+      "{lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 1e12}, tibia: "
+      "{lower_deg: -360, upper_deg: 360, max_torque: 1e12, max_speed: 1e12}}",
+      kTwoFrontLegs);
   gaitlab::WorldSetup setup;
   setup.initial_body.position = {0, 0, 1.0};
   World w(robot, gaitlab::Heightfield::flat(4, 0.5, 0, 0.8), setup);

@@ -190,27 +190,30 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsClampedAndReported) {
 // way) brings a stance hip to 0.015 rad of its limit, and with +-21 degrees past it.
 RobotModel crawl_test_robot(double hip_limit_deg) {
   const std::string hip = std::to_string(hip_limit_deg);
-  const std::string yaml = R"(name: crawl_test
-body: {size: [0.24, 0.16, 0.05], mass: 1.5, inertia: [0.0035125, 0.0075125, 0.0104]}
-leg_defaults:
-  links:
-    coxa:  {length: 0.05, mass: 0.05, com: [0.025, 0, 0], radius: 0.01, inertia: [2.5e-6, 1.2e-5, 1.2e-5]}
-    femur: {length: 0.08, mass: 0.08, com: [0.04, 0, 0], radius: 0.01, inertia: [4e-6, 4.5e-5, 4.5e-5]}
-    tibia: {length: 0.12, mass: 0.06, com: [0.06, 0, 0], radius: 0.008, inertia: [1.9e-6, 7.3e-5, 7.3e-5]}
-  joints:
-    coxa:  {lower_deg: -)" +
-                           hip + ", upper_deg: " + hip + R"(, max_torque: 4, max_speed: 6}
-    femur: {lower_deg: -90, upper_deg: 90, max_torque: 4, max_speed: 6}
-    tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4, max_speed: 6}
-  foot_radius: 0.012
-legs:
-  - {name: FL, mount: [0.12, 0.08, 0], yaw_deg: 45}
-  - {name: HL, mount: [-0.12, 0.08, 0], yaw_deg: 135}
-  - {name: HR, mount: [-0.12, -0.08, 0], yaw_deg: -135}
-  - {name: FR, mount: [0.12, -0.08, 0], yaw_deg: -45}
-nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
-)";
-  return load_robot_text(yaml, "crawl_test.yaml");
+  return kit::small_legged_robot(
+      "crawl_test",
+      "{coxa: {lower_deg: -" + hip + ", upper_deg: " + hip +
+          ", max_torque: 4, max_speed: 6}, femur: {lower_deg: -90, upper_deg: 90, max_torque: 4, "
+          "max_speed: 6}, tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4, max_speed: 6}}",
+      "[{name: FL, mount: [0.12, 0.08, 0], yaw_deg: 45}, {name: HL, mount: [-0.12, 0.08, 0], "
+      "yaw_deg: 135}, {name: HR, mount: [-0.12, -0.08, 0], yaw_deg: -135}, {name: FR, mount: "
+      "[0.12, -0.08, 0], yaw_deg: -45}]");
+}
+
+// The crawl test robot's crawl (gait.wave with `gait_params`) planned from 0 to 20 s in steps
+// of 2 ms toward 3 m ahead, no state measured; `visit(t, plan)` sees every plan.
+template <typename Visit>
+void plan_crawl(const RobotModel& robot, const std::string& gait_params, Visit visit) {
+  auto module = kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-wave.so");
+  auto gait = kit::create<Gait>(module, gait_params);
+  gait->prepare(robot);
+  WalkingPlanner planner(robot, gait.get(), {{0, 0}, {3, 0}}, kit::flat_ground(), {});
+  MotionPlan p;
+  const double dt = 2e-3;
+  for (int i = 0; i * dt <= 20.0; ++i) {
+    planner.plan(i * dt, i == 0 ? 0.0 : dt, nullptr, p);
+    visit(i * dt, p);
+  }
 }
 
 struct CrawlSway {
@@ -221,16 +224,9 @@ struct CrawlSway {
 // for the commanded speed, which the ramp is still raising).
 CrawlSway crawl_sway(double hip_limit_deg) {
   const RobotModel robot = crawl_test_robot(hip_limit_deg);
-  auto module = kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-wave.so");
-  auto gait = kit::create<Gait>(module);
-  gait->prepare(robot);
-  WalkingPlanner planner(robot, gait.get(), {{0, 0}, {3, 0}}, kit::flat_ground(), {});
   CrawlSway out;
-  MotionPlan p;
-  const double dt = 2e-3;
-  for (int i = 0; i * dt <= 20.0; ++i) {
-    planner.plan(i * dt, i == 0 ? 0.0 : dt, nullptr, p);
-    if (i * dt < 3.0) continue;
+  plan_crawl(robot, "{}", [&](double t, const MotionPlan& p) {
+    if (t < 3.0) return;
     out.largest = std::max(out.largest, std::abs(p.body_position.y()));
     for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
       if (p.phases[leg].swing) continue;
@@ -241,7 +237,7 @@ CrawlSway crawl_sway(double hip_limit_deg) {
         out.clearance = std::min({out.clearance, q - joint.lower, joint.upper - q});
       }
     }
-  }
+  });
   return out;
 }
 
@@ -267,18 +263,10 @@ TEST(WalkingPlanner, TheCrawlsSwayKeepsTheStanceLegsWithinTheirJoints) {
 // 1.6 cm outside them.
 TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
   const RobotModel robot = crawl_test_robot(60);
-  auto module = kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-wave.so");
-  auto gait = kit::create<Gait>(module, "{duty_factor: 0.76}");
-  gait->prepare(robot);
-  const PlannerSettings settings;
-  WalkingPlanner planner(robot, gait.get(), {{0, 0}, {3, 0}}, kit::flat_ground(), settings);
-  MotionPlan p;
-  const double dt = 2e-3;
   std::vector<bool> swinging(robot.leg_count(), false);
   int lifts = 0;
   double least = std::numeric_limits<double>::infinity();
-  for (int i = 0; i * dt <= 20.0; ++i) {
-    planner.plan(i * dt, i == 0 ? 0.0 : dt, nullptr, p);
+  plan_crawl(robot, "{duty_factor: 0.76}", [&](double, const MotionPlan& p) {
     for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
       const bool lifts_now = p.phases[leg].swing && !swinging[leg];
       swinging[leg] = p.phases[leg].swing;
@@ -294,10 +282,10 @@ TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
       least = std::min(least, static_stability_margin(down, com.head<2>()));
       ++lifts;
     }
-  }
+  });
   std::cout << lifts << " lift-offs; the least margin at one " << least << " m\n";
   EXPECT_GT(lifts, 20);
-  EXPECT_GE(least, 0.5 * settings.sway_margin);
+  EXPECT_GE(least, 0.5 * PlannerSettings{}.sway_margin);
 }
 
 // End to end, the same pit in a kinematic run: each leg's loss of reach is an `unreachable`

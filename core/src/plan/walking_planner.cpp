@@ -287,13 +287,23 @@ bool WalkingPlanner::lift_waits_for_sway(double t, double dt) const {
     lift_due = lift_due || (1 - leg.last_cycle) * gait_->cycle_time() <= 1.5 * dt;
   }
   if (!lift_due) return false;
-  const Eigen::Matrix2d to_body = rot2(-ref_yaw_);
-  std::vector<Eigen::Vector2d> carrying;
-  for (std::size_t i = 0; i < legs_.size(); ++i) {
-    if (carrying_[i]) carrying.push_back(to_body * (legs_[i].stance.head<2>() - ref_xy_));
-  }
+  const std::vector<Eigen::Vector2d> carrying = carrying_feet(carrying_);
   if (carrying.size() < 3) return false;  // a line of feet (a trot's pair): nothing to be over
   return static_stability_margin(carrying, com_ + sway_) < kLiftSwayShare * settings_.sway_margin;
+}
+
+// Leg `leg`'s stance foot in the body frame of the reference now.
+Eigen::Vector2d WalkingPlanner::stance_foot_in_body(std::size_t leg) const {
+  return rot2(-ref_yaw_) * (legs_[leg].stance.head<2>() - ref_xy_);
+}
+
+std::vector<Eigen::Vector2d> WalkingPlanner::carrying_feet(
+    const std::vector<bool>& carrying_legs) const {
+  std::vector<Eigen::Vector2d> feet;
+  for (std::size_t i = 0; i < legs_.size(); ++i) {
+    if (carrying_legs[i]) feet.push_back(stance_foot_in_body(i));
+  }
+  return feet;
 }
 
 Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs,
@@ -301,14 +311,9 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
                                           double end) const {
   // The carrying feet where they stand, in the body frame of the reference now; the body
   // moves on by the commanded velocity, so over [begin, end] the feet move back past it.
-  const Eigen::Matrix2d to_body = rot2(-ref_yaw_);
-  std::vector<Eigen::Vector2d> carrying;
-  for (std::size_t i = 0; i < legs_.size(); ++i) {
-    if (carrying_legs[i]) carrying.push_back(to_body * (legs_[i].stance.head<2>() - ref_xy_));
-  }
-  const std::vector<Eigen::Vector2d> hull = convex_hull(carrying);
+  const std::vector<Eigen::Vector2d> hull = convex_hull(carrying_feet(carrying_legs));
   if (hull.size() < 3) return Eigen::Vector2d::Zero();
-  const Eigen::Vector2d v = to_body * command_.velocity;
+  const Eigen::Vector2d v = rot2(-ref_yaw_) * command_.velocity;
   const Eigen::Vector2d moved_begin = v * begin, moved_end = v * end;
   const double margin = settings_.sway_margin;
   const std::size_t n = hull.size();
@@ -377,7 +382,7 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
   const auto reached_by_legs = [&](const Eigen::Vector2d& sway) {
     for (std::size_t i = 0; i < legs_.size(); ++i) {
       if (phases[i].swing) continue;
-      const Eigen::Vector2d foot = to_body * (legs_[i].stance.head<2>() - ref_xy_) - sway;
+      const Eigen::Vector2d foot = stance_foot_in_body(i) - sway;
       if (!reaches(i, foot - moved_begin)) return false;
       if (carrying_legs[i] && !reaches(i, foot - moved_end)) return false;
     }
@@ -397,8 +402,9 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
 void WalkingPlanner::plan(double t, double dt, const RobotState* measured, MotionPlan& out) {
   start(out);
   lift_waits_ = lift_waits_for_sway(t, dt);
+  if (lift_waits_) held_time_ += dt;
   const Eigen::Vector3d position = follow_path(dt, measured);
-  gait_phases(t, dt, measured, out.phases);
+  gait_phases(t, measured, out.phases);
   const FootStep step{t, dt, gait_ ? (1 - gait_->duty_factor()) * gait_->cycle_time() : 0.0,
                       measured, measured != nullptr && !settings_.terrain_known};
   double ground_sum = 0;
@@ -490,13 +496,11 @@ Eigen::Vector3d WalkingPlanner::follow_path(double dt, const RobotState* measure
   return position;
 }
 
-void WalkingPlanner::gait_phases(double t, double dt, const RobotState* measured,
-                                 std::span<LegPhase> phases) {
+void WalkingPlanner::gait_phases(double t, const RobotState* measured, std::span<LegPhase> phases) {
   if (gait_ == nullptr) {
     std::fill(phases.begin(), phases.end(), LegPhase{false, 0.5, 0.5});
     return;
   }
-  if (lift_waits_) held_time_ += dt;
   const double gait_time = std::max(0.0, t - start_delay_ - held_time_);  // the gait's clock
   try {
     gait_->phases(gait_time,

@@ -137,6 +137,10 @@ class WalkingPlanner {
   double shortest_sway_move(double distance) const;
   // Whether a lift-off due by the next plan waits for the sway to come over its feet.
   bool lift_waits_for_sway(double t, double dt) const;
+  // A leg's stance foot, and the stance feet of the `carrying` legs, in the body frame of the
+  // reference now (m).
+  Eigen::Vector2d stance_foot_in_body(std::size_t leg) const;
+  std::vector<Eigen::Vector2d> carrying_feet(const std::vector<bool>& carrying) const;
   // The body-frame sway (m) that puts the centre of mass `sway_margin` inside the support of
   // the `carrying` legs' stance feet from `begin` to `end` s from now, nearest no sway, as far
   // as the legs standing (`phases`) reach their feet within their joints.
@@ -153,7 +157,7 @@ class WalkingPlanner {
   // reference's own where nothing is measured).
   Eigen::Vector3d follow_path(double dt, const RobotState* measured);
   // The gait's phases at t, held to its contract; every leg stands until the gait starts.
-  void gait_phases(double t, double dt, const RobotState* measured, std::span<LegPhase> phases);
+  void gait_phases(double t, const RobotState* measured, std::span<LegPhase> phases);
   // What every foot's plan at one call shares: the time, the step since the last call, the
   // gait's swing time, the measured state, and whether the feet sense the ground (unknown
   // terrain, measured).

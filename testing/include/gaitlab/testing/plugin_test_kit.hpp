@@ -52,6 +52,12 @@ const RobotModel& reference_hexapod();
 const RobotModel& sample_quadruped();
 const RobotModel& sideways_hexapod();
 const RobotModel& zoo_octopod();
+// A small legged robot for a test that needs its own joint limits or legs: the 1.5 kg body
+// and the 5, 8 and 12 cm coxa, femur and tibia such tests share, standing at coxa 0, femur
+// 0.3 and tibia -1.7 rad. `joints` is the YAML map of its leg_defaults' joints (coxa, femur,
+// tibia), `legs` the YAML list of its legs; read as the file NAME.yaml.
+RobotModel small_legged_robot(const std::string& name, const std::string& joints,
+                              const std::string& legs);
 
 // A state of `robot` standing in its nominal stance, body level at the origin, every foot
 // in contact, at time t.
