@@ -288,6 +288,58 @@ TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
   EXPECT_GE(least, 0.5 * PlannerSettings{}.sway_margin);
 }
 
+// A crawl test robot whose legs are three quarters of its mass (the body 0.8 kg, each leg
+// 0.6 kg), the rest as crawl_test_robot with hips of +-60 degrees.
+RobotModel heavy_legged_crawl_robot() {
+  return load_robot_text(R"(name: heavy_legs
+body: {size: [0.24, 0.16, 0.05], mass: 0.8, inertia: [0.0019, 0.0040, 0.0055]}
+leg_defaults:
+  links:
+    coxa:  {length: 0.05, mass: 0.1, com: [0.025, 0, 0], radius: 0.01, inertia: [5e-6, 2.5e-5, 2.5e-5]}
+    femur: {length: 0.08, mass: 0.3, com: [0.04, 0, 0], radius: 0.01, inertia: [1.5e-5, 1.7e-4, 1.7e-4]}
+    tibia: {length: 0.12, mass: 0.2, com: [0.06, 0, 0], radius: 0.008, inertia: [6.4e-6, 2.4e-4, 2.4e-4]}
+  joints:
+    coxa: {lower_deg: -60, upper_deg: 60, max_torque: 4, max_speed: 6}
+    femur: {lower_deg: -90, upper_deg: 90, max_torque: 4, max_speed: 6}
+    tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4, max_speed: 6}
+  foot_radius: 0.012
+legs: [{name: FL, mount: [0.12, 0.08, 0], yaw_deg: 45}, {name: HL, mount: [-0.12, 0.08, 0], yaw_deg: 135},
+       {name: HR, mount: [-0.12, -0.08, 0], yaw_deg: -135}, {name: FR, mount: [0.12, -0.08, 0], yaw_deg: -45}]
+nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
+)",
+                         "heavy_legs.yaml");
+}
+
+// The crawl's holds are for the whole robot's centre of mass, the legs where the plan puts
+// them (docs/robots.md, "The crawl's sway"): a foot down holds its leg, so a sway moves the
+// legs' mass less than the body's, and a swinging leg carries its mass a stride forward. On a
+// robot whose legs are three quarters of its mass, at every step of every swing of a planned
+// 20 s crawl (once the 2 s speed ramp is over), the centre of mass of the body and every link
+// at the planned joint targets stands at least half the sway margin inside the feet down.
+// With the build before, whose holds were for the standing posture's centre of mass carried
+// with the body, it came to 0.75 cm of them (the bound 1 cm; 1.09 cm now).
+TEST(WalkingPlanner, TheCrawlHoldsTheWholeRobotsCentreOfMassOverItsFeet) {
+  const RobotModel robot = heavy_legged_crawl_robot();
+  double least = std::numeric_limits<double>::infinity();
+  int samples = 0;
+  plan_crawl(robot, "{}", [&](double t, const MotionPlan& p) {
+    if (t < 3.0) return;
+    std::vector<Eigen::Vector2d> down;
+    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+      if (!p.phases[leg].swing) down.push_back(p.feet[leg].head<2>());
+    }
+    if (down.size() == robot.leg_count()) return;
+    const Eigen::Matrix3d yaw =
+        Eigen::AngleAxisd(p.body_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d com = robot_centre_of_mass(robot, p.body_position, yaw, p.targets.q);
+    least = std::min(least, static_stability_margin(down, com.head<2>()));
+    ++samples;
+  });
+  std::cout << samples << " samples in swing; the least margin " << least << " m\n";
+  EXPECT_GT(samples, 1000);
+  EXPECT_GE(least, 0.5 * PlannerSettings{}.sway_margin);
+}
+
 // End to end, the same pit in a kinematic run: each leg's loss of reach is an `unreachable`
 // event in events.csv, and the recorded joint angles stay within the limits.
 TEST(WalkingPlanner, AnUnreachableFootholdIsAnEventOfTheRun) {

@@ -76,6 +76,21 @@ constexpr double kLiftSwayShare = 0.5;
 // The halvings that find how much of a sway the stance legs' joints allow: the share to
 // 2^-10 (a millimetre of a metre's sway).
 constexpr int kSwayReachBisections = 10;
+// The passes that find the sway hold for the centre of mass the legs move with it: each
+// leaves the error times the legs' share of the motion (a quarter on a robot whose legs are
+// half its mass), so four leave a fraction of a millimetre.
+constexpr int kSwayCentreOfMassPasses = 4;
+
+// The left normals of a counter-clockwise polygon's edges (edge i from corner i to i + 1):
+// they point inside.
+std::vector<Eigen::Vector2d> inward_normals(std::span<const Eigen::Vector2d> hull) {
+  std::vector<Eigen::Vector2d> normal(hull.size());
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
+    normal[i] = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
+  }
+  return normal;
+}
 
 // Moves `value` toward `target` by at most `step`.
 double approach(double value, double target, double step) {
@@ -149,9 +164,6 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
              (settings_.sway == PlannerSettings::Sway::On ||
               (settings_.sway == PlannerSettings::Sway::Auto && !gait_->statically_stable()));
   if (swaying_) {
-    com_ = robot_centre_of_mass(robot_, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(),
-                                robot_.standing_q())
-               .head<2>();
     sway_move_scale_ = 5.77 * std::max(body_height_, 0.01) / kStandardGravity;
   }
   placing_feet_ = gait_ != nullptr && settings_.foot_placement;
@@ -287,9 +299,12 @@ bool WalkingPlanner::lift_waits_for_sway(double t, double dt) const {
     lift_due = lift_due || (1 - leg.last_cycle) * gait_->cycle_time() <= 1.5 * dt;
   }
   if (!lift_due) return false;
-  const std::vector<Eigen::Vector2d> carrying = carrying_feet(carrying_);
-  if (carrying.size() < 3) return false;  // a line of feet (a trot's pair): nothing to be over
-  return static_stability_margin(carrying, com_ + sway_) < kLiftSwayShare * settings_.sway_margin;
+  const std::vector<Eigen::Vector2d> hull = convex_hull(carrying_feet(carrying_));
+  if (hull.size() < 3) return false;  // a line of feet (a trot's pair): nothing to be over
+  std::vector<Eigen::Vector2d> feet(legs_.size());
+  for (std::size_t i = 0; i < legs_.size(); ++i) feet[i] = stance_foot_in_body(i);
+  return static_stability_margin(hull, centre_of_mass_over(sway_, feet)) <
+         kLiftSwayShare * settings_.sway_margin;
 }
 
 // Leg `leg`'s stance foot in the body frame of the reference now.
@@ -306,6 +321,30 @@ std::vector<Eigen::Vector2d> WalkingPlanner::carrying_feet(
   return feet;
 }
 
+// The whole robot's centre of mass (in the body frame of the reference now) with the body
+// swayed by `body` and each foot at `feet` (the same frame; at its stance height): the legs'
+// postures by IK. The legs' links do not move with the body as its own mass does (a foot
+// down holds its leg), and a swinging leg carries its mass from the back of its step to the
+// front: on robots with heavy legs each is a sizeable share of the sway margin.
+Eigen::Vector2d WalkingPlanner::centre_of_mass_over(const Eigen::Vector2d& body,
+                                                    std::span<const Eigen::Vector2d> feet) const {
+  const double body_z = ref_z_ + height_correction_;
+  Eigen::VectorXd q = robot_.standing_q();
+  for (std::size_t i = 0; i < legs_.size(); ++i) {
+    const LegModel& model = robot_.leg(i);
+    const Eigen::Vector2d r = feet[i] - body;
+    IkWarmStart warm = legs_[i].ik;
+    const IkResult ik = leg_inverse_kinematics(
+        model, body_to_leg(model, Eigen::Vector3d(r.x(), r.y(), legs_[i].stance.z() - body_z)),
+        warm);
+    if (ik.q.size() == model.joint_count())
+      q.segment(model.first_joint, model.joint_count()) = ik.q;
+  }
+  return body +
+         robot_centre_of_mass(robot_, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), q)
+             .head<2>();
+}
+
 Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs,
                                           std::span<const LegPhase> phases, double begin,
                                           double end) const {
@@ -315,56 +354,74 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
   if (hull.size() < 3) return Eigen::Vector2d::Zero();
   const Eigen::Vector2d v = rot2(-ref_yaw_) * command_.velocity;
   const Eigen::Vector2d moved_begin = v * begin, moved_end = v * end;
-  const double margin = settings_.sway_margin;
   const std::size_t n = hull.size();
-  // Edge i from hull[i] to hull[i+1], counter-clockwise: its left normal points inside. The
-  // sway x keeps the centre of mass com_ + x + moved inside by the margin for both ends of
-  // the body's motion (and so for all of it, the polygon being convex):
-  // normal . x >= offset.
-  std::vector<Eigen::Vector2d> normal(n);
-  std::vector<double> offset(n);
-  bool inside = true;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d edge = hull[(i + 1) % n] - hull[i];
-    normal[i] = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
-    offset[i] = normal[i].dot(hull[i] - com_) + margin -
-                std::min(normal[i].dot(moved_begin), normal[i].dot(moved_end));
-    if (offset[i] > 0) inside = false;  // no sway is too close to edge i
+  // Where every foot is at the swing's two ends (this frame): a standing foot where it
+  // stands; the legs that do not carry, at the swing's start where they stand (about to
+  // lift) or land (swinging now), at its end where they land.
+  const double stance_time = gait_->duty_factor() * gait_->cycle_time();
+  std::vector<Eigen::Vector2d> feet_begin(legs_.size()), feet_end(legs_.size());
+  for (std::size_t i = 0; i < legs_.size(); ++i) {
+    const Eigen::Vector2d landing = legs_[i].nominal + 0.5 * stance_time * v;
+    feet_begin[i] =
+        phases[i].swing ? Eigen::Vector2d(landing + moved_begin) : stance_foot_in_body(i);
+    feet_end[i] = carrying_legs[i] ? stance_foot_in_body(i) : Eigen::Vector2d(landing + moved_end);
   }
-  if (inside) return Eigen::Vector2d::Zero();
-  // The shrunk polygon's corners: where consecutive moved-in edges meet.
-  std::vector<Eigen::Vector2d> corner(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j = (i + 1) % n;
-    Eigen::Matrix2d lines;
-    lines << normal[i].transpose(), normal[j].transpose();
-    corner[j] = lines.fullPivLu().solve(Eigen::Vector2d(offset[i], offset[j]));
-  }
-  const auto feasible = [&](const Eigen::Vector2d& p) {
+  // The centre of mass at each end with the sway x: com(x) = x + d(x), d the robot's centre
+  // of mass in the moved body's frame, which changes with x only through the legs (by a
+  // fraction of it). The hold keeps both ends the margin inside; found by fixed-point
+  // iteration on d, each pass a linear problem (edge i from hull[i] to hull[i+1],
+  // counter-clockwise, its left normal pointing inside: normal . x >= offset).
+  const std::vector<Eigen::Vector2d> normal = inward_normals(hull);
+  const double margin = settings_.sway_margin;
+  const auto hold_for = [&](const Eigen::Vector2d& d_begin, const Eigen::Vector2d& d_end) {
+    std::vector<double> offset(n);
+    bool inside = true;
     for (std::size_t i = 0; i < n; ++i) {
-      if (normal[i].dot(p) < offset[i] - 1e-9) return false;
+      offset[i] =
+          normal[i].dot(hull[i]) + margin - std::min(normal[i].dot(d_begin), normal[i].dot(d_end));
+      if (offset[i] > 0) inside = false;  // no sway is too close to edge i
     }
-    return true;
+    if (inside) return Eigen::Vector2d::Zero().eval();
+    // The shrunk polygon's corners: where consecutive moved-in edges meet.
+    std::vector<Eigen::Vector2d> corner(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = (i + 1) % n;
+      Eigen::Matrix2d lines;
+      lines << normal[i].transpose(), normal[j].transpose();
+      corner[j] = lines.fullPivLu().solve(Eigen::Vector2d(offset[i], offset[j]));
+    }
+    const auto feasible = [&](const Eigen::Vector2d& p) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (normal[i].dot(p) < offset[i] - 1e-9) return false;
+      }
+      return true;
+    };
+    // The nearest point of the shrunk polygon: on one of its edges (or a corner).
+    Eigen::Vector2d best = Eigen::Vector2d::Zero();
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d a = corner[i], b = corner[(i + 1) % n];
+      const Eigen::Vector2d ab = b - a;
+      const double t =
+          ab.squaredNorm() > 0 ? std::clamp(-a.dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      const Eigen::Vector2d p = a + t * ab;
+      if (feasible(p) && p.norm() < best_distance) {
+        best_distance = p.norm();
+        best = p;
+      }
+    }
+    // A support too small for the margin: the centre of mass over its centroid is the best
+    // there is.
+    if (!std::isfinite(best_distance)) {
+      best = -0.5 * (d_begin + d_end);
+      for (const Eigen::Vector2d& h : hull) best += h / static_cast<double>(n);
+    }
+    return best;
   };
-  // The nearest point of the shrunk polygon: on one of its edges (or a corner).
   Eigen::Vector2d best = Eigen::Vector2d::Zero();
-  double best_distance = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d a = corner[i], b = corner[(i + 1) % n];
-    const Eigen::Vector2d ab = b - a;
-    const double t =
-        ab.squaredNorm() > 0 ? std::clamp(-a.dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    const Eigen::Vector2d p = a + t * ab;
-    if (feasible(p) && p.norm() < best_distance) {
-      best_distance = p.norm();
-      best = p;
-    }
-  }
-  // A support too small for the margin: the centre of mass over its centroid is the best
-  // there is.
-  if (!std::isfinite(best_distance)) {
-    best = -com_ - 0.5 * (moved_begin + moved_end);
-    for (const Eigen::Vector2d& h : hull) best += h / static_cast<double>(n);
+  for (int k = 0; k < kSwayCentreOfMassPasses; ++k) {
+    best = hold_for(centre_of_mass_over(best + moved_begin, feet_begin) - best,
+                    centre_of_mass_over(best + moved_end, feet_end) - best);
   }
   // Within the stance legs' joints: a sway that needs a stance joint past its limits (by the
   // planned margin) would drive that joint into its stop, which then halts the body's motion

@@ -141,6 +141,10 @@ class WalkingPlanner {
   // reference now (m).
   Eigen::Vector2d stance_foot_in_body(std::size_t leg) const;
   std::vector<Eigen::Vector2d> carrying_feet(const std::vector<bool>& carrying) const;
+  // The robot's centre of mass with the body swayed by `body` and the feet at `feet` (that
+  // frame, m).
+  Eigen::Vector2d centre_of_mass_over(const Eigen::Vector2d& body,
+                                      std::span<const Eigen::Vector2d> feet) const;
   // The body-frame sway (m) that puts the centre of mass `sway_margin` inside the support of
   // the `carrying` legs' stance feet from `begin` to `end` s from now, nearest no sway, as far
   // as the legs standing (`phases`) reach their feet within their joints.
@@ -191,7 +195,6 @@ class WalkingPlanner {
   double body_height_ = 0;
   bool started_ = false;
   bool swaying_ = false;
-  Eigen::Vector2d com_{0, 0};   // body frame: the centre of mass in the standing posture
   double sway_move_scale_ = 0;  // s^2, 5.77 h / g (see shortest_sway_move)
   // s the gait's clock has stood while lift-offs waited for the sway, and whether one waits
   // in this plan.
