@@ -90,19 +90,27 @@ const RobotModel& zoo_octopod() {
 }
 
 RobotModel small_legged_robot(const std::string& name, const std::string& joints,
-                              const std::string& legs) {
-  const std::string yaml = "name: " + name + R"(
-body: {size: [0.24, 0.16, 0.05], mass: 1.5, inertia: [0.0035125, 0.0075125, 0.0104]}
-leg_defaults:
-  links:
-    coxa:  {length: 0.05, mass: 0.05, com: [0.025, 0, 0], radius: 0.01, inertia: [2.5e-6, 1.2e-5, 1.2e-5]}
-    femur: {length: 0.08, mass: 0.08, com: [0.04, 0, 0], radius: 0.01, inertia: [4e-6, 4.5e-5, 4.5e-5]}
-    tibia: {length: 0.12, mass: 0.06, com: [0.06, 0, 0], radius: 0.008, inertia: [1.9e-6, 7.3e-5, 7.3e-5]}
-  joints: )" + joints + R"(
-  foot_radius: 0.012
-legs: )" + legs + R"(
-nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
-)";
+                              const std::string& legs, const SmallRobotMasses& masses) {
+  const SmallRobotMasses base;
+  // "mass: m, inertia: [a, b, c]" with the inertia of the part at the base mass scaled to m.
+  const auto mass_and_inertia = [](double mass, double base_mass, double a, double b, double c) {
+    const double s = mass / base_mass;
+    std::ostringstream out;
+    out.precision(17);
+    out << "mass: " << mass << ", inertia: [" << s * a << ", " << s * b << ", " << s * c << "]";
+    return out.str();
+  };
+  const std::string yaml =
+      "name: " + name + "\nbody: {size: [0.24, 0.16, 0.05], " +
+      mass_and_inertia(masses.body, base.body, 0.0035125, 0.0075125, 0.0104) +
+      "}\nleg_defaults:\n  links:\n    coxa:  {length: 0.05, com: [0.025, 0, 0], radius: 0.01, " +
+      mass_and_inertia(masses.coxa, base.coxa, 2.5e-6, 1.2e-5, 1.2e-5) +
+      "}\n    femur: {length: 0.08, com: [0.04, 0, 0], radius: 0.01, " +
+      mass_and_inertia(masses.femur, base.femur, 4e-6, 4.5e-5, 4.5e-5) +
+      "}\n    tibia: {length: 0.12, com: [0.06, 0, 0], radius: 0.008, " +
+      mass_and_inertia(masses.tibia, base.tibia, 1.9e-6, 7.3e-5, 7.3e-5) +
+      "}\n  joints: " + joints + "\n  foot_radius: 0.012\nlegs: " + legs +
+      "\nnominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}\n";
   return load_robot_text(yaml, name + ".yaml");
 }
 
@@ -147,8 +155,8 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
                             const std::vector<std::vector<LegPhase>>& phases,
                             std::optional<std::size_t> arrived_from) {
   RecordingSink sink;
-  // The context lives until after finish(), as in a run (analyser.hpp): an analyser may keep
-  // a pointer to it and read it in observe() and finish().
+  // The context lives until after finish(), as in a run (analyser.hpp): an analyser may
+  // keep a pointer to it and read it in observe() and finish().
   const AnalysisContext context{robot, waypoints, terrain};
   analyser.prepare(context, sink);
   AnalyserOutput out;
@@ -214,7 +222,8 @@ AnalyserOutput run_analyser(Analyser& analyser, const RobotModel& robot,
                << where << (cycle_outside ? "the cycle phase " : "the progress ") << value.str()
                << " is outside [0, 1): a phase wraps to 0 where it reaches 1";
       }
-      // Exactly at a switch a rounding may put the leg on either side: only judge away from it.
+      // Exactly at a switch a rounding may put the leg on either side: only judge away from
+      // it.
       const double to_switch =
           std::min(circular_distance(p.cycle, 0.0), circular_distance(p.cycle, 1 - duty));
       if (to_switch > 1e-9 && p.swing != (p.cycle < 1 - duty)) {

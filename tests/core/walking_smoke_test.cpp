@@ -187,8 +187,9 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsClampedAndReported) {
 // joint's target at least half the planned margin (0.1 rad) from its limits: the hold keeps
 // the whole margin at the swing's ends, the foot's travel and the sway's move between holds
 // take up to half of it. Unbounded, its hold (1.26 cm off the line once the walk is under
-// way) brings a stance hip to 0.015 rad of its limit, and with +-21 degrees past it.
-RobotModel crawl_test_robot(double hip_limit_deg) {
+// way) brings a stance hip to 0.015 rad of its limit, and with +-21 degrees past it. The crawl
+// test robot: its hips turn +-hip_limit_deg, its parts weigh `masses`.
+RobotModel crawl_test_robot(double hip_limit_deg, const kit::SmallRobotMasses& masses = {}) {
   const std::string hip = std::to_string(hip_limit_deg);
   return kit::small_legged_robot(
       "crawl_test",
@@ -197,7 +198,8 @@ RobotModel crawl_test_robot(double hip_limit_deg) {
           "max_speed: 6}, tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4, max_speed: 6}}",
       "[{name: FL, mount: [0.12, 0.08, 0], yaw_deg: 45}, {name: HL, mount: [-0.12, 0.08, 0], "
       "yaw_deg: 135}, {name: HR, mount: [-0.12, -0.08, 0], yaw_deg: -135}, {name: FR, mount: "
-      "[0.12, -0.08, 0], yaw_deg: -45}]");
+      "[0.12, -0.08, 0], yaw_deg: -45}]",
+      masses);
 }
 
 // The crawl test robot's crawl (gait.wave with `gait_params`) planned from 0 to 20 s in steps
@@ -288,38 +290,18 @@ TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
   EXPECT_GE(least, 0.5 * PlannerSettings{}.sway_margin);
 }
 
-// A crawl test robot whose legs are three quarters of its mass (the body 0.8 kg, each leg
-// 0.6 kg), the rest as crawl_test_robot with hips of +-60 degrees.
-RobotModel heavy_legged_crawl_robot() {
-  return load_robot_text(R"(name: heavy_legs
-body: {size: [0.24, 0.16, 0.05], mass: 0.8, inertia: [0.0019, 0.0040, 0.0055]}
-leg_defaults:
-  links:
-    coxa:  {length: 0.05, mass: 0.1, com: [0.025, 0, 0], radius: 0.01, inertia: [5e-6, 2.5e-5, 2.5e-5]}
-    femur: {length: 0.08, mass: 0.3, com: [0.04, 0, 0], radius: 0.01, inertia: [1.5e-5, 1.7e-4, 1.7e-4]}
-    tibia: {length: 0.12, mass: 0.2, com: [0.06, 0, 0], radius: 0.008, inertia: [6.4e-6, 2.4e-4, 2.4e-4]}
-  joints:
-    coxa: {lower_deg: -60, upper_deg: 60, max_torque: 4, max_speed: 6}
-    femur: {lower_deg: -90, upper_deg: 90, max_torque: 4, max_speed: 6}
-    tibia: {lower_deg: -160, upper_deg: 0, max_torque: 4, max_speed: 6}
-  foot_radius: 0.012
-legs: [{name: FL, mount: [0.12, 0.08, 0], yaw_deg: 45}, {name: HL, mount: [-0.12, 0.08, 0], yaw_deg: 135},
-       {name: HR, mount: [-0.12, -0.08, 0], yaw_deg: -135}, {name: FR, mount: [0.12, -0.08, 0], yaw_deg: -45}]
-nominal_stance: {coxa: 0.0, femur: 0.3, tibia: -1.7}
-)",
-                         "heavy_legs.yaml");
-}
-
 // The crawl's holds are for the whole robot's centre of mass, the legs where the plan puts
 // them (docs/robots.md, "The crawl's sway"): a foot down holds its leg, so a sway moves the
-// legs' mass less than the body's, and a swinging leg carries its mass a stride forward. On a
-// robot whose legs are three quarters of its mass, at every step of every swing of a planned
+// legs' mass less than the body's, and a swinging leg carries its mass a stride forward. On
+// the crawl test robot with legs of three quarters of its mass (the body 0.8 kg, each leg
+// 0.6 kg), at every step of every swing of a planned
 // 20 s crawl (once the 2 s speed ramp is over), the centre of mass of the body and every link
 // at the planned joint targets stands at least half the sway margin inside the feet down.
 // With the build before, whose holds were for the standing posture's centre of mass carried
 // with the body, it came to 0.75 cm of them (the bound 1 cm; 1.09 cm now).
 TEST(WalkingPlanner, TheCrawlHoldsTheWholeRobotsCentreOfMassOverItsFeet) {
-  const RobotModel robot = heavy_legged_crawl_robot();
+  const RobotModel robot =
+      crawl_test_robot(60, {.body = 0.8, .coxa = 0.1, .femur = 0.3, .tibia = 0.2});
   double least = std::numeric_limits<double>::infinity();
   int samples = 0;
   plan_crawl(robot, "{}", [&](double t, const MotionPlan& p) {

@@ -52,12 +52,18 @@ const RobotModel& reference_hexapod();
 const RobotModel& sample_quadruped();
 const RobotModel& sideways_hexapod();
 const RobotModel& zoo_octopod();
+// The masses of small_legged_robot's body and of each leg's links (kg); each part's inertia
+// scales with its mass.
+struct SmallRobotMasses {
+  double body = 1.5, coxa = 0.05, femur = 0.08, tibia = 0.06;
+};
 // A small legged robot for a test that needs its own joint limits or legs: the 1.5 kg body
-// and the 5, 8 and 12 cm coxa, femur and tibia such tests share, standing at coxa 0, femur
-// 0.3 and tibia -1.7 rad. `joints` is the YAML map of its leg_defaults' joints (coxa, femur,
-// tibia), `legs` the YAML list of its legs; read as the file NAME.yaml.
+// and the 5, 8 and 12 cm coxa, femur and tibia such tests share (or the masses given),
+// standing at coxa 0, femur 0.3 and tibia -1.7 rad. `joints` is the YAML map of its
+// leg_defaults' joints (coxa, femur, tibia), `legs` the YAML list of its legs; read as the
+// file NAME.yaml.
 RobotModel small_legged_robot(const std::string& name, const std::string& joints,
-                              const std::string& legs);
+                              const std::string& legs, const SmallRobotMasses& masses = {});
 
 // A state of `robot` standing in its nominal stance, body level at the origin, every foot
 // in contact, at time t.
