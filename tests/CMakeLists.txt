@@ -177,12 +177,14 @@ if(NOT GAITLAB_SANITIZE AND GAITLAB_WITH_ODE AND GAITLAB_WITH_MUJOCO)
     COMMAND ${GAITLAB_PYTHON} ${PROJECT_SOURCE_DIR}/tools/zoo_walk.py --count 20
             --require-all --gaitlab $<TARGET_FILE:gaitlab>)
   set_tests_properties(robot_zoo_walks PROPERTIES LABELS no_asan TIMEOUT 900 COST 400)
-  # Their quadrupeds crawl too (gait.wave on four legs: the body swayed into each next
-  # triangle of feet, within the stance legs' joints): 1 m within 120 s.
+  # The quadrupeds crawl too (gait.wave on four legs: the body swayed into each next
+  # triangle of feet, within the stance legs' joints): 1 m within 120 s. Seed 2's 40 robots,
+  # whose small and weak-kneed quadrupeds (0.57-2.5 kg) are the crawl's hard cases.
   add_test(NAME robot_zoo_crawls
-    COMMAND ${GAITLAB_PYTHON} ${PROJECT_SOURCE_DIR}/tools/zoo_walk.py --count 20 --duration 120
-            --quadruped-gait gait.wave --require-all --gaitlab $<TARGET_FILE:gaitlab>)
-  set_tests_properties(robot_zoo_crawls PROPERTIES LABELS no_asan TIMEOUT 900 COST 300)
+    COMMAND ${GAITLAB_PYTHON} ${PROJECT_SOURCE_DIR}/tools/zoo_walk.py --seed 2 --count 40
+            --duration 120 --quadruped-gait gait.wave --require-all
+            --gaitlab $<TARGET_FILE:gaitlab>)
+  set_tests_properties(robot_zoo_crawls PROPERTIES LABELS no_asan TIMEOUT 1200 COST 600)
 endif()
 
 # The walking outcomes on full-length runs: not under the sanitizers (a minute of simulated

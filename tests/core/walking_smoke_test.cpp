@@ -259,10 +259,10 @@ TEST(WalkingPlanner, TheCrawlsSwayKeepsTheStanceLegsWithinTheirJoints) {
 // "The crawl's sway"): here the crawl leaves all four feet down for 0.024 s before each
 // lift-off (duty 0.76 of a 2.4 s cycle), a tenth of the shortest sway move of the crawl test
 // robot (sqrt(5.77 h / g) = 0.24 s), and the lift waits for the body. At every lift-off of a
-// planned 20 s walk, the centre of mass of the standing posture, with the body where the plan
-// puts it, stands at least half the sway margin inside the other three feet. With the build
-// before, whose lifts did not wait, the centre of mass with the legs at their targets stood
-// 1.6 cm outside them.
+// planned 20 s walk, the robot's centre of mass (the body where the plan puts it, the legs at
+// their joint targets: what the lift waits for) stands at least half the sway margin inside
+// the other three feet. With the build before, whose lifts did not wait, it stood 1.6 cm
+// outside them.
 TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
   const RobotModel robot = crawl_test_robot(60);
   std::vector<bool> swinging(robot.leg_count(), false);
@@ -279,8 +279,7 @@ TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
       }
       const Eigen::Matrix3d yaw =
           Eigen::AngleAxisd(p.body_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      const Eigen::Vector3d com =
-          robot_centre_of_mass(robot, p.body_position, yaw, robot.standing_q());
+      const Eigen::Vector3d com = robot_centre_of_mass(robot, p.body_position, yaw, p.targets.q);
       least = std::min(least, static_stability_margin(down, com.head<2>()));
       ++lifts;
     }

@@ -251,7 +251,7 @@ void WalkingPlanner::plan_sway(double t, std::span<const LegPhase> phases, doubl
     move_from_ = sway_;
     move_from_rate_ = sway_rate_;
     move_from_acceleration_ = sway_acceleration_;
-    move_target_ = sway_hold(carrying_, phases, swing.begin, swing.end);
+    move_target_ = sway_hold(carrying_, phases, swing.begin, swing.end, move_from_);
     move_start_ = t;
     move_time_ = std::max(swing.begin, shortest_sway_move((move_target_ - move_from_).norm()));
   }
@@ -347,7 +347,7 @@ Eigen::Vector2d WalkingPlanner::centre_of_mass_over(const Eigen::Vector2d& body,
 
 Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs,
                                           std::span<const LegPhase> phases, double begin,
-                                          double end) const {
+                                          double end, const Eigen::Vector2d& from) const {
   // The carrying feet where they stand, in the body frame of the reference now; the body
   // moves on by the commanded velocity, so over [begin, end] the feet move back past it.
   const std::vector<Eigen::Vector2d> hull = convex_hull(carrying_feet(carrying_legs));
@@ -375,13 +375,10 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
   const double margin = settings_.sway_margin;
   const auto hold_for = [&](const Eigen::Vector2d& d_begin, const Eigen::Vector2d& d_end) {
     std::vector<double> offset(n);
-    bool inside = true;
     for (std::size_t i = 0; i < n; ++i) {
       offset[i] =
           normal[i].dot(hull[i]) + margin - std::min(normal[i].dot(d_begin), normal[i].dot(d_end));
-      if (offset[i] > 0) inside = false;  // no sway is too close to edge i
     }
-    if (inside) return Eigen::Vector2d::Zero().eval();
     // The shrunk polygon's corners: where consecutive moved-in edges meet.
     std::vector<Eigen::Vector2d> corner(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -396,17 +393,21 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
       }
       return true;
     };
-    // The nearest point of the shrunk polygon: on one of its edges (or a corner).
-    Eigen::Vector2d best = Eigen::Vector2d::Zero();
+    if (feasible(from)) return from;  // already over these feet: the body stays where it is
+    // The nearest point of the shrunk polygon to where the sway is: on one of its edges (or a
+    // corner). The shortest move that serves the swing: a move's acceleration, and with it how
+    // far the centre of pressure runs past its ends and the load it shifts between the feet,
+    // grows with its length in a given time.
+    Eigen::Vector2d best = from;
     double best_distance = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector2d a = corner[i], b = corner[(i + 1) % n];
       const Eigen::Vector2d ab = b - a;
       const double t =
-          ab.squaredNorm() > 0 ? std::clamp(-a.dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+          ab.squaredNorm() > 0 ? std::clamp((from - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
       const Eigen::Vector2d p = a + t * ab;
-      if (feasible(p) && p.norm() < best_distance) {
-        best_distance = p.norm();
+      if (feasible(p) && (p - from).norm() < best_distance) {
+        best_distance = (p - from).norm();
         best = p;
       }
     }
@@ -418,7 +419,7 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
     }
     return best;
   };
-  Eigen::Vector2d best = Eigen::Vector2d::Zero();
+  Eigen::Vector2d best = from;
   for (int k = 0; k < kSwayCentreOfMassPasses; ++k) {
     best = hold_for(centre_of_mass_over(best + moved_begin, feet_begin) - best,
                     centre_of_mass_over(best + moved_end, feet_end) - best);

@@ -146,10 +146,11 @@ class WalkingPlanner {
   Eigen::Vector2d centre_of_mass_over(const Eigen::Vector2d& body,
                                       std::span<const Eigen::Vector2d> feet) const;
   // The body-frame sway (m) that puts the centre of mass `sway_margin` inside the support of
-  // the `carrying` legs' stance feet from `begin` to `end` s from now, nearest no sway, as far
-  // as the legs standing (`phases`) reach their feet within their joints.
+  // the `carrying` legs' stance feet from `begin` to `end` s from now, nearest the sway `from`
+  // (where it is: a body already over them stays), as far as the legs standing (`phases`)
+  // reach their feet within their joints.
   Eigen::Vector2d sway_hold(const std::vector<bool>& carrying, std::span<const LegPhase> phases,
-                            double begin, double end) const;
+                            double begin, double end, const Eigen::Vector2d& from) const;
   double contact_height(const FootContact& foot, std::size_t leg) const;
   Eigen::Vector3d foothold(std::size_t leg, double t_touchdown, double t) const;
 
