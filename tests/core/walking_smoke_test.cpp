@@ -14,6 +14,7 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <sstream>
 
 #include "gaitlab/common/format.hpp"
@@ -218,6 +219,16 @@ void plan_crawl(const RobotModel& robot, const std::string& gait_params, Visit v
   }
 }
 
+// The static margin (m) of the robot's centre of mass over `feet` (world, xy) as plan `p`
+// puts it: the body where the plan has it, the legs at their joint targets.
+double planned_margin(const RobotModel& robot, const MotionPlan& p,
+                      std::span<const Eigen::Vector2d> feet) {
+  const Eigen::Matrix3d yaw =
+      Eigen::AngleAxisd(p.body_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d com = robot_centre_of_mass(robot, p.body_position, yaw, p.targets.q);
+  return static_stability_margin(feet, com.head<2>());
+}
+
 struct CrawlSway {
   double largest = 0;      // m, the body's largest planned sway off the line
   double clearance = 1e9;  // rad, the least distance of a stance joint's target from a limit
@@ -277,10 +288,7 @@ TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
       for (std::size_t other = 0; other < robot.leg_count(); ++other) {
         if (other != leg) down.push_back(p.feet[other].head<2>());
       }
-      const Eigen::Matrix3d yaw =
-          Eigen::AngleAxisd(p.body_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      const Eigen::Vector3d com = robot_centre_of_mass(robot, p.body_position, yaw, p.targets.q);
-      least = std::min(least, static_stability_margin(down, com.head<2>()));
+      least = std::min(least, planned_margin(robot, p, down));
       ++lifts;
     }
   });
@@ -310,10 +318,7 @@ TEST(WalkingPlanner, TheCrawlHoldsTheWholeRobotsCentreOfMassOverItsFeet) {
       if (!p.phases[leg].swing) down.push_back(p.feet[leg].head<2>());
     }
     if (down.size() == robot.leg_count()) return;
-    const Eigen::Matrix3d yaw =
-        Eigen::AngleAxisd(p.body_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d com = robot_centre_of_mass(robot, p.body_position, yaw, p.targets.q);
-    least = std::min(least, static_stability_margin(down, com.head<2>()));
+    least = std::min(least, planned_margin(robot, p, down));
     ++samples;
   });
   std::cout << samples << " samples in swing; the least margin " << least << " m\n";

@@ -379,6 +379,13 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
       offset[i] =
           normal[i].dot(hull[i]) + margin - std::min(normal[i].dot(d_begin), normal[i].dot(d_end));
     }
+    const auto feasible = [&](const Eigen::Vector2d& p) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (normal[i].dot(p) < offset[i] - 1e-9) return false;
+      }
+      return true;
+    };
+    if (feasible(from)) return from;  // already over these feet: the body stays where it is
     // The shrunk polygon's corners: where consecutive moved-in edges meet.
     std::vector<Eigen::Vector2d> corner(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -387,13 +394,6 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
       lines << normal[i].transpose(), normal[j].transpose();
       corner[j] = lines.fullPivLu().solve(Eigen::Vector2d(offset[i], offset[j]));
     }
-    const auto feasible = [&](const Eigen::Vector2d& p) {
-      for (std::size_t i = 0; i < n; ++i) {
-        if (normal[i].dot(p) < offset[i] - 1e-9) return false;
-      }
-      return true;
-    };
-    if (feasible(from)) return from;  // already over these feet: the body stays where it is
     // The nearest point of the shrunk polygon to where the sway is: on one of its edges (or a
     // corner). The shortest move that serves the swing: a move's acceleration, and with it how
     // far the centre of pressure runs past its ends and the load it shifts between the feet,
