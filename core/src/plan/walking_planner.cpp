@@ -398,26 +398,26 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
     // corner). The shortest move that serves the swing: a move's acceleration, and with it how
     // far the centre of pressure runs past its ends and the load it shifts between the feet,
     // grows with its length in a given time.
-    Eigen::Vector2d best = from;
-    double best_distance = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d nearest = from;
+    double nearest_distance = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector2d a = corner[i], b = corner[(i + 1) % n];
       const Eigen::Vector2d ab = b - a;
       const double t =
           ab.squaredNorm() > 0 ? std::clamp((from - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
       const Eigen::Vector2d p = a + t * ab;
-      if (feasible(p) && (p - from).norm() < best_distance) {
-        best_distance = (p - from).norm();
-        best = p;
+      if (feasible(p) && (p - from).norm() < nearest_distance) {
+        nearest_distance = (p - from).norm();
+        nearest = p;
       }
     }
     // A support too small for the margin: the centre of mass over its centroid is the best
     // there is.
-    if (!std::isfinite(best_distance)) {
-      best = -0.5 * (d_begin + d_end);
-      for (const Eigen::Vector2d& h : hull) best += h / static_cast<double>(n);
+    if (!std::isfinite(nearest_distance)) {
+      nearest = -0.5 * (d_begin + d_end);
+      for (const Eigen::Vector2d& h : hull) nearest += h / static_cast<double>(n);
     }
-    return best;
+    return nearest;
   };
   Eigen::Vector2d best = from;
   for (int k = 0; k < kSwayCentreOfMassPasses; ++k) {
