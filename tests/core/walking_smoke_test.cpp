@@ -185,11 +185,12 @@ TEST(WalkingPlanner, AnUnreachableFootholdIsClampedAndReported) {
 // The crawl's sway within the stance legs' joints (docs/robots.md, "The crawl's sway"): a
 // quadruped (gait.wave on four legs: the body sways into each next triangle of feet) whose hip
 // yaw joints turn +-22 degrees sways less than the same robot with +-60, and keeps every stance
-// joint's target at least half the planned margin (0.1 rad) from its limits: the hold keeps
-// the whole margin at the swing's ends, the foot's travel and the sway's move between holds
-// take up to half of it. Unbounded, its hold (1.26 cm off the line once the walk is under
-// way) brings a stance hip to 0.015 rad of its limit, and with +-21 degrees past it. The crawl
-// test robot: its hips turn +-hip_limit_deg, its parts weigh `masses`.
+// joint's target at least half the planned margin (0.1 rad) from its limits, a landing leg's
+// as its foot comes down too: the hold keeps the whole margin at the swing's ends, the foot's
+// travel and the sway's move between holds take up to half of it. Unbounded, the +-22 degree
+// robot sways as far as the +-60 degree one (2.98 cm off the line once the walk is under way)
+// and a stance hip's target reaches its limit. The crawl test robot: its hips turn
+// +-hip_limit_deg, its parts weigh `masses`.
 RobotModel crawl_test_robot(double hip_limit_deg, const kit::SmallRobotMasses& masses = {}) {
   const std::string hip = std::to_string(hip_limit_deg);
   return kit::small_legged_robot(
@@ -232,24 +233,31 @@ double planned_margin(const RobotModel& robot, const MotionPlan& p,
 struct CrawlSway {
   double largest = 0;      // m, the body's largest planned sway off the line
   double clearance = 1e9;  // rad, the least distance of a stance joint's target from a limit
+  double landing_clearance = 1e9;  // rad, the same for a leg's targets as its foot lands
 };
 // The planned crawl over 20 s; measured once the 2 s speed ramp is over (the holds are planned
 // for the commanded speed, which the ramp is still raising).
 CrawlSway crawl_sway(double hip_limit_deg) {
   const RobotModel robot = crawl_test_robot(hip_limit_deg);
   CrawlSway out;
+  std::vector<bool> swinging(robot.leg_count(), false);
   plan_crawl(robot, "{}", [&](double t, const MotionPlan& p) {
-    if (t < 3.0) return;
-    out.largest = std::max(out.largest, std::abs(p.body_position.y()));
     for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
-      if (p.phases[leg].swing) continue;
+      const bool lands = swinging[leg] && !p.phases[leg].swing;
+      swinging[leg] = p.phases[leg].swing;
+      if (t < 3.0 || p.phases[leg].swing) continue;
       const LegModel& model = robot.leg(leg);
       for (int j = 0; j < model.joint_count(); ++j) {
         const JointModel& joint = model.joints[static_cast<std::size_t>(j)];
         const double q = p.ik[leg].q[j];
         out.clearance = std::min({out.clearance, q - joint.lower, joint.upper - q});
+        if (lands) {
+          out.landing_clearance =
+              std::min({out.landing_clearance, q - joint.lower, joint.upper - q});
+        }
       }
     }
+    if (t >= 3.0) out.largest = std::max(out.largest, std::abs(p.body_position.y()));
   });
   return out;
 }
@@ -259,11 +267,13 @@ TEST(WalkingPlanner, TheCrawlsSwayKeepsTheStanceLegsWithinTheirJoints) {
   const CrawlSway narrow = crawl_sway(22);
   std::cout << "sway off the line: hips +-60 deg " << wide.largest << " m, +-22 deg "
             << narrow.largest << " m; least stance joint clearance " << wide.clearance << ", "
-            << narrow.clearance << " rad\n";
+            << narrow.clearance << " rad, as a foot lands " << wide.landing_clearance << ", "
+            << narrow.landing_clearance << " rad\n";
   EXPECT_GT(wide.largest, 0.01);  // the crawl does sway
   EXPECT_LT(narrow.largest, 0.8 * wide.largest);
   EXPECT_GT(narrow.largest, 0.0);
   EXPECT_GE(narrow.clearance, 0.05);
+  EXPECT_GE(narrow.landing_clearance, 0.05);
 }
 
 // A crawl lifts a foot only once the body is over the three that stay down (docs/robots.md,
