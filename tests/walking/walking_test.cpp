@@ -15,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -255,15 +256,61 @@ INSTANTIATE_TEST_SUITE_P(SampleRobots, RobotWalk, ::testing::ValuesIn(robot_case
 // contact for 99 % of the walk at least, and the planned stance feet on the ground for 98 % of
 // their samples. With no sway the same walk in ODE tipped over at 5.7 s; with the body
 // following each new sway target as a critically damped lag, its margin was negative for
-// 8.3 s of 33 s.
+// 8.3 s of 33 s. And its feet land without a bounce (docs/walking.md, "Landing"): after at
+// most one landing in ten does a foot the plan keeps down carry less than 1 N in the 0.1 s
+// from the landing foot's first contact (tools/landings.py reads the same): here 0, 1 and 0
+// of 62-70. With every swing solved against the planned body's height, after 35 of 71, 32 of
+// 62 and 21 of 71 in ODE, Bullet and MuJoCo.
 class Crawl : public ::testing::TestWithParam<std::string> {};
+
+// The landings of a recorded walk after its first second, and how many of them unloaded a foot
+// the plan keeps down through the 0.1 s around the landing foot's first contact (its normal
+// force under 1 N in the 0.1 s after that contact).
+struct Landings {
+  std::size_t count = 0, unloading = 0;
+};
+Landings landings(const Rows& rows, const std::vector<std::string>& legs) {
+  constexpr double kWindow = 0.1, kTouchdownForce = 3.0, kUnloaded = 1.0;
+  const auto swing = [&](std::size_t k, const std::string& leg) {
+    return rows[k].at(leg + "_foot_swing[bool]") != 0;
+  };
+  const auto force = [&](std::size_t k, const std::string& leg) {
+    return rows[k].at(leg + "_foot_normal_force[N]");
+  };
+  Landings out;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    if (rows[k].at("time[s]") < 1.0) continue;
+    for (const std::string& leg : legs) {
+      if (!swing(k - 1, leg) || swing(k, leg)) continue;
+      std::size_t first = k;  // the first sample of the contact that lasts to the swing's end
+      while (first > 0 && swing(first - 1, leg) && force(first - 1, leg) > kTouchdownForce) --first;
+      const double t0 = rows[first].at("time[s]");
+      bool unloads = false;
+      for (const std::string& other : legs) {
+        if (other == leg) continue;
+        bool down = true, unloaded = false;
+        for (const auto& row : rows) {
+          const double t = row.at("time[s]");
+          if (t < t0 - kWindow || t > t0 + kWindow) continue;
+          down = down && row.at(other + "_foot_swing[bool]") == 0;
+          unloaded = unloaded || (t >= t0 && row.at(other + "_foot_normal_force[N]") < kUnloaded);
+        }
+        unloads = unloads || (down && unloaded);
+      }
+      ++out.count;
+      if (unloads) ++out.unloading;
+    }
+  }
+  return out;
+}
 
 TEST_P(Crawl, KeepsTheSampleQuadrupedStaticallyStable) {
   Rows rows;
-  const auto s = walk("configs/examples/quadruped_trot.yaml",
-                      {"physics.type=physics." + GetParam(), "gait.type=gait.wave",
-                       "gait.params={}", "task.duration=90", "task.waypoints=[[0,0],[1.5,0]]"},
-                      &rows);
+  const auto s =
+      walk("configs/examples/quadruped_trot.yaml",
+           {"physics.type=physics." + GetParam(), "gait.type=gait.wave", "gait.params={}",
+            "task.duration=90", "task.waypoints=[[0,0],[1.5,0]]", "output.record_rate=200"},
+           &rows);
   EXPECT_EQ(s["run"]["status"], "arrived") << s["run"].dump();
   // The first second: the robot drops onto its feet and settles (the analyser's own wait).
   std::size_t samples = 0, unstable = 0, stance = 0, loaded = 0;
@@ -282,6 +329,11 @@ TEST_P(Crawl, KeepsTheSampleQuadrupedStaticallyStable) {
       << unstable << " of " << samples << " samples with a negative margin";
   EXPECT_GE(static_cast<double>(loaded) / static_cast<double>(stance), 0.98)
       << loaded << " of " << stance << " stance samples with the foot in contact";
+  const Landings landed = landings(rows, {"FL", "FR", "HL", "HR"});
+  std::cout << landed.unloading << " of " << landed.count
+            << " landings unloaded a foot the plan keeps down\n";
+  EXPECT_GT(landed.count, 20u);
+  EXPECT_LE(10 * landed.unloading, landed.count);
 }
 
 INSTANTIATE_TEST_SUITE_P(ThreeEngines, Crawl, ::testing::Values("ode", "bullet", "mujoco"));

@@ -67,6 +67,10 @@ constexpr double kHeightFollowTime = 0.5;
 // A swing foot loaded after this share of its swing has touched down early (unknown terrain):
 // before it, a load is the lift-off's own.
 constexpr double kEarliestTouchdown = 0.5;
+// The share of a swing over which a softly landed foot's targets return to the plan's: the
+// time its lift's descent took, so the foot takes up its load about as gradually as the lift
+// let it go.
+constexpr double kLandingShareOfSwing = 0.5;
 // The joint acceleration targets' bound (rad/s^2): near a singular posture the inverse of the
 // Jacobian grows without bound.
 constexpr double kMaxJointAcceleration = 500.0;
@@ -465,6 +469,7 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   gait_phases(t, measured, out.phases);
   const FootStep step{t, dt, gait_ ? (1 - gait_->duty_factor()) * gait_->cycle_time() : 0.0,
                       measured, measured != nullptr && !settings_.terrain_known};
+  decide_landings(step, out.phases);
   double ground_sum = 0;
   for (std::size_t i = 0; i < robot_.leg_count(); ++i) {
     plan_foot(i, step, out.phases[i], out.feet[i]);
@@ -472,7 +477,10 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   }
   const BodyPlan body =
       plan_body(t, dt, ground_sum / static_cast<double>(robot_.leg_count()), out.phases);
-  for (std::size_t i = 0; i < robot_.leg_count(); ++i) joint_targets(i, body, out);
+  const double sag = measured != nullptr ? measured->body.position.z() - body.position.z() : 0.0;
+  for (std::size_t i = 0; i < robot_.leg_count(); ++i) {
+    joint_targets(i, leg_body(i, body, sag, t, step.swing_time), out);
+  }
   out.body_position = body.position;
   out.body_yaw = ref_yaw_;
   out.command = command_;
@@ -635,6 +643,7 @@ void WalkingPlanner::plan_foot(std::size_t i, const FootStep& step, LegPhase& ph
   } else if (in_swing && !phase.swing) {
     // The swing's end: touchdown, or a search for the ground.
     if (leg.state == FootState::Swing) {
+      leg.touchdown = t;
       leg.stance = foothold(i, t, t);
       leg.state = sensing && !loaded ? FootState::Searching : FootState::Stance;
     } else {
@@ -655,6 +664,7 @@ void WalkingPlanner::plan_foot(std::size_t i, const FootStep& step, LegPhase& ph
              (swing_time * swing_time);
     leg.stance = target;
     if (sensing && p > kEarliestTouchdown && loaded) {
+      leg.touchdown = t;
       leg.state = FootState::Landed;  // touched down early: stay here, at the height it touched
       leg.stance = {foot.x(), foot.y(), contact_height(measured->feet[i], i)};
       foot = leg.stance;
@@ -701,6 +711,54 @@ WalkingPlanner::BodyPlan WalkingPlanner::plan_body(double t, double dt, double g
   }
   body.omega = body.rotation.transpose() * Eigen::Vector3d(0, 0, command_.yaw_rate);
   return body;
+}
+
+// A swing foot's targets are solved against the planned body, but the body stands lower than
+// planned, and lower still while a foot is up: the stance legs' servos give under their load
+// (the height correction makes up the standing part, slowly) and more under the share the
+// lifted foot let go. Such a foot meets the ground before its swing ends and is driven the
+// rest of the way down, which unloads the other feet for a moment. On a gait that sways (its
+// pattern alone is not statically stable: between swings the robot stands on the three feet
+// the sway put it over, and a foot unloaded there spends the margin), where the gait leaves
+// the landing's time before the next lift-off, the swing leg takes the body at its measured
+// height, so the foot comes down where the plan has it, and once it is down its targets return
+// to the plan's over the landing. A trot's pair must take the body as the other pair lifts and
+// lands as planned. Only the height: a swing leg that also followed the measured tilt made the
+// zoo's light robots' pitch grow each step until they rolled over (docs/notes/robot-zoo.md).
+void WalkingPlanner::decide_landings(const FootStep& step, std::span<const LegPhase> phases) {
+  if (!swaying_) return;
+  const double cycle = gait_->cycle_time();
+  for (std::size_t i = 0; i < legs_.size(); ++i) {
+    if (!phases[i].swing || legs_[i].gait_swing) continue;  // only as the foot lifts
+    const double lands_in = step.swing_time * (1 - phases[i].progress);
+    double gap = std::numeric_limits<double>::infinity();  // s, touchdown to the next lift-off
+    for (std::size_t j = 0; j < legs_.size(); ++j) {
+      if (j == i) continue;
+      double to_liftoff = (1 - phases[j].cycle) * cycle - lands_in;
+      if (to_liftoff < 0) to_liftoff += cycle;
+      gap = std::min(gap, to_liftoff);
+    }
+    // (A gap equal to the landing's time, to rounding, leaves it: the default crawl's do.)
+    legs_[i].soft_landing = gap >= kLandingShareOfSwing * step.swing_time - 1e-9 * cycle;
+  }
+}
+
+WalkingPlanner::BodyPlan WalkingPlanner::leg_body(std::size_t i, const BodyPlan& body, double sag,
+                                                  double t, double swing_time) {
+  Leg& leg = legs_[i];
+  if (!leg.soft_landing) return body;
+  double share = 1;  // of the landing offset
+  if (leg.state == FootState::Swing) {
+    leg.landing_offset = sag;
+  } else {
+    if (leg.touchdown == t) leg.landing_offset = sag;
+    const double x = (t - leg.touchdown) / (kLandingShareOfSwing * swing_time);
+    if (!(x < 1)) return body;
+    share = 1 - swing_blend(std::max(0.0, x));
+  }
+  BodyPlan moved = body;
+  moved.position.z() += share * leg.landing_offset;
+  return moved;
 }
 
 void WalkingPlanner::joint_targets(std::size_t i, const BodyPlan& body, MotionPlan& out) {

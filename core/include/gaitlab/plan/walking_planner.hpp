@@ -26,6 +26,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <span>
 #include <stdexcept>
 #include <vector>
@@ -110,6 +111,11 @@ class WalkingPlanner {
     double last_cycle = 0;    // the gait's cycle phase at the previous call
     double wrapped_at = 0;    // s of the gait's clock: when the cycle phase last wrapped to 0
     double swing_start = 0;   // s
+    // A soft landing (decide_landings): while the foot swings its leg's targets take the body
+    // at its measured height, and once it is down they return to the plan's over the landing.
+    bool soft_landing = false;
+    double touchdown = -std::numeric_limits<double>::infinity();  // s, when the swing ended
+    double landing_offset = 0;  // m, the measured body's height off the plan's, held from then
     Eigen::Vector3d liftoff{0, 0, 0};
     Eigen::Vector3d stance{0, 0, 0};  // where the foot is (stance) or will land (swing)
     Eigen::Vector2d nominal{0, 0};    // body frame, m
@@ -181,6 +187,14 @@ class WalkingPlanner {
   };
   BodyPlan plan_body(double t, double dt, double ground_under_feet,
                      std::span<const LegPhase> phases);
+  // At each lift-off on a gait that sways, whether its landing is soft: whether the gait
+  // leaves the landing's time (kLandingShareOfSwing of a swing) between the foot's touchdown
+  // and the next lift-off (docs/walking.md, "Landing").
+  void decide_landings(const FootStep& step, std::span<const LegPhase> phases);
+  // The body leg i's targets are solved against: the plan's, or for a soft landing the plan's
+  // at the measured height (`sag`: the measured body's height off the plan's), which a landed
+  // foot's targets give back over the landing.
+  BodyPlan leg_body(std::size_t i, const BodyPlan& body, double sag, double t, double swing_time);
   // One leg's joint targets for its planned foot: IK, and the rates and accelerations through
   // its Jacobian, within the actuators' speed.
   void joint_targets(std::size_t i, const BodyPlan& body, MotionPlan& out);
