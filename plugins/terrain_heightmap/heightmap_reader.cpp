@@ -209,6 +209,16 @@ RawGrid read_esri_ascii(const std::string& bytes, const std::string& file) {
     fail(file, header["ncols"].line, header["ncols"].column,
          "ncols and nrows must be whole numbers");
   }
+  // Checked as numbers before they are cast: a number beyond long long's range has no cast.
+  const std::string grid = "the grid is " + header["ncols"].text + " x " + header["nrows"].text;
+  if (!(ncols >= 2 && nrows >= 2)) {
+    fail(file, header["ncols"].line, header["ncols"].column,
+         grid + ": a terrain needs at least 2 x 2 cells");
+  }
+  if (ncols > kMaxSide || nrows > kMaxSide) {
+    fail(file, header["ncols"].line, header["ncols"].column,
+         grid + " cells, more than the " + std::to_string(kMaxSide) + " per side gaitlab reads");
+  }
   check_size(file, static_cast<long long>(ncols), static_cast<long long>(nrows));
   const double cell = parse_number(header["cellsize"], file);
   if (!(cell > 0))

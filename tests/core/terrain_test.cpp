@@ -197,6 +197,13 @@ TEST(TerrainHeightmap, BadFilesGetOneClearMessage) {
   EXPECT_NE(error_of("absurd.asc", "ncols 1e9\nnrows 1e9\ncellsize 1\n")
                 .find("more than the 16384 per side"),
             std::string::npos);
+  // Found by fuzzing: sizes beyond long long's range were cast before they were checked.
+  EXPECT_NE(error_of("beyond.asc", "ncols 3e36\nnrows 6\ncellsize 1\n")
+                .find(":1:7: the grid is 3e36 x 6 cells, more than the 16384 per side"),
+            std::string::npos);
+  EXPECT_NE(error_of("negative.asc", "ncols -3e36\nnrows 6\ncellsize 1\n")
+                .find("the grid is -3e36 x 6: a terrain needs at least 2 x 2 cells"),
+            std::string::npos);
   EXPECT_NE(error_of("nohead.asc", "1 2\n3 4\n").find("ESRI ASCII header lacks ncols"),
             std::string::npos);
   EXPECT_NE(
