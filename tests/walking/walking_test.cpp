@@ -271,6 +271,7 @@ struct Landings {
 };
 Landings landings(const Rows& rows, const std::vector<std::string>& legs) {
   constexpr double kWindow = 0.1, kTouchdownForce = 3.0, kUnloaded = 1.0;
+  const auto time = [&](std::size_t k) { return rows[k].at("time[s]"); };
   const auto swing = [&](std::size_t k, const std::string& leg) {
     return rows[k].at(leg + "_foot_swing[bool]") != 0;
   };
@@ -279,21 +280,23 @@ Landings landings(const Rows& rows, const std::vector<std::string>& legs) {
   };
   Landings out;
   for (std::size_t k = 1; k < rows.size(); ++k) {
-    if (rows[k].at("time[s]") < 1.0) continue;
+    if (time(k) < 1.0) continue;
     for (const std::string& leg : legs) {
       if (!swing(k - 1, leg) || swing(k, leg)) continue;
       std::size_t first = k;  // the first sample of the contact that lasts to the swing's end
       while (first > 0 && swing(first - 1, leg) && force(first - 1, leg) > kTouchdownForce) --first;
-      const double t0 = rows[first].at("time[s]");
+      // The samples within kWindow of that contact: [begin, end).
+      const double t0 = time(first);
+      std::size_t begin = first, end = first;
+      while (begin > 0 && time(begin - 1) >= t0 - kWindow) --begin;
+      while (end < rows.size() && time(end) <= t0 + kWindow) ++end;
       bool unloads = false;
       for (const std::string& other : legs) {
         if (other == leg) continue;
         bool down = true, unloaded = false;
-        for (const auto& row : rows) {
-          const double t = row.at("time[s]");
-          if (t < t0 - kWindow || t > t0 + kWindow) continue;
-          down = down && row.at(other + "_foot_swing[bool]") == 0;
-          unloaded = unloaded || (t >= t0 && row.at(other + "_foot_normal_force[N]") < kUnloaded);
+        for (std::size_t j = begin; j < end; ++j) {
+          down = down && !swing(j, other);
+          unloaded = unloaded || (j >= first && force(j, other) < kUnloaded);
         }
         unloads = unloads || (down && unloaded);
       }
