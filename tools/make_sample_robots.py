@@ -20,9 +20,14 @@ published robot. The reference hexapod's URDF (configs/robots/hexapod.urdf) is n
 gaitlab exports it from configs/robots/hexapod.yaml (gaitlab robot export), and a test holds
 the committed file to a fresh export.
 """
+import math
+import random
+import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))
+import make_zoo_robots  # noqa: E402  (beside this file)
 
 
 def rod_inertia(mass, length, radius, axis):
@@ -174,7 +179,7 @@ def hexapod_sideways():
 
 def biped_base(extra_leg_joint=None, leg_parts=None, root_inertia=None, mimic=False,
                prismatic=False, one_joint=False, no_legs=False, nan=False, sphere_feet=True,
-               body_collision=None):
+               body_collision=None, shank_collision=None):
     """A small two-legged robot for the import tests, with one thing changed per case."""
     inertia = root_inertia or box_inertia(1.0, 0.2, 0.1, 0.05)
     parts = [link("body", inertial(1.0, (0, 0, 0), inertia),
@@ -198,7 +203,8 @@ def biped_base(extra_leg_joint=None, leg_parts=None, root_inertia=None, mimic=Fa
             continue
         parts.append(link(f"{leg}_shank", inertial(0.08, (0, 0, -0.05),
                                                    rod_inertia(0.08, 0.1, 0.008, "z")),
-                          sphere(0.02, (0, 0, -0.1)) if sphere_feet else ""))
+                          (shank_collision or {}).get(leg, sphere(0.02, (0, 0, -0.1))
+                                                        if sphere_feet else "")))
         knee_xyz = ("nan", 0, -0.1) if nan and leg == "left" else (0, 0, -0.1)
         parts.append(joint(f"{leg}_knee", f"{leg}_thigh", f"{leg}_shank", (0, 0, -0.1), (0, 1, 0),
                            lower=0, upper=2, effort=5, velocity=5).replace(
@@ -254,6 +260,16 @@ def test_robots():
         + mesh("package://gaitlab_test_meshes/missing.dae", visual=True))),
         "The body's collision as a mesh (in mm), an unreadable mesh and a missing visual.")
     out["meshes/body_mm.stl"] = stl_box((0, 0, 0), (200, 100, 50))
+    # Shanks whose collision reaches 2 cm past the knee-to-ankle 0.1 m, and no sphere: the
+    # left a mesh in millimetres along x, 8 mm each side, pointed at 120 mm, turned to hang
+    # down (a quarter about y); the right a cylinder of radius 1 cm down to -0.12 m.
+    out["biped_shank_feet.urdf"] = robot("biped_shank_feet", biped_base(shank_collision={
+        "left": mesh("meshes/shank_mm.stl", rpy=(0, math.pi / 2, 0), scale=(0.001,) * 3),
+        "right": ('    <collision>\n      <origin xyz="0 0 -0.06"/>\n'
+                  '      <geometry><cylinder radius="0.01" length="0.12"/></geometry>\n'
+                  '    </collision>\n')}),
+        "Feet without spheres: the shanks' mesh and cylinder collisions reach past them.")
+    out["meshes/shank_mm.stl"] = make_zoo_robots.stl_pointed_rod(100, 8, 120)
     out["quadruped_visuals.urdf"] = quadruped(visuals=True).replace(
         "A 12.6 kg quadruped", "The sample quadruped with visuals (a mesh trunk, cylinder "
         "thighs, box calves) for the replay page; a 12.6 kg quadruped")
@@ -283,13 +299,9 @@ def zoo_octopod():
     """A robot of the zoo (tools/make_zoo_robots.py, seed 1, its fifth): eight spread legs,
     joint frames turned at random, massless foot caps, sensors with placeholder inertias.
     The plugin test kit offers it, so a plugin meets a robot unlike the samples."""
-    import random
-    import sys
-    sys.path.insert(0, str(ROOT / "tools"))
-    import make_zoo_robots
     rng = random.Random(1)
     for index in range(5):
-        name, text, _ = make_zoo_robots.make_robot(rng, index, 1)
+        name, text, _, _ = make_zoo_robots.make_robot(rng, index, 1, feet="spheres")
     return text
 
 

@@ -20,7 +20,9 @@ What varies, each drawn from the seed:
   turned frame (the same robot, differently written, as CAD exporters do);
 - the zero posture: a thigh straight down or pointing forward, knee ranges that exclude the
   straight leg and bend forward or backward (front and hind may differ);
-- massless, inertia-less foot caps on fixed joints; an IMU link whose inertia is 1e-6 on every
+- the feet: a sphere on a massless, inertia-less cap on a fixed joint (half the robots), or no
+  sphere, the shank's own collision (a pointed mesh in millimetres, or a cylinder) reaching
+  past its end, as CAD exports have; an IMU link whose inertia is 1e-6 on every
   entry (products too), a camera whose inertia breaks the triangle inequality, a root link
   without an inertial, or a base whose own inertia is 1e-6 everywhere;
 - efforts from hobby servos to 80 N m (what the stance needs times 1.5 to 4, and sometimes an
@@ -141,6 +143,38 @@ def box_collision(size, at=(0, 0, 0), rotation=IDENTITY):
             f'      <geometry><box size="{fmt(*size)}"/></geometry>\n    </collision>\n')
 
 
+def cylinder_collision(radius, length, at, rotation):
+    return (f'    <collision>\n      <origin xyz="{fmt(*at)}" rpy="{fmt(*rpy_of(rotation))}"/>\n'
+            f'      <geometry><cylinder radius="{fmt(radius)}" length="{fmt(length)}"/></geometry>\n'
+            f'    </collision>\n')
+
+
+def mesh_collision(filename, rotation, scale):
+    return (f'    <collision>\n      <origin xyz="0 0 0" rpy="{fmt(*rpy_of(rotation))}"/>\n'
+            f'      <geometry><mesh filename="{filename}" scale="{fmt(scale, scale, scale)}"/>'
+            f'</geometry>\n    </collision>\n')
+
+
+def stl_pointed_rod(length, half_width, tip):
+    """An ASCII STL of a square rod along +x from 0 to `length`, `half_width` each side,
+    closed at x = 0 and ending in a point at x = `tip` (a CAD tibia's pointed end)."""
+    w = half_width
+    near = [(0, -w, -w), (0, w, -w), (0, w, w), (0, -w, w)]
+    far = [(length, y, z) for _, y, z in near]
+    apex = (tip, 0, 0)
+    triangles = [(near[0], near[2], near[1]), (near[0], near[3], near[2])]
+    for k in range(4):
+        a, b = k, (k + 1) % 4
+        triangles += [(near[a], near[b], far[b]), (near[a], far[b], far[a]),
+                      (far[a], far[b], apex)]
+    lines = ["solid shank"]
+    for tri in triangles:
+        lines += ["  facet normal 0 0 0", "    outer loop"]
+        lines += [f"      vertex {fmt(*v)}" for v in tri]
+        lines += ["    endloop", "  endfacet"]
+    return "\n".join(lines + ["endsolid shank"]) + "\n"
+
+
 def cylinder_visual(radius, length, at, rotation):
     return (f'    <visual>\n      <origin xyz="{fmt(*at)}" rpy="{fmt(*rpy_of(rotation))}"/>\n'
             f'      <geometry><cylinder radius="{fmt(radius)}" length="{fmt(length)}"/></geometry>\n'
@@ -172,8 +206,9 @@ class Writer:
     rotation T: its origin's rotation becomes R T, its axis T^T a, and all its child link
     holds (inertial, collisions, visuals, child joints) is written turned by T^T."""
 
-    def __init__(self, rng, turn_frames):
+    def __init__(self, rng, turn_frames, name):
         self.rng = rng
+        self.name = name
         self.turn_frames = turn_frames
         self.parts = []
 
@@ -181,7 +216,15 @@ class Writer:
         return random_rotation(self.rng) if self.turn_frames else IDENTITY
 
 
-def make_robot(rng, index, seed):
+def make_robot(rng, index, seed, feet="drawn"):
+    """The robot `index` of the zoo of `seed`, drawn from `rng`: its name, its URDF's text,
+    its facts (zoo.yaml's line) and the files it refers to ({path beside the URDF: text}).
+    Its feet are drawn from a stream of their own (so a robot is the same robot whatever its
+    feet): a sphere on a fixed cap on half of them, else the shank's own mesh or cylinder
+    collision; feet="spheres" gives every robot caps."""
+    foot_kind = "cap" if feet == "spheres" else random.Random(f"zoo feet {seed} {index}").choice(
+        ("cap", "cap", "mesh", "cylinder"))
+    files = {}
     legs = rng.choice((4, 4, 4, 6, 6, 8))
     mass = math.exp(rng.uniform(math.log(0.5), math.log(60)))
     leg_length = 0.25 * (mass / 10) ** (1 / 3) * rng.uniform(0.7, 1.4)
@@ -189,11 +232,12 @@ def make_robot(rng, index, seed):
         else "hanging"
     along_y = rng.random() < 0.3
     turn_frames = rng.random() < 0.5
-    writer = Writer(rng, turn_frames)
     name = f"zoo_{seed}_{index}"
+    writer = Writer(rng, turn_frames, name)
     parts = []
     facts = {"file": f"{name}.urdf", "legs": legs, "layout": layout,
-             "forward": "+y" if along_y else "+x", "turned_frames": turn_frames}
+             "forward": "+y" if along_y else "+x", "turned_frames": turn_frames,
+             "feet": foot_kind}
 
     # Mass shares: legs carry a quarter to a half of the robot.
     leg_share = rng.uniform(0.25, 0.5)
@@ -291,19 +335,22 @@ def make_robot(rng, index, seed):
             knee_sign = knee_front if front else knee_hind
             add_leg(writer, parts, leg, root, apply(facing, mount), mount_rot, layout, side,
                     hip_len, thigh_len, shank_len, radius, foot_radius, leg_mass, effort,
-                    velocity, damping, friction, knee_sign, thigh_zero, rng)
+                    velocity, damping, friction, knee_sign, thigh_zero, rng, foot_kind, files)
 
     header = (f'<?xml version="1.0"?>\n<!-- {name}: {legs} legs, {mass:.3g} kg, legs '
               f'{leg_length:.3g} m, {layout}. Written by tools/make_zoo_robots.py. -->\n')
-    return name, header + f'<robot name="{name}">\n' + "".join(parts) + "</robot>\n", facts
+    return name, header + f'<robot name="{name}">\n' + "".join(parts) + "</robot>\n", facts, files
 
 
 def add_leg(writer, parts, leg, root, mount, mount_rot, layout, side, hip_len, thigh_len,
             shank_len, radius, foot_radius, leg_mass, effort, velocity, damping, friction,
-            knee_sign, thigh_zero, rng):
-    """One leg of three revolute joints and a foot cap. Directions are first chosen in the
+            knee_sign, thigh_zero, rng, feet="cap", files=None):
+    """One leg of three revolute joints and its foot. Directions are first chosen in the
     leg's nominal frames (x along the leg for a spread leg; x forward, z up for a hanging
-    one), then each joint's frame is turned (Writer.turn)."""
+    one), then each joint's frame is turned (Writer.turn). The foot (`feet`): a sphere on a
+    massless fixed end cap ("cap"), or no sphere at all, the shank's collision reaching
+    foot_radius past its end: a pointed mesh in millimetres ("mesh", written into `files`)
+    or a cylinder ("cylinder")."""
     masses = (leg_mass * 0.25, leg_mass * 0.45, leg_mass * 0.3)
     common = dict(effort=effort, velocity=velocity, damping=damping, friction=friction)
     if layout == "spread":
@@ -359,6 +406,15 @@ def add_leg(writer, parts, leg, root, mount, mount_rot, layout, side, hip_len, t
         body = inertial(masses[i], com, tensor)
         body += cylinder_visual(radius, lengths[i], com,
                                 matmul(rod_frame(d), rot_y(math.pi / 2)))
+        if i == 2 and feet == "mesh":
+            mesh_file = f"meshes/{writer.name}_{leg}_shank.stl"
+            files[mesh_file] = stl_pointed_rod(lengths[i] * 1000, radius * 1000,
+                                               (lengths[i] + foot_radius) * 1000)
+            body += mesh_collision(mesh_file, rod_frame(d), scale=0.001)
+        elif i == 2 and feet == "cylinder":
+            reach = lengths[i] + foot_radius
+            body += cylinder_collision(radius, reach, scaled(d, reach / 2),
+                                       matmul(rod_frame(d), rot_y(math.pi / 2)))
         parts.append(link(child, body))
         lo, hi = ranges[i]
         parts.append(joint(f"{leg}_{names[i]}_joint", parent, child, pos, rot, axis=axis,
@@ -371,6 +427,8 @@ def add_leg(writer, parts, leg, root, mount, mount_rot, layout, side, hip_len, t
     # files have.
     cap = f"{leg}_foot"
     cap_inertial = "" if rng.random() < 0.5 else inertial(0.0, (0, 0, 0), ((0, 0, 0),) * 3)
+    if feet != "cap":
+        return
     parts.append(link(cap, cap_inertial + sphere(foot_radius, (0, 0, 0))))
     parts.append(joint(f"{leg}_foot_fixed", parent, cap, apply(transpose(parent_turn), origin),
                        transpose(parent_turn), kind="fixed"))
@@ -397,8 +455,11 @@ def main():
     rng = random.Random(args.seed)
     index_lines = []
     for k in range(args.count):
-        name, text, facts = make_robot(rng, k, args.seed)
+        name, text, facts, files = make_robot(rng, k, args.seed)
         (args.out / f"{name}.urdf").write_text(text)
+        for path, content in files.items():
+            (args.out / path).parent.mkdir(parents=True, exist_ok=True)
+            (args.out / path).write_text(content)
         overlay = args.out / f"{name}.overlay.yaml"
         if facts["forward"] == "+y":
             overlay.write_text("# The robot walks along its own +y.\nforward: +y\n")

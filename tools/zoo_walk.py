@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Walks the robot zoo (tools/make_zoo_robots.py): every robot, with nothing but the URDF
-(and `forward: +y` for those that walk along their own y), asked to walk 1 m in a straight
-line on flat and on rough ground in each engine, with derived stance, gains and stride.
+(and `forward: +y` for those that walk along their own y), asked to walk 1 m (--distance) in
+a straight line on flat and on rough ground in each engine, with derived stance, gains and
+stride.
 
     tools/zoo_walk.py [--count N] [--seed S] [--engines ode,mujoco] [--terrains flat,rough]
-                      [--gaitlab build/release/bin/gaitlab] [--require-all] [--out DIR]
+                      [--distance M] [--gaitlab build/release/bin/gaitlab] [--require-all]
+                      [--out DIR]
 
 With --stand, no gait: each robot stands 3 s and must end as `completed`.
 
@@ -51,7 +53,7 @@ def read_zoo(folder):
     return robots
 
 
-def run_one(gaitlab, folder, robot, engine, terrain, duration, stand, sets=()):
+def run_one(gaitlab, folder, robot, engine, terrain, duration, stand, sets=(), distance=1.0):
     name = robot["file"][:-len(".urdf")]
     out = folder / "runs" / f"{name}_{engine}_{terrain}"
     config = folder / f"{name}_{engine}_{terrain}.yaml"
@@ -63,7 +65,7 @@ def run_one(gaitlab, folder, robot, engine, terrain, duration, stand, sets=()):
         f"{gait}"
         "controller: {type: controller.joint_servo}\n"
         "analysers: [{type: analyser.trajectory}]\n"
-        f"task: {{waypoints: [[0, 0], [1, 0]], duration: {duration}, seed: 1, "
+        f"task: {{waypoints: [[0, 0], [{distance}, 0]], duration: {duration}, seed: 1, "
         "stop_on_arrival: true}\n"
         "output: {record_rate: 20}\n")
     overrides = [arg for s in sets for arg in ("--set", s)]
@@ -103,6 +105,8 @@ def main():
     parser.add_argument("--terrains", default="flat,rough")
     parser.add_argument("--gaitlab", type=Path, default=ROOT / "build/release/bin/gaitlab")
     parser.add_argument("--duration", type=float)
+    parser.add_argument("--distance", type=float, default=1.0,
+                        help="how far each robot walks, m (default 1)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--require-all", action="store_true")
     parser.add_argument("--quadruped-gait", default="gait.trot",
@@ -125,7 +129,8 @@ def main():
                 for t in args.terrains.split(",")]
         with ThreadPoolExecutor(max_workers=args.jobs) as pool:
             results = list(pool.map(
-                lambda j: run_one(args.gaitlab, folder, *j, args.duration, args.stand, args.set), jobs))
+                lambda j: run_one(args.gaitlab, folder, *j, args.duration, args.stand, args.set,
+                                  args.distance), jobs))
         facts = {r["file"][:-len(".urdf")]: r for r in robots}
         for r in results:
             f = facts[r["robot"]]
@@ -136,7 +141,7 @@ def main():
                   f"{float(f['leg_length']):.3f} m {f['layout']:<8} {r['engine']:<7} "
                   f"{r['terrain']:<6} {r['ending']:<12} {time:>8} {dist:>8} {lateral:>7}")
         walked = sum(r["walked"] for r in results)
-        what = f"stood {args.duration:g} s" if args.stand else "walked 1 m"
+        what = f"stood {args.duration:g} s" if args.stand else f"walked {args.distance:g} m"
         print(f"zoo (seed {args.seed}, {len(robots)} robots): {walked} of {len(results)} runs "
               f"{what} ({100 * walked / max(1, len(results)):.0f} %)")
     if args.require_all and walked < len(results):

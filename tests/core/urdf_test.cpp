@@ -324,6 +324,38 @@ TEST(Urdf, ForwardOfInverseKinematicsOverRandomReachableTargets) {
   }
 }
 
+// A foot without a sphere is at the far end of its shank's collision (docs/robots.md, "Your
+// robot"): the left shank's mesh points down to -0.12 m and is 16 mm wide, so the foot is a
+// sphere of 8 mm inside its point; the right's cylinder (radius 1 cm) ends at -0.12 m on its
+// axis, so the foot is a 1 cm sphere on the axis. Each with a warning naming the shape.
+TEST(Urdf, AFootWithoutASphereIsAtTheFarEndOfItsShanksShape) {
+  const RobotModel r = load("tests/robots/biped_shank_feet.urdf");
+  const LegModel& left = r.leg(static_cast<std::size_t>(r.leg_index("left_shank")));
+  EXPECT_LT((left.foot - Eigen::Vector3d(0, 0, -0.112)).norm(), 1e-9) << left.foot.transpose();
+  EXPECT_NEAR(left.foot_radius, 0.008, 1e-12);
+  const LegModel& right = r.leg(static_cast<std::size_t>(r.leg_index("right_shank")));
+  EXPECT_LT((right.foot - Eigen::Vector3d(0, 0, -0.11)).norm(), 1e-9) << right.foot.transpose();
+  EXPECT_NEAR(right.foot_radius, 0.01, 1e-12);
+  ASSERT_EQ(r.warnings().size(), 2u);
+  EXPECT_NE(r.warnings()[0].find(
+                "leg at link 'left_shank': no sphere collision, so the foot is "
+                "a sphere of radius 0.008000 m inside the far end of its mesh "
+                "collision 'meshes/shank_mm.stl', [0.0000, 0.0000, -0.1200] m from joint "
+                "'left_knee'"),
+            std::string::npos)
+      << r.warnings()[0];
+  EXPECT_NE(r.warnings()[1].find("far end of its cylinder collision"), std::string::npos)
+      << r.warnings()[1];
+  // The overlay's foot_radius is taken as given, inside the same point.
+  const RobotModel given = load_robot(RobotSource{
+      test::source_path("tests/robots/biped_shank_feet.urdf"),
+      std::make_shared<const YAML::Node>(load_yaml_text("{foot_radius: 0.005}", "overlay")),
+      "overlay"});
+  const LegModel& small = given.leg(static_cast<std::size_t>(given.leg_index("left_shank")));
+  EXPECT_LT((small.foot - Eigen::Vector3d(0, 0, -0.115)).norm(), 1e-9);
+  EXPECT_EQ(small.foot_radius, 0.005);
+}
+
 TEST(Urdf, UnreachableAndNonFiniteTargetsAreReportedNeverNaN) {
   const RobotModel q = load("configs/robots/quadruped.urdf");
   const LegModel& leg = q.leg(0);

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <utility>
 
 namespace gaitlab {
 
@@ -27,28 +28,37 @@ std::string why_unreadable(const std::string& path) {
 
 }  // namespace
 
-std::variant<MeshBounds, std::string> read_mesh_bounds(const std::string& path) {
+std::variant<std::vector<Eigen::Vector3d>, std::string> read_mesh_vertices(
+    const std::string& path) {
   if (std::string why = why_unreadable(path); !why.empty()) return why;
   Assimp::Importer importer;
-  // Node transforms baked into the vertices, so the box is in the mesh file's frame; the
-  // rest of assimp's post-processing (normals, triangulation) a bounding box does not need.
+  // Node transforms baked into the vertices, so they are in the mesh file's frame; the rest
+  // of assimp's post-processing (normals, triangulation) points do not need.
   const aiScene* scene = importer.ReadFile(path, aiProcess_PreTransformVertices);
   if (scene == nullptr) return std::string(importer.GetErrorString());
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  MeshBounds b{Eigen::Vector3d::Constant(kInf), Eigen::Vector3d::Constant(-kInf)};
-  std::size_t vertices = 0;
+  std::vector<Eigen::Vector3d> out;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
       const Eigen::Vector3d x(p.x, p.y, p.z);
       if (!x.allFinite()) return std::string("a vertex has a non-finite coordinate");
-      b.min = b.min.cwiseMin(x);
-      b.max = b.max.cwiseMax(x);
-      ++vertices;
+      out.push_back(x);
     }
   }
-  if (vertices == 0) return std::string("the file holds no vertices");
+  if (out.empty()) return std::string("the file holds no vertices");
+  return out;
+}
+
+std::variant<MeshBounds, std::string> read_mesh_bounds(const std::string& path) {
+  auto vertices = read_mesh_vertices(path);
+  if (auto* why = std::get_if<std::string>(&vertices)) return std::move(*why);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  MeshBounds b{Eigen::Vector3d::Constant(kInf), Eigen::Vector3d::Constant(-kInf)};
+  for (const Eigen::Vector3d& x : std::get<std::vector<Eigen::Vector3d>>(vertices)) {
+    b.min = b.min.cwiseMin(x);
+    b.max = b.max.cwiseMax(x);
+  }
   return b;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <sstream>
 
 #include "gaitlab/robot/kinematics.hpp"
 #include "stance_search.hpp"
@@ -286,6 +287,27 @@ std::string Importer::find_foot(LegModel& leg, const MergedBody& tip, const LegS
             "link '" + settings.foot_link + "' is not at the end of the leg of joint '" +
                 leg.joints.front().name + "'");
     }
+  }
+  // No sphere: the foot is where the leg's shapes reach farthest, when they reach beyond
+  // every leaf link's origin; a sphere inside that point, as wide as the shape allows (half
+  // its smallest extent), at most the default and within the far quarter of the distance.
+  if (const std::optional<FarEnd> end = far_end(tip, settings.foot_link);
+      end && end->point.norm() > at.second.translation().norm()) {
+    const double given = settings.foot_radius.value_or(overlay_.foot_radius.value_or(0));
+    double radius = std::min(kDefaultFootRadius, end->point.norm() / 4);
+    if (end->thinnest > 0) radius = std::min(radius, end->thinnest / 2);
+    if (given > 0) radius = given;
+    leg.foot = end->point - radius * end->point.normalized();
+    leg.foot_radius = radius;
+    std::ostringstream where;
+    where << std::fixed;
+    where.precision(4);
+    where << "[" << end->point.x() << ", " << end->point.y() << ", " << end->point.z() << "]";
+    warn("leg at link '" + end->link +
+         "': no sphere collision, so the foot is a sphere of radius " + std::to_string(radius) +
+         " m inside the far end of its " + end->shape + ", " + where.str() + " m from joint '" +
+         leg.joints.back().name + "'; set foot_link or foot_radius in the overlay to change it");
+    return end->link;
   }
   leg.foot = at.second.translation();
   if (!settings.foot_radius) {

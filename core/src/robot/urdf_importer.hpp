@@ -113,6 +113,19 @@ class Importer {
   // A visual mesh is only ever for a later replay: a missing one is worth a warning.
   void check_visual_meshes(const urdf::Link& link);
 
+  // A leg's far end, where a foot without a sphere is put: of the points the leaf body's
+  // shapes reach (box corners, cylinder rims, sphere surfaces, mesh vertices), the one
+  // farthest from the body's frame (the leg's last joint); collisions first, visuals when no
+  // collision gives a point. Only `only_link`'s shapes when it is not empty. None when no
+  // shape does (or only meshes that cannot be read, each a warning).
+  struct FarEnd {
+    std::string link;   // whose shape it is
+    std::string shape;  // for messages: "mesh collision 'tibia.stl'", "box visual", ...
+    Vector3d point;     // in the leaf body's frame
+    double thinnest;    // the shape's smallest extent (0 for a flat mesh), m
+  };
+  std::optional<FarEnd> far_end(const MergedBody& tip, const std::string& only_link);
+
   // Why a mesh at `resolved` (resolve_resource's answer) cannot be found; "" when it can.
   static std::string why_missing(const std::string& resolved);
 
