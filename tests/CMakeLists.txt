@@ -159,15 +159,20 @@ if(NOT GAITLAB_SANITIZE AND GAITLAB_WITH_ODE AND GAITLAB_WITH_BULLET)
     ENVIRONMENT "GAITLAB_CLI=$<TARGET_FILE:gaitlab>;GAITLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
 
+# The sample robots and the import tests' files are what tools/make_sample_robots.py writes:
+# a change to the script (or to the zoo's, which gives the octopod) is a change to them.
+if(NOT DEFINED GAITLAB_PYTHON)
+  set(GAITLAB_PYTHON /usr/bin/python3)
+endif()
+add_test(NAME sample_robots_are_generated
+  COMMAND ${GAITLAB_PYTHON} ${PROJECT_SOURCE_DIR}/tools/make_sample_robots.py --check)
+
 # The robot zoo (tools/make_zoo_robots.py): 20 legged robots gaitlab has never seen, from
 # the URDF alone, each stands 3 s and walks 1 m, on flat and on rough ground in ODE and
 # MuJoCo, with its derived stance, servo gains and gait timing (tools/zoo_walk.py); more
 # robots are the zoo bench (docs/robots.md). Not under the sanitizers: it checks the
 # derivation, not memory.
 if(NOT GAITLAB_SANITIZE AND GAITLAB_WITH_ODE AND GAITLAB_WITH_MUJOCO)
-  if(NOT DEFINED GAITLAB_PYTHON)
-    set(GAITLAB_PYTHON /usr/bin/python3)
-  endif()
   add_test(NAME robot_zoo_stands
     COMMAND ${GAITLAB_PYTHON} ${PROJECT_SOURCE_DIR}/tools/zoo_walk.py --stand --count 20
             --require-all --gaitlab $<TARGET_FILE:gaitlab>)

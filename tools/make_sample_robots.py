@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes gaitlab's sample URDF robots and the URDF files of the import tests.
 
-    tools/make_sample_robots.py
+    tools/make_sample_robots.py [--check]
 
 configs/robots/quadruped.urdf    a 12.6 kg quadruped: hips about x, thighs and knees about y,
                                  the thigh's range -0.5..4.2 rad (its mid-range is no stance)
@@ -12,8 +12,8 @@ configs/robots/zoo_octopod.urdf  the robot zoo's fifth of seed 1 (tools/make_zoo
                                  spread legs, 22.8 kg, joint frames turned at random
 tests/robots/*.urdf              small robots for the import tests: good ones and one per
                                  refusal of the importer
-tests/robots/meshes/             the meshes tests/robots/biped_mesh.urdf and
-                                 quadruped_visuals.urdf name
+tests/robots/meshes/             the meshes tests/robots/biped_mesh.urdf,
+                                 quadruped_visuals.urdf and biped_shank_feet.urdf name
 
 Every number is chosen here (rods and boxes of uniform density); nothing is copied from a
 published robot. The reference hexapod's URDF (configs/robots/hexapod.urdf) is not made here:
@@ -305,17 +305,35 @@ def zoo_octopod():
     return text
 
 
-def main():
-    robots = ROOT / "configs" / "robots"
-    (robots / "quadruped.urdf").write_text(quadruped())
-    (robots / "hexapod_sideways.urdf").write_text(hexapod_sideways())
-    (robots / "zoo_octopod.urdf").write_text(zoo_octopod())
-    tests = ROOT / "tests" / "robots"
-    (tests / "meshes").mkdir(parents=True, exist_ok=True)
+def files():
+    """Every file this script writes, {path under the repository: text}."""
+    out = {"configs/robots/quadruped.urdf": quadruped(),
+           "configs/robots/hexapod_sideways.urdf": hexapod_sideways(),
+           "configs/robots/zoo_octopod.urdf": zoo_octopod()}
     for name, text in test_robots().items():
-        (tests / name).write_text(text)
-    print(f"wrote {robots}/quadruped.urdf, hexapod_sideways.urdf and {len(test_robots())} "
-          f"files in {tests}")
+        out[f"tests/robots/{name}"] = text
+    return out
+
+
+def main():
+    import argparse
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--check", action="store_true",
+                        help="write nothing; exit 1 naming every committed file that differs "
+                             "from what the script writes (a test runs it so)")
+    args = parser.parse_args()
+    wanted = files()
+    if args.check:
+        stale = [path for path, text in wanted.items()
+                 if not (ROOT / path).exists() or (ROOT / path).read_text() != text]
+        for path in stale:
+            print(f"{path}: differs from what tools/make_sample_robots.py writes; run it")
+        sys.exit(1 if stale else 0)
+    for path, text in wanted.items():
+        (ROOT / path).parent.mkdir(parents=True, exist_ok=True)
+        (ROOT / path).write_text(text)
+    print(f"wrote {len(wanted)} files: configs/robots/{{quadruped,hexapod_sideways,zoo_octopod}}"
+          f".urdf and tests/robots/")
 
 
 if __name__ == "__main__":

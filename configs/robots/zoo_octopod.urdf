@@ -52,7 +52,7 @@
     <child link="l0_hip_link"/>
     <origin xyz="0.243457902042 0.137186332598 -0.00270539336569" rpy="-2.20944430636 0.144682189769 -2.19728706606"/>
     <axis xyz="-0.144177947318 -0.794513541245 -0.589882151184"/>
-    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l0_thigh_link">
     <inertial>
@@ -70,7 +70,7 @@
     <child link="l0_thigh_link"/>
     <origin xyz="-0.0633297523896 0.0350198031538 -0.0316893028145" rpy="-2.78274468738 -0.359896869307 0.292932592062"/>
     <axis xyz="-0.385233821879 -0.0986994511555 -0.917525651316"/>
-    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l0_knee_link">
     <inertial>
@@ -88,7 +88,7 @@
     <child link="l0_knee_link"/>
     <origin xyz="-0.115803302226 -0.0878719490261 0.0580738661281" rpy="1.91785055026 -0.718457985062 -2.26419161921"/>
     <axis xyz="-0.361430904207 -0.769628101365 0.526346166581"/>
-    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l0_foot">
     <inertial>
@@ -122,7 +122,7 @@
     <child link="l1_hip_link"/>
     <origin xyz="0.0811526340139 0.137186332598 -0.00270539336569" rpy="-1.54033729507 1.09817342685 -2.92832704864"/>
     <axis xyz="-0.890377347329 -0.455012068331 0.0138635145944"/>
-    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l1_thigh_link">
     <inertial>
@@ -140,7 +140,7 @@
     <child link="l1_thigh_link"/>
     <origin xyz="-0.0144429676018 0.0260327007536 -0.0731775596878" rpy="0.472572920925 0.168837458534 0.680298873613"/>
     <axis xyz="0.13021316746 0.990111662269 -0.0521864662497"/>
-    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l1_knee_link">
     <inertial>
@@ -158,7 +158,7 @@
     <child link="l1_knee_link"/>
     <origin xyz="0.0344196263891 -0.0125483130506 -0.152191613823" rpy="2.14116489459 -0.264592782072 1.0880157489"/>
     <axis xyz="0.891129962217 -0.434650332443 -0.130255437303"/>
-    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l1_foot">
     <collision>
@@ -187,7 +187,7 @@
     <child link="l2_hip_link"/>
     <origin xyz="-0.0811526340139 0.137186332598 -0.00270539336569" rpy="1.81613582753 0.25162612045 -0.497771402346"/>
     <axis xyz="-0.248979199763 0.93950675874 -0.23523691965"/>
-    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l2_thigh_link">
     <inertial>
@@ -205,7 +205,7 @@
     <child link="l2_thigh_link"/>
     <origin xyz="-0.0491609802762 -0.0269631819908 -0.0556546574758" rpy="1.75751956238 -0.588227569204 -2.19290318931"/>
     <axis xyz="-0.750970358516 -0.407539244159 -0.519572213557"/>
-    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l2_knee_link">
     <inertial>
@@ -223,7 +223,7 @@
     <child link="l2_knee_link"/>
     <origin xyz="0.0221532693152 -0.135856659442 0.074543000362" rpy="-3.13534578197 0.449956604817 -0.440731786553"/>
     <axis xyz="-0.229075316296 0.693241889626 0.683330214415"/>
-    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l2_foot">
     <inertial>
@@ -257,7 +257,7 @@
     <child link="l3_hip_link"/>
     <origin xyz="-0.243457902042 0.137186332598 -0.00270539336569" rpy="1.1276458166 0.761073281736 -0.233216536538"/>
     <axis xyz="-0.689699001417 0.654152295509 0.310483593326"/>
-    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l3_thigh_link">
     <inertial>
@@ -275,7 +275,7 @@
     <child link="l3_thigh_link"/>
     <origin xyz="-0.0423371554044 -0.0136498633067 -0.065287843949" rpy="2.75703948177 0.670053959038 -2.42673157017"/>
     <axis xyz="-0.374847259669 -0.116661195971 0.919717183309"/>
-    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l3_knee_link">
     <inertial>
@@ -293,7 +293,7 @@
     <child link="l3_knee_link"/>
     <origin xyz="0.143890505743 0.0128931008159 0.0602805811803" rpy="-0.677056756598 -0.465863123333 -1.78871170029"/>
     <axis xyz="0.587299574814 -0.725535599561 0.358716187525"/>
-    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="l3_foot">
     <inertial>
@@ -327,7 +327,7 @@
     <child link="r0_hip_link"/>
     <origin xyz="0.243457902042 -0.137186332598 -0.00270539336569" rpy="2.10540529534 0.584871586952 -0.396885300309"/>
     <axis xyz="-0.552092318267 0.717443520104 -0.424816275078"/>
-    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r0_thigh_link">
     <inertial>
@@ -345,7 +345,7 @@
     <child link="r0_thigh_link"/>
     <origin xyz="0.0254619725178 0.0516301640214 0.0541042529027" rpy="-1.1369373991 0.435700570272 -1.59348228824"/>
     <axis xyz="-0.0154597822103 -0.906890619034 -0.421082415025"/>
-    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r0_knee_link">
     <inertial>
@@ -363,7 +363,7 @@
     <child link="r0_knee_link"/>
     <origin xyz="-0.139005034002 -0.0283530023622 0.0661677106936" rpy="0.414864067565 -0.965205855123 1.09021687675"/>
     <axis xyz="-0.808036866205 -0.198896005857 0.554541974703"/>
-    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r0_foot">
     <collision>
@@ -392,7 +392,7 @@
     <child link="r1_hip_link"/>
     <origin xyz="0.0811526340139 -0.137186332598 -0.00270539336569" rpy="2.75073240207 -0.675902003879 -0.312087186747"/>
     <axis xyz="0.625601263119 0.297221935166 -0.721305885766"/>
-    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r1_thigh_link">
     <inertial>
@@ -410,7 +410,7 @@
     <child link="r1_thigh_link"/>
     <origin xyz="0.0189240103618 0.0637335335821 0.0426752222314" rpy="-2.29778711531 -0.27620498441 2.01341715176"/>
     <axis xyz="0.631740869131 0.16993770884 0.756323111761"/>
-    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r1_knee_link">
     <inertial>
@@ -428,7 +428,7 @@
     <child link="r1_knee_link"/>
     <origin xyz="0.117398848339 0.0176626362764 -0.102029406778" rpy="1.71044233479 -1.03354883155 -2.27449788003"/>
     <axis xyz="0.374267959289 0.789549374345 -0.486348928365"/>
-    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r1_foot">
     <inertial>
@@ -462,7 +462,7 @@
     <child link="r2_hip_link"/>
     <origin xyz="-0.0811526340139 -0.137186332598 -0.00270539336569" rpy="-0.217881701939 -0.481399277202 -3.03179604604"/>
     <axis xyz="0.463019874833 -0.191594639689 0.865392448287"/>
-    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r2_thigh_link">
     <inertial>
@@ -480,7 +480,7 @@
     <child link="r2_thigh_link"/>
     <origin xyz="0.0213475329005 0.0758725015928 0.00537609566918" rpy="-1.17679940786 -0.658475255287 0.906153061136"/>
     <axis xyz="-0.0179515260784 0.263785816326 -0.964414219004"/>
-    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r2_knee_link">
     <inertial>
@@ -498,7 +498,7 @@
     <child link="r2_knee_link"/>
     <origin xyz="0.120749142588 0.0966394443608 0.0241851300803" rpy="1.21527997932 0.152960350975 0.372153479999"/>
     <axis xyz="0.225213644378 -0.794434325672 -0.564050455704"/>
-    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r2_foot">
     <collision>
@@ -527,7 +527,7 @@
     <child link="r3_hip_link"/>
     <origin xyz="-0.243457902042 -0.137186332598 -0.00270539336569" rpy="2.28896564658 -0.849046151463 1.73099143479"/>
     <axis xyz="0.75065053951 0.497514346563 -0.434745031596"/>
-    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-0.8" upper="0.8" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r3_thigh_link">
     <inertial>
@@ -545,7 +545,7 @@
     <child link="r3_thigh_link"/>
     <origin xyz="-0.0515280151968 0.035791837537 -0.0480110828782" rpy="0.00771698819216 0.19715039862 -1.08903816506"/>
     <axis xyz="0.820910336294 -0.253315660203 -0.511798198572"/>
-    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-1.4" upper="1.5" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r3_knee_link">
     <inertial>
@@ -563,7 +563,7 @@
     <child link="r3_knee_link"/>
     <origin xyz="-0.0893875673364 -0.058504661093 -0.114418204825" rpy="-0.299260157219 0.836681528915 0.343040417979"/>
     <axis xyz="0.840801503684 -0.541274639033 0.00863692902924"/>
-    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="11.5143074571"/>
+    <limit lower="-2.6" upper="-0.3" effort="22.2081505884" velocity="20.3910054864"/>
   </joint>
   <link name="r3_foot">
     <inertial>
