@@ -243,6 +243,10 @@ def test_robots():
     out["placeholder_body_inertia.urdf"] = robot(
         "placeholder_body_inertia", biped_base(root_inertia=(1e-6, 1e-6, 1e-6)),
         "The body's own inertia a placeholder, far too small for a 0.2 m, 1 kg body.")
+    out["floating_root.urdf"] = robot(
+        "floating_root", [link("world"), joint("world_to_body", "world", "body", (0, 0, 0),
+                                              (0, 0, 1), kind="floating")] + biped_base(),
+        "The biped under a massless `world` root, joined to it by a floating joint.")
     out["mimic.urdf"] = robot("mimic", biped_base(mimic=True), "A mimic joint.")
     out["prismatic.urdf"] = robot("prismatic", biped_base(prismatic=True),
                                   "A prismatic joint inside a leg.")

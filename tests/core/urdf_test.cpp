@@ -356,6 +356,21 @@ TEST(Urdf, AFootWithoutASphereIsAtTheFarEndOfItsShanksShape) {
   EXPECT_EQ(small.foot_radius, 0.005);
 }
 
+// A massless `world` root with one floating joint is the floating base gaitlab always has:
+// the robot is the biped under it, the same to the bit.
+TEST(Urdf, AFloatingJointFromAMasslessRootIsTheFloatingBase) {
+  const RobotModel floating = load("tests/robots/floating_root.urdf");
+  const RobotModel plain = load("tests/robots/biped.urdf");
+  EXPECT_EQ(floating.total_mass(), plain.total_mass());
+  EXPECT_TRUE(floating.warnings().empty());
+  ASSERT_EQ(floating.leg_count(), plain.leg_count());
+  for (std::size_t l = 0; l < plain.leg_count(); ++l) {
+    EXPECT_EQ(floating.leg(l).name, plain.leg(l).name);
+    EXPECT_EQ(floating.leg(l).mount, plain.leg(l).mount);
+    EXPECT_EQ(floating.leg(l).stance, plain.leg(l).stance);
+  }
+}
+
 TEST(Urdf, UnreachableAndNonFiniteTargetsAreReportedNeverNaN) {
   const RobotModel q = load("configs/robots/quadruped.urdf");
   const LegModel& leg = q.leg(0);

@@ -18,8 +18,15 @@ constexpr double kDefaultFootRadius = 0.02;  // m, for a foot the URDF gives no 
 }  // namespace
 
 RobotModel Importer::build() {
-  const urdf::LinkConstSharedPtr root = model_.getRoot();
+  urdf::LinkConstSharedPtr root = model_.getRoot();
   if (!root) fail_at(1, "robot", "the URDF has no root link");
+  // A massless root whose one joint is floating (a `world` link, as files written for a
+  // fixed-base tool mark a free base) says what gaitlab's base always is: the body is that
+  // joint's child.
+  if (root->child_joints.size() == 1 && root->child_joints.front()->type == urdf::Joint::FLOATING &&
+      !(link_inertial(*root).mass > 0)) {
+    root = model_.getLink(root->child_joints.front()->child_link_name);
+  }
   MergedBody base = merge(root);
   merge_inertials(base);
   if (base.inertial.mass <= 0) {
