@@ -271,86 +271,93 @@ std::optional<Importer::Box> Importer::mesh_box(const std::string& link, const u
   return box;
 }
 
+std::optional<Importer::ShapePoints> Importer::shape_points(const std::string& link,
+                                                            const urdf::Geometry& g,
+                                                            const Isometry3d& at,
+                                                            const std::string& element) {
+  ShapePoints out;
+  switch (g.type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(g);
+      const Vector3d half(b.dim.x / 2, b.dim.y / 2, b.dim.z / 2);
+      for (int corner = 0; corner < 8; ++corner) {
+        out.points.push_back(at * Vector3d(corner & 1 ? half.x() : -half.x(),
+                                           corner & 2 ? half.y() : -half.y(),
+                                           corner & 4 ? half.z() : -half.z()));
+      }
+      out.thinnest = 2 * half.cwiseAbs().minCoeff();
+      out.shape = "box " + element;
+      return out;
+    }
+    case urdf::Geometry::CYLINDER: {
+      // Of each end's rim (URDF's cylinder stands along its frame's z) the point farthest
+      // from the origin: out from the end's centre along the part of the centre that is
+      // across the axis; the centre itself where the axis points at the origin (every rim
+      // point is then as far, and the foot stays on the axis).
+      const auto& c = static_cast<const urdf::Cylinder&>(g);
+      const Vector3d axis = at.linear().col(2);
+      for (const double z : {-c.length / 2, c.length / 2}) {
+        const Vector3d end = at * Vector3d(0, 0, z);
+        const Vector3d across = end - end.dot(axis) * axis;
+        out.points.push_back(across.norm() > 1e-9 * (end.norm() + c.radius)
+                                 ? Vector3d(end + c.radius * across.normalized())
+                                 : end);
+      }
+      out.thinnest = std::min(2 * c.radius, c.length);
+      out.shape = "cylinder " + element;
+      return out;
+    }
+    case urdf::Geometry::SPHERE: {
+      const double r = static_cast<const urdf::Sphere&>(g).radius;
+      const Vector3d centre = at.translation();
+      out.points.push_back(centre.norm() > 0 ? Vector3d(centre + r * centre.normalized()) : centre);
+      out.thinnest = 2 * r;
+      out.shape = "sphere " + element;
+      return out;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(g);
+      out.shape = "mesh " + element + " '" + m.filename + "'";
+      const std::string resolved = resolve_resource(m.filename);
+      if (const std::string missing = why_missing(resolved); !missing.empty()) {
+        warn("link '" + link + "': " + out.shape + " " + missing +
+             ": the foot is not placed by it");
+        return std::nullopt;
+      }
+      auto vertices = read_mesh_vertices(resolved);
+      if (const auto* why = std::get_if<std::string>(&vertices)) {
+        warn("link '" + link + "': " + out.shape + " could not be read (" + *why +
+             "): the foot is not placed by it");
+        return std::nullopt;
+      }
+      const Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
+      Vector3d lo = Vector3d::Constant(std::numeric_limits<double>::infinity());
+      Vector3d hi = -lo;
+      for (const Vector3d& v : std::get<std::vector<Vector3d>>(vertices)) {
+        const Vector3d scaled = scale.cwiseProduct(v);
+        lo = lo.cwiseMin(scaled);
+        hi = hi.cwiseMax(scaled);
+        out.points.push_back(at * scaled);
+      }
+      out.thinnest = (hi - lo).minCoeff();
+      return out;
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<Importer::FarEnd> Importer::far_end(const MergedBody& tip,
                                                   const std::string& only_link) {
   std::optional<FarEnd> best;
   double farthest = 0;
-  // One shape's points in the body's frame, `at` being its origin there.
   const auto consider = [&](const std::string& link, const urdf::Geometry& g, const Isometry3d& at,
                             const std::string& element) {
-    std::vector<Vector3d> points;
-    double thinnest = 0;
-    std::string shape;
-    switch (g.type) {
-      case urdf::Geometry::BOX: {
-        const auto& b = static_cast<const urdf::Box&>(g);
-        const Vector3d half(b.dim.x / 2, b.dim.y / 2, b.dim.z / 2);
-        for (int corner = 0; corner < 8; ++corner) {
-          points.push_back(at * Vector3d(corner & 1 ? half.x() : -half.x(),
-                                         corner & 2 ? half.y() : -half.y(),
-                                         corner & 4 ? half.z() : -half.z()));
-        }
-        thinnest = 2 * half.cwiseAbs().minCoeff();
-        shape = "box " + element;
-        break;
-      }
-      case urdf::Geometry::CYLINDER: {
-        // Of each end's rim (URDF's cylinder stands along its frame's z) the point farthest
-        // from the origin: out from the end's centre along the part of the centre that is
-        // across the axis; the centre itself where the axis points at the origin (every rim
-        // point is then as far, and the foot stays on the axis).
-        const auto& c = static_cast<const urdf::Cylinder&>(g);
-        const Vector3d axis = at.linear().col(2);
-        for (const double z : {-c.length / 2, c.length / 2}) {
-          const Vector3d end = at * Vector3d(0, 0, z);
-          const Vector3d across = end - end.dot(axis) * axis;
-          points.push_back(across.norm() > 1e-9 * (end.norm() + c.radius)
-                               ? Vector3d(end + c.radius * across.normalized())
-                               : end);
-        }
-        thinnest = std::min(2 * c.radius, c.length);
-        shape = "cylinder " + element;
-        break;
-      }
-      case urdf::Geometry::SPHERE: {
-        const double r = static_cast<const urdf::Sphere&>(g).radius;
-        const Vector3d centre = at.translation();
-        points.push_back(centre.norm() > 0 ? Vector3d(centre + r * centre.normalized()) : centre);
-        thinnest = 2 * r;
-        shape = "sphere " + element;
-        break;
-      }
-      case urdf::Geometry::MESH: {
-        const auto& m = static_cast<const urdf::Mesh&>(g);
-        shape = "mesh " + element + " '" + m.filename + "'";
-        const std::string resolved = resolve_resource(m.filename);
-        if (const std::string missing = why_missing(resolved); !missing.empty()) {
-          warn("link '" + link + "': " + shape + " " + missing + ": the foot is not placed by it");
-          return;
-        }
-        auto vertices = read_mesh_vertices(resolved);
-        if (const auto* why = std::get_if<std::string>(&vertices)) {
-          warn("link '" + link + "': " + shape + " could not be read (" + *why +
-               "): the foot is not placed by it");
-          return;
-        }
-        const Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
-        Vector3d lo = Vector3d::Constant(std::numeric_limits<double>::infinity());
-        Vector3d hi = -lo;
-        for (const Vector3d& v : std::get<std::vector<Vector3d>>(vertices)) {
-          const Vector3d scaled = scale.cwiseProduct(v);
-          lo = lo.cwiseMin(scaled);
-          hi = hi.cwiseMax(scaled);
-          points.push_back(at * scaled);
-        }
-        thinnest = (hi - lo).minCoeff();
-        break;
-      }
-    }
-    for (const Vector3d& p : points) {
+    const std::optional<ShapePoints> shape = shape_points(link, g, at, element);
+    if (!shape) return;
+    for (const Vector3d& p : shape->points) {
       if (p.norm() > farthest) {
         farthest = p.norm();
-        best = FarEnd{link, shape, p, thinnest};
+        best = FarEnd{link, shape->shape, p, shape->thinnest};
       }
     }
   };

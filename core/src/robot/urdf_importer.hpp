@@ -126,6 +126,18 @@ class Importer {
   };
   std::optional<FarEnd> far_end(const MergedBody& tip, const std::string& only_link);
 
+  // The points a shape at `at` (in the body's frame) reaches farthest from the body's origin
+  // could be at: a box's corners, each end's farthest rim point of a cylinder, a sphere's
+  // far point, a mesh's vertices; with its smallest extent and what to call it. None for a
+  // mesh that cannot be read (a warning).
+  struct ShapePoints {
+    std::vector<Vector3d> points;
+    double thinnest = 0;
+    std::string shape;
+  };
+  std::optional<ShapePoints> shape_points(const std::string& link, const urdf::Geometry& g,
+                                          const Isometry3d& at, const std::string& element);
+
   // Why a mesh at `resolved` (resolve_resource's answer) cannot be found; "" when it can.
   static std::string why_missing(const std::string& resolved);
 
