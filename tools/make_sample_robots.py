@@ -289,6 +289,10 @@ def test_robots():
         '  <xacro:property name="len" value="0.1"/>')
     out["xacro_namespace_only.urdf"] = whole.replace(
         '<robot name="biped">', '<robot name="biped" xmlns:xacro="http://www.ros.org/wiki/xacro">')
+    # A revolute knee whose <limit> gives no range (liburdfdom reads lower = upper = 0).
+    out["no_range.urdf"] = whole.replace(
+        '<limit lower="0" upper="2" effort="5" velocity="5"/>', '<limit effort="5" velocity="5"/>',
+        1)
     out["self_joint.urdf"] = whole.replace(
         '<parent link="left_thigh"/>\n    <child link="left_shank"/>',
         '<parent link="left_shank"/>\n    <child link="left_shank"/>')

@@ -557,6 +557,8 @@ TEST(Urdf, EveryRefusedFileNamesItsPlaceAndWhatToDo) {
       {"no_legs.urdf", "no_legs.urdf:4: link 'body': no legs"},
       {"one_joint_leg.urdf",
        "one_joint_leg.urdf:22: joint 'left_hip': leads to a leaf after 1 joint"},
+      {"no_range.urdf",
+       "no_range.urdf:40: joint 'left_knee' <limit>: has no range: lower and upper are both 0"},
       {"self_joint.urdf",
        "self_joint.urdf:40:3: joint 'left_knee': its parent and child are "
        "the same link 'left_shank'"},

@@ -211,7 +211,12 @@ std::optional<LegModel> Importer::build_leg(const MergedBody& base,
     apply(overlay_.joint_defaults, joint);
     if (auto it = overlay_.joints.find(uj.name); it != overlay_.joints.end())
       apply(it->second, joint);
-    if (!(joint.lower < joint.upper)) {
+    if (joint.lower == 0 && joint.upper == 0) {
+      error(joint_line(uj.name), "joint '" + uj.name + "' <limit>",
+            "has no range: lower and upper are both 0 (what a <limit> that gives neither "
+            "reads as); give its range, <limit lower=\"...\" upper=\"...\">, or make it "
+            "continuous");
+    } else if (!(joint.lower < joint.upper)) {
       error(joint_line(uj.name), "joint '" + uj.name + "' <limit>",
             "lower " + std::to_string(joint.lower) + " is not below upper " +
                 std::to_string(joint.upper));
