@@ -274,6 +274,14 @@ def test_robots():
                   '    </collision>\n')}),
         "Feet without spheres: the shanks' mesh and cylinder collisions reach past them.")
     out["meshes/shank_mm.stl"] = make_zoo_robots.stl_pointed_rod(100, 8, 120)
+    # The same with the left shank's <inertial> left out: its mass is water filling its mesh.
+    feet = out["biped_shank_feet.urdf"]
+    start = feet.index("<inertial>", feet.index('<link name="left_shank">'))
+    end = feet.index("</inertial>", start) + len("</inertial>\n    ")
+    out["massless_shank.urdf"] = (feet[:start] + feet[end:]).replace(
+        "Feet without spheres: the shanks' mesh and cylinder collisions reach past them.",
+        "The left shank without an <inertial>; feet without spheres.").replace(
+        'name="biped_shank_feet"', 'name="massless_shank"')
     out["quadruped_visuals.urdf"] = quadruped(visuals=True).replace(
         "A 12.6 kg quadruped", "The sample quadruped with visuals (a mesh trunk, cylinder "
         "thighs, box calves) for the replay page; a 12.6 kg quadruped")

@@ -3,6 +3,8 @@
 // names its file, line and what to do.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -369,6 +371,29 @@ TEST(Urdf, AFloatingJointFromAMasslessRootIsTheFloatingBase) {
     EXPECT_EQ(floating.leg(l).mount, plain.leg(l).mount);
     EXPECT_EQ(floating.leg(l).stance, plain.leg(l).stance);
   }
+}
+
+// A moving link without an <inertial> weighs what water filling its collision would, as in
+// MuJoCo: the left shank's pointed mesh (a 100 x 16 x 16 mm rod and a 20 mm point) holds
+// 27306.67 mm^3, so 0.0273067 kg, its centroid 53.4375 mm down the shank; its inertia is
+// repaired as a placeholder's is. Refused with `inertia: check`.
+TEST(Urdf, AMovingLinkWithoutMassWeighsWaterFillingItsCollision) {
+  const RobotModel r = load("tests/robots/massless_shank.urdf");
+  const JointModel& knee = r.leg(static_cast<std::size_t>(r.leg_index("left_shank"))).joints[1];
+  EXPECT_NEAR(knee.link.mass, 0.0273067, 1e-7);
+  EXPECT_LT((knee.link.com - Eigen::Vector3d(0, 0, -0.0534375)).norm(), 1e-9)
+      << knee.link.com.transpose();
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(knee.link.inertia).eigenvalues()[0], 0);
+  const auto warned = [&](const std::string& text) {
+    return std::any_of(r.warnings().begin(), r.warnings().end(),
+                       [&](const std::string& w) { return w.find(text) != std::string::npos; });
+  };
+  EXPECT_TRUE(
+      warned("link 'left_shank' has no mass: given 0.02731 kg, water filling its "
+             "collision (mesh 'meshes/shank_mm.stl', 2.731e-05 m^3)"));
+  EXPECT_NE(refusal("tests/robots/massless_shank.urdf", load_yaml_text("{inertia: check}", "ov"))
+                .find("link 'left_shank': has no mass, but joint 'left_knee' moves it"),
+            std::string::npos);
 }
 
 TEST(Urdf, UnreachableAndNonFiniteTargetsAreReportedNeverNaN) {

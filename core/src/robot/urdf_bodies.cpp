@@ -6,7 +6,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 
+#include "gaitlab/robot/triangle_mesh.hpp"
 #include "mesh_bounds.hpp"
 #include "urdf_importer.hpp"
 
@@ -100,8 +102,77 @@ void Importer::merge_inertials(MergedBody& body) {
     }
     lump(merged, in, frame);
   }
+  if (!(merged.mass > 0) && overlay_.repair_inertia) mass_from_collisions(body, merged);
   if (merged.mass > 0) check_inertia(body, merged);
   body.inertial = merged;
+}
+
+void Importer::mass_from_collisions(const MergedBody& body, Inertial& in) {
+  constexpr double kDensity = 1000;  // kg/m^3: water's, MuJoCo's default geom density
+  // Up to a mesh of a few million triangles: past that the volume is not worth the time.
+  constexpr std::size_t kMaxTriangles = std::size_t{1} << 22;
+  double volume = 0;
+  Vector3d moment = Vector3d::Zero();  // volume times centroid
+  std::string shapes;
+  const auto add = [&](double v, const Vector3d& centroid, const std::string& what) {
+    if (!(v > 0) || !centroid.allFinite()) return;
+    volume += v;
+    moment += v * centroid;
+    shapes += (shapes.empty() ? "" : ", ") + what;
+  };
+  for (const auto& [name, frame] : body.links) {
+    for (const urdf::CollisionSharedPtr& c : model_.getLink(name)->collision_array) {
+      if (!c || !c->geometry) continue;
+      const Isometry3d at = frame * to_isometry(c->origin);
+      const urdf::Geometry& g = *c->geometry;
+      if (g.type == urdf::Geometry::BOX) {
+        const auto& b = static_cast<const urdf::Box&>(g);
+        add(std::abs(b.dim.x * b.dim.y * b.dim.z), at.translation(), "a box");
+      } else if (g.type == urdf::Geometry::SPHERE) {
+        const double r = static_cast<const urdf::Sphere&>(g).radius;
+        add(4.0 / 3.0 * M_PI * r * r * r, at.translation(), "a sphere");
+      } else if (g.type == urdf::Geometry::CYLINDER) {
+        const auto& cy = static_cast<const urdf::Cylinder&>(g);
+        add(M_PI * cy.radius * cy.radius * cy.length, at.translation(), "a cylinder");
+      } else if (g.type == urdf::Geometry::MESH) {
+        const auto& m = static_cast<const urdf::Mesh&>(g);
+        const std::string resolved = resolve_resource(m.filename);
+        if (!why_missing(resolved).empty()) continue;
+        const auto mesh = read_triangle_mesh(resolved, kMaxTriangles);
+        const auto* tri = std::get_if<TriangleMesh>(&mesh);
+        if (tri == nullptr) continue;
+        // The enclosed volume by the divergence theorem: tetrahedra from the origin to each
+        // triangle, signed by its winding (a mesh wound inside out counts the same).
+        const Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
+        const auto vertex = [&](std::uint32_t index) {
+          const std::size_t i = 3 * static_cast<std::size_t>(index);
+          return Vector3d(scale.cwiseProduct(
+              Vector3d(tri->positions[i], tri->positions[i + 1], tri->positions[i + 2])));
+        };
+        double v = 0;
+        Vector3d vc = Vector3d::Zero();
+        for (std::size_t k = 0; k + 2 < tri->indices.size(); k += 3) {
+          const Vector3d a = vertex(tri->indices[k]), b = vertex(tri->indices[k + 1]),
+                         d = vertex(tri->indices[k + 2]);
+          const double t = a.dot(b.cross(d)) / 6;
+          v += t;
+          vc += t * (a + b + d) / 4;
+        }
+        if (v == 0) continue;
+        add(std::abs(v), at * Vector3d(vc / v), "mesh '" + m.filename + "'");
+      }
+    }
+  }
+  if (!(volume > 0)) return;
+  in.mass = kDensity * volume;
+  in.com = moment / volume;
+  in.inertia.setZero();
+  std::ostringstream text;
+  text.precision(4);
+  text << "link '" << body.root << "' has no mass: given " << in.mass << " kg, water filling its "
+       << "collision (" << shapes << ", " << volume << " m^3), as MuJoCo's inertiafromgeom does; "
+       << "give its <inertial> the real mass, or `inertia: check` refuses it";
+  warn(text.str());
 }
 
 Vector3d Importer::body_extent(const MergedBody& body, const Vector3d& com) const {

@@ -232,7 +232,9 @@ std::optional<LegModel> Importer::build_leg(const MergedBody& base,
     joint.visuals = visuals_of(bodies[i]);
     if (!(joint.link.mass > 0)) {
       error(link_line(bodies[i].root), "link '" + bodies[i].root + "'",
-            "has no mass, but joint '" + uj.name + "' moves it; give its <inertial> a mass");
+            "has no mass, but joint '" + uj.name +
+                "' moves it; give its <inertial> a mass (without `inertia: check`, a link "
+                "with a collision is given the mass of water filling it)");
     }
     leg.joints.push_back(joint);
   }

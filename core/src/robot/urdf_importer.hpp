@@ -93,6 +93,13 @@ class Importer {
   // MuJoCo's inertiafromgeom). `inertia: check` refuses it instead.
   void check_inertia(const MergedBody& body, Inertial& in);
 
+  // A body without mass whose links have collisions (a link the URDF gives no <inertial>):
+  // as MuJoCo's inertiafromgeom, the mass of water (1000 kg/m^3) filling its collision
+  // shapes (a mesh's enclosed volume), at their centroid, with a warning naming the link; its
+  // inertia is then check_inertia's repair. Nothing when it has no collision to measure, or
+  // with `inertia: check`.
+  void mass_from_collisions(const MergedBody& body, Inertial& in);
+
   std::vector<BodyShape> body_shapes(const MergedBody& body);
 
   struct Box {
