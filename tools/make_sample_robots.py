@@ -274,6 +274,16 @@ def test_robots():
                   '    </collision>\n')}),
         "Feet without spheres: the shanks' mesh and cylinder collisions reach past them.")
     out["meshes/shank_mm.stl"] = make_zoo_robots.stl_pointed_rod(100, 8, 120)
+    # Spheres that are not feet and are: the left shank's only sphere is a bumper at the knee
+    # (radius 1.5 cm), its cylinder going on to -0.12 m; the right's sphere foot at -0.1 m
+    # beside a cylinder that ends where the sphere's centre is.
+    shank = ('    <collision>\n      <origin xyz="0 0 {z}"/>\n'
+             '      <geometry><cylinder radius="0.01" length="{l}"/></geometry>\n'
+             '    </collision>\n')
+    out["knee_bumper.urdf"] = robot("knee_bumper", biped_base(shank_collision={
+        "left": sphere(0.015) + shank.format(z=-0.06, l=0.12),
+        "right": sphere(0.02, (0, 0, -0.1)) + shank.format(z=-0.05, l=0.1)}),
+        "A sphere at the knee is not a foot; a sphere at the shank's end is.")
     # The same with the left shank's <inertial> left out: its mass is water filling its mesh.
     feet = out["biped_shank_feet.urdf"]
     start = feet.index("<inertial>", feet.index('<link name="left_shank">'))

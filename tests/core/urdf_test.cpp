@@ -348,6 +348,21 @@ TEST(Urdf, AFootWithoutASphereIsAtTheFarEndOfItsShanksShape) {
       << r.warnings()[0];
   EXPECT_NE(r.warnings()[1].find("far end of its cylinder collision"), std::string::npos)
       << r.warnings()[1];
+  // A sphere short of where the leg's other shapes end (a knee bumper) is not the foot; a
+  // sphere at the end of its shank's cylinder is.
+  const RobotModel bumper = load("tests/robots/knee_bumper.urdf");
+  const LegModel& bumped = bumper.leg(static_cast<std::size_t>(bumper.leg_index("left_shank")));
+  EXPECT_LT((bumped.foot - Eigen::Vector3d(0, 0, -0.11)).norm(), 1e-9) << bumped.foot.transpose();
+  EXPECT_NEAR(bumped.foot_radius, 0.01, 1e-12);
+  const LegModel& plain = bumper.leg(static_cast<std::size_t>(bumper.leg_index("right_shank")));
+  EXPECT_LT((plain.foot - Eigen::Vector3d(0, 0, -0.1)).norm(), 1e-12);
+  EXPECT_EQ(plain.foot_radius, 0.02);
+  ASSERT_EQ(bumper.warnings().size(), 2u);
+  EXPECT_NE(bumper.warnings()[0].find("leg at link 'left_shank': its sphere reaches 0.015 m from "
+                                      "joint 'left_knee', its cylinder collision 0.12 m: the "
+                                      "sphere is not the foot"),
+            std::string::npos)
+      << bumper.warnings()[0];
   // The overlay's foot_radius is taken as given, inside the same point.
   const RobotModel given = load_robot(RobotSource{
       test::source_path("tests/robots/biped_shank_feet.urdf"),

@@ -345,7 +345,8 @@ std::optional<Importer::Box> Importer::mesh_box(const std::string& link, const u
 std::optional<Importer::ShapePoints> Importer::shape_points(const std::string& link,
                                                             const urdf::Geometry& g,
                                                             const Isometry3d& at,
-                                                            const std::string& element) {
+                                                            const std::string& element,
+                                                            bool quiet) {
   ShapePoints out;
   switch (g.type) {
     case urdf::Geometry::BOX: {
@@ -391,14 +392,18 @@ std::optional<Importer::ShapePoints> Importer::shape_points(const std::string& l
       out.shape = "mesh " + element + " '" + m.filename + "'";
       const std::string resolved = resolve_resource(m.filename);
       if (const std::string missing = why_missing(resolved); !missing.empty()) {
-        warn("link '" + link + "': " + out.shape + " " + missing +
-             ": the foot is not placed by it");
+        if (!quiet) {
+          warn("link '" + link + "': " + out.shape + " " + missing +
+               ": the foot is not placed by it");
+        }
         return std::nullopt;
       }
       auto vertices = read_mesh_vertices(resolved);
       if (const auto* why = std::get_if<std::string>(&vertices)) {
-        warn("link '" + link + "': " + out.shape + " could not be read (" + *why +
-             "): the foot is not placed by it");
+        if (!quiet) {
+          warn("link '" + link + "': " + out.shape + " could not be read (" + *why +
+               "): the foot is not placed by it");
+        }
         return std::nullopt;
       }
       const Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
@@ -418,12 +423,12 @@ std::optional<Importer::ShapePoints> Importer::shape_points(const std::string& l
 }
 
 std::optional<Importer::FarEnd> Importer::far_end(const MergedBody& tip,
-                                                  const std::string& only_link) {
+                                                  const std::string& only_link, bool quiet) {
   std::optional<FarEnd> best;
   double farthest = 0;
   const auto consider = [&](const std::string& link, const urdf::Geometry& g, const Isometry3d& at,
                             const std::string& element) {
-    const std::optional<ShapePoints> shape = shape_points(link, g, at, element);
+    const std::optional<ShapePoints> shape = shape_points(link, g, at, element, quiet);
     if (!shape) return;
     for (const Vector3d& p : shape->points) {
       if (p.norm() > farthest) {

@@ -288,7 +288,19 @@ std::string Importer::find_foot(LegModel& leg, const MergedBody& tip, const LegS
     }
   }
   if (settings.foot_radius) leg.foot_radius = *settings.foot_radius;
-  if (best >= 0) return foot_link;
+  // A sphere is the foot unless the leg's other shapes end farther out than its far side by
+  // more than its radius (a bumper at the knee, the shank going on past it).
+  std::optional<FarEnd> end = far_end(tip, settings.foot_link, best >= 0);
+  if (best >= 0) {
+    const double sphere_reach = best + leg.foot_radius;
+    if (!end || end->point.norm() <= sphere_reach + leg.foot_radius) return foot_link;
+    std::ostringstream text;
+    text.precision(4);
+    text << "leg at link '" << foot_link << "': its sphere reaches " << sphere_reach
+         << " m from joint '" << leg.joints.back().name << "', its " << end->shape << " "
+         << end->point.norm() << " m: the sphere is not the foot";
+    warn(text.str());
+  }
   std::pair<std::string, Isometry3d> at = deepest_link(tip);
   if (!settings.foot_link.empty()) {
     const auto named = std::find_if(tip.links.begin(), tip.links.end(), [&](const auto& link) {
@@ -305,8 +317,7 @@ std::string Importer::find_foot(LegModel& leg, const MergedBody& tip, const LegS
   // No sphere: the foot is where the leg's shapes reach farthest, when they reach beyond
   // every leaf link's origin; a sphere inside that point, as wide as the shape allows (half
   // its smallest extent), at most the default and within the far quarter of the distance.
-  if (const std::optional<FarEnd> end = far_end(tip, settings.foot_link);
-      end && end->point.norm() > at.second.translation().norm()) {
+  if (end && end->point.norm() > at.second.translation().norm()) {
     const double given = settings.foot_radius.value_or(overlay_.foot_radius.value_or(0));
     double radius = std::min(kDefaultFootRadius, end->point.norm() / 4);
     if (end->thinnest > 0) radius = std::min(radius, end->thinnest / 2);

@@ -124,26 +124,27 @@ class Importer {
   // shapes reach (box corners, cylinder rims, sphere surfaces, mesh vertices), the one
   // farthest from the body's frame (the leg's last joint); collisions first, visuals when no
   // collision gives a point. Only `only_link`'s shapes when it is not empty. None when no
-  // shape does (or only meshes that cannot be read, each a warning).
+  // shape does (or only meshes that cannot be read, each a warning unless `quiet`).
   struct FarEnd {
     std::string link;   // whose shape it is
     std::string shape;  // for messages: "mesh collision 'tibia.stl'", "box visual", ...
     Vector3d point;     // in the leaf body's frame
     double thinnest;    // the shape's smallest extent (0 for a flat mesh), m
   };
-  std::optional<FarEnd> far_end(const MergedBody& tip, const std::string& only_link);
+  std::optional<FarEnd> far_end(const MergedBody& tip, const std::string& only_link, bool quiet);
 
   // The points a shape at `at` (in the body's frame) reaches farthest from the body's origin
   // could be at: a box's corners, each end's farthest rim point of a cylinder, a sphere's
   // far point, a mesh's vertices; with its smallest extent and what to call it. None for a
-  // mesh that cannot be read (a warning).
+  // mesh that cannot be read (a warning unless `quiet`).
   struct ShapePoints {
     std::vector<Vector3d> points;
     double thinnest = 0;
     std::string shape;
   };
   std::optional<ShapePoints> shape_points(const std::string& link, const urdf::Geometry& g,
-                                          const Isometry3d& at, const std::string& element);
+                                          const Isometry3d& at, const std::string& element,
+                                          bool quiet);
 
   // Why a mesh at `resolved` (resolve_resource's answer) cannot be found; "" when it can.
   static std::string why_missing(const std::string& resolved);
