@@ -5,9 +5,10 @@ real robot files do, for the tests and the `zoo` bench.
     tools/make_zoo_robots.py --out DIR [--seed S] [--count N]
 
 Writes DIR/zoo_S_K.urdf for K = 0 .. N-1 (a `.overlay.yaml` beside the robots that walk
-along their own +y, saying `forward: +y`, the one key a user must give such a robot), and
-DIR/zoo.yaml, a line per robot: its file, legs, mass, leg length, layout and forward axis.
-The same seed writes the same files, byte for byte.
+along their own +y, saying `forward: +y`, the one key a user must give such a robot; the
+shank meshes of those whose feet are meshes in DIR/meshes/), and DIR/zoo.yaml, a line per
+robot: its file, legs, mass, leg length, layout, forward axis and feet. The same seed writes
+the same files, byte for byte.
 
 What varies, each drawn from the seed:
 - 4, 6 or 8 legs; total mass 0.5 to 60 kg, log-uniform; the leg's length follows the mass
@@ -427,6 +428,7 @@ def add_leg(writer, parts, leg, root, mount, mount_rot, layout, side, hip_len, t
     # files have.
     cap = f"{leg}_foot"
     cap_inertial = "" if rng.random() < 0.5 else inertial(0.0, (0, 0, 0), ((0, 0, 0),) * 3)
+    # (drawn whatever the feet, so that the rest of the robot's draws stay the same)
     if feet != "cap":
         return
     parts.append(link(cap, cap_inertial + sphere(foot_radius, (0, 0, 0))))
