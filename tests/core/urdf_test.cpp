@@ -28,6 +28,12 @@ RobotModel load(const std::string& relative) {
   return load_robot_file(test::source_path(relative));
 }
 
+// Whether any of the robot's warnings holds `text`.
+bool warned(const RobotModel& robot, const std::string& text) {
+  return std::any_of(robot.warnings().begin(), robot.warnings().end(),
+                     [&](const std::string& w) { return w.find(text) != std::string::npos; });
+}
+
 // The error text of loading `relative`, or "" when it loads.
 std::string refusal(const std::string& relative, const YAML::Node& overlay = YAML::Node()) {
   try {
@@ -399,13 +405,9 @@ TEST(Urdf, AMovingLinkWithoutMassWeighsWaterFillingItsCollision) {
   EXPECT_LT((knee.link.com - Eigen::Vector3d(0, 0, -0.0534375)).norm(), 1e-9)
       << knee.link.com.transpose();
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(knee.link.inertia).eigenvalues()[0], 0);
-  const auto warned = [&](const std::string& text) {
-    return std::any_of(r.warnings().begin(), r.warnings().end(),
-                       [&](const std::string& w) { return w.find(text) != std::string::npos; });
-  };
-  EXPECT_TRUE(
-      warned("link 'left_shank' has no mass: given 0.02731 kg, water filling its "
-             "collision (mesh 'meshes/shank_mm.stl', 2.731e-05 m^3)"));
+  EXPECT_TRUE(warned(r,
+                     "link 'left_shank' has no mass: given 0.02731 kg, water filling its "
+                     "collision (mesh 'meshes/shank_mm.stl', 2.731e-05 m^3)"));
   EXPECT_NE(refusal("tests/robots/massless_shank.urdf", load_yaml_text("{inertia: check}", "ov"))
                 .find("link 'left_shank': has no mass, but joint 'left_knee' moves it"),
             std::string::npos);
@@ -492,18 +494,14 @@ TEST(Urdf, AMeshCollisionIsItsBoundingBox) {
   EXPECT_LT(centre.norm(), 1e-12);
   EXPECT_LT((box.rotation - quarter).cwiseAbs().maxCoeff(), 1e-15);
   ASSERT_EQ(r.warnings().size(), 3u);
-  const auto warned = [&](const std::string& text) {
-    return std::any_of(r.warnings().begin(), r.warnings().end(),
-                       [&](const std::string& w) { return w.find(text) != std::string::npos; });
-  };
-  EXPECT_TRUE(
-      warned("mesh collision 'package://gaitlab_test_meshes/body_mm.stl' is taken as "
-             "its bounding box, 0.2 x 0.1 x 0.05 m"));
-  EXPECT_TRUE(
-      warned("mesh collision 'package://gaitlab_test_meshes/not_a_mesh.stl' could not "
-             "be read"));
-  EXPECT_TRUE(warned("visual mesh 'package://gaitlab_test_meshes/missing.dae' not found at " +
-                     meshes + "/missing.dae"));
+  EXPECT_TRUE(warned(r,
+                     "mesh collision 'package://gaitlab_test_meshes/body_mm.stl' is taken as "
+                     "its bounding box, 0.2 x 0.1 x 0.05 m"));
+  EXPECT_TRUE(warned(r,
+                     "mesh collision 'package://gaitlab_test_meshes/not_a_mesh.stl' could not "
+                     "be read"));
+  EXPECT_TRUE(warned(r, "visual mesh 'package://gaitlab_test_meshes/missing.dae' not found at " +
+                            meshes + "/missing.dae"));
   // No package path: every mesh is a warning and the body has no collision left.
   const RobotModel bare = load("tests/robots/biped_mesh.urdf");
   EXPECT_TRUE(bare.body().shapes.empty());
