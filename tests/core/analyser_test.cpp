@@ -198,6 +198,52 @@ TEST(StabilityMargin, IsTheDistanceToTheSupportPolygonsNearestEdge) {
   EXPECT_NEAR(margin({{1, 1}}, {4, 5}), -5.0, 1e-15);
 }
 
+// The loads sum to the weight, and where the feet surround the centre of mass their centre
+// of pressure is it: with three feet the loads are the statics' one answer.
+TEST(SupportLoads, PutTheCentreOfPressureUnderTheCentreOfMass) {
+  using V = Eigen::Vector2d;
+  const auto loads = [](std::vector<V> feet, std::vector<double> shares, V com) {
+    return support_loads(feet, shares, com, 100.0);
+  };
+  const auto pressure = [](const std::vector<V>& feet, const std::vector<double>& f) {
+    V sum = V::Zero();
+    for (std::size_t i = 0; i < feet.size(); ++i) sum += f[i] * feet[i];
+    return V(sum / 100.0);
+  };
+  const std::vector<V> triangle = {{0, 0}, {2, 0}, {0, 2}};
+  // The centre of mass at (0.5, 0.5): f1 = 100 x / 2, f2 = 100 y / 2, the rest on the first.
+  std::vector<double> f = loads(triangle, {1, 1, 1}, {0.5, 0.5});
+  EXPECT_NEAR(f[0], 50, 1e-6);
+  EXPECT_NEAR(f[1], 25, 1e-6);
+  EXPECT_NEAR(f[2], 25, 1e-6);
+  // A foot's share weighs only against the others': a triangle's loads do not depend on it.
+  f = loads(triangle, {1, 0.01, 1}, {0.5, 0.5});
+  EXPECT_NEAR(f[1], 25, 1e-4);
+  // Four feet of a square: the least-squares loads of the ones that balance it.
+  const std::vector<V> square = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  f = loads(square, {1, 1, 1, 1}, {0, 0});
+  for (double load : f) EXPECT_NEAR(load, 25, 1e-6);
+  f = loads(square, {1, 1, 1, 1}, {0.5, 0.2});
+  EXPECT_NEAR(f[0] + f[1] + f[2] + f[3], 100, 1e-9);
+  EXPECT_NEAR((pressure(square, f) - V(0.5, 0.2)).norm(), 0, 1e-6);
+  // A foot without a share carries nothing; the other three hold the weight.
+  f = loads(square, {1, 1, 1, 0}, {0.5, -0.2});
+  EXPECT_EQ(f[3], 0);
+  EXPECT_NEAR((pressure(square, f) - V(0.5, -0.2)).norm(), 0, 1e-6);
+  // Two feet (a trot's pair): the lever rule along their line, the centre of mass off it.
+  f = loads({{0, 0}, {4, 0}}, {1, 1}, {1, 0.3});
+  EXPECT_NEAR(f[0], 75, 1e-6);
+  EXPECT_NEAR(f[1], 25, 1e-6);
+  // The centre of mass outside the feet: no foot pulls, the nearest carries it all.
+  f = loads(triangle, {1, 1, 1}, {3, -0.5});
+  EXPECT_EQ(f[0], 0);
+  EXPECT_NEAR(f[1], 100, 1e-6);
+  EXPECT_EQ(f[2], 0);
+  // One foot carries the weight; none: nothing.
+  EXPECT_NEAR(loads({{1, 1}}, {0.5}, {0, 0})[0], 100, 1e-12);
+  for (double load : loads(triangle, {0, 0, 0}, {0.5, 0.5})) EXPECT_EQ(load, 0);
+}
+
 TEST(StabilityAnalyser, MarginOverAndOffTheSupport) {
   const RobotModel& robot = kit::reference_hexapod();
   auto states = standing(10);

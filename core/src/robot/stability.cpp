@@ -1,5 +1,6 @@
 #include "gaitlab/robot/stability.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <limits>
 
@@ -57,6 +58,51 @@ double static_stability_margin(std::span<const Eigen::Vector2d> support,
     nearest = std::min(nearest, distance_to_segment(com, a, b));
   }
   return inside ? nearest : -nearest;
+}
+
+std::vector<double> support_loads(std::span<const Eigen::Vector2d> feet,
+                                  std::span<const double> shares, const Eigen::Vector2d& com,
+                                  double weight) {
+  std::vector<double> loads(feet.size(), 0.0);
+  // A share below this carries nothing (its 1 / share would swamp the solve).
+  constexpr double kLeastShare = 1e-6;
+  // The loads' norm is weighed this much below their moment (relative to the points' spread),
+  // so it chooses only among loads of (near) least moment.
+  constexpr double kNormWeight = 1e-9;
+  std::vector<std::size_t> active;
+  for (std::size_t i = 0; i < feet.size(); ++i) {
+    if (shares[i] >= kLeastShare) active.push_back(i);
+  }
+  while (!active.empty()) {
+    const auto n = static_cast<Eigen::Index>(active.size());
+    Eigen::MatrixXd lever(2, n);
+    double spread = 0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      lever.col(k) = feet[active[static_cast<std::size_t>(k)]] - com;
+      spread = std::max(spread, lever.col(k).squaredNorm());
+    }
+    const double norm_weight = kNormWeight * std::max(spread, 1e-12);
+    // Least ||lever f||^2 + norm_weight sum f^2 / share with sum f = weight: its KKT system.
+    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + 1, n + 1);
+    kkt.topLeftCorner(n, n) = 2 * lever.transpose() * lever;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      kkt(k, k) += 2 * norm_weight / shares[active[static_cast<std::size_t>(k)]];
+      kkt(k, n) = kkt(n, k) = 1;
+    }
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
+    rhs[n] = weight;
+    const Eigen::VectorXd solution = kkt.partialPivLu().solve(rhs);
+    Eigen::Index most_negative = 0;
+    const double least = solution.head(n).minCoeff(&most_negative);
+    if (least >= 0 || n == 1) {
+      for (Eigen::Index k = 0; k < n; ++k) {
+        loads[active[static_cast<std::size_t>(k)]] = std::max(0.0, solution[k]);
+      }
+      break;
+    }
+    active.erase(active.begin() + most_negative);
+  }
+  return loads;
 }
 
 }  // namespace gaitlab

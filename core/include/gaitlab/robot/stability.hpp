@@ -17,4 +17,14 @@ std::vector<Eigen::Vector2d> convex_hull(std::span<const Eigen::Vector2d> points
 double static_stability_margin(std::span<const Eigen::Vector2d> support,
                                const Eigen::Vector2d& com);
 
+// The vertical loads (N) on support points (`feet`, on the ground plane) that hold `weight`
+// (N) with their centre of pressure at `com`, or where it cannot be (fewer than three points,
+// or com outside them) nearest it: among the loads summing to `weight`, those of least moment
+// about com, and among those the least sum of f^2 / share (`shares` in [0, 1] per point: a
+// point's share of carrying, 0 carries nothing). No point pulls: a load that would be
+// negative is 0 and the others share the weight. No point with a share: all zero.
+std::vector<double> support_loads(std::span<const Eigen::Vector2d> feet,
+                                  std::span<const double> shares, const Eigen::Vector2d& com,
+                                  double weight);
+
 }  // namespace gaitlab
