@@ -202,7 +202,8 @@ class PythonController : public Controller {
       python_method<Controller>(this, "prepare")(python_robot(robot));
     });
   }
-  // Python returns the torques (torque mode), or the target positions, or (positions, rates).
+  // Python returns the torques (torque mode), or the target positions, or (positions, rates),
+  // or (positions, rates, feed-forward torques).
   void compute(const RobotState& measured, const JointTargets& desired,
                JointCommand& out) override {
     in_python([&] {
@@ -211,13 +212,20 @@ class PythonController : public Controller {
       out.mode = mode_;
       if (mode_ == CommandMode::Torque) {
         out.torque = result.cast<Eigen::VectorXd>();
-      } else if (py::isinstance<py::tuple>(result) && py::len(result) == 2) {
-        const auto pair = result.cast<py::tuple>();
-        out.target_position = pair[0].cast<Eigen::VectorXd>();
-        out.target_velocity = pair[1].cast<Eigen::VectorXd>();
+      } else if (py::isinstance<py::tuple>(result) &&
+                 (py::len(result) == 2 || py::len(result) == 3)) {
+        const auto parts = result.cast<py::tuple>();
+        out.target_position = parts[0].cast<Eigen::VectorXd>();
+        out.target_velocity = parts[1].cast<Eigen::VectorXd>();
+        if (py::len(result) == 3) {
+          out.feed_forward = parts[2].cast<Eigen::VectorXd>();
+        } else {
+          out.feed_forward.resize(0);
+        }
       } else {
         out.target_position = result.cast<Eigen::VectorXd>();
         out.target_velocity.resize(0);
+        out.feed_forward.resize(0);
       }
     });
   }
@@ -456,14 +464,18 @@ void bind_plugins(py::module_& m) {
         return foot_rows(s, &FootContact::friction_force);
       });
 
-  py::class_<JointTargets>(m, "JointTargets", "Desired joint motion: q, qd, qdd (rad, /s, /s^2)")
-      .def(py::init([](Eigen::VectorXd q, Eigen::VectorXd qd, Eigen::VectorXd qdd) {
-             return JointTargets{std::move(q), std::move(qd), std::move(qdd)};
-           }),
-           py::arg("q"), py::arg("qd"), py::arg("qdd"))
+  py::class_<JointTargets>(m, "JointTargets",
+                           "Desired joint motion: q, qd, qdd (rad, /s, /s^2) and the torque tau "
+                           "(N m) each joint is planned to carry")
+      .def(py::init(
+               [](Eigen::VectorXd q, Eigen::VectorXd qd, Eigen::VectorXd qdd, Eigen::VectorXd tau) {
+                 return JointTargets{std::move(q), std::move(qd), std::move(qdd), std::move(tau)};
+               }),
+           py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("tau") = Eigen::VectorXd())
       .def_readonly("q", &JointTargets::q)
       .def_readonly("qd", &JointTargets::qd)
-      .def_readonly("qdd", &JointTargets::qdd);
+      .def_readonly("qdd", &JointTargets::qdd)
+      .def_readonly("tau", &JointTargets::tau);
 
   py::class_<JointCommand>(m, "JointCommand", "What the controller commanded at a step")
       .def_property_readonly("mode",
@@ -472,7 +484,8 @@ void bind_plugins(py::module_& m) {
                              })
       .def_readonly("torque", &JointCommand::torque)
       .def_readonly("target_position", &JointCommand::target_position)
-      .def_readonly("target_velocity", &JointCommand::target_velocity);
+      .def_readonly("target_velocity", &JointCommand::target_velocity)
+      .def_readonly("feed_forward", &JointCommand::feed_forward);
 
   py::class_<PythonStepView>(m, "StepView", "What an analyser sees at one step (copies)")
       .def_readonly("state", &PythonStepView::state)

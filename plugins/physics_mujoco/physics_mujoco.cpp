@@ -168,9 +168,9 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
       const double last_torque = joint.applied - joint.actuator_damping * rate;
       if (joint.implicit && command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
           command_.target_position.size() > i) {
-        // The PD kp (q_t - q) + kd (v_t - v'), its -kd v' the joint's damping at the end of
-        // the step and the rest applied. Where it asks for more than the effort, or the speed
-        // limit allows, at the rate the step starts from, the force applied is that bound
+        // The PD kp (q_t - q) + kd (v_t - v') + feed-forward, its -kd v' the joint's damping at the
+        // end of the step and the rest applied. Where it asks for more than the effort, or the
+        // speed limit allows, at the rate the step starts from, the force applied is that bound
         // plus kd v: the damping then acts on the step's change of rate alone, so the servo's
         // torque is continuous where it saturates, and the bound's.
         const double pd =
@@ -180,7 +180,8 @@ class MujocoBackend : public gaitlab::PhysicsBackend {
                                           joint.max_speed, h, joint.least_inertia);
         joint.actuator_damping = joint.servo.kd;
         joint.applied = bounded == pd ? joint.servo.kp * (command_.target_position[i] - q) +
-                                            joint.servo.kd * target_rate(i)
+                                            joint.servo.kd * target_rate(i) +
+                                            gaitlab::feed_forward(command_, i)
                                       : bounded + joint.servo.kd * rate;
       } else {
         joint.actuator_damping = 0;

@@ -430,16 +430,18 @@ class OdeBackend : public gaitlab::PhysicsBackend {
                         command_.mode == gaitlab::JointCommand::Mode::PositionServo &&
                         command_.target_position.size() > i;
       if (joint.motor_row) {
-        // The PD at the end of the step, tau = kp (q_t - q - h v') + kd (v_t - v') - c v', as
-        // ODE's joint motor: a velocity row J v' = vel - CFM tau, tau within +-FMax, so
-        // 1 / CFM = kd + c + h kp and vel = CFM (kp (q_t - q) + kd v_t). Its torque is in the
-        // joint's feedback (limit_torque), with the stops'. FMax is the effort, or, where the
-        // row pushes the joint toward its speed limit, the drive that keeps it within.
+        // The PD at the end of the step, tau = kp (q_t - q - h v') + kd (v_t - v') - c v' + ff
+        // (the feed-forward), as ODE's joint motor: a velocity row J v' = vel - CFM tau, tau
+        // within +-FMax, so 1 / CFM = kd + c + h kp and vel = CFM (kp (q_t - q) + kd v_t + ff). Its
+        // torque is in the joint's feedback (limit_torque), with the stops'. FMax is the effort,
+        // or, where the row pushes the joint toward its speed limit, the drive that keeps it
+        // within.
         const double target_rate =
             command_.target_velocity.size() > i ? command_.target_velocity[i] : 0.0;
         const double cfm = 1.0 / (joint.servo.kd + joint.damping + timestep_ * joint.servo.kp);
-        const double vel = cfm * (joint.servo.kp * (command_.target_position[i] - q) +
-                                  joint.servo.kd * target_rate);
+        const double vel =
+            cfm * (joint.servo.kp * (command_.target_position[i] - q) +
+                   joint.servo.kd * target_rate + gaitlab::feed_forward(command_, i));
         const double push = vel > rate ? joint.max_torque : -joint.max_torque;
         const double drive =
             gaitlab::speed_limited_torque(push, rate, accel, last_torque, joint.max_torque,

@@ -184,9 +184,10 @@ class Controller(_core.Controller):
     """Turns desired joint motion and the measured state into joint commands.
 
     ``command_mode`` says what compute(measured, desired) returns: "torque" (the joint
-    torques, N m) or "position" (target positions, rad, or (positions, rates), run through
-    each joint's servo at the physics rate). ``desired`` has q, qd, qdd; ``measured`` is the
-    sensed RobotState. summary() gives the controller's section of summary.json."""
+    torques, N m) or "position" (target positions, rad, or (positions, rates), or (positions,
+    rates, feed-forward torques), run through each joint's servo at the physics rate).
+    ``desired`` has q, qd, qdd and tau (the torque each joint is planned to carry, N m);
+    ``measured`` is the sensed RobotState. summary() gives the controller's section of summary.json."""
 
     parameters: Mapping[str, object] = {}
     version = "0.1.0"

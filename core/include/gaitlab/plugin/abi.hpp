@@ -38,7 +38,8 @@ inline constexpr std::uint32_t kPluginMagic = 0x4C544147u;  // "GATL" in memory 
 // the physics step.
 // 8: Event carries its numbers (values: events.csv's typed columns); JointModel its dry
 // friction.
-inline constexpr std::uint32_t kPluginAbiVersion = 8;
+// 9: JointTargets carries the planned joint torques (tau), JointCommand a servo's feed-forward.
+inline constexpr std::uint32_t kPluginAbiVersion = 9;
 
 #define GAITLAB_ABI_STRING_(x) #x
 #define GAITLAB_ABI_STRING(x) GAITLAB_ABI_STRING_(x)

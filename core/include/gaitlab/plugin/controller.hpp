@@ -14,6 +14,10 @@ struct JointTargets {
   Eigen::VectorXd q;    // rad
   Eigen::VectorXd qd;   // rad/s
   Eigen::VectorXd qdd;  // rad/s^2
+  // N m: the torque each joint is planned to carry, its leg's weight and a foot down's share
+  // of the robot's (a servo's feed-forward); empty or missing entries: none planned. Its
+  // initialiser keeps JointTargets{q, qd, qdd} free of -Wmissing-field-initializers.
+  Eigen::VectorXd tau{};
 };
 
 // A controller class declares the command mode compute() produces as descriptor data:

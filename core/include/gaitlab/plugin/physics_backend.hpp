@@ -38,6 +38,7 @@ struct JointCommand {
   Eigen::VectorXd torque;           // N m, per joint (Torque mode)
   Eigen::VectorXd target_position;  // rad (PositionServo mode)
   Eigen::VectorXd target_velocity;  // rad/s (PositionServo mode)
+  Eigen::VectorXd feed_forward{};   // N m added to the servo's PD (PositionServo mode)
 };
 
 // The actuator's limits, as a URDF states them, independently: its torque within its peak
@@ -75,9 +76,14 @@ inline double simulated_least_inertia(const JointModel& joint) {
   return joint.servo.swing_inertia - joint.armature;
 }
 
+// Joint `i`'s feed-forward torque under a PositionServo command (N m; 0 where it has none).
+inline double feed_forward(const JointCommand& command, Eigen::Index i) {
+  return command.feed_forward.size() > i ? command.feed_forward[i] : 0.0;
+}
+
 // The torque joint `i` asks for under `command`: the commanded torque, or the position
-// servo's PD at the physics rate (kp, kd) on the joint's angle q and rate. Missing entries
-// count as zero.
+// servo's PD at the physics rate (kp, kd) on the joint's angle q and rate, plus its feed-forward.
+// Missing entries count as zero.
 inline double commanded_torque(const JointCommand& command, Eigen::Index i, double q, double rate,
                                double kp, double kd) {
   if (command.mode == JointCommand::Mode::Torque) {
@@ -85,7 +91,8 @@ inline double commanded_torque(const JointCommand& command, Eigen::Index i, doub
   }
   if (command.target_position.size() <= i) return 0.0;
   const double target_rate = command.target_velocity.size() > i ? command.target_velocity[i] : 0.0;
-  return kp * (command.target_position[i] - q) + kd * (target_rate - rate);
+  return kp * (command.target_position[i] - q) + kd * (target_rate - rate) +
+         feed_forward(command, i);
 }
 
 // commanded_torque clamped to the actuator's peak torque, without the speed limit (which needs
