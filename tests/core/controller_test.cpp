@@ -27,7 +27,7 @@ namespace kit = gaitlab::testing;
 //   M12 = Izz2 + m2 (c2^2 + l1 c2)               = 0.002 + 0.015             = 0.017
 //   M22 = Izz2 + m2 c2^2                         = 0.002 + 0.005             = 0.007
 // and with gravity along the arm's plane (-y), G = g (m1 c1 + m2 (l1 + c2), m2 c2).
-RobotModel planar_arms(double max_torque_1 = 10) {
+RobotModel planar_arms(double max_torque_1 = 10, double servo_kp = 0) {
   std::vector<LegModel> legs;
   for (const char* name : {"left", "right"}) {
     LegModel leg;
@@ -42,6 +42,7 @@ RobotModel planar_arms(double max_torque_1 = 10) {
       joint.upper = 1;
       joint.max_torque = j == 0 ? max_torque_1 : 10;
       joint.max_speed = 10;
+      joint.servo_kp = servo_kp;  // 0: derived
       joint.link.mass = j == 0 ? 1.0 : 0.5;
       joint.link.com = {0.1, 0, 0};
       joint.link.inertia = Eigen::Vector3d(1e-4, 1e-4, j == 0 ? 0.01 : 0.002).asDiagonal();
@@ -191,6 +192,28 @@ TEST(JointServo, SendsTheTargetsAndCountsThoseBeyondTheLimits) {
   auto no_rate = kit::create<Controller>(controller_module("joint_servo"), "{feed_rate: false}");
   no_rate->prepare(robot);
   EXPECT_EQ(kit::command_for(*no_rate, s, t).target_velocity, Eigen::Vector4d::Zero().eval());
+}
+
+// The planned torques are fed forward where the servo's gains are derived (auto), on every
+// joint (on) or none (off, the default); with auto a robot file's own gains (the chapter's)
+// hold by stiffness alone.
+TEST(JointServo, FeedsThePlannedTorquesForwardWhereTheGainsAreDerived) {
+  JointTargets t = targets({0.3, -0.2, 0.1, 0}, {0, 0, 0, 0}, {0, 0, 0, 0});
+  t.tau = Eigen::Vector4d(1.5, -0.25, 0.5, 2);
+  const Eigen::VectorXd none = Eigen::Vector4d::Zero();
+  const auto fed = [&](const RobotModel& robot, const std::string& params) {
+    auto c = kit::create<Controller>(controller_module("joint_servo"), params);
+    c->prepare(robot);
+    return kit::command_for(*c, RobotState(robot), t).feed_forward;
+  };
+  const RobotModel derived = planar_arms(), given = planar_arms(10, 40);
+  EXPECT_EQ(fed(derived, "{}"), none);
+  EXPECT_EQ(fed(derived, "{feed_load: auto}"), t.tau);
+  EXPECT_EQ(fed(given, "{feed_load: auto}"), none);
+  EXPECT_EQ(fed(given, "{feed_load: on}"), t.tau);
+  // No torques planned (a controller test's targets, an old gait): nothing fed forward.
+  t.tau.resize(0);
+  EXPECT_EQ(fed(derived, "{feed_load: on}"), none);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <yaml-cpp/yaml.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -77,6 +78,42 @@ TEST(PhysicsRun, OneLineSwitchesTheBackendAndEveryStreamIsRecorded) {
         kStandardGravity;
     EXPECT_NEAR(normal, weight, 0.05 * weight) << backend;
     EXPECT_NEAR(row.at("roll[rad]"), 0.0, 1e-3) << backend;
+  }
+}
+
+// The sample quadruped's gains are derived (bounded by the step and by its peak torque at
+// 0.1 rad), so by stiffness alone its stance gives under the load; with the planned torques
+// fed forward (controller.joint_servo's feed_load: auto) each joint stands on its target.
+TEST(PhysicsRun, TheLoadFedForwardHoldsAStandingRobotOnItsTargets) {
+  if (test::built_backends().empty()) GTEST_SKIP() << "no physics backend is built";
+  Scratch s;
+  const auto largest_error = [&](const std::string& backend, const std::string& feed_load) {
+    const fs::path config = s.dir / (backend + feed_load + ".yaml");
+    std::ofstream(config) << "robot: " << test::source_path("configs/robots/quadruped.urdf")
+                          << "\nterrain: {type: terrain.flat}\nphysics: {type: " << backend
+                          << "}\ncontroller: {type: controller.joint_servo, params: {feed_load: "
+                          << feed_load << "}}\ntask: {duration: 1.5, seed: 1}\n";
+    const fs::path out = s.dir / (backend + feed_load);
+    std::string log;
+    EXPECT_EQ(
+        run_cli("run " + config.string() + " --no-plots --no-replay --out " + out.string(), &log),
+        0)
+        << log;
+    const auto rows = test::csv_rows(read(out / "timeseries.csv"));
+    double largest = 0;
+    if (rows.empty()) return largest;
+    for (const auto& [name, desired] : rows.back()) {
+      const std::size_t at = name.find("_q_desired[rad]");
+      if (at == std::string::npos) continue;
+      largest =
+          std::max(largest, std::abs(rows.back().at(name.substr(0, at) + "_q[rad]") - desired));
+    }
+    return largest;
+  };
+  for (const char* backend : test::built_backends()) {
+    const double held = largest_error(backend, "auto"), given = largest_error(backend, "off");
+    EXPECT_GT(given, 0.005) << backend << ": without the load fed forward the stance gives";
+    EXPECT_LT(held, 0.05 * given) << backend;
   }
 }
 

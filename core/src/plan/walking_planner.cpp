@@ -71,6 +71,10 @@ constexpr double kEarliestTouchdown = 0.5;
 // time its lift's descent took, so the foot takes up its load about as gradually as the lift
 // let it go.
 constexpr double kLandingShareOfSwing = 0.5;
+// The least share of the robot's weight planned for a foot down (support_loads' share), while
+// its load fades in after touchdown or out before lift-off: where no other foot carries (a
+// trot's pair lands as the other lifts), the weight is all its pair's at once.
+constexpr double kLeastLoadShare = 1e-3;
 // The joint acceleration targets' bound (rad/s^2): near a singular posture the inverse of the
 // Jacobian grows without bound.
 constexpr double kMaxJointAcceleration = 500.0;
@@ -481,6 +485,7 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   for (std::size_t i = 0; i < robot_.leg_count(); ++i) {
     joint_targets(i, leg_body(i, body, sag, t, step.swing_time), out);
   }
+  planned_torques(step, body, out);
   out.body_position = body.position;
   out.body_yaw = ref_yaw_;
   out.command = command_;
@@ -499,6 +504,7 @@ void WalkingPlanner::start(MotionPlan& out) {
   out.targets.q.resize(static_cast<Eigen::Index>(robot_.joint_count()));
   out.targets.qd.resize(out.targets.q.size());
   out.targets.qdd.resize(out.targets.q.size());
+  out.targets.tau.resize(out.targets.q.size());
   if (started_) return;
   // Every foot at its nominal point around the start pose, on the ground.
   for (std::size_t i = 0; i < n; ++i) {
@@ -811,6 +817,72 @@ void WalkingPlanner::joint_targets(std::size_t i, const BodyPlan& body, MotionPl
   }
   out.targets.qd.segment(first, joints) = qd;
   out.targets.qdd.segment(first, joints) = qdd;
+}
+
+// Each foot down carries a share of the robot's weight that puts the feet's centre of pressure
+// under the planned centre of mass (support_loads), its share faded in over the landing's time
+// after touchdown and out over as long before its lift-off, so a foot takes up and gives up
+// its load as gradually as the gait lets it (each share weighs only against the other feet's:
+// the weight is always carried). Each joint's planned torque is then what holds its leg's
+// weight and its foot's load in the planned posture (inverse dynamics at rest), within the
+// actuator's peak.
+void WalkingPlanner::planned_torques(const FootStep& step, const BodyPlan& body, MotionPlan& out) {
+  const std::size_t n = robot_.leg_count();
+  const Eigen::Vector3d com =
+      robot_centre_of_mass(robot_, body.position, body.rotation, out.targets.q);
+  std::vector<Eigen::Vector2d> feet(n);
+  for (std::size_t i = 0; i < n; ++i) feet[i] = out.feet[i].head<2>();
+  // Where the body sways over the feet that carry the coming swing (a polygon of them: the
+  // crawl's), a foot that lifts then keeps its share until the centre of mass is over them by
+  // the margin its lift waits for (lift_waits_for_sway): the share the statics keep on it.
+  double kept_share = 0;
+  if (swaying_ && carrying_.size() == n) {
+    std::vector<Eigen::Vector2d> carrying;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (carrying_[i]) carrying.push_back(feet[i]);
+    }
+    const std::vector<Eigen::Vector2d> hull = convex_hull(carrying);
+    if (hull.size() >= 3) {
+      const double over = static_stability_margin(hull, com.head<2>());
+      kept_share = std::clamp(1 - over / (kLiftSwayShare * settings_.sway_margin), 0.0, 1.0);
+    }
+  }
+  std::vector<double> shares(n, 0.0);
+  const double fade = kLandingShareOfSwing * step.swing_time;
+  const bool lifting = gait_ != nullptr && !follower_.arrived();
+  const double stance_time = gait_ != nullptr ? gait_->duty_factor() * gait_->cycle_time() : 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Leg& leg = legs_[i];
+    if (out.phases[i].swing || leg.state == FootState::Searching) continue;
+    double share = 1;
+    if (fade > 0) {
+      share = std::min(share, (step.t - leg.touchdown) / fade);
+      if (lifting && leg.state == FootState::Stance && !leg.gait_swing) {
+        double giving_up = (1 - out.phases[i].progress) * stance_time / fade;
+        if (kept_share > 0 && !carrying_[i]) giving_up = std::max(giving_up, kept_share);
+        share = std::min(share, giving_up);
+      }
+    }
+    shares[i] = std::max(kLeastLoadShare, swing_blend(std::clamp(share, 0.0, 1.0)));
+  }
+  const std::vector<double> loads =
+      support_loads(feet, shares, com.head<2>(), robot_.total_mass() * kStandardGravity);
+  const Eigen::Vector3d gravity(0, 0, -kStandardGravity);
+  for (std::size_t i = 0; i < n; ++i) {
+    const LegModel& model = robot_.leg(i);
+    const Eigen::Index first = model.first_joint;
+    const int joints = model.joint_count();
+    const Eigen::Matrix3d leg_to_world = body.rotation * leg_rotation(model);
+    const LegVector rest = LegVector::Zero(joints);
+    const LegVector tau =
+        inverse_dynamics(model, out.targets.q.segment(first, joints), rest, rest,
+                         gravity_in_leg_frame(model, body.rotation, gravity),
+                         leg_to_world.transpose() * Eigen::Vector3d(0, 0, loads[i]));
+    for (int j = 0; j < joints; ++j) {
+      const double peak = model.joints[static_cast<std::size_t>(j)].max_torque;
+      out.targets.tau[first + j] = peak > 0 ? std::clamp(tau[j], -peak, peak) : tau[j];
+    }
+  }
 }
 
 }  // namespace gaitlab

@@ -19,6 +19,9 @@
 //    the body sways to keep its centre of mass a margin inside the feet that carry it through
 //    each swing, moving between swings along quintics planned over the footstep sequence
 //    (planner.sway); a foot lifts only once the body is over the others.
+//  - The feet down share the robot's weight so that their centre of pressure is under the
+//    planned centre of mass, each foot's share faded in after touchdown and out before
+//    lift-off; the joint torques that hold it are planned too (a servo's feed-forward).
 //  - Inverse kinematics per leg gives q_d; q̇_d and q̈_d come analytically from the foot's
 //    and body's planned velocities and accelerations through the leg Jacobian, so sensor
 //    noise is never differentiated. An unreachable target is clamped to the nearest posture
@@ -78,7 +81,7 @@ struct MotionPlan {
   std::vector<LegPhase> phases;            // per leg, as planned (a held leg is in stance)
   std::vector<Eigen::Vector3d> feet;       // m, world, foot centres
   std::vector<IkResult> ik;                // per leg
-  JointTargets targets;                    // q, qd, qdd of every joint
+  JointTargets targets;                    // q, qd, qdd and tau of every joint
   double lateral_error = 0;                // m, measured body off the current line
   double distance_to_goal = 0;             // m, measured
   bool arrived = false;
@@ -198,6 +201,9 @@ class WalkingPlanner {
   // One leg's joint targets for its planned foot: IK, and the rates and accelerations through
   // its Jacobian, within the actuators' speed.
   void joint_targets(std::size_t i, const BodyPlan& body, MotionPlan& out);
+  // Every joint's planned torque (targets.tau): its leg's weight and its foot's share of the
+  // robot's, held in the planned posture.
+  void planned_torques(const FootStep& step, const BodyPlan& body, MotionPlan& out);
 
   const RobotModel& robot_;
   Gait* gait_;
