@@ -3,12 +3,12 @@
 // joint sensors record the torque it took. Counts the joint targets that lie outside their
 // joint's limits (the backend's servo holds the limit instead): `outside_limits`.
 //
-// With `feed_load: auto` the torque the plan expects a joint to carry (its leg's weight, and a
-// foot down's share of the robot's) is fed forward to the servo where gaitlab derived the
-// servo's gains: gains held to what the step integrates and to the peak torque at 0.1 rad
-// cannot hold a stance by stiffness alone (it gives by load / kp). Gains a robot file gives,
-// the chapter's, hold it by stiffness as the chapter has them. `on` feeds every joint; `off`,
-// the default, none (docs/walking.md, "Planned loads").
+// The torque the plan expects a joint to carry (its leg's weight, and a foot down's share of
+// the robot's) is fed forward to the servo where gaitlab derived the servo's gains (`feed_load:
+// auto`): gains held to what the step integrates and to the peak torque at 0.1 rad cannot hold
+// a stance by stiffness alone (it gives by load / kp). Gains a robot file gives, the chapter's,
+// hold it by stiffness as the chapter has them. `on` feeds every joint, `off` none
+// (docs/walking.md, "Planned loads").
 #include "gaitlab/plugin/export.hpp"
 
 namespace {
@@ -67,7 +67,7 @@ class JointServo : public gaitlab::Controller {
 constexpr gaitlab::ParamSpec kParams[] = {
     gaitlab::bool_param("feed_rate", "true",
                         "send the planned joint rate with the angle (the servo's D term)"),
-    gaitlab::choice_param("feed_load", "off", "auto|on|off",
+    gaitlab::choice_param("feed_load", "auto", "auto|on|off",
                           "add the torque the plan expects each joint to carry (its leg's weight "
                           "and its foot's share of the robot's) to the servo's; auto: on the "
                           "joints whose servo gains are derived, not those the robot file gives"),

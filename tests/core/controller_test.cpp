@@ -194,9 +194,9 @@ TEST(JointServo, SendsTheTargetsAndCountsThoseBeyondTheLimits) {
   EXPECT_EQ(kit::command_for(*no_rate, s, t).target_velocity, Eigen::Vector4d::Zero().eval());
 }
 
-// The planned torques are fed forward where the servo's gains are derived (auto), on every
-// joint (on) or none (off, the default); with auto a robot file's own gains (the chapter's)
-// hold by stiffness alone.
+// The planned torques are fed forward where the servo's gains are derived (auto, the default),
+// on every joint (on) or none (off): a robot file's own gains (the chapter's) hold by
+// stiffness alone.
 TEST(JointServo, FeedsThePlannedTorquesForwardWhereTheGainsAreDerived) {
   JointTargets t = targets({0.3, -0.2, 0.1, 0}, {0, 0, 0, 0}, {0, 0, 0, 0});
   t.tau = Eigen::Vector4d(1.5, -0.25, 0.5, 2);
@@ -207,9 +207,9 @@ TEST(JointServo, FeedsThePlannedTorquesForwardWhereTheGainsAreDerived) {
     return kit::command_for(*c, RobotState(robot), t).feed_forward;
   };
   const RobotModel derived = planar_arms(), given = planar_arms(10, 40);
-  EXPECT_EQ(fed(derived, "{}"), none);
-  EXPECT_EQ(fed(derived, "{feed_load: auto}"), t.tau);
-  EXPECT_EQ(fed(given, "{feed_load: auto}"), none);
+  EXPECT_EQ(fed(derived, "{}"), t.tau);
+  EXPECT_EQ(fed(derived, "{feed_load: off}"), none);
+  EXPECT_EQ(fed(given, "{}"), none);
   EXPECT_EQ(fed(given, "{feed_load: on}"), t.tau);
   // No torques planned (a controller test's targets, an old gait): nothing fed forward.
   t.tau.resize(0);

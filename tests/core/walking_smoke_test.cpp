@@ -21,6 +21,7 @@
 #include "gaitlab/config/pipeline_config.hpp"
 #include "gaitlab/pipeline/run.hpp"
 #include "gaitlab/plan/walking_planner.hpp"
+#include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/stability.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
@@ -122,6 +123,66 @@ TEST(WalkingPlanner, AnalyticJointRatesMatchTheDifferencesOfTheAngles) {
   }
   EXPECT_GT(largest, 0.5);  // the legs do move (rad/s)
   EXPECT_LT(worst, 1e-3 * largest) << "largest rate " << largest;
+}
+
+// The vertical load (N) on leg `leg`'s foot that its planned torques hold in plan `p` (the
+// torques are linear in it: inverse dynamics at rest, the leg's weight and the load).
+double planned_foot_load(const RobotModel& robot, const MotionPlan& p, std::size_t leg) {
+  const LegModel& model = robot.leg(leg);
+  const LegVector q = p.targets.q.segment(model.first_joint, model.joint_count());
+  const LegVector rest = LegVector::Zero(model.joint_count());
+  const Eigen::Matrix3d yaw =
+      Eigen::AngleAxisd(p.body_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d gravity = gravity_in_leg_frame(model, yaw, {0, 0, -kStandardGravity});
+  const Eigen::Vector3d up = (yaw * leg_rotation(model)).transpose() * Eigen::Vector3d::UnitZ();
+  const LegVector unloaded =
+      inverse_dynamics(model, q, rest, rest, gravity, Eigen::Vector3d::Zero());
+  const LegVector per_newton = inverse_dynamics(model, q, rest, rest, gravity, up) - unloaded;
+  const LegVector tau = p.targets.tau.segment(model.first_joint, model.joint_count());
+  return per_newton.dot(tau - unloaded) / per_newton.squaredNorm();
+}
+
+// Where the feet hold the body statically (the tripod's three feet, all six standing), the
+// planned torques carry the robot's weight on the feet down and nothing on a swinging foot;
+// on a trot's line of feet none is planned.
+TEST(WalkingPlanner, PlansTheLoadsWhereTheFeetHoldTheBodyStatically) {
+  const RobotModel& hexapod = kit::reference_hexapod();
+  const double weight = hexapod.total_mass() * kStandardGravity;
+  auto tripod = kit::create<Gait>(
+      kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-tripod.so"));
+  tripod->prepare(hexapod);
+  for (Gait* gait : {static_cast<Gait*>(nullptr), tripod.get()}) {
+    WalkingPlanner planner(hexapod, gait, {{0, 0}, {3, 0}}, kit::flat_ground(), {});
+    MotionPlan p;
+    std::size_t swings = 0;
+    for (int i = 0; i <= 3000; ++i) {
+      planner.plan(i * 1e-3, i == 0 ? 0.0 : 1e-3, nullptr, p);
+      ASSERT_TRUE(p.targets.tau.allFinite());
+      if (i % 100 != 0) continue;
+      double carried = 0;
+      for (std::size_t leg = 0; leg < hexapod.leg_count(); ++leg) {
+        const double load = planned_foot_load(hexapod, p, leg);
+        if (p.phases[leg].swing) {
+          EXPECT_NEAR(load, 0, 1e-9 * weight) << "a swinging foot at " << i;
+          ++swings;
+        }
+        EXPECT_GE(load, -1e-9 * weight);
+        carried += load;
+      }
+      EXPECT_NEAR(carried, weight, 1e-6 * weight) << (gait ? "tripod" : "standing") << " at " << i;
+    }
+    EXPECT_EQ(swings > 0, gait != nullptr);
+  }
+  const RobotModel quadruped = load_robot_file(test::source_path("configs/robots/quadruped.urdf"));
+  auto trot = kit::create<Gait>(
+      kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/gaitlab-gait-trot.so"));
+  trot->prepare(quadruped);
+  WalkingPlanner planner(quadruped, trot.get(), {{0, 0}, {3, 0}}, kit::flat_ground(), {});
+  MotionPlan p;
+  for (int i = 0; i <= 2000; ++i) {
+    planner.plan(i * 1e-3, i == 0 ? 0.0 : 1e-3, nullptr, p);
+    ASSERT_EQ(p.targets.tau, Eigen::VectorXd::Zero(p.targets.q.size()).eval()) << i;
+  }
 }
 
 // The follower steers in the world; the plan walks in its own frame, which the measured pose

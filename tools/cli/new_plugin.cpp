@@ -156,8 +156,10 @@ class @CLASS@ : public gaitlab::Controller {
     out.torque.resize(measured.q.size());
     for (Eigen::Index j = 0; j < measured.q.size(); ++j) {
       const double limit = robot_->joint(static_cast<std::size_t>(j)).max_torque;
-      const double tau =
-          kp_ * (desired.q[j] - measured.q[j]) + kd_ * (desired.qd[j] - measured.qd[j]);
+      // The PD, plus the torque the plan expects the joint to carry (its share of the weight).
+      const double planned = desired.tau.size() > j ? desired.tau[j] : 0.0;
+      const double tau = kp_ * (desired.q[j] - measured.q[j]) +
+                         kd_ * (desired.qd[j] - measured.qd[j]) + planned;
       out.torque[j] = limit > 0 ? std::clamp(tau, -limit, limit) : tau;
     }
   }
@@ -175,7 +177,7 @@ constexpr gaitlab::ParamSpec kParams[] = {
 }  // namespace
 
 GAITLAB_PLUGIN(gaitlab::PluginKind::Controller, @CLASS@, "@TYPE@", "0.1.0",
-               "joint-space PD, torque mode", kParams)
+               "joint-space PD and the planned torques, torque mode", kParams)
 )TPL";
 
 constexpr const char* kControllerTest = R"TPL(// @TYPE@'s unit test, on gaitlab's test kit only.

@@ -75,6 +75,8 @@ constexpr double kLandingShareOfSwing = 0.5;
 // its load fades in after touchdown or out before lift-off: where no other foot carries (a
 // trot's pair lands as the other lifts), the weight is all its pair's at once.
 constexpr double kLeastLoadShare = 1e-3;
+// The instants of a gait's cycle at which the planner counts its feet down (fewest_feet_down).
+constexpr int kGaitCycleSamples = 360;
 // The joint acceleration targets' bound (rad/s^2): near a singular posture the inverse of the
 // Jacobian grows without bound.
 constexpr double kMaxJointAcceleration = 500.0;
@@ -174,12 +176,28 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
   if (swaying_) {
     sway_move_scale_ = 5.77 * std::max(body_height_, 0.01) / kStandardGravity;
   }
+  static_support_ = fewest_feet_down() >= 3;
   placing_feet_ = gait_ != nullptr && settings_.foot_placement;
   capture_time_ = std::sqrt(std::max(body_height_, 0.01) / kStandardGravity);
   foot_velocity_.resize(legs_.size());
   foot_acceleration_.resize(legs_.size());
   ref_xy_ = waypoints.empty() ? Eigen::Vector2d::Zero() : waypoints.front();
   ref_yaw_ = follower_.segment_heading();
+}
+
+// The fewest feet the gait's pattern leaves down over a cycle (its open-loop phases, sampled
+// finer than any of its swings can be short), or every foot without a gait.
+std::size_t WalkingPlanner::fewest_feet_down() const {
+  if (gait_ == nullptr) return legs_.size();
+  std::vector<LegPhase> phases(legs_.size());
+  std::size_t fewest = legs_.size();
+  for (int k = 0; k < kGaitCycleSamples; ++k) {
+    gait_->phases(gait_->cycle_time() * k / kGaitCycleSamples, std::nullopt, phases);
+    const auto down = static_cast<std::size_t>(
+        std::count_if(phases.begin(), phases.end(), [](const LegPhase& p) { return !p.swing; }));
+    fewest = std::min(fewest, down);
+  }
+  return fewest;
 }
 
 double WalkingPlanner::initial_yaw() const {
@@ -368,11 +386,13 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
   // lift) or land (swinging now), at its end where they land.
   const double stance_time = gait_->duty_factor() * gait_->cycle_time();
   std::vector<Eigen::Vector2d> feet_begin(legs_.size()), feet_end(legs_.size());
+  std::vector<Eigen::Vector2d> landing(legs_.size());  // where each foot lands, off the body
   for (std::size_t i = 0; i < legs_.size(); ++i) {
-    const Eigen::Vector2d landing = legs_[i].nominal + 0.5 * stance_time * v;
+    landing[i] = legs_[i].nominal + 0.5 * stance_time * v;
     feet_begin[i] =
-        phases[i].swing ? Eigen::Vector2d(landing + moved_begin) : stance_foot_in_body(i);
-    feet_end[i] = carrying_legs[i] ? stance_foot_in_body(i) : Eigen::Vector2d(landing + moved_end);
+        phases[i].swing ? Eigen::Vector2d(landing[i] + moved_begin) : stance_foot_in_body(i);
+    feet_end[i] =
+        carrying_legs[i] ? stance_foot_in_body(i) : Eigen::Vector2d(landing[i] + moved_end);
   }
   // The centre of mass at each end with the sway x: com(x) = x + d(x), d the robot's centre
   // of mass in the moved body's frame, which changes with x only through the legs (by a
@@ -436,7 +456,9 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
   // planned margin) would drive that joint into its stop, which then halts the body's motion
   // through the leg at once. Every leg standing now must reach its foot at the swing's start
   // (a leg that lifts then is at the far end of its stance) and every carrying leg at its end
-  // too; the hold is taken back toward no sway to the largest share of it they all reach.
+  // too, and every leg that lands by its end its foothold (off the body as swayed then: a
+  // foot set down beyond its reach would drive its joint into the stop as it lands); the
+  // hold is taken back toward no sway to the largest share of it they all reach.
   const double body_z = ref_z_ + height_correction_;
   const auto reaches = [&](std::size_t i, const Eigen::Vector2d& at) {
     const LegModel& model = robot_.leg(i);
@@ -447,6 +469,7 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
   };
   const auto reached_by_legs = [&](const Eigen::Vector2d& sway) {
     for (std::size_t i = 0; i < legs_.size(); ++i) {
+      if (!carrying_legs[i] && !reaches(i, landing[i] - sway)) return false;
       if (phases[i].swing) continue;
       const Eigen::Vector2d foot = stance_foot_in_body(i) - sway;
       if (!reaches(i, foot - moved_begin)) return false;
@@ -819,14 +842,20 @@ void WalkingPlanner::joint_targets(std::size_t i, const BodyPlan& body, MotionPl
   out.targets.qdd.segment(first, joints) = qdd;
 }
 
-// Each foot down carries a share of the robot's weight that puts the feet's centre of pressure
+// Where the gait keeps three feet down or more (static support: a crawl, a hexapod's gaits),
+// each foot down carries a share of the robot's weight that puts the feet's centre of pressure
 // under the planned centre of mass (support_loads), its share faded in over the landing's time
 // after touchdown and out over as long before its lift-off, so a foot takes up and gives up
 // its load as gradually as the gait lets it (each share weighs only against the other feet's:
 // the weight is always carried). Each joint's planned torque is then what holds its leg's
 // weight and its foot's load in the planned posture (inverse dynamics at rest), within the
-// actuator's peak.
+// actuator's peak. A gait that carries the body on a line of feet (a trot's pair) balances it
+// by its motion, not its statics: its loads are left to the servos (every torque zero).
 void WalkingPlanner::planned_torques(const FootStep& step, const BodyPlan& body, MotionPlan& out) {
+  if (!static_support_) {
+    out.targets.tau.setZero();
+    return;
+  }
   const std::size_t n = robot_.leg_count();
   const Eigen::Vector3d com =
       robot_centre_of_mass(robot_, body.position, body.rotation, out.targets.q);
