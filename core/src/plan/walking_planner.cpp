@@ -75,8 +75,6 @@ constexpr double kLandingShareOfSwing = 0.5;
 // its load fades in after touchdown or out before lift-off: where no other foot carries (a
 // trot's pair lands as the other lifts), the weight is all its pair's at once.
 constexpr double kLeastLoadShare = 1e-3;
-// The instants of a gait's cycle at which the planner counts its feet down (fewest_feet_down).
-constexpr int kGaitCycleSamples = 360;
 // The joint acceleration targets' bound (rad/s^2): near a singular posture the inverse of the
 // Jacobian grows without bound.
 constexpr double kMaxJointAcceleration = 500.0;
@@ -176,28 +174,12 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
   if (swaying_) {
     sway_move_scale_ = 5.77 * std::max(body_height_, 0.01) / kStandardGravity;
   }
-  static_support_ = fewest_feet_down() >= 3;
   placing_feet_ = gait_ != nullptr && settings_.foot_placement;
   capture_time_ = std::sqrt(std::max(body_height_, 0.01) / kStandardGravity);
   foot_velocity_.resize(legs_.size());
   foot_acceleration_.resize(legs_.size());
   ref_xy_ = waypoints.empty() ? Eigen::Vector2d::Zero() : waypoints.front();
   ref_yaw_ = follower_.segment_heading();
-}
-
-// The fewest feet the gait's pattern leaves down over a cycle (its open-loop phases, sampled
-// finer than any of its swings can be short), or every foot without a gait.
-std::size_t WalkingPlanner::fewest_feet_down() const {
-  if (gait_ == nullptr) return legs_.size();
-  std::vector<LegPhase> phases(legs_.size());
-  std::size_t fewest = legs_.size();
-  for (int k = 0; k < kGaitCycleSamples; ++k) {
-    gait_->phases(gait_->cycle_time() * k / kGaitCycleSamples, std::nullopt, phases);
-    const auto down = static_cast<std::size_t>(
-        std::count_if(phases.begin(), phases.end(), [](const LegPhase& p) { return !p.swing; }));
-    fewest = std::min(fewest, down);
-  }
-  return fewest;
 }
 
 double WalkingPlanner::initial_yaw() const {
@@ -842,21 +824,31 @@ void WalkingPlanner::joint_targets(std::size_t i, const BodyPlan& body, MotionPl
   out.targets.qdd.segment(first, joints) = qdd;
 }
 
-// Where the gait keeps three feet down or more (static support: a crawl, a hexapod's gaits),
-// each foot down carries a share of the robot's weight that puts the feet's centre of pressure
-// under the planned centre of mass (support_loads), its share faded in over the landing's time
-// after touchdown and out over as long before its lift-off, so a foot takes up and gives up
-// its load as gradually as the gait lets it (each share weighs only against the other feet's:
-// the weight is always carried). Each joint's planned torque is then what holds its leg's
-// weight and its foot's load in the planned posture (inverse dynamics at rest), within the
-// actuator's peak. A gait that carries the body on a line of feet (a trot's pair) balances it
-// by its motion, not its statics: its loads are left to the servos (every torque zero).
+// Where the gait carries each swing on three feet or more around the body (static support: a
+// crawl, a hexapod's gaits), each foot down carries a share of the robot's weight that puts the
+// feet's centre of pressure under the planned centre of mass (support_loads), its share faded in
+// over the landing's time after touchdown and out over as long before its lift-off, so a foot takes
+// up and gives up its load as gradually as the gait lets it (each share weighs only against the
+// other feet's: the weight is always carried). Each joint's planned torque is then what holds its
+// leg's weight and its foot's load in the planned posture (inverse dynamics at rest), within the
+// actuator's peak. A gait that carries a swing on a line of feet (a trot's pair) balances the
+// body by its motion, not its statics: from the first such swing (known before the gait
+// starts) its loads are left to the servos, every torque zero.
 void WalkingPlanner::planned_torques(const FootStep& step, const BodyPlan& body, MotionPlan& out) {
+  const std::size_t n = robot_.leg_count();
+  if (static_support_ && gait_ != nullptr) {
+    std::vector<bool> carrying;
+    coming_swing(out.phases, 0.0, carrying);
+    std::vector<Eigen::Vector2d> carrying_feet;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (carrying[i]) carrying_feet.push_back(out.feet[i].head<2>());
+    }
+    static_support_ = convex_hull(carrying_feet).size() >= 3;
+  }
   if (!static_support_) {
     out.targets.tau.setZero();
     return;
   }
-  const std::size_t n = robot_.leg_count();
   const Eigen::Vector3d com =
       robot_centre_of_mass(robot_, body.position, body.rotation, out.targets.q);
   std::vector<Eigen::Vector2d> feet(n);

@@ -19,7 +19,7 @@
 //    the body sways to keep its centre of mass a margin inside the feet that carry it through
 //    each swing, moving between swings along quintics planned over the footstep sequence
 //    (planner.sway); a foot lifts only once the body is over the others.
-//  - Where the gait keeps three feet down or more, the feet down share the robot's weight so
+//  - Where the gait carries each swing on three feet or more, the feet down share the weight so
 //    that their centre of pressure is under the planned centre of mass, each foot's share
 //    faded in after touchdown and out before lift-off; the joint torques that hold it are
 //    planned too (a servo's feed-forward).
@@ -205,7 +205,6 @@ class WalkingPlanner {
   // Every joint's planned torque (targets.tau): its leg's weight and its foot's share of the
   // robot's, held in the planned posture; zero on a gait without static support.
   void planned_torques(const FootStep& step, const BodyPlan& body, MotionPlan& out);
-  std::size_t fewest_feet_down() const;
 
   const RobotModel& robot_;
   Gait* gait_;
@@ -218,7 +217,9 @@ class WalkingPlanner {
   double body_height_ = 0;
   bool started_ = false;
   bool swaying_ = false;
-  bool static_support_ = true;  // the gait keeps three feet down or more (fewest_feet_down)
+  // Whether every swing so far is carried by three feet or more around the body (static
+  // support; planned_torques).
+  bool static_support_ = true;
   double sway_move_scale_ = 0;  // s^2, 5.77 h / g (see shortest_sway_move)
   // s the gait's clock has stood while lift-offs waited for the sway, and whether one waits
   // in this plan.
