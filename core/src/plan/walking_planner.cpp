@@ -839,11 +839,7 @@ void WalkingPlanner::planned_torques(const FootStep& step, const BodyPlan& body,
   if (static_support_ && gait_ != nullptr) {
     std::vector<bool> carrying;
     coming_swing(out.phases, 0.0, carrying);
-    std::vector<Eigen::Vector2d> carrying_feet;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (carrying[i]) carrying_feet.push_back(out.feet[i].head<2>());
-    }
-    static_support_ = convex_hull(carrying_feet).size() >= 3;
+    static_support_ = convex_hull(carrying_feet(carrying)).size() >= 3;
   }
   if (!static_support_) {
     out.targets.tau.setZero();
