@@ -26,6 +26,8 @@ What varies, each drawn from the seed:
   past its end, as CAD exports have; an IMU link whose inertia is 1e-6 on every
   entry (products too), a camera whose inertia breaks the triangle inequality, a root link
   without an inertial, or a base whose own inertia is 1e-6 everywhere;
+- the joints: a quarter of the robots with hanging legs have two a leg (no hip abduction),
+  an eighth of all have continuous joints without limits;
 - efforts from hobby servos to 80 N m (what the stance needs times 1.5 to 4, and sometimes an
   arbitrary 30 N m on a small robot), velocities from what a walk needs (sqrt(g / l) for a
   leg of length l) times 1.5 to 4, small damping and friction.
@@ -225,6 +227,13 @@ def make_robot(rng, index, seed, feet="drawn"):
     collision; feet="spheres" gives every robot caps."""
     foot_kind = "cap" if feet == "spheres" else random.Random(f"zoo feet {seed} {index}").choice(
         ("cap", "cap", "mesh", "cylinder"))
+    # The joints' kind, from a stream of its own too: a quarter of the robots with hanging legs
+    # have no hip abduction (two joints a leg, thigh and knee in the leg's plane, as hobby
+    # quadrupeds have), an eighth of all robots continuous joints without limits (as some
+    # published files give every joint).
+    joint_draw = random.Random(f"zoo joints {seed} {index}")
+    two_joint_legs = joint_draw.random() < 0.25
+    continuous = joint_draw.random() < 0.125
     files = {}
     legs = rng.choice((4, 4, 4, 6, 6, 8))
     mass = math.exp(rng.uniform(math.log(0.5), math.log(60)))
@@ -236,9 +245,11 @@ def make_robot(rng, index, seed, feet="drawn"):
     name = f"zoo_{seed}_{index}"
     writer = Writer(rng, turn_frames, name)
     parts = []
+    two_joint_legs = two_joint_legs and layout == "hanging"
     facts = {"file": f"{name}.urdf", "legs": legs, "layout": layout,
              "forward": "+y" if along_y else "+x", "turned_frames": turn_frames,
-             "feet": foot_kind}
+             "feet": foot_kind, "leg_joints": 2 if two_joint_legs else 3,
+             "limits": "none" if continuous else "ranged"}
 
     # Mass shares: legs carry a quarter to a half of the robot.
     leg_share = rng.uniform(0.25, 0.5)
@@ -336,7 +347,8 @@ def make_robot(rng, index, seed, feet="drawn"):
             knee_sign = knee_front if front else knee_hind
             add_leg(writer, parts, leg, root, apply(facing, mount), mount_rot, layout, side,
                     hip_len, thigh_len, shank_len, radius, foot_radius, leg_mass, effort,
-                    velocity, damping, friction, knee_sign, thigh_zero, rng, foot_kind, files)
+                    velocity, damping, friction, knee_sign, thigh_zero, rng, foot_kind, files,
+                    two_joint_legs, continuous)
 
     header = (f'<?xml version="1.0"?>\n<!-- {name}: {legs} legs, {mass:.3g} kg, legs '
               f'{leg_length:.3g} m, {layout}. Written by tools/make_zoo_robots.py. -->\n')
@@ -345,8 +357,10 @@ def make_robot(rng, index, seed, feet="drawn"):
 
 def add_leg(writer, parts, leg, root, mount, mount_rot, layout, side, hip_len, thigh_len,
             shank_len, radius, foot_radius, leg_mass, effort, velocity, damping, friction,
-            knee_sign, thigh_zero, rng, feet="cap", files=None):
-    """One leg of three revolute joints and its foot. Directions are first chosen in the
+            knee_sign, thigh_zero, rng, feet="cap", files=None, two_joints=False,
+            continuous=False):
+    """One leg of three revolute joints and its foot (`two_joints`: the hip joint fixed, a
+    bracket; `continuous`: continuous joints, no limits). Directions are first chosen in the
     leg's nominal frames (x along the leg for a spread leg; x forward, z up for a hanging
     one), then each joint's frame is turned (Writer.turn). The foot (`feet`): a sphere on a
     massless fixed end cap ("cap"), or no sphere at all, the shank's collision reaching
@@ -418,8 +432,14 @@ def add_leg(writer, parts, leg, root, mount, mount_rot, layout, side, hip_len, t
                                        matmul(rod_frame(d), rot_y(math.pi / 2)))
         parts.append(link(child, body))
         lo, hi = ranges[i]
-        parts.append(joint(f"{leg}_{names[i]}_joint", parent, child, pos, rot, axis=axis,
-                           lower=lo, upper=hi, **common))
+        if i == 0 and two_joints:
+            parts.append(joint(f"{leg}_{names[i]}_fixed", parent, child, pos, rot, kind="fixed"))
+        elif continuous:
+            parts.append(joint(f"{leg}_{names[i]}_joint", parent, child, pos, rot,
+                               kind="continuous", axis=axis, **common))
+        else:
+            parts.append(joint(f"{leg}_{names[i]}_joint", parent, child, pos, rot, axis=axis,
+                               lower=lo, upper=hi, **common))
         parent = child
         parent_turn = t
         origin = scaled(dirs[i], lengths[i])

@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -187,6 +190,57 @@ TEST(Urdf, SampleRobotsStandOnADerivedStance) {
         EXPECT_TRUE(ik.ok()) << file << " " << leg.name << " " << dx;
       }
     }
+  }
+}
+
+// The smallest singular value of the foot's Jacobian in leg's stance over its reach.
+double least_lever(const LegModel& leg) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(leg_jacobian(leg, leg.stance));
+  return svd.singularValues().minCoeff() / leg_reach(leg);
+}
+
+// A stance leaves the joints a lever over the foot in every direction (docs/robots.md,
+// "Stance and stride"): the zoo octopod's spread legs with continuous joints, free to fold
+// under their coxas, stand with each foot's Jacobian's least singular value at 5 % of the
+// reach or more. With the search before, which took the foot under the first joint where the
+// limits allowed it, each foot stood on its coxa's axis (the least singular value 5e-13 of
+// the reach), as the zoo's spread robots with continuous joints did, which fell within 2 s
+// of standing (`tools/zoo_walk.py --stand --count 20`: zoo_1_1, zoo_1_12, zoo_1_13).
+TEST(Urdf, ADerivedStanceIsNoSingularPosture) {
+  std::string text = test::read_file(test::source_path("configs/robots/zoo_octopod.urdf"));
+  text = std::regex_replace(text, std::regex("type=\"revolute\""), "type=\"continuous\"");
+  text = std::regex_replace(text, std::regex("lower=\"[^\"]*\" upper=\"[^\"]*\" "), "");
+  const RobotModel r = load_urdf_text(text, "zoo_octopod_continuous.urdf");
+  ASSERT_EQ(r.leg_count(), 8u);
+  for (const LegModel& leg : r.legs()) {
+    ASSERT_TRUE(std::isinf(leg.joints.front().upper)) << leg.name;
+    EXPECT_GE(least_lever(leg), 0.05) << leg.name;
+  }
+}
+
+// A leg's inverse kinematics at its stance's foot, from its stance, is its stance: the
+// reference hexapod's URDF with continuous joints and no overlay derives a stance whose knees
+// bend the way the chapter's closed form does not solve for, so its legs keep the iterative
+// kernels. With the build before, which gave them the closed form anyway, every knee flipped
+// at the first plan (the zoo's zoo_1_12 jumped 20 cm up in its first 0.2 s and fell).
+TEST(Urdf, EveryLegsKinematicsKeepItsStancesKneeBend) {
+  std::string text = test::read_file(test::source_path("configs/robots/hexapod.urdf"));
+  text = std::regex_replace(text, std::regex("type=\"revolute\""), "type=\"continuous\"");
+  text = std::regex_replace(text, std::regex("lower=\"[^\"]*\" upper=\"[^\"]*\" "), "");
+  const RobotModel r = load_urdf_text(text, "hexapod_continuous.urdf");
+  int closed_form = 0;
+  for (const LegModel& leg : r.legs()) {
+    closed_form += leg.yaw_pitch_pitch ? 1 : 0;
+    const Eigen::Vector3d foot = leg_forward_kinematics(leg, leg.stance);
+    const IkResult ik = leg_inverse_kinematics(leg, foot, leg.stance);
+    ASSERT_TRUE(ik.ok()) << leg.name;
+    EXPECT_LT((ik.q - leg.stance).cwiseAbs().maxCoeff(), 1e-6) << leg.name;
+  }
+  std::cout << closed_form << " of " << r.leg_count() << " legs on the closed form\n";
+  // The same file as it is keeps the closed form on every leg.
+  const RobotModel plain = load("configs/robots/hexapod.urdf");
+  for (const LegModel& leg : plain.legs()) {
+    EXPECT_TRUE(leg.yaw_pitch_pitch.has_value()) << leg.name;
   }
 }
 

@@ -24,6 +24,7 @@
 #include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/stability.hpp"
+#include "gaitlab/robot/urdf_import.hpp"
 #include "gaitlab/testing/plugin_test_kit.hpp"
 #include "summary_checks.hpp"
 #include "test_util.hpp"
@@ -48,6 +49,47 @@ TEST(WaypointFollower, SteersBackToTheLineAndTurnsToFaceIt) {
   // Within the arrival tolerance of the goal: stop, and stay stopped.
   EXPECT_TRUE(f.update({1.97, 0.0}, 0).arrived);
   EXPECT_EQ(f.update({1.5, 0.0}, 0).velocity.norm(), 0.0);
+}
+
+// A body that moves along its own x only (legs without hip abduction) driven as a unicycle
+// from 10 cm left of the line, facing along it: the follower steers it into the velocity it
+// wants, every command along its heading, and it arrives. Given the commands of a follower
+// that may step sideways, the same body (taking only their share along its heading) never
+// leaves the 10 cm and stops short of the goal, as zoo_1_3 did (`tools/zoo_walk.py`).
+double unicycle_lateral_error_after(const FollowerSettings& s, double seconds, bool* arrived) {
+  WaypointFollower f({{0, 0}, {1, 0}}, s);
+  Eigen::Vector2d p(0, 0.1);
+  double yaw = 0, largest_sideways = 0;
+  const double dt = 0.01;
+  for (int i = 0; i * dt < seconds && !f.arrived(); ++i) {
+    const VelocityCommand c = f.update(p, yaw);
+    const Eigen::Vector2d heading(std::cos(yaw), std::sin(yaw));
+    const Eigen::Vector2d along = c.velocity.dot(heading) * heading;
+    largest_sideways = std::max(largest_sideways, (c.velocity - along).norm());
+    p += along * dt;
+    yaw += c.yaw_rate * dt;
+  }
+  if (s.moves_only_along) {
+    EXPECT_LT(largest_sideways, 1e-12);
+  }
+  *arrived = f.arrived();
+  return f.lateral_error(p);
+}
+
+TEST(WaypointFollower, SteersABodyThatCannotStepSidewaysBackOntoTheLine) {
+  FollowerSettings s;
+  s.speed = 0.1;
+  bool holonomic_arrived = true;
+  const double holonomic = unicycle_lateral_error_after(s, 60, &holonomic_arrived);
+  s.moves_only_along = 0.0;
+  bool arrived = false;
+  const double steered = unicycle_lateral_error_after(s, 60, &arrived);
+  std::cout << "lateral error at the end: holonomic commands " << holonomic << " m, steered "
+            << steered << " m\n";
+  EXPECT_TRUE(arrived);
+  EXPECT_LT(std::abs(steered), s.arrival_tolerance);
+  EXPECT_FALSE(holonomic_arrived);
+  EXPECT_NEAR(holonomic, 0.1, 1e-9);
 }
 
 TEST(WaypointFollower, TurnsTheCornerOfAPolyline) {
@@ -394,6 +436,81 @@ TEST(WalkingPlanner, TheCrawlHoldsTheWholeRobotsCentreOfMassOverItsFeet) {
   });
   std::cout << samples << " samples in swing; the least margin " << least << " m\n";
   EXPECT_GT(samples, 1000);
+  EXPECT_GE(least, 0.5 * PlannerSettings{}.sway_margin);
+}
+
+// A quadruped whose legs have two joints each, thigh and knee about the body's y (no hip
+// abduction, as hobby quadrupeds have): its feet move only in their legs' planes, so its body
+// can sway only along x (docs/walking.md, "Sway"). Links are rods and a box of uniform
+// density.
+RobotModel planar_legged_quadruped() {
+  std::string text = R"(<robot name="planar_legs">
+  <link name="body"><inertial><mass value="2"/><inertia ixx="0.005" ixy="0" ixz="0" iyy="0.015" iyz="0" izz="0.019"/></inertial>
+    <collision><geometry><box size="0.3 0.16 0.05"/></geometry></collision></link>
+)";
+  const char* names[] = {"fl", "hl", "hr", "fr"};
+  const double xs[] = {0.12, -0.12, -0.12, 0.12}, ys[] = {0.09, 0.09, -0.09, -0.09};
+  for (int i = 0; i < 4; ++i) {
+    const std::string n = names[i];
+    text +=
+        "  <link name=\"" + n +
+        "_thigh\"><inertial><origin xyz=\"0 0 -0.06\"/><mass value=\"0.1\"/>"
+        "<inertia ixx=\"1.2e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1.2e-4\" iyz=\"0\" "
+        "izz=\"1e-6\"/></inertial></link>\n"
+        "  <joint name=\"" +
+        n + "_thigh_joint\" type=\"revolute\"><parent link=\"body\"/><child link=\"" + n +
+        "_thigh\"/><origin xyz=\"" + std::to_string(xs[i]) + " " + std::to_string(ys[i]) +
+        " 0\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1.5\" upper=\"1.5\" effort=\"6\" "
+        "velocity=\"12\"/></joint>\n"
+        "  <link name=\"" +
+        n +
+        "_shank\"><inertial><origin xyz=\"0 0 -0.06\"/><mass value=\"0.08\"/>"
+        "<inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" "
+        "izz=\"1e-6\"/></inertial></link>\n"
+        "  <joint name=\"" +
+        n + "_knee_joint\" type=\"revolute\"><parent link=\"" + n + "_thigh\"/><child link=\"" + n +
+        "_shank\"/><origin xyz=\"0 0 -0.12\"/><axis xyz=\"0 1 0\"/><limit lower=\"-2.6\" "
+        "upper=\"-0.3\" "
+        "effort=\"6\" velocity=\"12\"/></joint>\n"
+        "  <link name=\"" +
+        n +
+        "_foot\"><collision><geometry><sphere radius=\"0.015\"/></geometry></collision></link>\n"
+        "  <joint name=\"" +
+        n + "_foot_fixed\" type=\"fixed\"><parent link=\"" + n + "_shank\"/><child link=\"" + n +
+        "_foot\"/><origin xyz=\"0 0 -0.12\"/></joint>\n";
+  }
+  return load_urdf_text(text + "</robot>\n", "planar_legs.urdf");
+}
+
+// Its crawl sways along x alone, and so far that at every lift-off of a planned 20 s walk
+// its centre of mass stands at least half the sway margin inside the three feet that stay:
+// each triangle of a rectangle's feet holds a stretch of the body's centre line. With the build
+// before, whose holds were found in the plane and then taken back toward no sway as far as
+// the legs could not reach them, it did not sway at all and lifted feet with the centre of
+// mass 4.4 cm outside the others.
+TEST(WalkingPlanner, ABodyOnLegsOfTwoJointsSwaysAlongTheLineItCan) {
+  const RobotModel robot = planar_legged_quadruped();
+  std::vector<bool> swinging(robot.leg_count(), false);
+  int lifts = 0;
+  double least = std::numeric_limits<double>::infinity(), largest_lateral = 0;
+  plan_crawl(robot, "{}", [&](double t, const MotionPlan& p) {
+    if (t >= 3.0) largest_lateral = std::max(largest_lateral, std::abs(p.body_position.y()));
+    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+      const bool lifts_now = p.phases[leg].swing && !swinging[leg];
+      swinging[leg] = p.phases[leg].swing;
+      if (!lifts_now || t < 3.0) continue;
+      std::vector<Eigen::Vector2d> down;
+      for (std::size_t other = 0; other < robot.leg_count(); ++other) {
+        if (other != leg) down.push_back(p.feet[other].head<2>());
+      }
+      least = std::min(least, planned_margin(robot, p, down));
+      ++lifts;
+    }
+  });
+  std::cout << lifts << " lift-offs; the least margin at one " << least
+            << " m; the body's largest lateral offset " << largest_lateral << " m\n";
+  EXPECT_GT(lifts, 10);
+  EXPECT_LT(largest_lateral, 1e-6);
   EXPECT_GE(least, 0.5 * PlannerSettings{}.sway_margin);
 }
 

@@ -8,6 +8,7 @@
 #include "gaitlab/export/mjcf_export.hpp"
 #include "gaitlab/export/urdf_export.hpp"
 #include "gaitlab/pipeline/output_files.hpp"
+#include "gaitlab/plan/walking_planner.hpp"
 #include "gaitlab/plugin/backend_support.hpp"
 #include "gaitlab/plugin/schema.hpp"
 #include "gaitlab/robot/kinematics.hpp"
@@ -49,6 +50,16 @@ std::string robot_info(const RobotModel& robot) {
     // What the gaits' stride and step height are fitted to (docs/robots.md, "Stance and stride").
     out << "  step room " << format("%.4f", robot.step_room())
         << " m (the least half stride every leg can make about its stance foot)\n";
+  }
+  // Where its legs cannot carry the body every way (docs/walking.md): said, as it changes how
+  // the robot sways and is steered.
+  if (const BodyDirections d = body_directions(robot); d.dimensions < 2) {
+    out << "  body moves "
+        << (d.dimensions == 1
+                ? "along [" + format("%.3f", d.line.x()) + ", " + format("%.3f", d.line.y()) +
+                      "] only (legs that step in parallel planes: steered, no side steps)"
+                : std::string("no way over its standing feet (their legs share no direction)"))
+        << "\n";
   }
   const Params backend_defaults = servo_defaults();
   for (const LegModel& leg : robot.legs()) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -89,6 +90,10 @@ constexpr int kSwayReachBisections = 10;
 // half its mass), so four leave a fraction of a millimetre.
 constexpr int kSwayCentreOfMassPasses = 4;
 
+// A singular value of a leg's Jacobian below this share of its largest spans nothing (a
+// micron against a metre of reach).
+constexpr double kSpanTolerance = 1e-6;
+
 // The left normals of a counter-clockwise polygon's edges (edge i from corner i to i + 1):
 // they point inside.
 std::vector<Eigen::Vector2d> inward_normals(std::span<const Eigen::Vector2d> hull) {
@@ -150,7 +155,54 @@ PlannerSettings with_gait_speed(PlannerSettings s, const Gait* gait) {
   if (gait == nullptr) s.follower.speed = 0;  // standing
   return s;
 }
+
+// The follower steers a body that moves along one line only (see body_directions).
+PlannerSettings with_body_steering(PlannerSettings s, const BodyDirections& directions) {
+  if (directions.dimensions == 1) {
+    s.follower.moves_only_along = std::atan2(directions.line.y(), directions.line.x());
+  }
+  return s;
+}
 }  // namespace
+
+// The horizontal directions the body can move in over feet that stand still (to sway, and
+// to walk: a stance foot moves back under the body as it goes): as the body moves by d, each
+// standing foot moves by -d in the body frame, which its leg's joints make only within the
+// span of the leg's Jacobian. A leg of three independent joints spans every direction; a leg
+// of two about parallel axes (no hip abduction) moves its foot only in its own plane, so a
+// body on such legs moves only along the line their planes share, or not at all where they
+// share none.
+BodyDirections body_directions(const RobotModel& robot) {
+  std::vector<Eigen::Vector2d> held;  // horizontal directions some foot cannot be moved in
+  for (std::size_t i = 0; i < robot.leg_count(); ++i) {
+    const LegModel& leg = robot.leg(i);
+    const Eigen::Matrix3Xd j = leg.mount_rotation * leg_jacobian(leg, leg.stance);
+    const Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(j, Eigen::ComputeFullU);
+    const Eigen::VectorXd& sigma = svd.singularValues();
+    const double largest = sigma.size() > 0 ? sigma[0] : 0.0;
+    for (int k = 0; k < 3; ++k) {
+      if (k < sigma.size() && sigma[k] > kSpanTolerance * largest) continue;
+      // A direction the leg cannot move its foot in: the horizontal part of it holds the sway
+      // (a vertical one only says the foot cannot rise, which a sway does not ask).
+      const Eigen::Vector2d across = svd.matrixU().col(k).head<2>();
+      if (across.norm() > kSpanTolerance) held.push_back(across.normalized());
+    }
+  }
+  BodyDirections freedom;
+  if (held.empty()) return freedom;
+  Eigen::MatrixX2d rows(static_cast<Eigen::Index>(held.size()), 2);
+  for (std::size_t k = 0; k < held.size(); ++k) {
+    rows.row(static_cast<Eigen::Index>(k)) = held[k].transpose();
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixX2d> svd(rows, Eigen::ComputeFullV);
+  const Eigen::VectorXd& sigma = svd.singularValues();
+  freedom.dimensions = sigma.size() > 1 && sigma[1] > kSpanTolerance * sigma[0] ? 0 : 1;
+  freedom.line = svd.matrixV().col(1);
+  if (freedom.line.x() < 0 || (freedom.line.x() == 0 && freedom.line.y() < 0)) {
+    freedom.line = -freedom.line;  // one of the line's two senses, the same every time
+  }
+  return freedom;
+}
 
 WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
                                std::vector<Eigen::Vector2d> waypoints, const Heightfield& terrain,
@@ -158,7 +210,8 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
     : robot_(robot),
       gait_(gait),
       terrain_(terrain),
-      settings_(with_gait_speed(settings, gait)),
+      directions_(body_directions(robot)),
+      settings_(with_body_steering(with_gait_speed(settings, gait), directions_)),
       follower_(waypoints, settings_.follower),
       legs_(robot.leg_count()) {
   for (std::size_t i = 0; i < legs_.size(); ++i) {
@@ -353,13 +406,57 @@ Eigen::Vector2d WalkingPlanner::centre_of_mass_over(const Eigen::Vector2d& body,
              .head<2>();
 }
 
+// The hold of a body that sways along one line only (body_directions): of the line's points
+// inside every moved-in edge (normal . p >= offset), the one nearest `from`; where the line
+// misses the shrunk polygon, the point of it deepest inside the edges (the greatest least
+// slack, which is where two edges' slacks along the line cross).
+Eigen::Vector2d WalkingPlanner::hold_on_line(std::span<const Eigen::Vector2d> normal,
+                                             std::span<const double> offset,
+                                             const Eigen::Vector2d& from) const {
+  const Eigen::Vector2d& u = directions_.line;
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool parallel_edge_holds = true;  // false: an edge along the line, the line outside it
+  for (std::size_t i = 0; i < normal.size(); ++i) {
+    const double a = normal[i].dot(u);
+    if (std::abs(a) < kSpanTolerance) {
+      if (offset[i] > 1e-9) parallel_edge_holds = false;
+    } else if (a > 0) {
+      lo = std::max(lo, offset[i] / a);
+    } else {
+      hi = std::min(hi, offset[i] / a);
+    }
+  }
+  if (parallel_edge_holds && lo <= hi) return std::clamp(from.dot(u), lo, hi) * u;
+  const auto least_slack = [&](double x) {
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < normal.size(); ++i) {
+      least = std::min(least, normal[i].dot(u) * x - offset[i]);
+    }
+    return least;
+  };
+  double best = from.dot(u), best_slack = least_slack(best);
+  for (std::size_t i = 0; i < normal.size(); ++i) {
+    for (std::size_t j = i + 1; j < normal.size(); ++j) {
+      const double da = normal[i].dot(u) - normal[j].dot(u);
+      if (std::abs(da) < kSpanTolerance) continue;
+      const double x = (offset[i] - offset[j]) / da;
+      if (const double slack = least_slack(x); slack > best_slack) {
+        best = x;
+        best_slack = slack;
+      }
+    }
+  }
+  return best * u;
+}
+
 Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs,
                                           std::span<const LegPhase> phases, double begin,
                                           double end, const Eigen::Vector2d& from) const {
   // The carrying feet where they stand, in the body frame of the reference now; the body
   // moves on by the commanded velocity, so over [begin, end] the feet move back past it.
   const std::vector<Eigen::Vector2d> hull = convex_hull(carrying_feet(carrying_legs));
-  if (hull.size() < 3) return Eigen::Vector2d::Zero();
+  if (hull.size() < 3 || directions_.dimensions == 0) return Eigen::Vector2d::Zero();
   const Eigen::Vector2d v = rot2(-ref_yaw_) * command_.velocity;
   const Eigen::Vector2d moved_begin = v * begin, moved_end = v * end;
   const std::size_t n = hull.size();
@@ -396,6 +493,7 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
       return true;
     };
     if (feasible(from)) return from;  // already over these feet: the body stays where it is
+    if (directions_.dimensions == 1) return hold_on_line(normal, offset, from);
     // The shrunk polygon's corners: where consecutive moved-in edges meet.
     std::vector<Eigen::Vector2d> corner(n);
     for (std::size_t i = 0; i < n; ++i) {

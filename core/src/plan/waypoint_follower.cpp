@@ -74,9 +74,31 @@ VelocityCommand WaypointFollower::update(const Eigen::Vector2d& position, double
     v = along * dir - settings_.lateral_gain * lateral_error(position) * left;
   }
   if (v.norm() > settings_.speed) v *= settings_.speed / v.norm();
+  double heading_error = wrap_angle(segment_heading() - yaw);
+  if (settings_.moves_only_along && v.norm() > 0) {
+    // The body's line is turned to face the way back onto the path, toward a point of it a
+    // lookahead L ahead (L = speed / lateral_gain, how far the body walks in the correction's
+    // time, but no nearer than the arrival tolerance: nearer, an error well within what
+    // arrival allows would turn the body by large angles; at a crawl's 1.3 cm/s, 2 mm off the
+    // path by atan(2 / 13) = 0.15 rad), or past the goal the way back to it; or the opposite
+    // way, whichever is the turn of less than a right angle. It moves along its line by the
+    // velocity's share on it.
+    Eigen::Vector2d steer = v;
+    if (!(last && remaining < 0)) {
+      const double lookahead = std::max(settings_.speed / std::max(settings_.lateral_gain, 1e-9),
+                                        settings_.arrival_tolerance);
+      steer = dir - lateral_error(position) / lookahead * left;
+    }
+    const double line = yaw + *settings_.moves_only_along;
+    const Eigen::Vector2d along_line(std::cos(line), std::sin(line));
+    heading_error = wrap_angle(std::atan2(steer.y(), steer.x()) - line);
+    if (heading_error > std::numbers::pi / 2) heading_error -= std::numbers::pi;
+    if (heading_error <= -std::numbers::pi / 2) heading_error += std::numbers::pi;
+    v = v.dot(along_line) * along_line;
+  }
   out.velocity = v;
-  out.yaw_rate = std::clamp(settings_.heading_gain * wrap_angle(segment_heading() - yaw),
-                            -settings_.max_yaw_rate, settings_.max_yaw_rate);
+  out.yaw_rate = std::clamp(settings_.heading_gain * heading_error, -settings_.max_yaw_rate,
+                            settings_.max_yaw_rate);
   return out;
 }
 

@@ -254,6 +254,17 @@ RobotModel::RobotModel(std::string name, BodyModel body, std::vector<LegModel> l
     }
     joint_count_ += static_cast<std::size_t>(n);
     leg.yaw_pitch_pitch = yaw_pitch_pitch_topology(leg);
+    // The chapter's closed form solves for one knee bend (the tibia up) with the coxa facing
+    // the foot; a stance in the other (continuous joints allow either) keeps the iterative
+    // kernels, which stay on the stance's branch: the closed form would flip every knee at
+    // the first plan.
+    if (leg.yaw_pitch_pitch) {
+      const Eigen::Vector3d foot = yaw_pitch_pitch::forward_kinematics(leg, leg.stance.head<3>());
+      const IkResult ik = yaw_pitch_pitch::inverse_kinematics(leg, foot);
+      if (!ik.ok() || (ik.q - leg.stance).cwiseAbs().maxCoeff() > 1e-6) {
+        leg.yaw_pitch_pitch.reset();
+      }
+    }
     leg.parallel_pair = parallel_pair_topology(leg);
   }
   derive_servo_gains(legs_, body_.inertial, total_mass_, warnings_);

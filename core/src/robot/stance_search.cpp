@@ -1,5 +1,6 @@
 #include "stance_search.hpp"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,12 @@ namespace {
 using Eigen::Vector3d;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The least lever a stance leaves the leg's joints over its foot in each direction they move
+// it in, as a share of its reach (see levers); and below what share a lever is none at all.
+constexpr double kLeastLever = 0.05;
+constexpr double kNoLever = 1e-6;
+// rad: the most a joint turns from the stance to reach either end of a step (step_room_at).
+constexpr double kMostStepTravel = 1.0;
 
 struct Foothold {
   LegVector q;               // empty: no posture reaches a foothold at this height
@@ -28,6 +35,17 @@ double clearance_of(const LegModel& leg, const LegVector& q) {
   return c;
 }
 
+// The singular values of the foot's Jacobian at q over the leg's reach, largest first: how
+// far the joints move the foot per radian in each of the directions they move it at all.
+// Where one that is there in other postures is near 0 the leg is at a singularity: a foot on
+// its first joint's axis (a spread leg folded under its coxa), a straight knee. In that
+// direction the joints barely move the foot and so cannot hold it there either (a force
+// along it loads no joint), and a step of s along it takes joint travel of s over the lever.
+Eigen::VectorXd levers(const LegModel& leg, const LegVector& q) {
+  const Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(jacobian(chain::frames(leg, q)));
+  return svd.singularValues() / leg_reach(leg);
+}
+
 // Whether IK reached the target (leg frame): exactly, or, for a chain that cannot move its
 // foot in every direction (a planar leg of two joints), to a thousandth of its reach.
 bool reached(const LegModel& leg, const IkResult& ik, const Vector3d& target_leg) {
@@ -39,8 +57,11 @@ bool reached(const LegModel& leg, const IkResult& ik, const Vector3d& target_leg
 // The step a leg can make about foot p (body frame) from posture q: the largest half
 // stride s (a growing share of the reach) such that the feet at p - s x, p + s x (front
 // and back of the stride) and p + s z / 2 (the lifted foot) are each reached by IK from q
-// (the same knee bend) with every joint inside its limits by planned_limit_margin. 0 when even the
-// smallest step is not.
+// (the same knee bend) with every joint inside its limits by planned_limit_margin, and none
+// turned more than kMostStepTravel from q: a step of s about an axis r from the foot turns
+// that joint by atan(s / r), and beyond a radian the foot's straight stride is an arc of it
+// that the joint sweeps through again in every swing (a foot folded in near its coxa's axis,
+// which continuous joints allow). 0 when even the smallest step is not.
 double step_room_at(const LegModel& leg, const Vector3d& p, const LegVector& q) {
   const double reach = leg_reach(leg);
   double room = 0;
@@ -49,7 +70,10 @@ double step_room_at(const LegModel& leg, const Vector3d& p, const LegVector& q) 
     for (const Vector3d& d : {Vector3d(s, 0, 0), Vector3d(-s, 0, 0), Vector3d(0, 0, s / 2)}) {
       const Vector3d target = body_to_leg(leg, p + d);
       const IkResult ik = chain::inverse_kinematics(leg, target, q);
-      if (!reached(leg, ik, target) || !within_planned_margin(leg, ik.q)) return room;
+      if (!reached(leg, ik, target) || !within_planned_margin(leg, ik.q) ||
+          (ik.q - q).cwiseAbs().maxCoeff() > kMostStepTravel) {
+        return room;
+      }
     }
     room = s;
   }
@@ -117,7 +141,17 @@ Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_
     zero[j] = std::clamp(0.0, joint.lower, joint.upper);
   }
   const Vector3d neutral = leg_to_body(leg, chain::forward_kinematics(leg, zero)) - leg.mount;
-  Foothold best;
+  // Every posture within the limits (with margin) and the knee bend asked for; then the
+  // best of those that leave the joints a lever over the foot in each direction the leg's
+  // joints move it in any of them (a leg whose last joint never moves its foot is not
+  // singular for it, only weaker).
+  struct Candidate {
+    Vector3d target;
+    LegVector q;
+    Eigen::VectorXd levers;
+  };
+  std::vector<Candidate> candidates;
+  Eigen::Index directions = 0;
   for (Vector3d out : {Vector3d(leg.mount - centre), neutral}) {
     out.z() = 0;
     const double length = out.norm();
@@ -126,14 +160,23 @@ Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_
       if (share > 0 && length <= 1e-9) break;  // no outward direction to speak of
       Vector3d target = leg.mount + share * reach * out;
       target.z() = foot_z;
-      for (const LegVector& q : postures_for(leg, body_to_leg(leg, target))) {
+      for (LegVector& q : postures_for(leg, body_to_leg(leg, target))) {
         if (!within_planned_margin(leg, q) || !knee_bends(leg, q, centre, knees)) continue;
-        Foothold f{q, step_room_at(leg, target, q), clearance_of(leg, q)};
-        if (f.room > best.room + 1e-9 ||
-            (f.room > best.room - 1e-9 && f.clearance > best.clearance + 1e-9)) {
-          best = std::move(f);
-        }
+        Eigen::VectorXd l = levers(leg, q);
+        directions = std::max(directions, (l.array() > kNoLever).count());
+        candidates.push_back({target, std::move(q), std::move(l)});
       }
+    }
+  }
+  Foothold best;
+  for (Candidate& c : candidates) {
+    if (directions > 0 && c.levers[directions - 1] < kLeastLever) continue;
+    Foothold f{std::move(c.q), 0.0, 0.0};
+    f.room = step_room_at(leg, c.target, f.q);
+    f.clearance = clearance_of(leg, f.q);
+    if (f.room > best.room + 1e-9 ||
+        (f.room > best.room - 1e-9 && f.clearance > best.clearance + 1e-9)) {
+      best = std::move(f);
     }
   }
   return best;

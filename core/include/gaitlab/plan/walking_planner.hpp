@@ -88,6 +88,15 @@ struct MotionPlan {
   bool arrived = false;
 };
 
+// The horizontal directions a robot's body can move in over feet that stand still (its body
+// frame): every one (2), one line (1: legs of two joints in parallel planes, no hip
+// abduction), or none (0). See body_directions in walking_planner.cpp.
+struct BodyDirections {
+  int dimensions = 2;
+  Eigen::Vector2d line{1, 0};  // with one dimension, the line's direction
+};
+BodyDirections body_directions(const RobotModel& robot);
+
 class WalkingPlanner {
  public:
   // `gait` may be null (stand still); `terrain` may not. The robot starts at the first
@@ -161,6 +170,10 @@ class WalkingPlanner {
   // reach their feet within their joints.
   Eigen::Vector2d sway_hold(const std::vector<bool>& carrying, std::span<const LegPhase> phases,
                             double begin, double end, const Eigen::Vector2d& from) const;
+  // sway_hold's answer for a body that sways along one line only (normal . p >= offset for
+  // each of the support's moved-in edges).
+  Eigen::Vector2d hold_on_line(std::span<const Eigen::Vector2d> normal,
+                               std::span<const double> offset, const Eigen::Vector2d& from) const;
   double contact_height(const FootContact& foot, std::size_t leg) const;
   Eigen::Vector3d foothold(std::size_t leg, double t_touchdown, double t) const;
 
@@ -209,6 +222,7 @@ class WalkingPlanner {
   const RobotModel& robot_;
   Gait* gait_;
   const Heightfield& terrain_;
+  const BodyDirections directions_;  // the robot's, found once (body_directions)
   PlannerSettings settings_;
   WaypointFollower follower_;
   std::vector<Leg> legs_;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 namespace gaitlab {
@@ -16,6 +17,12 @@ struct FollowerSettings {
   double heading_gain = 1.5;        // 1/s: turn rate per radian of heading error
   double max_yaw_rate = 0.3;        // rad/s
   double slow_down_distance = 0.1;  // m: the speed falls over the last this before the goal
+  // Where the body moves along one line of its own frame only (legs without hip abduction
+  // step only in their planes), that line's angle from the body's x, rad; none: any way.
+  // Such a body cannot step sideways back onto the line: it is steered to face along the
+  // velocity it is commanded (or against it, whichever is the nearer turn), which it is
+  // then given along its line (a unicycle's steering).
+  std::optional<double> moves_only_along;
 };
 
 struct VelocityCommand {
