@@ -52,8 +52,8 @@ TEST(WaypointFollower, SteersBackToTheLineAndTurnsToFaceIt) {
 }
 
 // A body that moves along its own x only (legs without hip abduction) driven as a unicycle
-// from 10 cm left of the line, facing along it: the follower steers it into the velocity it
-// wants, every command along its heading, and it arrives. Given the commands of a follower
+// from 10 cm left of the line, facing along it: the follower steers it back onto the line,
+// every command along its heading, and it arrives. Given the commands of a follower
 // that may step sideways, the same body (taking only their share along its heading) never
 // leaves the 10 cm and stops short of the goal, as zoo_1_3 did (`tools/zoo_walk.py`).
 double unicycle_lateral_error_after(const FollowerSettings& s, double seconds, bool* arrived) {
@@ -441,8 +441,8 @@ TEST(WalkingPlanner, TheCrawlHoldsTheWholeRobotsCentreOfMassOverItsFeet) {
 
 // A quadruped whose legs have two joints each, thigh and knee about the body's y (no hip
 // abduction, as hobby quadrupeds have): its feet move only in their legs' planes, so its body
-// can sway only along x (docs/walking.md, "Sway"). Links are rods and a box of uniform
-// density.
+// can sway only along x (docs/robots.md, "The crawl's sway"). The inertias are about those
+// of rods and a box of uniform density.
 RobotModel planar_legged_quadruped() {
   std::string text = R"(<robot name="planar_legs">
   <link name="body"><inertial><mass value="2"/><inertia ixx="0.005" ixy="0" ixz="0" iyy="0.015" iyz="0" izz="0.019"/></inertial>
