@@ -62,6 +62,7 @@ VelocityCommand WaypointFollower::update(const Eigen::Vector2d& position, double
   const Eigen::Vector2d dir = (b - a).normalized();
   const Eigen::Vector2d left(-dir.y(), dir.x());
   const double remaining = (b - position).dot(dir);  // along the line
+  const double off_line = lateral_error(position);
   Eigen::Vector2d v;
   if (last && remaining < 0) {
     v = settings_.lateral_gain * (b - position);  // past the goal: straight back to it
@@ -71,7 +72,7 @@ VelocityCommand WaypointFollower::update(const Eigen::Vector2d& position, double
     if (last) {
       along *= std::clamp(remaining / std::max(settings_.slow_down_distance, 1e-6), 0.2, 1.0);
     }
-    v = along * dir - settings_.lateral_gain * lateral_error(position) * left;
+    v = along * dir - settings_.lateral_gain * off_line * left;
   }
   if (v.norm() > settings_.speed) v *= settings_.speed / v.norm();
   double heading_error = wrap_angle(segment_heading() - yaw);
@@ -87,7 +88,7 @@ VelocityCommand WaypointFollower::update(const Eigen::Vector2d& position, double
     if (!(last && remaining < 0)) {
       const double lookahead = std::max(settings_.speed / std::max(settings_.lateral_gain, 1e-9),
                                         settings_.arrival_tolerance);
-      steer = dir - lateral_error(position) / lookahead * left;
+      steer = dir - off_line / lookahead * left;
     }
     const double line = yaw + *settings_.moves_only_along;
     const Eigen::Vector2d along_line(std::cos(line), std::sin(line));
