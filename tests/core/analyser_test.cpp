@@ -198,6 +198,24 @@ TEST(StabilityMargin, IsTheDistanceToTheSupportPolygonsNearestEdge) {
   EXPECT_NEAR(margin({{1, 1}}, {4, 5}), -5.0, 1e-15);
 }
 
+// The deepest margin of a polygon is its largest inscribed circle's radius, wherever its
+// corners are listed from: a triangle's inradius, (a + b - c) / 2 for a right one, half a
+// rectangle's shorter side, a regular hexagon's apothem; no polygon, none.
+TEST(StabilityMargin, TheDeepestIsTheRadiusOfTheLargestCircleInside) {
+  using V = Eigen::Vector2d;
+  EXPECT_NEAR(deepest_margin(std::vector<V>{{0, 0}, {4, 0}, {0, 3}}), 1.0, 1e-12);  // 3-4-5
+  EXPECT_NEAR(deepest_margin(std::vector<V>{{0, 3}, {0, 0}, {4, 0}}), 1.0, 1e-12);
+  EXPECT_NEAR(deepest_margin(std::vector<V>{{0, 0}, {2, 0}, {2, 1}, {0, 1}, {1, 0.5}}), 0.5, 1e-12);
+  std::vector<V> hexagon;
+  for (int k = 0; k < 6; ++k)
+    hexagon.push_back(V(std::cos(k * std::numbers::pi / 3), std::sin(k * std::numbers::pi / 3)));
+  EXPECT_NEAR(deepest_margin(hexagon), std::sqrt(3.0) / 2, 1e-12);
+  // The 3-4-5 triangle's incentre, (1, 1), stands that deep.
+  EXPECT_NEAR(static_stability_margin(std::vector<V>{{0, 0}, {4, 0}, {0, 3}}, V(1, 1)), 1.0, 1e-12);
+  EXPECT_EQ(deepest_margin(std::vector<V>{{0, 0}, {1, 0}, {2, 0}}), 0.0);
+  EXPECT_EQ(deepest_margin(std::vector<V>{{0, 0}, {1, 1}}), 0.0);
+}
+
 // The loads sum to the weight, and where the feet surround the centre of mass their centre
 // of pressure is it: with three feet the loads are the statics' one answer.
 TEST(SupportLoads, PutTheCentreOfPressureUnderTheCentreOfMass) {

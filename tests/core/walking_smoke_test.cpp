@@ -407,7 +407,7 @@ TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
   });
   std::cout << lifts << " lift-offs; the least margin at one " << least << " m\n";
   EXPECT_GT(lifts, 20);
-  EXPECT_GE(least, 0.5 * PlannerSettings{}.sway_margin);
+  EXPECT_GE(least, 0.5 * crawl_sway_margin(robot));
 }
 
 // The crawl's holds are for the whole robot's centre of mass, the legs where the plan puts
@@ -418,7 +418,7 @@ TEST(WalkingPlanner, TheCrawlLiftsAFootOnlyOnceTheBodyIsOverTheOthers) {
 // 20 s crawl (once the 2 s speed ramp is over), the centre of mass of the body and every link
 // at the planned joint targets stands at least half the sway margin inside the feet down.
 // With the build before, whose holds were for the standing posture's centre of mass carried
-// with the body, it came to 0.75 cm of them (the bound 1 cm; 1.09 cm now).
+// with the body, it came to 0.75 cm of them (the bound 1 cm; 1.08 cm now).
 TEST(WalkingPlanner, TheCrawlHoldsTheWholeRobotsCentreOfMassOverItsFeet) {
   const RobotModel robot =
       crawl_test_robot(60, {.body = 0.8, .coxa = 0.1, .femur = 0.3, .tibia = 0.2});
@@ -436,48 +436,49 @@ TEST(WalkingPlanner, TheCrawlHoldsTheWholeRobotsCentreOfMassOverItsFeet) {
   });
   std::cout << samples << " samples in swing; the least margin " << least << " m\n";
   EXPECT_GT(samples, 1000);
-  EXPECT_GE(least, 0.5 * PlannerSettings{}.sway_margin);
+  EXPECT_GE(least, 0.5 * crawl_sway_margin(robot));
 }
 
 // A quadruped whose legs have two joints each, thigh and knee about the body's y (no hip
 // abduction, as hobby quadrupeds have): its feet move only in their legs' planes, so its body
 // can sway only along x (docs/robots.md, "The crawl's sway"). The inertias are about those
 // of rods and a box of uniform density.
-RobotModel planar_legged_quadruped() {
+RobotModel planar_legged_quadruped(double scale = 1) {
   std::string text = R"(<robot name="planar_legs">
   <link name="body"><inertial><mass value="2"/><inertia ixx="0.005" ixy="0" ixz="0" iyy="0.015" iyz="0" izz="0.019"/></inertial>
     <collision><geometry><box size="0.3 0.16 0.05"/></geometry></collision></link>
 )";
   const char* names[] = {"fl", "hl", "hr", "fr"};
   const double xs[] = {0.12, -0.12, -0.12, 0.12}, ys[] = {0.09, 0.09, -0.09, -0.09};
+  const auto length = [&](double l) { return std::to_string(scale * l); };
   for (int i = 0; i < 4; ++i) {
     const std::string n = names[i];
-    text +=
-        "  <link name=\"" + n +
-        "_thigh\"><inertial><origin xyz=\"0 0 -0.06\"/><mass value=\"0.1\"/>"
-        "<inertia ixx=\"1.2e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1.2e-4\" iyz=\"0\" "
-        "izz=\"1e-6\"/></inertial></link>\n"
-        "  <joint name=\"" +
-        n + "_thigh_joint\" type=\"revolute\"><parent link=\"body\"/><child link=\"" + n +
-        "_thigh\"/><origin xyz=\"" + std::to_string(xs[i]) + " " + std::to_string(ys[i]) +
-        " 0\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1.5\" upper=\"1.5\" effort=\"6\" "
-        "velocity=\"12\"/></joint>\n"
-        "  <link name=\"" +
-        n +
-        "_shank\"><inertial><origin xyz=\"0 0 -0.06\"/><mass value=\"0.08\"/>"
-        "<inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" "
-        "izz=\"1e-6\"/></inertial></link>\n"
-        "  <joint name=\"" +
-        n + "_knee_joint\" type=\"revolute\"><parent link=\"" + n + "_thigh\"/><child link=\"" + n +
-        "_shank\"/><origin xyz=\"0 0 -0.12\"/><axis xyz=\"0 1 0\"/><limit lower=\"-2.6\" "
-        "upper=\"-0.3\" "
-        "effort=\"6\" velocity=\"12\"/></joint>\n"
-        "  <link name=\"" +
-        n +
-        "_foot\"><collision><geometry><sphere radius=\"0.015\"/></geometry></collision></link>\n"
-        "  <joint name=\"" +
-        n + "_foot_fixed\" type=\"fixed\"><parent link=\"" + n + "_shank\"/><child link=\"" + n +
-        "_foot\"/><origin xyz=\"0 0 -0.12\"/></joint>\n";
+    text += "  <link name=\"" + n + "_thigh\"><inertial><origin xyz=\"0 0 -" + length(0.06) +
+            "\"/><mass value=\"0.1\"/>"
+            "<inertia ixx=\"1.2e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1.2e-4\" iyz=\"0\" "
+            "izz=\"1e-6\"/></inertial></link>\n"
+            "  <joint name=\"" +
+            n + "_thigh_joint\" type=\"revolute\"><parent link=\"body\"/><child link=\"" + n +
+            "_thigh\"/><origin xyz=\"" + length(xs[i]) + " " + length(ys[i]) +
+            " 0\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1.5\" upper=\"1.5\" effort=\"6\" "
+            "velocity=\"12\"/></joint>\n"
+            "  <link name=\"" +
+            n + "_shank\"><inertial><origin xyz=\"0 0 -" + length(0.06) +
+            "\"/><mass value=\"0.08\"/>"
+            "<inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" "
+            "izz=\"1e-6\"/></inertial></link>\n"
+            "  <joint name=\"" +
+            n + "_knee_joint\" type=\"revolute\"><parent link=\"" + n + "_thigh\"/><child link=\"" +
+            n + "_shank\"/><origin xyz=\"0 0 -" + length(0.12) +
+            "\"/><axis xyz=\"0 1 0\"/><limit lower=\"-2.6\" "
+            "upper=\"-0.3\" "
+            "effort=\"6\" velocity=\"12\"/></joint>\n"
+            "  <link name=\"" +
+            n + "_foot\"><collision><geometry><sphere radius=\"" + length(0.015) +
+            "\"/></geometry></collision></link>\n"
+            "  <joint name=\"" +
+            n + "_foot_fixed\" type=\"fixed\"><parent link=\"" + n + "_shank\"/><child link=\"" +
+            n + "_foot\"/><origin xyz=\"0 0 -" + length(0.12) + "\"/></joint>\n";
   }
   return load_urdf_text(text + "</robot>\n", "planar_legs.urdf");
 }
@@ -511,7 +512,46 @@ TEST(WalkingPlanner, ABodyOnLegsOfTwoJointsSwaysAlongTheLineItCan) {
             << " m; the body's largest lateral offset " << largest_lateral << " m\n";
   EXPECT_GT(lifts, 10);
   EXPECT_LT(largest_lateral, 1e-6);
-  EXPECT_GE(least, 0.5 * PlannerSettings{}.sway_margin);
+  EXPECT_GE(least, 0.5 * crawl_sway_margin(robot));
+}
+
+// The crawl's sway margin, where the config gives none, is 2 cm, or a third of the least
+// inradius (twice the area over the perimeter) of the triangles the stance feet leave with one
+// foot lifted where that is less (docs/robots.md, "The crawl's sway"): 2 cm on the quadruped
+// of two-joint legs, whose feet stand on a 24 by 18 cm rectangle (inradius 6 cm), and on the
+// crawl test robot; 5 mm, a third of the inradius, on the same quadruped at a quarter of
+// its size.
+TEST(WalkingPlanner, TheCrawlsSwayMarginIsAtMostAThirdOfItsTrianglesInradius) {
+  const auto least_inradius = [](const RobotModel& robot) {
+    std::vector<Eigen::Vector2d> feet;
+    for (const LegModel& leg : robot.legs()) {
+      feet.push_back(leg_to_body(leg, leg_forward_kinematics(leg, leg.stance)).head<2>());
+    }
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t lifted = 0; lifted < feet.size(); ++lifted) {
+      std::vector<Eigen::Vector2d> t;
+      for (std::size_t k = 0; k < feet.size(); ++k) {
+        if (k != lifted) t.push_back(feet[k]);
+      }
+      const Eigen::Vector2d ab = t[1] - t[0], ac = t[2] - t[0];
+      const double area = 0.5 * std::abs(ab.x() * ac.y() - ab.y() * ac.x());
+      const double perimeter = ab.norm() + ac.norm() + (t[2] - t[1]).norm();
+      least = std::min(least, 2 * area / perimeter);
+    }
+    return least;
+  };
+  const RobotModel planar = planar_legged_quadruped(), small = planar_legged_quadruped(0.25);
+  const RobotModel crawler = crawl_test_robot(60);
+  for (const RobotModel* robot : {&planar, &small, &crawler}) {
+    std::cout << robot->name() << ": least inradius " << least_inradius(*robot)
+              << " m, sway margin " << crawl_sway_margin(*robot) << " m\n";
+  }
+  EXPECT_NEAR(least_inradius(planar), (0.24 + 0.18 - 0.3) / 2, 2e-3);
+  for (const RobotModel* robot : {&planar, &small, &crawler}) {
+    EXPECT_NEAR(crawl_sway_margin(*robot), std::min(0.02, least_inradius(*robot) / 3), 1e-12);
+  }
+  EXPECT_EQ(crawl_sway_margin(crawler), 0.02);
+  EXPECT_LT(least_inradius(small), 0.06);  // a third of it is less than 2 cm
 }
 
 // End to end, the same pit in a kinematic run: each leg's loss of reach is an `unreachable`

@@ -51,6 +51,11 @@ std::string robot_info(const RobotModel& robot) {
     out << "  step room " << format("%.4f", robot.step_room())
         << " m (the least half stride every leg can make about its stance foot)\n";
   }
+  if (robot.leg_count() >= 4) {
+    // How far inside its feet a crawl's sway keeps it (docs/robots.md, "The crawl's sway").
+    out << "  crawl sway margin " << format("%.4f", crawl_sway_margin(robot))
+        << " m (2 cm, at most a third of the least inradius of its stance feet with one lifted)\n";
+  }
   // Where its legs cannot carry the body every way (docs/walking.md): said, as it changes how
   // the robot sways and is steered.
   if (const BodyDirections d = body_directions(robot); d.dimensions < 2) {

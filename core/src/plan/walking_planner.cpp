@@ -50,8 +50,10 @@ constexpr ParamSpec kPlannerSchema[] = {
                "while the body is carried on a line of feet (a trot's diagonal pair), land each "
                "swing foot further along the body's velocity error, sqrt(h / g) times it (the "
                "capture point)"),
-    real_param("sway_margin", "0.02", 0.001, 1.0, "m",
-               "how far inside the carrying feet's support polygon the body is swayed"),
+    real_param("sway_margin", "0", 0.0, 1.0, "m",
+               "how far inside the carrying feet's support polygon the body is swayed; 0: 2 cm, "
+               "or a third of the deepest any point stands inside the robot's stance feet with "
+               "one lifted where that is less"),
     real_param("sway_time", "0", 0.0, 100.0, "s",
                "the shortest move of the body from one sway to the next; 0: sqrt(5.77 h d / (g "
                "m)) for a move of d, h the body's height and m the sway margin, which keeps the "
@@ -89,6 +91,11 @@ constexpr int kSwayReachBisections = 10;
 // leaves the error times the legs' share of the motion (a quarter on a robot whose legs are
 // half its mass), so four leave a fraction of a millimetre.
 constexpr int kSwayCentreOfMassPasses = 4;
+
+// The margin a crawl's sway keeps (m; crawl_sway_margin), and the share of the deepest its
+// supports allow that it never passes.
+constexpr double kSwayMargin = 0.02;
+constexpr double kSwayMarginShare = 1.0 / 3;
 
 // A singular value of a leg's Jacobian below this share of its largest spans nothing (a
 // micron against a metre of reach).
@@ -204,6 +211,30 @@ BodyDirections body_directions(const RobotModel& robot) {
   return freedom;
 }
 
+// A crawl's sway keeps the centre of mass a margin inside the feet that carry each swing: 2
+// cm, where the robot's triangles of feet are deep enough. On a small robot they are not:
+// 2 cm is a fifth of the way in from the edge to the deepest point of a 12 kg quadruped's
+// triangles, and the whole way on a 0.8 kg one's (feet on a 6 by 9 cm rectangle), whose
+// every sway then runs from one triangle's middle to the next's, in moves long against its
+// support. So the margin is at most a third of the least deepest margin (inradius) of the
+// supports the stance feet leave with one foot lifted: the hold is never past a third of the
+// way in.
+double crawl_sway_margin(const RobotModel& robot) {
+  std::vector<Eigen::Vector2d> feet;
+  for (const LegModel& leg : robot.legs()) {
+    feet.push_back(leg_to_body(leg, leg_forward_kinematics(leg, leg.stance)).head<2>());
+  }
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t lifted = 0; lifted < feet.size(); ++lifted) {
+    std::vector<Eigen::Vector2d> others = feet;
+    others.erase(others.begin() + static_cast<std::ptrdiff_t>(lifted));
+    if (const double depth = deepest_margin(others); depth > 0) least = std::min(least, depth);
+  }
+  // Feet that leave no polygon with one lifted (three, or all in a line): the whole support's.
+  if (!std::isfinite(least)) least = deepest_margin(feet);
+  return least > 0 ? std::min(kSwayMargin, kSwayMarginShare * least) : kSwayMargin;
+}
+
 WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
                                std::vector<Eigen::Vector2d> waypoints, const Heightfield& terrain,
                                PlannerSettings settings)
@@ -226,6 +257,7 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
               (settings_.sway == PlannerSettings::Sway::Auto && !gait_->statically_stable()));
   if (swaying_) {
     sway_move_scale_ = 5.77 * std::max(body_height_, 0.01) / kStandardGravity;
+    sway_margin_ = settings_.sway_margin > 0 ? settings_.sway_margin : crawl_sway_margin(robot_);
   }
   placing_feet_ = gait_ != nullptr && settings_.foot_placement;
   capture_time_ = std::sqrt(std::max(body_height_, 0.01) / kStandardGravity);
@@ -337,7 +369,7 @@ void WalkingPlanner::plan_sway(double t, std::span<const LegPhase> phases, doubl
 // than a move of the margin itself. `sway_time`, where given, stands for the rule.
 double WalkingPlanner::shortest_sway_move(double distance) const {
   if (settings_.sway_time > 0) return settings_.sway_time;
-  const double margin = settings_.sway_margin;
+  const double margin = sway_margin_;
   return std::sqrt(sway_move_scale_ * std::max(distance, margin) / margin);
 }
 
@@ -365,7 +397,7 @@ bool WalkingPlanner::lift_waits_for_sway(double t, double dt) const {
   std::vector<Eigen::Vector2d> feet(legs_.size());
   for (std::size_t i = 0; i < legs_.size(); ++i) feet[i] = stance_foot_in_body(i);
   return static_stability_margin(hull, centre_of_mass_over(sway_, feet)) <
-         kLiftSwayShare * settings_.sway_margin;
+         kLiftSwayShare * sway_margin_;
 }
 
 // Leg `leg`'s stance foot in the body frame of the reference now.
@@ -479,7 +511,7 @@ Eigen::Vector2d WalkingPlanner::sway_hold(const std::vector<bool>& carrying_legs
   // iteration on d, each pass a linear problem (edge i from hull[i] to hull[i+1],
   // counter-clockwise, its left normal pointing inside: normal . x >= offset).
   const std::vector<Eigen::Vector2d> normal = inward_normals(hull);
-  const double margin = settings_.sway_margin;
+  const double margin = sway_margin_;
   const auto hold_for = [&](const Eigen::Vector2d& d_begin, const Eigen::Vector2d& d_end) {
     std::vector<double> offset(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -959,7 +991,7 @@ void WalkingPlanner::planned_torques(const FootStep& step, const BodyPlan& body,
     const std::vector<Eigen::Vector2d> hull = convex_hull(carrying);
     if (hull.size() >= 3) {
       const double over = static_stability_margin(hull, com.head<2>());
-      kept_share = std::clamp(1 - over / (kLiftSwayShare * settings_.sway_margin), 0.0, 1.0);
+      kept_share = std::clamp(1 - over / (kLiftSwayShare * sway_margin_), 0.0, 1.0);
     }
   }
   std::vector<double> shares(n, 0.0);

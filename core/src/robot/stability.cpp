@@ -60,6 +60,40 @@ double static_stability_margin(std::span<const Eigen::Vector2d> support,
   return inside ? nearest : -nearest;
 }
 
+// The deepest point p and its margin t maximise t with every edge's slack n . p - c >= t (n
+// the edge's inward normal): a linear programme whose optimum is where three edges' slacks
+// are equal, so the best feasible such point over every three edges is it.
+double deepest_margin(std::span<const Eigen::Vector2d> support) {
+  const std::vector<Eigen::Vector2d> hull = convex_hull(support);
+  const std::size_t n = hull.size();
+  if (n < 3) return 0;
+  std::vector<Eigen::Vector2d> normal(n);
+  std::vector<double> offset(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d edge = hull[(i + 1) % n] - hull[i];
+    normal[i] = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
+    offset[i] = normal[i].dot(hull[i]);
+  }
+  double deepest = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      for (std::size_t k = j + 1; k < n; ++k) {
+        Eigen::Matrix3d rows;
+        rows << normal[i].transpose(), -1, normal[j].transpose(), -1, normal[k].transpose(), -1;
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu(rows);
+        if (!lu.isInvertible()) continue;
+        const Eigen::Vector3d x = lu.solve(Eigen::Vector3d(offset[i], offset[j], offset[k]));
+        bool inside = true;
+        for (std::size_t e = 0; e < n && inside; ++e) {
+          inside = normal[e].dot(x.head<2>()) - offset[e] >= x.z() - 1e-12;
+        }
+        if (inside) deepest = std::max(deepest, x.z());
+      }
+    }
+  }
+  return deepest;
+}
+
 std::vector<double> support_loads(std::span<const Eigen::Vector2d> feet,
                                   std::span<const double> shares, const Eigen::Vector2d& com,
                                   double weight) {

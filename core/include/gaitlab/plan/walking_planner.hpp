@@ -66,8 +66,9 @@ struct PlannerSettings {
   // Swing feet land further along the body's velocity error (the capture point) while the
   // body is carried on a line of feet.
   bool foot_placement = false;
-  double sway_margin = 0.02;  // m inside the carrying feet's support polygon
-  double sway_time = 0;       // s, the shortest sway move; 0: sqrt(5.77 h d / (g margin))
+  // m inside the carrying feet's support polygon; 0: the robot's (crawl_sway_margin)
+  double sway_margin = 0;
+  double sway_time = 0;  // s, the shortest sway move; 0: sqrt(5.77 h d / (g margin))
 };
 
 // The `planner:` section of a pipeline config: its schema and its reading.
@@ -96,6 +97,11 @@ struct BodyDirections {
   Eigen::Vector2d line{1, 0};  // with one dimension, the line's direction
 };
 BodyDirections body_directions(const RobotModel& robot);
+
+// The margin (m) a crawl's sway keeps the centre of mass inside its carrying feet, where the
+// config gives none: 2 cm, or a third of the deepest any point stands inside the supports of
+// the robot's stance feet with one foot lifted where that is less. See walking_planner.cpp.
+double crawl_sway_margin(const RobotModel& robot);
 
 class WalkingPlanner {
  public:
@@ -164,7 +170,7 @@ class WalkingPlanner {
   // frame, m).
   Eigen::Vector2d centre_of_mass_over(const Eigen::Vector2d& body,
                                       std::span<const Eigen::Vector2d> feet) const;
-  // The body-frame sway (m) that puts the centre of mass `sway_margin` inside the support of
+  // The body-frame sway (m) that puts the centre of mass the sway margin inside the support of
   // the `carrying` legs' stance feet from `begin` to `end` s from now, nearest the sway `from`
   // (where it is: a body already over them stays), as far as the legs standing (`phases`)
   // reach their feet within their joints.
@@ -234,6 +240,7 @@ class WalkingPlanner {
   // Whether every swing so far is carried by three feet or more around the body (static
   // support; planned_torques).
   bool static_support_ = true;
+  double sway_margin_ = 0;      // m: the settings' or the robot's (crawl_sway_margin)
   double sway_move_scale_ = 0;  // s^2, 5.77 h / g (see shortest_sway_move)
   // s the gait's clock has stood while lift-offs waited for the sway, and whether one waits
   // in this plan.

@@ -17,6 +17,10 @@ std::vector<Eigen::Vector2d> convex_hull(std::span<const Eigen::Vector2d> points
 double static_stability_margin(std::span<const Eigen::Vector2d> support,
                                const Eigen::Vector2d& com);
 
+// The greatest static margin of any point over the convex hull of `support`, m: the radius of
+// the largest circle inside it (a triangle's inradius); 0 with fewer than 3 points.
+double deepest_margin(std::span<const Eigen::Vector2d> support);
+
 // The vertical loads (N) on support points (`feet`, on the ground plane) that hold `weight`
 // (N) with their centre of pressure at `com`, or where it cannot be (fewer than three points,
 // or com outside them) nearest it: among the loads summing to `weight`, those of least moment
