@@ -101,17 +101,6 @@ constexpr double kSwayMarginShare = 1.0 / 3;
 // micron against a metre of reach).
 constexpr double kSpanTolerance = 1e-6;
 
-// The left normals of a counter-clockwise polygon's edges (edge i from corner i to i + 1):
-// they point inside.
-std::vector<Eigen::Vector2d> inward_normals(std::span<const Eigen::Vector2d> hull) {
-  std::vector<Eigen::Vector2d> normal(hull.size());
-  for (std::size_t i = 0; i < hull.size(); ++i) {
-    const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
-    normal[i] = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
-  }
-  return normal;
-}
-
 // Moves `value` toward `target` by at most `step`.
 double approach(double value, double target, double step) {
   return value + std::clamp(target - value, -step, step);

@@ -60,6 +60,15 @@ double static_stability_margin(std::span<const Eigen::Vector2d> support,
   return inside ? nearest : -nearest;
 }
 
+std::vector<Eigen::Vector2d> inward_normals(std::span<const Eigen::Vector2d> hull) {
+  std::vector<Eigen::Vector2d> normal(hull.size());
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
+    normal[i] = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
+  }
+  return normal;
+}
+
 // The deepest point p and its margin t maximise t with every edge's slack n . p - c >= t (n
 // the edge's inward normal): a linear programme whose optimum is where three edges' slacks
 // are equal, so the best feasible such point over every three edges is it.
@@ -67,13 +76,9 @@ double deepest_margin(std::span<const Eigen::Vector2d> support) {
   const std::vector<Eigen::Vector2d> hull = convex_hull(support);
   const std::size_t n = hull.size();
   if (n < 3) return 0;
-  std::vector<Eigen::Vector2d> normal(n);
+  const std::vector<Eigen::Vector2d> normal = inward_normals(hull);
   std::vector<double> offset(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d edge = hull[(i + 1) % n] - hull[i];
-    normal[i] = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
-    offset[i] = normal[i].dot(hull[i]);
-  }
+  for (std::size_t i = 0; i < n; ++i) offset[i] = normal[i].dot(hull[i]);
   double deepest = 0;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {

@@ -17,6 +17,10 @@ std::vector<Eigen::Vector2d> convex_hull(std::span<const Eigen::Vector2d> points
 double static_stability_margin(std::span<const Eigen::Vector2d> support,
                                const Eigen::Vector2d& com);
 
+// The left unit normals of a counter-clockwise polygon's edges (edge i from corner i to
+// i + 1, as convex_hull lists them): they point inside.
+std::vector<Eigen::Vector2d> inward_normals(std::span<const Eigen::Vector2d> hull);
+
 // The greatest static margin of any point over the convex hull of `support`, m: the radius of
 // the largest circle inside it (a triangle's inradius); 0 with fewer than 3 points.
 double deepest_margin(std::span<const Eigen::Vector2d> support);
