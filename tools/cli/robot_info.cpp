@@ -68,7 +68,7 @@ std::string robot_info(const RobotModel& robot) {
   }
   const Params backend_defaults = servo_defaults();
   for (const LegModel& leg : robot.legs()) {
-    const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
+    const Eigen::Vector3d foot = standing_foot(leg);
     double mass = 0;
     for (const JointModel& j : leg.joints) mass += j.link.mass;
     out << "  leg " << leg.name << ": " << leg.joint_count() << " joints"

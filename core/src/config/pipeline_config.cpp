@@ -516,7 +516,7 @@ class ConfigReader {
     const Heightfield* terrain = config.terrain_grid.get();
     double footprint = 0;
     for (const LegModel& leg : config.robot_model->legs()) {
-      const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
+      const Eigen::Vector3d foot = standing_foot(leg);
       footprint = std::max(footprint, foot.head<2>().norm() + leg.foot_radius);
     }
     const Eigen::Vector2d lo = terrain->extent_min().array() + footprint;

@@ -15,7 +15,7 @@ double swing_speed_ratio(const RobotModel& robot, double stride, double step_hei
   const double dt = swing_time / kSamples;
   double worst = 0;
   for (const LegModel& leg : robot.legs()) {
-    const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
+    const Eigen::Vector3d foot = standing_foot(leg);
     IkWarmStart ik;
     ik.q = leg.stance;
     LegVector previous;

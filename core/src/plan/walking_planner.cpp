@@ -211,7 +211,7 @@ BodyDirections body_directions(const RobotModel& robot) {
 double crawl_sway_margin(const RobotModel& robot) {
   std::vector<Eigen::Vector2d> feet;
   for (const LegModel& leg : robot.legs()) {
-    feet.push_back(leg_to_body(leg, leg_forward_kinematics(leg, leg.stance)).head<2>());
+    feet.push_back(standing_foot(leg).head<2>());
   }
   double least = std::numeric_limits<double>::infinity();
   for (std::size_t lifted = 0; lifted < feet.size(); ++lifted) {
@@ -236,7 +236,7 @@ WalkingPlanner::WalkingPlanner(const RobotModel& robot, Gait* gait,
       legs_(robot.leg_count()) {
   for (std::size_t i = 0; i < legs_.size(); ++i) {
     const LegModel& leg = robot_.leg(i);
-    legs_[i].nominal = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance)).head<2>();
+    legs_[i].nominal = standing_foot(leg).head<2>();
     legs_[i].ik.q = leg.stance;
     legs_[i].footprint = SphereFootprint(leg.foot_radius);
   }

@@ -628,6 +628,10 @@ Eigen::Vector3d leg_forward_kinematics(const LegModel& leg, const LegVector& q) 
   return chain::forward_kinematics(leg, q);
 }
 
+Eigen::Vector3d standing_foot(const LegModel& leg) {
+  return leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
+}
+
 LegFrames leg_frames(const LegModel& leg, const LegVector& q) {
   if (leg.yaw_pitch_pitch) return yaw_pitch_pitch::frames(leg, head3(q));
   return chain::frames(leg, q);
@@ -762,7 +766,7 @@ double stance_body_height(const RobotModel& robot) {
   // tall body may stand below the level of the foot centres.
   double height = -std::numeric_limits<double>::infinity();
   for (const LegModel& leg : robot.legs()) {
-    const Eigen::Vector3d foot = leg_to_body(leg, leg_forward_kinematics(leg, leg.stance));
+    const Eigen::Vector3d foot = standing_foot(leg);
     height = std::max(height, -foot.z() + leg.foot_radius);
   }
   return height;

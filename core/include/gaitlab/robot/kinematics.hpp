@@ -69,6 +69,8 @@ struct LegFrames {
 // Foot centre in the leg frame.
 Eigen::Vector3d leg_forward_kinematics(const LegModel& leg, const LegVector& q);
 LegFrames leg_frames(const LegModel& leg, const LegVector& q);
+// The foot centre in the body frame with the leg at its stance: where the leg stands.
+Eigen::Vector3d standing_foot(const LegModel& leg);
 // Foot Jacobian d(foot_leg)/dq (3 x joints) and its time derivative along qd.
 LegJacobian leg_jacobian(const LegModel& leg, const LegVector& q);
 LegJacobian leg_jacobian_dot(const LegModel& leg, const LegVector& q, const LegVector& qd);
