@@ -2,7 +2,8 @@
 """Writes a zoo of legged URDF robots, seeded: robots gaitlab has never seen, spanning what
 real robot files do, for the tests and the `zoo` bench.
 
-    tools/make_zoo_robots.py --out DIR [--seed S] [--count N]
+    tools/make_zoo_robots.py --out DIR [--seed S] [--count N] [--com-offset SHARE]
+                             [--joint-speeds LO,HI]
 
 Writes DIR/zoo_S_K.urdf for K = 0 .. N-1 (a `.overlay.yaml` beside the robots that walk
 along their own +y, saying `forward: +y`, the one key a user must give such a robot; the
@@ -33,6 +34,13 @@ What varies, each drawn from the seed:
   leg of length l) times 1.5 to 4, small damping and friction.
 
 Links are rods and boxes of uniform density; nothing is copied from a published robot.
+The trunk's centre of mass is its box's centre, unless `--com-offset SHARE` moves it (a probe
+of how the derivation takes what batteries and heads do to real bodies, not yet the zoo the
+tests hold: docs/notes/robot-zoo.md): up to SHARE of the trunk's length ahead or behind, 3/8
+of that share of its width to a side, 15/4 of it of its height up or down, from a stream of
+its own, so the robots are otherwise the same. `--joint-speeds LO,HI` draws the joints' speeds
+from LO to HI times sqrt(g / l) instead of 1.5 to 4 (the same draw: the robots are otherwise
+the same), a probe of slower servos.
 """
 import argparse
 import math
@@ -219,7 +227,7 @@ class Writer:
         return random_rotation(self.rng) if self.turn_frames else IDENTITY
 
 
-def make_robot(rng, index, seed, feet="drawn"):
+def make_robot(rng, index, seed, feet="drawn", com_offset=0.0, joint_speeds=(1.5, 4.0)):
     """The robot `index` of the zoo of `seed`, drawn from `rng`: its name, its URDF's text,
     its facts (zoo.yaml's line) and the files it refers to ({path beside the URDF: text}).
     Its feet are drawn from a stream of their own (so a robot is the same robot whatever its
@@ -234,6 +242,12 @@ def make_robot(rng, index, seed, feet="drawn"):
     joint_draw = random.Random(f"zoo joints {seed} {index}")
     two_joint_legs = joint_draw.random() < 0.25
     continuous = joint_draw.random() < 0.125
+    # The trunk's centre of mass off its box's centre (com_offset > 0), from a stream of its
+    # own: batteries, heads and arms put real bodies' centres of mass several per cent of their
+    # length ahead of or behind the middle of the hips, less to a side, and above or below the
+    # trunk's frame. Drawn as shares of the trunk's length, width and height.
+    com_draw = random.Random(f"zoo com {seed} {index}")
+    com_share = tuple(com_offset * scale * com_draw.uniform(-1, 1) for scale in (1, 3 / 8, 15 / 4))
     files = {}
     legs = rng.choice((4, 4, 4, 6, 6, 8))
     mass = math.exp(rng.uniform(math.log(0.5), math.log(60)))
@@ -276,12 +290,16 @@ def make_robot(rng, index, seed, feet="drawn"):
         effort = max(effort, 30.0)  # an arbitrary datasheet figure, as real files have
     # The joints' speed from what a walk needs, as the effort is from what the stance needs: a
     # leg of length l swings in about its pendulum time sqrt(l / g), so its joints turn at
-    # some sqrt(g / l) rad/s; the actuators reach 1.5 to 4 times that (a small robot's servo
-    # is fast, a big robot's slow: 17-44 rad/s on legs of 0.08 m, 6-16 rad/s on 0.6 m).
-    velocity = math.sqrt(G / leg_length) * rng.uniform(1.5, 4)
+    # some sqrt(g / l) rad/s; the actuators reach `joint_speeds` times that, 1.5 to 4 unless
+    # given (17-44 rad/s on legs of 0.08 m, 6-16 rad/s on 0.6 m). Hobby servos are slower (some
+    # 6 rad/s on legs of 0.1 to 0.15 m: 0.6 to 0.8 times), a big robot's drives at 2 to 4 times
+    # (7.5 rad/s on legs of 0.6 m, 21 rad/s on 0.4 m).
+    velocity = math.sqrt(G / leg_length) * rng.uniform(*joint_speeds)
     damping = rng.choice((0.0, 0.0, 0.002, 0.01)) * effort
     friction = rng.choice((0.0, 0.0, 0.01)) * effort
     facts.update(mass=round(mass, 3), leg_length=round(leg_length, 3), effort=round(effort, 3))
+    if com_offset > 0:
+        facts["com_ahead"] = round(com_share[0], 3)
 
     # The root: a massless base_link fixed to the trunk, a trunk whose own inertia is 1e-6 on
     # every entry, or a plain trunk.
@@ -290,10 +308,12 @@ def make_robot(rng, index, seed, feet="drawn"):
     body_tensor = matmul(matmul(facing, ((body_tensor_local[0], 0, 0), (0, body_tensor_local[1], 0),
                                          (0, 0, body_tensor_local[2]))), transpose(facing))
     trunk_size = (body_len, body_wid, body_hgt)
+    body_com = (0, 0, 0) if com_offset == 0 else apply(
+        facing, tuple(share * size for share, size in zip(com_share, trunk_size)))
     trunk_box = box_collision(trunk_size, rotation=facing)
     if root_kind == "sloppy_trunk":
         sloppy = ((1e-6, 1e-6, 1e-6), (1e-6, 1e-6, 1e-6), (1e-6, 1e-6, 1e-6))
-        parts.append(link("trunk", inertial(body_mass * 0.9, (0, 0, 0), sloppy) + trunk_box))
+        parts.append(link("trunk", inertial(body_mass * 0.9, body_com, sloppy) + trunk_box))
         # The rest of the body's mass, a battery box: the merged body is still a rigid body's.
         battery = box_moments(body_mass * 0.1, body_len * 0.5, body_wid * 0.5, body_hgt * 0.5)
         parts.append(link("battery", inertial(body_mass * 0.1, (0, 0, 0),
@@ -304,11 +324,11 @@ def make_robot(rng, index, seed, feet="drawn"):
         root = "trunk"
     elif root_kind == "massless_root":
         parts.append(link("base_link"))
-        parts.append(link("trunk", inertial(body_mass, (0, 0, 0), body_tensor) + trunk_box))
+        parts.append(link("trunk", inertial(body_mass, body_com, body_tensor) + trunk_box))
         parts.append(joint("base_fixed", "base_link", "trunk", (0, 0, 0), IDENTITY, kind="fixed"))
         root = "trunk"
     else:
-        parts.append(link("trunk", inertial(body_mass, (0, 0, 0), body_tensor) + trunk_box))
+        parts.append(link("trunk", inertial(body_mass, body_com, body_tensor) + trunk_box))
         root = "trunk"
     # Sensors: an IMU with a placeholder inertia, a camera a CAD exporter got wrong.
     parts.append(link("imu_link", inertial(0.01 * min(mass, 1), (0, 0, 0),
@@ -472,12 +492,19 @@ def main():
     parser.add_argument("--out", required=True, type=Path)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--count", type=int, default=20)
+    parser.add_argument("--com-offset", type=float, default=0.0,
+                        help="the trunk's centre of mass up to this share of its length off its "
+                             "middle (default 0: at its middle)")
+    parser.add_argument("--joint-speeds", default="1.5,4",
+                        help="LO,HI: the joints' speeds, in units of sqrt(g / l) (default 1.5,4)")
     args = parser.parse_args()
+    joint_speeds = tuple(float(v) for v in args.joint_speeds.split(","))
     args.out.mkdir(parents=True, exist_ok=True)
     rng = random.Random(args.seed)
     index_lines = []
     for k in range(args.count):
-        name, text, facts, files = make_robot(rng, k, args.seed)
+        name, text, facts, files = make_robot(rng, k, args.seed, com_offset=args.com_offset,
+                                              joint_speeds=joint_speeds)
         (args.out / f"{name}.urdf").write_text(text)
         for path, content in files.items():
             (args.out / path).parent.mkdir(parents=True, exist_ok=True)

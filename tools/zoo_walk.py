@@ -114,6 +114,12 @@ def main():
     parser.add_argument("--stand", action="store_true",
                         help="no gait: each robot stands for --duration (default 3 s) and must "
                              "end as completed (not fallen, sunk or diverged)")
+    parser.add_argument("--com-offset", type=float, default=0.0,
+                        help="tools/make_zoo_robots.py --com-offset: the trunks' centres of mass "
+                             "up to this share of their length off their middle")
+    parser.add_argument("--joint-speeds", default="1.5,4",
+                        help="tools/make_zoo_robots.py --joint-speeds: LO,HI in units of "
+                             "sqrt(g / l)")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
     GAITS[4] = args.quadruped_gait
@@ -122,7 +128,9 @@ def main():
     with tempfile.TemporaryDirectory(prefix="gaitlab_zoo_") as temp:
         folder = args.out or Path(temp)
         subprocess.run([sys.executable, str(ROOT / "tools/make_zoo_robots.py"), "--out",
-                        str(folder), "--seed", str(args.seed), "--count", str(args.count)],
+                        str(folder), "--seed", str(args.seed), "--count", str(args.count),
+                        "--com-offset", str(args.com_offset), "--joint-speeds",
+                        args.joint_speeds],
                        check=True)
         robots = read_zoo(folder)
         jobs = [(r, e, t) for r in robots for e in args.engines.split(",")
