@@ -308,8 +308,7 @@ def make_robot(rng, index, seed, feet="drawn", com_offset=0.0, joint_speeds=(1.5
     body_tensor = matmul(matmul(facing, ((body_tensor_local[0], 0, 0), (0, body_tensor_local[1], 0),
                                          (0, 0, body_tensor_local[2]))), transpose(facing))
     trunk_size = (body_len, body_wid, body_hgt)
-    body_com = (0, 0, 0) if com_offset == 0 else apply(
-        facing, tuple(share * size for share, size in zip(com_share, trunk_size)))
+    body_com = apply(facing, tuple(share * size for share, size in zip(com_share, trunk_size)))
     trunk_box = box_collision(trunk_size, rotation=facing)
     if root_kind == "sloppy_trunk":
         sloppy = ((1e-6, 1e-6, 1e-6), (1e-6, 1e-6, 1e-6), (1e-6, 1e-6, 1e-6))
@@ -487,24 +486,45 @@ def rod_frame(direction):
     return transpose((ex, ey, ez))
 
 
+def offset_share(text):
+    """--com-offset's SHARE: a number, 0 or more."""
+    try:
+        share = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number")
+    if not share >= 0:
+        raise argparse.ArgumentTypeError(f"'{text}': need 0 or more")
+    return share
+
+
+def speed_range(text):
+    """--joint-speeds' LO,HI: two numbers, 0 < LO <= HI."""
+    try:
+        lo, hi = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not LO,HI (two numbers, e.g. 0.5,4)")
+    if not 0 < lo <= hi:
+        raise argparse.ArgumentTypeError(f"'{text}': need 0 < LO <= HI")
+    return lo, hi
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", required=True, type=Path)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--count", type=int, default=20)
-    parser.add_argument("--com-offset", type=float, default=0.0,
+    parser.add_argument("--com-offset", type=offset_share, default=0.0,
                         help="the trunk's centre of mass up to this share of its length off its "
                              "middle (default 0: at its middle)")
-    parser.add_argument("--joint-speeds", default="1.5,4",
+    parser.add_argument("--joint-speeds", default="1.5,4", type=speed_range,
                         help="LO,HI: the joints' speeds, in units of sqrt(g / l) (default 1.5,4)")
     args = parser.parse_args()
-    joint_speeds = tuple(float(v) for v in args.joint_speeds.split(","))
     args.out.mkdir(parents=True, exist_ok=True)
     rng = random.Random(args.seed)
     index_lines = []
     for k in range(args.count):
         name, text, facts, files = make_robot(rng, k, args.seed, com_offset=args.com_offset,
-                                              joint_speeds=joint_speeds)
+                                              joint_speeds=args.joint_speeds)
         (args.out / f"{name}.urdf").write_text(text)
         for path, content in files.items():
             (args.out / path).parent.mkdir(parents=True, exist_ok=True)

@@ -27,6 +27,7 @@ import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from make_zoo_robots import offset_share, speed_range
 from summary_checks import contradictions
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -114,10 +115,10 @@ def main():
     parser.add_argument("--stand", action="store_true",
                         help="no gait: each robot stands for --duration (default 3 s) and must "
                              "end as completed (not fallen, sunk or diverged)")
-    parser.add_argument("--com-offset", type=float, default=0.0,
+    parser.add_argument("--com-offset", type=offset_share, default=0.0,
                         help="tools/make_zoo_robots.py --com-offset: the trunks' centres of mass "
                              "up to this share of their length off their middle")
-    parser.add_argument("--joint-speeds", default="1.5,4",
+    parser.add_argument("--joint-speeds", default="1.5,4", type=speed_range,
                         help="tools/make_zoo_robots.py --joint-speeds: LO,HI in units of "
                              "sqrt(g / l)")
     parser.add_argument("--out", type=Path)
@@ -130,7 +131,7 @@ def main():
         subprocess.run([sys.executable, str(ROOT / "tools/make_zoo_robots.py"), "--out",
                         str(folder), "--seed", str(args.seed), "--count", str(args.count),
                         "--com-offset", str(args.com_offset), "--joint-speeds",
-                        args.joint_speeds],
+                        ",".join(str(v) for v in args.joint_speeds)],
                        check=True)
         robots = read_zoo(folder)
         jobs = [(r, e, t) for r in robots for e in args.engines.split(",")
