@@ -487,24 +487,24 @@ def rod_frame(direction):
 
 
 def offset_share(text):
-    """--com-offset's SHARE: a number, 0 or more."""
+    """--com-offset's SHARE: a finite number, 0 or more."""
     try:
         share = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"'{text}' is not a number")
-    if not share >= 0:
-        raise argparse.ArgumentTypeError(f"'{text}': need 0 or more")
+    if not (math.isfinite(share) and share >= 0):
+        raise argparse.ArgumentTypeError(f"'{text}': need a finite number, 0 or more")
     return share
 
 
 def speed_range(text):
-    """--joint-speeds' LO,HI: two numbers, 0 < LO <= HI."""
+    """--joint-speeds' LO,HI: two finite numbers, 0 < LO <= HI."""
     try:
         lo, hi = (float(v) for v in text.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"'{text}' is not LO,HI (two numbers, e.g. 0.5,4)")
-    if not 0 < lo <= hi:
-        raise argparse.ArgumentTypeError(f"'{text}': need 0 < LO <= HI")
+    if not (0 < lo <= hi and math.isfinite(hi)):
+        raise argparse.ArgumentTypeError(f"'{text}': need finite numbers, 0 < LO <= HI")
     return lo, hi
 
 
