@@ -199,6 +199,52 @@ double least_lever(const LegModel& leg) {
   return svd.singularValues().minCoeff() / leg_reach(leg);
 }
 
+// The sample quadruped with every joint's effort set to `effort` (N m) by the overlay.
+RobotModel quadruped_with_effort(double effort) {
+  return load_robot(
+      RobotSource{test::source_path("configs/robots/quadruped.urdf"),
+                  std::make_shared<const YAML::Node>(load_yaml_text(
+                      "{joint_defaults: {max_torque: " + std::to_string(effort) + "}}", "overlay")),
+                  "overlay"});
+}
+
+// The largest static joint torque (N m) any leg of r needs at its stance to hold, on its
+// foot, the weight shared by half the legs (J^T f, f vertical in the body frame).
+double stance_torque_for_half_the_legs(const RobotModel& r) {
+  const double load = 2 * r.total_mass() * 9.80665 / static_cast<double>(r.leg_count());
+  double most = 0;
+  for (const LegModel& leg : r.legs()) {
+    const Eigen::Vector3d f = leg_rotation(leg).transpose() * Eigen::Vector3d(0, 0, load);
+    const Eigen::VectorXd torque = leg_jacobian(leg, leg.stance).transpose() * f;
+    most = std::max(most, torque.cwiseAbs().maxCoeff());
+  }
+  return most;
+}
+
+// A derived stance holds the foot's load (docs/robots.md, "Stance and stride"): with joints
+// too weak to hold the weight of half the legs on a foot in the stance strong joints get, the
+// search takes another posture that does; with joints too weak for any, it keeps the posture
+// with the most room and warns that the legs may not carry the robot.
+TEST(Urdf, ADerivedStanceHoldsTheWeightOfHalfTheLegsWithinTheEffort) {
+  const RobotModel strong = quadruped_with_effort(1000);
+  const double needed = stance_torque_for_half_the_legs(strong);
+  ASSERT_GT(needed, 1.0);
+  EXPECT_FALSE(warned(strong, "holds"));
+
+  const RobotModel weak = quadruped_with_effort(0.8 * needed);
+  EXPECT_FALSE(warned(weak, "holds"));
+  EXPECT_LE(stance_torque_for_half_the_legs(weak), 0.8 * needed + 1e-9);
+  EXPECT_NE(weak.leg(0).stance, strong.leg(0).stance);
+  EXPECT_GT(weak.step_room(), 0);
+
+  const RobotModel feeble = quadruped_with_effort(0.01 * needed);
+  EXPECT_TRUE(warned(feeble, "no standing posture with room to step holds"));
+  for (std::size_t l = 0; l < strong.leg_count(); ++l) {
+    EXPECT_EQ(feeble.leg(l).stance, strong.leg(l).stance) << strong.leg(l).name;
+  }
+  EXPECT_EQ(feeble.step_room(), strong.step_room());
+}
+
 // A stance leaves the joints a lever over the foot in every direction (docs/robots.md,
 // "Stance and stride"): the zoo octopod's spread legs with continuous joints, free to fold
 // under their coxas, stand with each foot's Jacobian's least singular value at 5 % of the

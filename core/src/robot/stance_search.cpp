@@ -46,6 +46,20 @@ Eigen::VectorXd levers(const LegModel& leg, const LegVector& q) {
   return svd.singularValues() / leg_reach(leg);
 }
 
+// Whether the leg at q holds a vertical ground force `load` (N, body frame) on its foot with
+// each joint's static torque, J^T f, within its effort: a posture past it cannot carry that
+// load whatever the servo's gains. 0: any posture.
+bool holds(const LegModel& leg, const LegVector& q, double load) {
+  if (!(load > 0)) return true;
+  const Vector3d f = leg_rotation(leg).transpose() * Vector3d(0, 0, load);
+  const Eigen::VectorXd torque = chain::jacobian(leg, q).transpose() * f;
+  for (int j = 0; j < leg.joint_count(); ++j) {
+    const JointModel& joint = leg.joints[static_cast<std::size_t>(j)];
+    if (std::abs(torque[j]) > joint.max_torque) return false;
+  }
+  return true;
+}
+
 // Whether IK reached the target (leg frame): exactly, or, for a chain that cannot move its
 // foot in every direction (a planar leg of two joints), to a thousandth of its reach.
 bool reached(const LegModel& leg, const IkResult& ik, const Vector3d& target_leg) {
@@ -61,8 +75,9 @@ bool reached(const LegModel& leg, const IkResult& ik, const Vector3d& target_leg
 // turned more than kMostStepTravel from q: a step of s about an axis r from the foot turns
 // that joint by atan(s / r), and beyond a radian the foot's straight stride is an arc of it
 // that the joint sweeps through again in every swing (a foot folded in near its coxa's axis,
-// which continuous joints allow). 0 when even the smallest step is not.
-double step_room_at(const LegModel& leg, const Vector3d& p, const LegVector& q) {
+// which continuous joints allow); and the stride's two ends hold the foot's load (holds). 0
+// when even the smallest step is not.
+double step_room_at(const LegModel& leg, const Vector3d& p, const LegVector& q, double load) {
   const double reach = leg_reach(leg);
   double room = 0;
   for (const double share : {0.03, 0.06, 0.1, 0.15, 0.2, 0.25, 0.3}) {
@@ -71,7 +86,8 @@ double step_room_at(const LegModel& leg, const Vector3d& p, const LegVector& q) 
       const Vector3d target = body_to_leg(leg, p + d);
       const IkResult ik = chain::inverse_kinematics(leg, target, q);
       if (!reached(leg, ik, target) || !within_planned_margin(leg, ik.q) ||
-          (ik.q - q).cwiseAbs().maxCoeff() > kMostStepTravel) {
+          (ik.q - q).cwiseAbs().maxCoeff() > kMostStepTravel ||
+          (d.z() == 0 && !holds(leg, ik.q, load))) {
         return room;
       }
     }
@@ -133,7 +149,8 @@ bool knee_bends(const LegModel& leg, const LegVector& q, const Vector3d& centre,
 namespace {
 
 // The leg's best foothold at height foot_z: see choose_stance.
-Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_z, KneeBend knees) {
+Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_z, KneeBend knees,
+                       double load) {
   const double reach = leg_reach(leg);
   LegVector zero = LegVector::Zero(leg.joint_count());
   for (int j = 0; j < leg.joint_count(); ++j) {
@@ -161,7 +178,10 @@ Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_
       Vector3d target = leg.mount + share * reach * out;
       target.z() = foot_z;
       for (LegVector& q : postures_for(leg, body_to_leg(leg, target))) {
-        if (!within_planned_margin(leg, q) || !knee_bends(leg, q, centre, knees)) continue;
+        if (!within_planned_margin(leg, q) || !knee_bends(leg, q, centre, knees) ||
+            !holds(leg, q, load)) {
+          continue;
+        }
         Eigen::VectorXd l = levers(leg, q);
         directions = std::max(directions, (l.array() > kNoLever).count());
         candidates.push_back({target, std::move(q), std::move(l)});
@@ -172,7 +192,7 @@ Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_
   for (Candidate& c : candidates) {
     if (directions > 0 && c.levers[directions - 1] < kLeastLever) continue;
     Foothold f{std::move(c.q), 0.0, 0.0};
-    f.room = step_room_at(leg, c.target, f.q);
+    f.room = step_room_at(leg, c.target, f.q, load);
     f.clearance = clearance_of(leg, f.q);
     if (f.room > best.room + 1e-9 ||
         (f.room > best.room - 1e-9 && f.clearance > best.clearance + 1e-9)) {
@@ -185,7 +205,8 @@ Foothold best_foothold(const LegModel& leg, const Vector3d& centre, double foot_
 }  // namespace
 
 StanceChoice choose_stance(const std::vector<LegModel>& legs, const std::vector<bool>& derive,
-                           const Vector3d& centre, const std::vector<KneeBend>& knees) {
+                           const Vector3d& centre, const std::vector<KneeBend>& knees,
+                           double foot_load) {
   double top = -kInf, shortest = kInf;
   for (std::size_t l = 0; l < legs.size(); ++l) {
     if (!derive[l]) continue;
@@ -208,7 +229,7 @@ StanceChoice choose_stance(const std::vector<LegModel>& legs, const std::vector<
     double room = kInf;
     for (std::size_t l = 0; l < legs.size() && room > best_room - 1e-12; ++l) {
       if (!derive[l]) continue;
-      const Foothold f = best_foothold(legs[l], centre, foot_z, knees[l]);
+      const Foothold f = best_foothold(legs[l], centre, foot_z, knees[l], foot_load);
       room = std::min(room, f.room);
       stands[l] = stands[l] || f.q.size() > 0;
       here.postures[l] = f.q;
@@ -225,7 +246,7 @@ StanceChoice choose_stance(const std::vector<LegModel>& legs, const std::vector<
 
 // The stance for a foot at height foot_z (body frame), as choose_stance finds it for one leg.
 LegVector derive_stance_at(const LegModel& leg, const Vector3d& centre, double foot_z) {
-  return best_foothold(leg, centre, foot_z, KneeBend::Any).q;
+  return best_foothold(leg, centre, foot_z, KneeBend::Any, 0.0).q;
 }
 
 }  // namespace gaitlab::urdf_detail

@@ -28,9 +28,12 @@ struct StanceChoice {
   // legs without one are the ones to name).
   std::vector<bool> stands_somewhere;
 };
-// Only postures bending each leg's knee as its `knees` entry says are kept.
+// Only postures bending each leg's knee as its `knees` entry says are kept, and, where
+// foot_load (N) is above 0, only postures (the stance and its stride's ends) whose joints hold
+// that vertical force on the foot within their effort.
 StanceChoice choose_stance(const std::vector<LegModel>& legs, const std::vector<bool>& derive,
-                           const Eigen::Vector3d& centre, const std::vector<KneeBend>& knees);
+                           const Eigen::Vector3d& centre, const std::vector<KneeBend>& knees,
+                           double foot_load);
 
 // Whether posture q (of a leg of two joints or more) bends its knee as `knees` says: the knee
 // is the last joint's point, and its offset from the line joining the joint before it to the

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "stance_search.hpp"
 
@@ -69,7 +70,7 @@ RobotModel Importer::build() {
 
   face_forward(body, legs);
   // The stance: the overlay's, or derived from the geometry (all feet at one height).
-  set_stances(legs, body.inertial.com);
+  set_stances(legs, body.inertial.com, body.inertial.mass);
   if (!diagnostics_.empty()) throw InputError(std::move(diagnostics_));
   const std::string name = !overlay_.name.empty() ? overlay_.name : model_.getName();
   try {
@@ -344,7 +345,7 @@ std::string Importer::find_foot(LegModel& leg, const MergedBody& tip, const LegS
   return at.first;
 }
 
-void Importer::set_stances(std::vector<LegModel>& legs, const Vector3d& centre) {
+void Importer::set_stances(std::vector<LegModel>& legs, const Vector3d& centre, double body_mass) {
   std::vector<bool> derive(legs.size(), false);
   for (std::size_t l = 0; l < legs.size(); ++l) {
     LegModel& leg = legs[l];
@@ -378,7 +379,28 @@ void Importer::set_stances(std::vector<LegModel>& legs, const Vector3d& centre) 
     if (it != overlay_.legs.end() && it->second.knees) knees[l] = *it->second.knees;
     bends.push_back(knees[l].bend);
   }
-  const StanceChoice choice = choose_stance(legs, derive, centre, bends);
+  // Each foot is asked to hold the weight shared by half the legs (a trot's pair, a crawl's
+  // lone foot on one side of its triangle, a tripod's feet on average); where no posture with
+  // room to step holds it, the stance leaves the load out (and says so): a robot too weak to
+  // carry that is still given the stance with the most room.
+  double mass = body_mass;
+  for (const LegModel& leg : legs)
+    for (const JointModel& joint : leg.joints) mass += joint.link.mass;
+  const double foot_load = 2 * mass * kStandardGravity / static_cast<double>(legs.size());
+  StanceChoice choice = choose_stance(legs, derive, centre, bends, foot_load);
+  if (!(choice.step_room > 0)) {
+    StanceChoice any = choose_stance(legs, derive, centre, bends, 0.0);
+    if (any.step_room > 0) {
+      std::ostringstream text;
+      text << "no standing posture with room to step holds " << foot_load
+           << " N on a foot (the weight shared by half the legs) within the joints' effort: "
+              "the stance is chosen by its room alone, and the legs may not carry the robot "
+              "as it walks; give the joints more effort (joints: {...: {max_torque: ...}}) or "
+              "the overlay's stance";
+      warn(text.str());
+      choice = std::move(any);
+    }
+  }
   for (std::size_t l = 0; l < legs.size(); ++l) {
     if (!derive[l]) continue;
     LegModel& leg = legs[l];

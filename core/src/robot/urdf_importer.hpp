@@ -168,7 +168,7 @@ class Importer {
   // Sets the leg's foot from the leaf body `tip`; returns the link it is on.
   std::string find_foot(LegModel& leg, const MergedBody& tip, const LegSettings& settings);
 
-  void set_stances(std::vector<LegModel>& legs, const Vector3d& centre);
+  void set_stances(std::vector<LegModel>& legs, const Vector3d& centre, double body_mass);
 
   std::string path_;
   const urdf::ModelInterface& model_;
