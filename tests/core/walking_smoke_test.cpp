@@ -14,6 +14,7 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <sstream>
 
@@ -225,6 +226,65 @@ TEST(WalkingPlanner, PlansTheLoadsWhereTheFeetHoldTheBodyStatically) {
     planner.plan(i * 1e-3, i == 0 ? 0.0 : 1e-3, nullptr, p);
     ASSERT_EQ(p.targets.tau, Eigen::VectorXd::Zero(p.targets.q.size()).eval()) << i;
   }
+}
+
+// How far (m) the planned swing feet moved along the ground after each met it (its measured
+// normal force `load` N from the start) past half its swing, the most over every swing of a
+// planned 2 s walk of `gait` on `robot`, the body measured where the plan puts it, level; and
+// the most any such foot
+// was planned above its landing height at the swing's last step.
+struct LateSwing {
+  double along_ground = 0, above_landing = 0;
+};
+LateSwing late_swing_motion(const RobotModel& robot, const char* gait_module, double load) {
+  auto gait = kit::create<Gait>(
+      kit::load_module(std::string(GAITLAB_BUILD_PLUGIN_DIR) + "/" + gait_module));
+  gait->prepare(robot);
+  WalkingPlanner planner(robot, gait.get(), {{0, 0}, {3, 0}}, kit::flat_ground(), {});
+  RobotState measured = kit::standing_state(robot);
+  for (FootContact& foot : measured.feet) foot.normal_force = {0, 0, load};
+  std::vector<std::optional<Eigen::Vector3d>> held(robot.leg_count());
+  std::vector<Eigen::Vector3d> last(robot.leg_count());
+  LateSwing most;
+  MotionPlan p;
+  for (int i = 0; i <= 2000; ++i) {
+    measured.time = i * 1e-3;
+    planner.plan(measured.time, i == 0 ? 0.0 : 1e-3, &measured, p);
+    // The body measured where the plan puts it: the plan's frame stays the world's.
+    measured.body.position.head<2>() = p.body_position.head<2>();
+    for (std::size_t leg = 0; leg < robot.leg_count(); ++leg) {
+      const Eigen::Vector3d foot = p.feet[leg];
+      // (Past 0.55 of the gait's phase: the planner's clock of the swing may cross a half one
+      // step after the gait's.)
+      if (p.phases[leg].swing && p.phases[leg].progress > 0.55) {
+        if (!held[leg]) held[leg] = foot;
+        most.along_ground = std::max(most.along_ground, (foot - *held[leg]).head<2>().norm());
+      } else if (!p.phases[leg].swing && held[leg]) {
+        // The swing's end: the stance foot stays where it touched, at its landing height.
+        most.along_ground = std::max(most.along_ground, (foot - *held[leg]).head<2>().norm());
+        most.above_landing = std::max(most.above_landing, last[leg].z() - foot.z());
+        held[leg].reset();
+      }
+      last[leg] = foot;
+    }
+  }
+  return most;
+}
+
+// A swing foot that meets the ground early while the body stands on a line of feet (a trot's
+// pair) stays where it touched along the ground and is still driven down to its landing
+// height (docs/walking.md, "Landing"): the sample quadruped's trot with every foot reporting
+// 50 N holds each foot to the micron once past half its swing, and its last
+// planned height is within a millimetre of the landing's. Unloaded, its feet go on (by more
+// than a centimetre); on three feet down (the reference hexapod's tripod) too, loaded.
+TEST(WalkingPlanner, ASwingFootThatTouchesEarlyOnALineOfFeetStaysWhereItTouched) {
+  const RobotModel quadruped = load_robot_file(test::source_path("configs/robots/quadruped.urdf"));
+  const LateSwing touched = late_swing_motion(quadruped, "gaitlab-gait-trot.so", 50);
+  EXPECT_LT(touched.along_ground, 1e-6);
+  EXPECT_LT(touched.above_landing, 1e-3);
+  EXPECT_GT(late_swing_motion(quadruped, "gaitlab-gait-trot.so", 0).along_ground, 0.01);
+  EXPECT_GT(late_swing_motion(kit::reference_hexapod(), "gaitlab-gait-tripod.so", 50).along_ground,
+            0.01);
 }
 
 // The follower steers in the world; the plan walks in its own frame, which the measured pose

@@ -595,8 +595,15 @@ void WalkingPlanner::plan(double t, double dt, const RobotState* measured, Motio
   if (lift_waits_) held_time_ += dt;
   const Eigen::Vector3d position = follow_path(dt, measured);
   gait_phases(t, measured, out.phases);
-  const FootStep step{t, dt, gait_ ? (1 - gait_->duty_factor()) * gait_->cycle_time() : 0.0,
-                      measured, measured != nullptr && !settings_.terrain_known};
+  const auto down = std::count_if(out.phases.begin(), out.phases.end(),
+                                  [](const LegPhase& p) { return !p.swing; });
+  const FootStep step{
+      t,
+      dt,
+      gait_ ? (1 - gait_->duty_factor()) * gait_->cycle_time() : 0.0,
+      measured,
+      measured != nullptr && !settings_.terrain_known,
+      measured != nullptr && settings_.terrain_known && gait_ != nullptr && down < 3};
   decide_landings(step, out.phases);
   double ground_sum = 0;
   for (std::size_t i = 0; i < robot_.leg_count(); ++i) {
@@ -764,17 +771,20 @@ void WalkingPlanner::plan_foot(std::size_t i, const FootStep& step, LegPhase& ph
   Leg& leg = legs_[i];
   const bool lifting = phase.swing && !leg.gait_swing;
   leg.gait_swing = phase.swing;
-  const bool loaded = sensing && measured->feet[i].normal_force.norm() >= settings_.touchdown_force;
+  const bool loaded = (sensing || step.on_a_line) &&
+                      measured->feet[i].normal_force.norm() >= settings_.touchdown_force;
   const bool in_swing = leg.state == FootState::Swing || leg.state == FootState::Landed;
   if (lifting && !follower_.arrived() && gait_ != nullptr) {
     leg.state = FootState::Swing;
     leg.liftoff = leg.stance;
     leg.swing_start = t - phase.progress * swing_time;
+    leg.touched_at.reset();
   } else if (in_swing && !phase.swing) {
     // The swing's end: touchdown, or a search for the ground.
     if (leg.state == FootState::Swing) {
       leg.touchdown = t;
       leg.stance = foothold(i, t, t);
+      if (leg.touched_at) leg.stance.head<2>() = *leg.touched_at;
       leg.state = sensing && !loaded ? FootState::Searching : FootState::Stance;
     } else {
       leg.state = FootState::Stance;
@@ -793,6 +803,18 @@ void WalkingPlanner::plan_foot(std::size_t i, const FootStep& step, LegPhase& ph
     foot_a = (swing_blend_dd(p) * span + Eigen::Vector3d(0, 0, height * swing_lift_dd(p))) /
              (swing_time * swing_time);
     leg.stance = target;
+    if (step.on_a_line && p > kEarliestTouchdown && loaded && !leg.touched_at) {
+      leg.touched_at = foot.head<2>();
+    }
+    if (leg.touched_at) {
+      // Met the ground early: it stays where it touched along the ground (driven on, it would
+      // slide and push the body back) and is still driven down to its planned height, which
+      // rights the body that tipped toward it.
+      foot.head<2>() = *leg.touched_at;
+      foot_v.head<2>().setZero();
+      foot_a.head<2>().setZero();
+      leg.stance.head<2>() = *leg.touched_at;
+    }
     if (sensing && p > kEarliestTouchdown && loaded) {
       leg.touchdown = t;
       leg.state = FootState::Landed;  // touched down early: stay here, at the height it touched
@@ -853,8 +875,9 @@ WalkingPlanner::BodyPlan WalkingPlanner::plan_body(double t, double dt, double g
 // the landing's time before the next lift-off, the swing leg takes the body at its measured
 // height, so the foot comes down where the plan has it, and once it is down its targets return
 // to the plan's over the landing. A trot's pair must take the body as the other pair lifts and
-// lands as planned. Only the height: a swing leg that also followed the measured tilt made the
-// zoo's light robots' pitch grow each step until they rolled over (docs/notes/robot-zoo.md).
+// lands at its planned height (where it touched the ground early, there: plan_foot). Only the
+// height: a swing leg that also followed the measured tilt made the zoo's light robots' pitch grow
+// each step until they rolled over (docs/notes/robot-zoo.md).
 void WalkingPlanner::decide_landings(const FootStep& step, std::span<const LegPhase> phases) {
   if (!swaying_) return;
   const double cycle = gait_->cycle_time();

@@ -31,6 +31,7 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <vector>
@@ -135,6 +136,9 @@ class WalkingPlanner {
     bool soft_landing = false;
     double touchdown = -std::numeric_limits<double>::infinity();  // s, when the swing ended
     double landing_offset = 0;  // m, the measured body's height off the plan's, held from then
+    // Where a swing foot met the ground before its swing's end while the body stood on a line
+    // of feet (plan frame): it stays there along the ground for the rest of its swing.
+    std::optional<Eigen::Vector2d> touched_at;
     Eigen::Vector3d liftoff{0, 0, 0};
     Eigen::Vector3d stance{0, 0, 0};  // where the foot is (stance) or will land (swing)
     Eigen::Vector2d nominal{0, 0};    // body frame, m
@@ -199,6 +203,9 @@ class WalkingPlanner {
     double t = 0, dt = 0, swing_time = 0;
     const RobotState* measured = nullptr;
     bool sensing = false;
+    // Known terrain, measured, fewer than three feet down: the body falls toward the swing
+    // feet, which meet the ground early (see plan_foot).
+    bool on_a_line = false;
   };
   // One foot's motion: its step's state, where it is, its rate and acceleration
   // (foot_velocity_, foot_acceleration_), the phase it is planned in.
