@@ -37,9 +37,12 @@ def main() -> int:
         return 1
     t = [float(r["time[s]"]) for r in rows]
     dt = t[1] - t[0]
-    feet = sorted({k.split("_foot_normal_force")[0] for k in rows[0] if "_foot_normal_force" in k})
-    force = {f: [float(r[f"{f}_foot_normal_force[N]"]) for r in rows] for f in feet}
-    swing = {f: [float(r[f"{f}_foot_swing[bool]"]) != 0 for r in rows] for f in feet}
+    # A foot is whatever has both channels, named by its link (FL_foot, l0_knee_link, ...).
+    feet = sorted(k[:-len("_normal_force[N]")] for k in rows[0]
+                  if k.endswith("_normal_force[N]")
+                  and f"{k[:-len('_normal_force[N]')]}_swing[bool]" in rows[0])
+    force = {f: [float(r[f"{f}_normal_force[N]"]) for r in rows] for f in feet}
+    swing = {f: [float(r[f"{f}_swing[bool]"]) != 0 for r in rows] for f in feet}
     settled = [k for k in range(len(rows)) if t[k] > SETTLE]
     if not settled:
         print(f"landings: {args.run}: the run is shorter than {SETTLE} s", file=sys.stderr)
