@@ -38,9 +38,8 @@ def main() -> int:
     t = [float(r["time[s]"]) for r in rows]
     dt = t[1] - t[0]
     # A foot is whatever has both channels, named by its link (FL_foot, l0_knee_link, ...).
-    feet = sorted(k[:-len("_normal_force[N]")] for k in rows[0]
-                  if k.endswith("_normal_force[N]")
-                  and f"{k[:-len('_normal_force[N]')]}_swing[bool]" in rows[0])
+    named = [k.removesuffix("_normal_force[N]") for k in rows[0] if k.endswith("_normal_force[N]")]
+    feet = sorted(f for f in named if f"{f}_swing[bool]" in rows[0])
     force = {f: [float(r[f"{f}_normal_force[N]"]) for r in rows] for f in feet}
     swing = {f: [float(r[f"{f}_swing[bool]"]) != 0 for r in rows] for f in feet}
     settled = [k for k in range(len(rows)) if t[k] > SETTLE]

@@ -20,6 +20,7 @@
 #include "gaitlab/export/mjcf_export.hpp"
 #include "gaitlab/export/urdf_export.hpp"
 #include "gaitlab/gait/periodic_gait.hpp"
+#include "gaitlab/robot/dynamics.hpp"
 #include "gaitlab/robot/kinematics.hpp"
 #include "gaitlab/robot/urdf_import.hpp"
 #include "test_util.hpp"
@@ -211,7 +212,7 @@ RobotModel quadruped_with_effort(double effort) {
 // The largest static joint torque (N m) any leg of r needs at its stance to hold, on its
 // foot, the weight shared by half the legs (J^T f, f vertical in the body frame).
 double stance_torque_for_half_the_legs(const RobotModel& r) {
-  const double load = 2 * r.total_mass() * 9.80665 / static_cast<double>(r.leg_count());
+  const double load = 2 * r.total_mass() * kStandardGravity / static_cast<double>(r.leg_count());
   double most = 0;
   for (const LegModel& leg : r.legs()) {
     const Eigen::Vector3d f = leg_rotation(leg).transpose() * Eigen::Vector3d(0, 0, load);

@@ -231,8 +231,7 @@ TEST(WalkingPlanner, PlansTheLoadsWhereTheFeetHoldTheBodyStatically) {
 // How far (m) the planned swing feet moved along the ground after each met it (its measured
 // normal force `load` N from the start) past half its swing, the most over every swing of a
 // planned 2 s walk of `gait` on `robot`, the body measured where the plan puts it, level; and
-// the most any such foot
-// was planned above its landing height at the swing's last step.
+// the most any such foot was planned above its landing height at the swing's last step.
 struct LateSwing {
   double along_ground = 0, above_landing = 0;
 };
